@@ -1,0 +1,1 @@
+//! latcon-lattice: the spring-lattice model.

@@ -1,0 +1,521 @@
+//! Assembly of value, gradient and sparse Hessian from local kernels.
+//!
+//! Lives here: [`Energy`], a weighted sum of [`Term`]s over one set of
+//! vertices, and the one routine that evaluates any such sum. Assembly knows
+//! no physics: it gathers stencil positions, calls the kernels (in parallel
+//! with rayon when there are enough stencils), and scatters the local blocks
+//! into global vectors and a [`SymmetricCsc`] whose pattern is computed once.
+//!
+//! Scatter is sequential in stencil order, so results are bitwise
+//! reproducible whatever the thread count. Per-stencil PSD projection of
+//! local Hessians is an option ([`HessianOptions`]).
+//!
+//! May be touched: performance (buffer reuse, thresholds); keep the
+//! deterministic scatter order.
+
+use std::sync::OnceLock;
+
+use rayon::prelude::*;
+
+use super::sparse::SymmetricCsc;
+use super::term::{Order, Term};
+
+/// Stencils below this count are evaluated on one thread.
+const PARALLEL_THRESHOLD: usize = 2048;
+
+/// One term with its weight (a modulus such as `k_l` or `kθ`).
+pub struct WeightedTerm {
+    pub weight: f64,
+    pub term: Box<dyn Term>,
+}
+
+/// Options for Hessian assembly.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct HessianOptions {
+    /// Project every local (weighted) Hessian onto the PSD cone before
+    /// scattering (eigenvalues clamped at zero). A convex model of a
+    /// nonconvex energy: a globaliser far from the minimum, not an exact
+    /// Hessian.
+    pub project_psd: bool,
+}
+
+/// A weighted sum of energy terms over `n_vertices` vertices in 3D.
+///
+/// Degrees of freedom are `x[3v + d]`.
+pub struct Energy {
+    n_vertices: usize,
+    terms: Vec<WeightedTerm>,
+    pattern: OnceLock<Pattern>,
+}
+
+/// Result of evaluating every term separately.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TermValue {
+    pub name: String,
+    pub weight: f64,
+    /// Weighted value `weight · Σ_s E_s`.
+    pub value: f64,
+}
+
+struct Pattern {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    diag: Vec<usize>,
+    /// Per term, per stencil, per (a, b) local vertex pair: index in
+    /// `values` of the entry (row 3·v_a, column 3·v_b).
+    scatter: Vec<Vec<usize>>,
+    /// Per term, offsets into `scatter[t]` for each stencil.
+    scatter_offsets: Vec<Vec<usize>>,
+}
+
+impl Energy {
+    /// An energy over `n_vertices` vertices with no terms yet.
+    pub fn new(n_vertices: usize) -> Self {
+        Self {
+            n_vertices,
+            terms: Vec::new(),
+            pattern: OnceLock::new(),
+        }
+    }
+
+    /// Adds `weight · term`. Panics if a stencil names a vertex out of range.
+    pub fn add_term(&mut self, weight: f64, term: Box<dyn Term>) -> &mut Self {
+        for s in 0..term.n_stencils() {
+            for &v in term.stencil(s) {
+                assert!(
+                    v < self.n_vertices,
+                    "term {} stencil {s} uses vertex {v} >= {}",
+                    term.name(),
+                    self.n_vertices
+                );
+            }
+        }
+        self.terms.push(WeightedTerm { weight, term });
+        self.pattern = OnceLock::new();
+        self
+    }
+
+    /// Builder form of [`Energy::add_term`].
+    pub fn with_term(mut self, weight: f64, term: Box<dyn Term>) -> Self {
+        self.add_term(weight, term);
+        self
+    }
+
+    pub fn n_vertices(&self) -> usize {
+        self.n_vertices
+    }
+    pub fn dim(&self) -> usize {
+        3 * self.n_vertices
+    }
+    pub fn terms(&self) -> &[WeightedTerm] {
+        &self.terms
+    }
+
+    /// Total energy.
+    pub fn value(&self, x: &[f64]) -> f64 {
+        self.terms
+            .iter()
+            .map(|t| {
+                t.weight
+                    * per_stencil(t.term.as_ref(), x, Order::Value)
+                        .iter()
+                        .map(|o| o.value)
+                        .sum::<f64>()
+            })
+            .sum()
+    }
+
+    /// Each term's weighted value.
+    pub fn term_values(&self, x: &[f64]) -> Vec<TermValue> {
+        self.terms
+            .iter()
+            .map(|t| TermValue {
+                name: t.term.name().to_string(),
+                weight: t.weight,
+                value: t.weight
+                    * per_stencil(t.term.as_ref(), x, Order::Value)
+                        .iter()
+                        .map(|o| o.value)
+                        .sum::<f64>(),
+            })
+            .collect()
+    }
+
+    /// Unweighted per-stencil values of term `t` (for energy-density fields).
+    pub fn stencil_values(&self, t: usize, x: &[f64]) -> Vec<f64> {
+        per_stencil(self.terms[t].term.as_ref(), x, Order::Value)
+            .into_iter()
+            .map(|o| o.value)
+            .collect()
+    }
+
+    /// Energy and gradient (`g` is overwritten).
+    pub fn value_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
+        assert_eq!(x.len(), self.dim());
+        assert_eq!(g.len(), self.dim());
+        g.iter_mut().for_each(|v| *v = 0.0);
+        let mut total = 0.0;
+        for t in &self.terms {
+            let outs = per_stencil(t.term.as_ref(), x, Order::Gradient);
+            let mut value = 0.0;
+            for (s, o) in outs.iter().enumerate() {
+                value += o.value;
+                for (a, &v) in t.term.stencil(s).iter().enumerate() {
+                    for d in 0..3 {
+                        g[3 * v + d] += t.weight * o.gradient[3 * a + d];
+                    }
+                }
+            }
+            total += t.weight * value;
+        }
+        total
+    }
+
+    /// Energy, gradient and sparse Hessian.
+    pub fn value_gradient_hessian(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        options: HessianOptions,
+    ) -> (f64, SymmetricCsc) {
+        assert_eq!(x.len(), self.dim());
+        assert_eq!(g.len(), self.dim());
+        let pattern = self.pattern.get_or_init(|| self.build_pattern());
+        let mut values = vec![0.0; pattern.row_idx.len()];
+        g.iter_mut().for_each(|v| *v = 0.0);
+        let mut total = 0.0;
+        for (ti, t) in self.terms.iter().enumerate() {
+            let mut outs = per_stencil(t.term.as_ref(), x, Order::Hessian);
+            if options.project_psd {
+                let w = t.weight;
+                let project = |o: &mut LocalOut| {
+                    let n = o.gradient.len();
+                    project_psd(&mut o.hessian, n, w.signum());
+                };
+                if outs.len() >= PARALLEL_THRESHOLD {
+                    outs.par_iter_mut().for_each(project);
+                } else {
+                    outs.iter_mut().for_each(project);
+                }
+            }
+            let mut value = 0.0;
+            for (s, o) in outs.iter().enumerate() {
+                value += o.value;
+                let st = t.term.stencil(s);
+                let n = st.len();
+                let sc = &pattern.scatter[ti][pattern.scatter_offsets[ti][s]..];
+                for (a, &v) in st.iter().enumerate() {
+                    for d in 0..3 {
+                        g[3 * v + d] += t.weight * o.gradient[3 * a + d];
+                    }
+                }
+                for a in 0..n {
+                    for b in 0..n {
+                        let base = sc[a * n + b];
+                        let cb = st[b];
+                        for d2 in 0..3 {
+                            // column 3·cb + d2 starts at col_ptr; rows 3·v_a + d1
+                            let col_start = pattern.col_ptr[3 * cb + d2] - pattern.col_ptr[3 * cb];
+                            for d1 in 0..3 {
+                                values[base + col_start + d1] +=
+                                    t.weight * o.hessian[(3 * a + d1) * 3 * n + 3 * b + d2];
+                            }
+                        }
+                    }
+                }
+            }
+            total += t.weight * value;
+        }
+        let h = SymmetricCsc {
+            n: self.dim(),
+            col_ptr: pattern.col_ptr.clone(),
+            row_idx: pattern.row_idx.clone(),
+            values,
+            diag: pattern.diag.clone(),
+        };
+        (total, h)
+    }
+
+    fn build_pattern(&self) -> Pattern {
+        let nv = self.n_vertices;
+        let mut nbrs: Vec<Vec<usize>> = (0..nv).map(|v| vec![v]).collect();
+        for t in &self.terms {
+            for s in 0..t.term.n_stencils() {
+                let st = t.term.stencil(s);
+                for &a in st {
+                    for &b in st {
+                        nbrs[b].push(a);
+                    }
+                }
+            }
+        }
+        for n in &mut nbrs {
+            n.sort_unstable();
+            n.dedup();
+        }
+        let mut col_ptr = Vec::with_capacity(3 * nv + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for col_vertex in nbrs.iter() {
+            for _d2 in 0..3 {
+                for &r in col_vertex {
+                    for d1 in 0..3 {
+                        row_idx.push(3 * r + d1);
+                    }
+                }
+                col_ptr.push(row_idx.len());
+            }
+        }
+        let mut diag = vec![0; 3 * nv];
+        for (c, item) in diag.iter_mut().enumerate() {
+            let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
+            *item = col_ptr[c] + rows.binary_search(&c).unwrap();
+        }
+        let mut scatter = Vec::new();
+        let mut scatter_offsets = Vec::new();
+        for t in &self.terms {
+            let mut sc = Vec::new();
+            let mut off = Vec::with_capacity(t.term.n_stencils());
+            for s in 0..t.term.n_stencils() {
+                off.push(sc.len());
+                let st = t.term.stencil(s);
+                for &va in st {
+                    for &vb in st {
+                        let rank = nbrs[vb].binary_search(&va).unwrap();
+                        sc.push(col_ptr[3 * vb] + 3 * rank);
+                    }
+                }
+            }
+            scatter.push(sc);
+            scatter_offsets.push(off);
+        }
+        Pattern {
+            col_ptr,
+            row_idx,
+            diag,
+            scatter,
+            scatter_offsets,
+        }
+    }
+
+    /// Orthonormal basis of rigid-motion modes at `x` (3 translations and
+    /// up to 3 infinitesimal rotations about the centroid). Every energy
+    /// built from lengths and angles is invariant under them, so these are
+    /// exact zero modes of its Hessian.
+    pub fn rigid_modes(&self, x: &[f64]) -> Vec<Vec<f64>> {
+        rigid_modes(x)
+    }
+}
+
+/// Orthonormal rigid-motion modes of the point set `x` (`3n` values).
+pub fn rigid_modes(x: &[f64]) -> Vec<Vec<f64>> {
+    let n = x.len() / 3;
+    let mut c = [0.0; 3];
+    for v in 0..n {
+        for d in 0..3 {
+            c[d] += x[3 * v + d] / n as f64;
+        }
+    }
+    let mut modes: Vec<Vec<f64>> = Vec::new();
+    for d in 0..3 {
+        let mut m = vec![0.0; 3 * n];
+        for v in 0..n {
+            m[3 * v + d] = 1.0;
+        }
+        modes.push(m);
+    }
+    for axis in 0..3 {
+        let mut m = vec![0.0; 3 * n];
+        for v in 0..n {
+            let p = [x[3 * v] - c[0], x[3 * v + 1] - c[1], x[3 * v + 2] - c[2]];
+            let mut e = [0.0; 3];
+            e[axis] = 1.0;
+            let r = [
+                e[1] * p[2] - e[2] * p[1],
+                e[2] * p[0] - e[0] * p[2],
+                e[0] * p[1] - e[1] * p[0],
+            ];
+            m[3 * v..3 * v + 3].copy_from_slice(&r);
+        }
+        modes.push(m);
+    }
+    // Gram–Schmidt, dropping dependent modes (e.g. rotation about the
+    // normal of a straight line of points).
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    for mut m in modes {
+        for b in &basis {
+            let dot: f64 = m.iter().zip(b).map(|(a, b)| a * b).sum();
+            m.iter_mut().zip(b).for_each(|(a, b)| *a -= dot * b);
+        }
+        for b in &basis {
+            let dot: f64 = m.iter().zip(b).map(|(a, b)| a * b).sum();
+            m.iter_mut().zip(b).for_each(|(a, b)| *a -= dot * b);
+        }
+        let norm = m.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let scale = (n as f64).sqrt() * (1.0 + x.iter().fold(0.0f64, |a, b| a.max(b.abs())));
+        if norm > 1e-10 * scale {
+            m.iter_mut().for_each(|a| *a /= norm);
+            basis.push(m);
+        }
+    }
+    basis
+}
+
+/// One stencil's local result.
+pub(crate) struct LocalOut {
+    pub value: f64,
+    pub gradient: Vec<f64>,
+    pub hessian: Vec<f64>,
+}
+
+fn eval_one(term: &dyn Term, s: usize, x: &[f64], order: Order) -> LocalOut {
+    let st = term.stencil(s);
+    let n = st.len();
+    let mut xl = Vec::with_capacity(3 * n);
+    for &v in st {
+        xl.extend_from_slice(&x[3 * v..3 * v + 3]);
+    }
+    let mut gradient = if order >= Order::Gradient {
+        vec![0.0; 3 * n]
+    } else {
+        Vec::new()
+    };
+    let mut hessian = if order == Order::Hessian {
+        vec![0.0; 9 * n * n]
+    } else {
+        Vec::new()
+    };
+    let value = term.local(s, &xl, order, &mut gradient, &mut hessian);
+    LocalOut {
+        value,
+        gradient,
+        hessian,
+    }
+}
+
+/// Evaluates every stencil of `term`, in parallel above a threshold; the
+/// output is in stencil order either way.
+pub(crate) fn per_stencil(term: &dyn Term, x: &[f64], order: Order) -> Vec<LocalOut> {
+    let n = term.n_stencils();
+    if n >= PARALLEL_THRESHOLD {
+        (0..n)
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|s| eval_one(term, s, x, order))
+            .collect()
+    } else {
+        (0..n).map(|s| eval_one(term, s, x, order)).collect()
+    }
+}
+
+/// Clamps the eigenvalues of the symmetric `m × m` row-major matrix `h` at
+/// zero (for `sign ≥ 0`; a negative-weight term is projected the other way
+/// so the weighted block ends up PSD).
+fn project_psd(h: &mut [f64], m: usize, sign: f64) {
+    let mat = nalgebra::DMatrix::from_row_slice(m, m, h);
+    let sym = (&mat + mat.transpose()) * 0.5;
+    let eig = nalgebra::SymmetricEigen::new(sym);
+    let mut vals = eig.eigenvalues.clone();
+    for v in vals.iter_mut() {
+        if sign >= 0.0 {
+            *v = v.max(0.0);
+        } else {
+            *v = v.min(0.0);
+        }
+    }
+    let rebuilt =
+        &eig.eigenvectors * nalgebra::DMatrix::from_diagonal(&vals) * eig.eigenvectors.transpose();
+    for r in 0..m {
+        for c in 0..m {
+            h[r * m + c] = rebuilt[(r, c)];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Test term: E = ½ |x_a − x_b − c|² on given pairs (quadratic, exact
+    /// Hessian known), used to check the scatter.
+    struct Pairs {
+        pairs: Vec<[usize; 2]>,
+    }
+    impl Term for Pairs {
+        fn name(&self) -> &str {
+            "pairs"
+        }
+        fn n_stencils(&self) -> usize {
+            self.pairs.len()
+        }
+        fn stencil(&self, s: usize) -> &[usize] {
+            &self.pairs[s]
+        }
+        fn max_stencil_size(&self) -> usize {
+            2
+        }
+        fn local(&self, _s: usize, x: &[f64], order: Order, g: &mut [f64], h: &mut [f64]) -> f64 {
+            let c = [0.3, -0.2, 0.1];
+            let d: Vec<f64> = (0..3).map(|k| x[k] - x[3 + k] - c[k]).collect();
+            if order >= Order::Gradient {
+                for k in 0..3 {
+                    g[k] += d[k];
+                    g[3 + k] -= d[k];
+                }
+            }
+            if order == Order::Hessian {
+                for k in 0..3 {
+                    h[k * 6 + k] += 1.0;
+                    h[(3 + k) * 6 + 3 + k] += 1.0;
+                    h[k * 6 + 3 + k] -= 1.0;
+                    h[(3 + k) * 6 + k] -= 1.0;
+                }
+            }
+            0.5 * d.iter().map(|v| v * v).sum::<f64>()
+        }
+    }
+
+    #[test]
+    fn scatter_matches_dense_assembly() {
+        let pairs = vec![[0, 1], [1, 2], [2, 0], [3, 1], [1, 3]];
+        let e = Energy::new(4).with_term(
+            2.5,
+            Box::new(Pairs {
+                pairs: pairs.clone(),
+            }),
+        );
+        let x: Vec<f64> = (0..12).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut g = vec![0.0; 12];
+        let (v, h) = e.value_gradient_hessian(&x, &mut g, HessianOptions::default());
+        let mut g2 = vec![0.0; 12];
+        let v2 = e.value_gradient(&x, &mut g2);
+        assert_eq!(v, v2);
+        assert_eq!(g, g2);
+        // dense reference
+        let mut dense = vec![vec![0.0; 12]; 12];
+        for p in &pairs {
+            for k in 0..3 {
+                let (i, j) = (3 * p[0] + k, 3 * p[1] + k);
+                dense[i][i] += 2.5;
+                dense[j][j] += 2.5;
+                dense[i][j] -= 2.5;
+                dense[j][i] -= 2.5;
+            }
+        }
+        assert_eq!(h.to_dense(), dense);
+        assert_eq!(h.asymmetry(), 0.0);
+    }
+
+    #[test]
+    fn rigid_modes_are_orthonormal() {
+        let x: Vec<f64> = (0..30).map(|i| (i as f64 * 1.3).cos()).collect();
+        let m = rigid_modes(&x);
+        assert_eq!(m.len(), 6);
+        for a in 0..6 {
+            for b in 0..6 {
+                let d: f64 = m[a].iter().zip(&m[b]).map(|(p, q)| p * q).sum();
+                assert!((d - if a == b { 1.0 } else { 0.0 }).abs() < 1e-12);
+            }
+        }
+    }
+}

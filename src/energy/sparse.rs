@@ -1,0 +1,100 @@
+//! Symmetric sparse matrices in compressed-column form, with the full
+//! pattern (both triangles) stored.
+//!
+//! Lives here: [`SymmetricCsc`], the Hessian type assembly produces and
+//! Newton factorises, and its conversions (faer, dense for tests).
+
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+
+/// Symmetric matrix in CSC with both triangles stored; row indices sorted
+/// within each column; every diagonal entry present.
+#[derive(Debug, Clone)]
+pub struct SymmetricCsc {
+    pub n: usize,
+    pub col_ptr: Vec<usize>,
+    pub row_idx: Vec<usize>,
+    pub values: Vec<f64>,
+    /// Position in `values` of diagonal entry `i`.
+    pub diag: Vec<usize>,
+}
+
+impl SymmetricCsc {
+    /// `y = A x`.
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for c in 0..self.n {
+            let xc = x[c];
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                y[self.row_idx[p]] += self.values[p] * xc;
+            }
+        }
+    }
+
+    /// Adds `shift` to every diagonal entry.
+    pub fn add_diagonal(&mut self, shift: f64) {
+        for &p in &self.diag {
+            self.values[p] += shift;
+        }
+    }
+
+    /// Largest absolute diagonal entry.
+    pub fn max_abs_diagonal(&self) -> f64 {
+        self.diag
+            .iter()
+            .map(|&p| self.values[p].abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// Dense copy (tests and small problems only).
+    pub fn to_dense(&self) -> Vec<Vec<f64>> {
+        let mut d = vec![vec![0.0; self.n]; self.n];
+        for c in 0..self.n {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                d[self.row_idx[p]][c] += self.values[p];
+            }
+        }
+        d
+    }
+
+    /// Entry `(r, c)` (zero outside the pattern).
+    pub fn get(&self, r: usize, c: usize) -> f64 {
+        let rows = &self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]];
+        match rows.binary_search(&r) {
+            Ok(k) => self.values[self.col_ptr[c] + k],
+            Err(_) => 0.0,
+        }
+    }
+
+    /// Lower triangle (including the diagonal) as a faer matrix, the input
+    /// faer's sparse Cholesky/LDLᵀ read with `Side::Lower`.
+    pub fn to_faer_lower(&self) -> SparseColMat<usize, f64> {
+        let mut col_ptr = Vec::with_capacity(self.n + 1);
+        let mut rows = Vec::new();
+        let mut vals = Vec::new();
+        col_ptr.push(0);
+        for c in 0..self.n {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let r = self.row_idx[p];
+                if r >= c {
+                    rows.push(r);
+                    vals.push(self.values[p]);
+                }
+            }
+            col_ptr.push(rows.len());
+        }
+        let symbolic = SymbolicSparseColMat::new_checked(self.n, self.n, col_ptr, None, rows);
+        SparseColMat::new(symbolic, vals)
+    }
+
+    /// Largest `|A − Aᵀ|` entry (should be ~0 for assembled Hessians).
+    pub fn asymmetry(&self) -> f64 {
+        let mut worst: f64 = 0.0;
+        for c in 0..self.n {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let r = self.row_idx[p];
+                worst = worst.max((self.values[p] - self.get(c, r)).abs());
+            }
+        }
+        worst
+    }
+}

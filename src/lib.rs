@@ -1,0 +1,17 @@
+//! latcon core: the pieces both models share.
+//!
+//! * [`mesh`] — orientation-free triangle meshes and the lattice generators
+//!   (strip, annulus, Möbius band, patches), DESIGN §3.
+//! * [`energy`] — the local-kernel trait and the one assembly routine for
+//!   value, gradient and sparse Hessian.
+//! * [`minimise`] — CG, FIRE, L-BFGS and Newton on any objective.
+//!
+//! Dependencies point down: the model crates (`latcon-lattice`,
+//! `latcon-fem`) build on this one, `latcon-validation` on all three.
+
+pub mod energy;
+pub mod mesh;
+pub mod minimise;
+
+/// `√3`, which appears in every lattice formula.
+pub const SQRT3: f64 = 1.732_050_807_568_877_2;

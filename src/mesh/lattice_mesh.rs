@@ -1,0 +1,211 @@
+//! The generated triangular-lattice mesh shared by both models.
+//!
+//! Lives here: [`LatticeMesh`] (connectivity + reference coordinates + rest
+//! state + lattice lines) and [`LatticeKind`]. Generators live in
+//! `strip.rs` and `patch.rs`; this file only holds the result type and the
+//! checks every generator's output satisfies.
+//!
+//! Reference data is stored per stencil in *unwrapped* flat coordinates, so a
+//! stencil that crosses a periodic or Möbius seam still sees its true rest
+//! shape: `edge_reference[e]`, `face_reference[f]` (in the face's own vertex
+//! order) and `triplet_reference[t]`.
+
+use super::topology::TriMesh;
+
+/// Which generator produced a lattice mesh, with its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum LatticeKind {
+    /// Plain strip: rows `0..=rows`, `per_row` points a row, free ends.
+    Strip { rows: usize, per_row: usize },
+    /// Periodic strip (`(x + L, y) ≡ (x, y)`): orientable, two boundary loops.
+    Annulus { rows: usize, per_row: usize },
+    /// Möbius strip (`(x + L, y) ≡ (x, −y)`), `rows` even.
+    Mobius { rows: usize, per_row: usize },
+    /// Triangle-shaped patch of side `side` (in lattice spacings).
+    TrianglePatch { side: usize },
+    /// Rhombus of `side × side` lattice spacings (60° corners).
+    Rhombus { side: usize },
+    /// Rhombus with periodic identification of opposite sides (a torus).
+    PeriodicPatch { side: usize },
+    /// A single isolated triangle.
+    SingleTriangle,
+}
+
+impl LatticeKind {
+    /// Short name used in scenes and outputs.
+    pub fn name(&self) -> &'static str {
+        match self {
+            LatticeKind::Strip { .. } => "strip",
+            LatticeKind::Annulus { .. } => "annulus",
+            LatticeKind::Mobius { .. } => "mobius",
+            LatticeKind::TrianglePatch { .. } => "triangle",
+            LatticeKind::Rhombus { .. } => "rhombus",
+            LatticeKind::PeriodicPatch { .. } => "periodic",
+            LatticeKind::SingleTriangle => "single-triangle",
+        }
+    }
+}
+
+/// Direction of a lattice line in the reference frame of its centre vertex.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum LineDirection {
+    /// Along `x` (0°).
+    D0,
+    /// At +60°.
+    D60,
+    /// At +120° (equivalently −60°).
+    D120,
+}
+
+/// Rest (reference) state of every stencil, in unwrapped flat coordinates.
+#[derive(Debug, Clone)]
+pub struct RestState {
+    /// Rest length of each edge (`r0` on an undeformed lattice).
+    pub edge_lengths: Vec<f64>,
+    /// Flat reference positions of each face's vertices, in face order.
+    pub face_reference: Vec<[[f64; 2]; 3]>,
+    /// Flat reference positions of each edge's two vertices (`edges()[e]` order).
+    pub edge_reference: Vec<[[f64; 2]; 2]>,
+    /// Flat reference positions of each triplet's three points.
+    pub triplet_reference: Vec<[[f64; 2]; 3]>,
+}
+
+/// A triangular-lattice mesh with everything both models need.
+#[derive(Debug, Clone)]
+pub struct LatticeMesh {
+    pub kind: LatticeKind,
+    pub mesh: TriMesh,
+    /// Lattice spacing `r0`.
+    pub spacing: f64,
+    /// Flat reference coordinates of each vertex (the representative copy
+    /// inside the fundamental domain for periodic kinds).
+    pub reference: Vec<[f64; 2]>,
+    pub rest: RestState,
+    /// Straight triplets `[i−1, i, i+1]` along the three lattice directions,
+    /// centre vertex in the middle; across seams too.
+    pub triplets: Vec<[usize; 3]>,
+    /// Direction of each triplet in its centre vertex's reference frame.
+    pub triplet_direction: Vec<LineDirection>,
+    /// For strip kinds: vertex index of `(column i, row j)` is `j * per_row + i`.
+    pub grid: Option<StripGrid>,
+}
+
+/// Row/column layout of strip-family meshes (DESIGN §3).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StripGrid {
+    /// Number of row gaps `m` (rows are `0..=m`).
+    pub rows: usize,
+    /// Points per row `N_l`.
+    pub per_row: usize,
+    /// Nominal length `L = N_l r0` (periodic kinds) or `(N_l − 1) r0` (strip).
+    pub length: f64,
+    /// Width `w = m (√3/2) r0`.
+    pub width: f64,
+}
+
+impl StripGrid {
+    /// Vertex index of column `i`, row `j`.
+    pub fn vertex(&self, i: usize, j: usize) -> usize {
+        j * self.per_row + i
+    }
+    /// Realised aspect ratio `a = L / w`.
+    pub fn aspect_ratio(&self) -> f64 {
+        self.length / self.width
+    }
+    /// Centreline (row `m/2`) vertex indices in column order (needs even `m`).
+    pub fn centreline(&self) -> Vec<usize> {
+        let j = self.rows / 2;
+        (0..self.per_row).map(|i| self.vertex(i, j)).collect()
+    }
+}
+
+impl LatticeMesh {
+    pub fn n_vertices(&self) -> usize {
+        self.mesh.n_vertices()
+    }
+
+    /// Reference (flat) area of the mesh: sum of reference face areas.
+    pub fn reference_area(&self) -> f64 {
+        self.rest
+            .face_reference
+            .iter()
+            .map(|t| triangle_area_2d(t))
+            .sum()
+    }
+
+    /// Flat reference positions lifted to 3D (`z = 0`), one per vertex.
+    pub fn flat_positions(&self) -> Vec<[f64; 3]> {
+        self.reference.iter().map(|p| [p[0], p[1], 0.0]).collect()
+    }
+
+    /// Lattice lines found topologically (DESIGN §3): in each vertex's
+    /// ordered link, neighbours three faces apart form a straight triplet.
+    /// Used to cross-check the generator's own `triplets`.
+    pub fn topological_triplets(&self) -> Vec<[usize; 3]> {
+        let mut out = Vec::new();
+        for v in 0..self.mesh.n_vertices() {
+            let (ring, closed) = self.mesh.vertex_link(v);
+            let d = ring.len();
+            if closed {
+                if d == 6 {
+                    for k in 0..3 {
+                        out.push([ring[k], v, ring[k + 3]]);
+                    }
+                }
+            } else {
+                for k in 0..d.saturating_sub(3) {
+                    out.push([ring[k], v, ring[k + 3]]);
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Unsigned area of a flat triangle.
+pub fn triangle_area_2d(t: &[[f64; 2]; 3]) -> f64 {
+    let (a, b, c) = (t[0], t[1], t[2]);
+    0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs()
+}
+
+/// Canonical form of a triplet for set comparison (ends sorted).
+pub fn canonical_triplet(t: [usize; 3]) -> [usize; 3] {
+    if t[0] <= t[2] {
+        t
+    } else {
+        [t[2], t[1], t[0]]
+    }
+}
+
+/// Builds rest-state data from unwrapped per-face / per-triplet positions.
+pub(crate) fn rest_state(
+    mesh: &TriMesh,
+    face_reference: Vec<[[f64; 2]; 3]>,
+    triplet_reference: Vec<[[f64; 2]; 3]>,
+) -> RestState {
+    let mut edge_reference = vec![[[f64::NAN; 2]; 2]; mesh.n_edges()];
+    for (f, tri) in mesh.faces().iter().enumerate() {
+        for k in 0..3 {
+            let e = mesh.face_edges()[f][k];
+            let (p, q) = ((k + 1) % 3, (k + 2) % 3);
+            let [a, _b] = mesh.edges()[e];
+            let (pa, pb) = if tri[p] == a {
+                (face_reference[f][p], face_reference[f][q])
+            } else {
+                (face_reference[f][q], face_reference[f][p])
+            };
+            edge_reference[e] = [pa, pb];
+        }
+    }
+    let edge_lengths = edge_reference
+        .iter()
+        .map(|[a, b]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt())
+        .collect();
+    RestState {
+        edge_lengths,
+        face_reference,
+        edge_reference,
+        triplet_reference,
+    }
+}

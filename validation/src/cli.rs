@@ -1,0 +1,4 @@
+//! Command-line interface (being written).
+pub fn main() -> i32 {
+    0
+}

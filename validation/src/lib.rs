@@ -1,0 +1,3 @@
+//! latcon-validation: scenes, checks, reports, and the `latcon` binary.
+
+pub mod cli;
