@@ -1,1 +1,18 @@
-//! latcon-lattice: the spring-lattice model.
+//! latcon-lattice: the spring-lattice model of the paper (eq. E_01):
+//! `E = (k_l/2) Σ_springs (r − r0)² + (kθ/2) Σ_triplets (θ − π)²`.
+//!
+//! * [`springs`] — linear springs on edges, exact gradient and Hessian;
+//! * [`angular_springs`] — angular springs on straight triplets, exact and
+//!   smooth at `θ = π` (no `acos`, DESIGN §5);
+//! * [`model`] — the model on a mesh: terms, moduli, `Ψ, Ψ_s, Ψ_b`.
+//!
+//! Both kernels are [`latcon::energy::Term`]s, assembled by the core's one
+//! shared routine.
+
+pub mod angular_springs;
+pub mod model;
+pub mod springs;
+
+pub use angular_springs::{bend_angle, AngularSprings};
+pub use model::{LatticeEnergies, LatticeModel, LatticeTerms};
+pub use springs::Springs;

@@ -1,0 +1,193 @@
+//! Whole-model checks of the lattice energy: derivatives of the assembled
+//! energy across the Möbius seam, rest states, and the cylinder wrap against
+//! an independent chord-geometry computation.
+
+use latcon::energy::testing::check_energy;
+use latcon::energy::HessianOptions;
+use latcon::mesh::{mobius, periodic_patch, rhombus, LatticeMesh};
+use latcon_lattice::{LatticeModel, LatticeTerms};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Twisted-annulus embedding of a Möbius strip (smooth, closes across the
+/// seam: X(L, y) = X(0, −y)).
+fn twisted(mesh: &LatticeMesh) -> Vec<f64> {
+    let g = mesh.grid.unwrap();
+    let big_r = g.length / (2.0 * std::f64::consts::PI);
+    mesh.reference
+        .iter()
+        .flat_map(|p| {
+            let u = 2.0 * std::f64::consts::PI * p[0] / g.length;
+            let v = p[1];
+            [
+                (big_r + v * (u / 2.0).cos()) * u.cos(),
+                (big_r + v * (u / 2.0).cos()) * u.sin(),
+                v * (u / 2.0).sin(),
+            ]
+        })
+        .collect()
+}
+
+#[test]
+fn assembled_derivatives_across_the_mobius_seam() {
+    let mesh = mobius(4, 9, 0.4).unwrap();
+    let model = LatticeModel {
+        spring_stiffness: 1.3,
+        bending_stiffness: 0.02,
+    };
+    let energy = model.energy(&mesh, LatticeTerms::All);
+    let mut rng = ChaCha8Rng::seed_from_u64(42);
+    let base = twisted(&mesh);
+    for amplitude in [0.0, 1e-3, 5e-2] {
+        let x: Vec<f64> = base
+            .iter()
+            .map(|v| v + amplitude * rng.gen_range(-1.0..1.0))
+            .collect();
+        let r = check_energy(&energy, &x, 1.0, 1e-6);
+        assert!(r.gradient_error < 1e-6, "amplitude {amplitude}: {r:?}");
+        assert!(r.hessian_error < 1e-6, "amplitude {amplitude}: {r:?}");
+        assert!(r.hessian_asymmetry < 1e-13 * r.hessian_norm);
+    }
+}
+
+#[test]
+fn assembled_derivatives_near_flat() {
+    // exactly flat has every triplet at θ = π; perturb by 1e-6 and 1e-3
+    let mesh = rhombus(4, 1.0).unwrap();
+    let model = LatticeModel {
+        spring_stiffness: 1.0,
+        bending_stiffness: 0.5,
+    };
+    let energy = model.energy(&mesh, LatticeTerms::All);
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for amplitude in [0.0, 1e-6, 1e-3] {
+        let x: Vec<f64> = mesh
+            .flat_positions()
+            .iter()
+            .flatten()
+            .map(|v| v + amplitude * rng.gen_range(-1.0..1.0))
+            .collect();
+        let r = check_energy(&energy, &x, 1.0, 1e-6);
+        assert!(r.gradient_error < 1e-6, "amplitude {amplitude}: {r:?}");
+        assert!(r.hessian_error < 1e-6, "amplitude {amplitude}: {r:?}");
+    }
+}
+
+#[test]
+fn flat_lattice_is_at_rest() {
+    for mesh in [mobius(8, 30, 0.1).unwrap(), rhombus(6, 2.0).unwrap()] {
+        let x: Vec<f64> = mesh.flat_positions().into_iter().flatten().collect();
+        let model = LatticeModel::from_stretchability(1e-3);
+        let energy = model.energy(&mesh, LatticeTerms::All);
+        let mut g = vec![0.0; x.len()];
+        // the Möbius band laid flat is NOT at rest: its seam springs are
+        // stretched across the strip; only the patch is.
+        let e = energy.value_gradient(&x, &mut g);
+        if matches!(mesh.kind, latcon::mesh::LatticeKind::Rhombus { .. }) {
+            assert!(e.abs() < 1e-28, "{e}");
+            assert!(g.iter().all(|v| v.abs() < 1e-14));
+        } else {
+            assert!(e > 1.0);
+        }
+    }
+    // a periodic patch evaluated stencil-by-stencil on its unwrapped rest
+    // shape has zero energy in every stencil
+    let p = periodic_patch(5, 1.0).unwrap();
+    for t in &p.rest.triplet_reference {
+        let x: Vec<f64> = t.iter().flat_map(|q| [q[0], q[1], 0.0]).collect();
+        let e = latcon_lattice::angular_springs::triplet_kernel(
+            &x,
+            latcon::energy::Order::Value,
+            &mut [],
+            &mut [],
+        );
+        assert!(e < 1e-30, "{e}");
+    }
+}
+
+/// π − θ of a straight lattice line at angle ψ to the wrap direction, from
+/// the chord geometry of a helix on a cylinder of radius r (spacing r0).
+fn chord_bend_angle(psi: f64, r0: f64, r: f64) -> f64 {
+    let du = r0 * psi.cos();
+    let dv = r0 * psi.sin();
+    let alpha = du / r;
+    let len2 = 2.0 * r * r * (1.0 - alpha.cos()) + dv * dv;
+    let minus_uv = r * r * alpha.sin().powi(2) + dv * dv - r * r * (1.0 - alpha.cos()).powi(2);
+    (minus_uv / len2).clamp(-1.0, 1.0).acos()
+}
+
+#[test]
+fn cylinder_wrap_matches_chord_geometry() {
+    let r0 = 1.0;
+    let mesh = rhombus(10, r0).unwrap();
+    let k_theta = 0.7;
+    let model = LatticeModel {
+        spring_stiffness: 1.0,
+        bending_stiffness: k_theta,
+    };
+    let energy = model.energy(&mesh, LatticeTerms::AngularOnly);
+    for &radius in &[3.0, 7.5] {
+        for &phi in &[0.0, 0.1, 0.4, 0.7, 1.0, 1.3] {
+            let (c, s) = (f64::cos(phi), f64::sin(phi));
+            let x: Vec<f64> = mesh
+                .reference
+                .iter()
+                .flat_map(|p| {
+                    let u = c * p[0] - s * p[1];
+                    let v = s * p[0] + c * p[1];
+                    [
+                        radius * (u / radius).sin(),
+                        v,
+                        radius * (1.0 - (u / radius).cos()),
+                    ]
+                })
+                .collect();
+            let kernel_total = energy.value(&x);
+            // independent sum: each triplet's direction ψ = line angle + φ
+            let mut chord_total = 0.0;
+            for dir in &mesh.triplet_direction {
+                let line = match dir {
+                    latcon::mesh::LineDirection::D0 => 0.0,
+                    latcon::mesh::LineDirection::D60 => std::f64::consts::FRAC_PI_3,
+                    latcon::mesh::LineDirection::D120 => 2.0 * std::f64::consts::FRAC_PI_3,
+                };
+                let b = chord_bend_angle(line + phi, r0, radius);
+                chord_total += 0.5 * k_theta * b * b;
+            }
+            let rel = (kernel_total - chord_total).abs() / chord_total;
+            assert!(
+                rel < 1e-11,
+                "r = {radius}, φ = {phi}: {kernel_total} vs {chord_total}"
+            );
+        }
+    }
+}
+
+#[test]
+fn psd_projection_keeps_gradient_and_makes_blocks_convex() {
+    let mesh = mobius(4, 9, 0.4).unwrap();
+    let model = LatticeModel::from_stretchability(0.05);
+    let energy = model.energy(&mesh, LatticeTerms::All);
+    let x = twisted(&mesh);
+    let mut g1 = vec![0.0; x.len()];
+    let mut g2 = vec![0.0; x.len()];
+    let (_, h) = energy.value_gradient_hessian(&x, &mut g1, HessianOptions::default());
+    let (_, hp) = energy.value_gradient_hessian(&x, &mut g2, HessianOptions { project_psd: true });
+    assert_eq!(g1, g2);
+    // the projected Hessian is PSD: vᵀ H v ≥ 0 for random v
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    for _ in 0..200 {
+        let v: Vec<f64> = (0..x.len()).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let mut hv = vec![0.0; x.len()];
+        hp.mul_vec(&v, &mut hv);
+        let q: f64 = v.iter().zip(&hv).map(|(a, b)| a * b).sum();
+        assert!(q >= -1e-10, "{q}");
+    }
+    // and it differs from the exact Hessian (the start is not convex)
+    let diff = h
+        .values
+        .iter()
+        .zip(&hp.values)
+        .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
+    assert!(diff > 1e-6, "{diff}");
+}
