@@ -118,8 +118,7 @@ impl Energy {
             .map(|t| {
                 t.weight
                     * per_stencil(t.term.as_ref(), x, Order::Value)
-                        .iter()
-                        .map(|o| o.value)
+                        .values()
                         .sum::<f64>()
             })
             .sum()
@@ -134,8 +133,7 @@ impl Energy {
                 weight: t.weight,
                 value: t.weight
                     * per_stencil(t.term.as_ref(), x, Order::Value)
-                        .iter()
-                        .map(|o| o.value)
+                        .values()
                         .sum::<f64>(),
             })
             .collect()
@@ -144,8 +142,7 @@ impl Energy {
     /// Unweighted per-stencil values of term `t` (for energy-density fields).
     pub fn stencil_values(&self, t: usize, x: &[f64]) -> Vec<f64> {
         per_stencil(self.terms[t].term.as_ref(), x, Order::Value)
-            .into_iter()
-            .map(|o| o.value)
+            .values()
             .collect()
     }
 
@@ -158,11 +155,13 @@ impl Energy {
         for t in &self.terms {
             let outs = per_stencil(t.term.as_ref(), x, Order::Gradient);
             let mut value = 0.0;
-            for (s, o) in outs.iter().enumerate() {
-                value += o.value;
-                for (a, &v) in t.term.stencil(s).iter().enumerate() {
+            for s in 0..outs.len() {
+                value += outs.value(s);
+                let st = t.term.stencil(s);
+                let gl = outs.gradient(s, st.len());
+                for (a, &v) in st.iter().enumerate() {
                     for d in 0..3 {
-                        g[3 * v + d] += t.weight * o.gradient[3 * a + d];
+                        g[3 * v + d] += t.weight * gl[3 * a + d];
                     }
                 }
             }
@@ -187,26 +186,31 @@ impl Energy {
         for (ti, t) in self.terms.iter().enumerate() {
             let mut outs = per_stencil(t.term.as_ref(), x, Order::Hessian);
             if options.project_psd {
-                let w = t.weight;
-                let project = |o: &mut LocalOut| {
-                    let n = o.gradient.len();
-                    project_psd(&mut o.hessian, n, w.signum());
+                let sign = t.weight.signum();
+                let term = t.term.as_ref();
+                let parallel = outs.len() >= PARALLEL_THRESHOLD;
+                let mut blocks = outs.hessians_mut();
+                let project = |(s, h): (usize, &mut &mut [f64])| {
+                    let m = 3 * term.stencil(s).len();
+                    project_psd(&mut h[..m * m], m, sign);
                 };
-                if outs.len() >= PARALLEL_THRESHOLD {
-                    outs.par_iter_mut().for_each(project);
+                if parallel {
+                    blocks.par_iter_mut().enumerate().for_each(project);
                 } else {
-                    outs.iter_mut().for_each(project);
+                    blocks.iter_mut().enumerate().for_each(project);
                 }
             }
             let mut value = 0.0;
-            for (s, o) in outs.iter().enumerate() {
-                value += o.value;
+            for s in 0..outs.len() {
+                value += outs.value(s);
                 let st = t.term.stencil(s);
                 let n = st.len();
+                let gl = outs.gradient(s, n);
+                let hl = outs.hessian(s, n);
                 let sc = &pattern.scatter[ti][pattern.scatter_offsets[ti][s]..];
                 for (a, &v) in st.iter().enumerate() {
                     for d in 0..3 {
-                        g[3 * v + d] += t.weight * o.gradient[3 * a + d];
+                        g[3 * v + d] += t.weight * gl[3 * a + d];
                     }
                 }
                 for a in 0..n {
@@ -218,7 +222,7 @@ impl Energy {
                             let col_start = pattern.col_ptr[3 * cb + d2] - pattern.col_ptr[3 * cb];
                             for d1 in 0..3 {
                                 values[base + col_start + d1] +=
-                                    t.weight * o.hessian[(3 * a + d1) * 3 * n + 3 * b + d2];
+                                    t.weight * hl[(3 * a + d1) * 3 * n + 3 * b + d2];
                             }
                         }
                     }
@@ -361,51 +365,107 @@ pub fn rigid_modes(x: &[f64]) -> Vec<Vec<f64>> {
     basis
 }
 
-/// One stencil's local result.
-pub(crate) struct LocalOut {
-    pub value: f64,
-    pub gradient: Vec<f64>,
-    pub hessian: Vec<f64>,
+/// Every stencil's local result, in chunks of [`CHUNK`] stencils with a
+/// fixed stride per stencil (`3 n_max` for gradients, `(3 n_max)²` for
+/// Hessians), so the parallel phase allocates per chunk, not per stencil.
+pub(crate) struct LocalOuts {
+    chunks: Vec<Chunk>,
+    /// `3 n_max`.
+    pub stride: usize,
+    n: usize,
 }
 
-fn eval_one(term: &dyn Term, s: usize, x: &[f64], order: Order) -> LocalOut {
-    let st = term.stencil(s);
-    let n = st.len();
-    let mut xl = Vec::with_capacity(3 * n);
-    for &v in st {
-        xl.extend_from_slice(&x[3 * v..3 * v + 3]);
+struct Chunk {
+    values: Vec<f64>,
+    gradients: Vec<f64>,
+    hessians: Vec<f64>,
+}
+
+/// Stencils per parallel work item.
+const CHUNK: usize = 256;
+
+impl LocalOuts {
+    pub fn len(&self) -> usize {
+        self.n
     }
-    let mut gradient = if order >= Order::Gradient {
-        vec![0.0; 3 * n]
-    } else {
-        Vec::new()
-    };
-    let mut hessian = if order == Order::Hessian {
-        vec![0.0; 9 * n * n]
-    } else {
-        Vec::new()
-    };
-    let value = term.local(s, &xl, order, &mut gradient, &mut hessian);
-    LocalOut {
-        value,
-        gradient,
-        hessian,
+    pub fn value(&self, s: usize) -> f64 {
+        self.chunks[s / CHUNK].values[s % CHUNK]
+    }
+    pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.chunks.iter().flat_map(|c| c.values.iter().copied())
+    }
+    /// Gradient of stencil `s` (`3n` entries for its `n` vertices).
+    pub fn gradient(&self, s: usize, n: usize) -> &[f64] {
+        let i = s % CHUNK;
+        &self.chunks[s / CHUNK].gradients[i * self.stride..i * self.stride + 3 * n]
+    }
+    /// Hessian of stencil `s` (`3n × 3n`, row major).
+    pub fn hessian(&self, s: usize, n: usize) -> &[f64] {
+        let m = 3 * n;
+        let h = self.stride * self.stride;
+        let i = s % CHUNK;
+        &self.chunks[s / CHUNK].hessians[i * h..i * h + m * m]
+    }
+    /// Mutable Hessian buffers (full stride) of every stencil, in order.
+    fn hessians_mut(&mut self) -> Vec<&mut [f64]> {
+        let h = self.stride * self.stride;
+        self.chunks
+            .iter_mut()
+            .flat_map(|c| c.hessians.chunks_mut(h.max(1)))
+            .collect()
     }
 }
 
 /// Evaluates every stencil of `term`, in parallel above a threshold; the
-/// output is in stencil order either way.
-pub(crate) fn per_stencil(term: &dyn Term, x: &[f64], order: Order) -> Vec<LocalOut> {
+/// output is in stencil order either way (and bitwise identical).
+pub(crate) fn per_stencil(term: &dyn Term, x: &[f64], order: Order) -> LocalOuts {
     let n = term.n_stencils();
-    if n >= PARALLEL_THRESHOLD {
-        (0..n)
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|s| eval_one(term, s, x, order))
-            .collect()
+    let stride = 3 * term.max_stencil_size();
+    let gstride = if order >= Order::Gradient { stride } else { 0 };
+    let hstride = if order == Order::Hessian {
+        stride * stride
     } else {
-        (0..n).map(|s| eval_one(term, s, x, order)).collect()
-    }
+        0
+    };
+    let eval_chunk = |c: usize| {
+        let lo = c * CHUNK;
+        let hi = (lo + CHUNK).min(n);
+        let len = hi - lo;
+        let mut values = vec![0.0; len];
+        let mut gradients = vec![0.0; len * gstride];
+        let mut hessians = vec![0.0; len * hstride];
+        let mut xv = vec![0.0; stride];
+        for (i, s) in (lo..hi).enumerate() {
+            let st = term.stencil(s);
+            let m = 3 * st.len();
+            for (a, &v) in st.iter().enumerate() {
+                xv[3 * a..3 * a + 3].copy_from_slice(&x[3 * v..3 * v + 3]);
+            }
+            let g: &mut [f64] = if gstride > 0 {
+                &mut gradients[i * gstride..i * gstride + m]
+            } else {
+                &mut []
+            };
+            let h: &mut [f64] = if hstride > 0 {
+                &mut hessians[i * hstride..i * hstride + m * m]
+            } else {
+                &mut []
+            };
+            values[i] = term.local(s, &xv[..m], order, g, h);
+        }
+        Chunk {
+            values,
+            gradients,
+            hessians,
+        }
+    };
+    let n_chunks = n.div_ceil(CHUNK);
+    let chunks: Vec<Chunk> = if n >= PARALLEL_THRESHOLD {
+        (0..n_chunks).into_par_iter().map(eval_chunk).collect()
+    } else {
+        (0..n_chunks).map(eval_chunk).collect()
+    };
+    LocalOuts { chunks, stride, n }
 }
 
 /// Clamps the eigenvalues of the symmetric `m × m` row-major matrix `h` at
@@ -504,6 +564,56 @@ mod tests {
         }
         assert_eq!(h.to_dense(), dense);
         assert_eq!(h.asymmetry(), 0.0);
+    }
+
+    #[test]
+    fn parallel_path_matches_a_direct_sum() {
+        // enough stencils to take the parallel path (> PARALLEL_THRESHOLD)
+        let nv = 400;
+        let pairs: Vec<[usize; 2]> = (0..5000)
+            .map(|i| [(i * 7) % nv, (i * 13 + 1 + i / nv) % nv])
+            .filter(|p| p[0] != p[1])
+            .collect();
+        assert!(pairs.len() > PARALLEL_THRESHOLD);
+        let term = Pairs {
+            pairs: pairs.clone(),
+        };
+        let x: Vec<f64> = (0..3 * nv).map(|i| (i as f64 * 0.61).sin()).collect();
+        let mut value = 0.0;
+        let mut grad = vec![0.0; 3 * nv];
+        for (s, p) in pairs.iter().enumerate() {
+            let xl: Vec<f64> = [&x[3 * p[0]..3 * p[0] + 3], &x[3 * p[1]..3 * p[1] + 3]].concat();
+            let mut g = [0.0; 6];
+            value += term.local(s, &xl, Order::Gradient, &mut g, &mut []);
+            for k in 0..3 {
+                grad[3 * p[0] + k] += g[k];
+                grad[3 * p[1] + k] += g[3 + k];
+            }
+        }
+        let e = Energy::new(nv).with_term(
+            1.0,
+            Box::new(Pairs {
+                pairs: pairs.clone(),
+            }),
+        );
+        assert!((e.value(&x) - value).abs() < 1e-12 * value);
+        let mut g = vec![0.0; 3 * nv];
+        let v = e.value_gradient(&x, &mut g);
+        assert!((v - value).abs() < 1e-12 * value);
+        for i in 0..3 * nv {
+            assert!((g[i] - grad[i]).abs() < 1e-12, "{i}");
+        }
+        let (_, h) = e.value_gradient_hessian(&x, &mut g, HessianOptions::default());
+        // diagonal of the pair Laplacian = vertex degree
+        let mut degree = vec![0.0; nv];
+        for p in &pairs {
+            degree[p[0]] += 1.0;
+            degree[p[1]] += 1.0;
+        }
+        for v in 0..nv {
+            assert_eq!(h.get(3 * v + 1, 3 * v + 1), degree[v]);
+        }
+        assert_eq!(e.stencil_values(0, &x).len(), pairs.len());
     }
 
     #[test]
