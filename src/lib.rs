@@ -2,6 +2,8 @@
 //!
 //! * [`mesh`] — orientation-free triangle meshes and the lattice generators
 //!   (strip, annulus, Möbius band, patches), DESIGN §3.
+//! * [`embed`] — closed-form initial shapes (flat, helix, sphere, saddle,
+//!   the Sadowsky-type developable Möbius band, twisted annulus), DESIGN §4.
 //! * [`energy`] — the local-kernel trait and the one assembly routine for
 //!   value, gradient and sparse Hessian.
 //! * [`minimise`] — CG, FIRE, L-BFGS and Newton on any objective.
@@ -9,6 +11,7 @@
 //! Dependencies point down: the model crates (`latcon-lattice`,
 //! `latcon-fem`) build on this one, `latcon-validation` on all three.
 
+pub mod embed;
 pub mod energy;
 pub mod mesh;
 pub mod minimise;
