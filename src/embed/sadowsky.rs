@@ -873,27 +873,77 @@ mod tests {
         );
     }
 
-    #[test]
-    fn lattice_layers_stay_apart() {
-        // a = 4π, m = 16: no two vertices closer than r0/2 unless neighbours
-        let (lm, b) = mobius_band(4.0 * PI, 16);
-        let r0 = lm.spacing;
-        let x = embed(&lm, &b);
-        let n = lm.n_vertices();
-        let mut min_other = f64::INFINITY;
-        for i in 0..n {
+    /// Over all vertex pairs: (shortest spring, closest non-neighbours,
+    /// closest pair at intrinsic distance ≥ π r), all in 3D.
+    fn closest_pairs(lm: &LatticeMesh, b: &SadowskyBand) -> (f64, f64, f64) {
+        let x = embed(lm, b);
+        let (l, far) = (b.length(), PI * b.radius());
+        let (mut edge, mut other, mut distant) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        for i in 0..lm.n_vertices() {
             let nb = lm.mesh.vertex_neighbours(i);
-            for j in (i + 1)..n {
+            let p = lm.reference[i];
+            for j in (i + 1)..lm.n_vertices() {
                 let d = dist(x[i], x[j]);
-                if d < min_other && !nb.contains(&j) {
-                    min_other = d;
+                if nb.contains(&j) {
+                    edge = edge.min(d);
+                    continue;
+                }
+                other = other.min(d);
+                // intrinsic distance on the band: nearest copy under the glide
+                let q = lm.reference[j];
+                let intrinsic = [(q[0], q[1]), (q[0] + l, -q[1]), (q[0] - l, -q[1])]
+                    .iter()
+                    .map(|&(u, v)| (p[0] - u).hypot(p[1] - v))
+                    .fold(f64::INFINITY, f64::min);
+                if intrinsic >= far {
+                    distant = distant.min(d);
                 }
             }
         }
+        (edge, other, distant)
+    }
+
+    #[test]
+    fn lattice_layers_stay_apart() {
+        // a = 4π, m = 16: r ≈ 4.6 r0, layers 2r ≈ 9.2 r0 apart
+        let (lm, b) = mobius_band(4.0 * PI, 16);
+        let r0 = lm.spacing;
+        let (edge, other, distant) = closest_pairs(&lm, &b);
+        // no two vertices closer than r0/2 unless neighbours (measured: the
+        // closest non-neighbours are second neighbours, 1.72 r0 ≈ √3 r0)
+        assert!(other > 0.5 * r0, "non-neighbours {other} apart (r0 = {r0})");
+        assert!(edge > 0.99 * r0, "shortest spring {edge}");
+        // points at intrinsic distance ≥ πr (across a half-cylinder or
+        // between layers) are at least the layer gap 2r apart
         assert!(
-            min_other > 0.5 * r0,
-            "non-neighbours {min_other} apart (r0 = {r0})"
+            distant >= 2.0 * b.radius() - 1e-12,
+            "{distant} < 2r = {}",
+            2.0 * b.radius()
         );
-        let _ = b;
+    }
+
+    #[test]
+    fn tight_band_at_a_pi_is_not_stress_free() {
+        // sadowsky.md, "What to expect": at a = π the default bend radius is
+        // below the lattice spacing, so bent-zone springs are far from rest
+        // and the layers are less than a spacing apart
+        let (lm, b) = mobius_band(PI, 8);
+        let r0 = lm.spacing;
+        assert!(
+            PI * b.radius() < r0,
+            "zone width π r = {} vs r0 = {r0}",
+            PI * b.radius()
+        );
+        assert!(2.0 * b.radius() < r0);
+        let (edge, other, distant) = closest_pairs(&lm, &b);
+        // measured: shortest spring 0.788 r0, closest non-neighbours 0.779 r0
+        assert!(
+            edge < 0.9 * r0 && edge > 0.5 * r0,
+            "shortest spring {} r0",
+            edge / r0
+        );
+        assert!(other > 0.5 * r0, "non-neighbours {} r0 apart", other / r0);
+        // still no layer passes through another at the start
+        assert!(distant >= 2.0 * b.radius() - 1e-12);
     }
 }
