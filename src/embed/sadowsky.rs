@@ -140,11 +140,14 @@ pub struct SadowskyBand {
     r_max: f64,
     zones: [BendZone; 3],
     /// `(M_j, b_j)` of the four flat pieces.
-    pieces: [(Matrix3x2<f64>, Vector3<f64>); 4],
+    pieces: [Affine; 4],
 }
 
+/// Affine isometry `(M, b)` of a flat piece: `X = M P + b`.
+type Affine = (Matrix3x2<f64>, Vector3<f64>);
+
 /// Affine maps and zones built for given zone entries (no checks).
-fn build(r: f64, entries: [f64; 3]) -> ([(Matrix3x2<f64>, Vector3<f64>); 4], [BendZone; 3]) {
+fn build(r: f64, entries: [f64; 3]) -> ([Affine; 4], [BendZone; 3]) {
     let mut pieces = [(Matrix3x2::zeros(), Vector3::zeros()); 4];
     pieces[0] = (
         Matrix3x2::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0),
@@ -482,7 +485,8 @@ mod tests {
     fn agrees_with_numpy_reference() {
         // (s, t, sadowsky.py region code, X) from reference/sadowsky.py,
         // w = 1, ρ = 0.5: one point per flat piece / zone
-        let cases: [(f64, &[(f64, f64, i32, [f64; 3])]); 2] = [
+        type Sample = (f64, f64, i32, [f64; 3]);
+        let cases: [(f64, &[Sample]); 2] = [
             (
                 PI,
                 &[
