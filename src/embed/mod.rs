@@ -34,7 +34,7 @@ pub mod twisted_annulus;
 pub use cylinder::Cylinder;
 pub use flat::Flat;
 pub use saddle::Saddle;
-pub use sadowsky::{BendZone, Region, SadowskyBand, SadowskyMargins};
+pub use sadowsky::{BendZone, Region, SadowskyBand, SadowskyMargins, DEFAULT_RHO};
 pub use sphere::Sphere;
 pub use twisted_annulus::TwistedAnnulus;
 
