@@ -1,10 +1,133 @@
 //! Minimisers for any [`Objective`]: nonlinear CG, FIRE, L-BFGS, Newton.
 //!
-//! Lives here: the shared objective trait, result/stop types, and (one file
-//! each) the algorithms.
+//! Lives here: the shared objective trait, result/stop types, the method
+//! choice [`Method`] with its options [`MinimiseOptions`], and the one entry
+//! point [`minimise`]. The algorithms live one per file: [`cg`] (PR+
+//! conjugate gradient), [`fire`] (FIRE 2.0), [`lbfgs`] (L-BFGS), [`newton`]
+//! (shifted sparse Newton), with the line searches in [`line_search`].
+//!
+//! Every run returns a [`StopReason`] and a [`HistoryEntry`] per accepted
+//! iteration, iteration 0 (the start) included. Sign convention throughout:
+//! the gradient is `∂E/∂x` (minus the force).
 
+pub mod cg;
+pub mod fire;
+pub mod lbfgs;
+pub mod line_search;
+pub mod newton;
 pub mod objective;
 pub mod report;
+mod run;
+#[cfg(test)]
+mod test_problems;
+#[cfg(test)]
+mod tests;
 
+use serde::{Deserialize, Serialize};
+
+pub use cg::{conjugate_gradient, CgParams};
+pub use fire::{fire, FireParams};
+pub use lbfgs::{lbfgs, LbfgsParams};
+pub use line_search::{ArmijoParams, LineSearchFailure, WolfeParams};
+pub use newton::{newton, NewtonParams, PsdProjection};
 pub use objective::Objective;
 pub use report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
+
+/// A minimisation algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Polak–Ribière+ nonlinear CG ([`conjugate_gradient`]), `"cg"`.
+    #[serde(rename = "cg")]
+    ConjugateGradient,
+    /// FIRE 2.0 damped dynamics ([`fire()`]), `"fire"`.
+    Fire,
+    /// L-BFGS ([`lbfgs()`]), `"lbfgs"`; the default, as it needs only
+    /// gradients.
+    #[default]
+    Lbfgs,
+    /// Shifted sparse Newton ([`newton()`]), `"newton"`; needs a Hessian.
+    Newton,
+}
+
+impl Method {
+    /// All methods, in a fixed order.
+    pub const ALL: [Method; 4] = [
+        Method::ConjugateGradient,
+        Method::Fire,
+        Method::Lbfgs,
+        Method::Newton,
+    ];
+
+    /// The short name (`"cg"`, `"fire"`, `"lbfgs"`, `"newton"`), as in
+    /// serde and [`MinimiseResult::method`].
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::ConjugateGradient => "cg",
+            Method::Fire => "fire",
+            Method::Lbfgs => "lbfgs",
+            Method::Newton => "newton",
+        }
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A method name [`Method::from_str`](std::str::FromStr) did not know.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown minimiser {0:?} (expected cg, fire, lbfgs or newton)")]
+pub struct UnknownMethod(pub String);
+
+impl std::str::FromStr for Method {
+    type Err = UnknownMethod;
+
+    /// Parses the short names of [`Method::as_str`] (ASCII case-insensitive).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.as_str().eq_ignore_ascii_case(s))
+            .ok_or_else(|| UnknownMethod(s.to_string()))
+    }
+}
+
+/// Everything a run needs besides the objective and the start.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MinimiseOptions {
+    pub method: Method,
+    pub stop: StopCriteria,
+    pub cg: CgParams,
+    pub fire: FireParams,
+    pub lbfgs: LbfgsParams,
+    pub newton: NewtonParams,
+}
+
+/// Minimises `obj` from `x0` with `options.method`.
+///
+/// * `x0` — start, `obj.dim()` values.
+/// * `observer` — called once per history entry as it is recorded
+///   (iteration 0 first), e.g. to drive a progress bar.
+///
+/// Returns the final point, energy and gradient norm, the stop reason,
+/// counts and the full history.
+///
+/// # Panics
+/// If `x0.len() != obj.dim()`.
+pub fn minimise(
+    obj: &dyn Objective,
+    x0: Vec<f64>,
+    options: &MinimiseOptions,
+    observer: &mut dyn FnMut(&HistoryEntry),
+) -> MinimiseResult {
+    let stop = &options.stop;
+    match options.method {
+        Method::ConjugateGradient => conjugate_gradient(obj, x0, stop, &options.cg, observer),
+        Method::Fire => fire(obj, x0, stop, &options.fire, observer),
+        Method::Lbfgs => lbfgs(obj, x0, stop, &options.lbfgs, observer),
+        Method::Newton => newton(obj, x0, stop, &options.newton, observer),
+    }
+}

@@ -19,6 +19,10 @@ pub enum StopReason {
     LineSearchFailed,
     /// The energy or gradient became NaN or infinite.
     NonFinite,
+    /// The method needs a Hessian and the objective provides none
+    /// ([`Objective::value_gradient_hessian`](super::Objective::value_gradient_hessian)
+    /// returned `None`).
+    NoHessian,
 }
 
 impl StopReason {
@@ -36,6 +40,7 @@ impl StopReason {
             StopReason::MaxIterations => "max-iterations",
             StopReason::LineSearchFailed => "line-search-failed",
             StopReason::NonFinite => "non-finite",
+            StopReason::NoHessian => "no-hessian",
         }
     }
 }
@@ -91,6 +96,10 @@ pub struct MinimiseResult {
     pub evaluations: usize,
     /// Hessian assemblies (Newton only).
     pub hessian_evaluations: usize,
+    /// Numeric sparse Cholesky factorisations attempted, failed shifts
+    /// included (Newton only).
+    #[serde(default)]
+    pub factorisations: usize,
     pub stop: StopReason,
     /// Wall time in seconds.
     pub wall_time: f64,

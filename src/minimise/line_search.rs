@@ -1,0 +1,558 @@
+//! Line searches along a descent direction.
+//!
+//! Lives here: [`strong_wolfe`], the search CG and L-BFGS share (Nocedal &
+//! Wright, *Numerical Optimization*, 2nd ed. 2006, Alg. 3.5 bracketing and
+//! Alg. 3.6 zoom, with the safeguarded cubic/quadratic interpolation of
+//! §3.5), and [`armijo_backtracking`] for Newton (N&W Alg. 3.1 with
+//! quadratic interpolation); their parameter structs and typed results.
+//!
+//! Notation: `φ(α) = E(x + α d)` and `φ'(α) = ∇E(x + α d)·d`; `d` must be
+//! a descent direction, `φ'(0) < 0`.
+//!
+//! Non-finite trials (NaN or infinite value or gradient, e.g. an inverted
+//! element) are treated as "step too long": the step shrinks by
+//! [`NON_FINITE_SHRINK`] towards the last good point. No non-finite point is
+//! ever accepted.
+//!
+//! Round-off: near a minimum the predicted decrease `c₁ α φ'(0)` falls below
+//! the rounding noise of `E` (about `ε |E|` times a small factor), and a
+//! strict Armijo test then rejects good steps at random. Both searches
+//! therefore accept a value up to `roundoff · |φ(0)|` above `φ(0)`: the
+//! Wolfe search only when the slope also shows no overshoot,
+//! `φ'(α) ≤ (1 − 2c₁)|φ'(0)|` (the approximate Wolfe conditions of Hager &
+//! Zhang, SIAM J. Optim. 16 (2005) 170), Armijo unconditionally. Set
+//! `roundoff = 0` for the textbook tests.
+
+use serde::{Deserialize, Serialize};
+
+use super::objective::Objective;
+use super::run::{all_finite, dot, offset};
+
+/// Factor by which a step is shrunk after a non-finite trial.
+pub const NON_FINITE_SHRINK: f64 = 0.25;
+
+/// Parameters of [`strong_wolfe`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct WolfeParams {
+    /// Sufficient-decrease constant `c₁` (`0 < c₁ < c₂ < 1`).
+    pub c1: f64,
+    /// Curvature constant `c₂`: accept when `|φ'(α)| ≤ c₂ |φ'(0)|`. N&W
+    /// recommend 0.9 for quasi-Newton and 0.1 for CG.
+    pub c2: f64,
+    /// Growth factor of the trial step while bracketing (> 1).
+    pub expansion: f64,
+    /// Largest step `α` tried.
+    pub max_step: f64,
+    /// Evaluation budget per search.
+    pub max_evaluations: usize,
+    /// Relative round-off allowance on the value (see the module doc).
+    pub roundoff: f64,
+}
+
+impl Default for WolfeParams {
+    fn default() -> Self {
+        Self {
+            c1: 1e-4,
+            c2: 0.9,
+            expansion: 4.0,
+            max_step: 1e20,
+            max_evaluations: 40,
+            roundoff: 1e-12,
+        }
+    }
+}
+
+/// Parameters of [`armijo_backtracking`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ArmijoParams {
+    /// Sufficient-decrease constant `c₁`.
+    pub c1: f64,
+    /// Each backtrack shrinks the step by a factor in `[shrink_min,
+    /// shrink_max]`, chosen by quadratic interpolation.
+    pub shrink_min: f64,
+    pub shrink_max: f64,
+    /// Evaluation budget per search.
+    pub max_evaluations: usize,
+    /// Relative round-off allowance on the value (see the module doc).
+    pub roundoff: f64,
+}
+
+impl Default for ArmijoParams {
+    fn default() -> Self {
+        Self {
+            c1: 1e-4,
+            shrink_min: 0.1,
+            shrink_max: 0.5,
+            max_evaluations: 50,
+            roundoff: 1e-12,
+        }
+    }
+}
+
+/// Why a line search found no acceptable step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineSearchFailure {
+    /// `φ'(0) ≥ 0` (or not finite): `d` is not a descent direction.
+    NotDescent,
+    /// The evaluation budget ran out before any step decreased `E`
+    /// sufficiently.
+    MaxEvaluations,
+    /// The bracket shrank to round-off without a sufficient decrease.
+    IntervalCollapsed,
+}
+
+impl std::fmt::Display for LineSearchFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            LineSearchFailure::NotDescent => "not a descent direction",
+            LineSearchFailure::MaxEvaluations => "evaluation budget exhausted",
+            LineSearchFailure::IntervalCollapsed => "bracket collapsed",
+        })
+    }
+}
+
+impl std::error::Error for LineSearchFailure {}
+
+/// A step accepted by [`strong_wolfe`].
+#[derive(Debug, Clone)]
+pub struct WolfeStep {
+    /// `α`.
+    pub step: f64,
+    /// `x + α d`.
+    pub x: Vec<f64>,
+    /// `E(x + α d)`.
+    pub value: f64,
+    /// `∇E(x + α d)`.
+    pub gradient: Vec<f64>,
+    /// True if the strong Wolfe conditions hold; false if the budget or the
+    /// bracket ran out and the best point with sufficient decrease was
+    /// returned instead (curvature condition not guaranteed).
+    pub strong_wolfe: bool,
+}
+
+/// A step accepted by [`armijo_backtracking`].
+#[derive(Debug, Clone)]
+pub struct ArmijoStep {
+    /// `α`.
+    pub step: f64,
+    /// `x + α d`.
+    pub x: Vec<f64>,
+    /// `E(x + α d)`.
+    pub value: f64,
+}
+
+/// Outcome of a line search and its cost.
+#[derive(Debug, Clone)]
+pub struct LineSearchResult<T> {
+    pub outcome: Result<T, LineSearchFailure>,
+    /// Objective evaluations spent.
+    pub evaluations: usize,
+}
+
+/// One evaluated point on the line.
+#[derive(Debug, Clone)]
+struct Trial {
+    step: f64,
+    value: f64,
+    /// `φ'(α)`; NaN if the gradient is not finite.
+    slope: f64,
+    x: Vec<f64>,
+    gradient: Vec<f64>,
+}
+
+impl Trial {
+    fn finite(&self) -> bool {
+        self.value.is_finite() && self.slope.is_finite()
+    }
+    fn accept(self, strong_wolfe: bool) -> WolfeStep {
+        WolfeStep {
+            step: self.step,
+            x: self.x,
+            value: self.value,
+            gradient: self.gradient,
+            strong_wolfe,
+        }
+    }
+}
+
+/// The line `α ↦ x + α d` with an evaluation counter.
+struct Line<'a> {
+    obj: &'a dyn Objective,
+    x: &'a [f64],
+    d: &'a [f64],
+    evaluations: usize,
+}
+
+impl Line<'_> {
+    fn eval(&mut self, step: f64) -> Trial {
+        let x = offset(self.x, step, self.d);
+        let mut gradient = vec![0.0; x.len()];
+        let value = self.obj.value_gradient(&x, &mut gradient);
+        self.evaluations += 1;
+        let slope = if all_finite(&gradient) {
+            dot(&gradient, self.d)
+        } else {
+            f64::NAN
+        };
+        Trial {
+            step,
+            value,
+            slope,
+            x,
+            gradient,
+        }
+    }
+}
+
+/// The acceptance tests of one Wolfe search.
+struct Conditions {
+    value0: f64,
+    slope0: f64,
+    c1: f64,
+    c2: f64,
+    /// Absolute value noise, `roundoff · |φ(0)|`.
+    noise: f64,
+}
+
+impl Conditions {
+    /// Armijo, or its round-off-tolerant form (module doc).
+    fn sufficient_decrease(&self, t: &Trial) -> bool {
+        t.finite()
+            && (t.value <= self.value0 + self.c1 * t.step * self.slope0
+                || (t.value <= self.value0 + self.noise
+                    && t.slope <= (1.0 - 2.0 * self.c1) * self.slope0.abs()))
+    }
+    /// `|φ'(α)| ≤ c₂ |φ'(0)|`.
+    fn curvature(&self, t: &Trial) -> bool {
+        t.slope.abs() <= self.c2 * self.slope0.abs()
+    }
+    /// `φ(a) > φ(b)` beyond the noise.
+    fn higher(&self, a: &Trial, b: &Trial) -> bool {
+        a.value > b.value + self.noise
+    }
+}
+
+/// True for a finite negative slope `φ'(0)`.
+fn is_descent(slope: f64) -> bool {
+    slope.is_finite() && slope < 0.0
+}
+
+/// Finds a step satisfying the strong Wolfe conditions along `direction`.
+///
+/// * `obj` — the objective; `x`, `value`, `gradient` — the current point,
+///   `E(x)` and `∇E(x)` (finite).
+/// * `direction` — `d`, a descent direction (`∇E·d < 0`).
+/// * `initial_step` — first trial `α` (non-positive or non-finite means 1).
+///
+/// Returns the accepted point, which satisfies
+/// `φ(α) ≤ φ(0) + c₁ α φ'(0)` (or its round-off form) and
+/// `|φ'(α)| ≤ c₂ |φ'(0)|`, or, when the budget or bracket runs out, the
+/// best sufficient-decrease point found (flagged `strong_wolfe: false`).
+/// Fails only if no trial decreased `E` sufficiently.
+///
+/// Nocedal & Wright (2006), Alg. 3.5 and 3.6.
+pub fn strong_wolfe(
+    obj: &dyn Objective,
+    x: &[f64],
+    value: f64,
+    gradient: &[f64],
+    direction: &[f64],
+    initial_step: f64,
+    params: &WolfeParams,
+) -> LineSearchResult<WolfeStep> {
+    let slope0 = dot(gradient, direction);
+    if !is_descent(slope0) {
+        return LineSearchResult {
+            outcome: Err(LineSearchFailure::NotDescent),
+            evaluations: 0,
+        };
+    }
+    let cond = Conditions {
+        value0: value,
+        slope0,
+        c1: params.c1,
+        c2: params.c2,
+        noise: params.roundoff * value.abs(),
+    };
+    let mut line = Line {
+        obj,
+        x,
+        d: direction,
+        evaluations: 0,
+    };
+    let mut prev = Trial {
+        step: 0.0,
+        value,
+        slope: slope0,
+        x: Vec::new(),
+        gradient: Vec::new(),
+    };
+    let mut step = if initial_step.is_finite() && initial_step > 0.0 {
+        initial_step.min(params.max_step)
+    } else {
+        1.0
+    };
+    let outcome = loop {
+        let cur = line.eval(step);
+        if !cond.sufficient_decrease(&cur) || (prev.step > 0.0 && !cond.higher(&prev, &cur)) {
+            break zoom(&mut line, &cond, prev, cur, params);
+        }
+        if cond.curvature(&cur) {
+            break Ok(cur.accept(true));
+        }
+        if cur.slope >= 0.0 {
+            break zoom(&mut line, &cond, cur, prev, params);
+        }
+        if step >= params.max_step || line.evaluations >= params.max_evaluations {
+            break Ok(cur.accept(false));
+        }
+        step = (step * params.expansion).min(params.max_step);
+        prev = cur;
+    };
+    LineSearchResult {
+        outcome,
+        evaluations: line.evaluations,
+    }
+}
+
+/// N&W Alg. 3.6: shrinks the bracket `[lo, hi]` (either order; `lo` has
+/// sufficient decrease and the lowest value so far) until a trial satisfies
+/// the strong Wolfe conditions.
+fn zoom(
+    line: &mut Line<'_>,
+    cond: &Conditions,
+    mut lo: Trial,
+    mut hi: Trial,
+    params: &WolfeParams,
+) -> Result<WolfeStep, LineSearchFailure> {
+    let fallback = |lo: Trial, why| {
+        if lo.step > 0.0 {
+            Ok(lo.accept(false))
+        } else {
+            Err(why)
+        }
+    };
+    loop {
+        if line.evaluations >= params.max_evaluations {
+            return fallback(lo, LineSearchFailure::MaxEvaluations);
+        }
+        let width = (hi.step - lo.step).abs();
+        if width <= 4.0 * f64::EPSILON * lo.step.abs().max(hi.step.abs()) {
+            return fallback(lo, LineSearchFailure::IntervalCollapsed);
+        }
+        let t = line.eval(interpolate(&lo, &hi));
+        if !cond.sufficient_decrease(&t) || cond.higher(&t, &lo) {
+            hi = t;
+        } else {
+            if cond.curvature(&t) {
+                return Ok(t.accept(true));
+            }
+            if t.slope * (hi.step - lo.step) >= 0.0 {
+                hi = lo;
+            }
+            lo = t;
+        }
+    }
+}
+
+/// Trial step inside the bracket: the cubic (N&W eq. 3.59) or quadratic
+/// interpolant's minimiser if it lies in the middle 80% of the bracket,
+/// otherwise bisection; a non-finite `hi` shrinks towards `lo` instead.
+fn interpolate(lo: &Trial, hi: &Trial) -> f64 {
+    let (a, b) = (lo.step, hi.step);
+    if !hi.finite() {
+        return a + NON_FINITE_SHRINK * (b - a);
+    }
+    let (left, right) = (a.min(b), a.max(b));
+    let margin = 0.1 * (right - left);
+    let inside = |t: f64| t.is_finite() && t >= left + margin && t <= right - margin;
+    if let Some(t) = cubic_minimiser(lo, hi).filter(|&t| inside(t)) {
+        return t;
+    }
+    if let Some(t) = quadratic_minimiser(lo, hi).filter(|&t| inside(t)) {
+        return t;
+    }
+    0.5 * (a + b)
+}
+
+/// Minimiser of the cubic matching value and slope at both ends.
+fn cubic_minimiser(p: &Trial, q: &Trial) -> Option<f64> {
+    let (a, b) = (p.step, q.step);
+    let d1 = p.slope + q.slope - 3.0 * (p.value - q.value) / (a - b);
+    let disc = d1 * d1 - p.slope * q.slope;
+    if disc.is_nan() || disc < 0.0 {
+        return None;
+    }
+    let d2 = (b - a).signum() * disc.sqrt();
+    let t = b - (b - a) * (q.slope + d2 - d1) / (q.slope - p.slope + 2.0 * d2);
+    t.is_finite().then_some(t)
+}
+
+/// Minimiser of the parabola matching value and slope at `p`, value at `q`.
+fn quadratic_minimiser(p: &Trial, q: &Trial) -> Option<f64> {
+    let h = q.step - p.step;
+    let curv = q.value - p.value - p.slope * h;
+    if curv.is_nan() || curv <= 0.0 {
+        return None;
+    }
+    let t = p.step - p.slope * h * h / (2.0 * curv);
+    t.is_finite().then_some(t)
+}
+
+/// Backtracks from `initial_step` until `φ(α) ≤ φ(0) + c₁ α φ'(0)` (plus
+/// the round-off allowance of the module doc).
+///
+/// * `x`, `value` — the current point and `E(x)` (finite).
+/// * `slope` — `φ'(0) = ∇E(x)·d` (must be negative).
+/// * `direction` — `d`; `initial_step` — first `α` (1 for Newton).
+///
+/// Uses value evaluations only. Each rejected finite trial shrinks `α` by
+/// the quadratic-interpolation factor clamped to `[shrink_min,
+/// shrink_max]`; a non-finite trial shrinks it by [`NON_FINITE_SHRINK`].
+///
+/// Nocedal & Wright (2006), Alg. 3.1 and §3.5.
+pub fn armijo_backtracking(
+    obj: &dyn Objective,
+    x: &[f64],
+    value: f64,
+    slope: f64,
+    direction: &[f64],
+    initial_step: f64,
+    params: &ArmijoParams,
+) -> LineSearchResult<ArmijoStep> {
+    if !is_descent(slope) {
+        return LineSearchResult {
+            outcome: Err(LineSearchFailure::NotDescent),
+            evaluations: 0,
+        };
+    }
+    let noise = params.roundoff * value.abs();
+    let mut step = initial_step;
+    for evaluations in 1..=params.max_evaluations {
+        let xt = offset(x, step, direction);
+        let vt = obj.value(&xt);
+        if vt.is_finite() && vt <= value + params.c1 * step * slope + noise {
+            return LineSearchResult {
+                outcome: Ok(ArmijoStep {
+                    step,
+                    x: xt,
+                    value: vt,
+                }),
+                evaluations,
+            };
+        }
+        step *= if vt.is_finite() {
+            // minimiser of the parabola through φ(0), φ'(0), φ(α), over α
+            let curv = vt - value - slope * step;
+            (-slope * step / (2.0 * curv)).clamp(params.shrink_min, params.shrink_max)
+        } else {
+            NON_FINITE_SHRINK
+        };
+    }
+    LineSearchResult {
+        outcome: Err(LineSearchFailure::MaxEvaluations),
+        evaluations: params.max_evaluations,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::minimise::test_problems::{Quadratic, Rosenbrock, WithNanRegion};
+
+    /// Checks the strong Wolfe conditions at `step` independently.
+    fn assert_strong_wolfe(
+        obj: &dyn Objective,
+        x: &[f64],
+        d: &[f64],
+        s: &WolfeStep,
+        p: &WolfeParams,
+    ) {
+        let mut g0 = vec![0.0; x.len()];
+        let f0 = obj.value_gradient(x, &mut g0);
+        let slope0 = dot(&g0, d);
+        let xt = offset(x, s.step, d);
+        let mut gt = vec![0.0; x.len()];
+        let ft = obj.value_gradient(&xt, &mut gt);
+        assert!(s.strong_wolfe);
+        assert!(ft <= f0 + p.c1 * s.step * slope0, "Armijo: {ft} vs {f0}");
+        assert!(dot(&gt, d).abs() <= p.c2 * slope0.abs(), "curvature");
+        assert_eq!(ft, s.value);
+    }
+
+    #[test]
+    fn wolfe_step_on_rosenbrock_satisfies_both_conditions() {
+        let obj = Rosenbrock::new(2);
+        let x = vec![-1.2, 1.0];
+        let mut g = vec![0.0; 2];
+        let f = obj.value_gradient(&x, &mut g);
+        let d: Vec<f64> = g.iter().map(|v| -v).collect();
+        for (c2, init) in [(0.9, 1e-4), (0.1, 1e-4), (0.9, 1.0), (0.1, 10.0)] {
+            let p = WolfeParams {
+                c2,
+                roundoff: 0.0,
+                ..Default::default()
+            };
+            let r = strong_wolfe(&obj, &x, f, &g, &d, init, &p);
+            let s = r.outcome.expect("accepted");
+            assert_strong_wolfe(&obj, &x, &d, &s, &p);
+            assert!(r.evaluations <= 12, "{} evaluations", r.evaluations);
+        }
+    }
+
+    #[test]
+    fn wolfe_shrinks_on_non_finite_trials() {
+        // (x - 1)² with NaN for x > 1.5; from 0 along +1 the first trial
+        // (α = 100) is deep in the NaN region.
+        let obj = WithNanRegion::new(Quadratic::diagonal(&[2.0], &[1.0]), |x| x[0] > 1.5);
+        let x = vec![0.0];
+        let mut g = vec![0.0];
+        let f = obj.value_gradient(&x, &mut g);
+        let p = WolfeParams {
+            roundoff: 0.0,
+            ..Default::default()
+        };
+        let r = strong_wolfe(&obj, &x, f, &g, &[1.0], 100.0, &p);
+        let s = r.outcome.expect("accepted");
+        assert!(obj.nan_evaluations() >= 1);
+        assert!(s.value.is_finite() && s.step <= 1.5);
+        assert_strong_wolfe(&obj, &x, &[1.0], &s, &p);
+    }
+
+    #[test]
+    fn ascent_direction_is_rejected_without_evaluating() {
+        let obj = Rosenbrock::new(2);
+        let x = vec![-1.2, 1.0];
+        let mut g = vec![0.0; 2];
+        let f = obj.value_gradient(&x, &mut g);
+        let r = strong_wolfe(&obj, &x, f, &g, &g, 1.0, &WolfeParams::default());
+        assert_eq!(r.outcome.unwrap_err(), LineSearchFailure::NotDescent);
+        assert_eq!(r.evaluations, 0);
+        let slope = dot(&g, &g);
+        let r = armijo_backtracking(&obj, &x, f, slope, &g, 1.0, &ArmijoParams::default());
+        assert_eq!(r.outcome.unwrap_err(), LineSearchFailure::NotDescent);
+    }
+
+    #[test]
+    fn armijo_backtracks_through_nan_region_to_sufficient_decrease() {
+        // E = (x-1)², NaN for x > 8, from 0 with a 100× too long step.
+        let obj = WithNanRegion::new(Quadratic::diagonal(&[2.0], &[1.0]), |x| x[0] > 8.0);
+        let p = ArmijoParams {
+            roundoff: 0.0,
+            ..Default::default()
+        };
+        let (f0, slope) = (1.0, -2.0);
+        let r = armijo_backtracking(&obj, &[0.0], f0, slope, &[1.0], 100.0, &p);
+        let s = r.outcome.expect("accepted");
+        assert!(obj.nan_evaluations() >= 2, "100 and 25 are both NaN");
+        assert!(s.value <= f0 + p.c1 * s.step * slope);
+        // 100 and 25 are NaN, 6.25 is finite (value 27.56); the parabola
+        // through φ(0), φ'(0), φ(6.25) is exact, so the fourth trial is the
+        // minimiser α = 1 (factor 0.16, inside [0.1, 0.5]).
+        assert_eq!(r.evaluations, 4);
+        assert!((s.step - 1.0).abs() < 1e-12, "step {}", s.step);
+        assert!(s.value.abs() < 1e-24);
+    }
+}

@@ -1,0 +1,418 @@
+//! Newton's method with a sparse Cholesky factorisation, made robust for
+//! nonconvex energies by an adaptive Levenberg shift.
+//!
+//! Lives here: [`newton`], [`NewtonParams`], [`PsdProjection`], and the
+//! shifted sparse Cholesky solver that reuses one symbolic factorisation.
+//!
+//! Each iteration solves `(H + λI) d = −P g` with the exact sparse Hessian
+//! `H` (faer's supernodal/simplicial `LLᵀ`; the symbolic analysis, AMD
+//! ordering included, is done once, since the pattern is fixed, and redone
+//! only if the pattern changes), then backtracks along `d` (Armijo,
+//! [`armijo_backtracking`], starting at `α = 1`). The shift `λ` adapts:
+//!
+//! * it never falls below `λ_min = shift_floor · max_i |H_ii|`;
+//! * while the factorisation fails (`H + λI` not positive definite) or `d`
+//!   is not a descent direction (`(Pg)ᵀd ≥ 0`), `λ ← shift_increase · λ`;
+//! * after a full step (`α = 1` accepted), `λ ← max(λ / shift_decrease,
+//!   λ_min)`; after a cut step it is kept.
+//!
+//! Near a nondegenerate minimum `λ` thus falls to `λ_min` and the steps are
+//! Newton steps to relative accuracy `λ_min / μ_min` (`μ_min` the smallest
+//! nonzero Hessian eigenvalue), which gives quadratic convergence. This is
+//! the fix DESIGN §7 records: per-stencil PSD projection alone converged
+//! only linearly near the minimum (a projected Hessian is not the
+//! Hessian), the exact Hessian with an adaptive shift quadratically.
+//! Projection is still offered as a globaliser far from the minimum
+//! ([`PsdProjection`]), default off.
+//!
+//! **Rigid-body zero modes.** Nothing is pinned; rigid modes are projected
+//! out of the step and the shift keeps the factorisation definite. With `Z`
+//! the orthonormal basis from [`Objective::zero_modes`] and
+//! `P = I − Z Zᵀ`, the right-hand side is `−P g` and the solution is
+//! projected again, `d ← P d`, so a step never moves the body rigidly (for
+//! a free sheet the centroid stays where it started) and the rounding
+//! error that `(H + λ_min I)⁻¹` amplifies by `1/λ_min` along the null space
+//! is removed. The descent test uses `P g`. The stopping test uses the full
+//! `‖g‖₂` (for an invariant energy `Z ᵀg = 0` anyway).
+//!
+//! If the search fails, the step is recomputed with `λ` raised to at least
+//! `max_i |H_ii|` (a short, gradient-like step), up to `line_search_retries`
+//! times, before the run stops with [`StopReason::LineSearchFailed`].
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{MatMut, Side};
+use serde::{Deserialize, Serialize};
+
+use super::line_search::{armijo_backtracking, ArmijoParams};
+use super::objective::Objective;
+use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
+use super::run::{all_finite, dot, norm, project_out, Run};
+use crate::energy::{HessianOptions, SymmetricCsc};
+
+/// When to replace the exact Hessian by its per-stencil PSD projection
+/// ([`HessianOptions::project_psd`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PsdProjection {
+    /// Always the exact Hessian (quadratic convergence near the minimum).
+    #[default]
+    Never,
+    /// Projected while `‖g‖₂ > until_gradient_norm`, exact afterwards.
+    FarFromMinimum { until_gradient_norm: f64 },
+    /// Always projected (converges only linearly near a minimum whose
+    /// Hessian has negative local contributions).
+    Always,
+}
+
+impl PsdProjection {
+    /// Whether to project at a point with gradient norm `gradient_norm`.
+    pub fn wanted(self, gradient_norm: f64) -> bool {
+        match self {
+            PsdProjection::Never => false,
+            PsdProjection::FarFromMinimum {
+                until_gradient_norm,
+            } => gradient_norm > until_gradient_norm,
+            PsdProjection::Always => true,
+        }
+    }
+}
+
+/// Parameters of [`newton`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct NewtonParams {
+    /// Hessian model (default: exact).
+    pub psd_projection: PsdProjection,
+    /// `λ_min / max_i |H_ii|` (> 0).
+    pub shift_floor: f64,
+    /// Factor raising `λ` after a failed factorisation or non-descent step.
+    pub shift_increase: f64,
+    /// Factor lowering `λ` after a full step.
+    pub shift_decrease: f64,
+    /// Shift increases allowed in one iteration before giving up.
+    pub max_shift_increases: usize,
+    /// Recomputations with a large shift after a failed line search.
+    pub line_search_retries: usize,
+    /// The backtracking search.
+    pub line_search: ArmijoParams,
+}
+
+impl Default for NewtonParams {
+    fn default() -> Self {
+        Self {
+            psd_projection: PsdProjection::Never,
+            shift_floor: 1e-12,
+            shift_increase: 10.0,
+            shift_decrease: 10.0,
+            max_shift_increases: 60,
+            line_search_retries: 2,
+            line_search: ArmijoParams::default(),
+        }
+    }
+}
+
+/// Sparse Cholesky of `H + λI` for a fixed pattern: the lower triangle's
+/// pattern and symbolic factorisation are kept, only values change.
+pub(crate) struct ShiftedCholesky {
+    pattern: SymbolicSparseColMat<usize>,
+    symbolic: SymbolicLlt<usize>,
+    /// Lower-triangle values of `H`.
+    lower: Vec<f64>,
+    /// Scratch for `H + λI`.
+    shifted: Vec<f64>,
+    /// Symbolic factorisations done so far.
+    pub symbolic_factorisations: usize,
+}
+
+/// Lower triangle (diagonal first in each column) of `h`.
+fn lower_triangle(h: &SymmetricCsc) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+    let mut col_ptr = Vec::with_capacity(h.n + 1);
+    let mut rows = Vec::new();
+    let mut vals = Vec::new();
+    col_ptr.push(0);
+    for c in 0..h.n {
+        for p in h.col_ptr[c]..h.col_ptr[c + 1] {
+            if h.row_idx[p] >= c {
+                rows.push(h.row_idx[p]);
+                vals.push(h.values[p]);
+            }
+        }
+        col_ptr.push(rows.len());
+    }
+    (col_ptr, rows, vals)
+}
+
+impl ShiftedCholesky {
+    /// Symbolic analysis of `h`'s pattern (values loaded too).
+    pub fn new(h: &SymmetricCsc) -> Self {
+        let (col_ptr, rows, lower) = lower_triangle(h);
+        let pattern = SymbolicSparseColMat::new_checked(h.n, h.n, col_ptr, None, rows);
+        let symbolic = SymbolicLlt::try_new(pattern.as_ref(), Side::Lower)
+            .expect("symbolic Cholesky: out of memory or index overflow");
+        Self {
+            pattern,
+            symbolic,
+            shifted: lower.clone(),
+            lower,
+            symbolic_factorisations: 1,
+        }
+    }
+
+    /// Loads the values of `h`; redoes the symbolic analysis only if the
+    /// pattern differs from the stored one.
+    pub fn load(&mut self, h: &SymmetricCsc) {
+        let (col_ptr, rows, lower) = lower_triangle(h);
+        if col_ptr != self.pattern.col_ptr() || rows != self.pattern.row_idx() {
+            let count = self.symbolic_factorisations;
+            *self = Self::new(h);
+            self.symbolic_factorisations += count;
+        } else {
+            self.lower = lower;
+        }
+    }
+
+    /// Numeric factorisation of `H + shift·I`; `None` if not positive
+    /// definite (a pivot ≤ 0 or NaN).
+    pub fn factor(&mut self, shift: f64) -> Option<Llt<usize, f64>> {
+        self.shifted.copy_from_slice(&self.lower);
+        let col_ptr = self.pattern.col_ptr();
+        for c in 0..col_ptr.len() - 1 {
+            // rows are sorted and the diagonal is present: it comes first
+            self.shifted[col_ptr[c]] += shift;
+        }
+        let mat = SparseColMatRef::new(self.pattern.as_ref(), &self.shifted);
+        Llt::try_new_with_symbolic(self.symbolic.clone(), mat, Side::Lower).ok()
+    }
+}
+
+/// Solves `L Lᵀ x = b` in place.
+fn solve_in_place(llt: &Llt<usize, f64>, b: &mut [f64]) {
+    let n = b.len();
+    llt.solve_in_place(MatMut::from_column_major_slice_mut(b, n, 1));
+}
+
+/// Minimises `obj` from `x0` by shifted Newton with Armijo backtracking.
+///
+/// * `obj` must provide a sparse Hessian with a fixed pattern; without one
+///   the run stops at iteration 0 with [`StopReason::NoHessian`] (unless
+///   `x0` already converged).
+/// * `stop` — the stopping criteria; `observer` is called once per
+///   recorded iteration (iteration 0 is the start).
+///
+/// Returns the final point, its stop reason and the per-iteration history;
+/// energies never increase beyond the line search's round-off allowance.
+/// `hessian_evaluations` counts assemblies, `factorisations` numeric
+/// Cholesky attempts (failed shifts included).
+///
+/// # Panics
+/// If `x0.len() != obj.dim()`.
+pub fn newton(
+    obj: &dyn Objective,
+    x0: Vec<f64>,
+    stop: &StopCriteria,
+    params: &NewtonParams,
+    observer: &mut dyn FnMut(&HistoryEntry),
+) -> MinimiseResult {
+    assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
+    let mut run = Run::new("newton", stop, observer);
+    let mut x = x0;
+    let mut g = vec![0.0; x.len()];
+    let Some((mut energy, mut h)) = assemble(
+        obj,
+        &x,
+        &mut g,
+        params.psd_projection,
+        f64::INFINITY,
+        &mut run,
+    ) else {
+        let energy = obj.value_gradient(&x, &mut g);
+        run.evaluations += 1;
+        let reason = run.record(0, energy, &g).unwrap_or(StopReason::NoHessian);
+        return run.finish(x, reason);
+    };
+    if let Some(reason) = run.record(0, energy, &g) {
+        return run.finish(x, reason);
+    }
+    if !all_finite(&h.values) {
+        return run.finish(x, StopReason::NonFinite);
+    }
+    let mut cholesky = ShiftedCholesky::new(&h);
+    let mut shift = 0.0;
+    let mut iteration = 0;
+    loop {
+        let modes = obj.zero_modes(&x);
+        let max_diag = h.max_abs_diagonal();
+        let floor = params.shift_floor * if max_diag > 0.0 { max_diag } else { 1.0 };
+        shift = f64::max(shift, floor);
+        cholesky.load(&h);
+        let mut pg = g.clone();
+        project_out(&modes, &mut pg);
+        let mut retries = 0;
+        let accepted = loop {
+            let Some((d, slope)) =
+                direction(&mut cholesky, &mut shift, &pg, &modes, params, &mut run)
+            else {
+                return run.finish(x, StopReason::LineSearchFailed);
+            };
+            let ls = armijo_backtracking(obj, &x, energy, slope, &d, 1.0, &params.line_search);
+            run.evaluations += ls.evaluations;
+            match ls.outcome {
+                Ok(step) => break step,
+                Err(_) if retries < params.line_search_retries => {
+                    retries += 1;
+                    shift = shift.max(max_diag) * params.shift_increase;
+                }
+                Err(_) => return run.finish(x, StopReason::LineSearchFailed),
+            }
+        };
+        if accepted.step == 1.0 {
+            shift = f64::max(shift / params.shift_decrease, floor);
+        }
+        iteration += 1;
+        x = accepted.x;
+        let hint = norm(&g);
+        match assemble(obj, &x, &mut g, params.psd_projection, hint, &mut run) {
+            Some((e, hess)) => (energy, h) = (e, hess),
+            None => return run.finish(x, StopReason::NoHessian),
+        }
+        if let Some(reason) = run.record(iteration, energy, &g) {
+            return run.finish(x, reason);
+        }
+        if !all_finite(&h.values) {
+            return run.finish(x, StopReason::NonFinite);
+        }
+    }
+}
+
+/// Value, gradient (into `g`) and Hessian at `x`, projected as `policy`
+/// says for the gradient norm found there. The projection flag is first
+/// guessed from `hint` (the previous gradient norm) and the Hessian
+/// reassembled only if the guess was wrong.
+fn assemble(
+    obj: &dyn Objective,
+    x: &[f64],
+    g: &mut [f64],
+    policy: PsdProjection,
+    hint: f64,
+    run: &mut Run<'_>,
+) -> Option<(f64, SymmetricCsc)> {
+    let guess = policy.wanted(hint);
+    let (e, h) = obj.value_gradient_hessian(x, g, HessianOptions { project_psd: guess })?;
+    run.evaluations += 1;
+    run.hessian_evaluations += 1;
+    let wanted = policy.wanted(norm(g));
+    if wanted == guess {
+        return Some((e, h));
+    }
+    run.evaluations += 1;
+    run.hessian_evaluations += 1;
+    obj.value_gradient_hessian(
+        x,
+        g,
+        HessianOptions {
+            project_psd: wanted,
+        },
+    )
+}
+
+/// The shifted Newton direction `d = −P (H + λI)⁻¹ P g` and its slope
+/// `(Pg)ᵀd < 0`, raising `shift` until the factorisation succeeds and `d`
+/// descends; `None` after `max_shift_increases` raises.
+fn direction(
+    cholesky: &mut ShiftedCholesky,
+    shift: &mut f64,
+    pg: &[f64],
+    modes: &[Vec<f64>],
+    params: &NewtonParams,
+    run: &mut Run<'_>,
+) -> Option<(Vec<f64>, f64)> {
+    for _ in 0..=params.max_shift_increases {
+        run.factorisations += 1;
+        if let Some(llt) = cholesky.factor(*shift) {
+            let mut d: Vec<f64> = pg.iter().map(|v| -v).collect();
+            solve_in_place(&llt, &mut d);
+            project_out(modes, &mut d);
+            let slope = dot(pg, &d);
+            if all_finite(&d) && slope < 0.0 {
+                return Some((d, slope));
+            }
+        }
+        *shift = if *shift > 0.0 {
+            *shift * params.shift_increase
+        } else {
+            f64::EPSILON
+        };
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::minimise::test_problems::{banded_csc, Quadratic};
+
+    #[test]
+    fn shifted_cholesky_solves_and_keeps_its_symbolic_factorisation() {
+        // A = tridiag(−1, 2, −1) (n = 5) has eigenvalues in (0, 4); with
+        // shift 1 the solve of (A + I) x = b is checked by multiplication.
+        let a = banded_csc(5, 1, |r, c| if r == c { 2.0 } else { -1.0 });
+        let mut chol = ShiftedCholesky::new(&a);
+        let b: Vec<f64> = (0..5).map(|i| i as f64 - 1.5).collect();
+        for shift in [1.0, 1e-3] {
+            chol.load(&a);
+            let llt = chol.factor(shift).expect("positive definite");
+            let mut x = b.clone();
+            solve_in_place(&llt, &mut x);
+            let mut ax = vec![0.0; 5];
+            a.mul_vec(&x, &mut ax);
+            for i in 0..5 {
+                assert!((ax[i] + shift * x[i] - b[i]).abs() < 1e-12);
+            }
+        }
+        assert_eq!(chol.symbolic_factorisations, 1);
+        // indefinite: −A + 0.5 I has a negative pivot
+        let neg = banded_csc(5, 1, |r, c| if r == c { -2.0 } else { 1.0 });
+        chol.load(&neg);
+        assert!(chol.factor(0.5).is_none());
+        assert!(chol.factor(4.5).is_some(), "−A + 4.5 I is definite");
+        assert_eq!(chol.symbolic_factorisations, 1);
+        // a different pattern forces a new analysis
+        chol.load(&banded_csc(5, 2, |r, c| if r == c { 4.0 } else { -1.0 }));
+        assert_eq!(chol.symbolic_factorisations, 2);
+        assert!(chol.factor(0.0).is_some());
+    }
+
+    #[test]
+    fn psd_projection_policy() {
+        let far = PsdProjection::FarFromMinimum {
+            until_gradient_norm: 1e-3,
+        };
+        assert!(far.wanted(1e-2) && !far.wanted(1e-3));
+        assert!(PsdProjection::Always.wanted(0.0) && !PsdProjection::Never.wanted(1e9));
+    }
+
+    #[test]
+    fn quadratic_takes_one_newton_step() {
+        let obj = Quadratic::tridiagonal(12);
+        let stop = StopCriteria {
+            gradient_tolerance: 1e-10,
+            ..Default::default()
+        };
+        let r = newton(
+            &obj,
+            vec![0.0; 12],
+            &stop,
+            &NewtonParams::default(),
+            &mut |_| {},
+        );
+        assert_eq!(r.stop, StopReason::ConvergedGradient);
+        assert_eq!(r.iterations, 1);
+        assert_eq!(r.factorisations, 1);
+        // one step lands within λ_min·|A⁻¹(x₀ − c)| ≈ 13e-12 · 2.5 of c
+        for (a, b) in r.x.iter().zip(&obj.minimiser) {
+            assert!((a - b).abs() < 1e-10, "{a} vs {b}");
+        }
+    }
+}

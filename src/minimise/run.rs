@@ -1,0 +1,148 @@
+//! Bookkeeping every minimiser shares.
+//!
+//! Lives here: [`Run`], which owns the clock, the history and the observer,
+//! applies the [`StopCriteria`] at every accepted point and builds the
+//! [`MinimiseResult`]; plus the few dense vector helpers the methods use.
+//! No algorithm lives here.
+
+use std::time::Instant;
+
+use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
+
+/// The record of one run in progress.
+///
+/// A method calls [`Run::record`] once per accepted point, starting with the
+/// initial point as iteration 0, and stops when it returns a reason; it adds
+/// its evaluation counts to the public counters.
+pub(crate) struct Run<'a> {
+    method: &'static str,
+    stop: StopCriteria,
+    start: Instant,
+    history: Vec<HistoryEntry>,
+    observer: &'a mut dyn FnMut(&HistoryEntry),
+    /// Objective evaluations (value, value+gradient, or with Hessian).
+    pub evaluations: usize,
+    /// Hessian assemblies.
+    pub hessian_evaluations: usize,
+    /// Numeric factorisations attempted.
+    pub factorisations: usize,
+}
+
+impl<'a> Run<'a> {
+    /// Starts the clock for a run of `method` under `stop`.
+    pub fn new(
+        method: &'static str,
+        stop: &StopCriteria,
+        observer: &'a mut dyn FnMut(&HistoryEntry),
+    ) -> Self {
+        Self {
+            method,
+            stop: *stop,
+            start: Instant::now(),
+            history: Vec::new(),
+            observer,
+            evaluations: 0,
+            hessian_evaluations: 0,
+            factorisations: 0,
+        }
+    }
+
+    /// Records the accepted point of `iteration` (energy and gradient),
+    /// notifies the observer, and returns why to stop, if the run should.
+    ///
+    /// Tests, in order: non-finite energy or gradient norm; `‖g‖₂ ≤
+    /// gradient_tolerance`; `|ΔE| ≤ energy_tolerance · (|E| + |E_prev|)/2`
+    /// (if the tolerance is positive and there is a previous point);
+    /// `iteration ≥ max_iterations`. Convergence is thus checked before the
+    /// iteration limit, and before any further step is attempted.
+    pub fn record(
+        &mut self,
+        iteration: usize,
+        energy: f64,
+        gradient: &[f64],
+    ) -> Option<StopReason> {
+        let gradient_norm = norm(gradient);
+        let previous = self.history.last().map(|h| h.energy);
+        let entry = HistoryEntry {
+            iteration,
+            time: self.start.elapsed().as_secs_f64(),
+            energy,
+            gradient_norm,
+        };
+        self.history.push(entry);
+        (self.observer)(&entry);
+        if !energy.is_finite() || !gradient_norm.is_finite() {
+            return Some(StopReason::NonFinite);
+        }
+        if gradient_norm <= self.stop.gradient_tolerance {
+            return Some(StopReason::ConvergedGradient);
+        }
+        if let Some(previous) = previous {
+            let tol = self.stop.energy_tolerance;
+            if tol > 0.0 && (energy - previous).abs() <= tol * 0.5 * (energy.abs() + previous.abs())
+            {
+                return Some(StopReason::ConvergedEnergy);
+            }
+        }
+        if iteration >= self.stop.max_iterations {
+            return Some(StopReason::MaxIterations);
+        }
+        None
+    }
+
+    /// Ends the run at `x` (the last recorded point) with reason `stop`.
+    pub fn finish(self, x: Vec<f64>, stop: StopReason) -> MinimiseResult {
+        let last = self.history.last().copied().unwrap_or(HistoryEntry {
+            iteration: 0,
+            time: 0.0,
+            energy: f64::NAN,
+            gradient_norm: f64::NAN,
+        });
+        MinimiseResult {
+            method: self.method.to_string(),
+            x,
+            energy: last.energy,
+            gradient_norm: last.gradient_norm,
+            iterations: last.iteration,
+            evaluations: self.evaluations,
+            hessian_evaluations: self.hessian_evaluations,
+            factorisations: self.factorisations,
+            stop,
+            wall_time: self.start.elapsed().as_secs_f64(),
+            history: self.history,
+        }
+    }
+}
+
+/// `aᵀb`.
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(p, q)| p * q).sum()
+}
+
+/// `‖a‖₂`.
+pub(crate) fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// `y ← y + s·x`.
+pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
+    y.iter_mut().zip(x).for_each(|(yi, xi)| *yi += s * xi);
+}
+
+/// `x + s·d` as a new vector.
+pub(crate) fn offset(x: &[f64], s: f64, d: &[f64]) -> Vec<f64> {
+    x.iter().zip(d).map(|(xi, di)| xi + s * di).collect()
+}
+
+/// True if every entry is finite.
+pub(crate) fn all_finite(a: &[f64]) -> bool {
+    a.iter().all(|v| v.is_finite())
+}
+
+/// Removes from `v` its components along the orthonormal `modes`.
+pub(crate) fn project_out(modes: &[Vec<f64>], v: &mut [f64]) {
+    for m in modes {
+        let c = dot(m, v);
+        axpy(-c, m, v);
+    }
+}
