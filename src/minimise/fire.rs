@@ -24,7 +24,9 @@
 //! 4. `x ← x + Δt v`; evaluate `E`, `F` (the force after the back-off of
 //!    step 1 is the stale one, as in the paper).
 //!
-//! One step is one iteration. The energy may rise transiently. If the new
+//! One step is one iteration. The energy may rise transiently, and an
+//! energy-change stop ([`StopCriteria::energy_tolerance`]) can fire at a
+//! turning point of the dynamics: prefer the gradient test with FIRE. If the new
 //! state is non-finite the step is rejected: the state stays, `v ← 0`,
 //! `Δt ← f_dec Δt` (below `Δt_min` if need be), and the step is redone;
 //! after `max_rejections` consecutive rejections the run stops with

@@ -17,11 +17,15 @@
 //! Round-off: near a minimum the predicted decrease `c₁ α φ'(0)` falls below
 //! the rounding noise of `E` (about `ε |E|` times a small factor), and a
 //! strict Armijo test then rejects good steps at random. Both searches
-//! therefore accept a value up to `roundoff · |φ(0)|` above `φ(0)`: the
-//! Wolfe search only when the slope also shows no overshoot,
-//! `φ'(α) ≤ (1 − 2c₁)|φ'(0)|` (the approximate Wolfe conditions of Hager &
-//! Zhang, SIAM J. Optim. 16 (2005) 170), Armijo unconditionally. Set
-//! `roundoff = 0` for the textbook tests.
+//! therefore tolerate a value up to `roundoff · |φ(0)|` above `φ(0)`, but
+//! only where the step is otherwise certified: the Wolfe search accepts
+//! such a point only if it meets the curvature condition
+//! `|φ'(α)| ≤ c₂ |φ'(0)|` (the slope, unlike the value, is still accurate;
+//! cf. the approximate Wolfe conditions of Hager & Zhang, SIAM J. Optim. 16
+//! (2005) 170), and Armijo only for the first trial (the full Newton step
+//! near the minimum); backtracked steps must pass the strict test. An
+//! inconsistent gradient therefore still fails instead of creeping uphill.
+//! Set `roundoff = 0` for the textbook tests.
 
 use serde::{Deserialize, Serialize};
 
@@ -126,9 +130,10 @@ pub struct WolfeStep {
     pub value: f64,
     /// `∇E(x + α d)`.
     pub gradient: Vec<f64>,
-    /// True if the strong Wolfe conditions hold; false if the budget or the
-    /// bracket ran out and the best point with sufficient decrease was
-    /// returned instead (curvature condition not guaranteed).
+    /// True if the strong Wolfe conditions hold (or their round-off form,
+    /// module doc); false if the budget or the bracket ran out and the best
+    /// point with sufficient decrease was returned instead (curvature
+    /// condition not guaranteed).
     pub strong_wolfe: bool,
 }
 
@@ -217,20 +222,38 @@ struct Conditions {
 }
 
 impl Conditions {
-    /// Armijo, or its round-off-tolerant form (module doc).
+    /// Armijo: `φ(α) ≤ φ(0) + c₁ α φ'(0)` (finite).
     fn sufficient_decrease(&self, t: &Trial) -> bool {
-        t.finite()
-            && (t.value <= self.value0 + self.c1 * t.step * self.slope0
-                || (t.value <= self.value0 + self.noise
-                    && t.slope <= (1.0 - 2.0 * self.c1) * self.slope0.abs()))
+        t.finite() && t.value <= self.value0 + self.c1 * t.step * self.slope0
     }
     /// `|φ'(α)| ≤ c₂ |φ'(0)|`.
     fn curvature(&self, t: &Trial) -> bool {
         t.slope.abs() <= self.c2 * self.slope0.abs()
     }
+    /// Strong Wolfe, or curvature with the value within the noise of
+    /// `φ(0)` (module doc).
+    fn acceptable(&self, t: &Trial) -> bool {
+        t.finite()
+            && self.curvature(t)
+            && (self.sufficient_decrease(t) || t.value <= self.value0 + self.noise)
+    }
     /// `φ(a) > φ(b)` beyond the noise.
     fn higher(&self, a: &Trial, b: &Trial) -> bool {
         a.value > b.value + self.noise
+    }
+    /// `|φ(α) − φ(0)| ≤ noise`: the value carries no information, only the
+    /// slope does.
+    fn within_noise(&self, t: &Trial) -> bool {
+        self.noise > 0.0 && t.finite() && (t.value - self.value0).abs() <= self.noise
+    }
+    /// The point to return when the budget or the bracket runs out: `t` if
+    /// it is past the origin with a strict, sufficient decrease.
+    fn fallback(&self, t: Trial, why: LineSearchFailure) -> Result<WolfeStep, LineSearchFailure> {
+        if t.step > 0.0 && t.value < self.value0 && self.sufficient_decrease(&t) {
+            Ok(t.accept(false))
+        } else {
+            Err(why)
+        }
     }
 }
 
@@ -247,8 +270,8 @@ fn is_descent(slope: f64) -> bool {
 /// * `initial_step` — first trial `α` (non-positive or non-finite means 1).
 ///
 /// Returns the accepted point, which satisfies
-/// `φ(α) ≤ φ(0) + c₁ α φ'(0)` (or its round-off form) and
-/// `|φ'(α)| ≤ c₂ |φ'(0)|`, or, when the budget or bracket runs out, the
+/// `|φ'(α)| ≤ c₂ |φ'(0)|` and `φ(α) ≤ φ(0) + c₁ α φ'(0)` (or, in the
+/// round-off form, `φ(α) ≤ φ(0) + roundoff·|φ(0)|`), or, when the budget or bracket runs out, the
 /// best sufficient-decrease point found (flagged `strong_wolfe: false`).
 /// Fails only if no trial decreased `E` sufficiently.
 ///
@@ -296,17 +319,21 @@ pub fn strong_wolfe(
     };
     let outcome = loop {
         let cur = line.eval(step);
-        if !cond.sufficient_decrease(&cur) || (prev.step > 0.0 && !cond.higher(&prev, &cur)) {
-            break zoom(&mut line, &cond, prev, cur, params);
-        }
-        if cond.curvature(&cur) {
+        if cond.acceptable(&cur) {
             break Ok(cur.accept(true));
         }
-        if cur.slope >= 0.0 {
+        if cond.within_noise(&cur) {
+            // bracket by the slope alone
+            if cur.slope >= 0.0 {
+                break zoom(&mut line, &cond, prev, cur, params);
+            }
+        } else if !cond.sufficient_decrease(&cur) || (prev.step > 0.0 && cond.higher(&cur, &prev)) {
+            break zoom(&mut line, &cond, prev, cur, params);
+        } else if cur.slope >= 0.0 {
             break zoom(&mut line, &cond, cur, prev, params);
         }
         if step >= params.max_step || line.evaluations >= params.max_evaluations {
-            break Ok(cur.accept(false));
+            break cond.fallback(cur, LineSearchFailure::MaxEvaluations);
         }
         step = (step * params.expansion).min(params.max_step);
         prev = cur;
@@ -318,8 +345,10 @@ pub fn strong_wolfe(
 }
 
 /// N&W Alg. 3.6: shrinks the bracket `[lo, hi]` (either order; `lo` has
-/// sufficient decrease and the lowest value so far) until a trial satisfies
-/// the strong Wolfe conditions.
+/// sufficient decrease and the lowest value so far, `φ'(lo)` points
+/// towards `hi`) until a trial satisfies the strong Wolfe conditions.
+/// Trials whose value is within the noise of `φ(0)` update the bracket by
+/// the sign of their slope alone.
 fn zoom(
     line: &mut Line<'_>,
     cond: &Conditions,
@@ -327,28 +356,27 @@ fn zoom(
     mut hi: Trial,
     params: &WolfeParams,
 ) -> Result<WolfeStep, LineSearchFailure> {
-    let fallback = |lo: Trial, why| {
-        if lo.step > 0.0 {
-            Ok(lo.accept(false))
-        } else {
-            Err(why)
-        }
-    };
     loop {
         if line.evaluations >= params.max_evaluations {
-            return fallback(lo, LineSearchFailure::MaxEvaluations);
+            return cond.fallback(lo, LineSearchFailure::MaxEvaluations);
         }
         let width = (hi.step - lo.step).abs();
         if width <= 4.0 * f64::EPSILON * lo.step.abs().max(hi.step.abs()) {
-            return fallback(lo, LineSearchFailure::IntervalCollapsed);
+            return cond.fallback(lo, LineSearchFailure::IntervalCollapsed);
         }
-        let t = line.eval(interpolate(&lo, &hi));
-        if !cond.sufficient_decrease(&t) || cond.higher(&t, &lo) {
+        let t = line.eval(interpolate(&lo, &hi, cond.noise));
+        if cond.acceptable(&t) {
+            return Ok(t.accept(true));
+        }
+        if cond.within_noise(&t) {
+            if t.slope * (hi.step - lo.step) < 0.0 {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        } else if !cond.sufficient_decrease(&t) || cond.higher(&t, &lo) {
             hi = t;
         } else {
-            if cond.curvature(&t) {
-                return Ok(t.accept(true));
-            }
             if t.slope * (hi.step - lo.step) >= 0.0 {
                 hi = lo;
             }
@@ -358,9 +386,11 @@ fn zoom(
 }
 
 /// Trial step inside the bracket: the cubic (N&W eq. 3.59) or quadratic
-/// interpolant's minimiser if it lies in the middle 80% of the bracket,
-/// otherwise bisection; a non-finite `hi` shrinks towards `lo` instead.
-fn interpolate(lo: &Trial, hi: &Trial) -> f64 {
+/// interpolant's minimiser (or, when the two values differ by less than
+/// `noise`, the secant root of the slope) if it lies in the middle 80% of
+/// the bracket, otherwise bisection; a non-finite `hi` shrinks towards `lo`
+/// instead.
+fn interpolate(lo: &Trial, hi: &Trial, noise: f64) -> f64 {
     let (a, b) = (lo.step, hi.step);
     if !hi.finite() {
         return a + NON_FINITE_SHRINK * (b - a);
@@ -368,6 +398,10 @@ fn interpolate(lo: &Trial, hi: &Trial) -> f64 {
     let (left, right) = (a.min(b), a.max(b));
     let margin = 0.1 * (right - left);
     let inside = |t: f64| t.is_finite() && t >= left + margin && t <= right - margin;
+    if (hi.value - lo.value).abs() <= noise {
+        let t = a - lo.slope * (b - a) / (hi.slope - lo.slope);
+        return if inside(t) { t } else { 0.5 * (a + b) };
+    }
     if let Some(t) = cubic_minimiser(lo, hi).filter(|&t| inside(t)) {
         return t;
     }
@@ -401,8 +435,9 @@ fn quadratic_minimiser(p: &Trial, q: &Trial) -> Option<f64> {
     t.is_finite().then_some(t)
 }
 
-/// Backtracks from `initial_step` until `φ(α) ≤ φ(0) + c₁ α φ'(0)` (plus
-/// the round-off allowance of the module doc).
+/// Backtracks from `initial_step` until `φ(α) ≤ φ(0) + c₁ α φ'(0)` (for
+/// the first trial, or `φ(α) ≤ φ(0) + roundoff·|φ(0)|`, module doc; for
+/// later trials also `φ(α) < φ(0)` strictly).
 ///
 /// * `x`, `value` — the current point and `E(x)` (finite).
 /// * `slope` — `φ'(0) = ∇E(x)·d` (must be negative).
@@ -433,7 +468,14 @@ pub fn armijo_backtracking(
     for evaluations in 1..=params.max_evaluations {
         let xt = offset(x, step, direction);
         let vt = obj.value(&xt);
-        if vt.is_finite() && vt <= value + params.c1 * step * slope + noise {
+        let armijo = vt <= value + params.c1 * step * slope;
+        let accept = if evaluations == 1 {
+            armijo || vt <= value + noise
+        } else {
+            // strict decrease: a step too small to change E is no step
+            armijo && vt < value
+        };
+        if vt.is_finite() && accept {
             return LineSearchResult {
                 outcome: Ok(ArmijoStep {
                     step,
@@ -519,6 +561,41 @@ mod tests {
         assert!(obj.nan_evaluations() >= 1);
         assert!(s.value.is_finite() && s.step <= 1.5);
         assert_strong_wolfe(&obj, &x, &[1.0], &s, &p);
+    }
+
+    /// `E = 1 + ½ s (x − 1)²` with `s = 1e-14`, plus value noise of
+    /// amplitude 1e-13 (the gradient `s (x − 1)` is exact): every decrease
+    /// along the line is below the noise, as near a minimum with `E ≠ 0`.
+    struct NoisyParabola;
+    impl Objective for NoisyParabola {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn value(&self, x: &[f64]) -> f64 {
+            1.0 + 0.5e-14 * (x[0] - 1.0).powi(2) + 1e-13 * (1e6 * x[0]).sin()
+        }
+        fn value_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
+            g[0] = 1e-14 * (x[0] - 1.0);
+            self.value(x)
+        }
+    }
+
+    #[test]
+    fn wolfe_brackets_by_slope_when_values_are_noise() {
+        let obj = NoisyParabola;
+        let mut g = [0.0];
+        let f = obj.value_gradient(&[0.0], &mut g);
+        let p = WolfeParams {
+            c2: 0.1,
+            ..Default::default()
+        };
+        // expands 0.01 → 2.56 (slope turns positive), then the secant on
+        // the (linear) slope lands on the line minimum α = 1
+        let r = strong_wolfe(&obj, &[0.0], f, &g, &[1.0], 0.01, &p);
+        let s = r.outcome.expect("accepted");
+        assert!(s.strong_wolfe);
+        assert!((s.step - 1.0).abs() < 1e-9, "step {}", s.step);
+        assert_eq!(r.evaluations, 6);
     }
 
     #[test]

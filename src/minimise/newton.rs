@@ -16,7 +16,9 @@
 //! * after a full step (`α = 1` accepted), `λ ← max(λ / shift_decrease,
 //!   λ_min)`; after a cut step it is kept.
 //!
-//! Near a nondegenerate minimum `λ` thus falls to `λ_min` and the steps are
+//! Near a nondegenerate minimum `λ` thus falls to `λ_min` (or a decade or
+//! two above it, if round-off along the zero modes makes `H + λ_min I` fail
+//! to factor) and the steps are
 //! Newton steps to relative accuracy `λ_min / μ_min` (`μ_min` the smallest
 //! nonzero Hessian eigenvalue), which gives quadratic convergence. This is
 //! the fix DESIGN §7 records: per-stencil PSD projection alone converged

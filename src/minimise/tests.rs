@@ -387,6 +387,48 @@ fn energy_tolerance_stops_with_converged_energy() {
     }
 }
 
+/// `E = ½‖x‖²` whose "gradient" has the wrong sign: every direction the
+/// methods build from it goes uphill.
+struct WrongGradient;
+
+impl Objective for WrongGradient {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        0.5 * (x[0] * x[0] + x[1] * x[1])
+    }
+    fn value_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
+        g[0] = -x[0];
+        g[1] = -x[1];
+        self.value(x)
+    }
+    fn value_gradient_hessian(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        _options: HessianOptions,
+    ) -> Option<(f64, crate::energy::SymmetricCsc)> {
+        let e = self.value_gradient(x, g);
+        Some((e, super::test_problems::banded_csc(2, 0, |_, _| 1.0)))
+    }
+}
+
+#[test]
+fn inconsistent_gradient_stops_with_line_search_failed() {
+    for method in [Method::ConjugateGradient, Method::Lbfgs, Method::Newton] {
+        let r = run(
+            method,
+            &WrongGradient,
+            vec![1.0, -2.0],
+            StopCriteria::default(),
+        );
+        assert_eq!(r.stop, StopReason::LineSearchFailed, "{method}");
+        assert_eq!(r.iterations, 0, "{method}: no step accepted");
+        assert_eq!(r.x, vec![1.0, -2.0]);
+    }
+}
+
 /// An objective with value and gradient only.
 struct NoHessian(Rosenbrock);
 
