@@ -10,7 +10,8 @@
 //! restarts (`β = 0`) every `restart_every` iterations (default: the
 //! dimension `n`) and whenever `d` is not a descent direction. If a line
 //! search fails along a conjugate direction it is retried once along `−g`
-//! before the run stops with [`StopReason::LineSearchFailed`].
+//! before the run stops with [`StopReason::LineSearchFailed`] (or
+//! [`StopReason::NonFinite`] if every trial was non-finite).
 
 use serde::{Deserialize, Serialize};
 
@@ -85,6 +86,7 @@ pub fn conjugate_gradient(
             slope = dot(&g, &d);
             step = params.initial_step_length / norm(&d);
             steepest = true;
+            since_restart = 0;
         }
         let mut ls = strong_wolfe(obj, &x, energy, &g, &d, step, &params.line_search);
         run.evaluations += ls.evaluations;
@@ -98,7 +100,7 @@ pub fn conjugate_gradient(
         }
         let accepted = match ls.outcome {
             Ok(s) => s,
-            Err(_) => return run.finish(x, StopReason::LineSearchFailed),
+            Err(why) => return run.finish(x, why.into()),
         };
         iteration += 1;
         let g_old = std::mem::replace(&mut g, accepted.gradient);

@@ -26,11 +26,12 @@
 //!
 //! One step is one iteration. The energy may rise transiently, and an
 //! energy-change stop ([`StopCriteria::energy_tolerance`]) can fire at a
-//! turning point of the dynamics: prefer the gradient test with FIRE. If the new
-//! state is non-finite the step is rejected: the state stays, `v ← 0`,
-//! `Δt ← f_dec Δt` (below `Δt_min` if need be), and the step is redone;
-//! after `max_rejections` consecutive rejections the run stops with
-//! [`StopReason::NonFinite`] at the last finite state.
+//! turning point of the dynamics: prefer the gradient test with FIRE.
+//!
+//! If the new state is non-finite the step is rejected: the state stays,
+//! `v ← 0`, `Δt ← f_dec Δt` (below `Δt_min` if need be), and the step is
+//! redone; once rejections have cut `Δt` below `dt_give_up` the run stops
+//! with [`StopReason::NonFinite`] at the last finite state.
 
 use serde::{Deserialize, Serialize};
 
@@ -63,8 +64,9 @@ pub struct FireParams {
     pub max_step: f64,
     /// No `Δt` cuts during the first `n_min` steps.
     pub initial_delay: bool,
-    /// Consecutive non-finite steps before giving up.
-    pub max_rejections: usize,
+    /// Give up (stop with [`StopReason::NonFinite`]) when non-finite steps
+    /// have cut `Δt` below this: no finite step of useful length remains.
+    pub dt_give_up: f64,
 }
 
 impl Default for FireParams {
@@ -80,7 +82,7 @@ impl Default for FireParams {
             f_alpha: 0.99,
             max_step: 0.1,
             initial_delay: true,
-            max_rejections: 30,
+            dt_give_up: 1e-8,
         }
     }
 }
@@ -185,28 +187,31 @@ pub fn fire(
         positive_steps: 0,
     };
     let mut iteration = 0;
-    let mut rejections = 0;
+    let mut rejected = false;
+    // x after the back-off of step 1, where the integration starts; `x`
+    // itself is always the last evaluated (accepted) state
+    let mut base = x.clone();
     loop {
-        if rejections == 0 {
-            dynamics.adapt(iteration + 1, &mut x, &force, params);
+        if !rejected {
+            base.copy_from_slice(&x);
+            dynamics.adapt(iteration + 1, &mut base, &force, params);
         }
         dynamics.accelerate(&force, params.max_step);
-        let trial: Vec<f64> = x
+        let trial: Vec<f64> = base
             .iter()
             .zip(&dynamics.v)
             .map(|(xi, vi)| xi + dynamics.dt * vi)
             .collect();
         let energy = obj.value_gradient(&trial, &mut g);
         run.evaluations += 1;
-        if !(energy.is_finite() && all_finite(&g)) {
-            rejections += 1;
-            if rejections > params.max_rejections {
+        rejected = !(energy.is_finite() && all_finite(&g));
+        if rejected {
+            dynamics.reject(params);
+            if dynamics.dt < params.dt_give_up {
                 return run.finish(x, StopReason::NonFinite);
             }
-            dynamics.reject(params);
             continue;
         }
-        rejections = 0;
         iteration += 1;
         x = trial;
         force.iter_mut().zip(&g).for_each(|(fi, gi)| *fi = -gi);

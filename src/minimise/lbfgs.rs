@@ -11,7 +11,8 @@
 //! implicit `H_k` stays positive definite. With an empty memory the step is
 //! `−g` scaled to length `initial_step_length`. If a search fails with a
 //! non-empty memory, the memory is cleared and the search retried along
-//! `−g` before the run stops with [`StopReason::LineSearchFailed`].
+//! `−g` before the run stops with [`StopReason::LineSearchFailed`] (or
+//! [`StopReason::NonFinite`] if every trial was non-finite).
 
 use std::collections::VecDeque;
 
@@ -148,7 +149,7 @@ pub fn lbfgs(
         }
         let accepted = match ls.outcome {
             Ok(s) => s,
-            Err(_) => return run.finish(x, StopReason::LineSearchFailed),
+            Err(why) => return run.finish(x, why.into()),
         };
         iteration += 1;
         let s: Vec<f64> = accepted.x.iter().zip(&x).map(|(a, b)| a - b).collect();

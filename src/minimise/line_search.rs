@@ -30,6 +30,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::objective::Objective;
+use super::report::StopReason;
 use super::run::{all_finite, dot, offset};
 
 /// Factor by which a step is shrunk after a non-finite trial.
@@ -105,6 +106,8 @@ pub enum LineSearchFailure {
     MaxEvaluations,
     /// The bracket shrank to round-off without a sufficient decrease.
     IntervalCollapsed,
+    /// Every trial point was non-finite (value or gradient NaN/infinite).
+    NonFinite,
 }
 
 impl std::fmt::Display for LineSearchFailure {
@@ -113,11 +116,23 @@ impl std::fmt::Display for LineSearchFailure {
             LineSearchFailure::NotDescent => "not a descent direction",
             LineSearchFailure::MaxEvaluations => "evaluation budget exhausted",
             LineSearchFailure::IntervalCollapsed => "bracket collapsed",
+            LineSearchFailure::NonFinite => "every trial was non-finite",
         })
     }
 }
 
 impl std::error::Error for LineSearchFailure {}
+
+impl From<LineSearchFailure> for StopReason {
+    /// [`StopReason::NonFinite`] if every trial was non-finite, else
+    /// [`StopReason::LineSearchFailed`].
+    fn from(why: LineSearchFailure) -> Self {
+        match why {
+            LineSearchFailure::NonFinite => StopReason::NonFinite,
+            _ => StopReason::LineSearchFailed,
+        }
+    }
+}
 
 /// A step accepted by [`strong_wolfe`].
 #[derive(Debug, Clone)]
@@ -188,6 +203,8 @@ struct Line<'a> {
     x: &'a [f64],
     d: &'a [f64],
     evaluations: usize,
+    /// Trials with finite value and slope.
+    finite_trials: usize,
 }
 
 impl Line<'_> {
@@ -201,13 +218,17 @@ impl Line<'_> {
         } else {
             f64::NAN
         };
-        Trial {
+        let t = Trial {
             step,
             value,
             slope,
             x,
             gradient,
+        };
+        if t.finite() {
+            self.finite_trials += 1;
         }
+        t
     }
 }
 
@@ -273,7 +294,8 @@ fn is_descent(slope: f64) -> bool {
 /// `|φ'(α)| ≤ c₂ |φ'(0)|` and `φ(α) ≤ φ(0) + c₁ α φ'(0)` (or, in the
 /// round-off form, `φ(α) ≤ φ(0) + roundoff·|φ(0)|`), or, when the budget or bracket runs out, the
 /// best sufficient-decrease point found (flagged `strong_wolfe: false`).
-/// Fails only if no trial decreased `E` sufficiently.
+/// Fails only if no trial decreased `E` sufficiently
+/// ([`LineSearchFailure::NonFinite`] if no trial was even finite).
 ///
 /// Nocedal & Wright (2006), Alg. 3.5 and 3.6.
 pub fn strong_wolfe(
@@ -304,6 +326,7 @@ pub fn strong_wolfe(
         x,
         d: direction,
         evaluations: 0,
+        finite_trials: 0,
     };
     let mut prev = Trial {
         step: 0.0,
@@ -337,6 +360,10 @@ pub fn strong_wolfe(
         }
         step = (step * params.expansion).min(params.max_step);
         prev = cur;
+    };
+    let outcome = match outcome {
+        Err(_) if line.finite_trials == 0 => Err(LineSearchFailure::NonFinite),
+        other => other,
     };
     LineSearchResult {
         outcome,
@@ -465,9 +492,11 @@ pub fn armijo_backtracking(
     }
     let noise = params.roundoff * value.abs();
     let mut step = initial_step;
+    let mut any_finite = false;
     for evaluations in 1..=params.max_evaluations {
         let xt = offset(x, step, direction);
         let vt = obj.value(&xt);
+        any_finite |= vt.is_finite();
         let armijo = vt <= value + params.c1 * step * slope;
         let accept = if evaluations == 1 {
             armijo || vt <= value + noise
@@ -494,7 +523,11 @@ pub fn armijo_backtracking(
         };
     }
     LineSearchResult {
-        outcome: Err(LineSearchFailure::MaxEvaluations),
+        outcome: Err(if any_finite {
+            LineSearchFailure::MaxEvaluations
+        } else {
+            LineSearchFailure::NonFinite
+        }),
         evaluations: params.max_evaluations,
     }
 }

@@ -3,8 +3,10 @@
 //! Lives here: the shared objective trait, result/stop types, the method
 //! choice [`Method`] with its options [`MinimiseOptions`], and the one entry
 //! point [`minimise`]. The algorithms live one per file: [`cg`] (PR+
-//! conjugate gradient), [`fire`] (FIRE 2.0), [`lbfgs`] (L-BFGS), [`newton`]
-//! (shifted sparse Newton), with the line searches in [`line_search`].
+//! conjugate gradient), [`fire`](mod@fire) (FIRE 2.0),
+//! [`lbfgs`](mod@lbfgs) (L-BFGS), [`newton`](mod@newton) (shifted sparse
+//! Newton), with the line searches in [`line_search`] and the shared
+//! bookkeeping (history, stop tests) in `run.rs`.
 //!
 //! Every run returns a [`StopReason`] and a [`HistoryEntry`] per accepted
 //! iteration, iteration 0 (the start) included. Sign convention throughout:

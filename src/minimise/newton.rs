@@ -39,7 +39,9 @@
 //!
 //! If the search fails, the step is recomputed with `λ` raised to at least
 //! `max_i |H_ii|` (a short, gradient-like step), up to `line_search_retries`
-//! times, before the run stops with [`StopReason::LineSearchFailed`].
+//! times, before the run stops with [`StopReason::LineSearchFailed`] (or
+//! [`StopReason::NonFinite`] if every trial of the last search was
+//! non-finite).
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -47,7 +49,7 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{MatMut, Side};
 use serde::{Deserialize, Serialize};
 
-use super::line_search::{armijo_backtracking, ArmijoParams};
+use super::line_search::{armijo_backtracking, ArmijoParams, ArmijoStep};
 use super::objective::Objective;
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
 use super::run::{all_finite, dot, norm, project_out, Run};
@@ -240,38 +242,17 @@ pub fn newton(
     if !all_finite(&h.values) {
         return run.finish(x, StopReason::NonFinite);
     }
-    let mut cholesky = ShiftedCholesky::new(&h);
-    let mut shift = 0.0;
+    let mut stepper = Stepper {
+        cholesky: ShiftedCholesky::new(&h),
+        shift: 0.0,
+        params,
+    };
     let mut iteration = 0;
     loop {
-        let modes = obj.zero_modes(&x);
-        let max_diag = h.max_abs_diagonal();
-        let floor = params.shift_floor * if max_diag > 0.0 { max_diag } else { 1.0 };
-        shift = f64::max(shift, floor);
-        cholesky.load(&h);
-        let mut pg = g.clone();
-        project_out(&modes, &mut pg);
-        let mut retries = 0;
-        let accepted = loop {
-            let Some((d, slope)) =
-                direction(&mut cholesky, &mut shift, &pg, &modes, params, &mut run)
-            else {
-                return run.finish(x, StopReason::LineSearchFailed);
-            };
-            let ls = armijo_backtracking(obj, &x, energy, slope, &d, 1.0, &params.line_search);
-            run.evaluations += ls.evaluations;
-            match ls.outcome {
-                Ok(step) => break step,
-                Err(_) if retries < params.line_search_retries => {
-                    retries += 1;
-                    shift = shift.max(max_diag) * params.shift_increase;
-                }
-                Err(_) => return run.finish(x, StopReason::LineSearchFailed),
-            }
+        let accepted = match stepper.step(obj, &x, energy, &g, &h, &mut run) {
+            Ok(step) => step,
+            Err(reason) => return run.finish(x, reason),
         };
-        if accepted.step == 1.0 {
-            shift = f64::max(shift / params.shift_decrease, floor);
-        }
         iteration += 1;
         x = accepted.x;
         let hint = norm(&g);
@@ -285,6 +266,90 @@ pub fn newton(
         if !all_finite(&h.values) {
             return run.finish(x, StopReason::NonFinite);
         }
+    }
+}
+
+/// What a Newton run carries from one iteration to the next: the
+/// factorisation (with its symbolic analysis) and the shift `λ`.
+struct Stepper<'p> {
+    cholesky: ShiftedCholesky,
+    shift: f64,
+    params: &'p NewtonParams,
+}
+
+impl Stepper<'_> {
+    /// One globalised step from `x` (energy, gradient `g`, Hessian `h`):
+    /// the shifted, projected Newton direction, Armijo backtracking, the
+    /// shift update of the module doc. Fails with
+    /// [`StopReason::LineSearchFailed`] if no acceptable step was found after
+    /// `line_search_retries` recomputations (or no descent direction), with
+    /// [`StopReason::NonFinite`] if the last search saw only non-finite
+    /// trials.
+    fn step(
+        &mut self,
+        obj: &dyn Objective,
+        x: &[f64],
+        energy: f64,
+        g: &[f64],
+        h: &SymmetricCsc,
+        run: &mut Run<'_>,
+    ) -> Result<ArmijoStep, StopReason> {
+        let params = self.params;
+        let modes = obj.zero_modes(x);
+        let max_diag = h.max_abs_diagonal();
+        let floor = params.shift_floor * if max_diag > 0.0 { max_diag } else { 1.0 };
+        self.shift = self.shift.max(floor);
+        self.cholesky.load(h);
+        let mut pg = g.to_vec();
+        project_out(&modes, &mut pg);
+        let mut failure = StopReason::LineSearchFailed;
+        for _ in 0..=params.line_search_retries {
+            let (d, slope) = self
+                .direction(&pg, &modes, run)
+                .ok_or(StopReason::LineSearchFailed)?;
+            let ls = armijo_backtracking(obj, x, energy, slope, &d, 1.0, &params.line_search);
+            run.evaluations += ls.evaluations;
+            match ls.outcome {
+                Ok(step) => {
+                    if step.step == 1.0 {
+                        self.shift = (self.shift / params.shift_decrease).max(floor);
+                    }
+                    return Ok(step);
+                }
+                Err(why) => failure = why.into(),
+            }
+            self.shift = self.shift.max(max_diag) * params.shift_increase;
+        }
+        Err(failure)
+    }
+
+    /// The shifted Newton direction `d = −P (H + λI)⁻¹ P g` and its slope
+    /// `(Pg)ᵀd < 0`, raising `λ` until the factorisation succeeds and `d`
+    /// descends; `None` after `max_shift_increases` raises.
+    fn direction(
+        &mut self,
+        pg: &[f64],
+        modes: &[Vec<f64>],
+        run: &mut Run<'_>,
+    ) -> Option<(Vec<f64>, f64)> {
+        for _ in 0..=self.params.max_shift_increases {
+            run.factorisations += 1;
+            if let Some(llt) = self.cholesky.factor(self.shift) {
+                let mut d: Vec<f64> = pg.iter().map(|v| -v).collect();
+                solve_in_place(&llt, &mut d);
+                project_out(modes, &mut d);
+                let slope = dot(pg, &d);
+                if all_finite(&d) && slope < 0.0 {
+                    return Some((d, slope));
+                }
+            }
+            self.shift = if self.shift > 0.0 {
+                self.shift * self.params.shift_increase
+            } else {
+                f64::EPSILON
+            };
+        }
+        None
     }
 }
 
@@ -317,37 +382,6 @@ fn assemble(
             project_psd: wanted,
         },
     )
-}
-
-/// The shifted Newton direction `d = −P (H + λI)⁻¹ P g` and its slope
-/// `(Pg)ᵀd < 0`, raising `shift` until the factorisation succeeds and `d`
-/// descends; `None` after `max_shift_increases` raises.
-fn direction(
-    cholesky: &mut ShiftedCholesky,
-    shift: &mut f64,
-    pg: &[f64],
-    modes: &[Vec<f64>],
-    params: &NewtonParams,
-    run: &mut Run<'_>,
-) -> Option<(Vec<f64>, f64)> {
-    for _ in 0..=params.max_shift_increases {
-        run.factorisations += 1;
-        if let Some(llt) = cholesky.factor(*shift) {
-            let mut d: Vec<f64> = pg.iter().map(|v| -v).collect();
-            solve_in_place(&llt, &mut d);
-            project_out(modes, &mut d);
-            let slope = dot(pg, &d);
-            if all_finite(&d) && slope < 0.0 {
-                return Some((d, slope));
-            }
-        }
-        *shift = if *shift > 0.0 {
-            *shift * params.shift_increase
-        } else {
-            f64::EPSILON
-        };
-    }
-    None
 }
 
 #[cfg(test)]

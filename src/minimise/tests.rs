@@ -324,6 +324,34 @@ fn non_finite_region_is_backed_out_of() {
 }
 
 #[test]
+fn unreachable_minimum_behind_a_nan_wall_stops_cleanly() {
+    // The minimum (origin) lies inside the NaN region x₀ < 0.5: no method
+    // can reach it. Each must stop by itself (no max-iterations), never
+    // record a non-finite state, and end outside the region.
+    let obj = WithNanRegion::new(PseudoHuber { n: 2 }, |x| x[0] < 0.5);
+    let stop = StopCriteria {
+        max_iterations: 20_000,
+        ..Default::default()
+    };
+    for method in Method::ALL {
+        let r = run(method, &obj, vec![2.0, 1.0], stop);
+        report("nan wall", &r);
+        assert!(
+            matches!(r.stop, StopReason::NonFinite | StopReason::LineSearchFailed),
+            "{method}: {}",
+            r.stop
+        );
+        assert!(r.history.iter().all(|h| h.energy.is_finite()));
+        assert!(
+            r.x[0] >= 0.5 && r.x[0] < 0.5 + 1e-6,
+            "{method}: x = {:?}",
+            r.x
+        );
+        check_history(&r);
+    }
+}
+
+#[test]
 fn non_finite_start_stops_at_once() {
     let obj = WithNanRegion::new(PseudoHuber { n: 3 }, |x| x[0] < -0.3);
     for method in Method::ALL {
