@@ -10,14 +10,17 @@
 //! restarts (`β = 0`) every `restart_every` iterations (default: the
 //! dimension `n`) and whenever `d` is not a descent direction. If a line
 //! search fails along a conjugate direction it is retried once along `−g`
-//! before the run stops with [`StopReason::LineSearchFailed`] (or
-//! [`StopReason::NonFinite`] if every trial was non-finite).
+//! before the run stops with [`LineSearchFailed`] (or
+//! [`NonFinite`] if every trial was non-finite).
+//!
+//! [`LineSearchFailed`]: super::StopReason::LineSearchFailed
+//! [`NonFinite`]: super::StopReason::NonFinite
 
 use serde::{Deserialize, Serialize};
 
 use super::line_search::{strong_wolfe, WolfeParams};
 use super::objective::Objective;
-use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
+use super::report::{HistoryEntry, MinimiseResult, StopCriteria};
 use super::run::{dot, norm, Run};
 
 /// Parameters of [`conjugate_gradient`].
@@ -152,6 +155,7 @@ fn restart(d: &mut [f64], g: &[f64]) {
 mod tests {
     use super::*;
     use crate::minimise::test_problems::Quadratic;
+    use crate::minimise::StopReason;
 
     #[test]
     fn pr_plus_clamps_negative_beta() {

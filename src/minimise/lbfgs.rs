@@ -11,8 +11,11 @@
 //! implicit `H_k` stays positive definite. With an empty memory the step is
 //! `−g` scaled to length `initial_step_length`. If a search fails with a
 //! non-empty memory, the memory is cleared and the search retried along
-//! `−g` before the run stops with [`StopReason::LineSearchFailed`] (or
-//! [`StopReason::NonFinite`] if every trial was non-finite).
+//! `−g` before the run stops with [`LineSearchFailed`] (or
+//! [`NonFinite`] if every trial was non-finite).
+//!
+//! [`LineSearchFailed`]: super::StopReason::LineSearchFailed
+//! [`NonFinite`]: super::StopReason::NonFinite
 
 use std::collections::VecDeque;
 
@@ -20,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use super::line_search::{strong_wolfe, WolfeParams};
 use super::objective::Objective;
-use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
+use super::report::{HistoryEntry, MinimiseResult, StopCriteria};
 use super::run::{axpy, dot, norm, Run};
 
 /// Parameters of [`lbfgs`].
