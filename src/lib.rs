@@ -5,11 +5,16 @@
 //! * [`energy`] — the local-kernel trait and the one assembly routine for
 //!   value, gradient and sparse Hessian.
 //! * [`minimise`] — CG, FIRE, L-BFGS and Newton on any objective.
+//! * [`measure`] — centreline curvature and torsion, strains and per-vertex
+//!   densities, Kabsch alignment, self-intersection tests (DESIGN §8).
+//! * [`io`] — atomic file writes, VTK `.vtu` and JSON output.
 //!
 //! Dependencies point down: the model crates (`latcon-lattice`,
 //! `latcon-fem`) build on this one, `latcon-validation` on all three.
 
 pub mod energy;
+
+pub mod measure;
 pub mod mesh;
 pub mod minimise;
 

@@ -1,0 +1,858 @@
+//! Discrete curvature and torsion of a polyline: the band's centreline.
+//!
+//! Lives here: [`centreline_measures`] (curvature `κ(i)`, torsion `τ(i)`,
+//! arclength, switching points, zero and peak counts of one polyline),
+//! [`lattice_centreline`] (row `m/2` of a strip-family mesh as a polyline)
+//! and the thresholds [`CurveParams`].
+//!
+//! # Definitions (SI eq. disCurv; Belyaev 1999)
+//!
+//! Points `x(0) … x(n−1)` with nominal spacing `r0`; on a closed curve indices
+//! wrap (`x(n) = x(0)`). Tangents live on edges, `t(i) = x(i+1) − x(i)`.
+//!
+//! * Curvature at point `i`: `κ(i) = (π − ∠(x(i−1), x(i), x(i+1))) / r0`,
+//!   i.e. the turning angle between `t(i−1)` and `t(i)` over `r0`, computed
+//!   as `atan2(|u × v|, −u·v)` with `u = x(i−1) − x(i)`, `v = x(i+1) − x(i)`
+//!   (never `acos`, which loses all accuracy near straight). `κ ≥ 0`.
+//! * Binormal at point `i`: `b(i) = normalize(t(i−1) × t(i))`.
+//! * Torsion on edge `i` (between points `i` and `i+1`):
+//!   `τ(i) = ∠(b(i), b(i+1)) / r0`, signed by `(b(i) × b(i+1))·t(i)`:
+//!   positive for a right-handed screw, so the helix
+//!   `(a cos t, a sin t, b t)` with `a, b > 0` has `τ > 0`, as in the Frenet
+//!   convention `b′ = −τ n`. The value is the same if the curve is traversed
+//!   backwards. It is computed as `atan2((b(i) × b(i+1))·t̂(i), b(i)·b(i+1))`;
+//!   both binormals are perpendicular to `t(i)`, so their cross product is
+//!   parallel to it and this is exact.
+//!
+//! # Two robustness rules (differences from a literal reading of the SI)
+//!
+//! * **Undefined binormals.** Where the curve is (nearly) straight the
+//!   binormal has no direction. `b(i)` is *undefined* when the turning angle
+//!   `κ(i) r0` is at most `max(straight_fraction · max_j κ(j) r0,
+//!   angle_floor)`. A torsion `τ(i)` that needs an undefined binormal is set
+//!   to `0` and flagged in [`CurveMeasures::torsion_defined`].
+//! * **Binormal flips.** Where the curvature vector passes through zero (an
+//!   inflection, e.g. at a switching point of a Möbius band) `t(i−1) × t(i)`
+//!   reverses, and the literal angle `∠(b(i), b(i+1))` jumps to about `π`,
+//!   a spurious spike `≈ π/r0`. We measure the angle between the binormal
+//!   *lines* instead: when `b(i)·b(i+1) < 0`, `b(i+1)` is negated first, so
+//!   `τ(i) r0 ∈ [−π/2, π/2]`. On a resolved curve (`|τ| r0 < π/2`) this is
+//!   the SI's value; the flips are listed in
+//!   [`CurveMeasures::binormal_flips`].
+//!
+//! # Counts (all thresholds in [`CurveParams`], relative to the curve's own
+//! maxima)
+//!
+//! * A value of `τ` is *significant* when it is defined and
+//!   `|τ| r0 > max(torsion_zero_fraction · max|τ| r0, angle_floor)`.
+//! * **Zeros of `τ`**: sign changes between consecutive significant values
+//!   (around the loop on a closed curve, so the count is even there).
+//! * **Zeros of `κ`**: local minima of `κ` (plateaus count once) with
+//!   `κ ≤ curvature_zero_fraction · max κ` and prominence at least
+//!   `peak_prominence_fraction · max κ`.
+//! * **Peaks** of `κ` and of `|τ|`: local maxima with height at least
+//!   `peak_height_fraction` of the maximum (and, for `|τ|`, significant), and
+//!   prominence at least `peak_prominence_fraction` of the maximum.
+//!   Prominence is the topographic one (height above the higher of the two
+//!   lowest points on the way to higher ground on either side; the global
+//!   maximum of a closed curve: height above the global minimum).
+//! * Extrema closer than `min_separation` points keep only the most
+//!   extreme one (greedy, as `scipy.signal.find_peaks(distance=…)`).
+//! * **Switching points**: zeros of `κ` by the rule above but with the
+//!   looser bound `κ ≤ switch_curvature_fraction · max κ`, at which `τ`
+//!   changes sign nearby: among the significant `τ(j)` on the edges
+//!   `j ∈ [i − switch_window, i + switch_window − 1]` (the `2W` edges
+//!   nearest point `i`) both signs occur.
+//!
+//! A curve whose largest turning angle is below `angle_floor` is straight to
+//! rounding: it has no zeros, peaks or switching points.
+
+use nalgebra::Vector3;
+
+use crate::mesh::{LatticeKind, LatticeMesh};
+
+/// Thresholds of the curve measurements (see the module docs for the rules).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CurveParams {
+    /// `b(i)` is undefined when `κ(i) ≤ straight_fraction · max κ`.
+    /// Default `1e-3`.
+    pub straight_fraction: f64,
+    /// Angles `κ r0`, `|τ| r0` at or below this (radians) are rounding noise.
+    /// Default `1e-9`.
+    pub angle_floor: f64,
+    /// `|τ| ≤ torsion_zero_fraction · max|τ|` has no sign. Default `1e-2`.
+    pub torsion_zero_fraction: f64,
+    /// Zeros of `κ`: minima with `κ ≤ curvature_zero_fraction · max κ`.
+    /// Default `0.05`.
+    pub curvature_zero_fraction: f64,
+    /// Switching points: minima with `κ ≤ switch_curvature_fraction · max κ`.
+    /// Default `0.1`.
+    pub switch_curvature_fraction: f64,
+    /// Half-width `W` (in edges) of the window searched for a sign change of
+    /// `τ` around a switching point. Default `3`.
+    pub switch_window: usize,
+    /// Peaks must reach this fraction of the maximum. Default `0.1`.
+    pub peak_height_fraction: f64,
+    /// Peaks and zeros need this prominence, as a fraction of the maximum.
+    /// Default `0.05`.
+    pub peak_prominence_fraction: f64,
+    /// Minimum distance (in points) between two reported extrema of one
+    /// kind. Default `3`.
+    pub min_separation: usize,
+}
+
+impl Default for CurveParams {
+    fn default() -> Self {
+        Self {
+            straight_fraction: 1e-3,
+            angle_floor: 1e-9,
+            torsion_zero_fraction: 1e-2,
+            curvature_zero_fraction: 0.05,
+            switch_curvature_fraction: 0.1,
+            switch_window: 3,
+            peak_height_fraction: 0.1,
+            peak_prominence_fraction: 0.05,
+            min_separation: 3,
+        }
+    }
+}
+
+/// Errors of the curve measurements.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CentrelineError {
+    #[error("a curve needs at least 3 points for curvature (got {0})")]
+    TooFewPoints(usize),
+    #[error("point spacing r0 = {0} must be finite and > 0")]
+    BadSpacing(f64),
+    #[error("points {0} and {1} coincide or are not finite: the tangent is undefined")]
+    DegenerateSegment(usize, usize),
+    #[error("mesh kind {0} has no centreline row (strip kinds only)")]
+    NotAStrip(&'static str),
+    #[error("the centreline is row m/2: needs an even number of row gaps m (got {0})")]
+    OddRows(usize),
+    #[error("positions hold {got} points, the mesh has {expected} vertices")]
+    PositionCount { got: usize, expected: usize },
+}
+
+/// Counts of zeros and peaks (see the module docs for the rules).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct CurveCounts {
+    pub curvature_zeros: usize,
+    pub curvature_peaks: usize,
+    pub torsion_zeros: usize,
+    pub torsion_peaks: usize,
+    pub switching_points: usize,
+}
+
+/// Curvature, torsion and derived features of one polyline.
+///
+/// Per-point arrays have length `n`; per-edge arrays have one entry per
+/// edge `(i, i+1)`: `n` on a closed curve, `n − 1` on an open one. Values
+/// that need points beyond the ends of an open curve are `NaN` (`null` in
+/// JSON): `curvature[0]`, `curvature[n−1]`, `torsion[0]`, `torsion[n−2]`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CurveMeasures {
+    /// Whether the last point joins the first.
+    pub closed: bool,
+    /// The `r0` the angles were divided by.
+    pub spacing: f64,
+    /// Arclength `s(i)` of the polyline from point 0 (sum of chord lengths).
+    pub arclength: Vec<f64>,
+    /// Total polyline length (including the closing edge if closed).
+    pub length: f64,
+    /// `κ(i)` per point, `≥ 0`, units 1/length.
+    pub curvature: Vec<f64>,
+    /// Per point: whether the binormal `b(i)` is defined.
+    pub binormal_defined: Vec<bool>,
+    /// Points `k` whose binormal points against the previous defined
+    /// binormal (a flip of the Frenet frame: an inflection lies between).
+    pub binormal_flips: Vec<usize>,
+    /// `τ(i)` per edge, signed (right-handed positive), 1/length; `0` where
+    /// undefined.
+    pub torsion: Vec<f64>,
+    /// Per edge: whether both binormals of `τ(i)` are defined.
+    pub torsion_defined: Vec<bool>,
+    /// Points that are zeros of `κ`.
+    pub curvature_zeros: Vec<usize>,
+    /// Points that are peaks of `κ`.
+    pub curvature_peaks: Vec<usize>,
+    /// Edges at which the sign of `τ` has just changed (the first
+    /// significant edge of the new sign).
+    pub torsion_zeros: Vec<usize>,
+    /// Edges that are peaks of `|τ|`.
+    pub torsion_peaks: Vec<usize>,
+    /// Points that are switching points (`κ` and `τ` both vanish).
+    pub switching_points: Vec<usize>,
+}
+
+impl CurveMeasures {
+    /// The numbers of zeros, peaks and switching points.
+    pub fn counts(&self) -> CurveCounts {
+        CurveCounts {
+            curvature_zeros: self.curvature_zeros.len(),
+            curvature_peaks: self.curvature_peaks.len(),
+            torsion_zeros: self.torsion_zeros.len(),
+            torsion_peaks: self.torsion_peaks.len(),
+            switching_points: self.switching_points.len(),
+        }
+    }
+}
+
+/// Row `m/2` of a strip-family lattice as a polyline, in column order.
+///
+/// # Arguments
+/// * `mesh` — a strip, annulus or Möbius lattice with even `m`;
+/// * `x` — positions, one `[x, y, z]` per mesh vertex.
+///
+/// Returns the points and whether they form a closed loop (annulus and
+/// Möbius band: row `m/2` is mapped to itself by the identification, so the
+/// row closes up; plain strip: open).
+pub fn lattice_centreline(
+    mesh: &LatticeMesh,
+    x: &[[f64; 3]],
+) -> Result<(Vec<[f64; 3]>, bool), CentrelineError> {
+    let grid = mesh
+        .grid
+        .ok_or_else(|| CentrelineError::NotAStrip(mesh.kind.name()))?;
+    if grid.rows % 2 != 0 {
+        return Err(CentrelineError::OddRows(grid.rows));
+    }
+    if x.len() != mesh.n_vertices() {
+        return Err(CentrelineError::PositionCount {
+            got: x.len(),
+            expected: mesh.n_vertices(),
+        });
+    }
+    let closed = matches!(
+        mesh.kind,
+        LatticeKind::Annulus { .. } | LatticeKind::Mobius { .. }
+    );
+    Ok((grid.centreline().iter().map(|&v| x[v]).collect(), closed))
+}
+
+/// Curvature, torsion, arclength, switching points and counts of a polyline.
+///
+/// # Arguments
+/// * `points` — `n ≥ 3` points `[x, y, z]`, consecutive ones distinct;
+/// * `closed` — whether `points[n−1]` joins `points[0]`;
+/// * `spacing` — `r0`, the length the angles are divided by (the lattice
+///   spacing for a lattice row; the chord length for a uniformly sampled
+///   curve);
+/// * `params` — thresholds (module docs).
+///
+/// Conventions, the treatment of straight stretches and of inflections: see
+/// the module docs.
+pub fn centreline_measures(
+    points: &[[f64; 3]],
+    closed: bool,
+    spacing: f64,
+    params: &CurveParams,
+) -> Result<CurveMeasures, CentrelineError> {
+    let n = points.len();
+    if n < 3 {
+        return Err(CentrelineError::TooFewPoints(n));
+    }
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(CentrelineError::BadSpacing(spacing));
+    }
+    let n_edges = if closed { n } else { n - 1 };
+    let x: Vec<Vector3<f64>> = points.iter().map(|p| Vector3::from(*p)).collect();
+    let t: Vec<Vector3<f64>> = (0..n_edges).map(|i| x[(i + 1) % n] - x[i]).collect();
+    for (i, ti) in t.iter().enumerate() {
+        let len = ti.norm();
+        if !(len.is_finite() && len > 0.0) {
+            return Err(CentrelineError::DegenerateSegment(i, (i + 1) % n));
+        }
+    }
+
+    let mut arclength = Vec::with_capacity(n);
+    let mut s = 0.0;
+    for i in 0..n {
+        arclength.push(s);
+        if i < n_edges {
+            s += t[i].norm();
+        }
+    }
+    let length = t.iter().map(|ti| ti.norm()).sum();
+
+    // Turning angle and raw binormal at each point with two tangents.
+    let mut turning = vec![f64::NAN; n];
+    let mut raw_binormal = vec![Vector3::zeros(); n];
+    let points_with_angle: Vec<usize> = if closed {
+        (0..n).collect()
+    } else {
+        (1..n - 1).collect()
+    };
+    for &i in &points_with_angle {
+        let tp = t[(i + n_edges - 1) % n_edges];
+        let tn = t[i];
+        let c = tp.cross(&tn);
+        turning[i] = c.norm().atan2(tp.dot(&tn));
+        raw_binormal[i] = c;
+    }
+    let max_turning = points_with_angle
+        .iter()
+        .fold(0.0f64, |m, &i| m.max(turning[i]));
+    let straight = (params.straight_fraction * max_turning).max(params.angle_floor);
+    let mut binormal_defined = vec![false; n];
+    let mut binormal = vec![Vector3::zeros(); n];
+    for &i in &points_with_angle {
+        let c = raw_binormal[i];
+        let cn = c.norm();
+        if turning[i] > straight && cn > 0.0 {
+            binormal_defined[i] = true;
+            binormal[i] = c / cn;
+        }
+    }
+    let curvature: Vec<f64> = turning.iter().map(|a| a / spacing).collect();
+
+    // Flips between consecutive defined binormals (cyclically if closed).
+    let defined: Vec<usize> = (0..n).filter(|&i| binormal_defined[i]).collect();
+    let mut binormal_flips = Vec::new();
+    for k in 0..defined.len() {
+        if k == 0 && !closed {
+            continue;
+        }
+        if k == 0 && defined.len() < 2 {
+            continue;
+        }
+        let prev = defined[(k + defined.len() - 1) % defined.len()];
+        if binormal[prev].dot(&binormal[defined[k]]) < 0.0 {
+            binormal_flips.push(defined[k]);
+        }
+    }
+
+    // Torsion on edges whose two end binormals are defined.
+    let mut torsion = vec![f64::NAN; n_edges];
+    let mut torsion_defined = vec![false; n_edges];
+    let edges_with_torsion: Vec<usize> = if closed {
+        (0..n).collect()
+    } else {
+        (1..n.saturating_sub(2)).collect()
+    };
+    for &i in &edges_with_torsion {
+        let j = (i + 1) % n;
+        if !(binormal_defined[i] && binormal_defined[j]) {
+            torsion[i] = 0.0;
+            continue;
+        }
+        let bi = binormal[i];
+        let mut bj = binormal[j];
+        let mut c = bi.dot(&bj);
+        if c < 0.0 {
+            bj = -bj;
+            c = -c;
+        }
+        let s = bi.cross(&bj).dot(&t[i].normalize());
+        torsion[i] = s.atan2(c) / spacing;
+        torsion_defined[i] = true;
+    }
+
+    let mut out = CurveMeasures {
+        closed,
+        spacing,
+        arclength,
+        length,
+        curvature,
+        binormal_defined,
+        binormal_flips,
+        torsion,
+        torsion_defined,
+        curvature_zeros: Vec::new(),
+        curvature_peaks: Vec::new(),
+        torsion_zeros: Vec::new(),
+        torsion_peaks: Vec::new(),
+        switching_points: Vec::new(),
+    };
+    if max_turning <= params.angle_floor {
+        return Ok(out); // straight to rounding: no features
+    }
+    features(&mut out, params);
+    Ok(out)
+}
+
+/// Fills zeros, peaks and switching points of `m` from its `κ` and `τ`.
+fn features(m: &mut CurveMeasures, p: &CurveParams) {
+    let closed = m.closed;
+    let r0 = m.spacing;
+
+    // Curvature: the finite range of point indices.
+    let (k_lo, k_hi) = if closed {
+        (0, m.curvature.len())
+    } else {
+        (1, m.curvature.len() - 1)
+    };
+    let kappa = &m.curvature[k_lo..k_hi];
+    let kmax = kappa.iter().fold(0.0f64, |a, &b| a.max(b));
+    let minima: Vec<usize> = {
+        let neg: Vec<f64> = kappa.iter().map(|v| -v).collect();
+        let found = extrema(&neg, closed, p.peak_prominence_fraction * kmax, p);
+        found.into_iter().map(|i| i + k_lo).collect()
+    };
+    m.curvature_zeros = minima
+        .iter()
+        .copied()
+        .filter(|&i| m.curvature[i] <= p.curvature_zero_fraction * kmax)
+        .collect();
+    m.curvature_peaks = extrema(kappa, closed, p.peak_prominence_fraction * kmax, p)
+        .into_iter()
+        .filter(|&i| kappa[i] >= p.peak_height_fraction * kmax)
+        .map(|i| i + k_lo)
+        .collect();
+
+    // Torsion: the finite range of edge indices.
+    let n_edges = m.torsion.len();
+    let (t_lo, t_hi) = if closed {
+        (0, n_edges)
+    } else {
+        (1, n_edges.saturating_sub(1))
+    };
+    if t_hi <= t_lo {
+        return;
+    }
+    let tau = &m.torsion[t_lo..t_hi];
+    let tmax = tau.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    let significant = (p.torsion_zero_fraction * tmax).max(p.angle_floor / r0);
+    let sign_of = |e: usize| -> i8 {
+        let v = m.torsion[e];
+        if !m.torsion_defined[e] || v.abs() <= significant {
+            0
+        } else if v > 0.0 {
+            1
+        } else {
+            -1
+        }
+    };
+    let signed: Vec<(usize, i8)> = (t_lo..t_hi)
+        .map(|e| (e, sign_of(e)))
+        .filter(|&(_, s)| s != 0)
+        .collect();
+    let mut zeros = Vec::new();
+    for k in 1..signed.len() {
+        if signed[k].1 != signed[k - 1].1 {
+            zeros.push(signed[k].0);
+        }
+    }
+    if closed && signed.len() >= 2 && signed[0].1 != signed[signed.len() - 1].1 {
+        zeros.insert(0, signed[0].0);
+    }
+    m.torsion_zeros = zeros;
+
+    let abs_tau: Vec<f64> = tau.iter().map(|v| v.abs()).collect();
+    let height = (p.peak_height_fraction * tmax).max(significant);
+    m.torsion_peaks = extrema(&abs_tau, closed, p.peak_prominence_fraction * tmax, p)
+        .into_iter()
+        .filter(|&i| abs_tau[i] >= height && abs_tau[i] > significant)
+        .map(|i| i + t_lo)
+        .collect();
+
+    // Switching points: low curvature minima with a sign change of τ nearby.
+    let w = p.switch_window as isize;
+    m.switching_points = minima
+        .iter()
+        .copied()
+        .filter(|&i| m.curvature[i] <= p.switch_curvature_fraction * kmax)
+        .filter(|&i| {
+            let (mut pos, mut neg) = (false, false);
+            for d in -w..w {
+                let j = i as isize + d;
+                let e = if closed {
+                    j.rem_euclid(n_edges as isize) as usize
+                } else if j < t_lo as isize || j >= t_hi as isize {
+                    continue;
+                } else {
+                    j as usize
+                };
+                match sign_of(e) {
+                    1 => pos = true,
+                    -1 => neg = true,
+                    _ => {}
+                }
+            }
+            pos && neg
+        })
+        .collect();
+}
+
+/// Local maxima of `v` with prominence `≥ min_prominence`, thinned to
+/// `p.min_separation`, in index order. Plateaus count once (at their middle).
+fn extrema(v: &[f64], cyclic: bool, min_prominence: f64, p: &CurveParams) -> Vec<usize> {
+    let n = v.len();
+    if n < 3 {
+        return Vec::new();
+    }
+    // A cyclic signal is cut open at a global minimum, which no maximum
+    // plateau can contain; appending that minimum again closes it. Walks to
+    // higher ground then see the same minima as on the loop.
+    let (w, shift): (Vec<f64>, usize) = if cyclic {
+        let m = (0..n)
+            .min_by(|&a, &b| v[a].total_cmp(&v[b]))
+            .expect("n ≥ 3");
+        let mut w: Vec<f64> = (0..n).map(|k| v[(k + m) % n]).collect();
+        w.push(v[m]);
+        (w, m)
+    } else {
+        (v.to_vec(), 0)
+    };
+    let len = w.len();
+    let mut peaks = Vec::new();
+    let mut i = 1;
+    while i + 1 < len {
+        if w[i] > w[i - 1] {
+            let mut j = i;
+            while j + 1 < len && w[j + 1] == w[i] {
+                j += 1;
+            }
+            if j + 1 < len && w[j + 1] < w[i] {
+                peaks.push(((i + j) / 2, prominence(&w, i, j)));
+            }
+            i = j + 1;
+        } else {
+            i += 1;
+        }
+    }
+    let mut kept: Vec<(usize, f64)> = peaks
+        .into_iter()
+        .filter(|&(_, prom)| prom >= min_prominence)
+        .map(|(k, _)| ((k + shift) % n, v[(k + shift) % n]))
+        .collect();
+    // Greedy thinning: highest first.
+    kept.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut accepted: Vec<usize> = Vec::new();
+    for (k, _) in kept {
+        let far = accepted.iter().all(|&a| {
+            let d = a.abs_diff(k);
+            let d = if cyclic { d.min(n - d) } else { d };
+            d >= p.min_separation
+        });
+        if far {
+            accepted.push(k);
+        }
+    }
+    accepted.sort_unstable();
+    accepted
+}
+
+/// Topographic prominence of the plateau `w[i..=j]`.
+fn prominence(w: &[f64], i: usize, j: usize) -> f64 {
+    let h = w[i];
+    let mut left_min = h;
+    for k in (0..i).rev() {
+        if w[k] > h {
+            break;
+        }
+        left_min = left_min.min(w[k]);
+    }
+    let mut right_min = h;
+    for &wk in &w[j + 1..] {
+        if wk > h {
+            break;
+        }
+        right_min = right_min.min(wk);
+    }
+    h - left_min.max(right_min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    }
+
+    #[test]
+    fn circle_has_constant_curvature_and_no_torsion() {
+        let r = 2.5;
+        for n in [12usize, 50, 200] {
+            let pts: Vec<[f64; 3]> = (0..n)
+                .map(|i| {
+                    let a = 2.0 * PI * i as f64 / n as f64;
+                    [r * a.cos() + 1.0, r * a.sin() - 3.0, 0.7]
+                })
+                .collect();
+            let r0 = dist(pts[0], pts[1]);
+            let m = centreline_measures(&pts, true, r0, &CurveParams::default()).unwrap();
+            let exact_discrete = (2.0 * PI / n as f64) / r0;
+            let bound = (r0 / r).powi(2) / 20.0; // (π/N)/sin(π/N) − 1 ≈ (r0/R)²/24
+            for &k in &m.curvature {
+                assert!((k - exact_discrete).abs() <= 1e-12 * exact_discrete);
+                assert!((k * r - 1.0).abs() <= bound, "κR − 1 = {}", k * r - 1.0);
+                assert!(k * r > 1.0);
+            }
+            assert!(m.torsion_defined.iter().all(|&d| d));
+            assert!(m.torsion.iter().all(|t| t.abs() < 1e-12));
+            assert!(m.binormal_flips.is_empty());
+            assert_eq!(
+                m.counts(),
+                CurveCounts {
+                    curvature_zeros: 0,
+                    curvature_peaks: 0,
+                    torsion_zeros: 0,
+                    torsion_peaks: 0,
+                    switching_points: 0
+                }
+            );
+            assert!((m.length - n as f64 * r0).abs() < 1e-12 * m.length);
+            assert!((m.arclength[n - 1] - (n - 1) as f64 * r0).abs() < 1e-12 * m.length);
+        }
+    }
+
+    /// Helix `(a cos t, a sin t, b t)` sampled at arclength step `h`.
+    fn helix(a: f64, b: f64, h: f64, n: usize) -> Vec<[f64; 3]> {
+        let c = (a * a + b * b).sqrt();
+        (0..n)
+            .map(|i| {
+                let t = i as f64 * h / c;
+                [a * t.cos(), a * t.sin(), b * t]
+            })
+            .collect()
+    }
+
+    /// Max errors of interior κ and τ against the continuous helix.
+    fn helix_errors(a: f64, b: f64, h: f64) -> (f64, f64) {
+        let c2 = a * a + b * b;
+        let n = (4.0 * PI * c2.sqrt() / h) as usize; // two turns
+        let pts = helix(a, b, h, n);
+        let r0 = dist(pts[0], pts[1]);
+        let m = centreline_measures(&pts, false, r0, &CurveParams::default()).unwrap();
+        let ek = (1..n - 1)
+            .map(|i| (m.curvature[i] - a / c2).abs())
+            .fold(0.0, f64::max);
+        let et = (1..n - 2)
+            .map(|i| {
+                assert!(m.torsion_defined[i]);
+                (m.torsion[i] - b / c2).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(m.torsion[0].is_nan() && m.torsion[n - 2].is_nan());
+        assert!(m.curvature[0].is_nan() && m.curvature[n - 1].is_nan());
+        (ek, et)
+    }
+
+    #[test]
+    fn helix_curvature_and_torsion_converge_at_second_order() {
+        for (a, b) in [(1.0, 0.5), (2.0, -0.7)] {
+            let c2: f64 = a * a + b * b;
+            let mut prev: Option<(f64, f64)> = None;
+            for h in [0.2, 0.1, 0.05, 0.025] {
+                let (ek, et) = helix_errors(a, b, h);
+                assert!(ek < 0.01 * (a / c2), "κ error {ek} at h = {h}");
+                assert!(et < 0.01 * (b / c2).abs(), "τ error {et} at h = {h}");
+                if let Some((pk, pt)) = prev {
+                    let (ok, ot) = ((pk / ek).log2(), (pt / et).log2());
+                    assert!((ok - 2.0).abs() < 0.05, "κ order {ok}");
+                    assert!((ot - 2.0).abs() < 0.05, "τ order {ot}");
+                }
+                prev = Some((ek, et));
+            }
+        }
+    }
+
+    #[test]
+    fn torsion_sign_follows_handedness_and_not_direction() {
+        let (a, b) = (1.0, 0.5);
+        let pts = helix(a, b, 0.1, 100);
+        let r0 = dist(pts[0], pts[1]);
+        let p = CurveParams::default();
+        let m = centreline_measures(&pts, false, r0, &p).unwrap();
+        assert!(m.torsion[1] > 0.0);
+        let rev: Vec<[f64; 3]> = pts.iter().rev().copied().collect();
+        let mr = centreline_measures(&rev, false, r0, &p).unwrap();
+        // edge i of the reversed curve is edge n − 2 − i of the original
+        for i in 1..98 {
+            assert!((mr.torsion[i] - m.torsion[98 - i]).abs() < 1e-12);
+        }
+        let mirrored: Vec<[f64; 3]> = pts.iter().map(|q| [q[0], q[1], -q[2]]).collect();
+        let mm = centreline_measures(&mirrored, false, r0, &p).unwrap();
+        assert!((mm.torsion[5] + m.torsion[5]).abs() < 1e-12);
+    }
+
+    /// `x(t) = (cos t, sin t, ε sin 3t)`: `τ = −24ε cos 3t / |x′ × x″|²`
+    /// (6 sign changes, 6 peaks of |τ|), `κ² = (1 + 9ε² + 72ε² sin²3t) /
+    /// (1 + 9ε² cos²3t)³` (6 peaks, no zeros).
+    fn wavy_circle(eps: f64, n: usize) -> Vec<[f64; 3]> {
+        (0..n)
+            .map(|i| {
+                let t = 2.0 * PI * i as f64 / n as f64;
+                [t.cos(), t.sin(), eps * (3.0 * t).sin()]
+            })
+            .collect()
+    }
+
+    fn mean_chord(pts: &[[f64; 3]]) -> f64 {
+        let n = pts.len();
+        (0..n).map(|i| dist(pts[i], pts[(i + 1) % n])).sum::<f64>() / n as f64
+    }
+
+    #[test]
+    fn wavy_circle_has_six_torsion_zeros_and_six_peaks() {
+        for eps in [0.05, 0.1, 0.3] {
+            for n in [60usize, 200, 1000] {
+                let pts = wavy_circle(eps, n);
+                let m = centreline_measures(&pts, true, mean_chord(&pts), &CurveParams::default())
+                    .unwrap();
+                assert_eq!(
+                    m.counts(),
+                    CurveCounts {
+                        curvature_zeros: 0,
+                        curvature_peaks: 6,
+                        torsion_zeros: 6,
+                        torsion_peaks: 6,
+                        switching_points: 0
+                    },
+                    "ε = {eps}, n = {n}"
+                );
+                assert!(m.binormal_flips.is_empty());
+            }
+        }
+    }
+
+    #[test]
+    fn wavy_circle_torsion_matches_the_closed_form() {
+        let eps: f64 = 0.1;
+        let tau = |t: f64| {
+            let cross2 = 1.0 + 9.0 * eps * eps * (1.0 + 8.0 * (3.0 * t).sin().powi(2));
+            -24.0 * eps * (3.0 * t).cos() / cross2
+        };
+        let mut prev: Option<f64> = None;
+        for n in [400usize, 800, 1600] {
+            let pts = wavy_circle(eps, n);
+            let h = 2.0 * PI / n as f64;
+            // uneven chords: use each edge's own length as r0 for this check
+            let m = centreline_measures(&pts, true, 1.0, &CurveParams::default()).unwrap();
+            let err = (0..n)
+                .map(|i| {
+                    let chord = dist(pts[i], pts[(i + 1) % n]);
+                    (m.torsion[i] / chord - tau((i as f64 + 0.5) * h)).abs()
+                })
+                .fold(0.0, f64::max);
+            assert!(err < 0.01 * 24.0 * eps, "n = {n}: error {err}");
+            if let Some(e) = prev {
+                let order = (e / err).log2();
+                assert!((order - 2.0).abs() < 0.05, "observed order {order}");
+            }
+            prev = Some(err);
+        }
+    }
+
+    /// `x(t) = (t, t³, t⁵)`: `κ ≈ 6|t|` and `τ ≈ 20t/3` both vanish at
+    /// `t = 0`, where the Frenet binormal flips.
+    #[test]
+    fn inflection_with_torsion_sign_change_is_a_switching_point() {
+        let n = 401;
+        let pts: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                let t = (i as f64 - 200.0) / 200.0; // exactly symmetric about 0
+                [t, t.powi(3), t.powi(5)]
+            })
+            .collect();
+        let m = centreline_measures(&pts, false, 2.0 / 400.0, &CurveParams::default()).unwrap();
+        assert!(m.curvature[200].abs() < 1e-12);
+        assert!(!m.binormal_defined[200]);
+        assert_eq!(m.binormal_flips, vec![201]);
+        assert_eq!(m.switching_points, vec![200]);
+        assert_eq!(m.curvature_zeros, vec![200]);
+        assert_eq!(m.torsion_zeros, vec![201]);
+        assert!(!m.torsion_defined[199] && !m.torsion_defined[200]);
+        assert!(m.torsion[198] < 0.0 && m.torsion[201] > 0.0);
+        // no spurious π/r0 spike at the flip: |τ| stays near its smooth size
+        let tmax = m
+            .torsion
+            .iter()
+            .filter(|t| t.is_finite())
+            .fold(0.0f64, |a, t| a.max(t.abs()));
+        // smooth values reach ≈ 2.4 here (angle per parameter step); a flip
+        // spike would be π/r0 ≈ 628
+        assert!(tmax < 3.0, "max |τ| = {tmax}");
+    }
+
+    #[test]
+    fn noisy_plateau_is_not_counted() {
+        // κ constant up to 1e-13 relative wiggles: no peaks, no zeros
+        let n = 300;
+        let pts: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                let a = 2.0 * PI * i as f64 / n as f64;
+                let r = 1.0 + 1e-13 * ((7 * i % 13) as f64 - 6.0);
+                [r * a.cos(), r * a.sin(), 0.0]
+            })
+            .collect();
+        let m = centreline_measures(&pts, true, mean_chord(&pts), &CurveParams::default()).unwrap();
+        assert_eq!(m.counts().curvature_peaks, 0);
+        assert_eq!(m.counts().curvature_zeros, 0);
+        assert_eq!(m.counts().torsion_zeros, 0);
+    }
+
+    #[test]
+    fn straight_line_has_no_features() {
+        let pts: Vec<[f64; 3]> = (0..10).map(|i| [i as f64, 2.0 * i as f64, 0.0]).collect();
+        let m = centreline_measures(&pts, false, 1.0, &CurveParams::default()).unwrap();
+        assert!(m.binormal_defined.iter().all(|&d| !d));
+        assert_eq!(
+            m.counts(),
+            CurveCounts {
+                curvature_zeros: 0,
+                curvature_peaks: 0,
+                torsion_zeros: 0,
+                torsion_peaks: 0,
+                switching_points: 0
+            }
+        );
+    }
+
+    #[test]
+    fn rejects_bad_input() {
+        let p = CurveParams::default();
+        let two = [[0.0; 3], [1.0, 0.0, 0.0]];
+        assert_eq!(
+            centreline_measures(&two, false, 1.0, &p),
+            Err(CentrelineError::TooFewPoints(2))
+        );
+        let rep = [[0.0; 3], [0.0; 3], [1.0, 0.0, 0.0]];
+        assert_eq!(
+            centreline_measures(&rep, false, 1.0, &p),
+            Err(CentrelineError::DegenerateSegment(0, 1))
+        );
+        let ok = [[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]];
+        assert_eq!(
+            centreline_measures(&ok, false, 0.0, &p),
+            Err(CentrelineError::BadSpacing(0.0))
+        );
+    }
+
+    #[test]
+    fn mobius_centreline_is_a_closed_row() {
+        let mesh = crate::mesh::mobius(4, 40, 0.1).unwrap();
+        // standard Möbius embedding: the centreline is a circle of radius R
+        let l = 40.0 * 0.1;
+        let r = l / (2.0 * PI);
+        let x: Vec<[f64; 3]> = mesh
+            .reference
+            .iter()
+            .map(|&[u, v]| {
+                let a = 2.0 * PI * u / l;
+                let rr = r + v * (a / 2.0).cos();
+                [rr * a.cos(), rr * a.sin(), v * (a / 2.0).sin()]
+            })
+            .collect();
+        let (pts, closed) = lattice_centreline(&mesh, &x).unwrap();
+        assert!(closed);
+        assert_eq!(pts.len(), 40);
+        let m = centreline_measures(&pts, true, 0.1, &CurveParams::default()).unwrap();
+        for &k in &m.curvature {
+            assert!((k * r - 1.0).abs() < 0.01);
+        }
+        let strip = crate::mesh::strip(3, 10, 0.1).unwrap();
+        assert_eq!(
+            lattice_centreline(&strip, &strip.flat_positions()),
+            Err(CentrelineError::OddRows(3))
+        );
+        let tri = crate::mesh::triangle_patch(3, 1.0).unwrap();
+        assert!(matches!(
+            lattice_centreline(&tri, &tri.flat_positions()),
+            Err(CentrelineError::NotAStrip(_))
+        ));
+    }
+}
