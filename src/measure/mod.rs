@@ -24,6 +24,7 @@ pub use centreline::{
     centreline_measures, lattice_centreline, CentrelineError, CurveCounts, CurveMeasures,
     CurveParams,
 };
+pub use intersect::{self_intersections, triangles_intersect, IntersectParams, IntersectionReport};
 pub use kabsch::{kabsch_align, AlignError, Alignment};
 pub use strain::{
     distribute_to_vertices, edge_lengths, edge_strains, face_area_ratios, face_area_strains,
