@@ -13,7 +13,7 @@
 //! `latcon-fem`) build on this one, `latcon-validation` on all three.
 
 pub mod energy;
-
+pub mod io;
 pub mod measure;
 pub mod mesh;
 pub mod minimise;
