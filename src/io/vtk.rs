@@ -273,7 +273,7 @@ mod tests {
         }
         assert_eq!(
             field(&piece.data.point, "normal"),
-            &IOBuffer::F64(vec![0.0, 0.0, 1.0].repeat(4))
+            &IOBuffer::F64([0.0, 0.0, 1.0].repeat(4))
         );
         assert_eq!(
             field(&piece.data.cell, "J"),

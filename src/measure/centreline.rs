@@ -267,11 +267,10 @@ pub fn centreline_measures(
 
     let mut arclength = Vec::with_capacity(n);
     let mut s = 0.0;
-    for i in 0..n {
+    arclength.push(s);
+    for ti in &t[..n - 1] {
+        s += ti.norm();
         arclength.push(s);
-        if i < n_edges {
-            s += t[i].norm();
-        }
     }
     let length = t.iter().map(|ti| ti.norm()).sum();
 

@@ -101,7 +101,8 @@ pub fn self_intersections(
         let t = tri(f);
         let ell = longest_edge(&t);
         let n = normal(&t);
-        skip[f] = !(n.norm() > params.tolerance * ell * ell) || !ell.is_finite();
+        let has_area = n.norm() > params.tolerance * ell * ell; // false on NaN
+        skip[f] = !has_area || !ell.is_finite();
         let pad = params.tolerance * ell;
         let mut ext = 0.0f64;
         for d in 0..3 {
@@ -132,7 +133,7 @@ pub fn self_intersections(
         }
     }
     let mut h = extent_sum / live.len() as f64;
-    if !(h > 0.0) {
+    if h.is_nan() || h <= 0.0 {
         h = 1.0;
     }
     let cell_range = |f: usize, h: f64| -> ([i64; 3], [i64; 3]) {
