@@ -30,8 +30,7 @@ static COUNTER: AtomicU64 = AtomicU64::new(0);
 /// `InvalidInput` if `path` has no file name.
 pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> io::Result<()> {
     let path = path.as_ref();
-    let tmp = temp_path(path)?;
-    let mut file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+    let (tmp, mut file) = create_temp(path)?;
     let written = file
         .write_all(bytes)
         .and_then(|()| file.sync_all())
@@ -54,6 +53,20 @@ fn directory_of(path: &Path) -> &Path {
     match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
+    }
+}
+
+/// Creates a fresh temp file for `path`; a name left over by a dead process
+/// that had the same pid is skipped (up to 64 tries).
+fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
+    let mut tries = 0;
+    loop {
+        let tmp = temp_path(path)?;
+        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(file) => return Ok((tmp, file)),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && tries < 64 => tries += 1,
+            Err(e) => return Err(e),
+        }
     }
 }
 
@@ -122,6 +135,45 @@ mod tests {
         assert_eq!(entries(dir.path()), vec!["out.json".to_string()]);
         assert!(target.is_dir());
         assert_eq!(entries(&target), vec!["keep".to_string()]);
+    }
+
+    #[test]
+    fn temp_names_are_hidden_unique_and_beside_the_target() {
+        let a = temp_path(Path::new("out/run.json")).unwrap();
+        let b = temp_path(Path::new("out/run.json")).unwrap();
+        assert_ne!(a, b);
+        assert_eq!(a.parent(), Some(Path::new("out")));
+        let name = a.file_name().unwrap().to_string_lossy().into_owned();
+        let prefix = format!(".run.json.tmp.{}.", std::process::id());
+        assert!(name.starts_with(&prefix), "{name}");
+        assert!(name[prefix.len()..].parse::<u64>().is_ok());
+        assert_eq!(
+            temp_path(Path::new("bare.vtu")).unwrap().parent(),
+            Some(Path::new("."))
+        );
+    }
+
+    #[test]
+    fn leftover_temp_file_is_skipped() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.json");
+        // occupy the next 16 names the counter will hand out (other test
+        // threads may take some of them first; the write must succeed anyway)
+        let next = COUNTER.load(Ordering::Relaxed);
+        let stale: Vec<PathBuf> = (next..next + 16)
+            .map(|n| {
+                let p = dir
+                    .path()
+                    .join(format!(".x.json.tmp.{}.{}", std::process::id(), n));
+                fs::write(&p, b"stale").unwrap();
+                p
+            })
+            .collect();
+        write_atomic(&path, b"fresh").unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"fresh");
+        for p in &stale {
+            assert_eq!(fs::read(p).unwrap(), b"stale");
+        }
     }
 
     #[test]

@@ -40,8 +40,10 @@
 //!   the SI's value; the flips are listed in
 //!   [`CurveMeasures::binormal_flips`].
 //!
-//! # Counts (all thresholds in [`CurveParams`], relative to the curve's own
-//! maxima)
+//! # Counts
+//!
+//! All thresholds are fields of [`CurveParams`], relative to the curve's own
+//! maxima.
 //!
 //! * A value of `τ` is *significant* when it is defined and
 //!   `|τ| r0 > max(torsion_zero_fraction · max|τ| r0, angle_floor)`.
@@ -283,6 +285,7 @@ pub fn centreline_measures(
         (1..n - 1).collect()
     };
     for &i in &points_with_angle {
+        // tp = −u, tn = v: |tp × tn| = |u × v| and tp·tn = −u·v
         let tp = t[(i + n_edges - 1) % n_edges];
         let tn = t[i];
         let c = tp.cross(&tn);
