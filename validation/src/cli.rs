@@ -1,4 +1,148 @@
-//! Command-line interface (being written).
+//! The `latcon` command line (clap): `run`, `scenes`, `report`.
+//!
+//! Lives here: argument parsing and exit codes only; the work is in
+//! `run/` and `report/`. Exit codes: 0 success, 2 bad input (nothing
+//! written), 1 failure while computing or writing, 3 a run that finished
+//! without converging (its results are still written).
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+use crate::scene;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "latcon",
+    version,
+    about = "Cross-validates a spring-lattice sheet model against a discrete-shell continuum model on identical meshes",
+    long_about = "latcon minimises thin sheets (Möbius bands, strips, patches) with two models on the same \
+                  triangular-lattice meshes: the spring lattice of Kleiman, Hinz & Fried and a discrete \
+                  Canham-Helfrich shell, and writes validation reports comparing them."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run one scene (a built-in name or a TOML file) and write its results.
+    Run {
+        /// Built-in scene name (see `latcon scenes`) or path to a scene TOML file.
+        scene: String,
+        /// Override a scene key, e.g. `--set k=1e-4 --set a=4pi` (repeatable;
+        /// `latcon scenes --keys` lists keys and ranges).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output directory (default: runs/<scene name>).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// List the built-in scenes (or, with --keys, every scene key).
+    Scenes {
+        /// List every scene key with its alias and allowed values.
+        #[arg(long)]
+        keys: bool,
+    },
+    /// Run the built-in scenes and write a report (index.html, report.md,
+    /// results.json, charts, VTK files).
+    Report {
+        /// Output directory (default: report).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// No progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+/// Entry point used by `main.rs`; returns the process exit code.
 pub fn main() -> i32 {
-    0
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    run_command(cli.command)
+}
+
+/// Runs one parsed command; returns the exit code.
+pub fn run_command(command: Command) -> i32 {
+    match command {
+        Command::Run {
+            scene,
+            set,
+            out,
+            quiet,
+        } => cmd_run(&scene, &set, out, quiet),
+        Command::Scenes { keys } => {
+            if keys {
+                for k in scene::KEYS {
+                    let alias = k.alias.map(|a| format!(" ({a})")).unwrap_or_default();
+                    println!("{}{alias}: {}", k.path, k.allowed);
+                }
+            } else {
+                for b in scene::builtin_scenes() {
+                    println!("{:<24} {}", b.name, b.description());
+                }
+            }
+            0
+        }
+        Command::Report { out, quiet } => {
+            let out = out.unwrap_or_else(|| PathBuf::from("report"));
+            match crate::report::run_report(&out, quiet) {
+                Ok(summary) => {
+                    println!("{summary}");
+                    0
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    1
+                }
+            }
+        }
+    }
+}
+
+fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool) -> i32 {
+    let (scene, source) = match scene::load(spec, set) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
+    if out.exists() && !out.is_dir() {
+        eprintln!(
+            "error: --out {}: exists and is not a directory",
+            out.display()
+        );
+        return 2;
+    }
+    let outcome = match crate::run::run_scene(&scene, &source, !quiet) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {source}: {e}");
+            return 1;
+        }
+    };
+    if let Err(e) = crate::run::write_outputs(&outcome, &out) {
+        eprintln!("error: writing results to {}: {e}", out.display());
+        return 1;
+    }
+    println!("{}", outcome.summary_text());
+    println!("wrote {}", out.display());
+    if outcome.converged() {
+        0
+    } else {
+        3
+    }
 }

@@ -1,0 +1,173 @@
+//! End-to-end tests of the `latcon` command line: the foundation's
+//! acceptance commands, run against the real binary.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn latcon(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_latcon"))
+        .args(args)
+        .output()
+        .expect("run latcon")
+}
+
+fn text(o: &[u8]) -> String {
+    String::from_utf8_lossy(o).into_owned()
+}
+
+#[test]
+fn run_mobius_writes_vtu_and_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = latcon(&["run", "mobius", "--out", out.to_str().unwrap(), "--quiet"]);
+    let stdout = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{stdout}\n{}", text(&o.stderr));
+    assert!(
+        stdout.contains("Ψ = ") && stdout.contains("Ψ_s = ") && stdout.contains("Ψ_b = "),
+        "{stdout}"
+    );
+    assert!(stdout.contains("stop: converged-gradient"), "{stdout}");
+
+    // JSON summary: parameters, energies, stop reason, history
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("mobius.json")).unwrap()).unwrap();
+    assert_eq!(summary["stop_reason"], "converged-gradient");
+    assert_eq!(summary["mesh"]["rows"], 8);
+    assert_eq!(summary["mesh"]["per_row"], 44);
+    assert_eq!(summary["scene"]["model"]["stretchability"], 1e-3);
+    let psi = summary["energies"]["lattice"]["psi"].as_f64().unwrap();
+    let psi_s = summary["energies"]["lattice"]["psi_s"].as_f64().unwrap();
+    let psi_b = summary["energies"]["lattice"]["psi_b"].as_f64().unwrap();
+    assert!((psi - psi_s - psi_b).abs() < 1e-15 * psi);
+    // the minimum lies below the start
+    let psi0 = summary["energies_start"]["lattice"]["psi"]
+        .as_f64()
+        .unwrap();
+    assert!(psi < psi0, "{psi} vs start {psi0}");
+    let history = summary["minimiser"]["history"].as_array().unwrap();
+    assert!(history.len() >= 2);
+    assert!(history.last().unwrap()["gradient_norm"].as_f64().unwrap() <= 1e-8);
+    let realised = summary["mesh"]["aspect_ratio"].as_f64().unwrap();
+    assert!((realised - 2.0 * 44.0 / (3f64.sqrt() * 8.0)).abs() < 1e-12);
+
+    // the .vtu reads back with vtkio: 396 points, 704 triangles, fields
+    let vtk = vtkio::Vtk::import(out.join("mobius.vtu")).expect("vtkio reads the .vtu");
+    let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("not an unstructured grid")
+    };
+    let piece = match &pieces[0] {
+        vtkio::model::Piece::Inline(p) => p.clone(),
+        _ => panic!("expected an inline piece"),
+    };
+    assert_eq!(piece.points.len(), 3 * 396);
+    assert_eq!(piece.cells.types.len(), 2 * 44 * 8);
+    let names: Vec<String> = piece
+        .data
+        .point
+        .iter()
+        .map(|a| a.name().to_string())
+        .collect();
+    for want in [
+        "reference",
+        "displacement",
+        "stretching_energy_density",
+        "bending_energy_density",
+        "strain",
+    ] {
+        assert!(
+            names.iter().any(|n| n == want),
+            "missing point field {want}: {names:?}"
+        );
+    }
+    // no temp files left behind
+    for entry in std::fs::read_dir(&out).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        assert!(!name.contains(".tmp"), "{name}");
+    }
+}
+
+fn assert_rejected(args: &[&str], must_mention: &[&str], out: &Path) {
+    let o = latcon(args);
+    let stderr = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+    for m in must_mention {
+        assert!(stderr.contains(m), "{args:?}: stderr lacks {m:?}: {stderr}");
+    }
+    assert!(!out.exists(), "{args:?} wrote {}", out.display());
+}
+
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("untouched");
+    let o = out.to_str().unwrap();
+    assert_rejected(
+        &["run", "mobius", "--set", "k=-1", "--out", o],
+        &["`k`", "model.stretchability", "> 0", "mobius"],
+        &out,
+    );
+    assert_rejected(
+        &["run", "mobius", "--set", "k=nan", "--out", o],
+        &["`k`", "finite"],
+        &out,
+    );
+    assert_rejected(
+        &["run", "mobius", "--set", "m=7", "--out", o],
+        &["`m`", "even"],
+        &out,
+    );
+    assert_rejected(
+        &["run", "mobius", "--set", "a=1.5", "--out", o],
+        &["`a`", "√3"],
+        &out,
+    );
+    assert_rejected(
+        &["run", "mobius", "--set", "colour=red", "--out", o],
+        &["unknown key `colour`"],
+        &out,
+    );
+    assert_rejected(
+        &["run", "mobius", "--set", "m=eight", "--out", o],
+        &["`m`", "integer"],
+        &out,
+    );
+    assert_rejected(
+        &["run", "mobius", "--set", "method=bfgs", "--out", o],
+        &["bfgs"],
+        &out,
+    );
+    assert_rejected(
+        &["run", "no-such-scene", "--out", o],
+        &["no-such-scene", "mobius"],
+        &out,
+    );
+    // a scene file with an unknown key names the file and the key
+    let file = dir.path().join("bad.toml");
+    std::fs::write(
+        &file,
+        "name = \"bad\"\n[mesh]\nkind = \"mobius\"\naspect_ratio = 6.0\nrows = 4\nwobble = 1\n[model]\nstretchability = 1e-3\n",
+    )
+    .unwrap();
+    assert_rejected(
+        &["run", file.to_str().unwrap(), "--out", o],
+        &["bad.toml", "wobble"],
+        &out,
+    );
+}
+
+#[test]
+fn scenes_lists_builtins_and_keys() {
+    let o = latcon(&["scenes"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(text(&o.stdout).contains("mobius"));
+    let o = latcon(&["scenes", "--keys"]);
+    let s = text(&o.stdout);
+    assert!(
+        s.contains("model.stretchability (k)") && s.contains("mesh.rows (m)"),
+        "{s}"
+    );
+    let o = latcon(&["--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    let o = latcon(&["run", "--help"]);
+    assert!(text(&o.stdout).contains("--set"));
+}

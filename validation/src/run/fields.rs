@@ -1,0 +1,60 @@
+//! Per-vertex fields written to the `.vtu` of a run.
+
+use latcon::io::VtuFields;
+use latcon::measure::strain::{
+    edge_strains, face_area_ratios, face_area_strains, reference_face_areas, term_vertex_density,
+    vertex_edge_strain, vertex_face_average, vertex_reference_areas, StencilShare,
+};
+use latcon::mesh::LatticeMesh;
+
+use super::model::SceneModel;
+
+/// Point data: reference coordinates, displacement from the flat
+/// reference, energy densities of every term, edge strain and its square,
+/// area strain `ε = (J − 1)/2` (face average) and `ε²`.
+pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFields {
+    let points: Vec<[f64; 3]> = x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let mut f = VtuFields::new();
+    let reference: Vec<[f64; 3]> = mesh.reference.iter().map(|p| [p[0], p[1], 0.0]).collect();
+    let displacement: Vec<[f64; 3]> = points
+        .iter()
+        .zip(&reference)
+        .map(|(p, r)| [p[0] - r[0], p[1] - r[1], p[2] - r[2]])
+        .collect();
+    f.add_point_vector("reference", reference);
+    f.add_point_vector("displacement", displacement);
+    let ref_face_areas = reference_face_areas(&mesh.rest.face_reference);
+    let vertex_areas = vertex_reference_areas(&mesh.mesh, &ref_face_areas);
+    for (t, wt) in model.energy.terms().iter().enumerate() {
+        let share = if wt.term.max_stencil_size() == 3 && wt.term.name() == "angular-springs" {
+            StencilShare::Centre(1)
+        } else {
+            StencilShare::Equal
+        };
+        let name = match wt.term.name() {
+            "springs" => "stretching_energy_density".to_string(),
+            "angular-springs" => "bending_energy_density".to_string(),
+            other => format!("{other}_energy_density"),
+        };
+        f.add_point_scalar(
+            &name,
+            term_vertex_density(&model.energy, t, x, share, &vertex_areas),
+        );
+    }
+    let strains = edge_strains(&mesh.mesh, &mesh.rest.edge_lengths, &points);
+    let vs = vertex_edge_strain(&mesh.mesh, &strains);
+    f.add_point_scalar("strain", vs.mean);
+    f.add_point_scalar("strain_squared", vs.mean_square);
+    let j = face_area_ratios(&mesh.mesh, &mesh.rest.face_reference, &points);
+    let eps = face_area_strains(&j);
+    let eps2: Vec<f64> = eps.iter().map(|e| e * e).collect();
+    f.add_point_scalar(
+        "area_strain",
+        vertex_face_average(&mesh.mesh, &ref_face_areas, &eps),
+    );
+    f.add_point_scalar(
+        "area_strain_squared",
+        vertex_face_average(&mesh.mesh, &ref_face_areas, &eps2),
+    );
+    f
+}

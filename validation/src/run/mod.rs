@@ -1,0 +1,318 @@
+//! One scene, start to finish: mesh → start shape → energy → minimiser →
+//! measurements → `.vtu` + JSON summary.
+//!
+//! Lives here: [`run_scene`] (computes, writes nothing), [`write_outputs`]
+//! (writes atomically) and [`RunOutcome`] (everything a summary reports).
+//! Errors in the scene are caught before this (scene validation); what can
+//! still fail here is reported as a message, and nothing is written.
+
+pub mod fields;
+pub mod mesh;
+pub mod model;
+pub mod progress;
+pub mod start;
+
+use std::path::Path;
+use std::time::Instant;
+
+use latcon::measure::{
+    centreline_measures, lattice_centreline, self_intersections, CurveCounts, CurveParams,
+    IntersectParams,
+};
+use latcon::minimise::{
+    minimise, Method, MinimiseOptions, MinimiseResult, Objective, StopCriteria, StopReason,
+};
+use serde::Serialize;
+use serde_json::json;
+
+use crate::scene::{MethodChoice, Scene};
+use mesh::{build_mesh, BuiltMesh};
+use model::{EnergyReport, SceneModel};
+
+/// Everything one run produced.
+pub struct RunOutcome {
+    pub scene: Scene,
+    pub source: String,
+    pub mesh: BuiltMesh,
+    pub model: SceneModel,
+    pub start_info: serde_json::Value,
+    pub x0: Vec<f64>,
+    pub x: Vec<f64>,
+    pub start_energies: EnergyReport,
+    pub final_energies: EnergyReport,
+    pub minimiser: Option<MinimiseResult>,
+    pub measurements: Measurements,
+    /// Seconds for the whole run (mesh, start, minimisation, measurements).
+    pub wall_time: f64,
+}
+
+/// Shape measurements of the final state.
+#[derive(Debug, Clone, Serialize)]
+pub struct Measurements {
+    /// Centreline (row m/2) curvature and torsion, for strip kinds.
+    pub centreline: Option<latcon::measure::CurveMeasures>,
+    pub centreline_counts: Option<CurveCounts>,
+    /// Number of intersecting face pairs (faces sharing no vertex).
+    pub self_intersections: usize,
+    /// Largest |edge strain| `(r − r0)/r0`.
+    pub max_abs_strain: f64,
+}
+
+impl RunOutcome {
+    pub fn converged(&self) -> bool {
+        self.minimiser.as_ref().is_none_or(|r| r.stop.converged())
+    }
+
+    /// The lines `latcon run` prints.
+    pub fn summary_text(&self) -> String {
+        let e = &self.final_energies.lattice;
+        let mut s = format!(
+            "scene {} ({}): {} vertices",
+            self.scene.name,
+            self.source,
+            self.mesh.lattice.n_vertices()
+        );
+        if let Some(sz) = &self.mesh.strip {
+            s += &format!(
+                ", m = {}, N_l = {}, a = {:.6} (requested {:.6}, rel. error {:+.2e})",
+                sz.rows,
+                sz.per_row,
+                sz.aspect_ratio,
+                sz.requested_aspect_ratio,
+                sz.aspect_ratio_error()
+            );
+        }
+        s += &format!("\nk = {:e}", self.scene.model.stretchability);
+        s += &format!(
+            "\nΨ = {:.12e}   Ψ_s = {:.12e}   Ψ_b = {:.12e}",
+            e.psi, e.psi_s, e.psi_b
+        );
+        match &self.minimiser {
+            Some(r) => {
+                s += &format!(
+                    "\nstop: {} after {} iterations ({} evaluations), |∇E| = {:.3e}, {:.3} s",
+                    r.stop, r.iterations, r.evaluations, r.gradient_norm, r.wall_time
+                )
+            }
+            None => s += "\nstop: none (no minimisation; energies of the start)",
+        }
+        if let Some(c) = &self.measurements.centreline_counts {
+            s += &format!(
+                "\ncentreline: κ {} zeros, {} peaks; τ {} zeros, {} peaks; {} switching points",
+                c.curvature_zeros,
+                c.curvature_peaks,
+                c.torsion_zeros,
+                c.torsion_peaks,
+                c.switching_points
+            );
+        }
+        if self.measurements.self_intersections > 0 {
+            s += &format!(
+                "\nwarning: the final shape self-intersects ({} face pairs); the model has no self-contact",
+                self.measurements.self_intersections
+            );
+        }
+        s
+    }
+
+    /// The JSON summary (every parameter, energies, stop reason, history).
+    pub fn summary_json(&self) -> serde_json::Value {
+        let lm = &self.mesh.lattice;
+        let mut mesh = json!({
+            "kind": lm.kind.name(),
+            "vertices": lm.n_vertices(),
+            "edges": lm.mesh.n_edges(),
+            "faces": lm.mesh.n_faces(),
+            "triplets": lm.triplets.len(),
+            "spacing": lm.spacing,
+            "reference_area": lm.reference_area(),
+        });
+        if let Some(sz) = &self.mesh.strip {
+            mesh["rows"] = json!(sz.rows);
+            mesh["per_row"] = json!(sz.per_row);
+            mesh["aspect_ratio"] = json!(sz.aspect_ratio);
+            mesh["requested_aspect_ratio"] = json!(sz.requested_aspect_ratio);
+            mesh["aspect_ratio_relative_error"] = json!(sz.aspect_ratio_error());
+            mesh["width"] = json!(self.scene.mesh.width);
+        }
+        let mut minimiser =
+            serde_json::to_value(&self.minimiser).unwrap_or(serde_json::Value::Null);
+        if !self.scene.output.history {
+            if let Some(m) = minimiser.as_object_mut() {
+                m.remove("history");
+            }
+        }
+        json!({
+            "latcon_version": env!("CARGO_PKG_VERSION"),
+            "scene": self.scene,
+            "source": self.source,
+            "mesh": mesh,
+            "model": {
+                "kind": "lattice",
+                "stretchability": self.scene.model.stretchability,
+                "spring_stiffness": self.model.lattice.spring_stiffness,
+                "bending_stiffness": self.model.lattice.bending_stiffness,
+                "terms": self.scene.model.terms,
+            },
+            "start": self.start_info,
+            "energies_start": self.start_energies,
+            "energies": self.final_energies,
+            "converged": self.converged(),
+            "stop_reason": self.minimiser.as_ref().map(|r| r.stop.as_str()),
+            "iterations": self.minimiser.as_ref().map(|r| r.iterations),
+            "minimiser": minimiser,
+            "measurements": self.measurements,
+            "wall_time": self.wall_time,
+        })
+    }
+}
+
+/// Minimiser options of a scene. FIRE's time step is set from the largest
+/// Hessian eigenvalue at the start (`dt_max = 1/√λ_max`, half the
+/// velocity-Verlet stability limit) and its step cap to `r0/10`.
+pub fn minimiser_options(
+    scene: &Scene,
+    objective: &dyn Objective,
+    x0: &[f64],
+    spacing: f64,
+) -> MinimiseOptions {
+    let spec = &scene.minimiser;
+    let method = match spec.method {
+        MethodChoice::Cg => Method::ConjugateGradient,
+        MethodChoice::Fire => Method::Fire,
+        MethodChoice::Lbfgs => Method::Lbfgs,
+        MethodChoice::Newton | MethodChoice::None => Method::Newton,
+    };
+    let max_iterations = spec.max_iterations.unwrap_or(if method == Method::Newton {
+        2000
+    } else {
+        200_000
+    });
+    let mut options = MinimiseOptions {
+        method,
+        stop: StopCriteria {
+            gradient_tolerance: spec.gradient_tolerance,
+            energy_tolerance: spec.energy_tolerance,
+            max_iterations,
+        },
+        ..Default::default()
+    };
+    if method == Method::Fire {
+        let lambda = largest_eigenvalue(objective, x0).max(1e-12);
+        options.fire.dt_max = 1.0 / lambda.sqrt();
+        options.fire.dt = 0.1 * options.fire.dt_max;
+        options.fire.dt_min = 2e-3 * options.fire.dt_max;
+        options.fire.max_step = 0.1 * spacing;
+    }
+    options
+}
+
+/// Power iteration for the largest eigenvalue of the Hessian at `x`.
+fn largest_eigenvalue(objective: &dyn Objective, x: &[f64]) -> f64 {
+    let mut g = vec![0.0; x.len()];
+    let Some((_, h)) = objective.value_gradient_hessian(x, &mut g, Default::default()) else {
+        return 1.0;
+    };
+    let mut v: Vec<f64> = (0..x.len())
+        .map(|i| ((i as f64) * 0.7548).sin() + 0.1)
+        .collect();
+    let mut hv = vec![0.0; x.len()];
+    let mut lambda = 0.0;
+    for _ in 0..50 {
+        let n = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        v.iter_mut().for_each(|a| *a /= n);
+        h.mul_vec(&v, &mut hv);
+        lambda = v.iter().zip(&hv).map(|(a, b)| a * b).sum::<f64>();
+        std::mem::swap(&mut v, &mut hv);
+    }
+    lambda.abs()
+}
+
+/// Runs a validated scene. `show_progress` draws a progress spinner.
+pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<RunOutcome, String> {
+    let t0 = Instant::now();
+    let built = build_mesh(&scene.mesh)?;
+    let lm = &built.lattice;
+    let start = start::build_start(lm, &scene.start)?;
+    let model = SceneModel::new(scene, lm);
+    let start_energies = model.report(lm, &start.x);
+    let (x, minimiser) = if scene.minimiser.method == MethodChoice::None {
+        (start.x.clone(), None)
+    } else {
+        let options = minimiser_options(scene, &model.energy, &start.x, lm.spacing);
+        let mut bar = progress::RunProgress::new(
+            show_progress,
+            &scene.name,
+            options.method.as_str(),
+            options.stop.gradient_tolerance,
+        );
+        let r = minimise(&model.energy, start.x.clone(), &options, &mut |h| {
+            bar.update(h)
+        });
+        bar.finish(&r);
+        (r.x.clone(), Some(r))
+    };
+    if minimiser
+        .as_ref()
+        .is_some_and(|r| r.stop == StopReason::NonFinite)
+        && !x.iter().all(|v| v.is_finite())
+    {
+        return Err("the minimiser reached a non-finite state; nothing written".to_string());
+    }
+    let final_energies = model.report(lm, &x);
+    let measurements = measure(&built, &x);
+    Ok(RunOutcome {
+        scene: scene.clone(),
+        source: source.to_string(),
+        start_info: start.info,
+        x0: start.x,
+        x,
+        start_energies,
+        final_energies,
+        minimiser,
+        measurements,
+        wall_time: t0.elapsed().as_secs_f64(),
+        mesh: built,
+        model,
+    })
+}
+
+fn measure(built: &BuiltMesh, x: &[f64]) -> Measurements {
+    let lm = &built.lattice;
+    let points: Vec<[f64; 3]> = x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let centreline = lattice_centreline(lm, &points)
+        .ok()
+        .and_then(|(pts, closed)| {
+            centreline_measures(&pts, closed, lm.spacing, &CurveParams::default()).ok()
+        });
+    let centreline_counts = centreline.as_ref().map(|c| c.counts());
+    let report = self_intersections(&lm.mesh, &points, &IntersectParams::default());
+    let strains = latcon::measure::strain::edge_strains(&lm.mesh, &lm.rest.edge_lengths, &points);
+    Measurements {
+        centreline,
+        centreline_counts,
+        self_intersections: report.count,
+        max_abs_strain: strains.iter().fold(0.0, |a, s| a.max(s.abs())),
+    }
+}
+
+/// Writes `<name>.vtu` (if the scene asks) and `<name>.json` into `out`,
+/// each atomically (temp file + rename).
+pub fn write_outputs(outcome: &RunOutcome, out: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let name = &outcome.scene.name;
+    if outcome.scene.output.vtu {
+        let points: Vec<[f64; 3]> = outcome.x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let fields = fields::point_fields(&outcome.mesh.lattice, &outcome.model, &outcome.x);
+        latcon::io::write_vtu(
+            out.join(format!("{name}.vtu")),
+            &points,
+            outcome.mesh.lattice.mesh.faces(),
+            &fields,
+        )
+        .map_err(|e| e.to_string())?;
+    }
+    latcon::io::write_json_atomic(out.join(format!("{name}.json")), &outcome.summary_json())
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}

@@ -1,0 +1,271 @@
+//! Scene keys, their short aliases, and `--set key=value` overrides.
+//!
+//! Lives here: [`KEYS`] (every settable key: dotted path, alias, type,
+//! allowed values — the one table the CLI, the validator's messages and the
+//! README's key list come from) and [`apply_overrides`].
+
+use super::validate::SceneError;
+
+/// Value type of a key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValueKind {
+    Float,
+    Int,
+    Str,
+    Bool,
+}
+
+/// One settable scene key.
+#[derive(Debug, Clone, Copy)]
+pub struct KeyInfo {
+    /// Dotted path in the TOML (`model.stretchability`).
+    pub path: &'static str,
+    /// Short alias for `--set` (`k`).
+    pub alias: Option<&'static str>,
+    pub kind: ValueKind,
+    /// Allowed values, as shown in errors and docs.
+    pub allowed: &'static str,
+}
+
+macro_rules! key {
+    ($path:literal, $alias:expr, $kind:ident, $allowed:literal) => {
+        KeyInfo {
+            path: $path,
+            alias: $alias,
+            kind: ValueKind::$kind,
+            allowed: $allowed,
+        }
+    };
+}
+
+/// Every key a scene may set.
+pub const KEYS: &[KeyInfo] = &[
+    key!(
+        "name",
+        None,
+        Str,
+        "a file-name-safe identifier ([A-Za-z0-9_-]+)"
+    ),
+    key!("description", None, Str, "one line of text"),
+    key!(
+        "mesh.kind",
+        None,
+        Str,
+        "strip | annulus | mobius | triangle | rhombus | periodic | single-triangle"
+    ),
+    key!(
+        "mesh.aspect_ratio",
+        Some("a"),
+        Float,
+        "finite, > 0 (> √3 with the Sadowsky start); strip kinds; accepts `4pi`"
+    ),
+    key!(
+        "mesh.rows",
+        Some("m"),
+        Int,
+        "integer 1 ..= 512 (even for mobius); strip kinds"
+    ),
+    key!("mesh.width", Some("w"), Float, "finite, > 0"),
+    key!(
+        "mesh.side",
+        Some("n"),
+        Int,
+        "integer 1 ..= 2048 (≥ 3 for periodic); patch kinds"
+    ),
+    key!(
+        "mesh.spacing",
+        Some("r0"),
+        Float,
+        "finite, > 0; patch kinds"
+    ),
+    key!(
+        "start.shape",
+        Some("start"),
+        Str,
+        "flat | cylinder | sphere | saddle | sadowsky | twisted-annulus"
+    ),
+    key!(
+        "start.rho",
+        Some("rho"),
+        Float,
+        "0 < rho < 1 (Sadowsky-type band: r = rho · r_max)"
+    ),
+    key!(
+        "start.bend_radius",
+        None,
+        Float,
+        "0 < r < r_max (Sadowsky-type band, units of w)"
+    ),
+    key!(
+        "start.radius",
+        Some("radius"),
+        Float,
+        "finite, > 0 (cylinder, sphere, saddle)"
+    ),
+    key!(
+        "start.lattice_angle",
+        Some("phi"),
+        Float,
+        "finite (radians; cylinder)"
+    ),
+    key!("start.perturbation", None, Float, "finite, ≥ 0"),
+    key!("start.seed", None, Int, "integer ≥ 0"),
+    key!("model.kind", Some("model"), Str, "lattice"),
+    key!(
+        "model.stretchability",
+        Some("k"),
+        Float,
+        "finite, > 0 (k = kθ/(w² k_l); the paper uses 1e-6 ..= 1)"
+    ),
+    key!("model.spring_stiffness", Some("k_l"), Float, "finite, > 0"),
+    key!(
+        "model.terms",
+        Some("terms"),
+        Str,
+        "all | springs-only | angular-only"
+    ),
+    key!(
+        "minimiser.method",
+        Some("method"),
+        Str,
+        "none | cg | fire | lbfgs | newton"
+    ),
+    key!(
+        "minimiser.gradient_tolerance",
+        Some("gtol"),
+        Float,
+        "finite, ≥ 0"
+    ),
+    key!(
+        "minimiser.energy_tolerance",
+        Some("etol"),
+        Float,
+        "finite, ≥ 0"
+    ),
+    key!(
+        "minimiser.max_iterations",
+        Some("max_iterations"),
+        Int,
+        "integer ≥ 1"
+    ),
+    key!("output.vtu", None, Bool, "true | false"),
+    key!("output.history", None, Bool, "true | false"),
+];
+
+/// Finds a key by dotted path or alias.
+pub fn find_key(name: &str) -> Option<&'static KeyInfo> {
+    KEYS.iter()
+        .find(|k| k.path == name || k.alias == Some(name))
+}
+
+/// Display name of a key: `model.stretchability (k)`.
+pub fn describe(key: &KeyInfo) -> String {
+    match key.alias {
+        Some(a) => format!("`{a}` (scene key `{}`)", key.path),
+        None => format!("`{}`", key.path),
+    }
+}
+
+/// Parses a float that may be written as a multiple of π (`4pi`, `2π`, `pi`).
+pub fn parse_float(text: &str) -> Option<f64> {
+    let t = text.trim();
+    for suffix in ["pi", "π"] {
+        if let Some(head) = t.strip_suffix(suffix) {
+            let head = head.trim().trim_end_matches('*');
+            let factor = if head.is_empty() {
+                1.0
+            } else {
+                head.parse::<f64>().ok()?
+            };
+            return Some(factor * std::f64::consts::PI);
+        }
+    }
+    t.parse::<f64>().ok()
+}
+
+/// Applies `key=value` overrides to a parsed scene table.
+///
+/// Unknown keys and values of the wrong type are errors naming the key and
+/// its allowed values. Floats accept multiples of π.
+pub fn apply_overrides(
+    value: &mut toml::Value,
+    overrides: &[String],
+    source: &str,
+) -> Result<(), SceneError> {
+    for spec in overrides {
+        let Some((name, raw)) = spec.split_once('=') else {
+            return Err(SceneError::BadOverride {
+                origin: source.to_string(),
+                spec: spec.clone(),
+                message: "expected key=value".to_string(),
+            });
+        };
+        let (name, raw) = (name.trim(), raw.trim());
+        let Some(key) = find_key(name) else {
+            return Err(SceneError::UnknownKey {
+                origin: format!("--set {spec} ({source})"),
+                key: name.to_string(),
+                known: KEYS
+                    .iter()
+                    .map(|k| match k.alias {
+                        Some(a) => format!("{a} ({})", k.path),
+                        None => k.path.to_string(),
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        };
+        let wrong_type = || SceneError::BadValue {
+            origin: format!("--set {spec} ({source})"),
+            key: describe(key),
+            value: raw.to_string(),
+            allowed: key.allowed.to_string(),
+        };
+        let new = match key.kind {
+            ValueKind::Float => toml::Value::Float(parse_float(raw).ok_or_else(wrong_type)?),
+            ValueKind::Int => {
+                let v: i64 = raw.parse().map_err(|_| wrong_type())?;
+                toml::Value::Integer(v)
+            }
+            ValueKind::Bool => toml::Value::Boolean(raw.parse().map_err(|_| wrong_type())?),
+            ValueKind::Str => toml::Value::String(raw.trim_matches('"').to_string()),
+        };
+        let mut table = value.as_table_mut().expect("scene root is a table");
+        let parts: Vec<&str> = key.path.split('.').collect();
+        for part in &parts[..parts.len() - 1] {
+            table = table
+                .entry(part.to_string())
+                .or_insert_with(|| toml::Value::Table(Default::default()))
+                .as_table_mut()
+                .ok_or_else(wrong_type)?;
+        }
+        table.insert(parts[parts.len() - 1].to_string(), new);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pi_multiples() {
+        assert_eq!(parse_float("4pi"), Some(4.0 * std::f64::consts::PI));
+        assert_eq!(parse_float("pi"), Some(std::f64::consts::PI));
+        assert_eq!(parse_float("2π"), Some(2.0 * std::f64::consts::PI));
+        assert_eq!(parse_float("1e-3"), Some(1e-3));
+        assert_eq!(parse_float("abc"), None);
+    }
+
+    #[test]
+    fn every_alias_is_unique() {
+        for (i, a) in KEYS.iter().enumerate() {
+            for b in &KEYS[i + 1..] {
+                assert_ne!(a.path, b.path);
+                if a.alias.is_some() {
+                    assert_ne!(a.alias, b.alias, "{}", a.path);
+                }
+            }
+        }
+    }
+}

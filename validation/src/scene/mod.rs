@@ -1,0 +1,64 @@
+//! Scenes: small declarative TOML files saying what to compute (DESIGN §9).
+//!
+//! Lives here: the scene schema ([`Scene`] and its sections), loading from a
+//! file or a built-in name, `--set key=value` overrides, and validation with
+//! errors that name the source, the key and the allowed range. Nothing here
+//! computes; `run.rs` turns a validated scene into a result.
+//!
+//! May be touched: add keys (schema struct + [`keys::KEYS`] row + a range
+//! check in `validate.rs`); keep `deny_unknown_fields` everywhere.
+
+pub mod builtin;
+pub mod keys;
+pub mod schema;
+pub mod validate;
+
+pub use builtin::{builtin_scene, builtin_scenes, BuiltinScene};
+pub use keys::{apply_overrides, KeyInfo, KEYS};
+pub use schema::*;
+pub use validate::SceneError;
+
+/// Loads a scene by built-in name or file path, applies `overrides`
+/// (`key=value` strings) and validates it.
+pub fn load(spec: &str, overrides: &[String]) -> Result<(Scene, String), SceneError> {
+    let (text, source) = if let Some(b) = builtin_scene(spec) {
+        (b.toml.to_string(), format!("built-in scene `{}`", b.name))
+    } else {
+        let path = std::path::Path::new(spec);
+        if path.exists() {
+            let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+                path: spec.to_string(),
+                message: e.to_string(),
+            })?;
+            (text, format!("scene file `{spec}`"))
+        } else {
+            return Err(SceneError::UnknownScene {
+                name: spec.to_string(),
+                available: builtin_scenes()
+                    .iter()
+                    .map(|b| b.name)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
+    };
+    let scene = parse(&text, &source, overrides)?;
+    Ok((scene, source))
+}
+
+/// Parses scene text, applies overrides, deserialises and validates.
+pub fn parse(text: &str, source: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+    let mut value: toml::Value = toml::from_str(text).map_err(|e| SceneError::Parse {
+        origin: source.to_string(),
+        message: e.to_string(),
+    })?;
+    apply_overrides(&mut value, overrides, source)?;
+    let scene: Scene = value
+        .try_into()
+        .map_err(|e: toml::de::Error| SceneError::Parse {
+            origin: source.to_string(),
+            message: e.to_string(),
+        })?;
+    validate::validate(&scene, source)?;
+    Ok(scene)
+}

@@ -1,0 +1,248 @@
+//! The scene schema: one struct per TOML section, unknown keys rejected.
+//!
+//! Defaults are the values a computational-mechanics user expects (w = 1,
+//! k_l = 1, gradient tolerance 1e-8); every default is written in the
+//! README's scene-key table (generated from [`super::keys::KEYS`]).
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Identifier used for output file names.
+    pub name: String,
+    /// One line for `latcon scenes`.
+    #[serde(default)]
+    pub description: String,
+    pub mesh: MeshSpec,
+    #[serde(default)]
+    pub start: StartSpec,
+    pub model: ModelSpec,
+    #[serde(default)]
+    pub minimiser: MinimiserSpec,
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// Mesh generator and its size.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    pub kind: MeshKind,
+    /// Aspect ratio `a = L/w` (strip kinds). `N_l = round(a√3m/2)`.
+    pub aspect_ratio: Option<f64>,
+    /// Row gaps `m` (strip kinds; even for a Möbius band).
+    pub rows: Option<usize>,
+    /// Strip width `w` (strip kinds).
+    #[serde(default = "one")]
+    pub width: f64,
+    /// Side `n` in lattice spacings (patch kinds).
+    pub side: Option<usize>,
+    /// Lattice spacing `r0` (patch kinds; strips derive it from `w` and `m`).
+    #[serde(default = "one")]
+    pub spacing: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeshKind {
+    Strip,
+    Annulus,
+    Mobius,
+    Triangle,
+    Rhombus,
+    Periodic,
+    SingleTriangle,
+}
+
+impl MeshKind {
+    pub fn is_strip(self) -> bool {
+        matches!(self, MeshKind::Strip | MeshKind::Annulus | MeshKind::Mobius)
+    }
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MeshKind::Strip => "strip",
+            MeshKind::Annulus => "annulus",
+            MeshKind::Mobius => "mobius",
+            MeshKind::Triangle => "triangle",
+            MeshKind::Rhombus => "rhombus",
+            MeshKind::Periodic => "periodic",
+            MeshKind::SingleTriangle => "single-triangle",
+        }
+    }
+}
+
+/// Initial shape.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartSpec {
+    #[serde(default)]
+    pub shape: StartShape,
+    /// Sadowsky-type band: bend radius as a fraction of its maximum,
+    /// `r = ρ r_max` (default 0.5).
+    pub rho: Option<f64>,
+    /// Sadowsky-type band: bend radius `r` in units of `w` (overrides `rho`).
+    pub bend_radius: Option<f64>,
+    /// Cylinder / sphere / saddle radius.
+    pub radius: Option<f64>,
+    /// Cylinder: lattice angle `φ` (radians) between the lattice and the
+    /// wrap direction.
+    #[serde(default)]
+    pub lattice_angle: f64,
+    /// Random perturbation amplitude added to every coordinate (units of `w`).
+    #[serde(default)]
+    pub perturbation: f64,
+    /// Seed of the perturbation.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+impl Default for StartSpec {
+    fn default() -> Self {
+        Self {
+            shape: StartShape::Flat,
+            rho: None,
+            bend_radius: None,
+            radius: None,
+            lattice_angle: 0.0,
+            perturbation: 0.0,
+            seed: 0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartShape {
+    #[default]
+    Flat,
+    Cylinder,
+    Sphere,
+    Saddle,
+    Sadowsky,
+    TwistedAnnulus,
+}
+
+impl StartShape {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StartShape::Flat => "flat",
+            StartShape::Cylinder => "cylinder",
+            StartShape::Sphere => "sphere",
+            StartShape::Saddle => "saddle",
+            StartShape::Sadowsky => "sadowsky",
+            StartShape::TwistedAnnulus => "twisted-annulus",
+        }
+    }
+}
+
+/// Which model and its parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    #[serde(default)]
+    pub kind: ModelKind,
+    /// Stretchability `k = kθ/(w² k_l)`.
+    pub stretchability: f64,
+    /// Linear spring stiffness `k_l` (default 1).
+    #[serde(default = "one")]
+    pub spring_stiffness: f64,
+    /// Lattice terms to assemble: `all`, `springs-only`, `angular-only`.
+    #[serde(default = "all_terms")]
+    pub terms: latcon_lattice::LatticeTerms,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    #[default]
+    Lattice,
+}
+
+/// Minimiser choice and stopping criteria.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MinimiserSpec {
+    #[serde(default = "newton")]
+    pub method: MethodChoice,
+    /// Stop when `‖∇E‖₂ ≤ gradient_tolerance` (units `k_l w`).
+    #[serde(default = "gtol")]
+    pub gradient_tolerance: f64,
+    /// Stop on relative energy change (LAMMPS `etol`); 0 disables.
+    #[serde(default)]
+    pub energy_tolerance: f64,
+    /// Iteration limit (default: 2000 for Newton, 200000 otherwise).
+    pub max_iterations: Option<usize>,
+}
+
+impl Default for MinimiserSpec {
+    fn default() -> Self {
+        Self {
+            method: MethodChoice::Newton,
+            gradient_tolerance: gtol(),
+            energy_tolerance: 0.0,
+            max_iterations: None,
+        }
+    }
+}
+
+/// `none` evaluates the start without minimising.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MethodChoice {
+    None,
+    Cg,
+    Fire,
+    Lbfgs,
+    Newton,
+}
+
+impl MethodChoice {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MethodChoice::None => "none",
+            MethodChoice::Cg => "cg",
+            MethodChoice::Fire => "fire",
+            MethodChoice::Lbfgs => "lbfgs",
+            MethodChoice::Newton => "newton",
+        }
+    }
+}
+
+/// What to write.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Write the final shape as `.vtu`.
+    #[serde(default = "yes")]
+    pub vtu: bool,
+    /// Keep the full per-iteration history in the JSON summary.
+    #[serde(default = "yes")]
+    pub history: bool,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            vtu: true,
+            history: true,
+        }
+    }
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn yes() -> bool {
+    true
+}
+fn gtol() -> f64 {
+    1e-8
+}
+fn newton() -> MethodChoice {
+    MethodChoice::Newton
+}
+fn all_terms() -> latcon_lattice::LatticeTerms {
+    latcon_lattice::LatticeTerms::All
+}

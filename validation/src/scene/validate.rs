@@ -1,0 +1,227 @@
+//! Scene validation: every key's range and the combinations that make no
+//! sense, each rejected with a message naming the source, key and range.
+
+use super::keys::{describe, find_key};
+use super::schema::*;
+
+/// Everything that can be wrong with a scene. `source` names the file (or
+/// built-in) and, for overrides, the `--set` that caused it.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SceneError {
+    #[error("cannot read scene file `{path}`: {message}")]
+    Io { path: String, message: String },
+    #[error("no built-in scene or file named `{name}`; built-in scenes: {available}")]
+    UnknownScene { name: String, available: String },
+    #[error("{origin}: {message}")]
+    Parse { origin: String, message: String },
+    #[error("{origin}: unknown key `{key}`; known keys: {known}")]
+    UnknownKey {
+        origin: String,
+        key: String,
+        known: String,
+    },
+    #[error("{origin}: `{spec}` is not a valid override: {message}")]
+    BadOverride {
+        origin: String,
+        spec: String,
+        message: String,
+    },
+    #[error("{origin}: key {key} = {value} is out of range; allowed: {allowed}")]
+    BadValue {
+        origin: String,
+        key: String,
+        value: String,
+        allowed: String,
+    },
+    #[error("{origin}: {message}")]
+    Inconsistent { origin: String, message: String },
+}
+
+fn bad(source: &str, path: &str, value: impl std::fmt::Display) -> SceneError {
+    let key = find_key(path).expect("validated key is in KEYS");
+    SceneError::BadValue {
+        origin: source.to_string(),
+        key: describe(key),
+        value: value.to_string(),
+        allowed: key.allowed.to_string(),
+    }
+}
+
+fn positive(source: &str, path: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(source, path, v))
+    }
+}
+
+fn non_negative(source: &str, path: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(source, path, v))
+    }
+}
+
+fn missing(source: &str, path: &str, why: &str) -> SceneError {
+    let key = find_key(path).expect("key in KEYS");
+    SceneError::Inconsistent {
+        origin: source.to_string(),
+        message: format!(
+            "key {} is required {why}; allowed: {}",
+            describe(key),
+            key.allowed
+        ),
+    }
+}
+
+/// Checks ranges and combinations.
+pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
+    if scene.name.is_empty()
+        || !scene
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(bad(source, "name", format!("{:?}", scene.name)));
+    }
+    let m = &scene.mesh;
+    positive(source, "mesh.width", m.width)?;
+    positive(source, "mesh.spacing", m.spacing)?;
+    if m.kind.is_strip() {
+        let a = m
+            .aspect_ratio
+            .ok_or_else(|| missing(source, "mesh.aspect_ratio", "for strip kinds"))?;
+        positive(source, "mesh.aspect_ratio", a)?;
+        let rows = m
+            .rows
+            .ok_or_else(|| missing(source, "mesh.rows", "for strip kinds"))?;
+        if !(1..=512).contains(&rows) {
+            return Err(bad(source, "mesh.rows", rows));
+        }
+        if m.kind == MeshKind::Mobius && rows % 2 == 1 {
+            return Err(bad(
+                source,
+                "mesh.rows",
+                format!("{rows} (odd, but a Möbius band needs even m)"),
+            ));
+        }
+        let per_row = (a * latcon::SQRT3 * rows as f64 / 2.0).round();
+        if per_row < 3.0 {
+            return Err(SceneError::Inconsistent {
+                origin: source.to_string(),
+                message: format!(
+                    "a = {a} with m = {rows} gives N_l = round(a√3m/2) = {per_row} points a row; need at least 3 (raise `a` or `m`)"
+                ),
+            });
+        }
+        if per_row * (rows as f64 + 1.0) > 2e6 {
+            return Err(SceneError::Inconsistent {
+                origin: source.to_string(),
+                message: format!(
+                    "a = {a}, m = {rows} gives {} vertices; the limit is 2e6",
+                    per_row * (rows as f64 + 1.0)
+                ),
+            });
+        }
+    } else {
+        match m.kind {
+            MeshKind::SingleTriangle => {}
+            _ => {
+                let side = m
+                    .side
+                    .ok_or_else(|| missing(source, "mesh.side", "for patch kinds"))?;
+                let min = if m.kind == MeshKind::Periodic { 3 } else { 1 };
+                if !(min..=2048).contains(&side) {
+                    return Err(bad(source, "mesh.side", side));
+                }
+            }
+        }
+    }
+
+    let s = &scene.start;
+    non_negative(source, "start.perturbation", s.perturbation)?;
+    if !s.lattice_angle.is_finite() {
+        return Err(bad(source, "start.lattice_angle", s.lattice_angle));
+    }
+    if let Some(rho) = s.rho {
+        if !(rho > 0.0 && rho < 1.0) {
+            return Err(bad(source, "start.rho", rho));
+        }
+    }
+    if let Some(r) = s.radius {
+        positive(source, "start.radius", r)?;
+    }
+    if let Some(r) = s.bend_radius {
+        positive(source, "start.bend_radius", r)?;
+    }
+    let shape_needs = |ok: bool, what: &str| -> Result<(), SceneError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(SceneError::Inconsistent {
+                origin: source.to_string(),
+                message: format!(
+                    "start.shape = {} needs {what}, but mesh.kind = {}",
+                    s.shape.as_str(),
+                    m.kind.as_str()
+                ),
+            })
+        }
+    };
+    match s.shape {
+        StartShape::Sadowsky => {
+            shape_needs(m.kind == MeshKind::Mobius, "mesh.kind = mobius")?;
+            let a = m.aspect_ratio.unwrap_or(0.0);
+            if a <= latcon::SQRT3 {
+                return Err(bad(
+                    source,
+                    "mesh.aspect_ratio",
+                    format!("{a} (the Sadowsky-type start needs a > √3)"),
+                ));
+            }
+        }
+        StartShape::TwistedAnnulus => {
+            shape_needs(m.kind == MeshKind::Mobius, "mesh.kind = mobius")?
+        }
+        StartShape::Flat => shape_needs(
+            !matches!(
+                m.kind,
+                MeshKind::Mobius | MeshKind::Annulus | MeshKind::Periodic
+            ),
+            "a mesh that lies flat (strip or a non-periodic patch)",
+        )?,
+        StartShape::Cylinder | StartShape::Sphere | StartShape::Saddle => {
+            shape_needs(
+                !matches!(
+                    m.kind,
+                    MeshKind::Mobius | MeshKind::Annulus | MeshKind::Periodic
+                ),
+                "a non-periodic mesh (strip or patch)",
+            )?;
+            if s.radius.is_none() {
+                return Err(missing(
+                    source,
+                    "start.radius",
+                    "for cylinder, sphere and saddle starts",
+                ));
+            }
+        }
+    }
+
+    let md = &scene.model;
+    positive(source, "model.stretchability", md.stretchability)?;
+    positive(source, "model.spring_stiffness", md.spring_stiffness)?;
+
+    let mn = &scene.minimiser;
+    non_negative(
+        source,
+        "minimiser.gradient_tolerance",
+        mn.gradient_tolerance,
+    )?;
+    non_negative(source, "minimiser.energy_tolerance", mn.energy_tolerance)?;
+    if let Some(0) = mn.max_iterations {
+        return Err(bad(source, "minimiser.max_iterations", 0));
+    }
+    Ok(())
+}
