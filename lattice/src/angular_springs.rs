@@ -311,8 +311,8 @@ mod tests {
         // entry is 4 (moving the centre by δ bends by 2δ); ends couple by +1
         assert!((h[7 * 9 + 7] - 1.0).abs() < 1e-14);
         assert!((h[4 * 9 + 4] - 4.0).abs() < 1e-14);
-        assert!((h[1 * 9 + 7] - 1.0).abs() < 1e-14);
-        assert!((h[1 * 9 + 4] + 2.0).abs() < 1e-14);
+        assert!((h[9 + 7] - 1.0).abs() < 1e-14);
+        assert!((h[9 + 4] + 2.0).abs() < 1e-14);
         // no stiffness along the line at straight (springs carry that)
         assert!(h[0].abs() < 1e-15 && h[6 * 9 + 6].abs() < 1e-15);
     }

@@ -610,8 +610,8 @@ mod tests {
             degree[p[0]] += 1.0;
             degree[p[1]] += 1.0;
         }
-        for v in 0..nv {
-            assert_eq!(h.get(3 * v + 1, 3 * v + 1), degree[v]);
+        for (v, &d) in degree.iter().enumerate() {
+            assert_eq!(h.get(3 * v + 1, 3 * v + 1), d);
         }
         assert_eq!(e.stencil_values(0, &x).len(), pairs.len());
     }

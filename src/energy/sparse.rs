@@ -22,8 +22,7 @@ impl SymmetricCsc {
     /// `y = A x`.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
-        for c in 0..self.n {
-            let xc = x[c];
+        for (c, &xc) in x.iter().enumerate().take(self.n) {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
                 y[self.row_idx[p]] += self.values[p] * xc;
             }
@@ -48,8 +47,8 @@ impl SymmetricCsc {
     /// Dense copy (tests and small problems only).
     pub fn to_dense(&self) -> Vec<Vec<f64>> {
         let mut d = vec![vec![0.0; self.n]; self.n];
-        for c in 0..self.n {
-            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+        for (c, window) in self.col_ptr.windows(2).enumerate() {
+            for p in window[0]..window[1] {
                 d[self.row_idx[p]][c] += self.values[p];
             }
         }

@@ -127,11 +127,7 @@ impl LatticeMesh {
 
     /// Reference (flat) area of the mesh: sum of reference face areas.
     pub fn reference_area(&self) -> f64 {
-        self.rest
-            .face_reference
-            .iter()
-            .map(|t| triangle_area_2d(t))
-            .sum()
+        self.rest.face_reference.iter().map(triangle_area_2d).sum()
     }
 
     /// Flat reference positions lifted to 3D (`z = 0`), one per vertex.

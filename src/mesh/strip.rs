@@ -383,9 +383,9 @@ mod tests {
         for t in &lm.triplets {
             count[t[1]] += 1;
         }
-        for v in 0..lm.n_vertices() {
+        for (v, &c) in count.iter().enumerate() {
             let expect = if lm.mesh.is_boundary_vertex(v) { 1 } else { 3 };
-            assert_eq!(count[v], expect, "vertex {v}");
+            assert_eq!(c, expect, "vertex {v}");
         }
     }
 
