@@ -87,6 +87,45 @@ impl Default for FireParams {
     }
 }
 
+impl FireParams {
+    /// Defaults with the time step scaled to the objective: `dt_max =
+    /// 1/√λ_max` (half the velocity-Verlet stability limit `2/√λ_max`, unit
+    /// masses), `dt = dt_max/10`, `dt_min = dt_max/500`, with `λ_max` the
+    /// largest Hessian eigenvalue at `x` (50 power iterations; the defaults
+    /// are returned if the objective has no Hessian), and the step cap
+    /// `max_step` (a length, e.g. a tenth of the lattice spacing).
+    pub fn scaled_to(objective: &dyn Objective, x: &[f64], max_step: f64) -> Self {
+        let mut p = Self {
+            max_step,
+            ..Self::default()
+        };
+        let mut g = vec![0.0; x.len()];
+        let Some((_, h)) = objective.value_gradient_hessian(x, &mut g, Default::default()) else {
+            return p;
+        };
+        let mut v: Vec<f64> = (0..x.len())
+            .map(|i| (i as f64 * 0.754_877).sin() + 0.1)
+            .collect();
+        let mut hv = vec![0.0; x.len()];
+        let mut lambda: f64 = 0.0;
+        for _ in 0..50 {
+            let n = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+            if n == 0.0 || !n.is_finite() {
+                return p;
+            }
+            v.iter_mut().for_each(|a| *a /= n);
+            h.mul_vec(&v, &mut hv);
+            lambda = v.iter().zip(&hv).map(|(a, b)| a * b).sum();
+            std::mem::swap(&mut v, &mut hv);
+        }
+        let lambda = lambda.abs().max(1e-300);
+        p.dt_max = 1.0 / lambda.sqrt();
+        p.dt = 0.1 * p.dt_max;
+        p.dt_min = 2e-3 * p.dt_max;
+        p
+    }
+}
+
 /// The adaptive state of a FIRE run.
 struct Dynamics {
     v: Vec<f64>,

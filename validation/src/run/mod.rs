@@ -20,7 +20,8 @@ use latcon::measure::{
     IntersectParams,
 };
 use latcon::minimise::{
-    minimise, Method, MinimiseOptions, MinimiseResult, Objective, StopCriteria, StopReason,
+    minimise, FireParams, Method, MinimiseOptions, MinimiseResult, Objective, StopCriteria,
+    StopReason,
 };
 use serde::Serialize;
 use serde_json::json;
@@ -41,6 +42,8 @@ pub struct RunOutcome {
     pub start_energies: EnergyReport,
     pub final_energies: EnergyReport,
     pub minimiser: Option<MinimiseResult>,
+    /// The options the minimiser ran with (FIRE's time step is derived).
+    pub minimiser_options: Option<MinimiseOptions>,
     pub measurements: Measurements,
     /// Seconds for the whole run (mesh, start, minimisation, measurements).
     pub wall_time: f64,
@@ -161,6 +164,7 @@ impl RunOutcome {
             "stop_reason": self.minimiser.as_ref().map(|r| r.stop.as_str()),
             "iterations": self.minimiser.as_ref().map(|r| r.iterations),
             "minimiser": minimiser,
+            "minimiser_options": self.minimiser_options,
             "measurements": self.measurements,
             "wall_time": self.wall_time,
         })
@@ -198,34 +202,9 @@ pub fn minimiser_options(
         ..Default::default()
     };
     if method == Method::Fire {
-        let lambda = largest_eigenvalue(objective, x0).max(1e-12);
-        options.fire.dt_max = 1.0 / lambda.sqrt();
-        options.fire.dt = 0.1 * options.fire.dt_max;
-        options.fire.dt_min = 2e-3 * options.fire.dt_max;
-        options.fire.max_step = 0.1 * spacing;
+        options.fire = FireParams::scaled_to(objective, x0, 0.1 * spacing);
     }
     options
-}
-
-/// Power iteration for the largest eigenvalue of the Hessian at `x`.
-fn largest_eigenvalue(objective: &dyn Objective, x: &[f64]) -> f64 {
-    let mut g = vec![0.0; x.len()];
-    let Some((_, h)) = objective.value_gradient_hessian(x, &mut g, Default::default()) else {
-        return 1.0;
-    };
-    let mut v: Vec<f64> = (0..x.len())
-        .map(|i| ((i as f64) * 0.7548).sin() + 0.1)
-        .collect();
-    let mut hv = vec![0.0; x.len()];
-    let mut lambda = 0.0;
-    for _ in 0..50 {
-        let n = v.iter().map(|a| a * a).sum::<f64>().sqrt();
-        v.iter_mut().for_each(|a| *a /= n);
-        h.mul_vec(&v, &mut hv);
-        lambda = v.iter().zip(&hv).map(|(a, b)| a * b).sum::<f64>();
-        std::mem::swap(&mut v, &mut hv);
-    }
-    lambda.abs()
 }
 
 /// Runs a validated scene. `show_progress` draws a progress spinner.
@@ -236,8 +215,8 @@ pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<Run
     let start = start::build_start(lm, &scene.start)?;
     let model = SceneModel::new(scene, lm);
     let start_energies = model.report(lm, &start.x);
-    let (x, minimiser) = if scene.minimiser.method == MethodChoice::None {
-        (start.x.clone(), None)
+    let (x, minimiser, minimiser_options) = if scene.minimiser.method == MethodChoice::None {
+        (start.x.clone(), None, None)
     } else {
         let options = minimiser_options(scene, &model.energy, &start.x, lm.spacing);
         let mut bar = progress::RunProgress::new(
@@ -250,7 +229,7 @@ pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<Run
             bar.update(h)
         });
         bar.finish(&r);
-        (r.x.clone(), Some(r))
+        (r.x.clone(), Some(r), Some(options))
     };
     if minimiser
         .as_ref()
@@ -270,6 +249,7 @@ pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<Run
         start_energies,
         final_energies,
         minimiser,
+        minimiser_options,
         measurements,
         wall_time: t0.elapsed().as_secs_f64(),
         mesh: built,
