@@ -1,0 +1,78 @@
+//! Bending energies `∫ (2μH² + μ̄K) dA`: two discretisations of the same
+//! functional, each split into an `H²` term and a `K` term so the two parts
+//! can be weighted (`2μ`, `μ̄`) and reported separately.
+//!
+//! * [`vertex`] — DDG, per vertex: cotangent Laplacian and mixed Voronoi
+//!   areas (Meyer et al. 2003), angle defects. Stencil: a vertex and its
+//!   ordered one-ring.
+//! * [`shape_operator`] — per triangle: a discrete shape operator from the
+//!   hinge angles on the triangle's three edges (Grinspun et al. 2003,
+//!   2006). Stencil: a triangle and the up-to-three vertices across its
+//!   edges.
+//!
+//! The second exists to separate discretisation error from model error:
+//! where both agree with each other but not with the lattice, the model
+//! (the moduli) is wrong, not the discretisation.
+//!
+//! Every kernel orients its stencil locally (ring order, face order); the
+//! energies are even in that orientation, so no global orientation is
+//! needed and the Möbius band is handled like any other mesh.
+
+pub mod shape_operator;
+pub mod vertex;
+
+/// Which bending discretisation a continuum model uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BendingDiscretisation {
+    /// Vertex-based DDG ([`vertex`]).
+    Vertex,
+    /// Triangle-based discrete shape operator ([`shape_operator`]).
+    ShapeOperator,
+}
+
+impl BendingDiscretisation {
+    pub const ALL: [BendingDiscretisation; 2] = [Self::Vertex, Self::ShapeOperator];
+    /// `vertex` or `shape-operator`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Vertex => "vertex",
+            Self::ShapeOperator => "shape-operator",
+        }
+    }
+}
+
+impl std::str::FromStr for BendingDiscretisation {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|b| b.name() == s)
+            .ok_or_else(|| {
+                format!(
+                    "unknown bending discretisation '{s}' (expected 'vertex' or 'shape-operator')"
+                )
+            })
+    }
+}
+
+/// What the vertex-based Gaussian-curvature term does at boundary vertices.
+///
+/// The discrete `∫K dA` is the sum of angle defects. At an interior vertex
+/// the defect is `2π − Σθ`; at a boundary vertex `π − Σθ` is the turning
+/// angle of the boundary (geodesic curvature), not Gaussian curvature. By
+/// discrete Gauss–Bonnet the sum of all defects is `2πχ`, a constant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GaussianBoundary {
+    /// Only interior vertices carry `K` (the default): `∫K dA ≈ Σ_interior
+    /// (2π − Σθ) = 2πχ − Σ_boundary (π − Σθ)`. On a free-boundary sheet
+    /// this energy is a boundary effect; it has forces on boundary
+    /// vertices and their neighbours only.
+    #[default]
+    Interior,
+    /// Boundary vertices also carry `π − Σθ`: the term is then exactly
+    /// `2πχ` (`μ̄ · 2πχ` weighted), constant, with zero gradient and
+    /// Hessian — the continuum statement `∫K dA + ∮κ_g ds = 2πχ`.
+    WithBoundaryDefect,
+}

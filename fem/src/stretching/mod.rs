@@ -1,0 +1,317 @@
+//! Membrane (stretching) energies: pluggable isotropic constitutive laws on
+//! the triangles' 2×2 deformation.
+//!
+//! Lives here: the [`MembraneLaw`] trait (a law is an energy density of the
+//! right Cauchy–Green tensor), the one generic term [`MembraneTerm`] that
+//! evaluates any law on every face, the per-face rest frame
+//! [`RestFrame`], and the registry [`StretchingLaw`] (the single place a law
+//! is registered). The laws: [`area`] (the SI's area law), [`stvk`]
+//! (St Venant–Kirchhoff), [`neo_hookean`] (the worked example of adding a
+//! law, see the crate documentation).
+//!
+//! # Kinematics
+//!
+//! Face `(p0, p1, p2)` has rest positions `X_k` (`rest.face_reference`, flat
+//! unwrapped coordinates, so faces across a periodic or Möbius seam keep
+//! their true rest shape) and current positions `x_k` in 3D. With
+//! `D_m = [X1 − X0, X2 − X0]` (2×2) and `D_s = [x1 − x0, x2 − x0]` (3×2), the
+//! deformation gradient is `F = D_s D_m⁻¹` (3×2) and
+//!
+//! `C = FᵀF = D_m⁻ᵀ (D_sᵀ D_s) D_m⁻¹`,
+//!
+//! which depends on the current edge lengths only (`D_sᵀD_s` is the Gram
+//! matrix of the edge vectors). `J = √det C = A/A0`, the Green strain is
+//! `E = (C − I)/2`. The face energy is `A0 · W(C)` (energy per reference
+//! area). `C` is expressed in the rest frame of `face_reference`, whose
+//! orientation is arbitrary; laws must therefore be isotropic (functions of
+//! `tr C` and `det C`), which also makes them invariant under reversing a
+//! face's vertex order.
+
+pub mod area;
+pub mod neo_hookean;
+pub mod stvk;
+
+use latcon::energy::{Order, Term};
+use latcon::mesh::TriMesh;
+
+use crate::ad::{Block, Jets, Outer, Scalar};
+use crate::moduli::Moduli;
+use crate::FemError;
+
+pub use area::AreaLaw;
+pub use neo_hookean::NeoHookean;
+pub use stvk::StVenantKirchhoff;
+
+/// An isotropic hyperelastic membrane law (fenris-style: a unit struct with
+/// per-call parameters).
+pub trait MembraneLaw: Send + Sync + 'static {
+    /// The law's parameters (moduli), per call.
+    type Params: Copy + std::fmt::Debug + Send + Sync + serde::Serialize + 'static;
+
+    /// Name of the term in outputs: `"stretching-" + NAME`; also the name
+    /// scenes use for the law.
+    const NAME: &'static str;
+
+    /// The parameters from a moduli set.
+    fn params(moduli: &Moduli) -> Self::Params;
+
+    /// Energy per unit reference area as a function of the right
+    /// Cauchy–Green tensor `C = [C11, C12, C22]` (symmetric 2×2, in the
+    /// face's rest frame). Must be isotropic (depend on `C` through
+    /// `tr C`, `det C` only) and generic over [`Scalar`] so that `num-dual`
+    /// differentiates it.
+    fn energy_density<D: Scalar>(params: &Self::Params, c: &[D; 3]) -> D;
+}
+
+/// Second Piola–Kirchhoff stress `S = 2 ∂W/∂C` of `law` at `C` (by
+/// automatic differentiation of [`MembraneLaw::energy_density`]), as
+/// `[S11, S12, S22]`.
+pub fn second_piola_kirchhoff<L: MembraneLaw>(params: &L::Params, c: [f64; 3]) -> [f64; 3] {
+    use num_dual::DualSVec64;
+    let d: [DualSVec64<3>; 3] = std::array::from_fn(|k| DualSVec64::from_re(c[k]).derivative(k));
+    let w = L::energy_density(params, &d);
+    let g = w.eps.0.map(|m| [m[0], m[1], m[2]]).unwrap_or([0.0; 3]);
+    // ∂W/∂C12 counts both off-diagonal entries of the symmetric C
+    [2.0 * g[0], g[1], 2.0 * g[2]]
+}
+
+/// Rest frame of one face: `D_m⁻¹` (row major) and the rest area `A0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RestFrame {
+    pub dm_inv: [[f64; 2]; 2],
+    pub area: f64,
+}
+
+impl RestFrame {
+    /// From the face's flat rest positions (in face order). Fails on a
+    /// degenerate rest triangle.
+    pub fn new(face: usize, rest: &[[f64; 2]; 3]) -> Result<Self, FemError> {
+        let a = [rest[1][0] - rest[0][0], rest[1][1] - rest[0][1]];
+        let b = [rest[2][0] - rest[0][0], rest[2][1] - rest[0][1]];
+        let det = a[0] * b[1] - a[1] * b[0];
+        let scale = (a[0] * a[0] + a[1] * a[1]).max(b[0] * b[0] + b[1] * b[1]);
+        if !(det.abs() > 1e-14 * scale) {
+            return Err(FemError::DegenerateRestFace(face));
+        }
+        // D_m = [[a0, b0], [a1, b1]]
+        Ok(Self {
+            dm_inv: [[b[1] / det, -b[0] / det], [-a[1] / det, a[0] / det]],
+            area: 0.5 * det.abs(),
+        })
+    }
+
+    /// `C = D_m⁻ᵀ G D_m⁻¹` from the Gram matrix `G = [g11, g12, g22]` of the
+    /// current edge vectors.
+    pub fn cauchy_green<D: Scalar>(&self, g: [D; 3]) -> [D; 3] {
+        let m = self.dm_inv;
+        // (G M)_{ij} then Mᵀ (G M)
+        let gm = [
+            [
+                g[0] * m[0][0] + g[1] * m[1][0],
+                g[0] * m[0][1] + g[1] * m[1][1],
+            ],
+            [
+                g[1] * m[0][0] + g[2] * m[1][0],
+                g[1] * m[0][1] + g[2] * m[1][1],
+            ],
+        ];
+        let c11 = gm[0][0] * m[0][0] + gm[1][0] * m[1][0];
+        let c12 = gm[0][1] * m[0][0] + gm[1][1] * m[1][0];
+        let c22 = gm[0][1] * m[0][1] + gm[1][1] * m[1][1];
+        [c11, c12, c22]
+    }
+}
+
+/// `A0 · W(C)` of one face on `(x1 − x0, x2 − x0)`.
+struct FaceEnergy<'a, L: MembraneLaw> {
+    frame: &'a RestFrame,
+    params: &'a L::Params,
+}
+
+impl<L: MembraneLaw> Block<6, 1> for FaceEnergy<'_, L> {
+    fn eval<D: Scalar>(&self, r: &[D; 6]) -> [D; 1] {
+        let g = [
+            r[0] * r[0] + r[1] * r[1] + r[2] * r[2],
+            r[0] * r[3] + r[1] * r[4] + r[2] * r[5],
+            r[3] * r[3] + r[4] * r[4] + r[5] * r[5],
+        ];
+        let c = self.frame.cauchy_green(g);
+        [L::energy_density(self.params, &c) * self.frame.area]
+    }
+}
+
+struct Identity;
+impl Outer<1> for Identity {
+    fn eval<D: Scalar>(&self, y: &[D; 1]) -> D {
+        y[0]
+    }
+}
+
+/// Any [`MembraneLaw`] summed over the faces of a mesh: the
+/// `"stretching-<law>"` term (weight 1; the moduli are in the parameters).
+#[derive(Debug, Clone)]
+pub struct MembraneTerm<L: MembraneLaw> {
+    name: String,
+    faces: Vec<[usize; 3]>,
+    frames: Vec<RestFrame>,
+    params: L::Params,
+}
+
+impl<L: MembraneLaw> MembraneTerm<L> {
+    /// One stencil per face of `mesh`; `face_reference[f]` are the flat
+    /// rest positions of face `f`'s vertices in face order.
+    pub fn new(
+        mesh: &TriMesh,
+        face_reference: &[[[f64; 2]; 3]],
+        params: L::Params,
+    ) -> Result<Self, FemError> {
+        if face_reference.len() != mesh.n_faces() {
+            return Err(FemError::RestStateMismatch {
+                faces: mesh.n_faces(),
+                rest: face_reference.len(),
+            });
+        }
+        let frames = face_reference
+            .iter()
+            .enumerate()
+            .map(|(f, r)| RestFrame::new(f, r))
+            .collect::<Result<_, _>>()?;
+        Ok(Self {
+            name: format!("stretching-{}", L::NAME),
+            faces: mesh.faces().to_vec(),
+            frames,
+            params,
+        })
+    }
+    pub fn params(&self) -> &L::Params {
+        &self.params
+    }
+    pub fn frames(&self) -> &[RestFrame] {
+        &self.frames
+    }
+}
+
+impl<L: MembraneLaw> Term for MembraneTerm<L> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn n_stencils(&self) -> usize {
+        self.faces.len()
+    }
+    fn stencil(&self, s: usize) -> &[usize] {
+        &self.faces[s]
+    }
+    fn max_stencil_size(&self) -> usize {
+        3
+    }
+    fn local(&self, s: usize, x: &[f64], order: Order, g: &mut [f64], h: &mut [f64]) -> f64 {
+        let block = FaceEnergy::<L> {
+            frame: &self.frames[s],
+            params: &self.params,
+        };
+        let mut j = Jets::<1>::new(order, 3);
+        j.add(&block, &[0, 1, 2], x, [0]);
+        j.finish(&Identity, g, h)
+    }
+}
+
+/// The registered membrane laws. Adding a law: write its file (a unit
+/// struct implementing [`MembraneLaw`]) and add one variant here with its
+/// one line in [`StretchingLaw::entry`]; names, parsing and construction
+/// follow from it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StretchingLaw {
+    /// [`AreaLaw`], `2μ_s ε²` with `ε = (J − 1)/2` (SI eq. areDens01).
+    Area,
+    /// [`StVenantKirchhoff`], `(λ/2)(tr E)² + μ_sh tr E²`.
+    StVenantKirchhoff,
+    /// [`NeoHookean`], `(μ_sh/2)(tr C − 2 − 2 ln J) + (λ/2)(ln J)²`.
+    NeoHookean,
+}
+
+/// A law's name and constructor, produced by [`StretchingLaw::entry`].
+pub struct LawEntry {
+    pub name: &'static str,
+    pub build: fn(&TriMesh, &[[[f64; 2]; 3]], &Moduli) -> Result<Box<dyn Term>, FemError>,
+}
+
+impl LawEntry {
+    fn of<L: MembraneLaw>() -> Self {
+        fn build<L: MembraneLaw>(
+            mesh: &TriMesh,
+            rest: &[[[f64; 2]; 3]],
+            moduli: &Moduli,
+        ) -> Result<Box<dyn Term>, FemError> {
+            Ok(Box::new(MembraneTerm::<L>::new(
+                mesh,
+                rest,
+                L::params(moduli),
+            )?))
+        }
+        Self {
+            name: L::NAME,
+            build: build::<L>,
+        }
+    }
+}
+
+impl StretchingLaw {
+    /// Every registered law.
+    pub const ALL: [StretchingLaw; 3] = [Self::Area, Self::StVenantKirchhoff, Self::NeoHookean];
+
+    /// The registration: one line per law.
+    pub fn entry(self) -> LawEntry {
+        match self {
+            Self::Area => LawEntry::of::<AreaLaw>(),
+            Self::StVenantKirchhoff => LawEntry::of::<StVenantKirchhoff>(),
+            Self::NeoHookean => LawEntry::of::<NeoHookean>(),
+        }
+    }
+
+    /// Scene name of the law (`area`, `stvk`, `neo-hookean`).
+    pub fn name(self) -> &'static str {
+        self.entry().name
+    }
+
+    /// The law's term on `mesh` with rest shapes `face_reference`, its
+    /// parameters taken from `moduli`.
+    pub fn build(
+        self,
+        mesh: &TriMesh,
+        face_reference: &[[[f64; 2]; 3]],
+        moduli: &Moduli,
+    ) -> Result<Box<dyn Term>, FemError> {
+        (self.entry().build)(mesh, face_reference, moduli)
+    }
+}
+
+impl std::str::FromStr for StretchingLaw {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|l| l.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<_> = Self::ALL.iter().map(|l| l.name()).collect();
+                format!("unknown stretching law '{s}' (expected one of {names:?})")
+            })
+    }
+}
+
+impl serde::Serialize for StretchingLaw {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for StretchingLaw {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+/// `J = √det C` and `ln J = ½ ln det C` helpers for laws.
+pub fn det_c<D: Scalar>(c: &[D; 3]) -> D {
+    c[0] * c[2] - c[1] * c[1]
+}
