@@ -228,7 +228,7 @@ mod tests {
         // right angle at i: mixed area is A/2 from every branch
         assert!((mixed_area_corner(a, b, c) - 3.0).abs() < 1e-14);
         // right angle at a (corner i has legs q_ia = 16 ... )
-        assert!((mixed_area_corner(16.0, 25.0, 9.0) - 1.5).abs() < 1e-14);
+        assert!((mixed_area_corner(16.0f64, 25.0, 9.0) - 1.5).abs() < 1e-14);
     }
 
     #[test]

@@ -36,10 +36,10 @@
 //! # Example
 //!
 //! ```
-//! use latcon::mesh::annulus;
+//! use latcon::mesh::strip;
 //! use latcon_fem::{ContinuumModel, ContinuumSpec, ModuliSet};
 //!
-//! let lattice = annulus(4, 12, 0.5).unwrap();
+//! let lattice = strip(4, 12, 0.5).unwrap();
 //! let spec = ContinuumSpec::new(ModuliSet::LatticeExact, 1.0, 1e-3);
 //! let model = ContinuumModel::build(&lattice, &spec).unwrap();
 //! let x: Vec<f64> = lattice.flat_positions().concat();
@@ -61,18 +61,34 @@
 //!    type so that automatic differentiation gives the stress and the
 //!    tangent:
 //!
-//!    ```ignore
+//!    ```
+//!    use latcon_fem::ad::Scalar;
+//!    use latcon_fem::stretching::stvk::LameParams;
+//!    use latcon_fem::stretching::{det_c, MembraneLaw};
+//!    use latcon_fem::Moduli;
+//!
 //!    pub struct NeoHookean;
 //!    impl MembraneLaw for NeoHookean {
 //!        type Params = LameParams;
 //!        const NAME: &'static str = "neo-hookean";
-//!        fn params(moduli: &Moduli) -> LameParams { LameParams::from_moduli(moduli) }
+//!        fn params(moduli: &Moduli) -> LameParams {
+//!            LameParams::from_moduli(moduli)
+//!        }
 //!        fn energy_density<D: Scalar>(p: &LameParams, c: &[D; 3]) -> D {
 //!            let ln_j = det_c(c).ln() * 0.5;
 //!            (c[0] + c[2] - 2.0 - ln_j * 2.0) * (0.5 * p.shear)
 //!                + ln_j * ln_j * (0.5 * p.lambda)
 //!        }
 //!    }
+//!    # use latcon::energy::{Order, Term};
+//!    # use latcon_fem::stretching::MembraneTerm;
+//!    # let lattice = latcon::mesh::single_triangle(1.0).unwrap();
+//!    # let p = NeoHookean::params(&latcon_fem::ModuliSet::Si.moduli(1.0, 1.0));
+//!    # let mine = MembraneTerm::<NeoHookean>::new(&lattice.mesh, &lattice.rest.face_reference, p).unwrap();
+//!    # let builtin = MembraneTerm::<latcon_fem::stretching::NeoHookean>::new(&lattice.mesh, &lattice.rest.face_reference, p).unwrap();
+//!    # let x = [0.0, 0.0, 0.0, 1.1, 0.0, 0.1, 0.5, 0.8, 0.0];
+//!    # let v = |t: &dyn Term| t.local(0, &x, Order::Value, &mut [], &mut []);
+//!    # assert_eq!(v(&mine), v(&builtin));
 //!    ```
 //!
 //!    The density must be isotropic (depend on `tr C` and `det C` only):

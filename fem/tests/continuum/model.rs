@@ -1,0 +1,180 @@
+//! The model builder, moduli sets, records, fields and laws' stresses.
+
+use latcon::mesh::{mobius, triangle_patch};
+use latcon::SQRT3;
+use latcon_fem::fields::{face_area_strains, vertex_curvatures, vertex_strain_squared};
+use latcon_fem::stretching::stvk::LameParams;
+use latcon_fem::stretching::{second_piola_kirchhoff, StVenantKirchhoff};
+use latcon_fem::{
+    BendingDiscretisation, ContinuumModel, ContinuumSpec, GaussianBoundary, Moduli, ModuliSet,
+    StretchingLaw, BENDING_H2, BENDING_K,
+};
+
+use super::support::*;
+
+#[test]
+fn moduli_sets_have_the_documented_values() {
+    let (kl, kt) = (2.0, 0.01);
+    let si = ModuliSet::Si.moduli(kl, kt);
+    let ex = ModuliSet::LatticeExact.moduli(kl, kt);
+    assert!((si.splay - 1.5 * SQRT3 * kt).abs() < 1e-15);
+    assert!((si.saddle_splay + SQRT3 * kt).abs() < 1e-15);
+    assert!((si.area - 0.5 * SQRT3 * kl).abs() < 1e-15);
+    assert!((ex.splay - 0.75 * SQRT3 * kt).abs() < 1e-15);
+    assert!((ex.saddle_splay + 0.5 * SQRT3 * kt).abs() < 1e-15);
+    assert!((ex.lame_lambda - 0.25 * SQRT3 * kl).abs() < 1e-15);
+    assert_eq!(ex.lame_lambda, ex.shear);
+    for m in [si, ex] {
+        // bulk = μ_s, Poisson ratios 1/3 in bending and stretching
+        assert!((m.bulk() - m.area).abs() < 1e-15);
+        assert!((m.membrane_poisson_ratio() - 1.0 / 3.0).abs() < 1e-15);
+        assert!((m.bending_poisson_ratio() - 1.0 / 3.0).abs() < 1e-15);
+    }
+    let user = Moduli {
+        splay: 1.0,
+        saddle_splay: -0.5,
+        area: 3.0,
+        lame_lambda: 1.0,
+        shear: 2.0,
+    };
+    assert_eq!(ModuliSet::User(user).moduli(kl, kt), user);
+    assert_eq!(ModuliSet::Fitted(user).name(), "fitted");
+    assert_eq!(
+        "lattice-exact".parse::<ModuliSet>(),
+        Ok(ModuliSet::LatticeExact)
+    );
+    assert!("fitted".parse::<ModuliSet>().is_err());
+}
+
+#[test]
+fn records_serialise_with_every_value() {
+    let lm = mobius(4, 9, 1.0).unwrap();
+    let user = Moduli {
+        splay: 1.0,
+        saddle_splay: -0.5,
+        area: 3.0,
+        lame_lambda: 1.0,
+        shear: 2.0,
+    };
+    let spec = ContinuumSpec::new(ModuliSet::Fitted(user), 1.0, 0.1)
+        .with_bending(Some(BendingDiscretisation::ShapeOperator))
+        .with_stretching(Some(StretchingLaw::NeoHookean));
+    let model = ContinuumModel::build(&lm, &spec).unwrap();
+    let json = serde_json::to_value(model.record()).unwrap();
+    assert_eq!(json["moduli"]["set"], "fitted");
+    assert_eq!(json["moduli"]["splay"], 1.0);
+    assert_eq!(json["moduli"]["shear"], 2.0);
+    assert_eq!(json["bending"], "shape-operator");
+    assert_eq!(json["stretching"], "neo-hookean");
+    assert_eq!(json["gaussian_boundary"], "interior");
+    let names: Vec<_> = model
+        .record()
+        .terms
+        .iter()
+        .map(|t| t.name.as_str())
+        .collect();
+    assert_eq!(names, [BENDING_H2, BENDING_K, "stretching-neo-hookean"]);
+    assert_eq!(model.record().terms[0].weight, 2.0);
+    assert_eq!(model.record().terms[1].weight, -0.5);
+    // the spec round-trips (scenes carry it)
+    let s = serde_json::to_string(&spec).unwrap();
+    let back: ContinuumSpec = serde_json::from_str(&s).unwrap();
+    assert_eq!(back, spec);
+    let si: ContinuumSpec = serde_json::from_str(
+        r#"{"moduli": {"set": "si"}, "k-l": 1.0, "k-theta": 0.001,
+            "bending": "vertex", "stretching": "stvk"}"#,
+    )
+    .unwrap();
+    assert_eq!(si.moduli, ModuliSet::Si);
+    assert_eq!(si.stretching, Some(StretchingLaw::StVenantKirchhoff));
+    assert_eq!(si.gaussian_boundary, GaussianBoundary::Interior);
+    assert!("hookean".parse::<StretchingLaw>().is_err());
+    assert_eq!(
+        "shape-operator".parse::<BendingDiscretisation>(),
+        Ok(BendingDiscretisation::ShapeOperator)
+    );
+}
+
+#[test]
+fn split_and_vertex_fields_add_up() {
+    let lm = mobius(6, 20, 0.5).unwrap();
+    let w = lm.grid.unwrap().width;
+    let x = perturb(&mobius_embedding(&lm, 1.5 * w), 0.03, 31);
+    let spec = ContinuumSpec::new(ModuliSet::Si, 1.0, 0.01);
+    let model = ContinuumModel::build(&lm, &spec).unwrap();
+    let split = model.energy_split(&x);
+    let total = model.energy().value(&x);
+    assert!((split.total - total).abs() < 1e-12 * total);
+    assert!((split.bending_h2 + split.bending_k + split.stretching - total).abs() < 1e-12 * total);
+    assert!(split.bending_h2 > 0.0 && split.stretching > 0.0);
+    // the K part is μ̄ Σ_interior defects
+    let c = vertex_curvatures(&lm.mesh, &x, GaussianBoundary::Interior).unwrap();
+    let int_k: f64 = c.gaussian.iter().zip(&c.area).map(|(k, a)| k * a).sum();
+    assert!((split.bending_k - model.moduli().saddle_splay * int_k).abs() < 1e-12);
+    // and the H² part is 2μ Σ A H²
+    let int_h2: f64 = c.mean.iter().zip(&c.area).map(|(h, a)| h * h * a).sum();
+    assert!(
+        (split.bending_h2 - 2.0 * model.moduli().splay * int_h2).abs() < 1e-12 * split.bending_h2
+    );
+    for (name, field) in model.vertex_energies(&x) {
+        let tv = model
+            .energy()
+            .term_values(&x)
+            .into_iter()
+            .find(|t| t.name == name)
+            .unwrap();
+        let s: f64 = field.iter().sum();
+        assert!(
+            (s - tv.value).abs() < 1e-12 * tv.value.abs().max(1e-12),
+            "{name}"
+        );
+    }
+    let dens = model.vertex_energy_densities(&x);
+    let tot = &dens.iter().find(|(n, _)| n == "total").unwrap().1;
+    let e: f64 = tot
+        .iter()
+        .zip(model.vertex_rest_areas())
+        .map(|(d, a)| d * a)
+        .sum();
+    assert!((e - total).abs() < 1e-12 * total);
+}
+
+#[test]
+fn strain_fields_under_dilatation() {
+    let lm = triangle_patch(4, 1.0).unwrap();
+    let e = 0.05;
+    let x: Vec<f64> = lm
+        .flat_positions()
+        .concat()
+        .iter()
+        .map(|c| c * (1.0 + e))
+        .collect();
+    let eps = ((1.0 + e) * (1.0 + e) - 1.0) / 2.0;
+    for f in face_area_strains(&lm.mesh, &lm.rest.face_reference, &x) {
+        assert!((f - eps).abs() < 1e-14);
+    }
+    for v in vertex_strain_squared(&lm.mesh, &lm.rest.face_reference, &x) {
+        assert!((v - eps * eps).abs() < 1e-14);
+    }
+}
+
+#[test]
+fn stvk_stress_from_automatic_differentiation_matches_closed_form() {
+    // S = λ tr(E) I + 2 μ_sh E
+    let p = LameParams {
+        lambda: 0.7,
+        shear: 0.3,
+    };
+    let c = [1.2, 0.1, 0.9];
+    let e = [(c[0] - 1.0) / 2.0, c[1] / 2.0, (c[2] - 1.0) / 2.0];
+    let tr = e[0] + e[2];
+    let s = second_piola_kirchhoff::<StVenantKirchhoff>(&p, c);
+    let expect = [
+        p.lambda * tr + 2.0 * p.shear * e[0],
+        2.0 * p.shear * e[1],
+        p.lambda * tr + 2.0 * p.shear * e[2],
+    ];
+    for k in 0..3 {
+        assert!((s[k] - expect[k]).abs() < 1e-14, "{s:?} vs {expect:?}");
+    }
+}

@@ -64,11 +64,7 @@ pub fn icosphere(level: usize, radius: f64) -> (TriMesh, Vec<f64>) {
         let mut midpoint = |a: usize, b: usize, p: &mut Vec<[f64; 3]>| {
             let key = (a.min(b), a.max(b));
             *mid.entry(key).or_insert_with(|| {
-                let m = normalise([
-                    p[a][0] + p[b][0],
-                    p[a][1] + p[b][1],
-                    p[a][2] + p[b][2],
-                ]);
+                let m = normalise([p[a][0] + p[b][0], p[a][1] + p[b][1], p[a][2] + p[b][2]]);
                 p.push(m);
                 p.len() - 1
             })
@@ -172,4 +168,10 @@ pub fn orders(h: &[f64], err: &[f64]) -> Vec<f64> {
 
 pub fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |a, b| a.max(b.abs()))
+}
+
+/// `[1.23e-4, …]` for messages.
+pub fn sci(v: &[f64]) -> String {
+    let s: Vec<String> = v.iter().map(|x| format!("{x:.3e}")).collect();
+    format!("[{}]", s.join(", "))
 }
