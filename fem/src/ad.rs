@@ -13,7 +13,8 @@
 //!    intermediate quantities `y_1 … y_M` ([`Jets`]).
 //! 2. An **outer** function ([`Outer`]) `E = g(y_1 … y_M)` with `M ≤ 7`,
 //!    differentiated with `num-dual` in `M` variables, and the chain rule
-//!    `∇E = Σ_a g_a ∇y_a`, `∇²E = Σ_ab g_ab ∇y_a ∇y_bᵀ + Σ_a g_a ∇²y_a`.
+//!    `∇E = Σ_a g_a ∇y_a`, `∇²E = Σ_ab g_ab ∇y_a ∇y_bᵀ + Σ_a g_a ∇²y_a`
+//!    ([`compose`]).
 //!
 //! A one-ring stencil of 7 vertices has 21 degrees of freedom; forward-mode
 //! second derivatives directly in 21 variables cost `O(21²)` per operation,
@@ -55,42 +56,134 @@ pub trait Outer<const M: usize> {
     fn eval<D: Scalar>(&self, y: &[D; M]) -> D;
 }
 
-/// `M` intermediate quantities with their gradients and Hessians with
-/// respect to the `n = 3 · (stencil size)` local degrees of freedom.
-pub struct Jets<const M: usize> {
+/// Evaluates `E = outer(y)` where the intermediate quantities `y_1 … y_M`
+/// are sums of block outputs, and writes its derivatives as `order`
+/// requires (`gradient`: `3n`, `hessian`: `3n × 3n` row major, both zeroed
+/// on entry; `n = n_vertices`). `blocks` adds every block into the
+/// [`Jets`] it is given, and is called once (value, gradient) or twice
+/// (Hessian: first for the values of `y`, which fix the outer derivatives
+/// `g_a`, then to accumulate `∇y_a` and `Σ_a g_a ∇²y_a` block by block, so
+/// that no `M × 3n × 3n` storage is needed).
+pub fn compose<const M: usize, O: Outer<M>>(
+    outer: &O,
     order: Order,
+    n_vertices: usize,
+    gradient: &mut [f64],
+    hessian: &mut [f64],
+    blocks: impl Fn(&mut Jets<M>),
+) -> f64 {
+    let n = 3 * n_vertices;
+    match order {
+        Order::Value => {
+            let mut j = Jets::new(Mode::Value, n);
+            blocks(&mut j);
+            outer.eval(&j.value)
+        }
+        Order::Gradient => {
+            let mut j = Jets::new(Mode::Gradient, n);
+            blocks(&mut j);
+            let y: [DualSVec64<M>; M] =
+                std::array::from_fn(|a| DualSVec64::<M>::from_re(j.value[a]).derivative(a));
+            let e = outer.eval(&y);
+            if let Some(g) = e.eps.0.as_ref() {
+                for a in 0..M {
+                    add_scaled(gradient, g[a], &j.grad[a * n..(a + 1) * n]);
+                }
+            }
+            e.re
+        }
+        Order::Hessian => {
+            let mut pass1 = Jets::new(Mode::Value, n);
+            blocks(&mut pass1);
+            let y: [Dual2SVec64<M>; M] =
+                std::array::from_fn(|a| Dual2SVec64::<M>::from_re(pass1.value[a]).derivative(a));
+            let e = outer.eval(&y);
+            let g = e.v1.0.map(|m| m.transpose()).unwrap_or_else(SVector::zeros);
+            let gg = e.v2.0.unwrap_or_else(SMatrix::zeros);
+            let weights: [f64; M] = std::array::from_fn(|a| g[a]);
+            let mut j = Jets::new(Mode::Hessian(weights), n);
+            j.hess = vec![0.0; n * n];
+            blocks(&mut j);
+            add_scaled(hessian, 1.0, &j.hess);
+            for a in 0..M {
+                add_scaled(gradient, g[a], &j.grad[a * n..(a + 1) * n]);
+            }
+            // Σ_ab g_ab J_a J_bᵀ = Σ_a J_a W_aᵀ with W_a = Σ_b g_ab J_b
+            let mut w = vec![0.0; n];
+            for a in 0..M {
+                w.iter_mut().for_each(|v| *v = 0.0);
+                let mut any = false;
+                for b in 0..M {
+                    let gab = gg[(a, b)];
+                    if gab != 0.0 {
+                        any = true;
+                        add_scaled(&mut w, gab, &j.grad[b * n..(b + 1) * n]);
+                    }
+                }
+                if !any {
+                    continue;
+                }
+                let ja = &j.grad[a * n..(a + 1) * n];
+                for i in 0..n {
+                    if ja[i] != 0.0 {
+                        add_scaled(&mut hessian[i * n..(i + 1) * n], ja[i], &w);
+                    }
+                }
+            }
+            e.re
+        }
+    }
+}
+
+/// The values of the `M` quantities `blocks` accumulates (no derivatives).
+pub fn values<const M: usize>(n_vertices: usize, blocks: impl Fn(&mut Jets<M>)) -> [f64; M] {
+    let mut j = Jets::new(Mode::Value, 3 * n_vertices);
+    blocks(&mut j);
+    j.value
+}
+
+fn add_scaled(out: &mut [f64], s: f64, v: &[f64]) {
+    if s != 0.0 {
+        for (o, x) in out.iter_mut().zip(v) {
+            *o += s * x;
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Mode<const M: usize> {
+    Value,
+    Gradient,
+    /// Accumulate gradients of every quantity and the Hessian of
+    /// `Σ_a w_a y_a`.
+    Hessian([f64; M]),
+}
+
+/// Accumulator of `M` intermediate quantities over a stencil's `n` local
+/// degrees of freedom, filled by [`Jets::add`] inside [`compose`].
+pub struct Jets<const M: usize> {
+    mode: Mode<M>,
     n: usize,
     value: [f64; M],
-    /// `grad[a][i] = ∂y_a/∂x_i` (empty below [`Order::Gradient`]).
+    /// `grad[a n + i] = ∂y_a/∂x_i` (gradient and Hessian modes).
     grad: Vec<f64>,
-    /// `hess[a][i n + j]` (empty below [`Order::Hessian`]).
+    /// `Σ_a w_a ∂²y_a/∂x_i∂x_j` at `[i n + j]` (Hessian mode).
     hess: Vec<f64>,
 }
 
 impl<const M: usize> Jets<M> {
-    /// Zero quantities over a stencil of `n_vertices` vertices.
-    pub fn new(order: Order, n_vertices: usize) -> Self {
-        let n = 3 * n_vertices;
+    fn new(mode: Mode<M>, n: usize) -> Self {
+        let grad = match mode {
+            Mode::Value => Vec::new(),
+            _ => vec![0.0; M * n],
+        };
         Self {
-            order,
+            mode,
             n,
             value: [0.0; M],
-            grad: if order >= Order::Gradient {
-                vec![0.0; M * n]
-            } else {
-                Vec::new()
-            },
-            hess: if order == Order::Hessian {
-                vec![0.0; M * n * n]
-            } else {
-                Vec::new()
-            },
+            grad,
+            hess: Vec::new(),
         }
-    }
-
-    /// Current values of the quantities.
-    pub fn values(&self) -> [f64; M] {
-        self.value
     }
 
     /// Evaluates `block` on the stencil vertices `verts` (local indices,
@@ -106,14 +199,15 @@ impl<const M: usize> Jets<M> {
         debug_assert_eq!(verts.len() * 3, R + 3);
         let rel: [f64; R] =
             std::array::from_fn(|r| x[3 * verts[r / 3 + 1] + r % 3] - x[3 * verts[0] + r % 3]);
-        match self.order {
-            Order::Value => {
+        let n = self.n;
+        match self.mode {
+            Mode::Value => {
                 let out = block.eval(&rel);
                 for p in 0..P {
                     self.value[target[p]] += out[p];
                 }
             }
-            Order::Gradient => {
+            Mode::Gradient => {
                 let d: [DualSVec64<R>; R] =
                     std::array::from_fn(|r| DualSVec64::<R>::from_re(rel[r]).derivative(r));
                 let out = block.eval(&d);
@@ -121,107 +215,32 @@ impl<const M: usize> Jets<M> {
                     let a = target[p];
                     self.value[a] += out[p].re;
                     if let Some(g) = out[p].eps.0.as_ref() {
-                        let ga = &mut self.grad[a * self.n..(a + 1) * self.n];
-                        scatter_gradient(g.as_slice(), verts, ga);
+                        scatter_gradient(g.as_slice(), verts, &mut self.grad[a * n..(a + 1) * n]);
                     }
                 }
             }
-            Order::Hessian => {
+            Mode::Hessian(w) => {
                 let d: [Dual2SVec64<R>; R] =
                     std::array::from_fn(|r| Dual2SVec64::<R>::from_re(rel[r]).derivative(r));
                 let out = block.eval(&d);
-                let n = self.n;
+                let mut h = SMatrix::<f64, R, R>::zeros();
+                let mut any = false;
                 for p in 0..P {
                     let a = target[p];
                     self.value[a] += out[p].re;
                     if let Some(g) = out[p].v1.0.as_ref() {
                         scatter_gradient(g.as_slice(), verts, &mut self.grad[a * n..(a + 1) * n]);
                     }
-                    if let Some(h) = out[p].v2.0.as_ref() {
-                        // column-major R × R, symmetric
-                        let hs = h.as_slice();
-                        let ha = &mut self.hess[a * n * n..(a + 1) * n * n];
-                        scatter_hessian::<R>(hs, verts, n, ha);
-                    }
-                }
-            }
-        }
-    }
-
-    /// Applies the outer function and the chain rule; writes `∂E/∂x` into
-    /// `gradient` and `∂²E/∂x²` into `hessian` (row major) as `order`
-    /// requires, and returns `E`.
-    pub fn finish<O: Outer<M>>(&self, outer: &O, gradient: &mut [f64], hessian: &mut [f64]) -> f64 {
-        let n = self.n;
-        match self.order {
-            Order::Value => outer.eval(&self.value),
-            Order::Gradient => {
-                let y: [DualSVec64<M>; M] =
-                    std::array::from_fn(|a| DualSVec64::<M>::from_re(self.value[a]).derivative(a));
-                let e = outer.eval(&y);
-                if let Some(g) = e.eps.0.as_ref() {
-                    for a in 0..M {
-                        let ga = g[a];
-                        if ga != 0.0 {
-                            let ja = &self.grad[a * n..(a + 1) * n];
-                            for i in 0..n {
-                                gradient[i] += ga * ja[i];
-                            }
-                        }
-                    }
-                }
-                e.re
-            }
-            Order::Hessian => {
-                let y: [Dual2SVec64<M>; M] =
-                    std::array::from_fn(|a| Dual2SVec64::<M>::from_re(self.value[a]).derivative(a));
-                let e = outer.eval(&y);
-                let g = e.v1.0.map(|m| m.transpose()).unwrap_or_else(SVector::zeros);
-                let gg = e.v2.0.unwrap_or_else(SMatrix::zeros);
-                for a in 0..M {
-                    let ga = g[a];
-                    if ga == 0.0 {
-                        continue;
-                    }
-                    let ja = &self.grad[a * n..(a + 1) * n];
-                    for i in 0..n {
-                        gradient[i] += ga * ja[i];
-                    }
-                    let ha = &self.hess[a * n * n..(a + 1) * n * n];
-                    for (h, &v) in hessian.iter_mut().zip(ha) {
-                        *h += ga * v;
-                    }
-                }
-                // Σ_ab g_ab J_a J_bᵀ = Σ_a J_a W_aᵀ with W_a = Σ_b g_ab J_b
-                let mut w = vec![0.0; n];
-                for a in 0..M {
-                    w.iter_mut().for_each(|v| *v = 0.0);
-                    let mut any = false;
-                    for b in 0..M {
-                        let gab = gg[(a, b)];
-                        if gab != 0.0 {
+                    if let Some(hp) = out[p].v2.0.as_ref() {
+                        if w[a] != 0.0 {
+                            h += hp * w[a];
                             any = true;
-                            let jb = &self.grad[b * n..(b + 1) * n];
-                            for j in 0..n {
-                                w[j] += gab * jb[j];
-                            }
-                        }
-                    }
-                    if !any {
-                        continue;
-                    }
-                    let ja = &self.grad[a * n..(a + 1) * n];
-                    for i in 0..n {
-                        let jai = ja[i];
-                        if jai != 0.0 {
-                            let row = &mut hessian[i * n..(i + 1) * n];
-                            for j in 0..n {
-                                row[j] += jai * w[j];
-                            }
                         }
                     }
                 }
-                e.re
+                if any {
+                    scatter_hessian(h.as_slice(), R, verts, n, &mut self.hess);
+                }
             }
         }
     }
@@ -240,52 +259,57 @@ fn scatter_gradient(g: &[f64], verts: &[usize], out: &mut [f64]) {
     }
 }
 
-/// Adds the Hessian `h` (`R × R`, symmetric) of a block on `verts` into the
-/// stencil Hessian `out` (`n × n`, row major). The base vertex's rows and
-/// columns are minus the sums over the other vertices (translation
-/// invariance).
-fn scatter_hessian<const R: usize>(h: &[f64], verts: &[usize], n: usize, out: &mut [f64]) {
+/// Adds the Hessian `h` (`r × r` in the relative coordinates, symmetric,
+/// column major) of a block on `verts` into the stencil Hessian `out`
+/// (`n × n`, row major). With `rel = x_a − x_0`, the base vertex's rows
+/// and columns are minus the sums over the other vertices:
+/// `H[0d, ·] = −Σ_a h[(a, d), ·]`, `H[0d₁, 0d₂] = Σ_ab h[(a, d₁), (b, d₂)]`.
+fn scatter_hessian(h: &[f64], r: usize, verts: &[usize], n: usize, out: &mut [f64]) {
     let k = verts.len();
-    // expand to the block's own 3k × 3k Hessian first
-    let m = 3 * k;
-    let mut full = [0.0f64; 27 * 27];
-    debug_assert!(m <= 27);
-    for r in 0..R {
-        for c in 0..R {
-            full[(r + 3) * m + c + 3] = h[c * R + r];
-        }
-    }
-    for d1 in 0..3 {
-        for c in 3..m {
-            let mut s = 0.0;
-            for a in 1..k {
-                s += full[(3 * a + d1) * m + c];
+    let v0 = 3 * verts[0];
+    // column sums over the non-base vertices: cs[d][c] = Σ_a h[(a, d), c]
+    let mut cs = [[0.0f64; 27]; 3];
+    for c in 0..r {
+        for a in 0..k - 1 {
+            for (d, row) in cs.iter_mut().enumerate() {
+                row[c] += h[c * r + 3 * a + d];
             }
-            full[d1 * m + c] = -s;
-            full[c * m + d1] = -s;
         }
     }
+    let mut tt = [[0.0f64; 3]; 3];
     for d1 in 0..3 {
-        for d2 in 0..3 {
-            let mut s = 0.0;
-            for c in 3..m {
-                if c % 3 == d2 {
-                    s += full[d1 * m + c];
-                }
+        for b in 0..k - 1 {
+            for d2 in 0..3 {
+                tt[d1][d2] += cs[d1][3 * b + d2];
             }
-            full[d1 * m + d2] = -s;
         }
     }
-    for a in 0..k {
-        for b in 0..k {
-            let (va, vb) = (verts[a], verts[b]);
-            for d1 in 0..3 {
-                let row = (3 * va + d1) * n + 3 * vb;
-                let src = (3 * a + d1) * m + 3 * b;
+    for a in 1..k {
+        let va = 3 * verts[a];
+        for d1 in 0..3 {
+            let ra = 3 * (a - 1) + d1;
+            let row = &mut out[(va + d1) * n..(va + d1 + 1) * n];
+            for b in 1..k {
+                let vb = 3 * verts[b];
                 for d2 in 0..3 {
-                    out[row + d2] += full[src + d2];
+                    row[vb + d2] += h[(3 * (b - 1) + d2) * r + ra];
                 }
             }
+            for d2 in 0..3 {
+                row[v0 + d2] -= cs[d2][ra];
+            }
+        }
+    }
+    for d1 in 0..3 {
+        let row = &mut out[(v0 + d1) * n..(v0 + d1 + 1) * n];
+        for b in 1..k {
+            let vb = 3 * verts[b];
+            for d2 in 0..3 {
+                row[vb + d2] -= cs[d1][3 * (b - 1) + d2];
+            }
+        }
+        for d2 in 0..3 {
+            row[v0 + d2] += tt[d1][d2];
         }
     }
 }
@@ -323,11 +347,11 @@ mod tests {
     fn composition_matches_finite_differences() {
         let x = [0.1, -0.2, 0.3, 1.1, 0.4, -0.3, 0.2, 0.9, 0.5];
         let eval = |x: &[f64], order| {
-            let mut j = Jets::<2>::new(order, 3);
-            j.add(&Test, &[0, 1, 2], x, [0, 1]);
             let mut g = vec![0.0; 9];
             let mut h = vec![0.0; 81];
-            let v = j.finish(&Product, &mut g, &mut h);
+            let v = compose(&Product, order, 3, &mut g, &mut h, |j: &mut Jets<2>| {
+                j.add(&Test, &[0, 1, 2], x, [0, 1])
+            });
             (v, g, h)
         };
         let (v, g, h) = eval(&x, Order::Hessian);

@@ -59,7 +59,7 @@
 use latcon::energy::{Order, Term};
 use latcon::mesh::TriMesh;
 
-use crate::ad::{atan2, Block, Jets, Outer, Scalar};
+use crate::ad::{atan2, compose, values, Block, Jets, Outer, Scalar};
 use crate::geometry::{cross3, dot3, triangle_area};
 
 /// Shape-operator stencils: `[p0, p1, p2, o_k…]` per face, with `o_k` the
@@ -169,17 +169,14 @@ impl Outer<6> for GaussPart {
     }
 }
 
-/// Jets of `(θ0, θ1, θ2, q0, q1, q2)` for stencil `s`.
-fn hinge_jets(st: &HingeStencils, s: usize, x: &[f64], order: Order) -> Jets<6> {
-    let n = st.stencil(s).len();
-    let mut j = Jets::<6>::new(order, n);
+/// Adds the blocks of `(θ0, θ1, θ2, q0, q1, q2)` for stencil `s`.
+fn hinge_blocks(st: &HingeStencils, s: usize, x: &[f64], j: &mut Jets<6>) {
     for (k, o) in st.hinge(s).iter().enumerate() {
         if let Some(o) = *o {
             j.add(&HingeAngle, &[(k + 1) % 3, (k + 2) % 3, k, o], x, [k]);
         }
     }
     j.add(&FaceSqLengths, &[0, 1, 2], x, [3, 4, 5]);
-    j
 }
 
 /// Per-face shape-operator data `(θ, q)` from global positions (fields).
@@ -189,7 +186,7 @@ pub(crate) fn face_hinge_data(st: &HingeStencils, s: usize, x: &[f64]) -> ([f64;
         .iter()
         .flat_map(|&v| [x[3 * v], x[3 * v + 1], x[3 * v + 2]])
         .collect();
-    let y = hinge_jets(st, s, &local, Order::Value).values();
+    let y = values::<6>(st.stencil(s).len(), |j| hinge_blocks(st, s, &local, j));
     ([y[0], y[1], y[2]], [y[3], y[4], y[5]])
 }
 
@@ -246,7 +243,10 @@ macro_rules! hinge_term {
                 g: &mut [f64],
                 h: &mut [f64],
             ) -> f64 {
-                hinge_jets(&self.stencils, s, x, order).finish(&$outer, g, h)
+                let n = self.stencils.stencil(s).len();
+                compose(&$outer, order, n, g, h, |j: &mut Jets<6>| {
+                    hinge_blocks(&self.stencils, s, x, j)
+                })
             }
         }
     };

@@ -35,7 +35,7 @@ use latcon::energy::{Order, Term};
 use latcon::mesh::TriMesh;
 
 use super::GaussianBoundary;
-use crate::ad::{Block, Jets, Outer, Scalar};
+use crate::ad::{compose, values, Block, Jets, Outer, Scalar};
 use crate::geometry::{angle_opposite, cot_opposite, cross3, dot3, mixed_area_corner};
 use crate::FemError;
 
@@ -207,17 +207,17 @@ impl Term for VertexMeanCurvatureTerm {
     fn local(&self, s: usize, x: &[f64], order: Order, g: &mut [f64], h: &mut [f64]) -> f64 {
         let n = self.rings.stencil(s).len();
         if self.rings.is_closed(s) {
-            let mut j = Jets::<4>::new(order, n);
-            for f in self.rings.faces(s) {
-                j.add(&RingFace::<false>, &f, x, [0, 1, 2, 3]);
-            }
-            j.finish(&InteriorH2, g, h)
+            compose(&InteriorH2, order, n, g, h, |j: &mut Jets<4>| {
+                for f in self.rings.faces(s) {
+                    j.add(&RingFace::<false>, &f, x, [0, 1, 2, 3]);
+                }
+            })
         } else {
-            let mut j = Jets::<7>::new(order, n);
-            for f in self.rings.faces(s) {
-                j.add(&RingFace::<true>, &f, x, [0, 1, 2, 3, 4, 5, 6]);
-            }
-            j.finish(&BoundaryH2, g, h)
+            compose(&BoundaryH2, order, n, g, h, |j: &mut Jets<7>| {
+                for f in self.rings.faces(s) {
+                    j.add(&RingFace::<true>, &f, x, [0, 1, 2, 3, 4, 5, 6]);
+                }
+            })
         }
     }
 }
@@ -283,16 +283,16 @@ impl Term for VertexGaussianCurvatureTerm {
     }
     fn local(&self, s: usize, x: &[f64], order: Order, g: &mut [f64], h: &mut [f64]) -> f64 {
         let n = self.rings.stencil(s).len();
-        let mut j = Jets::<1>::new(order, n);
-        for f in self.rings.faces(s) {
-            j.add(&CentreAngle, &f, x, [0]);
-        }
         let full = if self.rings.is_closed(s) {
             2.0 * PI
         } else {
             PI
         };
-        j.finish(&Defect(full), g, h)
+        compose(&Defect(full), order, n, g, h, |j: &mut Jets<1>| {
+            for f in self.rings.faces(s) {
+                j.add(&CentreAngle, &f, x, [0]);
+            }
+        })
     }
 }
 
@@ -304,18 +304,21 @@ pub(crate) fn ring_quantities(rings: &OneRings, s: usize, x: &[f64]) -> RingQuan
         .iter()
         .flat_map(|&v| [x[3 * v], x[3 * v + 1], x[3 * v + 2]])
         .collect();
-    let mut j = Jets::<7>::new(Order::Value, st.len());
-    let mut ang = Jets::<1>::new(Order::Value, st.len());
-    for f in rings.faces(s) {
-        j.add(&RingFace::<true>, &f, &local, [0, 1, 2, 3, 4, 5, 6]);
-        ang.add(&CentreAngle, &f, &local, [0]);
-    }
-    let y = j.values();
+    let y = values::<7>(st.len(), |j| {
+        for f in rings.faces(s) {
+            j.add(&RingFace::<true>, &f, &local, [0, 1, 2, 3, 4, 5, 6]);
+        }
+    });
+    let angle_sum = values::<1>(st.len(), |j| {
+        for f in rings.faces(s) {
+            j.add(&CentreAngle, &f, &local, [0]);
+        }
+    })[0];
     RingQuantities {
         laplacian: [y[0], y[1], y[2]],
         area: y[3],
         normal: [y[4], y[5], y[6]],
-        angle_sum: ang.values()[0],
+        angle_sum,
         closed: rings.is_closed(s),
     }
 }

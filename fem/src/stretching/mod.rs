@@ -34,7 +34,7 @@ pub mod stvk;
 use latcon::energy::{Order, Term};
 use latcon::mesh::TriMesh;
 
-use crate::ad::{Block, Jets, Outer, Scalar};
+use crate::ad::{compose, Block, Jets, Outer, Scalar};
 use crate::moduli::Moduli;
 use crate::FemError;
 
@@ -209,9 +209,9 @@ impl<L: MembraneLaw> Term for MembraneTerm<L> {
             frame: &self.frames[s],
             params: &self.params,
         };
-        let mut j = Jets::<1>::new(order, 3);
-        j.add(&block, &[0, 1, 2], x, [0]);
-        j.finish(&Identity, g, h)
+        compose(&Identity, order, 3, g, h, |j: &mut Jets<1>| {
+            j.add(&block, &[0, 1, 2], x, [0])
+        })
     }
 }
 
