@@ -34,8 +34,14 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("mobius-a4pi-m16");
     group.sample_size(20);
     let cases = [
-        (Some(BendingDiscretisation::Vertex), Some(StretchingLaw::Area)),
-        (Some(BendingDiscretisation::ShapeOperator), Some(StretchingLaw::Area)),
+        (
+            Some(BendingDiscretisation::Vertex),
+            Some(StretchingLaw::Area),
+        ),
+        (
+            Some(BendingDiscretisation::ShapeOperator),
+            Some(StretchingLaw::Area),
+        ),
         (Some(BendingDiscretisation::Vertex), None),
         (Some(BendingDiscretisation::ShapeOperator), None),
         (None, Some(StretchingLaw::Area)),

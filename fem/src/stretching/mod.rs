@@ -90,7 +90,7 @@ impl RestFrame {
         let b = [rest[2][0] - rest[0][0], rest[2][1] - rest[0][1]];
         let det = a[0] * b[1] - a[1] * b[0];
         let scale = (a[0] * a[0] + a[1] * a[1]).max(b[0] * b[0] + b[1] * b[1]);
-        if !(det.abs() > 1e-14 * scale) {
+        if det.is_nan() || det.abs() <= 1e-14 * scale {
             return Err(FemError::DegenerateRestFace(face));
         }
         // D_m = [[a0, b0], [a1, b1]]
@@ -229,10 +229,13 @@ pub enum StretchingLaw {
     NeoHookean,
 }
 
+/// Constructor of a law's term: mesh, per-face rest positions, moduli.
+pub type LawBuilder = fn(&TriMesh, &[[[f64; 2]; 3]], &Moduli) -> Result<Box<dyn Term>, FemError>;
+
 /// A law's name and constructor, produced by [`StretchingLaw::entry`].
 pub struct LawEntry {
     pub name: &'static str,
-    pub build: fn(&TriMesh, &[[[f64; 2]; 3]], &Moduli) -> Result<Box<dyn Term>, FemError>,
+    pub build: LawBuilder,
 }
 
 impl LawEntry {
