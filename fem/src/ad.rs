@@ -246,6 +246,49 @@ impl<const M: usize> Jets<M> {
     }
 }
 
+impl<const M: usize> Jets<M> {
+    /// Like [`Jets::add`] for a block whose derivatives are given
+    /// explicitly: `f(rel, weights)` returns the `P` values, their Jacobian
+    /// (`P × R`, in the relative coordinates) and, when `weights` is given
+    /// (Hessian mode: the outer derivatives of the outputs' targets), the
+    /// weighted Hessian `Σ_p w_p ∇²y_p` (`R × R`).
+    pub fn add_explicit<const R: usize, const P: usize>(
+        &mut self,
+        f: impl Fn(&[f64; R], Option<&[f64; P]>) -> ExplicitBlock<R, P>,
+        verts: &[usize],
+        x: &[f64],
+        target: [usize; P],
+    ) {
+        debug_assert_eq!(verts.len() * 3, R + 3);
+        let rel: [f64; R] =
+            std::array::from_fn(|r| x[3 * verts[r / 3 + 1] + r % 3] - x[3 * verts[0] + r % 3]);
+        let n = self.n;
+        let weights = match self.mode {
+            Mode::Hessian(w) => Some(std::array::from_fn(|p| w[target[p]])),
+            _ => None,
+        };
+        let (v, jac, h) = f(&rel, weights.as_ref());
+        for p in 0..P {
+            self.value[target[p]] += v[p];
+        }
+        if matches!(self.mode, Mode::Value) {
+            return;
+        }
+        for p in 0..P {
+            let a = target[p];
+            let g: [f64; R] = std::array::from_fn(|r| jac[(p, r)]);
+            scatter_gradient(&g, verts, &mut self.grad[a * n..(a + 1) * n]);
+        }
+        if let Some(h) = h {
+            scatter_hessian(h.as_slice(), R, verts, n, &mut self.hess);
+        }
+    }
+}
+
+/// What an explicit block returns: values, Jacobian, weighted Hessian.
+pub type ExplicitBlock<const R: usize, const P: usize> =
+    ([f64; P], SMatrix<f64, P, R>, Option<SMatrix<f64, R, R>>);
+
 /// Adds the gradient `g` (`R` relative coordinates) of a block on `verts`
 /// into the stencil gradient `out` (`3 · stencil size`).
 fn scatter_gradient(g: &[f64], verts: &[usize], out: &mut [f64]) {

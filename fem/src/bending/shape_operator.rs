@@ -59,6 +59,9 @@
 use latcon::energy::{Order, Term};
 use latcon::mesh::TriMesh;
 
+use nalgebra::{SMatrix, SVector};
+use num_dual::{Dual2SVec64, DualSVec64};
+
 use crate::ad::{atan2, compose, values, Block, Jets, Outer, Scalar};
 use crate::geometry::{cross3, dot3, triangle_area};
 
@@ -115,26 +118,110 @@ impl HingeStencils {
     }
 }
 
-/// Signed dihedral angle of the hinge `(p_{k+1}, p_{k+2}; p_k, o_k)` on the
-/// relative coordinates `(e, a, b)` (see the module doc).
-struct HingeAngle;
-impl Block<9, 1> for HingeAngle {
-    fn eval<D: Scalar>(&self, r: &[D; 9]) -> [D; 1] {
-        [hinge_angle(
-            &[r[0], r[1], r[2]],
-            &[r[3], r[4], r[5]],
-            &[r[6], r[7], r[8]],
-        )]
-    }
-}
-
-/// `θ = atan2(−|e| det[e, a, b], (e·a)(e·b) − |e|²(a·b))`.
+/// `θ = atan2(−|e| det[e, a, b], (e·a)(e·b) − |e|²(a·b))` (the reference
+/// formula; kernels use [`hinge_angle_derivatives`]).
+#[cfg(test)]
 pub(crate) fn hinge_angle<D: Scalar>(e: &[D; 3], a: &[D; 3], b: &[D; 3]) -> D {
     let ee = dot3(e, e);
     let det = dot3(&cross3(e, a), b);
-    let s = -(ee.sqrt() * det);
-    let c = dot3(e, a) * dot3(e, b) - ee * dot3(a, b);
+    angle_of_invariants(&[ee, det, dot3(e, a), dot3(e, b), dot3(a, b)])
+}
+
+/// `θ` from the invariants `P = (e·e, det[e, a, b], e·a, e·b, a·b)`.
+fn angle_of_invariants<D: Scalar>(p: &[D; 5]) -> D {
+    let s = -(p[0].sqrt() * p[1]);
+    let c = p[2] * p[3] - p[0] * p[4];
     atan2(s, c)
+}
+
+/// `θ`, `∂θ/∂r` and (with `hessian`) `∂²θ/∂r²` in the relative coordinates
+/// `r = (e, a, b)`, by the chain rule through the invariants `P`:
+/// `∇θ = Σ F_i ∇P_i`, `∇²θ = Σ F_ij ∇P_i ∇P_jᵀ + Σ F_i ∇²P_i`, with
+/// `F = θ(P)` differentiated by `num-dual` in 5 variables and the
+/// polynomials `P` differentiated by hand (`∇²P` constant, except the
+/// triple product's, which is linear). Five times cheaper than
+/// differentiating `θ` in 9 variables directly.
+pub(crate) fn hinge_angle_derivatives(
+    r: &[f64; 9],
+    hessian: bool,
+) -> (f64, SVector<f64, 9>, Option<SMatrix<f64, 9, 9>>) {
+    let e = [r[0], r[1], r[2]];
+    let a = [r[3], r[4], r[5]];
+    let b = [r[6], r[7], r[8]];
+    let p = [
+        dot3(&e, &e),
+        dot3(&cross3(&e, &a), &b),
+        dot3(&e, &a),
+        dot3(&e, &b),
+        dot3(&a, &b),
+    ];
+    // ∇P_i, rows of a 5 × 9 Jacobian
+    let axb = cross3(&a, &b);
+    let bxe = cross3(&b, &e);
+    let exa = cross3(&e, &a);
+    let mut jac = SMatrix::<f64, 5, 9>::zeros();
+    for d in 0..3 {
+        jac[(0, d)] = 2.0 * e[d];
+        jac[(1, d)] = axb[d];
+        jac[(1, 3 + d)] = bxe[d];
+        jac[(1, 6 + d)] = exa[d];
+        jac[(2, d)] = a[d];
+        jac[(2, 3 + d)] = e[d];
+        jac[(3, d)] = b[d];
+        jac[(3, 6 + d)] = e[d];
+        jac[(4, 3 + d)] = b[d];
+        jac[(4, 6 + d)] = a[d];
+    }
+    if !hessian {
+        let d: [DualSVec64<5>; 5] =
+            std::array::from_fn(|i| DualSVec64::from_re(p[i]).derivative(i));
+        let t = angle_of_invariants(&d);
+        let f = t.eps.0.unwrap_or_else(SVector::zeros);
+        return (t.re, jac.transpose() * f, None);
+    }
+    let d: [Dual2SVec64<5>; 5] = std::array::from_fn(|i| Dual2SVec64::from_re(p[i]).derivative(i));
+    let t = angle_of_invariants(&d);
+    let f = t.v1.0.map(|m| m.transpose()).unwrap_or_else(SVector::zeros);
+    let ff = t.v2.0.unwrap_or_else(SMatrix::zeros);
+    let mut h = jac.transpose() * ff * jac;
+    // Σ F_i ∇²P_i
+    for d in 0..3 {
+        h[(d, d)] += 2.0 * f[0];
+        h[(d, 3 + d)] += f[2];
+        h[(3 + d, d)] += f[2];
+        h[(d, 6 + d)] += f[3];
+        h[(6 + d, d)] += f[3];
+        h[(3 + d, 6 + d)] += f[4];
+        h[(6 + d, 3 + d)] += f[4];
+    }
+    // det = ε_ijk e_i a_j b_k: ∂²/∂e_i∂a_j = ε_ijk b_k, ∂²/∂e_i∂b_k = ε_ijk a_j,
+    // ∂²/∂a_j∂b_k = ε_ijk e_i
+    let eps = |i: usize, j: usize, k: usize| -> f64 {
+        match (i, j, k) {
+            (0, 1, 2) | (1, 2, 0) | (2, 0, 1) => 1.0,
+            (0, 2, 1) | (2, 1, 0) | (1, 0, 2) => -1.0,
+            _ => 0.0,
+        }
+    };
+    for i in 0..3 {
+        for j in 0..3 {
+            let mut ea = 0.0;
+            let mut eb = 0.0;
+            let mut ab = 0.0;
+            for k in 0..3 {
+                ea += eps(i, j, k) * b[k];
+                eb += eps(i, k, j) * a[k];
+                ab += eps(k, i, j) * e[k];
+            }
+            h[(i, 3 + j)] += f[1] * ea;
+            h[(3 + j, i)] += f[1] * ea;
+            h[(i, 6 + j)] += f[1] * eb;
+            h[(6 + j, i)] += f[1] * eb;
+            h[(3 + i, 6 + j)] += f[1] * ab;
+            h[(6 + j, 3 + i)] += f[1] * ab;
+        }
+    }
+    (t.re, jac.transpose() * f, Some(h))
 }
 
 /// Squared edge lengths `[q0, q1, q2]` of the triangle on `(p1 − p0, p2 − p0)`.
@@ -173,7 +260,11 @@ impl Outer<6> for GaussPart {
 fn hinge_blocks(st: &HingeStencils, s: usize, x: &[f64], j: &mut Jets<6>) {
     for (k, o) in st.hinge(s).iter().enumerate() {
         if let Some(o) = *o {
-            j.add(&HingeAngle, &[(k + 1) % 3, (k + 2) % 3, k, o], x, [k]);
+            let f = |r: &[f64; 9], w: Option<&[f64; 1]>| {
+                let (v, g, h) = hinge_angle_derivatives(r, w.is_some());
+                ([v], g.transpose(), h.map(|h| h * w.map_or(0.0, |w| w[0])))
+            };
+            j.add_explicit(f, &[(k + 1) % 3, (k + 2) % 3, k, o], x, [k]);
         }
     }
     j.add(&FaceSqLengths, &[0, 1, 2], x, [3, 4, 5]);
@@ -278,4 +369,38 @@ pub(crate) fn shape_operator_matrix(p: &[[f64; 3]; 3], theta: &[f64; 3]) -> [[f6
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hand-composed hinge derivatives equal `num-dual` in 9 variables
+    /// on the plain formula, at folded, flat and nearly folded-back hinges.
+    #[test]
+    fn explicit_hinge_derivatives_match_direct_differentiation() {
+        let cases = [
+            [1.0, 0.1, -0.2, 0.4, 1.0, 0.3, 0.6, -0.9, 0.5],
+            [1.0, 0.0, 0.0, 0.5, 1.0, 0.0, 0.5, -1.0, 0.0],
+            [0.8, 0.2, 0.1, 0.3, 0.9, -0.2, 0.2, 0.8, 0.3],
+        ];
+        for r in cases {
+            let d: [Dual2SVec64<9>; 9] =
+                std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
+            let t = hinge_angle(
+                &[d[0], d[1], d[2]],
+                &[d[3], d[4], d[5]],
+                &[d[6], d[7], d[8]],
+            );
+            let g = t.v1.0.unwrap().transpose();
+            let h = t.v2.0.unwrap();
+            let (v, g2, h2) = hinge_angle_derivatives(&r, true);
+            let h2 = h2.unwrap();
+            assert!((v - t.re).abs() < 1e-15);
+            assert!((g - g2).amax() < 1e-13, "{g} vs {g2}");
+            assert!((h - h2).amax() < 1e-12, "{h} vs {h2}");
+            let (_, g3, none) = hinge_angle_derivatives(&r, false);
+            assert!(none.is_none() && (g3 - g2).amax() < 1e-15);
+        }
+    }
 }

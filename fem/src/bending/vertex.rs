@@ -35,7 +35,10 @@ use latcon::energy::{Order, Term};
 use latcon::mesh::TriMesh;
 
 use super::GaussianBoundary;
-use crate::ad::{compose, values, Block, Jets, Outer, Scalar};
+use nalgebra::SMatrix;
+use num_dual::{Dual2SVec64, DualSVec64};
+
+use crate::ad::{compose, values, Block, ExplicitBlock, Jets, Outer, Scalar};
 use crate::geometry::{angle_opposite, cot_opposite, cross3, dot3, mixed_area_corner};
 use crate::FemError;
 
@@ -151,6 +154,141 @@ impl Block<6, 7> for RingFace<true> {
     }
 }
 
+/// The cotangents `(cot∠b, cot∠a)` and the mixed area at `i` of face
+/// `(i, a, b)` from the invariants `(u·u, v·v, u·v)`.
+fn ring_face_scalars<D: Scalar>(p: &[D; 3]) -> [D; 3] {
+    let (qu, qv) = (p[0], p[1]);
+    let qw = qu + qv - p[2] * 2.0;
+    [
+        cot_opposite(qv, qw, qu),
+        cot_opposite(qu, qw, qv),
+        mixed_area_corner(qu, qv, qw),
+    ]
+}
+
+/// [`RingFace`] with explicit derivatives: `L_f = α u + β v`, `A_f = γ`,
+/// `N_f = u × v`, where `α, β, γ` are functions of the invariants
+/// `P = (u·u, v·v, u·v)` differentiated by `num-dual` in 3 variables and
+/// composed by hand with `∇P` (constant `∇²P`). `P = 4` drops `N_f`.
+fn ring_face_explicit<const P: usize>(r: &[f64; 6], w: Option<&[f64; P]>) -> ExplicitBlock<6, P> {
+    let u = [r[0], r[1], r[2]];
+    let v = [r[3], r[4], r[5]];
+    let inv = [dot3(&u, &u), dot3(&v, &v), dot3(&u, &v)];
+    // ∇P: rows (u·u, v·v, u·v) over (u, v)
+    let mut jp = SMatrix::<f64, 3, 6>::zeros();
+    for d in 0..3 {
+        jp[(0, d)] = 2.0 * u[d];
+        jp[(1, 3 + d)] = 2.0 * v[d];
+        jp[(2, d)] = v[d];
+        jp[(2, 3 + d)] = u[d];
+    }
+    let (f, fp, fpp): ([f64; 3], SMatrix<f64, 3, 3>, [SMatrix<f64, 3, 3>; 3]) = if w.is_some() {
+        let d: [Dual2SVec64<3>; 3] =
+            std::array::from_fn(|i| Dual2SVec64::from_re(inv[i]).derivative(i));
+        let o = ring_face_scalars(&d);
+        let mut fp = SMatrix::<f64, 3, 3>::zeros();
+        for k in 0..3 {
+            if let Some(g) = o[k].v1.0 {
+                fp.set_row(k, &g);
+            }
+        }
+        (
+            std::array::from_fn(|k| o[k].re),
+            fp,
+            std::array::from_fn(|k| o[k].v2.0.unwrap_or_else(SMatrix::zeros)),
+        )
+    } else {
+        let d: [DualSVec64<3>; 3] =
+            std::array::from_fn(|i| DualSVec64::from_re(inv[i]).derivative(i));
+        let o = ring_face_scalars(&d);
+        let mut fp = SMatrix::<f64, 3, 3>::zeros();
+        for k in 0..3 {
+            if let Some(g) = o[k].eps.0 {
+                fp.set_row(k, &g.transpose());
+            }
+        }
+        (std::array::from_fn(|k| o[k].re), fp, [SMatrix::zeros(); 3])
+    };
+    // ∇α, ∇β, ∇γ over (u, v)
+    let grads = fp * jp;
+    let n = cross3(&u, &v);
+    let mut values = [0.0; P];
+    let mut jac = SMatrix::<f64, P, 6>::zeros();
+    let eps = |i: usize, j: usize, k: usize| -> f64 {
+        match (i, j, k) {
+            (0, 1, 2) | (1, 2, 0) | (2, 0, 1) => 1.0,
+            (0, 2, 1) | (2, 1, 0) | (1, 0, 2) => -1.0,
+            _ => 0.0,
+        }
+    };
+    for c in 0..3 {
+        values[c] = f[0] * u[c] + f[1] * v[c];
+        for k in 0..6 {
+            jac[(c, k)] = u[c] * grads[(0, k)] + v[c] * grads[(1, k)];
+        }
+        jac[(c, c)] += f[0];
+        jac[(c, 3 + c)] += f[1];
+    }
+    values[3] = f[2];
+    for k in 0..6 {
+        jac[(3, k)] = grads[(2, k)];
+    }
+    if P == 7 {
+        for c in 0..3 {
+            values[4 + c] = n[c];
+            for j in 0..3 {
+                for k in 0..3 {
+                    jac[(4 + c, j)] += eps(c, j, k) * v[k];
+                    jac[(4 + c, 3 + k)] += eps(c, j, k) * u[j];
+                }
+            }
+        }
+    }
+    let Some(w) = w else {
+        return (values, jac, None);
+    };
+    // Σ_c w_c ∇²L_c + w_A ∇²γ + Σ_c w_N,c ∇²N_c
+    let wl = [w[0], w[1], w[2]];
+    let k = [dot3(&wl, &u), dot3(&wl, &v), w[3]];
+    let mut spp = SMatrix::<f64, 3, 3>::zeros();
+    let mut sp = [0.0; 3];
+    for m in 0..3 {
+        spp += fpp[m] * k[m];
+        for i in 0..3 {
+            sp[i] += k[m] * fp[(m, i)];
+        }
+    }
+    let mut h = jp.transpose() * spp * jp;
+    for d in 0..3 {
+        h[(d, d)] += 2.0 * sp[0];
+        h[(3 + d, 3 + d)] += 2.0 * sp[1];
+        h[(d, 3 + d)] += sp[2];
+        h[(3 + d, d)] += sp[2];
+    }
+    // E ∇αᵀ + ∇α Eᵀ with E = (w_L, 0); F ∇βᵀ + ∇β Fᵀ with F = (0, w_L)
+    for c in 0..3 {
+        for m in 0..6 {
+            h[(c, m)] += wl[c] * grads[(0, m)];
+            h[(m, c)] += wl[c] * grads[(0, m)];
+            h[(3 + c, m)] += wl[c] * grads[(1, m)];
+            h[(m, 3 + c)] += wl[c] * grads[(1, m)];
+        }
+    }
+    if P == 7 {
+        for c in 0..3 {
+            let wn = w[4 + c];
+            for j in 0..3 {
+                for kk in 0..3 {
+                    let e = wn * eps(c, j, kk);
+                    h[(j, 3 + kk)] += e;
+                    h[(3 + kk, j)] += e;
+                }
+            }
+        }
+    }
+    (values, jac, Some(h))
+}
+
 /// `A H² = |L|² / (16 A)` from `(L, A)`.
 struct InteriorH2;
 impl Outer<4> for InteriorH2 {
@@ -209,13 +347,13 @@ impl Term for VertexMeanCurvatureTerm {
         if self.rings.is_closed(s) {
             compose(&InteriorH2, order, n, g, h, |j: &mut Jets<4>| {
                 for f in self.rings.faces(s) {
-                    j.add(&RingFace::<false>, &f, x, [0, 1, 2, 3]);
+                    j.add_explicit(ring_face_explicit::<4>, &f, x, [0, 1, 2, 3]);
                 }
             })
         } else {
             compose(&BoundaryH2, order, n, g, h, |j: &mut Jets<7>| {
                 for f in self.rings.faces(s) {
-                    j.add(&RingFace::<true>, &f, x, [0, 1, 2, 3, 4, 5, 6]);
+                    j.add_explicit(ring_face_explicit::<7>, &f, x, [0, 1, 2, 3, 4, 5, 6]);
                 }
             })
         }
@@ -342,6 +480,49 @@ impl RingQuantities {
             let n = self.normal;
             let nn = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
             (l[0] * n[0] + l[1] * n[1] + l[2] * n[2]) / (4.0 * self.area * nn)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hand-composed ring-face derivatives equal `num-dual` in 6
+    /// variables on the plain formulas (values, Jacobian, weighted
+    /// Hessian), for acute and obtuse faces.
+    #[test]
+    fn explicit_ring_face_matches_direct_differentiation() {
+        let cases = [
+            [1.0, 0.1, -0.2, 0.4, 1.0, 0.3],
+            [1.0, 0.0, 0.0, 0.5, 0.866, 0.0],
+            [1.0, 0.2, 0.1, -0.4, 0.3, 0.2],
+            [1.0, 0.0, 0.1, 1.6, 0.3, -0.1],
+        ];
+        let w = [0.3, -0.7, 1.1, 0.5, -0.2, 0.9, 0.4];
+        for r in cases {
+            let d: [Dual2SVec64<6>; 6] =
+                std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
+            let o = RingFace::<true>.eval(&d);
+            let (v, jac, h) = ring_face_explicit::<7>(&r, Some(&w));
+            let mut hd = SMatrix::<f64, 6, 6>::zeros();
+            for p in 0..7 {
+                assert!((v[p] - o[p].re).abs() < 1e-14);
+                let g = o[p].v1.0.unwrap_or_else(SMatrix::zeros);
+                for k in 0..6 {
+                    assert!((jac[(p, k)] - g[k]).abs() < 1e-13, "output {p}, {k}");
+                }
+                hd += o[p].v2.0.unwrap_or_else(SMatrix::zeros) * w[p];
+            }
+            assert!((h.unwrap() - hd).amax() < 1e-12, "{} vs {hd}", h.unwrap());
+            let (v4, jac4, none) = ring_face_explicit::<4>(&r, None);
+            assert!(none.is_none());
+            for p in 0..4 {
+                assert!((v4[p] - v[p]).abs() < 1e-15);
+                for k in 0..6 {
+                    assert!((jac4[(p, k)] - jac[(p, k)]).abs() < 1e-14);
+                }
+            }
         }
     }
 }
