@@ -187,8 +187,8 @@ fn ring_face_explicit<const P: usize>(r: &[f64; 6], w: Option<&[f64; P]>) -> Exp
             std::array::from_fn(|i| Dual2SVec64::from_re(inv[i]).derivative(i));
         let o = ring_face_scalars(&d);
         let mut fp = SMatrix::<f64, 3, 3>::zeros();
-        for k in 0..3 {
-            if let Some(g) = o[k].v1.0 {
+        for (k, ok) in o.iter().enumerate() {
+            if let Some(g) = ok.v1.0 {
                 fp.set_row(k, &g);
             }
         }
@@ -202,8 +202,8 @@ fn ring_face_explicit<const P: usize>(r: &[f64; 6], w: Option<&[f64; P]>) -> Exp
             std::array::from_fn(|i| DualSVec64::from_re(inv[i]).derivative(i));
         let o = ring_face_scalars(&d);
         let mut fp = SMatrix::<f64, 3, 3>::zeros();
-        for k in 0..3 {
-            if let Some(g) = o[k].eps.0 {
+        for (k, ok) in o.iter().enumerate() {
+            if let Some(g) = ok.eps.0 {
                 fp.set_row(k, &g.transpose());
             }
         }
