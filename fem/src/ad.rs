@@ -16,6 +16,12 @@
 //!    `∇E = Σ_a g_a ∇y_a`, `∇²E = Σ_ab g_ab ∇y_a ∇y_bᵀ + Σ_a g_a ∇²y_a`
 //!    ([`compose`]).
 //!
+//! Blocks with many outputs or variables may instead supply their
+//! derivatives explicitly ([`Jets::add_explicit`]): the hinge angle and the
+//! one-ring faces do, composing `num-dual` in their 3–5 invariants with
+//! hand-written derivatives of the invariants (checked against `num-dual` in
+//! all variables by unit tests).
+//!
 //! A one-ring stencil of 7 vertices has 21 degrees of freedom; forward-mode
 //! second derivatives directly in 21 variables cost `O(21²)` per operation,
 //! the composition costs `O(6²)` per block operation plus one `M × n × n`

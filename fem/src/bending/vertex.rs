@@ -23,8 +23,12 @@
 //! Each `H_i²` depends on the whole one-ring through `L_i` and `A_i`, so a
 //! stencil is the vertex plus its link (7 vertices, 21 degrees of freedom on
 //! the lattice). Derivatives: per-face blocks (`L_f`, `A_f`, `N_f` of face
-//! `(i, r_k, r_{k+1})`, differentiated with `num-dual` in 6 variables) and
-//! the chain rule through the outer function, see [`crate::ad`].
+//! `(i, r_k, r_{k+1})`) composed with the outer function by the chain rule
+//! ([`crate::ad::compose`]). A face's `L_f = α u + β v`, `A_f = γ` with
+//! `α, β, γ` functions of the invariants `(u·u, v·v, u·v)` only: those
+//! are differentiated by `num-dual` in 3 variables and composed with the
+//! (bilinear) invariants by hand, which is about three times faster than
+//! `num-dual` in the face's 6 variables (both are tested to agree).
 //!
 //! Domain: non-degenerate faces. The mixed area switches formula at right
 //! angles (continuous value, jumping derivative).
