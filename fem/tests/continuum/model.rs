@@ -178,3 +178,33 @@ fn stvk_stress_from_automatic_differentiation_matches_closed_form() {
         assert!((s[k] - expect[k]).abs() < 1e-14, "{s:?} vs {expect:?}");
     }
 }
+
+#[test]
+fn mesh_level_geometry_agrees_with_the_kernels() {
+    use latcon_fem::geometry::{
+        corner_angles, cotan_laplacian, mean_curvature_normals, mixed_voronoi_areas,
+    };
+    let lm = mobius(6, 20, 0.5).unwrap();
+    let w = lm.grid.unwrap().width;
+    let x = perturb(&mobius_embedding(&lm, 1.5 * w), 0.05, 41);
+    let c = vertex_curvatures(&lm.mesh, &x, GaussianBoundary::Interior).unwrap();
+    let areas = mixed_voronoi_areas(&lm.mesh, &x);
+    let hn = mean_curvature_normals(&lm.mesh, &x);
+    for v in 0..lm.n_vertices() {
+        assert!((areas[v] - c.area[v]).abs() < 1e-14 * areas[v].max(1.0));
+        if !c.boundary[v] {
+            let n = (hn[v][0].powi(2) + hn[v][1].powi(2) + hn[v][2].powi(2)).sqrt();
+            assert!((0.5 * n - c.mean[v]).abs() < 1e-12 * c.mean[v].max(1.0));
+        }
+    }
+    for a in corner_angles(&lm.mesh, &x) {
+        assert!((a[0] + a[1] + a[2] - std::f64::consts::PI).abs() < 1e-14);
+    }
+    // linear precision: on a flat mesh L_i = 0 at every interior vertex
+    let flat = triangle_patch(5, 1.0).unwrap();
+    let xf = perturb(&flat.flat_positions().concat(), 0.0, 0);
+    let l = cotan_laplacian(&flat.mesh, &xf);
+    for v in (0..flat.n_vertices()).filter(|&v| !flat.mesh.is_boundary_vertex(v)) {
+        assert!(l[v].iter().all(|c| c.abs() < 1e-13), "{:?}", l[v]);
+    }
+}
