@@ -284,10 +284,13 @@ fn pure_dilatation_gives_the_area_law() {
                 (stvk / expect - 1.0).abs() < 1e-12,
                 "StVK: {stvk} vs {expect}"
             );
-            // NH: W = 2μ_sh(e − ln(1+e))... relative deviation ≈ −(5/3)e·… measured O(e)
+            // NH with λ = μ_sh: W = 4μ_sh e² − (8/3)μ_sh e³ + O(e⁴) against
+            // 4μ_sh (e² + e³), so the ratio is 1 − (5/3)e + O(e²)
+            // (measured: 1.189, 1.0169, 1.00167, 0.99834, 0.98353, 0.85142)
+            let dev = nh / expect - 1.0 + 5.0 / 3.0 * e;
             assert!(
-                (nh / expect - 1.0).abs() < 2.0 * e.abs(),
-                "NH at e = {e}: {}",
+                dev.abs() < 3.0 * e * e,
+                "NH at e = {e}: ratio {}",
                 nh / expect
             );
         }
