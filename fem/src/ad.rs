@@ -202,9 +202,7 @@ impl<const M: usize> Jets<M> {
         x: &[f64],
         target: [usize; P],
     ) {
-        debug_assert_eq!(verts.len() * 3, R + 3);
-        let rel: [f64; R] =
-            std::array::from_fn(|r| x[3 * verts[r / 3 + 1] + r % 3] - x[3 * verts[0] + r % 3]);
+        let rel = relative::<R>(verts, x);
         let n = self.n;
         match self.mode {
             Mode::Value => {
@@ -265,9 +263,7 @@ impl<const M: usize> Jets<M> {
         x: &[f64],
         target: [usize; P],
     ) {
-        debug_assert_eq!(verts.len() * 3, R + 3);
-        let rel: [f64; R] =
-            std::array::from_fn(|r| x[3 * verts[r / 3 + 1] + r % 3] - x[3 * verts[0] + r % 3]);
+        let rel = relative::<R>(verts, x);
         let n = self.n;
         let weights = match self.mode {
             Mode::Hessian(w) => Some(std::array::from_fn(|p| w[target[p]])),
@@ -294,6 +290,12 @@ impl<const M: usize> Jets<M> {
 /// What an explicit block returns: values, Jacobian, weighted Hessian.
 pub type ExplicitBlock<const R: usize, const P: usize> =
     ([f64; P], SMatrix<f64, P, R>, Option<SMatrix<f64, R, R>>);
+
+/// The relative coordinates `x_a − x_0` of `verts` (`verts.len() = R/3 + 1`).
+fn relative<const R: usize>(verts: &[usize], x: &[f64]) -> [f64; R] {
+    debug_assert_eq!(verts.len() * 3, R + 3);
+    std::array::from_fn(|r| x[3 * verts[r / 3 + 1] + r % 3] - x[3 * verts[0] + r % 3])
+}
 
 /// Adds the gradient `g` (`R` relative coordinates) of a block on `verts`
 /// into the stencil gradient `out` (`3 · stencil size`).
