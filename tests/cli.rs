@@ -73,6 +73,9 @@ fn run_mobius_writes_vtu_and_json() {
         "stretching_energy_density",
         "bending_energy_density",
         "strain",
+        "epsilon2",
+        "H2",
+        "K",
     ] {
         assert!(
             names.iter().any(|n| n == want),
@@ -170,4 +173,62 @@ fn scenes_lists_builtins_and_keys() {
     assert_eq!(o.status.code(), Some(0));
     let o = latcon(&["run", "--help"]);
     assert!(text(&o.stdout).contains("--set"));
+}
+
+#[test]
+fn continuum_scene_runs_with_both_moduli_sets() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut psi_b = Vec::new();
+    for (moduli, sub) in [("lattice-exact", "exact"), ("si", "si")] {
+        let out = dir.path().join(sub);
+        let set = format!("moduli={moduli}");
+        let o = latcon(&[
+            "run",
+            "mobius-continuum",
+            "--set",
+            &set,
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        let stdout = text(&o.stdout);
+        assert_eq!(o.status.code(), Some(0), "{stdout}\n{}", text(&o.stderr));
+        assert!(stdout.contains("stop: converged-gradient"), "{stdout}");
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("mobius-continuum.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["model"]["kind"], "continuum");
+        assert_eq!(summary["model"]["continuum"]["moduli"]["set"], moduli);
+        let c = &summary["energies"]["continuum"];
+        assert_eq!(c["moduli"], moduli);
+        let (b, h2, k) = (
+            c["psi_b"].as_f64().unwrap(),
+            c["psi_b_h2"].as_f64().unwrap(),
+            c["psi_b_k"].as_f64().unwrap(),
+        );
+        assert!(
+            (b - h2 - k).abs() < 1e-14,
+            "bending split {b} vs {h2} + {k}"
+        );
+        psi_b.push(b);
+        let vtk = vtkio::Vtk::import(out.join("mobius-continuum.vtu")).unwrap();
+        let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+            panic!()
+        };
+        let vtkio::model::Piece::Inline(piece) = &pieces[0] else {
+            panic!()
+        };
+        let names: Vec<String> = piece
+            .data
+            .point
+            .iter()
+            .map(|a| a.name().to_string())
+            .collect();
+        for want in ["H2", "K", "epsilon2", "kappa1", "kappa2"] {
+            assert!(names.iter().any(|n| n == want), "missing {want}: {names:?}");
+        }
+    }
+    // the SI's moduli are twice the true-area ones: a stiffer sheet bends less
+    // but its bending energy is still clearly larger
+    assert!(psi_b[1] > 1.5 * psi_b[0], "{psi_b:?}");
 }

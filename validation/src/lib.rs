@@ -6,6 +6,7 @@
 //! * [`cli`] — the command line.
 
 pub mod cli;
+pub mod fitted;
 pub mod report;
 pub mod run;
 pub mod scene;

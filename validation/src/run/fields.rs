@@ -11,7 +11,9 @@ use super::model::SceneModel;
 
 /// Point data: reference coordinates, displacement from the flat
 /// reference, energy densities of every term, edge strain and its square,
-/// area strain `ε = (J − 1)/2` (face average) and `ε²`.
+/// area strain `ε = (J − 1)/2` (face average) and `ε²`, and the DDG
+/// curvatures `H²`, `K`, `|K|`, `κ1`, `κ2` (fem's vertex discretisation,
+/// whichever model produced the shape).
 pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFields {
     let points: Vec<[f64; 3]> = x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
     let mut f = VtuFields::new();
@@ -25,21 +27,30 @@ pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFie
     f.add_point_vector("displacement", displacement);
     let ref_face_areas = reference_face_areas(&mesh.rest.face_reference);
     let vertex_areas = vertex_reference_areas(&mesh.mesh, &ref_face_areas);
-    for (t, wt) in model.energy.terms().iter().enumerate() {
-        let share = if wt.term.max_stencil_size() == 3 && wt.term.name() == "angular-springs" {
-            StencilShare::Centre(1)
-        } else {
-            StencilShare::Equal
-        };
-        let name = match wt.term.name() {
-            "springs" => "stretching_energy_density".to_string(),
-            "angular-springs" => "bending_energy_density".to_string(),
-            other => format!("{other}_energy_density"),
-        };
-        f.add_point_scalar(
-            &name,
-            term_vertex_density(&model.energy, t, x, share, &vertex_areas),
-        );
+    if let Some(c) = &model.continuum {
+        // continuum: vertex stencils to their centre, faces a third per corner
+        for (name, field) in c.vertex_energy_densities(x) {
+            f.add_point_scalar(format!("{}_energy_density", name.replace('-', "_")), field);
+        }
+    } else {
+        let energy = model.energy();
+        for (t, wt) in energy.terms().iter().enumerate() {
+            let (share, name) = match wt.term.name() {
+                "springs" => (StencilShare::Equal, "stretching_energy_density".to_string()),
+                "angular-springs" => (
+                    StencilShare::Centre(1),
+                    "bending_energy_density".to_string(),
+                ),
+                other => (
+                    StencilShare::Equal,
+                    format!("{}_energy_density", other.replace('-', "_")),
+                ),
+            };
+            f.add_point_scalar(
+                &name,
+                term_vertex_density(energy, t, x, share, &vertex_areas),
+            );
+        }
     }
     let strains = edge_strains(&mesh.mesh, &mesh.rest.edge_lengths, &points);
     let vs = vertex_edge_strain(&mesh.mesh, &strains);
@@ -52,9 +63,22 @@ pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFie
         "area_strain",
         vertex_face_average(&mesh.mesh, &ref_face_areas, &eps),
     );
+    // ε² = (J − 1)²/4, rest-area-weighted over incident faces (paper Fig. 5c)
     f.add_point_scalar(
-        "area_strain_squared",
+        "epsilon2",
         vertex_face_average(&mesh.mesh, &ref_face_areas, &eps2),
     );
+    // DDG curvatures of the shape (either model): H², K, |K|, principal curvatures
+    let boundary = model
+        .continuum_record()
+        .map(|r| r.gaussian_boundary)
+        .unwrap_or_default();
+    if let Ok(c) = latcon_fem::fields::vertex_curvatures(&mesh.mesh, x, boundary) {
+        f.add_point_scalar("H2", c.mean_squared());
+        f.add_point_scalar("abs_K", c.gaussian.iter().map(|k| k.abs()).collect());
+        f.add_point_scalar("K", c.gaussian);
+        f.add_point_scalar("kappa1", c.principal.iter().map(|p| p[0]).collect());
+        f.add_point_scalar("kappa2", c.principal.iter().map(|p| p[1]).collect());
+    }
     f
 }

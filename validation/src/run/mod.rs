@@ -85,7 +85,22 @@ impl RunOutcome {
                 sz.aspect_ratio_error()
             );
         }
-        s += &format!("\nk = {:e}", self.scene.model.stretchability);
+        s += &format!(
+            "\nk = {:e}, model: {}",
+            self.scene.model.stretchability,
+            self.scene.model.kind.as_str()
+        );
+        if let Some(c) = &self.final_energies.continuum {
+            s += &format!(
+                " (bending {}, stretching {:?}, moduli {})",
+                c.bending, self.scene.model.stretching, c.moduli
+            );
+            s += &format!(
+                "\ncontinuum: Ψ = {:.12e}   Ψ_s = {:.12e}   Ψ_b = {:.12e} (H² part {:.12e}, K part {:.12e})",
+                c.psi, c.psi_s, c.psi_b, c.psi_b_h2, c.psi_b_k
+            );
+            s += "\nlattice energies of the same shape:";
+        }
         s += &format!(
             "\nΨ = {:.12e}   Ψ_s = {:.12e}   Ψ_b = {:.12e}",
             e.psi, e.psi_s, e.psi_b
@@ -151,11 +166,12 @@ impl RunOutcome {
             "source": self.source,
             "mesh": mesh,
             "model": {
-                "kind": "lattice",
+                "kind": self.scene.model.kind.as_str(),
                 "stretchability": self.scene.model.stretchability,
                 "spring_stiffness": self.model.lattice.spring_stiffness,
                 "bending_stiffness": self.model.lattice.bending_stiffness,
-                "terms": self.scene.model.terms,
+                "lattice_terms": (self.model.kind == crate::scene::ModelKind::Lattice).then_some(self.scene.model.terms),
+                "continuum": self.model.continuum_record(),
             },
             "start": self.start_info,
             "energies_start": self.start_energies,
@@ -213,19 +229,19 @@ pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<Run
     let built = build_mesh(&scene.mesh)?;
     let lm = &built.lattice;
     let start = start::build_start(lm, &scene.start)?;
-    let model = SceneModel::new(scene, lm);
+    let model = SceneModel::new(scene, lm)?;
     let start_energies = model.report(lm, &start.x);
     let (x, minimiser, minimiser_options) = if scene.minimiser.method == MethodChoice::None {
         (start.x.clone(), None, None)
     } else {
-        let options = minimiser_options(scene, &model.energy, &start.x, lm.spacing);
+        let options = minimiser_options(scene, model.energy(), &start.x, lm.spacing);
         let mut bar = progress::RunProgress::new(
             show_progress,
             &scene.name,
             options.method.as_str(),
             options.stop.gradient_tolerance,
         );
-        let r = minimise(&model.energy, start.x.clone(), &options, &mut |h| {
+        let r = minimise(model.energy(), start.x.clone(), &options, &mut |h| {
             bar.update(h)
         });
         bar.finish(&r);

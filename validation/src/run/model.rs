@@ -1,61 +1,195 @@
 //! Builds the energy a scene names and reports its parts.
 //!
 //! Lives here: [`SceneModel`], the one place that maps `[model]` keys to
-//! terms. A scene assembles only the terms it names (`terms = springs-only`
-//! for the dilatation probes, `angular-only` for bending probes).
+//! terms, and [`EnergyReport`]. A scene assembles only the terms it names
+//! (`terms = springs-only` for dilatation probes, `angular-only` for bending
+//! probes, `bending = none` / `stretching = none` for the continuum).
+//!
+//! Every report also evaluates the *other* model on the same positions
+//! (lattice energies always; continuum vertex bending with both the `si` and
+//! `lattice-exact` moduli on strip kinds), so each run is a cross-validation
+//! of the two models on one shape.
 
 use latcon::energy::Energy;
 use latcon::mesh::LatticeMesh;
+use latcon_fem::{
+    BendingDiscretisation, ContinuumModel, ContinuumRecord, ContinuumSpec, EnergySplit, Moduli,
+    ModuliSet, StretchingLaw,
+};
 use latcon_lattice::{LatticeEnergies, LatticeModel};
 use serde::Serialize;
 
-use crate::scene::{ModelKind, ModelSpec, Scene};
+use crate::scene::{BendingChoice, ModelKind, ModuliChoice, NamedModuli, Scene, StretchingChoice};
 
 /// The model of a scene, ready to evaluate.
 pub struct SceneModel {
     pub kind: ModelKind,
+    /// Lattice constants (`k_l`, `kθ = k w² k_l`), used by both models.
     pub lattice: LatticeModel,
-    pub energy: Energy,
+    /// The continuum model, when `model.kind = continuum`.
+    pub continuum: Option<ContinuumModel>,
+    /// The lattice energy, when `model.kind = lattice`.
+    lattice_energy: Option<Energy>,
+}
+
+/// Continuum energies of a configuration, nondimensional like the paper's
+/// (`Ψ = E/(k_l A)`), bending split into its `H²` and `K` parts.
+#[derive(Debug, Clone, Serialize)]
+pub struct ContinuumEnergies {
+    /// Moduli set name (`si`, `lattice-exact`, `fitted`, `user`).
+    pub moduli: String,
+    pub bending: String,
+    pub split: EnergySplit,
+    pub psi: f64,
+    pub psi_s: f64,
+    pub psi_b: f64,
+    pub psi_b_h2: f64,
+    pub psi_b_k: f64,
 }
 
 /// Energies of one configuration, for the summary.
 #[derive(Debug, Clone, Serialize)]
 pub struct EnergyReport {
-    /// Lattice energies of the configuration (always reported, whatever
-    /// model was minimised).
+    /// Lattice energies of the configuration (whatever model was minimised).
     pub lattice: LatticeEnergies,
+    /// The minimised continuum model's energies (continuum scenes).
+    pub continuum: Option<ContinuumEnergies>,
+    /// Continuum vertex bending + area law with the `si` and
+    /// `lattice-exact` moduli on the same positions (strip kinds).
+    pub cross: Vec<ContinuumEnergies>,
     /// Every assembled term's weighted value.
     pub terms: Vec<latcon::energy::TermValue>,
     /// Value of the minimised energy.
     pub total: f64,
 }
 
+fn fem_bending(b: BendingChoice) -> Option<BendingDiscretisation> {
+    match b {
+        BendingChoice::Vertex => Some(BendingDiscretisation::Vertex),
+        BendingChoice::ShapeOperator => Some(BendingDiscretisation::ShapeOperator),
+        BendingChoice::None => None,
+    }
+}
+
+fn fem_stretching(s: StretchingChoice) -> Option<StretchingLaw> {
+    match s {
+        StretchingChoice::Area => Some(StretchingLaw::Area),
+        StretchingChoice::Stvk => Some(StretchingLaw::StVenantKirchhoff),
+        StretchingChoice::NeoHookean => Some(StretchingLaw::NeoHookean),
+        StretchingChoice::None => None,
+    }
+}
+
+/// The fem moduli set a scene names.
+pub fn moduli_set(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<ModuliSet, String> {
+    Ok(match choice {
+        ModuliChoice::Named(NamedModuli::Si) => ModuliSet::Si,
+        ModuliChoice::Named(NamedModuli::LatticeExact) => ModuliSet::LatticeExact,
+        ModuliChoice::Named(NamedModuli::Fitted) => ModuliSet::Fitted(
+            crate::fitted::fitted_moduli(lattice.spring_stiffness, lattice.bending_stiffness)?,
+        ),
+        ModuliChoice::Values(v) => ModuliSet::User(Moduli {
+            splay: v.splay,
+            saddle_splay: v.saddle_splay,
+            area: v.area,
+            lame_lambda: v.lame_lambda,
+            shear: v.shear,
+        }),
+    })
+}
+
 impl SceneModel {
-    pub fn new(scene: &Scene, mesh: &LatticeMesh) -> Self {
-        let spec: &ModelSpec = &scene.model;
+    pub fn new(scene: &Scene, mesh: &LatticeMesh) -> Result<Self, String> {
+        let spec = &scene.model;
         // k = kθ/(w² k_l)  ⇒  kθ = k w² k_l
         let width = mesh.grid.map(|g| g.width).unwrap_or(scene.mesh.width);
         let lattice = LatticeModel {
             spring_stiffness: spec.spring_stiffness,
             bending_stiffness: spec.stretchability * width * width * spec.spring_stiffness,
         };
-        let energy = match spec.kind {
-            ModelKind::Lattice => lattice.energy(mesh, spec.terms),
+        let (lattice_energy, continuum) = match spec.kind {
+            ModelKind::Lattice => (Some(lattice.energy(mesh, spec.terms)), None),
+            ModelKind::Continuum => {
+                let fem_spec = ContinuumSpec::new(
+                    moduli_set(&spec.moduli, &lattice)?,
+                    lattice.spring_stiffness,
+                    lattice.bending_stiffness,
+                )
+                .with_bending(fem_bending(spec.bending))
+                .with_stretching(fem_stretching(spec.stretching))
+                .with_gaussian_boundary(spec.gaussian_boundary);
+                let built = ContinuumModel::build(mesh, &fem_spec).map_err(|e| e.to_string())?;
+                (None, Some(built))
+            }
         };
-        Self {
+        Ok(Self {
             kind: spec.kind,
             lattice,
-            energy,
+            continuum,
+            lattice_energy,
+        })
+    }
+
+    /// The minimised energy (lattice or continuum).
+    pub fn energy(&self) -> &Energy {
+        match (&self.lattice_energy, &self.continuum) {
+            (Some(e), _) => e,
+            (None, Some(c)) => c.energy(),
+            (None, None) => unreachable!("a scene model has one energy"),
         }
+    }
+
+    /// The continuum model's record (moduli set with values, choices, terms).
+    pub fn continuum_record(&self) -> Option<&ContinuumRecord> {
+        self.continuum.as_ref().map(|c| c.record())
     }
 
     /// Energies of positions `x`.
     pub fn report(&self, mesh: &LatticeMesh, x: &[f64]) -> EnergyReport {
-        let terms = self.energy.term_values(x);
+        let terms = self.energy().term_values(x);
+        let scale = self.lattice.spring_stiffness * mesh.reference_area();
+        let continuum = self
+            .continuum
+            .as_ref()
+            .map(|c| continuum_energies(c, x, scale));
+        let mut cross = Vec::new();
+        if mesh.grid.is_some() {
+            for set in [ModuliSet::Si, ModuliSet::LatticeExact] {
+                let spec = ContinuumSpec::new(
+                    set,
+                    self.lattice.spring_stiffness,
+                    self.lattice.bending_stiffness,
+                );
+                if let Ok(c) = ContinuumModel::build(mesh, &spec) {
+                    cross.push(continuum_energies(&c, x, scale));
+                }
+            }
+        }
         EnergyReport {
             lattice: self.lattice.energies(mesh, x),
+            continuum,
+            cross,
             total: terms.iter().map(|t| t.value).sum(),
             terms,
         }
+    }
+}
+
+fn continuum_energies(c: &ContinuumModel, x: &[f64], scale: f64) -> ContinuumEnergies {
+    let split = c.energy_split(x);
+    let record = c.record();
+    ContinuumEnergies {
+        moduli: record.moduli.set.clone(),
+        bending: match record.bending {
+            Some(BendingDiscretisation::Vertex) => "vertex".into(),
+            Some(BendingDiscretisation::ShapeOperator) => "shape-operator".into(),
+            None => "none".into(),
+        },
+        psi: split.total / scale,
+        psi_s: split.stretching / scale,
+        psi_b: split.bending / scale,
+        psi_b_h2: split.bending_h2 / scale,
+        psi_b_k: split.bending_k / scale,
+        split,
     }
 }

@@ -9,10 +9,20 @@ pub struct BuiltinScene {
     pub toml: &'static str,
 }
 
-const BUILTIN: &[BuiltinScene] = &[BuiltinScene {
-    name: "mobius",
-    toml: include_str!("../../scenes/mobius.toml"),
-}];
+const BUILTIN: &[BuiltinScene] = &[
+    BuiltinScene {
+        name: "mobius",
+        toml: include_str!("../../scenes/mobius.toml"),
+    },
+    BuiltinScene {
+        name: "mobius-continuum",
+        toml: include_str!("../../scenes/mobius-continuum.toml"),
+    },
+    BuiltinScene {
+        name: "cylinder-continuum",
+        toml: include_str!("../../scenes/cylinder-continuum.toml"),
+    },
+];
 
 /// All built-in scenes, in listing order.
 pub fn builtin_scenes() -> &'static [BuiltinScene] {

@@ -110,7 +110,7 @@ pub const KEYS: &[KeyInfo] = &[
     ),
     key!("start.perturbation", None, Float, "finite, ≥ 0"),
     key!("start.seed", None, Int, "integer ≥ 0"),
-    key!("model.kind", Some("model"), Str, "lattice"),
+    key!("model.kind", Some("model"), Str, "lattice | continuum"),
     key!(
         "model.stretchability",
         Some("k"),
@@ -122,7 +122,31 @@ pub const KEYS: &[KeyInfo] = &[
         "model.terms",
         Some("terms"),
         Str,
-        "all | springs-only | angular-only"
+        "all | springs-only | angular-only (lattice model)"
+    ),
+    key!(
+        "model.bending",
+        Some("bending"),
+        Str,
+        "vertex | shape-operator | none (continuum model)"
+    ),
+    key!(
+        "model.stretching",
+        Some("stretching"),
+        Str,
+        "area | stvk | neo-hookean | none (continuum model)"
+    ),
+    key!(
+        "model.moduli",
+        Some("moduli"),
+        Str,
+        "si | lattice-exact | fitted, or in a scene file a table {splay, saddle_splay, area, lame_lambda, shear} (continuum model)"
+    ),
+    key!(
+        "model.gaussian_boundary",
+        None,
+        Str,
+        "interior | with-boundary-defect (continuum vertex bending)"
     ),
     key!(
         "minimiser.method",

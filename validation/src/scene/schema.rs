@@ -151,13 +151,119 @@ pub struct ModelSpec {
     /// Lattice terms to assemble: `all`, `springs-only`, `angular-only`.
     #[serde(default = "all_terms")]
     pub terms: latcon_lattice::LatticeTerms,
+    /// Continuum bending discretisation (continuum model only).
+    #[serde(default)]
+    pub bending: BendingChoice,
+    /// Continuum membrane law (continuum model only).
+    #[serde(default)]
+    pub stretching: StretchingChoice,
+    /// Continuum moduli: `si`, `lattice-exact`, `fitted`, or a table of
+    /// values (continuum model only).
+    #[serde(default)]
+    pub moduli: ModuliChoice,
+    /// Boundary treatment of the Gaussian-curvature term (vertex bending).
+    #[serde(default)]
+    pub gaussian_boundary: latcon_fem::GaussianBoundary,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ModelKind {
+    /// The spring lattice (paper eq. E_01).
     #[default]
     Lattice,
+    /// The discrete-shell continuum model (`latcon-fem`).
+    Continuum,
+}
+
+impl ModelKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModelKind::Lattice => "lattice",
+            ModelKind::Continuum => "continuum",
+        }
+    }
+}
+
+/// Continuum bending discretisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BendingChoice {
+    /// Vertex-based DDG (cotangent Laplacian, angle defect).
+    #[default]
+    Vertex,
+    /// Triangle-based discrete shape operator (hinge angles).
+    ShapeOperator,
+    /// No bending term.
+    None,
+}
+
+/// Continuum membrane law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum StretchingChoice {
+    /// The SI's area law `2μ_s ε²`, `ε = (J − 1)/2`.
+    #[default]
+    Area,
+    /// St Venant–Kirchhoff on the 2×2 Green strain.
+    Stvk,
+    /// Compressible neo-Hookean.
+    NeoHookean,
+    /// No membrane term.
+    None,
+}
+
+/// Moduli of the continuum model: a named set or explicit values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ModuliChoice {
+    Named(NamedModuli),
+    Values(ModuliValues),
+}
+
+impl Default for ModuliChoice {
+    fn default() -> Self {
+        ModuliChoice::Named(NamedModuli::LatticeExact)
+    }
+}
+
+impl ModuliChoice {
+    pub fn name(&self) -> &'static str {
+        match self {
+            ModuliChoice::Named(NamedModuli::Si) => "si",
+            ModuliChoice::Named(NamedModuli::LatticeExact) => "lattice-exact",
+            ModuliChoice::Named(NamedModuli::Fitted) => "fitted",
+            ModuliChoice::Values(_) => "user",
+        }
+    }
+}
+
+/// The named moduli sets (DESIGN §6.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NamedModuli {
+    /// As printed in the SI: `μ = 3√3kθ/2`, `μ̄ = −√3kθ`, `μ_s = √3k_l/2`.
+    Si,
+    /// True-area derivation: `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2`, `λ = μ_sh = √3k_l/4`.
+    LatticeExact,
+    /// Fitted to lattice probes by the validation harness.
+    Fitted,
+}
+
+/// Explicit continuum moduli (absolute values).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModuliValues {
+    /// Splay modulus `μ`.
+    pub splay: f64,
+    /// Saddle-splay modulus `μ̄`.
+    pub saddle_splay: f64,
+    /// Area modulus `μ_s` (area law).
+    pub area: f64,
+    /// Lamé `λ` (membrane laws).
+    pub lame_lambda: f64,
+    /// Shear modulus `μ_sh` (membrane laws).
+    pub shear: f64,
 }
 
 /// Minimiser choice and stopping criteria.
