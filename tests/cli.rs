@@ -232,3 +232,100 @@ fn continuum_scene_runs_with_both_moduli_sets() {
     // but its bending energy is still clearly larger
     assert!(psi_b[1] > 1.5 * psi_b[0], "{psi_b:?}");
 }
+
+#[test]
+fn an_interrupted_run_writes_a_checkpoint_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = out.to_str().unwrap();
+    // a long CG run (tight tolerance), interrupted with SIGINT
+    let child = Command::new(env!("CARGO_BIN_EXE_latcon"))
+        .args([
+            "run",
+            "mobius",
+            "--set",
+            "method=cg",
+            "--set",
+            "gtol=1e-13",
+            "--set",
+            "a=4pi",
+            "--set",
+            "m=12",
+            "--quiet",
+            "--out",
+            o,
+        ])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(130), "{}", text(&output.stdout));
+    let checkpoint = out.join("mobius.checkpoint.json");
+    assert!(checkpoint.exists());
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("mobius.json")).unwrap()).unwrap();
+    assert_eq!(summary["stop_reason"], "interrupted");
+    let saved: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&checkpoint).unwrap()).unwrap();
+    let saved_energy = saved["energy"].as_f64().unwrap();
+
+    // resume with another method: starts where the checkpoint left off
+    let o2 = latcon(&[
+        "run",
+        "mobius",
+        "--set",
+        "method=newton",
+        "--set",
+        "a=4pi",
+        "--set",
+        "m=12",
+        "--quiet",
+        "--out",
+        o,
+        "--resume",
+    ]);
+    assert_eq!(
+        o2.status.code(),
+        Some(0),
+        "{}{}",
+        text(&o2.stdout),
+        text(&o2.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("mobius.json")).unwrap()).unwrap();
+    assert_eq!(summary["stop_reason"], "converged-gradient");
+    assert!(
+        summary["start"]["resumed_from"]["iteration"]
+            .as_u64()
+            .unwrap()
+            > 0
+    );
+    let start_energy = summary["minimiser"]["history"][0]["energy"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (start_energy - saved_energy).abs() <= 1e-12 * saved_energy.abs(),
+        "{start_energy} vs {saved_energy}"
+    );
+    assert!(
+        !checkpoint.exists(),
+        "checkpoint removed after a completed run"
+    );
+
+    // a checkpoint of another model is refused
+    std::fs::write(
+        &checkpoint,
+        std::fs::read_to_string(dir.path().join("run/mobius.json")).unwrap(),
+    )
+    .unwrap();
+    let o3 = latcon(&[
+        "run", "mobius", "--set", "a=4pi", "--set", "m=12", "--quiet", "--out", o, "--resume",
+    ]);
+    assert_ne!(o3.status.code(), Some(0));
+}

@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use super::line_search::{strong_wolfe, WolfeParams};
 use super::objective::Objective;
+use super::observer::{FnObserver, Observer};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria};
 use super::run::{dot, norm, Run};
 
@@ -67,13 +68,24 @@ pub fn conjugate_gradient(
     params: &CgParams,
     observer: &mut dyn FnMut(&HistoryEntry),
 ) -> MinimiseResult {
+    conjugate_gradient_observed(obj, x0, stop, params, &mut FnObserver(observer))
+}
+
+/// [`conjugate_gradient`] with a full [`Observer`] (checkpoints, interrupts).
+pub fn conjugate_gradient_observed(
+    obj: &dyn Objective,
+    x0: Vec<f64>,
+    stop: &StopCriteria,
+    params: &CgParams,
+    observer: &mut dyn Observer,
+) -> MinimiseResult {
     assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
     let mut run = Run::new("cg", stop, observer);
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
     let mut energy = obj.value_gradient(&x, &mut g);
     run.evaluations += 1;
-    if let Some(reason) = run.record(0, energy, &g) {
+    if let Some(reason) = run.record(0, energy, &g, &x) {
         return run.finish(x, reason);
     }
     let restart_every = params.restart_every.unwrap_or(x.len()).max(1);
@@ -109,7 +121,7 @@ pub fn conjugate_gradient(
         let g_old = std::mem::replace(&mut g, accepted.gradient);
         x = accepted.x;
         energy = accepted.value;
-        if let Some(reason) = run.record(iteration, energy, &g) {
+        if let Some(reason) = run.record(iteration, energy, &g, &x) {
             return run.finish(x, reason);
         }
         since_restart += 1;

@@ -36,6 +36,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::objective::Objective;
+use super::observer::{FnObserver, Observer};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
 use super::run::{all_finite, dot, norm, Run};
 
@@ -209,13 +210,24 @@ pub fn fire(
     params: &FireParams,
     observer: &mut dyn FnMut(&HistoryEntry),
 ) -> MinimiseResult {
+    fire_observed(obj, x0, stop, params, &mut FnObserver(observer))
+}
+
+/// [`fire`] with a full [`Observer`] (checkpoints, interrupts).
+pub fn fire_observed(
+    obj: &dyn Objective,
+    x0: Vec<f64>,
+    stop: &StopCriteria,
+    params: &FireParams,
+    observer: &mut dyn Observer,
+) -> MinimiseResult {
     assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
     let mut run = Run::new("fire", stop, observer);
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
     let energy = obj.value_gradient(&x, &mut g);
     run.evaluations += 1;
-    if let Some(reason) = run.record(0, energy, &g) {
+    if let Some(reason) = run.record(0, energy, &g, &x) {
         return run.finish(x, reason);
     }
     let mut force: Vec<f64> = g.iter().map(|v| -v).collect();
@@ -254,7 +266,7 @@ pub fn fire(
         iteration += 1;
         x = trial;
         force.iter_mut().zip(&g).for_each(|(fi, gi)| *fi = -gi);
-        if let Some(reason) = run.record(iteration, energy, &g) {
+        if let Some(reason) = run.record(iteration, energy, &g, &x) {
             return run.finish(x, reason);
         }
     }

@@ -23,6 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use super::line_search::{strong_wolfe, WolfeParams};
 use super::objective::Objective;
+use super::observer::{FnObserver, Observer};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria};
 use super::run::{axpy, dot, norm, Run};
 
@@ -125,13 +126,24 @@ pub fn lbfgs(
     params: &LbfgsParams,
     observer: &mut dyn FnMut(&HistoryEntry),
 ) -> MinimiseResult {
+    lbfgs_observed(obj, x0, stop, params, &mut FnObserver(observer))
+}
+
+/// [`lbfgs`] with a full [`Observer`] (checkpoints, interrupts).
+pub fn lbfgs_observed(
+    obj: &dyn Objective,
+    x0: Vec<f64>,
+    stop: &StopCriteria,
+    params: &LbfgsParams,
+    observer: &mut dyn Observer,
+) -> MinimiseResult {
     assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
     let mut run = Run::new("lbfgs", stop, observer);
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
     let mut energy = obj.value_gradient(&x, &mut g);
     run.evaluations += 1;
-    if let Some(reason) = run.record(0, energy, &g) {
+    if let Some(reason) = run.record(0, energy, &g, &x) {
         return run.finish(x, reason);
     }
     let mut memory = Memory {
@@ -166,7 +178,7 @@ pub fn lbfgs(
         x = accepted.x;
         g = accepted.gradient;
         energy = accepted.value;
-        if let Some(reason) = run.record(iteration, energy, &g) {
+        if let Some(reason) = run.record(iteration, energy, &g, &x) {
             return run.finish(x, reason);
         }
     }

@@ -18,6 +18,7 @@ pub mod lbfgs;
 pub mod line_search;
 pub mod newton;
 pub mod objective;
+pub mod observer;
 pub mod report;
 mod run;
 #[cfg(test)]
@@ -33,6 +34,7 @@ pub use lbfgs::{lbfgs, LbfgsParams};
 pub use line_search::{ArmijoParams, LineSearchFailure, WolfeParams};
 pub use newton::{newton, NewtonParams, PsdProjection};
 pub use objective::Objective;
+pub use observer::{FnObserver, Observer};
 pub use report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
 
 /// A minimisation algorithm.
@@ -112,7 +114,8 @@ pub struct MinimiseOptions {
 ///
 /// * `x0` — start, `obj.dim()` values.
 /// * `observer` — called once per history entry as it is recorded
-///   (iteration 0 first), e.g. to drive a progress bar.
+///   (iteration 0 first), e.g. to drive a progress bar; see
+///   [`minimise_observed`] for checkpoints and interrupts.
 ///
 /// Returns the final point, energy and gradient norm, the stop reason,
 /// counts and the full history.
@@ -125,11 +128,24 @@ pub fn minimise(
     options: &MinimiseOptions,
     observer: &mut dyn FnMut(&HistoryEntry),
 ) -> MinimiseResult {
+    minimise_observed(obj, x0, options, &mut FnObserver(observer))
+}
+
+/// [`minimise`] with a full [`Observer`]: it also sees every accepted point
+/// (checkpoints) and can stop the run (`StopReason::Interrupted`).
+pub fn minimise_observed(
+    obj: &dyn Objective,
+    x0: Vec<f64>,
+    options: &MinimiseOptions,
+    observer: &mut dyn Observer,
+) -> MinimiseResult {
     let stop = &options.stop;
     match options.method {
-        Method::ConjugateGradient => conjugate_gradient(obj, x0, stop, &options.cg, observer),
-        Method::Fire => fire(obj, x0, stop, &options.fire, observer),
-        Method::Lbfgs => lbfgs(obj, x0, stop, &options.lbfgs, observer),
-        Method::Newton => newton(obj, x0, stop, &options.newton, observer),
+        Method::ConjugateGradient => {
+            cg::conjugate_gradient_observed(obj, x0, stop, &options.cg, observer)
+        }
+        Method::Fire => fire::fire_observed(obj, x0, stop, &options.fire, observer),
+        Method::Lbfgs => lbfgs::lbfgs_observed(obj, x0, stop, &options.lbfgs, observer),
+        Method::Newton => newton::newton_observed(obj, x0, stop, &options.newton, observer),
     }
 }

@@ -51,6 +51,7 @@ use serde::{Deserialize, Serialize};
 
 use super::line_search::{armijo_backtracking, ArmijoParams, ArmijoStep};
 use super::objective::Objective;
+use super::observer::{FnObserver, Observer};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
 use super::run::{all_finite, dot, norm, project_out, Run};
 use crate::energy::{HessianOptions, SymmetricCsc};
@@ -219,6 +220,17 @@ pub fn newton(
     params: &NewtonParams,
     observer: &mut dyn FnMut(&HistoryEntry),
 ) -> MinimiseResult {
+    newton_observed(obj, x0, stop, params, &mut FnObserver(observer))
+}
+
+/// [`newton`] with a full [`Observer`] (checkpoints, interrupts).
+pub fn newton_observed(
+    obj: &dyn Objective,
+    x0: Vec<f64>,
+    stop: &StopCriteria,
+    params: &NewtonParams,
+    observer: &mut dyn Observer,
+) -> MinimiseResult {
     assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
     let mut run = Run::new("newton", stop, observer);
     let mut x = x0;
@@ -233,10 +245,12 @@ pub fn newton(
     ) else {
         let energy = obj.value_gradient(&x, &mut g);
         run.evaluations += 1;
-        let reason = run.record(0, energy, &g).unwrap_or(StopReason::NoHessian);
+        let reason = run
+            .record(0, energy, &g, &x)
+            .unwrap_or(StopReason::NoHessian);
         return run.finish(x, reason);
     };
-    if let Some(reason) = run.record(0, energy, &g) {
+    if let Some(reason) = run.record(0, energy, &g, &x) {
         return run.finish(x, reason);
     }
     if !all_finite(&h.values) {
@@ -260,7 +274,7 @@ pub fn newton(
             Some((e, hess)) => (energy, h) = (e, hess),
             None => return run.finish(x, StopReason::NoHessian),
         }
-        if let Some(reason) = run.record(iteration, energy, &g) {
+        if let Some(reason) = run.record(iteration, energy, &g, &x) {
             return run.finish(x, reason);
         }
         if !all_finite(&h.values) {

@@ -19,6 +19,9 @@ pub enum StopReason {
     LineSearchFailed,
     /// The energy or gradient became NaN or infinite.
     NonFinite,
+    /// The observer asked the run to stop (e.g. Ctrl-C); the state is the
+    /// last accepted point.
+    Interrupted,
     /// The method needs a Hessian and the objective provides none
     /// ([`Objective::value_gradient_hessian`](super::Objective::value_gradient_hessian)
     /// returned `None`).
@@ -40,6 +43,7 @@ impl StopReason {
             StopReason::MaxIterations => "max-iterations",
             StopReason::LineSearchFailed => "line-search-failed",
             StopReason::NonFinite => "non-finite",
+            StopReason::Interrupted => "interrupted",
             StopReason::NoHessian => "no-hessian",
         }
     }

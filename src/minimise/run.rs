@@ -7,6 +7,7 @@
 
 use std::time::Instant;
 
+use super::observer::Observer;
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
 
 /// The record of one run in progress.
@@ -19,7 +20,7 @@ pub(crate) struct Run<'a> {
     stop: StopCriteria,
     start: Instant,
     history: Vec<HistoryEntry>,
-    observer: &'a mut dyn FnMut(&HistoryEntry),
+    observer: &'a mut dyn Observer,
     /// Objective evaluations (value, value+gradient, or with Hessian).
     pub evaluations: usize,
     /// Hessian assemblies.
@@ -30,11 +31,7 @@ pub(crate) struct Run<'a> {
 
 impl<'a> Run<'a> {
     /// Starts the clock for a run of `method` under `stop`.
-    pub fn new(
-        method: &'static str,
-        stop: &StopCriteria,
-        observer: &'a mut dyn FnMut(&HistoryEntry),
-    ) -> Self {
+    pub fn new(method: &'static str, stop: &StopCriteria, observer: &'a mut dyn Observer) -> Self {
         Self {
             method,
             stop: *stop,
@@ -53,13 +50,16 @@ impl<'a> Run<'a> {
     /// Tests, in order: non-finite energy or gradient norm; `‖g‖₂ ≤
     /// gradient_tolerance`; `|ΔE| ≤ energy_tolerance · (|E| + |E_prev|)/2`
     /// (if the tolerance is positive and there is a previous point);
-    /// `iteration ≥ max_iterations`. Convergence is thus checked before the
-    /// iteration limit, and before any further step is attempted.
+    /// `iteration ≥ max_iterations`; an interrupt requested by the observer.
+    /// Convergence is thus checked before the iteration limit, and before
+    /// any further step is attempted. `x` is the accepted point (offered to
+    /// the observer, e.g. for checkpoints).
     pub fn record(
         &mut self,
         iteration: usize,
         energy: f64,
         gradient: &[f64],
+        x: &[f64],
     ) -> Option<StopReason> {
         let gradient_norm = norm(gradient);
         let previous = self.history.last().map(|h| h.energy);
@@ -70,7 +70,8 @@ impl<'a> Run<'a> {
             gradient_norm,
         };
         self.history.push(entry);
-        (self.observer)(&entry);
+        self.observer.entry(&entry);
+        self.observer.state(&entry, x);
         if !energy.is_finite() || !gradient_norm.is_finite() {
             return Some(StopReason::NonFinite);
         }
@@ -86,6 +87,9 @@ impl<'a> Run<'a> {
         }
         if iteration >= self.stop.max_iterations {
             return Some(StopReason::MaxIterations);
+        }
+        if self.observer.interrupted() {
+            return Some(StopReason::Interrupted);
         }
         None
     }

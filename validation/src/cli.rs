@@ -3,7 +3,8 @@
 //! Lives here: argument parsing and exit codes only; the work is in
 //! `run/` and `report/`. Exit codes: 0 success, 2 bad input (nothing
 //! written), 1 failure while computing or writing, 3 a run that finished
-//! without converging (its results are still written).
+//! without converging (its results are still written), 130 interrupted by
+//! Ctrl-C (results and a checkpoint written; `--resume` continues).
 
 use std::path::PathBuf;
 
@@ -41,6 +42,10 @@ pub enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Continue from the checkpoint a previous, interrupted run of the
+        /// same scene left in the output directory.
+        #[arg(long)]
+        resume: bool,
     },
     /// List the built-in scenes (or, with --keys, every scene key).
     Scenes {
@@ -62,6 +67,17 @@ pub enum Command {
 
 /// Entry point used by `main.rs`; returns the process exit code.
 pub fn main() -> i32 {
+    // Ctrl-C: the first asks running minimisers to stop at their next
+    // accepted point (results and a checkpoint are written); the second exits.
+    let _ = ctrlc::set_handler(|| {
+        use std::sync::atomic::Ordering;
+        if crate::run::checkpoint::INTERRUPTED.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!(
+            "\ninterrupt: stopping at the next accepted point (Ctrl-C again to quit at once)"
+        );
+    });
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -81,7 +97,8 @@ pub fn run_command(command: Command) -> i32 {
             set,
             out,
             quiet,
-        } => cmd_run(&scene, &set, out, quiet),
+            resume,
+        } => cmd_run(&scene, &set, out, quiet, resume),
         Command::Scenes { keys } => {
             if keys {
                 for k in scene::KEYS {
@@ -111,7 +128,7 @@ pub fn run_command(command: Command) -> i32 {
     }
 }
 
-fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool) -> i32 {
+fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool, resume: bool) -> i32 {
     let (scene, source) = match scene::load(spec, set) {
         Ok(s) => s,
         Err(e) => {
@@ -127,7 +144,12 @@ fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool) -> i32
         );
         return 2;
     }
-    let outcome = match crate::run::run_scene(&scene, &source, !quiet) {
+    let control = crate::run::RunControl {
+        show_progress: !quiet,
+        checkpoint_dir: Some(out.clone()),
+        resume,
+    };
+    let outcome = match crate::run::run_scene_with(&scene, &source, &control) {
         Ok(o) => o,
         Err(e) => {
             eprintln!("error: {source}: {e}");
@@ -140,6 +162,19 @@ fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool) -> i32
     }
     println!("{}", outcome.summary_text());
     println!("wrote {}", out.display());
+    let checkpoint = crate::run::checkpoint::checkpoint_path(&out, &scene.name);
+    let interrupted = outcome
+        .minimiser
+        .as_ref()
+        .is_some_and(|r| r.stop == latcon::minimise::StopReason::Interrupted);
+    if interrupted {
+        println!(
+            "interrupted: checkpoint {} (continue with the same command plus --resume)",
+            checkpoint.display()
+        );
+        return 130;
+    }
+    let _ = std::fs::remove_file(&checkpoint);
     if outcome.converged() {
         0
     } else {

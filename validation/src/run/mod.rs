@@ -6,6 +6,7 @@
 //! Errors in the scene are caught before this (scene validation); what can
 //! still fail here is reported as a message, and nothing is written.
 
+pub mod checkpoint;
 pub mod fields;
 pub mod mesh;
 pub mod model;
@@ -20,8 +21,8 @@ use latcon::measure::{
     IntersectParams,
 };
 use latcon::minimise::{
-    minimise, FireParams, Method, MinimiseOptions, MinimiseResult, Objective, StopCriteria,
-    StopReason,
+    minimise_observed, FireParams, Method, MinimiseOptions, MinimiseResult, Objective,
+    StopCriteria, StopReason,
 };
 use serde::Serialize;
 use serde_json::json;
@@ -223,12 +224,62 @@ pub fn minimiser_options(
     options
 }
 
+/// How a run is driven: progress display, checkpoints, resume.
+#[derive(Debug, Clone, Default)]
+pub struct RunControl {
+    pub show_progress: bool,
+    /// Write periodic and on-interrupt checkpoints into this directory.
+    pub checkpoint_dir: Option<std::path::PathBuf>,
+    /// Start from the checkpoint in `checkpoint_dir`, if there is one.
+    pub resume: bool,
+}
+
 /// Runs a validated scene. `show_progress` draws a progress spinner.
 pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<RunOutcome, String> {
+    run_scene_with(
+        scene,
+        source,
+        &RunControl {
+            show_progress,
+            ..Default::default()
+        },
+    )
+}
+
+/// Runs a validated scene under `control` (checkpoints, resume).
+pub fn run_scene_with(
+    scene: &Scene,
+    source: &str,
+    control: &RunControl,
+) -> Result<RunOutcome, String> {
     let t0 = Instant::now();
     let built = build_mesh(&scene.mesh)?;
     let lm = &built.lattice;
-    let start = start::build_start(lm, &scene.start)?;
+    let mut start = start::build_start(lm, &scene.start)?;
+    // what positions mean: mesh, start and model (not the minimiser's
+    // settings, so a run may resume with another method or tolerance)
+    let mut scene_json = serde_json::to_value(scene).map_err(|e| e.to_string())?;
+    if let Some(o) = scene_json.as_object_mut() {
+        for volatile in ["minimiser", "output", "description"] {
+            o.remove(volatile);
+        }
+    }
+    let checkpoint = control.checkpoint_dir.as_ref().map(|d| {
+        (
+            checkpoint::checkpoint_path(d, &scene.name),
+            scene_json.clone(),
+        )
+    });
+    let mut resumed_from = None;
+    if control.resume {
+        if let Some((path, _)) = &checkpoint {
+            if let Some(c) = checkpoint::read_checkpoint(path, &scene_json, start.x.len())? {
+                start.info["resumed_from"] = json!({"checkpoint": path.display().to_string(), "iteration": c.iteration, "energy": c.energy});
+                resumed_from = Some(c.iteration);
+                start.x = c.x;
+            }
+        }
+    }
     let model = SceneModel::new(scene, lm)?;
     let start_energies = model.report(lm, &start.x);
     let (x, minimiser, minimiser_options) = if scene.minimiser.method == MethodChoice::None {
@@ -236,15 +287,31 @@ pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<Run
     } else {
         let options = minimiser_options(scene, model.energy(), &start.x, lm.spacing);
         let mut bar = progress::RunProgress::new(
-            show_progress,
+            control.show_progress,
             &scene.name,
             options.method.as_str(),
             options.stop.gradient_tolerance,
         );
-        let r = minimise(model.energy(), start.x.clone(), &options, &mut |h| {
-            bar.update(h)
-        });
+        let mut observer = checkpoint::RunObserver::new(&mut bar, checkpoint.clone());
+        observer.iteration_offset = resumed_from.unwrap_or(0);
+        let r = minimise_observed(model.energy(), start.x.clone(), &options, &mut observer);
+        if let Some(e) = observer.error.take() {
+            return Err(format!("checkpoint: {e}"));
+        }
         bar.finish(&r);
+        if r.stop == StopReason::Interrupted {
+            if let Some((path, scene_json)) = &checkpoint {
+                checkpoint::write_checkpoint(
+                    path,
+                    &checkpoint::Checkpoint {
+                        scene: scene_json.clone(),
+                        iteration: resumed_from.unwrap_or(0) + r.iterations,
+                        energy: r.energy,
+                        x: r.x.clone(),
+                    },
+                )?;
+            }
+        }
         (r.x.clone(), Some(r), Some(options))
     };
     if minimiser
