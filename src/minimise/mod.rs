@@ -21,6 +21,7 @@ pub mod objective;
 pub mod observer;
 pub mod report;
 mod run;
+pub mod stability;
 #[cfg(test)]
 mod test_problems;
 #[cfg(test)]
@@ -36,6 +37,7 @@ pub use newton::{newton, NewtonParams, PsdProjection};
 pub use objective::Objective;
 pub use observer::{FnObserver, Observer};
 pub use report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
+pub use stability::{stability, Stability};
 
 /// A minimisation algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]

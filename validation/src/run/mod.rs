@@ -60,6 +60,9 @@ pub struct Measurements {
     pub self_intersections: usize,
     /// Largest |edge strain| `(r − r0)/r0`.
     pub max_abs_strain: f64,
+    /// Hessian test of the final state (converged runs only): a stable
+    /// minimum or a saddle (DESIGN §7).
+    pub stability: Option<latcon::minimise::Stability>,
 }
 
 impl RunOutcome {
@@ -124,6 +127,16 @@ impl RunOutcome {
                 c.torsion_peaks,
                 c.switching_points
             );
+        }
+        if let Some(st) = &self.measurements.stability {
+            if st.stable {
+                s += "\nHessian: stable minimum (H + σI positive definite, σ = 1e-9 max|H_ii|)";
+            } else {
+                s += &format!(
+                    "\nHessian: NOT a minimum — a saddle with λ_min ≥ −{:.3e}",
+                    st.negative_eigenvalue_bound.unwrap_or(f64::NAN)
+                );
+            }
         }
         if self.measurements.self_intersections > 0 {
             s += &format!(
@@ -322,7 +335,10 @@ pub fn run_scene_with(
         return Err("the minimiser reached a non-finite state; nothing written".to_string());
     }
     let final_energies = model.report(lm, &x);
-    let measurements = measure(&built, &x);
+    let mut measurements = measure(&built, &x);
+    if minimiser.as_ref().is_some_and(|r| r.stop.converged()) {
+        measurements.stability = latcon::minimise::stability(model.energy(), &x, 1e-9);
+    }
     Ok(RunOutcome {
         scene: scene.clone(),
         source: source.to_string(),
@@ -356,6 +372,7 @@ fn measure(built: &BuiltMesh, x: &[f64]) -> Measurements {
         centreline_counts,
         self_intersections: report.count,
         max_abs_strain: strains.iter().fold(0.0, |a, s| a.max(s.abs())),
+        stability: None,
     }
 }
 
