@@ -73,6 +73,6 @@ mod tests {
         let s = stability(&r, &[0.0, 1.0], 1e-10).unwrap();
         assert!(!s.stable);
         let bound = s.negative_eigenvalue_bound.unwrap();
-        assert!(bound >= 398.0 && bound < 2.0 * 398.0, "{bound}");
+        assert!((398.0..2.0 * 398.0).contains(&bound), "{bound}");
     }
 }
