@@ -27,7 +27,15 @@ pub(crate) struct Run<'a> {
     pub hessian_evaluations: usize,
     /// Numeric factorisations attempted.
     pub factorisations: usize,
+    /// Consecutive accepted points at which neither the energy nor the
+    /// gradient norm changed (to a few ulps).
+    stalled: usize,
 }
+
+/// A run whose accepted points stop changing for this many consecutive
+/// iterations ends with `LineSearchFailed` (the line search "succeeds" with
+/// steps too small to move the state, e.g. at a kink of the energy).
+pub(crate) const STALL_LIMIT: usize = 50;
 
 impl<'a> Run<'a> {
     /// Starts the clock for a run of `method` under `stop`.
@@ -41,6 +49,7 @@ impl<'a> Run<'a> {
             evaluations: 0,
             hessian_evaluations: 0,
             factorisations: 0,
+            stalled: 0,
         }
     }
 
@@ -50,7 +59,9 @@ impl<'a> Run<'a> {
     /// Tests, in order: non-finite energy or gradient norm; `‖g‖₂ ≤
     /// gradient_tolerance`; `|ΔE| ≤ energy_tolerance · (|E| + |E_prev|)/2`
     /// (if the tolerance is positive and there is a previous point);
-    /// `iteration ≥ max_iterations`; an interrupt requested by the observer.
+    /// `iteration ≥ max_iterations`; [`STALL_LIMIT`] consecutive points with
+    /// unchanged energy and gradient norm (`LineSearchFailed`: no progress);
+    /// an interrupt requested by the observer.
     /// Convergence is thus checked before the iteration limit, and before
     /// any further step is attempted. `x` is the accepted point (offered to
     /// the observer, e.g. for checkpoints).
@@ -63,6 +74,11 @@ impl<'a> Run<'a> {
     ) -> Option<StopReason> {
         let gradient_norm = norm(gradient);
         let previous = self.history.last().map(|h| h.energy);
+        let unchanged = self.history.last().is_some_and(|h| {
+            (h.energy - energy).abs() <= 4.0 * f64::EPSILON * energy.abs()
+                && (h.gradient_norm - gradient_norm).abs() <= 4.0 * f64::EPSILON * gradient_norm
+        });
+        self.stalled = if unchanged { self.stalled + 1 } else { 0 };
         let entry = HistoryEntry {
             iteration,
             time: self.start.elapsed().as_secs_f64(),
@@ -87,6 +103,9 @@ impl<'a> Run<'a> {
         }
         if iteration >= self.stop.max_iterations {
             return Some(StopReason::MaxIterations);
+        }
+        if self.stalled >= STALL_LIMIT {
+            return Some(StopReason::LineSearchFailed);
         }
         if self.observer.interrupted() {
             return Some(StopReason::Interrupted);
@@ -148,5 +167,34 @@ pub(crate) fn project_out(modes: &[Vec<f64>], v: &mut [f64]) {
     for m in modes {
         let c = dot(m, v);
         axpy(-c, m, v);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_that_stops_moving_ends_as_line_search_failed() {
+        let stop = StopCriteria::default();
+        let mut observer = |_: &HistoryEntry| {};
+        let mut obs = crate::minimise::FnObserver(&mut observer);
+        let mut run = Run::new("test", &stop, &mut obs);
+        let g = [3.0, 4.0];
+        let x = [0.0, 0.0];
+        assert_eq!(run.record(0, 1.5, &g, &x), None);
+        for i in 1..STALL_LIMIT {
+            assert_eq!(run.record(i, 1.5, &g, &x), None, "iteration {i}");
+        }
+        assert_eq!(
+            run.record(STALL_LIMIT, 1.5, &g, &x),
+            Some(StopReason::LineSearchFailed)
+        );
+        // any change resets the count
+        let mut run = Run::new("test", &stop, &mut obs);
+        for i in 0..3 * STALL_LIMIT {
+            let e = if i % 40 == 0 { 1.0 + i as f64 } else { 1.0 };
+            assert_eq!(run.record(i, e, &g, &x), None, "iteration {i}");
+        }
     }
 }
