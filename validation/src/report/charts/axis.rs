@@ -46,6 +46,13 @@ impl AxisCoord {
         if self.log {
             let (elo, ehi) = self.decade_span();
             let n = (ehi - elo + 1).max(0) as usize;
+            // Fewer than 3 decades: 1–2–5 ticks read better, if they fit.
+            if n < 3 {
+                let t = self.log_125();
+                if t.len() >= 2 && t.len() <= max {
+                    return t;
+                }
+            }
             if n >= 2 {
                 let stride = n.div_ceil(max).max(1) as i32;
                 let first = elo.div_euclid(stride) * stride;
@@ -70,7 +77,7 @@ impl AxisCoord {
             let (elo, ehi) = self.decade_span();
             let decades = (ehi - elo + 1).max(1) as usize;
             // Only when every decade is labelled: 2…9 × 10^e.
-            if decades * 9 <= max && majors.len() >= 2 && is_decade(majors[0]) {
+            if decades * 9 <= max && majors.len() >= 2 {
                 let mut v = Vec::new();
                 for e in (elo - 1)..=(ehi + 1) {
                     for m in 1..=9 {
@@ -96,8 +103,10 @@ impl AxisCoord {
 
     /// Tick label: `10ⁿ` for decades on a log axis, else 4 significant digits.
     pub fn tick_label(&self, v: f64) -> String {
-        if self.log && is_decade(v) {
-            let e = v.log10().round() as i32;
+        let decades = (self.hi / self.lo).log10();
+        let e = v.log10().round() as i32;
+        // Powers of ten on axes spanning ≥ 3 decades, or far from 1.
+        if self.log && is_decade(v) && (decades >= 3.0 - 1e-9 || e.abs() >= 4) {
             return match e {
                 0 => "1".into(),
                 1 => "10".into(),

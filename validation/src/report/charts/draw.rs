@@ -108,14 +108,22 @@ pub fn title(area: &Area<'_>, s: &str) -> Drawn {
     text(area, &s, (w as i32 / 2, 8), &st)
 }
 
+/// Height of a footer with `n` warning lines.
+pub fn footer_height(n: usize) -> u32 {
+    if n == 0 {
+        0
+    } else {
+        n as u32 * FOOTER_LINE_H + 6
+    }
+}
+
 /// Writes `warnings` at the bottom of `root`, returns the height they take.
 pub fn footer(root: &Area<'_>, warnings: &[String]) -> Result<u32, String> {
     let (w, h) = root.dim_in_pixel();
-    let n = warnings.len() as u32;
-    if n == 0 {
+    if warnings.is_empty() {
         return Ok(0);
     }
-    let fh = n * FOOTER_LINE_H + 6;
+    let fh = footer_height(warnings.len());
     let st = font_at(NOTE_PX, WARN, HPos::Left, VPos::Top);
     for (i, wmsg) in warnings.iter().enumerate() {
         let s = fit_text(&format!("⚠ {wmsg}"), NOTE_PX, w as f64 - 16.0);
@@ -294,12 +302,14 @@ pub fn xy_chart<'a, 'b>(
 
 /// Grid, axes, tick labels and axis titles.
 pub fn mesh(chart: &mut XyChart<'_, '_>, x_label: &str, y_label: &str) -> Drawn {
+    // Label counts from the plotting area, so short or narrow charts stay legible.
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
-        .x_labels(8)
-        .y_labels(7)
+        .x_labels((pw as usize / 90).clamp(2, 10))
+        .y_labels((ph as usize / 34).clamp(2, 8))
         .label_style(font(TICK_PX, BLACKISH))
         .axis_desc_style(font(LABEL_PX, BLACKISH))
         .bold_line_style(RGBColor(0xD6, 0xD6, 0xD6).stroke_width(1))

@@ -14,17 +14,46 @@ use plotters::style::text_anchor::{HPos, VPos};
 use super::axis::{build_axis, pad_range, AxisCoord};
 use super::colour::{viridis, NO_VALUE};
 use super::draw::{
-    fit_text, font_at, footer, mesh, no_data, render_svg, text, title, xy_chart, BLACKISH, GREY,
-    LABEL_PX, TICK_PX, TITLE_H,
+    fit_text, font_at, footer, footer_height, mesh, no_data, render_svg, text, text_w, title,
+    xy_chart, Area, Drawn, BLACKISH, GREY, LABEL_PX, TICK_PX, TITLE_H,
 };
 use super::{plural, FieldHeatmap, Scale, ValuesAt};
 use crate::report::format::fmt_num;
 
-/// Width of the colour bar band on the right.
+/// Width of the colour bar band on the right (vertical bar).
 const BAR_BAND_W: u32 = 120;
+/// Height of the colour bar band at the bottom (horizontal bar).
+const BAR_BAND_H: u32 = 58;
+/// Right margin when the bar is at the bottom.
+const RIGHT_PAD: u32 = 16;
 /// Pixels taken around the plotting area by `xy_chart` (margins + label areas).
 const FRAME_W: f64 = 10.0 * 2.0 + 74.0;
 const FRAME_H: f64 = 10.0 * 2.0 + 48.0;
+/// Plot heights below this put the colour bar under the plot (wide strips).
+const MIN_VERTICAL_BAR_H: f64 = 216.0;
+
+/// Where the colour bar goes and the plotting area size that leaves.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    horizontal: bool,
+    pw: f64,
+    ph: f64,
+}
+
+fn layout(width: u32, height: u32, n_warnings: usize) -> Layout {
+    let avail = height as f64 - TITLE_H as f64 - footer_height(n_warnings) as f64 - FRAME_H;
+    let horizontal = avail < MIN_VERTICAL_BAR_H;
+    let (band_w, band_h) = if horizontal {
+        (RIGHT_PAD, BAR_BAND_H)
+    } else {
+        (BAR_BAND_W, 0)
+    };
+    Layout {
+        horizontal,
+        pw: (width as f64 - band_w as f64 - FRAME_W).max(10.0),
+        ph: (avail - band_h as f64).max(10.0),
+    }
+}
 
 enum Item {
     /// Triangle corners and colour-scale position (NaN: no value).
@@ -184,9 +213,7 @@ fn prepare(c: &FieldHeatmap) -> Prepared {
         if xlog || ylog {
             warnings.push("equal_aspect ignored on log axes".into());
         } else {
-            let fh = (warnings.len() as f64) * 17.0 + if warnings.is_empty() { 0.0 } else { 6.0 };
-            let pw = (c.width as f64 - BAR_BAND_W as f64 - FRAME_W).max(10.0);
-            let ph = (c.height as f64 - TITLE_H as f64 - fh - FRAME_H).max(10.0);
+            let Layout { pw, ph, .. } = layout(c.width, c.height, warnings.len());
             let (ux, uy) = ((x.hi - x.lo) / pw, (y.hi - y.lo) / ph);
             if ux > uy {
                 let half = ux * ph / 2.0;
@@ -212,17 +239,25 @@ pub(super) fn warnings(c: &FieldHeatmap) -> Vec<String> {
     prepare(c).warnings
 }
 
-/// Height at which the data fills the chart width at equal units per pixel.
+/// Height at which the data fills the chart width at equal units per pixel
+/// (the colour bar goes under wide, flat plots; at least 160 px).
 pub(super) fn fitted_height(c: &FieldHeatmap) -> u32 {
     let mut probe = c.clone();
     probe.equal_aspect = false;
     let p = prepare(&probe);
-    let pw = (c.width as f64 - BAR_BAND_W as f64 - FRAME_W).max(10.0);
-    let ph = pw * (p.y.hi - p.y.lo) / (p.x.hi - p.x.lo);
-    let fh = p.warnings.len() as f64 * 17.0 + if p.warnings.is_empty() { 0.0 } else { 6.0 };
-    (ph + FRAME_H + TITLE_H as f64 + fh)
-        .clamp(160.0, 4000.0)
-        .round() as u32
+    let n = p.warnings.len();
+    let aspect = (p.y.hi - p.y.lo) / (p.x.hi - p.x.lo);
+    let frame = FRAME_H + TITLE_H as f64 + footer_height(n) as f64;
+    // Horizontal bar: plot as wide as possible.
+    let pw = c.width as f64 - RIGHT_PAD as f64 - FRAME_W;
+    let ph = pw * aspect;
+    let h = if ph + (BAR_BAND_H as f64) < MIN_VERTICAL_BAR_H {
+        ph + BAR_BAND_H as f64 + frame
+    } else {
+        let pw = c.width as f64 - BAR_BAND_W as f64 - FRAME_W;
+        (pw * aspect).max(MIN_VERTICAL_BAR_H) + frame
+    };
+    h.clamp(160.0, 4000.0).round() as u32
 }
 
 fn colour_of(t: f64) -> RGBColor {
@@ -240,7 +275,12 @@ pub fn field_heatmap(c: &FieldHeatmap) -> String {
         let (w, _) = root.dim_in_pixel();
         let fh = footer(root, &p.warnings)?;
         title(root, &c.title)?;
-        let body = root.margin(TITLE_H, fh, 0, BAR_BAND_W);
+        let lay = layout(c.width, c.height, p.warnings.len());
+        let body = if lay.horizontal {
+            root.margin(TITLE_H, fh + BAR_BAND_H, 0, RIGHT_PAD)
+        } else {
+            root.margin(TITLE_H, fh, 0, BAR_BAND_W)
+        };
         let mut chart = xy_chart(&body, p.x, p.y)?;
         mesh(&mut chart, &c.x.label, &c.y.label)?;
         let r = c.point_radius.clamp(1, 50) as i32;
@@ -264,53 +304,123 @@ pub fn field_heatmap(c: &FieldHeatmap) -> String {
         if p.items.is_empty() {
             no_data(root, &chart)?;
         }
-        // Colour bar.
-        let (_, yr) = chart.plotting_area().get_pixel_range();
-        let bx0 = (w - BAR_BAND_W) as i32 + 16;
-        let bx1 = bx0 + 18;
-        let (top, bottom) = (yr.start, yr.end);
-        let steps = 64;
-        for k in 0..steps {
-            let ya = bottom - (bottom - top) * k / steps;
-            let yb = bottom - (bottom - top) * (k + 1) / steps;
-            let t = (k as f64 + 0.5) / steps as f64;
-            root.draw(&Rectangle::new([(bx0, yb), (bx1, ya)], viridis(t).filled()))
-                .map_err(|e| e.to_string())?;
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        if lay.horizontal {
+            let (_, h) = root.dim_in_pixel();
+            let y0 = (h - fh - BAR_BAND_H) as i32 + 6;
+            colour_bar_horizontal(root, &p.scale, &c.value_label, (xr.start, xr.end), y0)
+        } else {
+            colour_bar_vertical(
+                root,
+                &p.scale,
+                &c.value_label,
+                (w - BAR_BAND_W) as i32,
+                (yr.start, yr.end),
+            )
         }
-        root.draw(&Rectangle::new(
-            [(bx0, top), (bx1, bottom)],
-            GREY.stroke_width(1),
-        ))
-        .map_err(|e| e.to_string())?;
-        let st = font_at(TICK_PX, BLACKISH, HPos::Left, VPos::Center);
-        let mut ticks = p.scale.major_ticks(6);
-        if ticks.len() < 2 {
-            ticks = vec![p.scale.lo, p.scale.hi];
-        }
-        for v in ticks {
-            let f = p.scale.frac(v);
-            if !(-1e-9..=1.0 + 1e-9).contains(&f) {
-                continue;
-            }
-            let y = bottom - ((bottom - top) as f64 * f).round() as i32;
-            root.draw(&PathElement::new(
-                vec![(bx1, y), (bx1 + 4, y)],
-                BLACKISH.stroke_width(1),
-            ))
-            .map_err(|e| e.to_string())?;
-            let label = if p.scale.log {
-                p.scale.tick_label(v)
+    });
+    seal_seams(&svg)
+}
+
+/// Colour-bar tick values: the axis' major ticks (or its ends).
+fn bar_ticks(scale: &AxisCoord, max: usize) -> Vec<(f64, String)> {
+    let mut ticks = scale.major_ticks(max);
+    if ticks.len() < 2 {
+        ticks = vec![scale.lo, scale.hi];
+    }
+    ticks
+        .into_iter()
+        .filter(|v| (-1e-9..=1.0 + 1e-9).contains(&scale.frac(*v)))
+        .map(|v| {
+            let label = if scale.log {
+                scale.tick_label(v)
             } else {
                 fmt_num(v)
             };
-            text(root, &label, (bx1 + 7, y), &st)?;
-        }
-        let st = font_at(LABEL_PX, BLACKISH, HPos::Center, VPos::Center)
-            .transform(FontTransform::Rotate270);
-        let label = fit_text(&c.value_label, LABEL_PX, (bottom - top) as f64);
-        text(root, &label, (w as i32 - 12, (top + bottom) / 2), &st)
-    });
-    seal_seams(&svg)
+            (v, label)
+        })
+        .collect()
+}
+
+const BAR_STEPS: i32 = 64;
+
+/// A vertical bar in the band starting at `x_band`, spanning `top..bottom`.
+fn colour_bar_vertical(
+    root: &Area<'_>,
+    scale: &AxisCoord,
+    label: &str,
+    x_band: i32,
+    (top, bottom): (i32, i32),
+) -> Drawn {
+    let (w, _) = root.dim_in_pixel();
+    let (bx0, bx1) = (x_band + 16, x_band + 34);
+    for k in 0..BAR_STEPS {
+        let ya = bottom - (bottom - top) * k / BAR_STEPS;
+        let yb = bottom - (bottom - top) * (k + 1) / BAR_STEPS;
+        let t = (k as f64 + 0.5) / BAR_STEPS as f64;
+        root.draw(&Rectangle::new([(bx0, yb), (bx1, ya)], viridis(t).filled()))
+            .map_err(|e| e.to_string())?;
+    }
+    root.draw(&Rectangle::new(
+        [(bx0, top), (bx1, bottom)],
+        GREY.stroke_width(1),
+    ))
+    .map_err(|e| e.to_string())?;
+    let st = font_at(TICK_PX, BLACKISH, HPos::Left, VPos::Center);
+    let max = ((bottom - top) / 28).clamp(2, 8) as usize;
+    for (v, tick) in bar_ticks(scale, max) {
+        let y = bottom - ((bottom - top) as f64 * scale.frac(v)).round() as i32;
+        root.draw(&PathElement::new(
+            vec![(bx1, y), (bx1 + 4, y)],
+            BLACKISH.stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?;
+        text(root, &tick, (bx1 + 7, y), &st)?;
+    }
+    let st =
+        font_at(LABEL_PX, BLACKISH, HPos::Center, VPos::Center).transform(FontTransform::Rotate270);
+    let label = fit_text(label, LABEL_PX, (bottom - top) as f64);
+    text(root, &label, (w as i32 - 12, (top + bottom) / 2), &st)
+}
+
+/// A horizontal bar under the plot, `left..right`, top edge at `y0`; the
+/// label sits right of the bar.
+fn colour_bar_horizontal(
+    root: &Area<'_>,
+    scale: &AxisCoord,
+    label: &str,
+    (left, right): (i32, i32),
+    y0: i32,
+) -> Drawn {
+    let label_w = text_w(label, LABEL_PX).min(220.0).ceil() as i32 + 14;
+    let (bx0, bx1) = (left, (right - label_w).max(left + 40));
+    let (by0, by1) = (y0, y0 + 16);
+    for k in 0..BAR_STEPS {
+        let xa = bx0 + (bx1 - bx0) * k / BAR_STEPS;
+        let xb = bx0 + (bx1 - bx0) * (k + 1) / BAR_STEPS;
+        let t = (k as f64 + 0.5) / BAR_STEPS as f64;
+        root.draw(&Rectangle::new([(xa, by0), (xb, by1)], viridis(t).filled()))
+            .map_err(|e| e.to_string())?;
+    }
+    root.draw(&Rectangle::new(
+        [(bx0, by0), (bx1, by1)],
+        GREY.stroke_width(1),
+    ))
+    .map_err(|e| e.to_string())?;
+    let st = font_at(TICK_PX, BLACKISH, HPos::Center, VPos::Top);
+    let max = ((bx1 - bx0) / 80).clamp(2, 10) as usize;
+    for (v, tick) in bar_ticks(scale, max) {
+        let x = bx0 + ((bx1 - bx0) as f64 * scale.frac(v)).round() as i32;
+        root.draw(&PathElement::new(
+            vec![(x, by1), (x, by1 + 4)],
+            BLACKISH.stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?;
+        text(root, &tick, (x, by1 + 6), &st)?;
+    }
+    let st = font_at(LABEL_PX, BLACKISH, HPos::Left, VPos::Center);
+    let label = fit_text(label, LABEL_PX, (label_w - 12) as f64);
+    text(root, &label, (bx1 + 10, (by0 + by1) / 2), &st)
 }
 
 /// Adds a hairline stroke in the fill colour to every filled polygon.

@@ -400,3 +400,35 @@ fn sample_charts_are_all_valid_xml() {
     }
     assert_eq!(kinds.len(), 4, "the sample has every chart kind");
 }
+
+/// Whether the `<text>` element holding exactly `label` is rotated.
+fn label_rotated(svg: &str, label: &str) -> bool {
+    let end = svg
+        .find(&format!(">\n{label}\n</text>"))
+        .unwrap_or_else(|| panic!("no <text> {label}"));
+    let start = svg[..end].rfind("<text").unwrap();
+    svg[start..end].contains("rotate(")
+}
+
+#[test]
+fn colour_bar_goes_under_wide_flat_fields() {
+    let (pts, tris) = strip_mesh(12.0, 1.0, 13, 3);
+    let vals: Vec<f64> = pts.iter().map(|p| p[0]).collect();
+    let strip = FieldHeatmap::new("strip", "x", "y", "ε²", pts, vals)
+        .with_triangles(tris, ValuesAt::Points)
+        .fit_height();
+    assert!(
+        !label_rotated(&field_heatmap(&strip), "ε²"),
+        "horizontal bar, label beside it"
+    );
+    let (pts, tris) = strip_mesh(1.0, 1.0, 4, 4);
+    let vals: Vec<f64> = pts.iter().map(|p| p[1]).collect();
+    let square = FieldHeatmap::new("square", "x", "y", "ε²", pts, vals)
+        .with_triangles(tris, ValuesAt::Points)
+        .fit_height();
+    assert!(square.height > strip.height);
+    assert!(
+        label_rotated(&field_heatmap(&square), "ε²"),
+        "vertical bar, label along it"
+    );
+}
