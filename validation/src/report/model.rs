@@ -52,6 +52,10 @@ pub struct Section {
 }
 
 /// A piece of section content.
+///
+/// (Chart blocks are large; a report holds tens of blocks, so they are not
+/// boxed, keeping `Block::Chart(ChartRef { .. })` simple to write.)
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", content = "data", rename_all = "snake_case")]
 pub enum Block {

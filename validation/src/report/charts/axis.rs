@@ -117,9 +117,11 @@ impl AxisCoord {
     }
 
     fn decade_span(&self) -> (i32, i32) {
+        // Finite positive f64 lie within 10^±324.
+        let e = |x: f64| x.clamp(-400.0, 400.0) as i32;
         (
-            (self.lo.log10() - 1e-9).ceil() as i32,
-            (self.hi.log10() + 1e-9).floor() as i32,
+            e((self.lo.log10() - 1e-9).ceil()),
+            e((self.hi.log10() + 1e-9).floor()),
         )
     }
 
@@ -164,7 +166,7 @@ fn superscript(e: i32) -> String {
 /// 1–2–5 ticks in `[lo, hi]`, at most about `max`.
 pub fn linear_ticks(lo: f64, hi: f64, max: usize) -> Vec<f64> {
     let span = hi - lo;
-    if !(span > 0.0) || !span.is_finite() {
+    if !span.is_finite() || span <= 0.0 {
         return vec![lo];
     }
     let raw = span / max.max(1) as f64;
@@ -212,7 +214,14 @@ pub fn auto_range(values: impl IntoIterator<Item = f64>, log: bool, pad: f64) ->
 
 /// Widens `[lo, hi]` by `pad` (fraction of the span, in log space for log),
 /// and makes a degenerate range non-degenerate.
-pub fn pad_range([lo, hi]: [f64; 2], log: bool, pad: f64) -> [f64; 2] {
+pub fn pad_range(range: [f64; 2], log: bool, pad: f64) -> [f64; 2] {
+    let [lo, hi] = pad_range_unchecked(range, log, pad);
+    // Padding extreme data must not leave the finite numbers.
+    let floor = if log { f64::MIN_POSITIVE } else { f64::MIN };
+    [lo.max(floor), hi.min(f64::MAX)]
+}
+
+fn pad_range_unchecked([lo, hi]: [f64; 2], log: bool, pad: f64) -> [f64; 2] {
     if log {
         let (a, b) = (lo.log10(), hi.log10());
         let (a, b) = if b - a < 1e-12 {

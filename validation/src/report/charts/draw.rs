@@ -127,7 +127,7 @@ pub fn footer(root: &Area<'_>, warnings: &[String]) -> Result<u32, String> {
     let st = font_at(NOTE_PX, WARN, HPos::Left, VPos::Top);
     for (i, wmsg) in warnings.iter().enumerate() {
         let s = fit_text(&format!("⚠ {wmsg}"), NOTE_PX, w as f64 - 16.0);
-        let y = (h - fh + 3) as i32 + (i as u32 * FOOTER_LINE_H) as i32;
+        let y = h as i32 - fh as i32 + 3 + (i as u32 * FOOTER_LINE_H) as i32;
         text(root, &s, (8, y), &st)?;
     }
     Ok(fh)
@@ -219,7 +219,8 @@ pub fn legend_width(labels: impl IntoIterator<Item = impl AsRef<str>>, min: f64,
         .map(|l| text_w(l.as_ref(), LEGEND_PX))
         .fold(0.0, f64::max)
         + 62.0;
-    w.clamp(min, max.max(min)) as u32
+    // `max` wins over `min` on narrow charts.
+    w.max(min).min(max).max(0.0) as u32
 }
 
 /// Draws a legend with its top-left corner at `(x, y)`, `w` pixels wide.
@@ -258,7 +259,7 @@ pub fn legend(area: &Area<'_>, (x, y): (i32, i32), w: u32, entries: &[LegendEntr
                 .map_err(|e| e.to_string())?,
             Some(true) => area
                 .draw(&DashedPathElement::new(
-                    vec![(x0, cy), (x1, cy)].into_iter(),
+                    vec![(x0, cy), (x1, cy)],
                     6,
                     4,
                     e.color.stroke_width(2),

@@ -307,14 +307,14 @@ pub fn field_heatmap(c: &FieldHeatmap) -> String {
         let (xr, yr) = chart.plotting_area().get_pixel_range();
         if lay.horizontal {
             let (_, h) = root.dim_in_pixel();
-            let y0 = (h - fh - BAR_BAND_H) as i32 + 6;
+            let y0 = h as i32 - (fh + BAR_BAND_H) as i32 + 6;
             colour_bar_horizontal(root, &p.scale, &c.value_label, (xr.start, xr.end), y0)
         } else {
             colour_bar_vertical(
                 root,
                 &p.scale,
                 &c.value_label,
-                (w - BAR_BAND_W) as i32,
+                w as i32 - BAR_BAND_W as i32,
                 (yr.start, yr.end),
             )
         }

@@ -20,11 +20,14 @@ use super::Heatmap;
 /// Label of the legend entry for cells without an outcome.
 pub const NO_DATA: &str = "no data";
 
+/// A resolved cell: category index and text (`None`: no outcome).
+type Cell = Option<(usize, Option<String>)>;
+
 struct Resolved {
     /// Legend categories: name and colour, each once.
     cats: Vec<(String, RGBColor)>,
     /// `grid[r][c]`: category index and text.
-    grid: Vec<Vec<Option<(usize, Option<String>)>>>,
+    grid: Vec<Vec<Cell>>,
     missing: bool,
     warnings: Vec<String>,
 }
@@ -127,7 +130,7 @@ pub fn heatmap(c: &Heatmap) -> String {
             .map(|r| text_w(r, TICK_PX))
             .fold(0.0, f64::max)
             + 12.0)
-            .clamp(30.0, w * 0.3);
+            .clamp(30.0, (w * 0.3).max(30.0));
         let x0 = 8.0 + row_title_w + rw;
         let x1 = (w - lw - 16.0).max(x0 + 10.0);
         let (nr, nc) = (c.rows.len(), c.cols.len());
@@ -139,7 +142,7 @@ pub fn heatmap(c: &Heatmap) -> String {
             .fold(0.0, f64::max);
         let rotated = max_col_w > cw - 6.0;
         let ch = if rotated {
-            (max_col_w + 12.0).clamp(24.0, h * 0.35)
+            (max_col_w + 12.0).clamp(24.0, (h * 0.35).max(24.0))
         } else {
             24.0
         };

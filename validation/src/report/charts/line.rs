@@ -183,7 +183,7 @@ pub fn line_chart(c: &LineChart) -> String {
         for (ry, label) in &p.refs {
             chart
                 .draw_series(std::iter::once(DashedPathElement::new(
-                    vec![(p.x.lo, *ry), (p.x.hi, *ry)].into_iter(),
+                    vec![(p.x.lo, *ry), (p.x.hi, *ry)],
                     8,
                     5,
                     GREY.stroke_width(2),
@@ -223,7 +223,7 @@ pub fn line_chart(c: &LineChart) -> String {
         let (_, yr) = chart.plotting_area().get_pixel_range();
         legend(
             root,
-            ((w - lw) as i32 + 2, yr.start),
+            (w as i32 - lw as i32 + 2, yr.start),
             lw.saturating_sub(10),
             &entries,
         )

@@ -220,7 +220,7 @@ pub fn scatter_chart(c: &ScatterChart) -> String {
         let (_, yr) = chart.plotting_area().get_pixel_range();
         legend(
             root,
-            ((w - lw) as i32 + 2, yr.start),
+            (w as i32 - lw as i32 + 2, yr.start),
             lw.saturating_sub(10),
             &entries,
         )

@@ -432,3 +432,43 @@ fn colour_bar_goes_under_wide_flat_fields() {
         "vertical bar, label along it"
     );
 }
+
+#[test]
+fn extreme_sizes_and_values_do_not_panic() {
+    let mut specs = vec![
+        ChartSpec::Line(line_spec()),
+        ChartSpec::Scatter(
+            ScatterChart::new("s", "x", "y")
+                .with_point(1.0, 1.0, "a", "g")
+                .with_point(f64::MAX, f64::MIN_POSITIVE, "b", "g"),
+        ),
+        ChartSpec::Heatmap(heat_spec()),
+        ChartSpec::Field(FieldHeatmap::new(
+            "f",
+            "x",
+            "y",
+            "v",
+            vec![[0.0, 0.0], [1e300, -1e300]],
+            vec![f64::INFINITY, 1.0],
+        )),
+    ];
+    let mut constant = LineChart::new("c", "x", "y").with_series(Series::new(
+        "flat",
+        vec![2.0, 2.0],
+        vec![5.0, 5.0],
+    ));
+    constant.y = Axis::log("y");
+    specs.push(ChartSpec::Line(constant));
+    for (w, h) in [(1, 1), (80, 60), (5000, 3000)] {
+        for s in &specs {
+            let mut s = s.clone();
+            match &mut s {
+                ChartSpec::Line(c) => (c.width, c.height) = (w, h),
+                ChartSpec::Scatter(c) => (c.width, c.height) = (w, h),
+                ChartSpec::Heatmap(c) => (c.width, c.height) = (w, h),
+                ChartSpec::Field(c) => (c.width, c.height) = (w, h),
+            }
+            parse_svg(&s.render());
+        }
+    }
+}
