@@ -1,0 +1,444 @@
+//! [`field_heatmap`]: a scalar field on scattered 2D points, drawn as
+//! coloured triangles (given a triangle list) or coloured dots, with a
+//! viridis colour bar on a linear or log scale.
+//!
+//! Values that the colour scale cannot show (NaN, non-positive on a log
+//! scale) are drawn grey and counted in the warnings; so are points with
+//! non-finite coordinates, bad triangle indices and length mismatches.
+//! Adjacent triangles get a hairline stroke of their own fill colour so
+//! anti-aliasing leaves no visible seams.
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+
+use super::axis::{build_axis, pad_range, AxisCoord};
+use super::colour::{viridis, NO_VALUE};
+use super::draw::{
+    fit_text, font_at, footer, footer_height, mesh, no_data, render_svg, text, text_w, title,
+    xy_chart, Area, Drawn, BLACKISH, GREY, LABEL_PX, TICK_PX, TITLE_H,
+};
+use super::{plural, FieldHeatmap, Scale, ValuesAt};
+use crate::report::format::fmt_num;
+
+/// Width of the colour bar band on the right (vertical bar).
+const BAR_BAND_W: u32 = 120;
+/// Height of the colour bar band at the bottom (horizontal bar).
+const BAR_BAND_H: u32 = 58;
+/// Right margin when the bar is at the bottom.
+const RIGHT_PAD: u32 = 16;
+/// Pixels taken around the plotting area by `xy_chart` (margins + label areas).
+const FRAME_W: f64 = 10.0 * 2.0 + 74.0;
+const FRAME_H: f64 = 10.0 * 2.0 + 48.0;
+/// Plot heights below this put the colour bar under the plot (wide strips).
+const MIN_VERTICAL_BAR_H: f64 = 216.0;
+
+/// Where the colour bar goes and the plotting area size that leaves.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    horizontal: bool,
+    pw: f64,
+    ph: f64,
+}
+
+fn layout(width: u32, height: u32, n_warnings: usize) -> Layout {
+    let avail = height as f64 - TITLE_H as f64 - footer_height(n_warnings) as f64 - FRAME_H;
+    let horizontal = avail < MIN_VERTICAL_BAR_H;
+    let (band_w, band_h) = if horizontal {
+        (RIGHT_PAD, BAR_BAND_H)
+    } else {
+        (BAR_BAND_W, 0)
+    };
+    Layout {
+        horizontal,
+        pw: (width as f64 - band_w as f64 - FRAME_W).max(10.0),
+        ph: (avail - band_h as f64).max(10.0),
+    }
+}
+
+enum Item {
+    /// Triangle corners and colour-scale position (NaN: no value).
+    Tri([usize; 3], f64),
+    Dot(usize, f64),
+}
+
+struct Prepared {
+    x: AxisCoord,
+    y: AxisCoord,
+    scale: AxisCoord,
+    items: Vec<Item>,
+    warnings: Vec<String>,
+}
+
+fn prepare(c: &FieldHeatmap) -> Prepared {
+    let mut warnings = Vec::new();
+    let (xlog, ylog) = (c.x.scale == Scale::Log, c.y.scale == Scale::Log);
+    let clog = c.color_scale == Scale::Log;
+    let point_ok: Vec<bool> = c
+        .points
+        .iter()
+        .map(|&[x, y]| x.is_finite() && y.is_finite() && (!xlog || x > 0.0) && (!ylog || y > 0.0))
+        .collect();
+    let bad_points = point_ok.iter().filter(|ok| !**ok).count();
+    if bad_points > 0 {
+        warnings.push(format!(
+            "{} omitted (non-finite, or ≤ 0 on a log axis)",
+            plural(bad_points, "point", "points")
+        ));
+    }
+    let expected_values = match c.values_at {
+        ValuesAt::Points => c.points.len(),
+        ValuesAt::Triangles if c.triangles.is_empty() => c.points.len(),
+        ValuesAt::Triangles => c.triangles.len(),
+    };
+    if c.values.len() != expected_values {
+        warnings.push(format!(
+            "{} values for {expected_values} {}; missing values drawn grey",
+            c.values.len(),
+            match c.values_at {
+                ValuesAt::Triangles if !c.triangles.is_empty() => "triangles",
+                _ => "points",
+            }
+        ));
+    }
+    let value_ok = |v: f64| v.is_finite() && (!clog || v > 0.0);
+    let used: Vec<f64> = c.values.iter().copied().take(expected_values).collect();
+    let nan = used.iter().filter(|v| v.is_nan()).count();
+    let unshowable = used
+        .iter()
+        .filter(|v| !v.is_nan() && !value_ok(**v))
+        .count();
+    if nan > 0 {
+        warnings.push(format!(
+            "{} drawn grey",
+            plural(nan, "NaN value", "NaN values")
+        ));
+    }
+    if unshowable > 0 {
+        warnings.push(format!(
+            "{} drawn grey{}",
+            plural(unshowable, "value", "values"),
+            if clog {
+                " (non-positive or infinite on a log colour scale)"
+            } else {
+                " (infinite)"
+            }
+        ));
+    }
+    let fitted = || {
+        let (lo, hi) = used
+            .iter()
+            .copied()
+            .filter(|v| value_ok(*v))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let [lo, hi] = if lo > hi {
+            if clog {
+                [1.0, 10.0]
+            } else {
+                [0.0, 1.0]
+            }
+        } else {
+            // The data range itself; widened only when degenerate.
+            pad_range([lo, hi], clog, 0.0)
+        };
+        AxisCoord { lo, hi, log: clog }
+    };
+    let scale = match c.value_range {
+        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi && (!clog || lo > 0.0) => {
+            AxisCoord { lo, hi, log: clog }
+        }
+        Some([lo, hi]) => {
+            warnings.push(format!(
+                "colour range [{}, {}] is not usable{}; fitted to the data",
+                fmt_num(lo),
+                fmt_num(hi),
+                if clog { " on a log scale" } else { "" }
+            ));
+            fitted()
+        }
+        None => fitted(),
+    };
+    let t = |v: Option<&f64>| match v {
+        Some(&v) if value_ok(v) => scale.frac(v).clamp(0.0, 1.0),
+        _ => f64::NAN,
+    };
+    let mut items = Vec::new();
+    if c.triangles.is_empty() {
+        for (i, ok) in point_ok.iter().enumerate() {
+            if *ok {
+                items.push(Item::Dot(i, t(c.values.get(i))));
+            }
+        }
+    } else {
+        let (mut bad_index, mut skipped) = (0, 0);
+        for (k, tri) in c.triangles.iter().enumerate() {
+            if tri.iter().any(|&i| i >= c.points.len()) {
+                bad_index += 1;
+                continue;
+            }
+            if tri.iter().any(|&i| !point_ok[i]) {
+                skipped += 1;
+                continue;
+            }
+            let tv = match c.values_at {
+                ValuesAt::Triangles => t(c.values.get(k)),
+                ValuesAt::Points => tri.iter().map(|&i| t(c.values.get(i))).sum::<f64>() / 3.0,
+            };
+            items.push(Item::Tri(*tri, tv));
+        }
+        if bad_index > 0 {
+            warnings.push(format!(
+                "{} with a point index out of range omitted",
+                plural(bad_index, "triangle", "triangles")
+            ));
+        }
+        if skipped > 0 {
+            warnings.push(format!(
+                "{} on omitted points not drawn",
+                plural(skipped, "triangle", "triangles")
+            ));
+        }
+    }
+    let good = || {
+        c.points
+            .iter()
+            .zip(&point_ok)
+            .filter(|(_, ok)| **ok)
+            .map(|(p, _)| p)
+    };
+    let mut x = build_axis(&c.x, good().map(|p| p[0]), "x", &mut warnings);
+    let mut y = build_axis(&c.y, good().map(|p| p[1]), "y", &mut warnings);
+    if c.equal_aspect {
+        if xlog || ylog {
+            warnings.push("equal_aspect ignored on log axes".into());
+        } else {
+            let Layout { pw, ph, .. } = layout(c.width, c.height, warnings.len());
+            let (ux, uy) = ((x.hi - x.lo) / pw, (y.hi - y.lo) / ph);
+            if ux > uy {
+                let half = ux * ph / 2.0;
+                let m = (y.lo + y.hi) / 2.0;
+                (y.lo, y.hi) = (m - half, m + half);
+            } else {
+                let half = uy * pw / 2.0;
+                let m = (x.lo + x.hi) / 2.0;
+                (x.lo, x.hi) = (m - half, m + half);
+            }
+        }
+    }
+    Prepared {
+        x,
+        y,
+        scale,
+        items,
+        warnings,
+    }
+}
+
+pub(super) fn warnings(c: &FieldHeatmap) -> Vec<String> {
+    prepare(c).warnings
+}
+
+/// Height at which the data fills the chart width at equal units per pixel
+/// (the colour bar goes under wide, flat plots; at least 160 px).
+pub(super) fn fitted_height(c: &FieldHeatmap) -> u32 {
+    let mut probe = c.clone();
+    probe.equal_aspect = false;
+    let p = prepare(&probe);
+    let n = p.warnings.len();
+    let aspect = (p.y.hi - p.y.lo) / (p.x.hi - p.x.lo);
+    let frame = FRAME_H + TITLE_H as f64 + footer_height(n) as f64;
+    // Horizontal bar: plot as wide as possible.
+    let pw = c.width as f64 - RIGHT_PAD as f64 - FRAME_W;
+    let ph = pw * aspect;
+    let h = if ph + (BAR_BAND_H as f64) < MIN_VERTICAL_BAR_H {
+        ph + BAR_BAND_H as f64 + frame
+    } else {
+        let pw = c.width as f64 - BAR_BAND_W as f64 - FRAME_W;
+        (pw * aspect).max(MIN_VERTICAL_BAR_H) + frame
+    };
+    h.clamp(160.0, 4000.0).round() as u32
+}
+
+fn colour_of(t: f64) -> RGBColor {
+    if t.is_nan() {
+        NO_VALUE
+    } else {
+        viridis(t)
+    }
+}
+
+/// The SVG text of a field heatmap.
+pub fn field_heatmap(c: &FieldHeatmap) -> String {
+    let p = prepare(c);
+    let svg = render_svg(c.width, c.height, |root| {
+        let (w, _) = root.dim_in_pixel();
+        let fh = footer(root, &p.warnings)?;
+        title(root, &c.title)?;
+        let lay = layout(c.width, c.height, p.warnings.len());
+        let body = if lay.horizontal {
+            root.margin(TITLE_H, fh + BAR_BAND_H, 0, RIGHT_PAD)
+        } else {
+            root.margin(TITLE_H, fh, 0, BAR_BAND_W)
+        };
+        let mut chart = xy_chart(&body, p.x, p.y)?;
+        mesh(&mut chart, &c.x.label, &c.y.label)?;
+        let r = c.point_radius.clamp(1, 50) as i32;
+        for item in &p.items {
+            match item {
+                Item::Tri(tri, t) => {
+                    let pts: Vec<(i32, i32)> = tri
+                        .iter()
+                        .map(|&i| chart.backend_coord(&(c.points[i][0], c.points[i][1])))
+                        .collect();
+                    root.draw(&Polygon::new(pts, colour_of(*t).filled()))
+                        .map_err(|e| e.to_string())?;
+                }
+                Item::Dot(i, t) => {
+                    let at = chart.backend_coord(&(c.points[*i][0], c.points[*i][1]));
+                    root.draw(&Circle::new(at, r, colour_of(*t).filled()))
+                        .map_err(|e| e.to_string())?;
+                }
+            }
+        }
+        if p.items.is_empty() {
+            no_data(root, &chart)?;
+        }
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        if lay.horizontal {
+            let (_, h) = root.dim_in_pixel();
+            let y0 = h as i32 - (fh + BAR_BAND_H) as i32 + 6;
+            colour_bar_horizontal(root, &p.scale, &c.value_label, (xr.start, xr.end), y0)
+        } else {
+            colour_bar_vertical(
+                root,
+                &p.scale,
+                &c.value_label,
+                w as i32 - BAR_BAND_W as i32,
+                (yr.start, yr.end),
+            )
+        }
+    });
+    seal_seams(&svg)
+}
+
+/// Colour-bar tick values: the axis' major ticks (or its ends).
+fn bar_ticks(scale: &AxisCoord, max: usize) -> Vec<(f64, String)> {
+    let mut ticks = scale.major_ticks(max);
+    if ticks.len() < 2 {
+        ticks = vec![scale.lo, scale.hi];
+    }
+    ticks
+        .into_iter()
+        .filter(|v| (-1e-9..=1.0 + 1e-9).contains(&scale.frac(*v)))
+        .map(|v| {
+            let label = if scale.log {
+                scale.tick_label(v)
+            } else {
+                fmt_num(v)
+            };
+            (v, label)
+        })
+        .collect()
+}
+
+const BAR_STEPS: i32 = 64;
+
+/// A vertical bar in the band starting at `x_band`, spanning `top..bottom`.
+fn colour_bar_vertical(
+    root: &Area<'_>,
+    scale: &AxisCoord,
+    label: &str,
+    x_band: i32,
+    (top, bottom): (i32, i32),
+) -> Drawn {
+    let (w, _) = root.dim_in_pixel();
+    let (bx0, bx1) = (x_band + 16, x_band + 34);
+    for k in 0..BAR_STEPS {
+        let ya = bottom - (bottom - top) * k / BAR_STEPS;
+        let yb = bottom - (bottom - top) * (k + 1) / BAR_STEPS;
+        let t = (k as f64 + 0.5) / BAR_STEPS as f64;
+        root.draw(&Rectangle::new([(bx0, yb), (bx1, ya)], viridis(t).filled()))
+            .map_err(|e| e.to_string())?;
+    }
+    root.draw(&Rectangle::new(
+        [(bx0, top), (bx1, bottom)],
+        GREY.stroke_width(1),
+    ))
+    .map_err(|e| e.to_string())?;
+    let st = font_at(TICK_PX, BLACKISH, HPos::Left, VPos::Center);
+    let max = ((bottom - top) / 28).clamp(2, 8) as usize;
+    for (v, tick) in bar_ticks(scale, max) {
+        let y = bottom - ((bottom - top) as f64 * scale.frac(v)).round() as i32;
+        root.draw(&PathElement::new(
+            vec![(bx1, y), (bx1 + 4, y)],
+            BLACKISH.stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?;
+        text(root, &tick, (bx1 + 7, y), &st)?;
+    }
+    let st =
+        font_at(LABEL_PX, BLACKISH, HPos::Center, VPos::Center).transform(FontTransform::Rotate270);
+    let label = fit_text(label, LABEL_PX, (bottom - top) as f64);
+    text(root, &label, (w as i32 - 12, (top + bottom) / 2), &st)
+}
+
+/// A horizontal bar under the plot, `left..right`, top edge at `y0`; the
+/// label sits right of the bar.
+fn colour_bar_horizontal(
+    root: &Area<'_>,
+    scale: &AxisCoord,
+    label: &str,
+    (left, right): (i32, i32),
+    y0: i32,
+) -> Drawn {
+    let label_w = text_w(label, LABEL_PX).min(220.0).ceil() as i32 + 14;
+    let (bx0, bx1) = (left, (right - label_w).max(left + 40));
+    let (by0, by1) = (y0, y0 + 16);
+    for k in 0..BAR_STEPS {
+        let xa = bx0 + (bx1 - bx0) * k / BAR_STEPS;
+        let xb = bx0 + (bx1 - bx0) * (k + 1) / BAR_STEPS;
+        let t = (k as f64 + 0.5) / BAR_STEPS as f64;
+        root.draw(&Rectangle::new([(xa, by0), (xb, by1)], viridis(t).filled()))
+            .map_err(|e| e.to_string())?;
+    }
+    root.draw(&Rectangle::new(
+        [(bx0, by0), (bx1, by1)],
+        GREY.stroke_width(1),
+    ))
+    .map_err(|e| e.to_string())?;
+    let st = font_at(TICK_PX, BLACKISH, HPos::Center, VPos::Top);
+    let max = ((bx1 - bx0) / 80).clamp(2, 10) as usize;
+    for (v, tick) in bar_ticks(scale, max) {
+        let x = bx0 + ((bx1 - bx0) as f64 * scale.frac(v)).round() as i32;
+        root.draw(&PathElement::new(
+            vec![(x, by1), (x, by1 + 4)],
+            BLACKISH.stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?;
+        text(root, &tick, (x, by1 + 6), &st)?;
+    }
+    let st = font_at(LABEL_PX, BLACKISH, HPos::Left, VPos::Center);
+    let label = fit_text(label, LABEL_PX, (label_w - 12) as f64);
+    text(root, &label, (bx1 + 10, (by0 + by1) / 2), &st)
+}
+
+/// Adds a hairline stroke in the fill colour to every filled polygon.
+fn seal_seams(svg: &str) -> String {
+    let mut out = String::with_capacity(svg.len() + svg.len() / 4);
+    for line in svg.split_inclusive('\n') {
+        let fill = line
+            .strip_prefix("<polygon ")
+            .and_then(|rest| rest.split_once(" fill=\""))
+            .and_then(|(_, after)| after.split_once('"'))
+            .map(|(colour, _)| colour);
+        match (fill, line.trim_end().strip_suffix("/>")) {
+            (Some(colour), Some(body)) => {
+                out.push_str(body);
+                out.push_str(&format!(" stroke=\"{colour}\" stroke-width=\"0.6\"/>\n"));
+            }
+            _ => out.push_str(line),
+        }
+    }
+    out
+}
