@@ -18,6 +18,11 @@ pub fn run_report(out: &Path, quiet: bool) -> Result<String, String> {
     let mut md = String::from("# latcon report\n\n| scene | description | Ψ | Ψ_s | Ψ_b | stop | iterations | wall time (s) |\n|---|---|---|---|---|---|---|---|\n");
     for b in scene::builtin_scenes() {
         let (sc, source) = scene::load(b.name, &[]).map_err(|e| e.to_string())?;
+        // check scenes (moduli, helix, …) are not minimisations; the full
+        // report runs them through `checks::run_check_scene`
+        if sc.check.is_some() {
+            continue;
+        }
         let outcome = run_scene(&sc, &source, !quiet).map_err(|e| format!("{}: {e}", b.name))?;
         let dir = out.join("scenes").join(&sc.name);
         write_outputs(&outcome, &dir)?;

@@ -209,6 +209,13 @@ pub fn minimiser_options(
 
 /// Runs a validated scene. `show_progress` draws a progress spinner.
 pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<RunOutcome, String> {
+    if let Some(check) = &scene.check {
+        return Err(format!(
+            "scene `{}` is a `{}` check scene; it is run by `checks::run_check_scene`, not as a minimisation",
+            scene.name,
+            check.kind.as_str()
+        ));
+    }
     let t0 = Instant::now();
     let built = build_mesh(&scene.mesh)?;
     let lm = &built.lattice;

@@ -150,6 +150,97 @@ pub const KEYS: &[KeyInfo] = &[
     ),
     key!("output.vtu", None, Bool, "true | false"),
     key!("output.history", None, Bool, "true | false"),
+    key!(
+        "check.kind",
+        Some("check"),
+        Str,
+        "moduli | helix | dilatation | graphene"
+    ),
+    key!(
+        "check.angles",
+        Some("angles"),
+        Int,
+        "integer 1 ..= 360 (lattice angles φ)"
+    ),
+    key!(
+        "check.radii",
+        Some("radii"),
+        Int,
+        "integer 4 ..= 64 (radii per probe)"
+    ),
+    key!(
+        "check.min_curvature",
+        None,
+        Float,
+        "0 < min_curvature < max_curvature (r0/r)"
+    ),
+    key!(
+        "check.max_curvature",
+        None,
+        Float,
+        "min_curvature < max_curvature ≤ 0.5 (r0/r)"
+    ),
+    key!(
+        "check.strains",
+        Some("strains"),
+        Int,
+        "integer 2 ..= 64 (strain magnitudes, each ±)"
+    ),
+    key!("check.max_strain", None, Float, "0 < max_strain ≤ 0.5"),
+    key!(
+        "check.max_rows",
+        None,
+        Int,
+        "power of two 4 ..= 256 (helix strips m = 2, 4, …)"
+    ),
+    key!(
+        "check.per_row",
+        None,
+        Int,
+        "integer 8 ..= 4096 (helix strips N_l)"
+    ),
+    key!(
+        "check.relaxed_max_side",
+        None,
+        Int,
+        "integer 3 ..= 2048 (dilatation, relaxed variant)"
+    ),
+    key!(
+        "check.young_modulus",
+        None,
+        Float,
+        "finite, > 0 (N/m; graphene)"
+    ),
+    key!("check.poisson_ratio", None, Float, "-1 < ν < 1 (graphene)"),
+    key!(
+        "check.bending_modulus",
+        None,
+        Float,
+        "finite, > 0 (N m; graphene)"
+    ),
+    key!(
+        "check.area_modulus_bound",
+        None,
+        Float,
+        "finite, > 0 (N/m; graphene)"
+    ),
+    key!(
+        "check.quick.side",
+        None,
+        Int,
+        "integer 1 ..= 2048 (≥ 3 for periodic)"
+    ),
+    key!("check.quick.angles", None, Int, "integer 1 ..= 360"),
+    key!("check.quick.radii", None, Int, "integer 4 ..= 64"),
+    key!("check.quick.strains", None, Int, "integer 2 ..= 64"),
+    key!("check.quick.max_rows", None, Int, "power of two 4 ..= 256"),
+    key!("check.quick.per_row", None, Int, "integer 8 ..= 4096"),
+    key!(
+        "check.quick.relaxed_max_side",
+        None,
+        Int,
+        "integer 3 ..= 2048"
+    ),
 ];
 
 /// Finds a key by dotted path or alias.

@@ -139,6 +139,31 @@ pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
         }
     }
 
+    match &scene.check {
+        Some(check) => validate_check(scene, check, source)?,
+        None => validate_start(scene, source)?,
+    }
+
+    let md = &scene.model;
+    positive(source, "model.stretchability", md.stretchability)?;
+    positive(source, "model.spring_stiffness", md.spring_stiffness)?;
+
+    let mn = &scene.minimiser;
+    non_negative(
+        source,
+        "minimiser.gradient_tolerance",
+        mn.gradient_tolerance,
+    )?;
+    non_negative(source, "minimiser.energy_tolerance", mn.energy_tolerance)?;
+    if let Some(0) = mn.max_iterations {
+        return Err(bad(source, "minimiser.max_iterations", 0));
+    }
+    Ok(())
+}
+
+/// The `[start]` section and its combination with the mesh.
+fn validate_start(scene: &Scene, source: &str) -> Result<(), SceneError> {
+    let m = &scene.mesh;
     let s = &scene.start;
     non_negative(source, "start.perturbation", s.perturbation)?;
     if !s.lattice_angle.is_finite() {
@@ -209,19 +234,151 @@ pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
         }
     }
 
-    let md = &scene.model;
-    positive(source, "model.stretchability", md.stretchability)?;
-    positive(source, "model.spring_stiffness", md.spring_stiffness)?;
+    Ok(())
+}
 
-    let mn = &scene.minimiser;
-    non_negative(
+fn inconsistent(source: &str, message: String) -> SceneError {
+    SceneError::Inconsistent {
+        origin: source.to_string(),
+        message,
+    }
+}
+
+fn int_in(
+    source: &str,
+    path: &str,
+    v: Option<usize>,
+    range: std::ops::RangeInclusive<usize>,
+) -> Result<(), SceneError> {
+    match v {
+        Some(v) if !range.contains(&v) => Err(bad(source, path, v)),
+        _ => Ok(()),
+    }
+}
+
+fn power_of_two_rows(source: &str, path: &str, v: Option<usize>) -> Result<(), SceneError> {
+    match v {
+        Some(v) if !((4..=256).contains(&v) && v.is_power_of_two()) => Err(bad(source, path, v)),
+        _ => Ok(()),
+    }
+}
+
+/// A `[check]` section: parameter ranges, and the mesh and model the check
+/// kind needs (a check scene models no more than it needs, DESIGN §9).
+fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), SceneError> {
+    if scene.start != StartSpec::default() {
+        return Err(inconsistent(
+            source,
+            "a check scene builds its own configurations; remove the [start] section".into(),
+        ));
+    }
+    int_in(source, "check.angles", c.angles, 1..=360)?;
+    int_in(source, "check.radii", c.radii, 4..=64)?;
+    int_in(source, "check.strains", c.strains, 2..=64)?;
+    power_of_two_rows(source, "check.max_rows", c.max_rows)?;
+    int_in(source, "check.per_row", c.per_row, 8..=4096)?;
+    int_in(
         source,
-        "minimiser.gradient_tolerance",
-        mn.gradient_tolerance,
+        "check.relaxed_max_side",
+        c.relaxed_max_side,
+        3..=2048,
     )?;
-    non_negative(source, "minimiser.energy_tolerance", mn.energy_tolerance)?;
-    if let Some(0) = mn.max_iterations {
-        return Err(bad(source, "minimiser.max_iterations", 0));
+    let q = &c.quick;
+    let min_side = if scene.mesh.kind == MeshKind::Periodic {
+        3
+    } else {
+        1
+    };
+    int_in(source, "check.quick.side", q.side, min_side..=2048)?;
+    int_in(source, "check.quick.angles", q.angles, 1..=360)?;
+    int_in(source, "check.quick.radii", q.radii, 4..=64)?;
+    int_in(source, "check.quick.strains", q.strains, 2..=64)?;
+    power_of_two_rows(source, "check.quick.max_rows", q.max_rows)?;
+    int_in(source, "check.quick.per_row", q.per_row, 8..=4096)?;
+    int_in(
+        source,
+        "check.quick.relaxed_max_side",
+        q.relaxed_max_side,
+        3..=2048,
+    )?;
+    let lo = c.min_curvature.unwrap_or(f64::MIN_POSITIVE);
+    let hi = c.max_curvature.unwrap_or(0.5);
+    if let Some(v) = c.min_curvature {
+        positive(source, "check.min_curvature", v)?;
+    }
+    if let Some(v) = c.max_curvature {
+        if !(v.is_finite() && v > 0.0 && v <= 0.5) {
+            return Err(bad(source, "check.max_curvature", v));
+        }
+    }
+    if lo >= hi {
+        return Err(bad(
+            source,
+            "check.min_curvature",
+            format!("{lo} (not below max_curvature = {hi})"),
+        ));
+    }
+    if let Some(v) = c.max_strain {
+        if !(v.is_finite() && v > 0.0 && v <= 0.5) {
+            return Err(bad(source, "check.max_strain", v));
+        }
+    }
+    for (path, v) in [
+        ("check.young_modulus", c.young_modulus),
+        ("check.bending_modulus", c.bending_modulus),
+        ("check.area_modulus_bound", c.area_modulus_bound),
+    ] {
+        if let Some(v) = v {
+            positive(source, path, v)?;
+        }
+    }
+    if let Some(nu) = c.poisson_ratio {
+        if !(nu > -1.0 && nu < 1.0) {
+            return Err(bad(source, "check.poisson_ratio", nu));
+        }
+    }
+    use latcon_lattice::LatticeTerms;
+    let (kinds, terms, what): (&[MeshKind], &[LatticeTerms], &str) = match c.kind {
+        CheckKind::Moduli | CheckKind::Graphene => (
+            &[MeshKind::Periodic],
+            &[LatticeTerms::All],
+            "mesh.kind = periodic and model.terms = all",
+        ),
+        CheckKind::Helix => (
+            &[MeshKind::Periodic],
+            &[LatticeTerms::AngularOnly],
+            "mesh.kind = periodic and model.terms = angular-only",
+        ),
+        CheckKind::Dilatation => (
+            &[MeshKind::Triangle, MeshKind::Rhombus],
+            &[LatticeTerms::SpringsOnly],
+            "mesh.kind = triangle or rhombus (side = largest n) and model.terms = springs-only",
+        ),
+    };
+    if !kinds.contains(&scene.mesh.kind) || !terms.contains(&scene.model.terms) {
+        return Err(inconsistent(
+            source,
+            format!(
+                "check.kind = {} needs {what} (got mesh.kind = {}, model.terms = {:?})",
+                c.kind.as_str(),
+                scene.mesh.kind.as_str(),
+                scene.model.terms
+            ),
+        ));
+    }
+    if c.kind == CheckKind::Helix && scene.minimiser.method != MethodChoice::None {
+        return Err(inconsistent(
+            source,
+            "check.kind = helix evaluates prescribed embeddings: set minimiser.method = none"
+                .into(),
+        ));
+    }
+    if c.kind == CheckKind::Dilatation && scene.minimiser.method != MethodChoice::Newton {
+        return Err(inconsistent(
+            source,
+            "check.kind = dilatation relaxes the interior with Newton: set minimiser.method = newton"
+                .into(),
+        ));
     }
     Ok(())
 }
