@@ -1,10 +1,13 @@
 //! latcon-validation: scenes, checks, reports, and the `latcon` binary.
 //!
+//! * [`checks`] — numerical checks of the SI's lattice → continuum claims
+//!   (moduli, helix, dilatation, graphene);
 //! * [`scene`] — the TOML scene schema, built-in scenes, overrides, validation;
 //! * [`run`] — one scene from mesh to written results;
 //! * [`report`] — `latcon report`;
 //! * [`cli`] — the command line.
 
+pub mod checks;
 pub mod cli;
 pub mod report;
 pub mod run;

@@ -1,0 +1,679 @@
+//! Helix test (SI eqs. `helix`–`EL`): the lattice bending energy of a
+//! sheet wrapped helically on a cylinder of radius `r`, lattice rotated by
+//! `φ`.
+//!
+//! The SI sums `½kθ r0² Σ κ²` over the `N` points with `κ^(j) =
+//! cos²(φ + jπ/3)/r` (eq. `nrg`) and, with `Σ cos⁴ = 9/8`, gets
+//! `E_B = (9/16) kθ N r0²/r²`, which it writes as `3√3kθA/(4r²)` (eq. `EL`).
+//! That identification holds with `A = N √3r0²/4` (one triangle per point);
+//! the area of the sheet is `A = N √3r0²/2`, so in terms of the true area
+//! `E_B = 3√3kθA/(8r²)` and, with `H² = 1/4r²`, `μ = 3√3kθ/4`.
+//!
+//! Measured here, without minimising (prescribed embeddings, angular springs
+//! only):
+//!
+//! * on a periodic patch (no edges; stencil-local evaluation, see
+//!   [`super::probe`]): the leading coefficient of `E_B` in `(r0/r)²`,
+//!   against `EL` with both area conventions;
+//! * isotropy: the spread `(max − min)/mean` of the energy over
+//!   `φ ∈ [0, π/3)`, at leading order and at each finite `r0/r`, with the
+//!   observed order of the finite-`r` spread;
+//! * convergence in `r0/r`: relative error of the energy against the
+//!   leading-order law, and its observed order (log–log fit);
+//! * free edges: annuli (periodic along the length, free long edges) and
+//!   plain strips (`latcon::mesh::strip`, globally embedded and assembled by
+//!   the lattice model) of `m = 2, 4, …` rows: energy per area against the
+//!   periodic value, and how the deviation scales with `1/m`.
+//!
+//! Free-edge closed form: on a homogeneous embedding every triplet of a
+//! direction `d` has the same energy `u_d`, so `E = Σ_d n_d u_d` with the
+//! mesh's triplet counts `n_d`. An annulus of `m` row gaps and `N_l` points a
+//! row has `n_0 = (m+1)N_l` triplets along the edges' direction and
+//! `n_60 = n_120 = (m−1)N_l` (the edge rows have no oblique triplets) on the
+//! area `m N_l √3r0²/2`, so `E/A ÷ (E/A)_periodic = 1 + (u_0 − u_60 −
+//! u_120)/(m Σu)`; to leading order `u_d ∝ cos⁴ψ_d` and the deviation is
+//! `(16cos⁴φ/9 − 1)/m` (`+7/(9m)` at `φ = 0`, edges along the wrap; `−1/m`
+//! at `φ = π/2`, edges along the axis; `−1/(3m)` averaged over `φ`).
+
+use std::f64::consts::PI;
+use std::time::Instant;
+
+use latcon::embed::{embed, flatten, Cylinder};
+use latcon::mesh::{annulus, periodic_patch, strip, LatticeMesh, LineDirection};
+use latcon::SQRT3;
+use latcon_lattice::{LatticeModel, LatticeTerms};
+use serde::Serialize;
+
+use super::fit::{leading_coefficients, least_squares};
+use super::probe::{angular_sum, triplet_energy, LocalMap};
+use super::{geometric, log_log_slope, CheckResult, Series, ToleranceKind};
+use crate::scene::Scene;
+
+/// Parameters of the helix check.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HelixParams {
+    /// Periodic patch side (default 6).
+    pub side: usize,
+    /// `r0` (default 1).
+    pub spacing: f64,
+    /// `kθ` (default 1).
+    pub k_theta: f64,
+    /// Lattice angles over `[0, π/3)` (default 24).
+    pub angles: usize,
+    /// Radii (default 6), geometric in `r0/r` over the curvature range
+    /// (default 0.01 ..= 0.1).
+    pub radii: usize,
+    pub min_curvature: f64,
+    pub max_curvature: f64,
+    /// Widest strip (rows `m = 2, 4, …, max_rows`; default 16).
+    pub max_rows: usize,
+    /// Points per row of the strips (default 512).
+    pub per_row: usize,
+}
+
+impl Default for HelixParams {
+    fn default() -> Self {
+        Self {
+            side: 6,
+            spacing: 1.0,
+            k_theta: 1.0,
+            angles: 24,
+            radii: 6,
+            min_curvature: 0.01,
+            max_curvature: 0.1,
+            max_rows: 16,
+            per_row: 512,
+        }
+    }
+}
+
+impl HelixParams {
+    /// Reduced sizes for the quick report.
+    pub fn quick() -> Self {
+        Self {
+            side: 3,
+            angles: 12,
+            radii: 4,
+            max_rows: 16,
+            per_row: 128,
+            ..Self::default()
+        }
+    }
+
+    /// From a check scene (`mesh.side`, `mesh.spacing`,
+    /// `model.stretchability · model.spring_stiffness` as `kθ`, `[check]`).
+    pub fn from_scene(scene: &Scene, quick: bool) -> Self {
+        let base = if quick {
+            Self::quick()
+        } else {
+            Self::default()
+        };
+        let c = scene.check.as_ref();
+        let q = c.map(|c| &c.quick);
+        let pick = |full: Option<usize>, quick_v: Option<usize>, d: usize| {
+            if quick {
+                quick_v.or(full).unwrap_or(d)
+            } else {
+                full.unwrap_or(d)
+            }
+        };
+        Self {
+            side: if quick {
+                q.and_then(|q| q.side).unwrap_or(base.side)
+            } else {
+                scene.mesh.side.unwrap_or(base.side)
+            },
+            spacing: scene.mesh.spacing,
+            k_theta: scene.model.stretchability * scene.model.spring_stiffness,
+            angles: pick(
+                c.and_then(|c| c.angles),
+                q.and_then(|q| q.angles),
+                base.angles,
+            ),
+            radii: pick(c.and_then(|c| c.radii), q.and_then(|q| q.radii), base.radii),
+            min_curvature: c
+                .and_then(|c| c.min_curvature)
+                .unwrap_or(base.min_curvature),
+            max_curvature: c
+                .and_then(|c| c.max_curvature)
+                .unwrap_or(base.max_curvature),
+            max_rows: pick(
+                c.and_then(|c| c.max_rows),
+                q.and_then(|q| q.max_rows),
+                base.max_rows,
+            ),
+            per_row: pick(
+                c.and_then(|c| c.per_row),
+                q.and_then(|q| q.per_row),
+                base.per_row,
+            ),
+        }
+    }
+}
+
+/// One free-edge measurement.
+#[derive(Debug, Clone, Serialize)]
+pub struct EdgeCase {
+    /// `annulus` or `strip`.
+    pub mesh: String,
+    pub rows: usize,
+    pub per_row: usize,
+    pub angle: f64,
+    /// `r0/r`.
+    pub curvature: f64,
+    /// `E_B / A_ref` (units `kθ/r0²·…`: absolute).
+    pub density: f64,
+    /// `density / periodic density − 1`.
+    pub deviation: f64,
+    /// `Σ_d n_d u_d / A_ref / periodic density − 1` from the triplet counts.
+    pub closed_form_deviation: f64,
+}
+
+/// Everything the helix check measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct HelixResults {
+    pub params: HelixParams,
+    pub angles: Vec<f64>,
+    /// `r0/r`.
+    pub curvatures: Vec<f64>,
+    /// `E_B / (N kθ)` on the periodic patch: `[angle][radius]`.
+    pub energy_per_point: Vec<Vec<f64>>,
+    /// Leading coefficient `c₂(φ)` of `E_B/(N kθ)` in `(r0/r)²`.
+    pub leading: Vec<f64>,
+    /// Spread over `φ` at each radius.
+    pub spread: Vec<f64>,
+    /// Observed order of the spread in `r0/r`.
+    pub spread_order: f64,
+    /// Relative error against `(9/16)(r0/r)²` at `φ = 0` and the worst `φ`.
+    pub error_phi0: Vec<f64>,
+    pub error_worst: Vec<f64>,
+    pub convergence_order_phi0: f64,
+    pub convergence_order_worst: f64,
+    pub edges: Vec<EdgeCase>,
+    /// Fitted `a` of `deviation ≈ a/m + b/m² + c` for the strips, per angle
+    /// in `edge_angles`.
+    pub strip_slope: Vec<f64>,
+    /// Exact `m·deviation` of the annuli, per angle.
+    pub annulus_slope: Vec<f64>,
+    pub edge_angles: Vec<f64>,
+    pub results: Vec<CheckResult>,
+    pub series: Vec<Series>,
+    pub wall_time: f64,
+}
+
+/// Runs the helix check with the default or reduced sizes.
+pub fn run(quick: bool) -> HelixResults {
+    run_with(&if quick {
+        HelixParams::quick()
+    } else {
+        HelixParams::default()
+    })
+}
+
+fn direction_index(d: LineDirection) -> usize {
+    match d {
+        LineDirection::D0 => 0,
+        LineDirection::D60 => 1,
+        LineDirection::D120 => 2,
+    }
+}
+
+/// Energy `½(θ−π)²` of one triplet of each direction (a homogeneous map
+/// gives every triplet of a direction the same value).
+fn per_direction(mesh: &LatticeMesh, map: &LocalMap) -> [f64; 3] {
+    let mut u = [f64::NAN; 3];
+    for (t, d) in mesh.triplet_direction.iter().enumerate() {
+        let k = direction_index(*d);
+        if u[k].is_nan() {
+            u[k] = triplet_energy(&mesh.rest.triplet_reference[t], map);
+        }
+    }
+    u
+}
+
+fn counts(mesh: &LatticeMesh) -> [usize; 3] {
+    let mut n = [0usize; 3];
+    for d in &mesh.triplet_direction {
+        n[direction_index(*d)] += 1;
+    }
+    n
+}
+
+/// Runs the helix check with explicit parameters.
+pub fn run_with(p: &HelixParams) -> HelixResults {
+    let t0 = Instant::now();
+    let r0 = p.spacing;
+    let kt = p.k_theta;
+    let mesh = periodic_patch(p.side, r0).expect("valid periodic patch");
+    let n_points = mesh.n_vertices() as f64;
+    let angles: Vec<f64> = (0..p.angles)
+        .map(|i| i as f64 * PI / (3.0 * p.angles as f64))
+        .collect();
+    let curv = geometric(p.min_curvature, p.max_curvature, p.radii);
+
+    // E_B/(N kθ) on the periodic patch
+    let energy: Vec<Vec<f64>> = angles
+        .iter()
+        .map(|&phi| {
+            curv.iter()
+                .map(|&x| {
+                    angular_sum(
+                        &mesh,
+                        &LocalMap::Cylinder {
+                            radius: r0 / x,
+                            angle: phi,
+                        },
+                    ) / n_points
+                })
+                .collect()
+        })
+        .collect();
+    let leading: Vec<f64> = energy
+        .iter()
+        .map(|e| leading_coefficients(&curv, e, &[2, 4, 6]).coefficient(2))
+        .collect();
+    let c2_mean = leading.iter().sum::<f64>() / leading.len() as f64;
+    let spread_of = |v: &[f64]| {
+        let max = v.iter().copied().fold(f64::MIN, f64::max);
+        let min = v.iter().copied().fold(f64::MAX, f64::min);
+        (max - min) / (v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let spread: Vec<f64> = (0..curv.len())
+        .map(|j| spread_of(&energy.iter().map(|e| e[j]).collect::<Vec<_>>()))
+        .collect();
+    let spread_order = log_log_slope(&curv, &spread);
+    let law = |x: f64| 9.0 / 16.0 * x * x;
+    let error_phi0: Vec<f64> = curv
+        .iter()
+        .enumerate()
+        .map(|(j, &x)| energy[0][j] / law(x) - 1.0)
+        .collect();
+    let error_worst: Vec<f64> = curv
+        .iter()
+        .enumerate()
+        .map(|(j, &x)| {
+            energy
+                .iter()
+                .map(|e| (e[j] / law(x) - 1.0).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let convergence_order_phi0 = log_log_slope(&curv, &error_phi0);
+    let convergence_order_worst = log_log_slope(&curv, &error_worst);
+
+    // free edges at the middle curvature
+    let x_edge = (p.min_curvature * p.max_curvature).sqrt();
+    let r_edge = r0 / x_edge;
+    let edge_angles = vec![0.0, PI / 4.0, PI / 2.0];
+    let rows: Vec<usize> = std::iter::successors(Some(2usize), |m| Some(m * 2))
+        .take_while(|&m| m <= p.max_rows)
+        .collect();
+    let model = LatticeModel {
+        spring_stiffness: 1.0,
+        bending_stiffness: kt,
+    };
+    let mut edges = Vec::new();
+    let mut strip_slope = Vec::new();
+    let mut annulus_slope = Vec::new();
+    for &phi in &edge_angles {
+        let map = LocalMap::Cylinder {
+            radius: r_edge,
+            angle: phi,
+        };
+        let u = per_direction(&mesh, &map);
+        let periodic = kt * angular_sum(&mesh, &map) / mesh.reference_area();
+        for &m in &rows {
+            let ann = annulus(m, p.per_row, r0).expect("valid annulus");
+            let n = counts(&ann);
+            let density = kt * angular_sum(&ann, &map) / ann.reference_area();
+            let closed: f64 =
+                (0..3).map(|k| n[k] as f64 * u[k]).sum::<f64>() * kt / ann.reference_area();
+            edges.push(EdgeCase {
+                mesh: "annulus".into(),
+                rows: m,
+                per_row: p.per_row,
+                angle: phi,
+                curvature: x_edge,
+                density,
+                deviation: density / periodic - 1.0,
+                closed_form_deviation: closed / periodic - 1.0,
+            });
+            let st = strip(m, p.per_row, r0).expect("valid strip");
+            let n = counts(&st);
+            let cyl = Cylinder::new(r_edge, phi).expect("valid cylinder");
+            let x = flatten(&embed(&st, &cyl));
+            let e = model.energy(&st, LatticeTerms::AngularOnly).value(&x);
+            let density = e / st.reference_area();
+            let closed: f64 =
+                (0..3).map(|k| n[k] as f64 * u[k]).sum::<f64>() * kt / st.reference_area();
+            edges.push(EdgeCase {
+                mesh: "strip".into(),
+                rows: m,
+                per_row: p.per_row,
+                angle: phi,
+                curvature: x_edge,
+                density,
+                deviation: density / periodic - 1.0,
+                closed_form_deviation: closed / periodic - 1.0,
+            });
+        }
+        // m · deviation of the annuli (exactly constant in m: see the
+        // closed-form check), averaged over m
+        let ann: Vec<f64> = edges
+            .iter()
+            .filter(|c| c.mesh == "annulus" && c.angle == phi)
+            .map(|c| c.rows as f64 * c.deviation)
+            .collect();
+        annulus_slope.push(ann.iter().sum::<f64>() / ann.len() as f64);
+        let pts: Vec<&EdgeCase> = edges
+            .iter()
+            .filter(|c| c.mesh == "strip" && c.angle == phi)
+            .collect();
+        let a: Vec<Vec<f64>> = pts
+            .iter()
+            .map(|c| {
+                let im = 1.0 / c.rows as f64;
+                vec![im, im * im, 1.0]
+            })
+            .collect();
+        let b: Vec<f64> = pts.iter().map(|c| c.deviation).collect();
+        strip_slope.push(if a.len() >= 3 {
+            least_squares(&a, &b)[0]
+        } else {
+            f64::NAN
+        });
+    }
+
+    let mut results = Vec::new();
+    let si_area_c2 = 3.0 * SQRT3 / 4.0 * (SQRT3 / 4.0); // E/(N kθ) per (r0/r)², A = N√3r0²/4
+    let true_area = SQRT3 / 2.0;
+    results.push(
+        CheckResult::compare(
+            "helix.EL-si-area",
+            "E_B = 3√3kθA/(4r²) with the SI's area A = N√3r0²/4",
+            "SI eq. EL (from eq. nrg)",
+            si_area_c2,
+            c2_mean,
+            1e-6,
+            ToleranceKind::Relative,
+        )
+        .with_note("Leading coefficient of E_B/(N kθ) in (r0/r)², averaged over φ: 9/16."),
+    );
+    results.push(
+        CheckResult::si_value(
+            "helix.EL-true-area-si",
+            "E_B = 3√3kθA/(4r²) with the sheet's area A = N√3r0²/2",
+            "SI eq. EL read with A the area of the strip (as in the comparison with eq. CH01)",
+            3.0 * SQRT3 / 4.0 * true_area,
+            c2_mean,
+            1e-6,
+            ToleranceKind::Relative,
+        )
+        .with_note("A triangular lattice has two triangles, √3r0²/2, per point."),
+    );
+    results.push(CheckResult::compare(
+        "helix.EL-true-area",
+        "E_B = 3√3kθA/(8r²) with the sheet's area",
+        "eq. EL corrected for the area per point (DESIGN §6.1)",
+        3.0 * SQRT3 / 8.0 * true_area,
+        c2_mean,
+        1e-6,
+        ToleranceKind::Relative,
+    ));
+    // μ from E_B = 2μH²A, H² = 1/(4r²): μ/kθ = 2 c₂ / (N-area per point)
+    let mu_measured = 2.0 * c2_mean / true_area * kt;
+    results.push(
+        CheckResult::si_value(
+            "helix.splay-si",
+            "μ from the helix, SI value",
+            "SI after eq. EL: μ = 3√3kθ/2",
+            1.5 * SQRT3 * kt,
+            mu_measured,
+            1e-6,
+            ToleranceKind::Relative,
+        )
+        .with_note("μ = E_B/(2H²A) with H² = 1/(4r²) and the true area."),
+    );
+    results.push(CheckResult::compare(
+        "helix.splay",
+        "μ from the helix, true area",
+        "μ = 3√3kθ/4 (DESIGN §6.1)",
+        0.75 * SQRT3 * kt,
+        mu_measured,
+        1e-6,
+        ToleranceKind::Relative,
+    ));
+    results.push(
+        CheckResult::compare(
+            "helix.isotropy-leading",
+            "Spread of the leading coefficient over φ ∈ [0, π/3)",
+            "SI after eq. EL: E_B is independent of φ",
+            0.0,
+            spread_of(&leading),
+            1e-6,
+            ToleranceKind::Absolute,
+        )
+        .with_note(format!("{} angles", angles.len())),
+    );
+    let j_max = curv.len() - 1;
+    results.push(
+        CheckResult::informational(
+            "helix.isotropy-finite-r",
+            "Spread over φ at the largest r0/r",
+            "SI after eq. EL: independence of φ (a leading-order statement)",
+            0.0,
+            spread[j_max],
+        )
+        .with_note(format!(
+            "r0/r = {:.3}: (max − min)/mean = {:.3e}; at r0/r = {:.3}: {:.3e}",
+            curv[j_max], spread[j_max], curv[0], spread[0]
+        )),
+    );
+    results.push(
+        CheckResult::compare(
+            "helix.isotropy-order",
+            "Observed order of the φ-spread in r0/r",
+            "the first φ-dependent term of the turning angles is O((r0/r)³), so the spread is O((r0/r)²) (cos 6φ)",
+            2.0,
+            spread_order,
+            0.05,
+            ToleranceKind::Absolute,
+        )
+        .with_note("Slope of the least-squares line through (ln r0/r, ln spread)."),
+    );
+    results.push(
+        CheckResult::compare(
+            "helix.convergence-order",
+            "Observed order of the error against (9/16)kθN(r0/r)² (worst φ)",
+            "chord corrections of the turning angles are O((r0/r)²) relative",
+            2.0,
+            convergence_order_worst,
+            0.05,
+            ToleranceKind::Absolute,
+        )
+        .with_note(format!(
+            "φ = 0: order {convergence_order_phi0:.4}; error at r0/r = {:.3}: {:.3e} (φ = 0), {:.3e} (worst)",
+            curv[j_max], error_phi0[j_max], error_worst[j_max]
+        )),
+    );
+    let closed_worst = edges
+        .iter()
+        .map(|c| ((1.0 + c.deviation) / (1.0 + c.closed_form_deviation) - 1.0).abs())
+        .fold(0.0, f64::max);
+    results.push(
+        CheckResult::compare(
+            "helix.edges-closed-form",
+            "Free-edge energies = Σ_d n_d u_d (annuli and strips)",
+            "homogeneous embedding: every triplet of a direction has the same energy",
+            0.0,
+            closed_worst,
+            1e-12,
+            ToleranceKind::Absolute,
+        )
+        .with_note(
+            "Strips are embedded globally and assembled by the lattice model; annuli stencil by stencil.",
+        ),
+    );
+    for (i, &phi) in edge_angles.iter().enumerate() {
+        let lead = 16.0 * phi.cos().powi(4) / 9.0 - 1.0;
+        results.push(
+            CheckResult::compare(
+                format!("helix.annulus-edge-slope-{i}"),
+                format!("Annulus: m·(E/A ÷ periodic − 1) at φ = {phi:.4}"),
+                "free long edges: deviation (16cos⁴φ/9 − 1)/m to leading order in r0/r",
+                lead,
+                annulus_slope[i],
+                (x_edge * x_edge).max(1e-12),
+                ToleranceKind::Absolute,
+            )
+            .with_note(format!(
+                "measured m·deviation at r0/r = {x_edge:.4} (mean over m; exactly (u₀ − u₆₀ − u₁₂₀)/Σu); \
+                 the tolerance is the (r0/r)² of the next order"
+            )),
+        );
+        let tol = 4.0 / p.per_row as f64;
+        results.push(
+            CheckResult::compare(
+                format!("helix.strip-edge-slope-{i}"),
+                format!("Strip: fitted 1/m coefficient of the deviation at φ = {phi:.4}"),
+                "free long edges dominate: same 1/m coefficient as the annulus",
+                annulus_slope[i],
+                strip_slope[i],
+                tol,
+                ToleranceKind::Absolute,
+            )
+            .with_note(format!(
+                "fit a/m + b/m² + c over m = {rows:?}, N_l = {}; the free ends add O(1/N_l) terms, \
+                 whose m-dependent part (∝ 1/(m N_l)) bounds the slope error by ~4/N_l",
+                p.per_row
+            )),
+        );
+    }
+
+    let mut series = Vec::new();
+    for (i, &phi) in angles.iter().enumerate() {
+        if i % (angles.len() / 4).max(1) == 0 {
+            series.push(Series::new(
+                format!("helix.energy-{i}"),
+                format!("φ = {phi:.4}"),
+                "r0/r",
+                "E_B / (kθ N (9/16)(r0/r)²)",
+                curv.clone(),
+                energy[i]
+                    .iter()
+                    .zip(&curv)
+                    .map(|(e, x)| e / law(*x))
+                    .collect(),
+            ));
+        }
+    }
+    series.push(Series::new(
+        "helix.isotropy-spread",
+        "(max − min)/mean over φ",
+        "r0/r",
+        "spread",
+        curv.clone(),
+        spread.clone(),
+    ));
+    series.push(Series::new(
+        "helix.error-worst",
+        "|error| worst φ",
+        "r0/r",
+        "relative error",
+        curv.clone(),
+        error_worst.clone(),
+    ));
+    series.push(Series::new(
+        "helix.leading-vs-phi",
+        "c₂(φ) / (9/16)",
+        "φ (rad)",
+        "c₂ / (9/16)",
+        angles.clone(),
+        leading.iter().map(|c| c / (9.0 / 16.0)).collect(),
+    ));
+    for (i, &phi) in edge_angles.iter().enumerate() {
+        for kind in ["annulus", "strip"] {
+            let pts: Vec<&EdgeCase> = edges
+                .iter()
+                .filter(|c| c.mesh == kind && c.angle == phi)
+                .collect();
+            series.push(Series::new(
+                format!("helix.edges-{kind}-{i}"),
+                format!("{kind}, φ = {phi:.4}"),
+                "1/m",
+                "E/A ÷ periodic − 1",
+                pts.iter().map(|c| 1.0 / c.rows as f64).collect(),
+                pts.iter().map(|c| c.deviation).collect(),
+            ));
+        }
+    }
+
+    HelixResults {
+        params: p.clone(),
+        angles,
+        curvatures: curv,
+        energy_per_point: energy,
+        leading,
+        spread,
+        spread_order,
+        error_phi0,
+        error_worst,
+        convergence_order_phi0,
+        convergence_order_worst,
+        edges,
+        strip_slope,
+        annulus_slope,
+        edge_angles,
+        results,
+        series,
+        wall_time: t0.elapsed().as_secs_f64(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn helix_numbers() {
+        let r = run(true);
+        for c in &r.results {
+            assert!(!c.is_failure(), "{c:?}");
+        }
+        // the SI's formula holds with one triangle per point, not with the
+        // sheet's area: exactly a factor 2
+        let si = r
+            .results
+            .iter()
+            .find(|c| c.id == "helix.EL-true-area-si")
+            .unwrap();
+        assert!(si.is_erratum && (si.ratio() - 0.5).abs() < 1e-7);
+        for c2 in &r.leading {
+            assert!((c2 / (9.0 / 16.0) - 1.0).abs() < 1e-8, "{c2}");
+        }
+    }
+
+    #[test]
+    fn annulus_triplet_counts() {
+        for m in [2, 4, 6] {
+            let a = annulus(m, 20, 1.0).unwrap();
+            assert_eq!(counts(&a), [(m + 1) * 20, (m - 1) * 20, (m - 1) * 20]);
+            let area = 20.0 * m as f64 * SQRT3 / 2.0;
+            assert!((a.reference_area() - area).abs() < 1e-12 * area);
+        }
+    }
+
+    #[test]
+    fn phi_zero_wrap_lines_turn_by_r0_over_r() {
+        // φ = 0: D0 lines are circles, turning angle exactly r0/r
+        let mesh = periodic_patch(3, 1.0).unwrap();
+        let u = per_direction(
+            &mesh,
+            &LocalMap::Cylinder {
+                radius: 10.0,
+                angle: 0.0,
+            },
+        );
+        assert!((u[0] - 0.5 * 0.01).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,477 @@
+//! Numerical checks of the SI's lattice → continuum claims (DESIGN §6.1, §9).
+//!
+//! Lives here: the result types every check reports ([`CheckResult`],
+//! [`Verdict`], [`ToleranceKind`], [`Series`]), the scene dispatcher
+//! [`run_check_scene`], and one check per file:
+//!
+//! * [`moduli`] — lattice energies on prescribed deformations of a periodic
+//!   patch (cylinders, spheres, saddles, dilatation, shear, uniaxial
+//!   stretch, the isolated triangle) and the constrained least-squares fit
+//!   of `μ, μ̄, λ, μ_sh` (SI eqs. `eq:EBcurv04`, `eq:moduli01`, `k_l_mu_s`,
+//!   `k_l_mu_s_1`);
+//! * [`helix`] — the helix test (SI eqs. `nrg`–`EL`): isotropy in `φ`,
+//!   convergence in `r0/r`, free edges;
+//! * [`dilatation`] — `μ̃_s(n, ε)` of triangle patches and rhombi (SI eq.
+//!   `eq:lammps_mu_s_nd`, Fig. `fig:numValBulk01`), uniform and relaxed;
+//! * [`graphene`] — the main text's graphene numbers (eqs. `klgraphene`,
+//!   `kthetagraphene`, the width bound).
+//!
+//! Helpers: [`fit`] (clarabel QP least squares, small dense least squares),
+//! [`probe`] (stencil-local energies of maps of the plane),
+//! [`fixed_dofs`] (an [`Objective`](latcon::minimise::Objective) adapter
+//! that holds some degrees of freedom fixed).
+//!
+//! Philosophy: every SI formula is a hypothesis. A check measures, and
+//! compares the measurement with the expectation *we* assert (a closed form
+//! derived here, with the derivation in the doc comment). Where the SI's
+//! printed value disagrees with the measurement, the check reports two
+//! entries: the SI value as an **erratum** (`is_erratum = true`, verdict
+//! `Fails`; the report lists it under errata and does not count it as a
+//! suite failure) and the corrected expectation, which passes.
+
+pub mod dilatation;
+pub mod fit;
+pub mod fixed_dofs;
+pub mod graphene;
+pub mod helix;
+pub mod moduli;
+pub mod probe;
+
+use serde::{Deserialize, Serialize};
+
+use crate::scene::{CheckKind, Scene};
+
+/// How a tolerance is applied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ToleranceKind {
+    /// `|measured − expected| ≤ tolerance · |expected|`.
+    Relative,
+    /// `|measured − expected| ≤ tolerance`.
+    Absolute,
+}
+
+/// What a comparison says about the claim.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// The measurement agrees with the expectation within tolerance.
+    Holds,
+    /// It does not.
+    Fails,
+    /// No pass/fail statement is possible (a qualitative claim, or a
+    /// non-finite measurement); the numbers are reported for reading.
+    Inconclusive,
+}
+
+/// One compared number: what was claimed, what was measured, the verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckResult {
+    /// Stable identifier, `check.quantity` (e.g. `moduli.splay`).
+    pub id: String,
+    pub title: String,
+    /// What the SI/paper says, with its equation label, or the derivation
+    /// the expectation comes from.
+    pub claim: String,
+    pub expected: f64,
+    pub measured: f64,
+    /// Relative unless `tolerance_kind` says otherwise.
+    pub tolerance: f64,
+    pub tolerance_kind: ToleranceKind,
+    /// True iff the verdict is `Holds`.
+    pub pass: bool,
+    pub verdict: Verdict,
+    pub note: String,
+    /// The SI-printed value disagreeing with the measurement: listed under
+    /// errata, not counted as a suite failure.
+    #[serde(default)]
+    pub is_erratum: bool,
+}
+
+impl CheckResult {
+    /// Compares `measured` with `expected` under the tolerance: `Holds` or
+    /// `Fails` (`Inconclusive` when either is not finite).
+    pub fn compare(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        claim: impl Into<String>,
+        expected: f64,
+        measured: f64,
+        tolerance: f64,
+        tolerance_kind: ToleranceKind,
+    ) -> Self {
+        let mut r = Self {
+            id: id.into(),
+            title: title.into(),
+            claim: claim.into(),
+            expected,
+            measured,
+            tolerance,
+            tolerance_kind,
+            pass: false,
+            verdict: Verdict::Inconclusive,
+            note: String::new(),
+            is_erratum: false,
+        };
+        if expected.is_finite() && measured.is_finite() {
+            let ok = r.deviation() <= tolerance;
+            r.pass = ok;
+            r.verdict = if ok { Verdict::Holds } else { Verdict::Fails };
+        }
+        r
+    }
+
+    /// A value the SI prints: compared like [`compare`](Self::compare);
+    /// if the measurement disagrees, the entry is marked as an erratum.
+    pub fn si_value(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        claim: impl Into<String>,
+        si_value: f64,
+        measured: f64,
+        tolerance: f64,
+        tolerance_kind: ToleranceKind,
+    ) -> Self {
+        let mut r = Self::compare(
+            id,
+            title,
+            claim,
+            si_value,
+            measured,
+            tolerance,
+            tolerance_kind,
+        );
+        r.is_erratum = r.verdict == Verdict::Fails;
+        r
+    }
+
+    /// A number reported for reading, with no pass/fail statement
+    /// (qualitative claims). `expected` may be NaN.
+    pub fn informational(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        claim: impl Into<String>,
+        expected: f64,
+        measured: f64,
+    ) -> Self {
+        Self {
+            id: id.into(),
+            title: title.into(),
+            claim: claim.into(),
+            expected,
+            measured,
+            tolerance: f64::NAN,
+            tolerance_kind: ToleranceKind::Absolute,
+            pass: false,
+            verdict: Verdict::Inconclusive,
+            note: String::new(),
+            is_erratum: false,
+        }
+    }
+
+    /// Sets the note.
+    pub fn with_note(mut self, note: impl Into<String>) -> Self {
+        self.note = note.into();
+        self
+    }
+
+    /// `|measured − expected|`, divided by `|expected|` for relative
+    /// tolerances (plain difference when `expected = 0`).
+    pub fn deviation(&self) -> f64 {
+        let d = (self.measured - self.expected).abs();
+        match self.tolerance_kind {
+            ToleranceKind::Relative if self.expected != 0.0 => d / self.expected.abs(),
+            _ => d,
+        }
+    }
+
+    /// `measured / expected`.
+    pub fn ratio(&self) -> f64 {
+        self.measured / self.expected
+    }
+
+    /// A failure of the suite: `Fails` and not an erratum.
+    pub fn is_failure(&self) -> bool {
+        self.verdict == Verdict::Fails && !self.is_erratum
+    }
+}
+
+/// A chart series: `y(x)` with labels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Series {
+    /// Stable identifier (`helix.isotropy-spread`).
+    pub id: String,
+    /// Legend label.
+    pub label: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+impl Series {
+    pub fn new(
+        id: impl Into<String>,
+        label: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        x: Vec<f64>,
+        y: Vec<f64>,
+    ) -> Self {
+        assert_eq!(x.len(), y.len(), "series x and y differ in length");
+        Self {
+            id: id.into(),
+            label: label.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            x,
+            y,
+        }
+    }
+}
+
+/// Counts over a list of results.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Summary {
+    pub holds: usize,
+    /// `Fails` and not an erratum: suite failures.
+    pub failures: usize,
+    /// SI values the measurement contradicts.
+    pub errata: usize,
+    pub inconclusive: usize,
+}
+
+impl Summary {
+    pub fn of(results: &[CheckResult]) -> Self {
+        let mut s = Summary::default();
+        for r in results {
+            match r.verdict {
+                Verdict::Holds => s.holds += 1,
+                Verdict::Inconclusive => s.inconclusive += 1,
+                Verdict::Fails if r.is_erratum => s.errata += 1,
+                Verdict::Fails => s.failures += 1,
+            }
+        }
+        s
+    }
+}
+
+/// Runs the check a scene names (`[check] kind = …`) and returns its
+/// results as JSON (the check's own results struct, serialised, plus
+/// `summary`).
+///
+/// `quick` selects the reduced sizes (`[check.quick]`) for a report that
+/// takes at most about a minute.
+pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
+    let check = scene
+        .check
+        .as_ref()
+        .ok_or_else(|| format!("scene `{}` has no [check] section", scene.name))?;
+    let (value, results) = match check.kind {
+        CheckKind::Moduli => {
+            let p = moduli::ModuliParams::from_scene(scene, quick);
+            let r = moduli::run_with(&p);
+            (to_json(&r)?, r.results.clone())
+        }
+        CheckKind::Helix => {
+            let p = helix::HelixParams::from_scene(scene, quick);
+            let r = helix::run_with(&p);
+            (to_json(&r)?, r.results.clone())
+        }
+        CheckKind::Dilatation => {
+            let p = dilatation::DilatationParams::from_scene(scene, quick);
+            let r = dilatation::run_with(&p);
+            (to_json(&r)?, r.results.clone())
+        }
+        CheckKind::Graphene => {
+            let p = graphene::GrapheneParams::from_scene(scene, quick);
+            let r = graphene::run_with(&p);
+            (to_json(&r)?, r.results.clone())
+        }
+    };
+    Ok(serde_json::json!({
+        "scene": scene.name,
+        "kind": check.kind.as_str(),
+        "quick": quick,
+        "summary": Summary::of(&results),
+        "results": value,
+    }))
+}
+
+fn to_json<T: Serialize>(t: &T) -> Result<serde_json::Value, String> {
+    serde_json::to_value(t).map_err(|e| e.to_string())
+}
+
+/// `n` values from `lo` to `hi` spaced evenly in `log`.
+pub(crate) fn geometric(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    if n == 1 {
+        return vec![lo];
+    }
+    (0..n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
+        .collect()
+}
+
+/// Slope of the least-squares line through `(ln x, ln y)`: the observed
+/// order of `y ~ C xᵖ`.
+pub(crate) fn log_log_slope(x: &[f64], y: &[f64]) -> f64 {
+    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
+    let ly: Vec<f64> = y.iter().map(|v| v.abs().ln()).collect();
+    let n = lx.len() as f64;
+    let mx = lx.iter().sum::<f64>() / n;
+    let my = ly.iter().sum::<f64>() / n;
+    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compare_sets_verdicts() {
+        let r = CheckResult::compare(
+            "a",
+            "t",
+            "c",
+            2.0,
+            2.0 + 1e-9,
+            1e-8,
+            ToleranceKind::Relative,
+        );
+        assert!(r.pass && r.verdict == Verdict::Holds && !r.is_erratum);
+        let r = CheckResult::compare("a", "t", "c", 2.0, 2.1, 1e-8, ToleranceKind::Relative);
+        assert!(!r.pass && r.verdict == Verdict::Fails && r.is_failure());
+        let r = CheckResult::compare("a", "t", "c", 0.0, 1e-9, 1e-8, ToleranceKind::Absolute);
+        assert!(r.pass);
+        let r = CheckResult::compare("a", "t", "c", 1.0, f64::NAN, 1e-8, ToleranceKind::Absolute);
+        assert_eq!(r.verdict, Verdict::Inconclusive);
+        // an SI value the measurement contradicts is an erratum, not a failure
+        let r = CheckResult::si_value("a", "t", "c", 2.0, 1.0, 1e-6, ToleranceKind::Relative);
+        assert!(r.is_erratum && !r.is_failure() && (r.ratio() - 0.5).abs() < 1e-15);
+        let r = CheckResult::si_value("a", "t", "c", 2.0, 2.0, 1e-6, ToleranceKind::Relative);
+        assert!(!r.is_erratum && r.pass);
+        let s = Summary::of(&[
+            CheckResult::si_value("a", "t", "c", 2.0, 1.0, 1e-6, ToleranceKind::Relative),
+            CheckResult::compare("b", "t", "c", 1.0, 1.0, 1e-6, ToleranceKind::Relative),
+            CheckResult::informational("c", "t", "c", f64::NAN, 3.0),
+        ]);
+        assert_eq!(
+            s,
+            Summary {
+                holds: 1,
+                failures: 0,
+                errata: 1,
+                inconclusive: 1
+            }
+        );
+    }
+
+    #[test]
+    fn builtin_check_scenes_run_and_match_the_defaults() {
+        let mut kinds = Vec::new();
+        for b in crate::scene::builtin_scenes() {
+            let (scene, _) = crate::scene::load(b.name, &[]).unwrap();
+            let Some(check) = &scene.check else { continue };
+            kinds.push(check.kind);
+            // the scene files state the checks' default parameters
+            match check.kind {
+                CheckKind::Moduli => {
+                    assert_eq!(
+                        moduli::ModuliParams::from_scene(&scene, false),
+                        moduli::ModuliParams::default()
+                    );
+                    assert_eq!(
+                        moduli::ModuliParams::from_scene(&scene, true),
+                        moduli::ModuliParams::quick()
+                    );
+                }
+                CheckKind::Helix => {
+                    assert_eq!(
+                        helix::HelixParams::from_scene(&scene, false),
+                        helix::HelixParams::default()
+                    );
+                    assert_eq!(
+                        helix::HelixParams::from_scene(&scene, true),
+                        helix::HelixParams::quick()
+                    );
+                }
+                CheckKind::Dilatation => {
+                    assert_eq!(
+                        dilatation::DilatationParams::from_scene(&scene, false),
+                        dilatation::DilatationParams::default()
+                    );
+                    assert_eq!(
+                        dilatation::DilatationParams::from_scene(&scene, true),
+                        dilatation::DilatationParams::quick()
+                    );
+                }
+                CheckKind::Graphene => {
+                    assert_eq!(
+                        graphene::GrapheneParams::from_scene(&scene, false),
+                        graphene::GrapheneParams::default()
+                    );
+                }
+            }
+            let v = run_check_scene(&scene, true).unwrap();
+            let s: Summary = serde_json::from_value(v["summary"].clone()).unwrap();
+            assert_eq!(s.failures, 0, "{}: {s:?}", scene.name);
+            assert!(s.holds > 0 && s.errata > 0, "{}: {s:?}", scene.name);
+            assert!(v["results"]["results"].as_array().is_some());
+        }
+        assert_eq!(
+            kinds,
+            [
+                CheckKind::Moduli,
+                CheckKind::Helix,
+                CheckKind::Dilatation,
+                CheckKind::Graphene
+            ]
+        );
+        // a scene without [check] is refused
+        let (mobius, _) = crate::scene::load("mobius", &[]).unwrap();
+        assert!(run_check_scene(&mobius, true).is_err());
+    }
+
+    #[test]
+    fn check_scene_validation() {
+        let base = crate::scene::builtin_scene("helix").unwrap().toml;
+        let bad = |set: &[&str]| {
+            let o: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+            crate::scene::parse(base, "test", &o)
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(bad(&["angles=0"]).contains("check.angles"));
+        assert!(bad(&["radii=2"]).contains("check.radii"));
+        assert!(bad(&["check.max_rows=12"]).contains("check.max_rows"));
+        assert!(
+            bad(&["check.min_curvature=0.2", "check.max_curvature=0.1"]).contains("min_curvature")
+        );
+        assert!(bad(&["method=newton"]).contains("minimiser.method = none"));
+        assert!(bad(&["terms=all"]).contains("angular-only"));
+        assert!(bad(&["start=cylinder"]).contains("[start]"));
+        assert!(bad(&["check=dilatation"]).contains("triangle or rhombus"));
+        let g = crate::scene::builtin_scene("graphene").unwrap().toml;
+        let e = crate::scene::parse(g, "test", &["check.poisson_ratio=1.5".into()]).unwrap_err();
+        assert!(e.to_string().contains("check.poisson_ratio"));
+        // overrides reach the parameters
+        let s = crate::scene::parse(
+            base,
+            "test",
+            &["angles=7".into(), "check.quick.angles=5".into()],
+        )
+        .unwrap();
+        assert_eq!(helix::HelixParams::from_scene(&s, false).angles, 7);
+        assert_eq!(helix::HelixParams::from_scene(&s, true).angles, 5);
+    }
+
+    #[test]
+    fn observed_order_of_a_power_law() {
+        let x = geometric(0.01, 0.1, 5);
+        assert!((x[4] - 0.1).abs() < 1e-15 && (x[0] - 0.01).abs() < 1e-17);
+        let y: Vec<f64> = x.iter().map(|v| 3.0 * v * v).collect();
+        assert!((log_log_slope(&x, &y) - 2.0).abs() < 1e-12);
+    }
+}

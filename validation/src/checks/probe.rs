@@ -1,0 +1,186 @@
+//! Stencil-local lattice energies of prescribed maps of the plane.
+//!
+//! Lives here: [`angular_sum`] and [`spring_sum`] (the lattice kernels
+//! `triplet_kernel` and `spring_kernel` summed over a mesh's stencils, each
+//! stencil mapped from its own *unwrapped* reference coordinates,
+//! `rest.triplet_reference` / `rest.edge_reference`), and the local maps the
+//! probes use ([`LocalMap`]).
+//!
+//! Why stencil by stencil: a periodic patch (a flat torus) cannot be
+//! embedded as a cylinder of arbitrary radius, a sphere or a saddle. But
+//! every stencil of it keeps its unwrapped rest shape, so a map of the plane
+//! can be applied to each stencil separately. For a map that is homogeneous
+//! (the same local geometry everywhere: cylinders, affine strains) this is
+//! exactly the energy of the infinite lattice per period. For the sphere
+//! and the saddle, which no lattice covers homogeneously, each stencil is
+//! mapped by the local map *centred at its own centre point* (inverse
+//! azimuthal-equidistant projection for the sphere, the graph
+//! `z = (x² − y²)/2R` for the saddle), so every stencil sees the same local
+//! geometry: the energy per point of an infinite lattice laid on the surface
+//! with every lattice line a normal section through its point, correct to
+//! the leading order in `r0/R` that the moduli are defined at (the higher
+//! orders depend on how a real lattice would be laid and are not claimed).
+
+use latcon::embed::{Cylinder, Embedding, Saddle, Sphere};
+use latcon::energy::Order;
+use latcon::mesh::LatticeMesh;
+use latcon_lattice::angular_springs::triplet_kernel;
+use latcon_lattice::springs::spring_kernel;
+
+/// A map of the plane, possibly recentred on each stencil.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LocalMap {
+    /// Helix embedding (global, homogeneous): lattice rotated by `angle`,
+    /// wrapped on a cylinder of `radius` ([`Cylinder`]).
+    Cylinder { radius: f64, angle: f64 },
+    /// Sphere of `radius`, centred on each stencil's centre point.
+    Sphere { radius: f64 },
+    /// Saddle of principal radii `±radius`, centred on each stencil's centre
+    /// point, lattice rotated by `angle` about it.
+    Saddle { radius: f64, angle: f64 },
+    /// Affine map `x → F x` (2×2, row major), lifted to `z = 0`.
+    Affine { f: [[f64; 2]; 2] },
+}
+
+impl LocalMap {
+    /// Image of reference point `p` for a stencil centred at `c`.
+    pub fn map(&self, c: [f64; 2], p: [f64; 2]) -> [f64; 3] {
+        match *self {
+            LocalMap::Cylinder { radius, angle } => {
+                Cylinder::new(radius, angle).expect("valid cylinder").map(p)
+            }
+            LocalMap::Sphere { radius } => Sphere::new(radius, c).expect("valid sphere").map(p),
+            LocalMap::Saddle { radius, angle } => {
+                let (s, co) = angle.sin_cos();
+                let d = [p[0] - c[0], p[1] - c[1]];
+                let q = [c[0] + co * d[0] - s * d[1], c[1] + s * d[0] + co * d[1]];
+                Saddle::new(radius, c).expect("valid saddle").map(q)
+            }
+            LocalMap::Affine { f } => [
+                f[0][0] * p[0] + f[0][1] * p[1],
+                f[1][0] * p[0] + f[1][1] * p[1],
+                0.0,
+            ],
+        }
+    }
+}
+
+/// `Σ_triplets ½ (θ − π)²` with each triplet's three unwrapped reference
+/// points mapped by `map` centred at the triplet's centre point (SI eq.
+/// `eq:EB` without the factor `kθ`).
+pub fn angular_sum(mesh: &LatticeMesh, map: &LocalMap) -> f64 {
+    mesh.rest
+        .triplet_reference
+        .iter()
+        .map(|t| triplet_energy(t, map))
+        .sum()
+}
+
+/// `½ (θ − π)²` of one triplet with unwrapped reference points `t`
+/// (centre `t[1]`), mapped by `map` centred at `t[1]`.
+pub fn triplet_energy(t: &[[f64; 2]; 3], map: &LocalMap) -> f64 {
+    let c = t[1];
+    let mut x = [0.0; 9];
+    for (a, p) in t.iter().enumerate() {
+        x[3 * a..3 * a + 3].copy_from_slice(&map.map(c, *p));
+    }
+    triplet_kernel(&x, Order::Value, &mut [], &mut [])
+}
+
+/// `Σ_springs ½ (r − r0)²` with each edge's unwrapped reference points
+/// mapped by `map` centred at the edge midpoint (SI eq. `ELs` without the
+/// factor `k_l`).
+pub fn spring_sum(mesh: &LatticeMesh, map: &LocalMap) -> f64 {
+    mesh.rest
+        .edge_reference
+        .iter()
+        .zip(&mesh.rest.edge_lengths)
+        .map(|([a, b], &r0)| {
+            let c = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+            let mut x = [0.0; 6];
+            x[..3].copy_from_slice(&map.map(c, *a));
+            x[3..].copy_from_slice(&map.map(c, *b));
+            spring_kernel(&x, r0, Order::Value, &mut [], &mut [])
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use latcon::embed::embed;
+    use latcon::mesh::{periodic_patch, triangle_patch};
+    use latcon_lattice::{LatticeModel, LatticeTerms};
+
+    #[test]
+    fn stencil_sums_equal_the_assembled_energy_for_a_global_map() {
+        // On a non-periodic patch a homogeneous map applied per stencil is
+        // the same as embedding the mesh and assembling the model's energy.
+        let lm = triangle_patch(9, 0.3).unwrap();
+        let cyl = Cylinder::new(1.7, 0.41).unwrap();
+        let x = latcon::embed::flatten(&embed(&lm, &cyl));
+        let model = LatticeModel {
+            spring_stiffness: 1.0,
+            bending_stiffness: 1.0,
+        };
+        let assembled = model.energy(&lm, LatticeTerms::AngularOnly).value(&x);
+        let local = angular_sum(
+            &lm,
+            &LocalMap::Cylinder {
+                radius: 1.7,
+                angle: 0.41,
+            },
+        );
+        assert!(
+            (assembled - local).abs() < 1e-14 * assembled,
+            "{assembled} {local}"
+        );
+        let f = [[1.01, 0.02], [-0.01, 0.98]];
+        let xa: Vec<f64> = lm
+            .reference
+            .iter()
+            .flat_map(|p| {
+                [
+                    f[0][0] * p[0] + f[0][1] * p[1],
+                    f[1][0] * p[0] + f[1][1] * p[1],
+                    0.0,
+                ]
+            })
+            .collect();
+        let assembled = model.energy(&lm, LatticeTerms::SpringsOnly).value(&xa);
+        let local = spring_sum(&lm, &LocalMap::Affine { f });
+        assert!(
+            (assembled - local).abs() < 1e-13 * assembled,
+            "{assembled} {local}"
+        );
+    }
+
+    #[test]
+    fn homogeneous_maps_give_the_same_energy_on_every_stencil_of_a_periodic_patch() {
+        // translation invariance: the per-point energy does not depend on
+        // the patch size
+        let map = LocalMap::Cylinder {
+            radius: 10.0,
+            angle: 0.3,
+        };
+        let e3 = angular_sum(&periodic_patch(3, 1.0).unwrap(), &map) / 9.0;
+        let e7 = angular_sum(&periodic_patch(7, 1.0).unwrap(), &map) / 49.0;
+        assert!((e3 - e7).abs() < 1e-15 * e3);
+        let sphere = LocalMap::Sphere { radius: 10.0 };
+        let s3 = angular_sum(&periodic_patch(3, 1.0).unwrap(), &sphere) / 9.0;
+        let s7 = angular_sum(&periodic_patch(7, 1.0).unwrap(), &sphere) / 49.0;
+        assert!((s3 - s7).abs() < 1e-14 * s3);
+    }
+
+    #[test]
+    fn sphere_triplets_lie_on_great_circles() {
+        // each triplet: centre at the tangent point, ends at geodesic
+        // distance r0 in opposite directions, so θ − π = r0/R exactly and
+        // Σ ½(θ − π)² = 3N · ½ (r0/R)².
+        let lm = periodic_patch(4, 0.5).unwrap();
+        let r = 3.0;
+        let s = angular_sum(&lm, &LocalMap::Sphere { radius: r });
+        let want = 3.0 * 16.0 * 0.5 * (0.5f64 / r).powi(2);
+        assert!((s - want).abs() < 1e-14 * want, "{s} {want}");
+    }
+}
