@@ -9,10 +9,28 @@ pub struct BuiltinScene {
     pub toml: &'static str,
 }
 
-const BUILTIN: &[BuiltinScene] = &[BuiltinScene {
-    name: "mobius",
-    toml: include_str!("../../scenes/mobius.toml"),
-}];
+const BUILTIN: &[BuiltinScene] = &[
+    BuiltinScene {
+        name: "mobius",
+        toml: include_str!("../../scenes/mobius.toml"),
+    },
+    BuiltinScene {
+        name: "moduli",
+        toml: include_str!("../../scenes/moduli.toml"),
+    },
+    BuiltinScene {
+        name: "helix",
+        toml: include_str!("../../scenes/helix.toml"),
+    },
+    BuiltinScene {
+        name: "dilatation",
+        toml: include_str!("../../scenes/dilatation.toml"),
+    },
+    BuiltinScene {
+        name: "graphene",
+        toml: include_str!("../../scenes/graphene.toml"),
+    },
+];
 
 /// All built-in scenes, in listing order.
 pub fn builtin_scenes() -> &'static [BuiltinScene] {
