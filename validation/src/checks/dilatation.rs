@@ -337,27 +337,35 @@ pub fn run_with(p: &DilatationParams) -> DilatationResults {
 
     let mut results = results(p, &uniform, &relaxed, &large_n_fit, esred03_coefficient);
     for c in &out_of_plane {
-        let sign = if c.strain > 0.0 {
-            "stretched"
+        let note = format!(
+            "triangle n = 8 from a 0.01 r0 perturbation (z included): stop {}, max displacement \
+             from the uniform state {:.3e} r0, E_relaxed/E_uniform − 1 = {:.3e}, |∇E| = {:.1e}",
+            c.stop, c.max_displacement, c.energy_excess, c.gradient_norm
+        );
+        results.push(if c.strain > 0.0 {
+            CheckResult::compare(
+                "dilatation.out-of-plane-stretched",
+                format!("z free, stretched (e = {}): max displacement from the flat uniform state", c.strain),
+                "a stretched spring lattice with a prescribed boundary is stable when flat and uniform",
+                0.0,
+                c.max_displacement,
+                1e-8,
+                ToleranceKind::Absolute,
+            )
+            .with_note(note)
         } else {
-            "compressed"
-        };
-        results.push(
             CheckResult::informational(
-                format!("dilatation.out-of-plane-{sign}"),
-                format!("z free, {sign} (e = {}): E_relaxed/E_uniform − 1", c.strain),
+                "dilatation.out-of-plane-compressed",
+                format!("z free, compressed (e = {}): E_relaxed/E_uniform − 1", c.strain),
                 "the SI's dilatation test is planar; in 3D a compressed spring lattice with a \
-                 prescribed boundary is not at a minimum when flat",
-                f64::NAN,
+                 prescribed boundary buckles out of plane (the flat state is a saddle)",
+                0.0,
                 c.energy_excess,
             )
-            .with_note(format!(
-                "triangle n = 8 from a 0.01 r0 perturbation (z included): stop {}, max \
-                 displacement from the uniform state {:.3e} r0, |∇E| = {:.1e}",
-                c.stop, c.max_displacement, c.gradient_norm
-            )),
-        );
+            .with_note(note)
+        });
     }
+
     let mut series = Vec::new();
     for shape in shapes {
         for &e in &strains {
@@ -683,5 +691,12 @@ mod tests {
             .map(|c| c.id.as_str())
             .collect();
         assert_eq!(errata, ["dilatation.esred03-si"]);
+        // compressed with z free: buckles, energy lower than the flat state
+        let c = r.out_of_plane.iter().find(|c| c.strain < 0.0).unwrap();
+        assert!(
+            c.stop.starts_with("converged") && c.energy_excess < -0.1,
+            "{c:?}"
+        );
+        assert!(c.max_displacement > 0.1, "{c:?}");
     }
 }

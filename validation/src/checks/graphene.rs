@@ -406,9 +406,9 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
         )),
         CheckResult::informational(
             "graphene.width-measured",
-            "Width bound with the measured moduli (nm)",
+            "Width bound with the measured moduli (nm), against the paper's formulas",
             "k ≤ 1e-2 ⇔ w ≥ √(kθ/(1e-2 k_l)), kθ = 4D/(3√3), k_l = μ_a/(μ_s/k_l)",
-            f64::NAN,
+            w_paper * nm,
             w_measured * nm,
         )
         .with_note(format!(

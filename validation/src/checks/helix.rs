@@ -65,7 +65,8 @@ pub struct HelixParams {
     pub radii: usize,
     pub min_curvature: f64,
     pub max_curvature: f64,
-    /// Widest strip (rows `m = 2, 4, …, max_rows`; default 16).
+    /// Widest strip (rows `m = 2, 4, …, max_rows`, a power of two ≥ 8;
+    /// default 16).
     pub max_rows: usize,
     /// Points per row of the strips (default 512).
     pub per_row: usize,
@@ -377,11 +378,8 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
             })
             .collect();
         let b: Vec<f64> = pts.iter().map(|c| c.deviation).collect();
-        strip_slope.push(if a.len() >= 3 {
-            least_squares(&a, &b)[0]
-        } else {
-            f64::NAN
-        });
+        // max_rows ≥ 8 (scene validation): at least three widths
+        strip_slope.push(least_squares(&a, &b)[0]);
     }
 
     let mut results = Vec::new();

@@ -146,7 +146,8 @@ impl CheckResult {
     }
 
     /// A number reported for reading, with no pass/fail statement
-    /// (qualitative claims). `expected` may be NaN.
+    /// (qualitative claims); `expected` is the reference it is read
+    /// against, `tolerance` is 0. Keep both finite: the JSON has no NaN.
     pub fn informational(
         id: impl Into<String>,
         title: impl Into<String>,
@@ -160,7 +161,7 @@ impl CheckResult {
             claim: claim.into(),
             expected,
             measured,
-            tolerance: f64::NAN,
+            tolerance: 0.0,
             tolerance_kind: ToleranceKind::Absolute,
             pass: false,
             verdict: Verdict::Inconclusive,
@@ -355,7 +356,7 @@ mod tests {
         let s = Summary::of(&[
             CheckResult::si_value("a", "t", "c", 2.0, 1.0, 1e-6, ToleranceKind::Relative),
             CheckResult::compare("b", "t", "c", 1.0, 1.0, 1e-6, ToleranceKind::Relative),
-            CheckResult::informational("c", "t", "c", f64::NAN, 3.0),
+            CheckResult::informational("c", "t", "c", 0.0, 3.0),
         ]);
         assert_eq!(
             s,
@@ -418,7 +419,11 @@ mod tests {
             let s: Summary = serde_json::from_value(v["summary"].clone()).unwrap();
             assert_eq!(s.failures, 0, "{}: {s:?}", scene.name);
             assert!(s.holds > 0 && s.errata > 0, "{}: {s:?}", scene.name);
-            assert!(v["results"]["results"].as_array().is_some());
+            // every result survives a JSON round trip (no NaN → null)
+            let rs: Vec<CheckResult> =
+                serde_json::from_value(v["results"]["results"].clone()).unwrap();
+            assert!(!rs.is_empty());
+            assert_eq!(Summary::of(&rs), s);
         }
         assert_eq!(
             kinds,

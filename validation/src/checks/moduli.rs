@@ -440,7 +440,9 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
     let mu_s_j = 0.5 * area_law_j.coefficient(2);
     let mu_s_r = 0.5 * dil.leading;
 
-    // isolated triangle, SI eq. k_l_mu_s_1
+    // isolated triangle, SI eq. k_l_mu_s_1: density 2μ_s1 e²; its row
+    // [4, 4] makes the lattice-exact prediction 4(λ + μ_sh) = 2√3 (twice
+    // the periodic lattice's, no spring is shared)
     let tri = single_triangle(p.spacing).expect("valid triangle");
     let triangle_probe = membrane_probe(
         &tri,
@@ -572,7 +574,7 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
         series.push(Series::new(
             format!("moduli.{}-{:.4}", pr.kind, pr.angle),
             label,
-            if pr.row == [0.5, 0.0] || pr.row == [2.0, 1.0] || pr.row == [0.0, -1.0] {
+            if matches!(pr.kind.as_str(), "cylinder" | "sphere" | "saddle") {
                 "r0/R"
             } else {
                 "strain"

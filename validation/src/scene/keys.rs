@@ -191,7 +191,7 @@ pub const KEYS: &[KeyInfo] = &[
         "check.max_rows",
         None,
         Int,
-        "power of two 4 ..= 256 (helix strips m = 2, 4, …)"
+        "power of two 8 ..= 256 (helix strips m = 2, 4, …)"
     ),
     key!(
         "check.per_row",
@@ -233,7 +233,7 @@ pub const KEYS: &[KeyInfo] = &[
     key!("check.quick.angles", None, Int, "integer 1 ..= 360"),
     key!("check.quick.radii", None, Int, "integer 4 ..= 64"),
     key!("check.quick.strains", None, Int, "integer 2 ..= 64"),
-    key!("check.quick.max_rows", None, Int, "power of two 4 ..= 256"),
+    key!("check.quick.max_rows", None, Int, "power of two 8 ..= 256"),
     key!("check.quick.per_row", None, Int, "integer 8 ..= 4096"),
     key!(
         "check.quick.relaxed_max_side",

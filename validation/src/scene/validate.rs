@@ -258,7 +258,7 @@ fn int_in(
 
 fn power_of_two_rows(source: &str, path: &str, v: Option<usize>) -> Result<(), SceneError> {
     match v {
-        Some(v) if !((4..=256).contains(&v) && v.is_power_of_two()) => Err(bad(source, path, v)),
+        Some(v) if !((8..=256).contains(&v) && v.is_power_of_two()) => Err(bad(source, path, v)),
         _ => Ok(()),
     }
 }
