@@ -363,7 +363,7 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
         CheckResult::si_value(
             "graphene.width-direction-si",
             "Exponent d ln k / d ln w",
-            "main text: k ≤ 1e-2 needs w ≤ 2.4 nm (an upper bound requires k to grow with w)",
+            "main text: k ≤ 1e-2 needs w ≤ 2.4 nm (an upper bound needs k to grow with w; +2 stands for any positive exponent)",
             2.0,
             exponent,
             1e-9,
