@@ -265,6 +265,13 @@ pub fn run_scene_with(
     source: &str,
     control: &RunControl,
 ) -> Result<RunOutcome, String> {
+    if let Some(check) = &scene.check {
+        return Err(format!(
+            "scene `{}` is a `{}` check scene; it is run by `checks::run_check_scene`, not as a minimisation",
+            scene.name,
+            check.kind.as_str()
+        ));
+    }
     let t0 = Instant::now();
     let built = build_mesh(&scene.mesh)?;
     let lm = &built.lattice;

@@ -22,6 +22,22 @@ const BUILTIN: &[BuiltinScene] = &[
         name: "cylinder-continuum",
         toml: include_str!("../../scenes/cylinder-continuum.toml"),
     },
+    BuiltinScene {
+        name: "moduli",
+        toml: include_str!("../../scenes/moduli.toml"),
+    },
+    BuiltinScene {
+        name: "helix",
+        toml: include_str!("../../scenes/helix.toml"),
+    },
+    BuiltinScene {
+        name: "dilatation",
+        toml: include_str!("../../scenes/dilatation.toml"),
+    },
+    BuiltinScene {
+        name: "graphene",
+        toml: include_str!("../../scenes/graphene.toml"),
+    },
 ];
 
 /// All built-in scenes, in listing order.
