@@ -128,6 +128,53 @@ pub fn run_command(command: Command) -> i32 {
     }
 }
 
+/// A check scene (moduli, helix, dilatation, graphene): computes its checks
+/// and writes `<out>/<name>.json`.
+fn cmd_run_check(scene: &scene::Scene, source: &str, out: &std::path::Path) -> i32 {
+    let value = match crate::checks::run_check_scene(scene, false) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: {source}: {e}");
+            return 1;
+        }
+    };
+    let path = out.join(format!("{}.json", scene.name));
+    if let Err(e) = std::fs::create_dir_all(out)
+        .map_err(|e| e.to_string())
+        .and_then(|_| latcon::io::write_json_atomic(&path, &value).map_err(|e| e.to_string()))
+    {
+        eprintln!("error: writing {}: {e}", path.display());
+        return 1;
+    }
+    let s = &value["summary"];
+    println!(
+        "check scene {} ({source}): {} hold, {} fail, {} inconclusive, {} errata (SI values the measurement contradicts)",
+        scene.name, s["holds"], s["failures"], s["inconclusive"], s["errata"]
+    );
+    if let Some(results) = value["results"]["results"].as_array() {
+        for r in results {
+            let mark = match (r["is_erratum"].as_bool(), r["verdict"].as_str()) {
+                (Some(true), _) => "ERRATUM",
+                (_, Some("inconclusive")) => "inconclusive",
+                _ if r["pass"].as_bool() == Some(true) => "pass",
+                _ => "FAIL",
+            };
+            println!(
+                "  [{mark:>12}] {}: expected {}, measured {}",
+                r["title"].as_str().unwrap_or(""),
+                r["expected"],
+                r["measured"]
+            );
+        }
+    }
+    println!("wrote {}", path.display());
+    if s["failures"].as_u64().unwrap_or(0) > 0 {
+        1
+    } else {
+        0
+    }
+}
+
 fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool, resume: bool) -> i32 {
     let (scene, source) = match scene::load(spec, set) {
         Ok(s) => s,
@@ -143,6 +190,9 @@ fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool, resume
             out.display()
         );
         return 2;
+    }
+    if scene.check.is_some() {
+        return cmd_run_check(&scene, &source, &out);
     }
     let control = crate::run::RunControl {
         show_progress: !quiet,

@@ -1,10 +1,73 @@
 //! The `fitted` moduli set: continuum moduli fitted to lattice probes.
 //!
-//! Filled by the validation harness's moduli fit (`checks::moduli`).
+//! Lives here: [`fitted_moduli`], which runs the moduli probes and the
+//! constrained fit of `checks::moduli` once per process (default probe set,
+//! unit lattice constants) and scales the fitted coefficients to the
+//! requested `k_l`, `kθ`: bending moduli are proportional to `kθ`, membrane
+//! moduli to `k_l`.
+
+use std::sync::OnceLock;
 
 use latcon_fem::Moduli;
 
-/// Fitted moduli for lattice constants `k_l`, `kθ`.
-pub fn fitted_moduli(_k_l: f64, _k_theta: f64) -> Result<Moduli, String> {
-    Err("moduli = fitted: the fitted set comes from the validation harness's moduli fit, which this build does not contain yet; use si, lattice-exact or explicit values".to_string())
+use crate::checks::moduli::{run_with, ModuliParams};
+
+/// Fitted moduli per unit `kθ` (bending) and per unit `k_l` (membrane).
+fn unit_fit() -> &'static Moduli {
+    static FIT: OnceLock<Moduli> = OnceLock::new();
+    FIT.get_or_init(|| {
+        let params = ModuliParams {
+            k_l: 1.0,
+            k_theta: 1.0,
+            ..ModuliParams::default()
+        };
+        run_with(&params).fitted
+    })
+}
+
+/// The `fitted` set for lattice constants `k_l` (springs) and `k_theta`
+/// (angular springs).
+pub fn fitted_moduli(k_l: f64, k_theta: f64) -> Result<Moduli, String> {
+    let u = unit_fit();
+    let m = Moduli {
+        splay: u.splay * k_theta,
+        saddle_splay: u.saddle_splay * k_theta,
+        area: u.area * k_l,
+        lame_lambda: u.lame_lambda * k_l,
+        shear: u.shear * k_l,
+    };
+    if [m.splay, m.saddle_splay, m.area, m.lame_lambda, m.shear]
+        .iter()
+        .all(|v| v.is_finite())
+    {
+        Ok(m)
+    } else {
+        Err(format!("the moduli fit returned non-finite values: {m:?}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fitted_set_is_the_true_area_set_and_scales_with_the_lattice_constants() {
+        let m = fitted_moduli(2.0, 0.01).unwrap();
+        let s3 = 3f64.sqrt();
+        // measured by the probes: μ = 3√3kθ/4, μ̄ = −√3kθ/2, λ = μ_sh = √3k_l/4
+        assert!(
+            (m.splay / (3.0 * s3 / 4.0 * 0.01) - 1.0).abs() < 1e-6,
+            "{m:?}"
+        );
+        assert!(
+            (m.saddle_splay / (-s3 / 2.0 * 0.01) - 1.0).abs() < 1e-6,
+            "{m:?}"
+        );
+        assert!(
+            (m.lame_lambda / (s3 / 4.0 * 2.0) - 1.0).abs() < 1e-6,
+            "{m:?}"
+        );
+        assert!((m.shear / (s3 / 4.0 * 2.0) - 1.0).abs() < 1e-6, "{m:?}");
+        assert!((m.area / (s3 / 2.0 * 2.0) - 1.0).abs() < 1e-6, "{m:?}");
+    }
 }
