@@ -1,15 +1,22 @@
-//! The `latcon` command line (clap): `run`, `scenes`, `report`.
+//! The `latcon` command line (clap): `run`, `scenes`, `sweep`, `merge`,
+//! `report`.
 //!
 //! Lives here: argument parsing and exit codes only; the work is in
-//! `run/` and `report/`. Exit codes: 0 success, 2 bad input (nothing
-//! written), 1 failure while computing or writing, 3 a run that finished
-//! without converging (its results are still written).
+//! `run/`, `sweep/` and `report/`. Exit codes: 0 success, 2 bad input
+//! (nothing written), 1 failure while computing or writing (for `sweep`: a
+//! case recorded with status error; for `merge`: cases missing), 3 a run
+//! that finished without converging (its results are still written).
 
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 
 use crate::scene;
+use crate::sweep;
+
+fn parse_shard(s: &str) -> Result<sweep::Shard, String> {
+    s.parse()
+}
 
 #[derive(Parser, Debug)]
 #[command(
@@ -47,6 +54,73 @@ pub enum Command {
         /// List every scene key with its alias and allowed values.
         #[arg(long)]
         keys: bool,
+    },
+    /// Run a scene over a grid of (k, a, m, model, start) cases, in
+    /// parallel; finished cases are skipped on a rerun. See the README's
+    /// "Sweeps" section.
+    #[command(
+        long_about = "Runs a scene over a grid of cases (k, a, resolution m, model, start), in parallel, \
+                      writing each finished case atomically to DIR/cases/<case-id>.json. A rerun skips \
+                      finished cases, so a killed sweep resumes where it stopped. `--shard i/n` runs every \
+                      n-th case (for a Slurm job array or GNU parallel); `latcon merge` joins the shard \
+                      directories. A whole-sweep run writes DIR/results.json (no timings; identical across \
+                      runs) and DIR/timings.json. Exit codes: 0 all cases have results, 1 some case failed \
+                      with an error (recorded; --retry-failed reruns it) or a write failed, 2 bad input."
+    )]
+    Sweep {
+        /// Built-in scene name or scene TOML file: the base every case overrides.
+        scene: String,
+        /// Output directory (default: sweeps/<scene>-<grid>).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Run only shard i of n (1-based), e.g. `--shard 2/4`.
+        #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+        shard: Option<sweep::Shard>,
+        /// (k, a) pairs: the paper's 37, a reduced subset (8 pairs, a few
+        /// minutes on 2 cores) or a tiny one for tests.
+        #[arg(long, value_enum, default_value_t = sweep::GridChoice::Reduced)]
+        grid: sweep::GridChoice,
+        /// Mesh resolution: paper-like (m = 8), fine (m = 16) or both.
+        #[arg(long, value_enum, default_value_t = sweep::Resolution::Paper)]
+        resolution: sweep::Resolution,
+        /// Models, comma-separated: lattice, continuum-lattice-exact, continuum-si.
+        #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "lattice", value_parser = sweep::grid::parse_model)]
+        models: Vec<sweep::ModelChoice>,
+        /// Start shapes, comma-separated: sadowsky, twisted-annulus.
+        #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "sadowsky,twisted-annulus", value_parser = sweep::grid::parse_start)]
+        starts: Vec<sweep::StartChoice>,
+        /// Continuation in k: run each (model, start, m, a) chain in ascending
+        /// k, every case after the first starting from the previous final shape.
+        #[arg(long)]
+        continuation: bool,
+        /// Override a base-scene key for every case, e.g. `--set gtol=1e-10`
+        /// (repeatable; keys the grid sets are rejected).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Cases run at once (default: the number of cores).
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Rerun cases recorded with status "error".
+        #[arg(long)]
+        retry_failed: bool,
+        /// Write DIR/vtk/<case-id>.vtu for every case.
+        #[arg(long)]
+        vtk: bool,
+        /// No progress bars and no per-case lines.
+        #[arg(long)]
+        quiet: bool,
+        /// Print the cases (index, shard-relevant unit, id, overrides) and exit.
+        #[arg(long)]
+        list: bool,
+    },
+    /// Merge sweep directories (e.g. the shards of one sweep) into one.
+    Merge {
+        /// Sweep output directories (each with a cases/ subdirectory).
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Where to write cases/, results.json and timings.json.
+        #[arg(long, value_name = "OUT")]
+        out: PathBuf,
     },
     /// Run the built-in scenes and write a report (index.html, report.md,
     /// results.json, charts, VTK files).
@@ -95,6 +169,97 @@ pub fn run_command(command: Command) -> i32 {
             }
             0
         }
+        Command::Sweep {
+            scene,
+            out,
+            shard,
+            grid,
+            resolution,
+            models,
+            starts,
+            continuation,
+            set,
+            jobs,
+            retry_failed,
+            vtk,
+            quiet,
+            list,
+        } => {
+            let options = sweep::SweepOptions {
+                grid,
+                resolution,
+                models,
+                starts,
+                continuation,
+                base_overrides: set,
+            };
+            let def = match sweep::Sweep::build(&scene, options) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return e.exit_code();
+                }
+            };
+            let shard = shard.unwrap_or(sweep::Shard::ALL);
+            if list {
+                for (u, unit) in def.units.iter().enumerate() {
+                    for &i in unit {
+                        let c = &def.cases[i];
+                        let mark = if shard.contains(u) {
+                            ""
+                        } else {
+                            " (other shard)"
+                        };
+                        println!(
+                            "{:>4} unit {u:<4} {}  {}{mark}",
+                            c.index,
+                            c.id,
+                            c.overrides.join(" ")
+                        );
+                    }
+                }
+                println!(
+                    "{} cases in {} units; fingerprint {}",
+                    def.cases.len(),
+                    def.units.len(),
+                    def.fingerprint
+                );
+                return 0;
+            }
+            if jobs == Some(0) {
+                eprintln!("error: --jobs must be at least 1");
+                return 2;
+            }
+            let options = sweep::RunnerOptions {
+                out: out.unwrap_or_else(|| PathBuf::from("sweeps").join(&def.name)),
+                shard,
+                retry_failed,
+                quiet,
+                vtk,
+                jobs: jobs
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            };
+            match sweep::run_sweep(&def, &options) {
+                Ok(report) => {
+                    println!("{}", report.summary_text(&def, &options));
+                    report.exit_code()
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    e.exit_code()
+                }
+            }
+        }
+        Command::Merge { dirs, out } => match sweep::merge(&dirs, &out) {
+            Ok(report) => {
+                println!("{}", report.summary_text(&out));
+                report.exit_code()
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                e.exit_code()
+            }
+        },
         Command::Report { out, quiet } => {
             let out = out.unwrap_or_else(|| PathBuf::from("report"));
             match crate::report::run_report(&out, quiet) {

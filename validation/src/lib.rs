@@ -2,6 +2,8 @@
 //!
 //! * [`scene`] — the TOML scene schema, built-in scenes, overrides, validation;
 //! * [`run`] — one scene from mesh to written results;
+//! * [`sweep`] — `latcon sweep` (many cases, resumable, shardable) and
+//!   `latcon merge`;
 //! * [`report`] — `latcon report`;
 //! * [`cli`] — the command line.
 
@@ -9,3 +11,4 @@ pub mod cli;
 pub mod report;
 pub mod run;
 pub mod scene;
+pub mod sweep;

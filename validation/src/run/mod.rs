@@ -209,10 +209,33 @@ pub fn minimiser_options(
 
 /// Runs a validated scene. `show_progress` draws a progress spinner.
 pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<RunOutcome, String> {
+    run_scene_from(scene, source, None, show_progress)
+}
+
+/// [`run_scene`], optionally from given initial positions instead of the
+/// scene's `[start]` (a sweep's continuation in `k` starts each case from
+/// the previous case's final shape). `initial.info` is recorded as the
+/// summary's `start`; `initial.x` must have `3 ×` the mesh's vertex count.
+pub fn run_scene_from(
+    scene: &Scene,
+    source: &str,
+    initial: Option<start::Start>,
+    show_progress: bool,
+) -> Result<RunOutcome, String> {
     let t0 = Instant::now();
     let built = build_mesh(&scene.mesh)?;
     let lm = &built.lattice;
-    let start = start::build_start(lm, &scene.start)?;
+    let start = match initial {
+        Some(s) if s.x.len() != 3 * lm.n_vertices() => {
+            return Err(format!(
+                "the given initial shape has {} coordinates, the mesh needs {}",
+                s.x.len(),
+                3 * lm.n_vertices()
+            ))
+        }
+        Some(s) => s,
+        None => start::build_start(lm, &scene.start)?,
+    };
     let model = SceneModel::new(scene, lm);
     let start_energies = model.report(lm, &start.x);
     let (x, minimiser, minimiser_options) = if scene.minimiser.method == MethodChoice::None {

@@ -21,7 +21,15 @@ pub use validate::SceneError;
 /// Loads a scene by built-in name or file path, applies `overrides`
 /// (`key=value` strings) and validates it.
 pub fn load(spec: &str, overrides: &[String]) -> Result<(Scene, String), SceneError> {
-    let (text, source) = if let Some(b) = builtin_scene(spec) {
+    let (text, source) = load_text(spec)?;
+    let scene = parse(&text, &source, overrides)?;
+    Ok((scene, source))
+}
+
+/// The TOML text of a scene given by built-in name or file path, and a
+/// description of where it came from (for messages).
+pub fn load_text(spec: &str) -> Result<(String, String), SceneError> {
+    Ok(if let Some(b) = builtin_scene(spec) {
         (b.toml.to_string(), format!("built-in scene `{}`", b.name))
     } else {
         let path = std::path::Path::new(spec);
@@ -41,9 +49,7 @@ pub fn load(spec: &str, overrides: &[String]) -> Result<(Scene, String), SceneEr
                     .join(", "),
             });
         }
-    };
-    let scene = parse(&text, &source, overrides)?;
-    Ok((scene, source))
+    })
 }
 
 /// Parses scene text, applies overrides, deserialises and validates.

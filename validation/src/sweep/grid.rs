@@ -1,0 +1,625 @@
+//! Sweep definitions: a base scene and an ordered list of cases.
+//!
+//! Lives here: the axes of a sweep ([`GridChoice`] for the `(k, a)` pairs,
+//! [`Resolution`] for `m`, the model table [`MODELS`], the start table
+//! [`STARTS`]), [`Sweep::build`] which turns a scene and [`SweepOptions`]
+//! into validated [`Case`]s, case ids, continuation chains and the sweep
+//! fingerprint.
+//!
+//! A case is the ordered override list
+//! `model overrides ++ start overrides ++ [m=…, a=…, k=…]`, applied after
+//! the sweep's own `--set` overrides. Its id is a readable slug
+//! `<model>_<start>_m<m>_a<n>pi_k<k>` (e.g.
+//! `lattice_sadowsky_m8_a4pi_k1e-03`): file-name safe, unique within the
+//! sweep, and a pure function of the overrides.
+//!
+//! The fingerprint is FNV-1a (64 bit) of the canonical JSON of the sweep
+//! header (base scene as resolved, the sweep's `--set`, grid, axes,
+//! continuation, latcon version) and the full case list. Two directories
+//! hold results of the same sweep exactly when their fingerprints agree;
+//! it does not depend on file paths, the shard or output options.
+//!
+//! May be touched: a new model is one row of [`MODELS`], a new start one
+//! row of [`STARTS`]; a new grid is a [`GridChoice`] variant and its arm in
+//! [`GridChoice::pairs`].
+
+use std::collections::BTreeSet;
+
+use serde_json::json;
+
+use super::SweepError;
+use crate::scene::{self, Scene};
+
+/// Which `(k, a)` pairs a sweep covers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum GridChoice {
+    /// The paper's grid: `k ∈ {1e-6, …, 1e0}` × `a ∈ {π, 2π, 4π, 6π, 8π}`,
+    /// plus `k = 10^(-2/3), 10^(-1/3)` at `a = π` (37 pairs).
+    Paper,
+    /// A subset of the paper's grid that finishes in a few minutes on 2
+    /// cores: `k ∈ {1e-6, 1e-4, 1e-2, 1e0}` × `a ∈ {π, 4π}` (8 pairs).
+    Reduced,
+    /// A tiny grid for tests: `k ∈ {1e-3, 1e-2, 1e-1}` × `a ∈ {π, 2π}` on
+    /// coarse meshes (`m = 4`, fine `m = 6`).
+    Quick,
+}
+
+impl GridChoice {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            GridChoice::Paper => "paper",
+            GridChoice::Reduced => "reduced",
+            GridChoice::Quick => "quick",
+        }
+    }
+
+    /// The `(k, a/π)` pairs, sorted by `a` then `k` ascending (the order of
+    /// a continuation chain).
+    pub fn pairs(self) -> Vec<(f64, u32)> {
+        const DECADES: [f64; 7] = [1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1e0];
+        let mut pairs = Vec::new();
+        match self {
+            GridChoice::Paper => {
+                for a in [1, 2, 4, 6, 8] {
+                    pairs.extend(DECADES.iter().map(|&k| (k, a)));
+                }
+                pairs.push((10f64.powf(-2.0 / 3.0), 1));
+                pairs.push((10f64.powf(-1.0 / 3.0), 1));
+            }
+            GridChoice::Reduced => {
+                for a in [1, 4] {
+                    pairs.extend([1e-6, 1e-4, 1e-2, 1e0].iter().map(|&k| (k, a)));
+                }
+            }
+            GridChoice::Quick => {
+                for a in [1, 2] {
+                    pairs.extend([1e-3, 1e-2, 1e-1].iter().map(|&k| (k, a)));
+                }
+            }
+        }
+        pairs.sort_by(|p, q| p.1.cmp(&q.1).then(p.0.total_cmp(&q.0)));
+        pairs
+    }
+
+    /// Row gaps `m` at the paper-like and the fine resolution.
+    pub fn rows(self) -> [usize; 2] {
+        match self {
+            // the paper's a = 6π band has N = 1170 points: about 9 rows
+            GridChoice::Paper | GridChoice::Reduced => [8, 16],
+            GridChoice::Quick => [4, 6],
+        }
+    }
+}
+
+/// Mesh resolution(s) of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Resolution {
+    /// Paper-like: `m = 8` (9 rows of points).
+    Paper,
+    /// Twice as fine: `m = 16`.
+    Fine,
+    /// Both.
+    Both,
+}
+
+impl Resolution {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Resolution::Paper => "paper",
+            Resolution::Fine => "fine",
+            Resolution::Both => "both",
+        }
+    }
+
+    /// The row counts this resolution picks from `grid`.
+    pub fn rows(self, grid: GridChoice) -> Vec<usize> {
+        let [paper, fine] = grid.rows();
+        match self {
+            Resolution::Paper => vec![paper],
+            Resolution::Fine => vec![fine],
+            Resolution::Both => vec![paper, fine],
+        }
+    }
+}
+
+/// One value of a sweep axis given as overrides (a model or a start).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AxisValue {
+    /// Name on the command line and in case ids (`[a-z0-9-]+`).
+    pub name: &'static str,
+    /// The `--set` overrides that select it.
+    pub overrides: &'static [&'static str],
+}
+
+/// The model axis. The continuum rows need the scene keys `model =
+/// continuum` and `moduli`; until a build has them, asking for those
+/// models is rejected by scene validation (exit 2).
+pub const MODELS: &[AxisValue] = &[
+    AxisValue {
+        name: "lattice",
+        overrides: &["model=lattice"],
+    },
+    AxisValue {
+        name: "continuum-lattice-exact",
+        overrides: &["model=continuum", "moduli=lattice-exact"],
+    },
+    AxisValue {
+        name: "continuum-si",
+        overrides: &["model=continuum", "moduli=si"],
+    },
+];
+
+/// The start axis.
+pub const STARTS: &[AxisValue] = &[
+    AxisValue {
+        name: "sadowsky",
+        overrides: &["start=sadowsky"],
+    },
+    AxisValue {
+        name: "twisted-annulus",
+        overrides: &["start=twisted-annulus"],
+    },
+];
+
+/// Finds `name` in an axis table; the error lists the known names.
+pub fn axis_value(
+    table: &'static [AxisValue],
+    what: &str,
+    name: &str,
+) -> Result<AxisValue, String> {
+    table
+        .iter()
+        .find(|v| v.name == name)
+        .copied()
+        .ok_or_else(|| {
+            format!(
+                "unknown {what} `{name}`; known: {}",
+                table.iter().map(|v| v.name).collect::<Vec<_>>().join(", ")
+            )
+        })
+}
+
+/// Model names for `--models` (clap value parser).
+pub type ModelChoice = AxisValue;
+/// Start names for `--starts` (clap value parser).
+pub type StartChoice = AxisValue;
+
+/// Parses one `--models` entry.
+pub fn parse_model(name: &str) -> Result<ModelChoice, String> {
+    axis_value(MODELS, "model", name)
+}
+
+/// Parses one `--starts` entry.
+pub fn parse_start(name: &str) -> Result<StartChoice, String> {
+    axis_value(STARTS, "start", name)
+}
+
+/// Everything that defines a sweep besides its base scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    pub grid: GridChoice,
+    pub resolution: Resolution,
+    pub models: Vec<ModelChoice>,
+    pub starts: Vec<StartChoice>,
+    /// Run each `(model, start, m, a)` chain in ascending `k`, every case
+    /// but the first starting from the previous case's final shape.
+    pub continuation: bool,
+    /// `--set` overrides applied to the base scene before every case's own.
+    pub base_overrides: Vec<String>,
+}
+
+impl Default for SweepOptions {
+    /// The command line's defaults: reduced grid, paper resolution, the
+    /// lattice, both starts, no continuation.
+    fn default() -> Self {
+        Self {
+            grid: GridChoice::Reduced,
+            resolution: Resolution::Paper,
+            models: vec![MODELS[0]],
+            starts: STARTS.to_vec(),
+            continuation: false,
+            base_overrides: Vec::new(),
+        }
+    }
+}
+
+/// One case of a sweep.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Position in the sweep's case list.
+    pub index: usize,
+    pub id: String,
+    /// The case's own overrides (after the sweep's `--set`).
+    pub overrides: Vec<String>,
+    /// Its continuation chain (same model, start, `m`, `a`).
+    pub chain: usize,
+    /// The validated scene the case runs.
+    pub scene: Scene,
+    /// Vertex count, for scheduling the biggest cases first.
+    pub vertices: usize,
+}
+
+/// A validated sweep: base scene, cases and work units.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// `<scene name>-<grid>`, for messages and the default output path.
+    pub name: String,
+    /// Where the base scene came from (messages only; not fingerprinted).
+    pub source: String,
+    /// The base scene after the sweep's `--set` overrides.
+    pub base: Scene,
+    pub options: SweepOptions,
+    pub cases: Vec<Case>,
+    /// Work units in case order: one case each, or with `--continuation`
+    /// one chain each (its cases in ascending `k`). Shards partition units.
+    pub units: Vec<Vec<usize>>,
+    /// FNV-1a of the canonical definition, `fnv1a64:<16 hex digits>`.
+    pub fingerprint: String,
+}
+
+/// Slug of `a/π`: `a4pi`.
+pub fn a_slug(multiple_of_pi: u32) -> String {
+    format!("a{multiple_of_pi}pi")
+}
+
+/// Slug of `k` with three significant digits and a two-digit exponent:
+/// `1e-03`, `2.15e-01`, `1e+00`.
+pub fn k_slug(k: f64) -> String {
+    let s = format!("{k:.2e}");
+    let (mantissa, exponent) = s.split_once('e').expect("LowerExp has an exponent");
+    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+    let exponent: i32 = exponent.parse().expect("LowerExp exponent is an integer");
+    let sign = if exponent < 0 { '-' } else { '+' };
+    format!("k{mantissa}e{sign}{:02}", exponent.abs())
+}
+
+/// FNV-1a, 64 bit: a hash that is the same on every platform and Rust
+/// version (unlike `std`'s `DefaultHasher`).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// Scene key paths a case sets; the sweep's own `--set` may not set them.
+fn case_key_paths(options: &SweepOptions) -> BTreeSet<&'static str> {
+    let mut paths = BTreeSet::new();
+    let all = options
+        .models
+        .iter()
+        .chain(&options.starts)
+        .flat_map(|v| v.overrides.iter().copied())
+        .chain(["m=", "a=", "k="]);
+    for o in all {
+        let name = o.split_once('=').map_or(o, |(n, _)| n);
+        if let Some(key) = scene::keys::find_key(name) {
+            paths.insert(key.path);
+        }
+    }
+    paths
+}
+
+fn dedup<T: PartialEq + Copy>(v: &[T]) -> Vec<T> {
+    let mut out: Vec<T> = Vec::new();
+    for &x in v {
+        if !out.contains(&x) {
+            out.push(x);
+        }
+    }
+    out
+}
+
+impl Sweep {
+    /// Loads the base scene `spec` (built-in name or file), applies the
+    /// sweep's `--set` overrides and builds and validates every case.
+    ///
+    /// # Errors
+    /// [`SweepError::BadInput`] for an unknown scene, a bad override, a
+    /// `--set` of a key the cases set, an empty axis, or a case whose scene
+    /// does not validate (the message names the case).
+    pub fn build(spec: &str, options: SweepOptions) -> Result<Sweep, SweepError> {
+        let bad = SweepError::BadInput;
+        let mut options = options;
+        options.models = dedup(&options.models);
+        options.starts = dedup(&options.starts);
+        if options.models.is_empty() || options.starts.is_empty() {
+            return Err(bad("a sweep needs at least one model and one start".into()));
+        }
+        let (text, source) = scene::load_text(spec).map_err(|e| bad(e.to_string()))?;
+        let base = scene::parse(&text, &source, &options.base_overrides)
+            .map_err(|e| bad(e.to_string()))?;
+        let fixed = case_key_paths(&options);
+        for o in &options.base_overrides {
+            let name = o.split_once('=').map_or(o.as_str(), |(n, _)| n.trim());
+            if let Some(key) = scene::keys::find_key(name) {
+                if fixed.contains(key.path) {
+                    return Err(bad(format!(
+                        "--set {o}: every case of the sweep sets {}; remove it (choose the grid with --grid, --resolution, --models, --starts)",
+                        scene::keys::describe(key)
+                    )));
+                }
+            }
+        }
+
+        let mut cases = Vec::new();
+        let mut chains = 0;
+        let mut ids = BTreeSet::new();
+        for model in &options.models {
+            for start in &options.starts {
+                for m in options.resolution.rows(options.grid) {
+                    let pairs = options.grid.pairs();
+                    let mut a_values: Vec<u32> = pairs.iter().map(|p| p.1).collect();
+                    a_values.dedup();
+                    for a in a_values {
+                        for &(k, _) in pairs.iter().filter(|p| p.1 == a) {
+                            let mut overrides: Vec<String> =
+                                model.overrides.iter().map(|s| s.to_string()).collect();
+                            overrides.extend(start.overrides.iter().map(|s| s.to_string()));
+                            overrides.push(format!("m={m}"));
+                            overrides.push(format!("a={a}pi"));
+                            overrides.push(format!("k={k:e}"));
+                            let id = format!(
+                                "{}_{}_m{m}_{}_{}",
+                                model.name,
+                                start.name,
+                                a_slug(a),
+                                k_slug(k)
+                            );
+                            if !ids.insert(id.clone()) {
+                                return Err(SweepError::Failure(format!(
+                                    "internal error: two cases of the sweep have the id {id}"
+                                )));
+                            }
+                            let mut all = options.base_overrides.clone();
+                            all.extend(overrides.iter().cloned());
+                            let scene = scene::parse(&text, &source, &all).map_err(|e| {
+                                bad(format!(
+                                    "case {id} (model {}, overrides {}): {e}",
+                                    model.name,
+                                    overrides.join(" ")
+                                ))
+                            })?;
+                            let vertices = estimated_vertices(&scene);
+                            cases.push(Case {
+                                index: cases.len(),
+                                id,
+                                overrides,
+                                chain: chains,
+                                scene,
+                                vertices,
+                            });
+                        }
+                        chains += 1;
+                    }
+                }
+            }
+        }
+        let units = if options.continuation {
+            let mut units = vec![Vec::new(); chains];
+            for c in &cases {
+                units[c.chain].push(c.index);
+            }
+            units
+        } else {
+            (0..cases.len()).map(|i| vec![i]).collect()
+        };
+        let mut sweep = Sweep {
+            name: format!("{}-{}", base.name, options.grid.as_str()),
+            source,
+            base,
+            options,
+            cases,
+            units,
+            fingerprint: String::new(),
+        };
+        let canonical = json!({
+            "header": sweep.header_unsigned(),
+            "cases": sweep.cases.iter().map(|c| json!([c.id, c.overrides])).collect::<Vec<_>>(),
+        });
+        let bytes = serde_json::to_vec(&canonical).expect("JSON values serialise");
+        sweep.fingerprint = format!("fnv1a64:{:016x}", fnv1a64(&bytes));
+        Ok(sweep)
+    }
+
+    fn header_unsigned(&self) -> serde_json::Value {
+        let o = &self.options;
+        json!({
+            "name": self.name,
+            "scene": self.base.name,
+            "base_scene": self.base,
+            "base_overrides": o.base_overrides,
+            "grid": o.grid.as_str(),
+            "resolution": o.resolution.as_str(),
+            "rows": o.resolution.rows(o.grid),
+            "models": o.models.iter().map(|m| json!({"name": m.name, "overrides": m.overrides})).collect::<Vec<_>>(),
+            "starts": o.starts.iter().map(|s| s.name).collect::<Vec<_>>(),
+            "continuation": o.continuation,
+            "total_cases": self.cases.len(),
+            "latcon_version": env!("CARGO_PKG_VERSION"),
+        })
+    }
+
+    /// The sweep header stored in every case file and in `results.json`
+    /// (the definition without the case list, plus the fingerprint).
+    pub fn header(&self) -> serde_json::Value {
+        let mut h = self.header_unsigned();
+        h["fingerprint"] = json!(self.fingerprint);
+        h
+    }
+
+    /// The case with id `id`.
+    pub fn case(&self, id: &str) -> Option<&Case> {
+        self.cases.iter().find(|c| c.id == id)
+    }
+}
+
+/// `N_l (m + 1)` for strip kinds, the number of vertices the mesh will have.
+fn estimated_vertices(scene: &Scene) -> usize {
+    match (scene.mesh.aspect_ratio, scene.mesh.rows) {
+        (Some(a), Some(m)) => {
+            let per_row = (a * latcon::SQRT3 * m as f64 / 2.0).round() as usize;
+            per_row * (m + 1)
+        }
+        _ => 1,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn options(grid: GridChoice, resolution: Resolution) -> SweepOptions {
+        SweepOptions {
+            grid,
+            resolution,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn paper_grid_has_37_pairs_with_the_extras_at_pi() {
+        let pairs = GridChoice::Paper.pairs();
+        assert_eq!(pairs.len(), 37);
+        assert_eq!(pairs.iter().filter(|p| p.1 == 1).count(), 9);
+        for a in [2, 4, 6, 8] {
+            assert_eq!(pairs.iter().filter(|p| p.1 == a).count(), 7, "a = {a}π");
+        }
+        let at_pi: Vec<f64> = pairs.iter().filter(|p| p.1 == 1).map(|p| p.0).collect();
+        assert!(at_pi.windows(2).all(|w| w[0] < w[1]), "{at_pi:?}");
+        assert!((at_pi[6] - 0.215_443_469).abs() < 1e-9);
+        assert!((at_pi[7] - 0.464_158_883).abs() < 1e-9);
+        assert_eq!(at_pi[0], 1e-6);
+        assert_eq!(at_pi[8], 1.0);
+    }
+
+    #[test]
+    fn slugs() {
+        assert_eq!(k_slug(1e-3), "k1e-03");
+        assert_eq!(k_slug(1e-6), "k1e-06");
+        assert_eq!(k_slug(1.0), "k1e+00");
+        assert_eq!(k_slug(10f64.powf(-2.0 / 3.0)), "k2.15e-01");
+        assert_eq!(k_slug(10f64.powf(-1.0 / 3.0)), "k4.64e-01");
+        assert_eq!(k_slug(0.5), "k5e-01");
+        assert_eq!(a_slug(4), "a4pi");
+    }
+
+    #[test]
+    fn fnv_matches_reference_values() {
+        // published FNV-1a 64 test vectors
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+    }
+
+    #[test]
+    fn paper_sweep_cases_are_unique_safe_and_ordered() {
+        let mut o = options(GridChoice::Paper, Resolution::Both);
+        o.starts = STARTS.to_vec();
+        let s = Sweep::build("mobius", o).unwrap();
+        assert_eq!(s.cases.len(), 37 * 2 * 2);
+        let ids: BTreeSet<&str> = s.cases.iter().map(|c| c.id.as_str()).collect();
+        assert_eq!(ids.len(), s.cases.len());
+        for c in &s.cases {
+            assert!(
+                c.id.chars()
+                    .all(|ch| ch.is_ascii_alphanumeric() || "-_.+".contains(ch)),
+                "{}",
+                c.id
+            );
+        }
+        let c = s
+            .case("lattice_sadowsky_m8_a4pi_k1e-03")
+            .expect("case exists");
+        assert_eq!(
+            c.overrides,
+            ["model=lattice", "start=sadowsky", "m=8", "a=4pi", "k=1e-3"]
+        );
+        assert_eq!(c.scene.model.stretchability, 1e-3);
+        assert_eq!(c.scene.mesh.rows, Some(8));
+        assert_eq!(c.scene.mesh.aspect_ratio, Some(4.0 * std::f64::consts::PI));
+        // a = 6π, m = 8: N_l = round(6π√3·4) = 131, 9 rows: 1179 points
+        // (the paper's band has 1170)
+        let c = s.case("lattice_twisted-annulus_m8_a6pi_k1e-06").unwrap();
+        assert_eq!(c.vertices, 131 * 9);
+        assert_eq!(
+            c.scene.start.shape,
+            crate::scene::StartShape::TwistedAnnulus
+        );
+        // the extra k values parse back to the same float
+        let c = s.case("lattice_sadowsky_m16_a1pi_k2.15e-01").unwrap();
+        assert_eq!(c.scene.model.stretchability, 10f64.powf(-2.0 / 3.0));
+        // indices are positions; without continuation every case is a unit
+        assert!(s.cases.iter().enumerate().all(|(i, c)| c.index == i));
+        assert_eq!(s.units.len(), s.cases.len());
+    }
+
+    #[test]
+    fn continuation_chains_run_k_ascending() {
+        let mut o = options(GridChoice::Paper, Resolution::Paper);
+        o.continuation = true;
+        o.starts = vec![STARTS[0]];
+        let s = Sweep::build("mobius", o).unwrap();
+        assert_eq!(s.units.len(), 5, "one chain per a");
+        for u in &s.units {
+            let ks: Vec<f64> = u
+                .iter()
+                .map(|&i| s.cases[i].scene.model.stretchability)
+                .collect();
+            assert!(ks.windows(2).all(|w| w[0] < w[1]), "{ks:?}");
+            let a: Vec<_> = u
+                .iter()
+                .map(|&i| s.cases[i].scene.mesh.aspect_ratio)
+                .collect();
+            assert!(a.iter().all(|x| *x == a[0]));
+        }
+        assert_eq!(s.units[0].len(), 9);
+    }
+
+    #[test]
+    fn fingerprint_is_deterministic_and_tracks_the_definition() {
+        let base = options(GridChoice::Quick, Resolution::Paper);
+        let f = |o: SweepOptions| Sweep::build("mobius", o).unwrap().fingerprint;
+        let f0 = f(base.clone());
+        assert_eq!(f0, f(base.clone()));
+        assert!(f0.starts_with("fnv1a64:") && f0.len() == 8 + 16, "{f0}");
+        let mut o = base.clone();
+        o.continuation = true;
+        assert_ne!(f(o), f0);
+        let mut o = base.clone();
+        o.resolution = Resolution::Both;
+        assert_ne!(f(o), f0);
+        let mut o = base.clone();
+        o.starts = vec![STARTS[0]];
+        assert_ne!(f(o), f0);
+        let mut o = base.clone();
+        o.base_overrides = vec!["gtol=1e-10".into()];
+        assert_ne!(f(o), f0);
+        // listing a start twice is the same sweep
+        let mut o = base.clone();
+        o.starts = vec![STARTS[0], STARTS[1], STARTS[0]];
+        assert_eq!(f(o), f0);
+    }
+
+    #[test]
+    fn bad_definitions_are_bad_input() {
+        let mut o = options(GridChoice::Quick, Resolution::Paper);
+        o.base_overrides = vec!["k=1e-2".into()];
+        let e = Sweep::build("mobius", o).unwrap_err();
+        assert!(
+            matches!(&e, SweepError::BadInput(m) if m.contains("model.stretchability")),
+            "{e}"
+        );
+        let mut o = options(GridChoice::Quick, Resolution::Paper);
+        o.base_overrides = vec!["gtol=-1".into()];
+        assert_eq!(Sweep::build("mobius", o).unwrap_err().exit_code(), 2);
+        let o = options(GridChoice::Quick, Resolution::Paper);
+        assert_eq!(Sweep::build("no-such-scene", o).unwrap_err().exit_code(), 2);
+        let mut o = options(GridChoice::Quick, Resolution::Paper);
+        o.starts.clear();
+        assert_eq!(Sweep::build("mobius", o).unwrap_err().exit_code(), 2);
+        assert!(parse_start("flat").unwrap_err().contains("twisted-annulus"));
+    }
+}

@@ -1,0 +1,273 @@
+//! `latcon merge DIR… --out OUT`: joins sweep directories (typically the
+//! shards of one sweep, run on different machines) into one.
+//!
+//! Reads `DIR/cases/*.json` of every input, checks that all carry one
+//! sweep fingerprint (merging different sweeps is bad input, exit 2),
+//! de-duplicates case ids — identical apart from `timing`: keep the first
+//! (inputs in command-line order, files by name); one `ok` and one `error`:
+//! keep the `ok` one (a shard rerun elsewhere fixed it); otherwise an
+//! error naming the case and the first differing field — then copies the
+//! chosen case files into `OUT/cases/` and writes `OUT/results.json` and
+//! `OUT/timings.json` exactly as a whole-sweep run does. `OUT` may be one
+//! of the inputs. A merge that lacks cases still writes its results (with
+//! `counts.missing > 0`) and reports the gap. Continuation states and
+//! `.vtu` files are not copied.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+
+use super::record::{self, CaseFile, Status};
+use super::runner::{case_path, cases_dir};
+use super::SweepError;
+
+/// What a merge did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MergeReport {
+    /// Case files read.
+    pub files: usize,
+    /// Distinct cases written.
+    pub cases: usize,
+    /// Duplicate case files dropped (identical apart from timing).
+    pub duplicates: usize,
+    /// Cases whose recorded error was replaced by a result from another input.
+    pub replaced_errors: Vec<String>,
+    /// Cases of the sweep in no input.
+    pub missing: usize,
+    /// Cases of the sweep.
+    pub total: usize,
+    /// The sweep's name.
+    pub sweep: String,
+}
+
+impl MergeReport {
+    /// 0 if every case of the sweep is present, else 1.
+    pub fn exit_code(&self) -> i32 {
+        if self.missing > 0 {
+            1
+        } else {
+            0
+        }
+    }
+
+    pub fn summary_text(&self, out: &Path) -> String {
+        let mut s = format!(
+            "merged sweep {}: {} case files → {} of {} cases ({} duplicates dropped)",
+            self.sweep, self.files, self.cases, self.total, self.duplicates
+        );
+        if !self.replaced_errors.is_empty() {
+            s += &format!(
+                "; kept results over recorded errors for {}",
+                self.replaced_errors.join(", ")
+            );
+        }
+        if self.missing > 0 {
+            s += &format!(
+                "; {} cases missing (run the remaining shards)",
+                self.missing
+            );
+        }
+        s += &format!("; wrote {}", out.join("results.json").display());
+        s
+    }
+}
+
+/// The JSON-pointer path of the first difference between `a` and `b`.
+pub fn first_difference(a: &Value, b: &Value, path: &str) -> Option<String> {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            for (k, v) in x {
+                let p = format!("{path}/{k}");
+                match y.get(k) {
+                    Some(w) => {
+                        if let Some(d) = first_difference(v, w, &p) {
+                            return Some(d);
+                        }
+                    }
+                    None => return Some(p),
+                }
+            }
+            y.keys()
+                .find(|k| !x.contains_key(*k))
+                .map(|k| format!("{path}/{k}"))
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            for (i, (v, w)) in x.iter().zip(y).enumerate() {
+                if let Some(d) = first_difference(v, w, &format!("{path}/{i}")) {
+                    return Some(d);
+                }
+            }
+            (x.len() != y.len()).then(|| format!("{path} (length {} vs {})", x.len(), y.len()))
+        }
+        _ => (a != b).then(|| {
+            if path.is_empty() {
+                "/".into()
+            } else {
+                path.into()
+            }
+        }),
+    }
+}
+
+struct Found {
+    record: CaseFile,
+    bytes: Vec<u8>,
+    path: PathBuf,
+}
+
+fn read_dir_cases(dir: &Path) -> Result<Vec<Found>, SweepError> {
+    let cases = cases_dir(dir);
+    if !cases.is_dir() {
+        return Err(SweepError::BadInput(format!(
+            "{} has no cases/ directory: not the output of `latcon sweep`",
+            dir.display()
+        )));
+    }
+    let mut names: Vec<(String, PathBuf)> = std::fs::read_dir(&cases)
+        .map_err(|e| SweepError::Failure(format!("reading {}: {e}", cases.display())))?
+        .flatten()
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
+        .filter(|(n, _)| n.ends_with(".json") && !n.starts_with('.'))
+        .collect();
+    names.sort();
+    let mut found = Vec::new();
+    for (name, path) in names {
+        let bytes = std::fs::read(&path)
+            .map_err(|e| SweepError::Failure(format!("reading {}: {e}", path.display())))?;
+        let record = record::parse_case(&bytes)
+            .map_err(|e| SweepError::Failure(format!("{}: {e}", path.display())))?;
+        if format!("{}.json", record.id) != name {
+            return Err(SweepError::Failure(format!(
+                "{} records case `{}`, not the one its name says",
+                path.display(),
+                record.id
+            )));
+        }
+        found.push(Found {
+            record,
+            bytes,
+            path,
+        });
+    }
+    Ok(found)
+}
+
+/// Merges the sweep directories `dirs` into `out`.
+///
+/// # Errors
+/// [`SweepError::BadInput`] for no inputs, an input that is not a sweep
+/// directory, or inputs of different sweeps; [`SweepError::Failure`] for an
+/// unreadable or malformed case file, two different results for one case,
+/// or a write error.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> {
+    if dirs.is_empty() {
+        return Err(SweepError::BadInput(
+            "merge needs at least one directory".into(),
+        ));
+    }
+    let mut all = Vec::new();
+    for d in dirs {
+        all.push((d, read_dir_cases(d)?));
+    }
+    let Some(first) = all.iter().find_map(|(d, f)| f.first().map(|f| (*d, f))) else {
+        return Err(SweepError::BadInput(format!(
+            "no case files in {}",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    };
+    let (first_dir, first) = (first.0.clone(), &first.1.record);
+    for (d, found) in &all {
+        if let Some(f) = found
+            .iter()
+            .find(|f| f.record.fingerprint != first.fingerprint)
+        {
+            return Err(SweepError::BadInput(format!(
+                "{} and {} hold different sweeps ({}, fingerprint {} vs {}, fingerprint {}); merge only shards of one sweep",
+                first_dir.display(),
+                d.display(),
+                first.header()["name"].as_str().unwrap_or("?"),
+                first.fingerprint,
+                f.record.header()["name"].as_str().unwrap_or("?"),
+                f.record.fingerprint
+            )));
+        }
+    }
+    let mut report = MergeReport {
+        total: first.header()["total_cases"].as_u64().unwrap_or(0) as usize,
+        sweep: first.header()["name"].as_str().unwrap_or("?").to_string(),
+        ..Default::default()
+    };
+
+    let mut chosen: BTreeMap<String, Found> = BTreeMap::new();
+    for (_, found) in all {
+        for f in found {
+            report.files += 1;
+            let Some(kept) = chosen.get(&f.record.id) else {
+                chosen.insert(f.record.id.clone(), f);
+                continue;
+            };
+            let (a, b) = (kept.record.comparable(), f.record.comparable());
+            if a == b {
+                report.duplicates += 1;
+                continue;
+            }
+            match (kept.record.status, f.record.status) {
+                (Status::Ok, Status::Error) => {
+                    report.duplicates += 1;
+                    report.replaced_errors.push(f.record.id.clone());
+                }
+                (Status::Error, Status::Ok) => {
+                    report.duplicates += 1;
+                    report.replaced_errors.push(f.record.id.clone());
+                    chosen.insert(f.record.id.clone(), f);
+                }
+                _ => {
+                    return Err(SweepError::Failure(format!(
+                        "case {} differs between {} and {} (first at {}); remove one of them",
+                        f.record.id,
+                        kept.path.display(),
+                        f.path.display(),
+                        first_difference(&a, &b, "").unwrap_or_default()
+                    )))
+                }
+            }
+        }
+    }
+
+    let dir = cases_dir(out);
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| SweepError::Failure(format!("cannot create {}: {e}", dir.display())))?;
+    for (id, f) in &chosen {
+        record::write_if_changed(&case_path(out, id), &f.bytes).map_err(SweepError::Failure)?;
+    }
+    let records: Vec<CaseFile> = chosen.into_values().map(|f| f.record).collect();
+    record::write_results(out, &records).map_err(SweepError::Failure)?;
+    report.cases = records.len();
+    report.missing = report.total.saturating_sub(report.cases);
+    Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn first_difference_names_the_path() {
+        let a = json!({"x": 1, "y": {"z": [1, 2, 3]}});
+        assert_eq!(first_difference(&a, &a, ""), None);
+        let b = json!({"x": 1, "y": {"z": [1, 5, 3]}});
+        assert_eq!(first_difference(&a, &b, "").as_deref(), Some("/y/z/1"));
+        let c = json!({"x": 1, "y": {"z": [1, 2]}});
+        assert_eq!(
+            first_difference(&a, &c, "").as_deref(),
+            Some("/y/z (length 3 vs 2)")
+        );
+        let d = json!({"x": 1, "y": {"z": [1, 2, 3]}, "w": 0});
+        assert_eq!(first_difference(&a, &d, "").as_deref(), Some("/w"));
+    }
+}
