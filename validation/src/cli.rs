@@ -76,7 +76,7 @@ pub enum Command {
         /// Run only shard i of n (1-based), e.g. `--shard 2/4`.
         #[arg(long, value_name = "I/N", value_parser = parse_shard)]
         shard: Option<sweep::Shard>,
-        /// (k, a) pairs: the paper's 37, a reduced subset (8 pairs, a few
+        /// (k, a) pairs: the paper's 37, a reduced subset (12 pairs, a few
         /// minutes on 2 cores) or a tiny one for tests.
         #[arg(long, value_enum, default_value_t = sweep::GridChoice::Reduced)]
         grid: sweep::GridChoice,

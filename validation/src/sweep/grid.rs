@@ -37,7 +37,8 @@ pub enum GridChoice {
     /// plus `k = 10^(-2/3), 10^(-1/3)` at `a = π` (37 pairs).
     Paper,
     /// A subset of the paper's grid that finishes in a few minutes on 2
-    /// cores: `k ∈ {1e-6, 1e-4, 1e-2, 1e0}` × `a ∈ {π, 4π}` (8 pairs).
+    /// cores (about a minute at m = 8 with both starts):
+    /// `k ∈ {1e-6, 1e-4, 1e-2, 1e0}` × `a ∈ {π, 4π, 8π}` (12 pairs).
     Reduced,
     /// A tiny grid for tests: `k ∈ {1e-3, 1e-2, 1e-1}` × `a ∈ {π, 2π}` on
     /// coarse meshes (`m = 4`, fine `m = 6`).
@@ -67,7 +68,7 @@ impl GridChoice {
                 pairs.push((10f64.powf(-1.0 / 3.0), 1));
             }
             GridChoice::Reduced => {
-                for a in [1, 4] {
+                for a in [1, 4, 8] {
                     pairs.extend([1e-6, 1e-4, 1e-2, 1e0].iter().map(|&k| (k, a)));
                 }
             }

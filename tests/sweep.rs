@@ -1,0 +1,577 @@
+//! End-to-end tests of `latcon sweep` and `latcon merge` on the `quick`
+//! grid (Möbius bands with m = 4, k ∈ {1e-3, 1e-2, 1e-1}, a ∈ {π, 2π}):
+//! every case file and results.json written, reruns skip everything and
+//! touch nothing, resume after a shard or a SIGKILL gives the same
+//! results.json as an uninterrupted run, shards merge to the unsharded
+//! result, bad input exits 2, recorded errors are not retried unless asked,
+//! and continuation chains resume from their saved states.
+//!
+//! "Same results.json" is byte equality: results.json holds no timing.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant, SystemTime};
+
+use serde_json::Value;
+
+fn latcon(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_latcon"))
+        .args(args)
+        .output()
+        .expect("run latcon")
+}
+
+fn text(o: &[u8]) -> String {
+    String::from_utf8_lossy(o).into_owned()
+}
+
+/// Runs `latcon sweep mobius --grid quick --quiet --out DIR EXTRA…` and
+/// returns the output, asserting the exit code.
+fn sweep(dir: &Path, extra: &[&str], code: i32) -> Output {
+    let mut args = vec![
+        "sweep",
+        "mobius",
+        "--grid",
+        "quick",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = latcon(&args);
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "{args:?}\nstdout: {}\nstderr: {}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    o
+}
+
+/// `(ran, skipped)` from the summary line.
+fn counts(o: &Output) -> (usize, usize) {
+    let s = text(&o.stdout);
+    let line = s
+        .lines()
+        .find(|l| l.starts_with("sweep "))
+        .unwrap_or_else(|| panic!("no summary line: {s}"));
+    let num_before = |word: &str| -> usize {
+        let head = &line[..line.find(word).unwrap_or_else(|| panic!("{word}: {line}"))];
+        head.split_whitespace().last().unwrap().parse().unwrap()
+    };
+    (num_before(" ran"), num_before(" skipped"))
+}
+
+/// Every file under `dir`, relative path → (mtime, bytes).
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, (SystemTime, Vec<u8>)> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let e = e.unwrap();
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let m = e.metadata().unwrap().modified().unwrap();
+                out.insert(
+                    p.strip_prefix(dir).unwrap().to_path_buf(),
+                    (m, std::fs::read(&p).unwrap()),
+                );
+            }
+        }
+    }
+    out
+}
+
+fn case_files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir.join("cases"))
+        .map(|r| {
+            r.map(|e| e.unwrap().file_name().into_string().unwrap())
+                .filter(|n| n.ends_with(".json") && !n.starts_with('.'))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+fn read_json(p: &Path) -> Value {
+    serde_json::from_slice(&std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
+        .unwrap()
+}
+
+fn results(dir: &Path) -> Vec<u8> {
+    std::fs::read(dir.join("results.json")).unwrap()
+}
+
+/// No temp files of the atomic writer anywhere under `dir`.
+fn assert_no_temp_files(dir: &Path) {
+    for p in snapshot(dir).keys() {
+        let name = p.file_name().unwrap().to_string_lossy();
+        assert!(
+            !name.starts_with('.') && !name.contains(".tmp."),
+            "{}",
+            p.display()
+        );
+    }
+}
+
+/// Whether any object key under `v` is a timing field.
+fn has_timing_key(v: &Value) -> bool {
+    match v {
+        Value::Object(m) => m
+            .iter()
+            .any(|(k, v)| k == "wall_time" || k == "time" || k == "timing" || has_timing_key(v)),
+        Value::Array(a) => a.iter().any(has_timing_key),
+        _ => false,
+    }
+}
+
+const QUICK_IDS: usize = 12; // 3 k × 2 a × 2 starts at m = 4
+
+#[test]
+fn sweep_writes_every_case_file_and_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let o = sweep(&out, &["--vtk"], 0);
+    assert_eq!(counts(&o), (QUICK_IDS, 0));
+
+    let files = case_files(&out);
+    assert_eq!(files.len(), QUICK_IDS, "{files:?}");
+    for start in ["sadowsky", "twisted-annulus"] {
+        for a in ["a1pi", "a2pi"] {
+            for k in ["k1e-03", "k1e-02", "k1e-01"] {
+                let id = format!("lattice_{start}_m4_{a}_{k}");
+                assert!(files.contains(&format!("{id}.json")), "{id}: {files:?}");
+                assert!(out.join("vtk").join(format!("{id}.vtu")).is_file(), "{id}");
+            }
+        }
+    }
+    let timings = read_json(&out.join("timings.json"));
+    for f in &files {
+        let c = read_json(&out.join("cases").join(f));
+        let id = c["id"].as_str().unwrap();
+        assert_eq!(format!("{id}.json"), *f);
+        assert_eq!(c["format"], "latcon-sweep-case/1");
+        assert_eq!(c["status"], "ok", "{id}");
+        assert!(c["error"].is_null());
+        // the overrides say what the id says, and the run used them
+        let ov: Vec<&str> = c["overrides"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        let start = if id.contains("twisted-annulus") {
+            "twisted-annulus"
+        } else {
+            "sadowsky"
+        };
+        assert_eq!(ov[..3], ["model=lattice", &format!("start={start}"), "m=4"]);
+        let r = &c["result"];
+        assert_eq!(r["scene"]["start"]["shape"], start);
+        assert_eq!(c["initial_shape"]["shape"], start);
+        assert_eq!(c["initial_shape"]["kind"], "scene-start");
+        assert_eq!(r["mesh"]["rows"], 4);
+        let k: f64 = ov[4].strip_prefix("k=").unwrap().parse().unwrap();
+        assert_eq!(r["scene"]["model"]["stretchability"].as_f64(), Some(k));
+        assert_eq!(r["stop_reason"], "converged-gradient", "{id}");
+        let e = &r["energies"]["lattice"];
+        let (psi, s, b) = (
+            e["psi"].as_f64().unwrap(),
+            e["psi_s"].as_f64().unwrap(),
+            e["psi_b"].as_f64().unwrap(),
+        );
+        assert!(psi > 0.0 && (psi - s - b).abs() <= 1e-14 * psi, "{id}");
+        assert!(
+            psi < r["energies_start"]["lattice"]["psi"].as_f64().unwrap(),
+            "{id}"
+        );
+        // history kept (without times), κ/τ arrays kept
+        let h = r["minimiser"]["history"].as_array().unwrap();
+        assert!(h.len() >= 2 && h[0].get("time").is_none() && h[0]["energy"].is_f64());
+        assert!(r["measurements"]["centreline"]["curvature"].is_array());
+        assert!(r["measurements"]["centreline_counts"].is_object());
+        // timings live beside: one per history entry, in timings.json too
+        assert_eq!(
+            c["timing"]["history_time"].as_array().unwrap().len(),
+            h.len()
+        );
+        assert!(c["timing"]["wall_time"].as_f64().unwrap() > 0.0);
+        assert_eq!(timings["cases"][id], c["timing"]);
+    }
+
+    let res = read_json(&out.join("results.json"));
+    assert_eq!(res["format"], "latcon-sweep-results/1");
+    assert_eq!(res["sweep"]["grid"], "quick");
+    assert_eq!(res["sweep"]["total_cases"], QUICK_IDS);
+    assert_eq!(res["counts"]["present"], QUICK_IDS);
+    assert_eq!(res["counts"]["missing"], 0);
+    assert_eq!(
+        res["counts"]["by_stop_reason"]["converged-gradient"],
+        QUICK_IDS
+    );
+    let ids: Vec<&str> = res["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    let mut sorted = ids.clone();
+    sorted.sort();
+    assert_eq!(ids, sorted);
+    assert_eq!(ids.len(), QUICK_IDS);
+    assert!(!has_timing_key(&res), "results.json must hold no timing");
+    assert_no_temp_files(&out);
+}
+
+#[test]
+fn rerun_skips_every_case_and_touches_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    sweep(&out, &[], 0);
+    let before = snapshot(&out);
+    std::thread::sleep(Duration::from_millis(50));
+    let t0 = Instant::now();
+    let o = sweep(&out, &[], 0);
+    assert_eq!(counts(&o), (0, QUICK_IDS));
+    assert!(t0.elapsed() < Duration::from_secs(5), "{:?}", t0.elapsed());
+    let after = snapshot(&out);
+    assert_eq!(
+        before.keys().collect::<Vec<_>>(),
+        after.keys().collect::<Vec<_>>()
+    );
+    for (p, (m, bytes)) in &before {
+        assert_eq!(&after[p].1, bytes, "{} changed", p.display());
+        assert_eq!(after[p].0, *m, "{} was rewritten", p.display());
+    }
+}
+
+#[test]
+fn shard_then_whole_sweep_runs_only_the_rest_and_matches_an_uninterrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let resumed = dir.path().join("resumed");
+    let o = sweep(&resumed, &["--shard", "1/2"], 0);
+    assert_eq!(counts(&o), (QUICK_IDS / 2, 0));
+    assert!(
+        !resumed.join("results.json").exists(),
+        "a shard writes no results.json"
+    );
+    // shard 1/2 holds the even case indices
+    let first = case_files(&resumed);
+    assert_eq!(first.len(), QUICK_IDS / 2);
+    for f in &first {
+        let c = read_json(&resumed.join("cases").join(f));
+        assert_eq!(c["index"].as_u64().unwrap() % 2, 0, "{f}");
+    }
+    let shard_files = snapshot(&resumed);
+
+    let o = sweep(&resumed, &[], 0);
+    assert_eq!(counts(&o), (QUICK_IDS / 2, QUICK_IDS / 2));
+    let after = snapshot(&resumed);
+    for (p, v) in &shard_files {
+        assert_eq!(&after[p], v, "{} was rerun", p.display());
+    }
+
+    let fresh = dir.path().join("fresh");
+    sweep(&fresh, &[], 0);
+    assert_eq!(results(&resumed), results(&fresh));
+    assert_eq!(case_files(&resumed), case_files(&fresh));
+}
+
+/// A configuration that takes a few seconds: one case at a time, each a
+/// fixed 20000 FIRE iterations.
+const SLOW: &[&str] = &[
+    "--jobs",
+    "1",
+    "--set",
+    "method=fire",
+    "--set",
+    "gtol=0",
+    "--set",
+    "max_iterations=20000",
+    "--set",
+    "output.history=false",
+];
+
+#[test]
+fn killed_sweep_resumes_to_the_results_of_an_uninterrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("killed");
+    let mut args = vec![
+        "sweep",
+        "mobius",
+        "--grid",
+        "quick",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(SLOW);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_latcon"))
+        .args(&args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while case_files(&out).is_empty() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no case finished in 2 minutes"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before the kill"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let done = case_files(&out).len();
+    assert!(
+        (1..QUICK_IDS).contains(&done),
+        "killed mid-way: {done} of {QUICK_IDS} done"
+    );
+    assert!(!out.join("results.json").exists());
+
+    let o = sweep(&out, SLOW, 0);
+    assert_eq!(counts(&o), (QUICK_IDS - done, done));
+    assert_no_temp_files(&out);
+
+    let fresh = dir.path().join("fresh");
+    sweep(&fresh, SLOW, 0);
+    assert_eq!(results(&out), results(&fresh));
+    let r = read_json(&out.join("results.json"));
+    assert_eq!(r["counts"]["by_stop_reason"]["max-iterations"], QUICK_IDS);
+}
+
+#[test]
+fn shards_merge_to_the_unsharded_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    sweep(&whole, &[], 0);
+    let shards: Vec<PathBuf> = (1..=3)
+        .map(|i| dir.path().join(format!("shard{i}")))
+        .collect();
+    let mut total = 0;
+    for (i, d) in shards.iter().enumerate() {
+        let spec = format!("{}/3", i + 1);
+        let o = sweep(d, &["--shard", &spec], 0);
+        total += counts(&o).0;
+    }
+    assert_eq!(total, QUICK_IDS, "the shards cover every case once");
+
+    let merged = dir.path().join("merged");
+    let s: Vec<&str> = shards.iter().map(|d| d.to_str().unwrap()).collect();
+    let mut args = vec!["merge"];
+    args.extend(&s);
+    args.extend(["--out", merged.to_str().unwrap()]);
+    let o = latcon(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert_eq!(results(&merged), results(&whole));
+    assert_eq!(case_files(&merged), case_files(&whole));
+    assert!(merged.join("timings.json").is_file());
+
+    // overlapping inputs: identical cases (timings aside) are de-duplicated
+    let again = dir.path().join("again");
+    let o = latcon(&[
+        "merge",
+        s[0],
+        whole.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stdout).contains("duplicates dropped"),
+        "{}",
+        text(&o.stdout)
+    );
+    assert_eq!(results(&again), results(&whole));
+
+    // an incomplete merge still writes, says what is missing, exits 1
+    let part = dir.path().join("part");
+    let o = latcon(&["merge", s[0], s[1], "--out", part.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let missing = read_json(&part.join("results.json"))["counts"]["missing"]
+        .as_u64()
+        .unwrap();
+    assert_eq!(missing as usize, case_files(&shards[2]).len());
+    assert!(text(&o.stdout).contains("missing"), "{}", text(&o.stdout));
+
+    // a case that differs (not only in timing) between inputs is an error
+    let f = &case_files(&shards[0])[0];
+    let p = shards[0].join("cases").join(f);
+    let mut c = read_json(&p);
+    c["result"]["iterations"] = Value::from(999_999);
+    std::fs::write(&p, serde_json::to_vec(&c).unwrap()).unwrap();
+    let o = latcon(&[
+        "merge",
+        s[0],
+        whole.to_str().unwrap(),
+        "--out",
+        dir.path().join("conflict").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("differs") && e.contains("/result/iterations"),
+        "{e}"
+    );
+}
+
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("untouched");
+    let o_str = out.to_str().unwrap();
+    for shard in ["0/3", "4/3", "x", "1/0", "2"] {
+        let o = latcon(&[
+            "sweep", "mobius", "--grid", "quick", "--shard", shard, "--out", o_str,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "--shard {shard}");
+        assert!(text(&o.stderr).contains("1 ≤ i ≤ n"), "{}", text(&o.stderr));
+    }
+    let o = latcon(&["sweep", "mobius", "--set", "k=1", "--out", o_str]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("every case"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = latcon(&["sweep", "mobius", "--starts", "flat", "--out", o_str]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = latcon(&["sweep", "no-such-scene", "--out", o_str]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!out.exists());
+
+    // merging two different sweeps, or sweeping into another sweep's
+    // directory, is bad input
+    let a = dir.path().join("a");
+    let b = dir.path().join("b");
+    sweep(&a, &["--starts", "sadowsky", "--shard", "1/4"], 0);
+    sweep(&b, &["--shard", "1/4"], 0);
+    let merged = dir.path().join("merged");
+    let o = latcon(&[
+        "merge",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("different sweeps"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!merged.exists());
+    let before = snapshot(&b);
+    let o = sweep(&b, &["--starts", "sadowsky"], 2);
+    assert!(
+        text(&o.stderr).contains("another sweep"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert_eq!(snapshot(&b), before);
+    let o = latcon(&[
+        "merge",
+        out.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn failed_cases_are_recorded_and_rerun_only_with_retry_failed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    // a bend radius beyond r_max passes validation but fails in the run
+    // for the Sadowsky-type start; the twisted annulus ignores it
+    let bad = ["--set", "start.bend_radius=100"];
+    let o = sweep(&out, &bad, 1);
+    assert_eq!(counts(&o), (QUICK_IDS, 0));
+    let res = read_json(&out.join("results.json"));
+    assert_eq!(res["counts"]["error"], QUICK_IDS / 2);
+    assert_eq!(res["counts"]["ok"], QUICK_IDS / 2);
+    for c in res["cases"].as_array().unwrap() {
+        let sadowsky = c["id"].as_str().unwrap().contains("_sadowsky_");
+        assert_eq!(c["status"], if sadowsky { "error" } else { "ok" });
+        if sadowsky {
+            assert!(c["error"].as_str().unwrap().contains("r_max"), "{c}");
+            assert!(c["result"].is_null());
+        }
+    }
+    let o = sweep(&out, &bad, 1);
+    assert_eq!(counts(&o), (0, QUICK_IDS));
+    assert!(text(&o.stdout).contains("--retry-failed"));
+    let mut retry = bad.to_vec();
+    retry.push("--retry-failed");
+    let o = sweep(&out, &retry, 1);
+    assert_eq!(counts(&o), (QUICK_IDS / 2, QUICK_IDS / 2));
+}
+
+#[test]
+fn continuation_chains_start_from_the_previous_shape_and_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c");
+    let args = ["--continuation", "--starts", "sadowsky"];
+    let o = sweep(&out, &args, 0);
+    assert_eq!(counts(&o), (6, 0));
+    let res = read_json(&out.join("results.json"));
+    assert_eq!(res["sweep"]["continuation"], true);
+    let by_id: BTreeMap<String, Value> = res["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| (c["id"].as_str().unwrap().to_string(), c.clone()))
+        .collect();
+    for a in ["a1pi", "a2pi"] {
+        let id = |k: &str| format!("lattice_sadowsky_m4_{a}_{k}");
+        let c = &by_id[&id("k1e-03")];
+        assert_eq!(c["initial_shape"]["kind"], "scene-start");
+        for (k, prev) in [("k1e-02", "k1e-03"), ("k1e-01", "k1e-02")] {
+            let c = &by_id[&id(k)];
+            assert_eq!(c["initial_shape"]["kind"], "continuation", "{}", id(k));
+            assert_eq!(c["initial_shape"]["from"], id(prev));
+            assert_eq!(c["result"]["start"]["shape"], "continuation");
+            assert_eq!(c["result"]["stop_reason"], "converged-gradient");
+            assert!(out.join("states").join(format!("{}.f64", id(k))).is_file());
+        }
+    }
+    let full = results(&out);
+
+    // lose the last case of a chain: only it runs, from the saved state
+    let last = "lattice_sadowsky_m4_a2pi_k1e-01";
+    std::fs::remove_file(out.join("cases").join(format!("{last}.json"))).unwrap();
+    let o = sweep(&out, &args, 0);
+    assert_eq!(counts(&o), (1, 5));
+    assert_eq!(results(&out), full);
+
+    // lose it and its predecessor's state: the predecessor reruns first
+    std::fs::remove_file(out.join("cases").join(format!("{last}.json"))).unwrap();
+    std::fs::remove_file(
+        out.join("states")
+            .join("lattice_sadowsky_m4_a2pi_k1e-02.f64"),
+    )
+    .unwrap();
+    let o = sweep(&out, &args, 0);
+    assert_eq!(counts(&o), (2, 4));
+    assert_eq!(results(&out), full);
+
+    // shards split whole chains
+    let shard = dir.path().join("shard");
+    let o = sweep(
+        &shard,
+        &["--continuation", "--starts", "sadowsky", "--shard", "2/2"],
+        0,
+    );
+    assert_eq!(counts(&o), (3, 0));
+    let names = case_files(&shard);
+    assert!(names.iter().all(|n| n.contains("_a2pi_")), "{names:?}");
+}
