@@ -19,8 +19,9 @@
 //!
 //! Everything but `timing` is a deterministic function of the definition,
 //! so [`results_json`] (the records sorted by id, without `format`, `sweep`
-//! and `timing`, under one header with counts) is byte-identical across
-//! runs; [`timings_json`] collects the timings separately. Both are built
+//! and `timing`, under the header and counts — cases present/missing, ok,
+//! converged, error, self-intersecting, by stop reason) is byte-identical
+//! across runs; [`timings_json`] collects the timings separately. Both are built
 //! from case files read back from disk, by the sweep and by `merge` alike.
 
 use std::collections::BTreeMap;
@@ -266,7 +267,7 @@ pub fn results_json(records: &[CaseFile]) -> Vec<u8> {
         .unwrap_or(Value::Null);
     let total = header["total_cases"].as_u64().unwrap_or(0) as usize;
     let mut by_stop: BTreeMap<String, usize> = BTreeMap::new();
-    let (mut ok, mut error, mut converged) = (0, 0, 0);
+    let (mut ok, mut error, mut converged, mut intersecting) = (0, 0, 0, 0);
     let cases: Vec<ResultEntry> = sorted
         .iter()
         .map(|r| {
@@ -275,6 +276,12 @@ pub fn results_json(records: &[CaseFile]) -> Vec<u8> {
                     ok += 1;
                     if r.value["result"]["converged"] == true {
                         converged += 1;
+                    }
+                    if r.value["result"]["measurements"]["self_intersections"]
+                        .as_u64()
+                        .is_some_and(|n| n > 0)
+                    {
+                        intersecting += 1;
                     }
                     let stop = r.value["result"]["stop_reason"]
                         .as_str()
@@ -309,6 +316,7 @@ pub fn results_json(records: &[CaseFile]) -> Vec<u8> {
             "ok": ok,
             "converged": converged,
             "error": error,
+            "self_intersecting": intersecting,
             "by_stop_reason": by_stop,
         }),
         cases,
@@ -367,7 +375,8 @@ mod tests {
             "id": id, "index": 0, "overrides": ["k=1e-3"],
             "status": "ok", "error": null,
             "initial_shape": {"kind": "scene-start", "shape": "sadowsky"},
-            "result": {"stop_reason": stop, "converged": stop.starts_with("converged")},
+            "result": {"stop_reason": stop, "converged": stop.starts_with("converged"),
+                       "measurements": {"self_intersections": if stop == "max-iterations" { 3 } else { 0 }}},
             "timing": {"wall_time": wall},
         });
         parse_case(&serde_json::to_vec(&v).unwrap()).unwrap()
@@ -414,6 +423,7 @@ mod tests {
         assert_eq!(r["counts"]["present"], 2);
         assert_eq!(r["counts"]["missing"], 1);
         assert_eq!(r["counts"]["converged"], 1);
+        assert_eq!(r["counts"]["self_intersecting"], 1);
         assert_eq!(r["counts"]["by_stop_reason"]["max-iterations"], 1);
         // different timings, same results; timings.json sums them
         let a2 = record("b_case", "converged-gradient", 9.0);

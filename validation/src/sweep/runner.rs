@@ -516,8 +516,12 @@ fn run_case(
                 .minimiser
                 .as_ref()
                 .map_or(("none", 0), |r| (r.stop.as_str(), r.iterations));
+            let crossing = match o.measurements.self_intersections {
+                0 => String::new(),
+                n => format!(", self-intersecting ({n} face pairs)"),
+            };
             format!(
-                "{}: {stop} after {iterations} iterations, Ψ = {:.6e}, {:.2} s",
+                "{}: {stop} after {iterations} iterations, Ψ = {:.6e}{crossing}, {:.2} s",
                 case.id, o.final_energies.lattice.psi, o.wall_time
             )
         }
