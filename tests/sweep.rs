@@ -514,6 +514,27 @@ fn failed_cases_are_recorded_and_rerun_only_with_retry_failed() {
     retry.push("--retry-failed");
     let o = sweep(&out, &retry, 1);
     assert_eq!(counts(&o), (QUICK_IDS / 2, QUICK_IDS / 2));
+
+    // in a continuation chain, the cases after a failed one record why
+    // they did not run
+    let chain = dir.path().join("chain");
+    let args = ["--continuation", "--starts", "sadowsky", bad[0], bad[1]];
+    sweep(&chain, &args, 1);
+    let res = read_json(&chain.join("results.json"));
+    assert_eq!(res["counts"]["error"], 6);
+    let c = res["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["id"] == "lattice_sadowsky_m4_a1pi_k1e-02")
+        .unwrap();
+    let e = c["error"].as_str().unwrap();
+    assert!(
+        e.contains("continuation from lattice_sadowsky_m4_a1pi_k1e-03"),
+        "{e}"
+    );
+    let o = sweep(&chain, &args, 1);
+    assert_eq!(counts(&o), (0, 6));
 }
 
 #[test]

@@ -297,8 +297,10 @@ fn plan_unit(
     if sweep.options.continuation {
         for j in (1..unit.len()).rev() {
             let prev = &sweep.cases[unit[j - 1]];
+            // (a recorded error stays one: its successor records that it
+            // could not start)
             if plans[j] == Plan::Run
-                && plans[j - 1] != Plan::Run
+                && plans[j - 1] == Plan::Skip(Status::Ok)
                 && !state_path(&options.out, &prev.id).exists()
             {
                 notes.push(format!(
