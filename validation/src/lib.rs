@@ -4,6 +4,8 @@
 //!   (moduli, helix, dilatation, graphene);
 //! * [`scene`] — the TOML scene schema, built-in scenes, overrides, validation;
 //! * [`run`] — one scene from mesh to written results;
+//! * [`sweep`] — `latcon sweep` (many cases, resumable, shardable) and
+//!   `latcon merge`;
 //! * [`report`] — `latcon report`;
 //! * [`cli`] — the command line.
 
@@ -13,3 +15,4 @@ pub mod fitted;
 pub mod report;
 pub mod run;
 pub mod scene;
+pub mod sweep;

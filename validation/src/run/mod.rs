@@ -245,6 +245,8 @@ pub struct RunControl {
     pub checkpoint_dir: Option<std::path::PathBuf>,
     /// Start from the checkpoint in `checkpoint_dir`, if there is one.
     pub resume: bool,
+    /// Start from these positions instead of the scene's `[start]`.
+    pub initial: Option<start::Start>,
 }
 
 /// Runs a validated scene. `show_progress` draws a progress spinner.
@@ -254,6 +256,27 @@ pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<Run
         source,
         &RunControl {
             show_progress,
+            ..Default::default()
+        },
+    )
+}
+
+/// [`run_scene`], optionally from given initial positions instead of the
+/// scene's `[start]` (a sweep's continuation in `k` starts each case from
+/// the previous case's final shape). `initial.info` is recorded as the
+/// summary's `start`; `initial.x` must have `3 ×` the mesh's vertex count.
+pub fn run_scene_from(
+    scene: &Scene,
+    source: &str,
+    initial: Option<start::Start>,
+    show_progress: bool,
+) -> Result<RunOutcome, String> {
+    run_scene_with(
+        scene,
+        source,
+        &RunControl {
+            show_progress,
+            initial,
             ..Default::default()
         },
     )
@@ -275,7 +298,17 @@ pub fn run_scene_with(
     let t0 = Instant::now();
     let built = build_mesh(&scene.mesh)?;
     let lm = &built.lattice;
-    let mut start = start::build_start(lm, &scene.start)?;
+    let mut start = match &control.initial {
+        Some(s) if s.x.len() != 3 * lm.n_vertices() => {
+            return Err(format!(
+                "the given initial shape has {} coordinates, the mesh needs {}",
+                s.x.len(),
+                3 * lm.n_vertices()
+            ))
+        }
+        Some(s) => s.clone(),
+        None => start::build_start(lm, &scene.start)?,
+    };
     // what positions mean: mesh, start and model (not the minimiser's
     // settings, so a run may resume with another method or tolerance)
     let mut scene_json = serde_json::to_value(scene).map_err(|e| e.to_string())?;

@@ -10,6 +10,7 @@ use serde_json::json;
 use crate::scene::{StartShape, StartSpec};
 
 /// Initial positions (`x[3v + d]`) and a record of how they were made.
+#[derive(Debug, Clone)]
 pub struct Start {
     pub x: Vec<f64>,
     pub info: serde_json::Value,
