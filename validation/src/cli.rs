@@ -112,6 +112,9 @@ pub enum Command {
         /// Write DIR/vtk/<case-id>.vtu for every case.
         #[arg(long)]
         vtk: bool,
+        /// Write DIR/states/<case-id>.f64 (final positions, little-endian f64) for every case.
+        #[arg(long)]
+        states: bool,
         /// No progress bars and no per-case lines.
         #[arg(long)]
         quiet: bool,
@@ -200,6 +203,7 @@ pub fn run_command(command: Command) -> i32 {
             jobs,
             retry_failed,
             vtk,
+            states,
             quiet,
             list,
         } => {
@@ -210,6 +214,7 @@ pub fn run_command(command: Command) -> i32 {
                 starts,
                 continuation,
                 base_overrides: set,
+                custom: None,
             };
             let def = match sweep::Sweep::build(&scene, options) {
                 Ok(s) => s,
@@ -254,6 +259,7 @@ pub fn run_command(command: Command) -> i32 {
                 retry_failed,
                 quiet,
                 vtk,
+                states,
                 jobs: jobs
                     .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
             };

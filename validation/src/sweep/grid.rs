@@ -21,7 +21,8 @@
 //!
 //! May be touched: a new model is one row of [`MODELS`], a new start one
 //! row of [`STARTS`]; a new grid is a [`GridChoice`] variant and its arm in
-//! [`GridChoice::pairs`].
+//! [`GridChoice::pairs`]. Programs that need other axes (the Möbius
+//! study's mesh-convergence and speed sweeps) pass [`CustomAxes`].
 
 use std::collections::BTreeSet;
 
@@ -132,9 +133,10 @@ pub struct AxisValue {
     pub overrides: &'static [&'static str],
 }
 
-/// The model axis. The continuum rows need the scene keys `model =
-/// continuum` and `moduli`; until a build has them, asking for those
-/// models is rejected by scene validation (exit 2).
+/// The model axis. The continuum rows name their membrane law explicitly
+/// (St Venant–Kirchhoff: the SI's area law alone has zero-energy shear
+/// modes and cannot be minimised), so they do not depend on the scene's
+/// default.
 pub const MODELS: &[AxisValue] = &[
     AxisValue {
         name: "lattice",
@@ -142,11 +144,11 @@ pub const MODELS: &[AxisValue] = &[
     },
     AxisValue {
         name: "continuum-lattice-exact",
-        overrides: &["model=continuum", "moduli=lattice-exact"],
+        overrides: &["model=continuum", "moduli=lattice-exact", "stretching=stvk"],
     },
     AxisValue {
         name: "continuum-si",
-        overrides: &["model=continuum", "moduli=si"],
+        overrides: &["model=continuum", "moduli=si", "stretching=stvk"],
     },
 ];
 
@@ -207,6 +209,53 @@ pub struct SweepOptions {
     pub continuation: bool,
     /// `--set` overrides applied to the base scene before every case's own.
     pub base_overrides: Vec<String>,
+    /// Explicit `(k, a)` pairs and row counts instead of `grid` and
+    /// `resolution` (the Möbius study's own sweeps: mesh convergence,
+    /// speed, failure maps). The command line always uses `None`.
+    pub custom: Option<CustomAxes>,
+}
+
+/// Axes given as lists, for sweeps the named grids do not cover.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CustomAxes {
+    /// Stands in for the grid name in the sweep name and header
+    /// (`[a-z0-9-]+`).
+    pub name: String,
+    /// `(k, a/π)` pairs (sorted by `a` then `k` when the sweep is built).
+    pub pairs: Vec<(f64, u32)>,
+    /// Row gaps `m` (even for a Möbius band), in this order.
+    pub rows: Vec<usize>,
+}
+
+impl SweepOptions {
+    /// The `(k, a/π)` pairs of the sweep, sorted by `a` then `k`.
+    pub fn pairs(&self) -> Vec<(f64, u32)> {
+        match &self.custom {
+            Some(c) => {
+                let mut p = c.pairs.clone();
+                p.sort_by(|p, q| p.1.cmp(&q.1).then(p.0.total_cmp(&q.0)));
+                p.dedup();
+                p
+            }
+            None => self.grid.pairs(),
+        }
+    }
+
+    /// The row counts `m` of the sweep.
+    pub fn rows(&self) -> Vec<usize> {
+        match &self.custom {
+            Some(c) => dedup(&c.rows),
+            None => self.resolution.rows(self.grid),
+        }
+    }
+
+    /// The grid's name: the named grid's, or the custom axes'.
+    pub fn grid_name(&self) -> &str {
+        match &self.custom {
+            Some(c) => &c.name,
+            None => self.grid.as_str(),
+        }
+    }
 }
 
 impl Default for SweepOptions {
@@ -220,6 +269,7 @@ impl Default for SweepOptions {
             starts: STARTS.to_vec(),
             continuation: false,
             base_overrides: Vec::new(),
+            custom: None,
         }
     }
 }
@@ -329,6 +379,24 @@ impl Sweep {
         if options.models.is_empty() || options.starts.is_empty() {
             return Err(bad("a sweep needs at least one model and one start".into()));
         }
+        if let Some(c) = &options.custom {
+            let name_ok = !c.name.is_empty()
+                && c.name
+                    .chars()
+                    .all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '-');
+            if !name_ok {
+                return Err(bad(format!(
+                    "custom grid name `{}`: use [a-z0-9-]+",
+                    c.name
+                )));
+            }
+            if c.pairs.is_empty() || c.rows.is_empty() {
+                return Err(bad(format!(
+                    "custom grid `{}` needs at least one (k, a) pair and one row count",
+                    c.name
+                )));
+            }
+        }
         let (text, source) = scene::load_text(spec).map_err(|e| bad(e.to_string()))?;
         let base = scene::parse(&text, &source, &options.base_overrides)
             .map_err(|e| bad(e.to_string()))?;
@@ -350,8 +418,8 @@ impl Sweep {
         let mut ids = BTreeSet::new();
         for model in &options.models {
             for start in &options.starts {
-                for m in options.resolution.rows(options.grid) {
-                    let pairs = options.grid.pairs();
+                for m in options.rows() {
+                    let pairs = options.pairs();
                     let mut a_values: Vec<u32> = pairs.iter().map(|p| p.1).collect();
                     a_values.dedup();
                     for a in a_values {
@@ -408,7 +476,7 @@ impl Sweep {
             (0..cases.len()).map(|i| vec![i]).collect()
         };
         let mut sweep = Sweep {
-            name: format!("{}-{}", base.name, options.grid.as_str()),
+            name: format!("{}-{}", base.name, options.grid_name()),
             source,
             base,
             options,
@@ -427,20 +495,26 @@ impl Sweep {
 
     fn header_unsigned(&self) -> serde_json::Value {
         let o = &self.options;
-        json!({
+        let mut h = json!({
             "name": self.name,
             "scene": self.base.name,
             "base_scene": self.base,
             "base_overrides": o.base_overrides,
-            "grid": o.grid.as_str(),
+            "grid": o.grid_name(),
             "resolution": o.resolution.as_str(),
-            "rows": o.resolution.rows(o.grid),
+            "rows": o.rows(),
             "models": o.models.iter().map(|m| json!({"name": m.name, "overrides": m.overrides})).collect::<Vec<_>>(),
             "starts": o.starts.iter().map(|s| s.name).collect::<Vec<_>>(),
             "continuation": o.continuation,
             "total_cases": self.cases.len(),
             "latcon_version": env!("CARGO_PKG_VERSION"),
-        })
+        });
+        if o.custom.is_some() {
+            // (named grids keep their header, and so their fingerprint)
+            h["resolution"] = json!("custom");
+            h["pairs"] = json!(o.pairs());
+        }
+        h
     }
 
     /// The sweep header stored in every case file and in `results.json`
@@ -602,6 +676,85 @@ mod tests {
         let mut o = base.clone();
         o.starts = vec![STARTS[0], STARTS[1], STARTS[0]];
         assert_eq!(f(o), f0);
+    }
+
+    #[test]
+    fn custom_axes_replace_grid_and_resolution() {
+        let custom = |pairs: Vec<(f64, u32)>, rows: Vec<usize>| SweepOptions {
+            starts: vec![STARTS[0]],
+            custom: Some(CustomAxes {
+                name: "convergence".into(),
+                pairs,
+                rows,
+            }),
+            ..Default::default()
+        };
+        let s = Sweep::build("mobius", custom(vec![(1e-3, 4), (1e-6, 4)], vec![8, 16, 8])).unwrap();
+        let ids: Vec<&str> = s.cases.iter().map(|c| c.id.as_str()).collect();
+        assert_eq!(
+            ids,
+            [
+                "lattice_sadowsky_m8_a4pi_k1e-06",
+                "lattice_sadowsky_m8_a4pi_k1e-03",
+                "lattice_sadowsky_m16_a4pi_k1e-06",
+                "lattice_sadowsky_m16_a4pi_k1e-03"
+            ]
+        );
+        assert_eq!(s.name, "mobius-convergence");
+        let h = s.header();
+        assert_eq!(h["grid"], "convergence");
+        assert_eq!(h["resolution"], "custom");
+        assert_eq!(h["rows"], json!([8, 16]));
+        assert_eq!(h["pairs"], json!([[1e-6, 4], [1e-3, 4]]));
+        // the axes are part of the definition
+        let other =
+            Sweep::build("mobius", custom(vec![(1e-3, 4), (1e-6, 4)], vec![8, 24])).unwrap();
+        assert_ne!(other.fingerprint, s.fingerprint);
+        // a named grid's header has no custom keys
+        let q = Sweep::build("mobius", options(GridChoice::Quick, Resolution::Paper)).unwrap();
+        assert!(q.header().get("pairs").is_none());
+        assert_eq!(q.header()["resolution"], "paper");
+        for bad in [
+            custom(vec![], vec![8]),
+            custom(vec![(1e-3, 4)], vec![]),
+            SweepOptions {
+                custom: Some(CustomAxes {
+                    name: "Bad Name".into(),
+                    pairs: vec![(1e-3, 4)],
+                    rows: vec![8],
+                }),
+                ..Default::default()
+            },
+        ] {
+            assert_eq!(Sweep::build("mobius", bad).unwrap_err().exit_code(), 2);
+        }
+        // odd m for a Möbius band is rejected by scene validation
+        assert_eq!(
+            Sweep::build("mobius", custom(vec![(1e-3, 4)], vec![7]))
+                .unwrap_err()
+                .exit_code(),
+            2
+        );
+    }
+
+    #[test]
+    fn continuum_models_name_their_membrane_law() {
+        let o = SweepOptions {
+            grid: GridChoice::Quick,
+            models: MODELS[1..].to_vec(),
+            starts: vec![STARTS[0]],
+            ..Default::default()
+        };
+        let s = Sweep::build("mobius", o).unwrap();
+        for c in &s.cases {
+            assert_eq!(c.scene.model.kind, crate::scene::ModelKind::Continuum);
+            assert_eq!(
+                c.scene.model.stretching,
+                crate::scene::StretchingChoice::Stvk,
+                "{}",
+                c.id
+            );
+        }
     }
 
     #[test]

@@ -29,7 +29,7 @@ pub mod record;
 pub mod runner;
 pub mod shard;
 
-pub use grid::{GridChoice, ModelChoice, Resolution, StartChoice, Sweep, SweepOptions};
+pub use grid::{CustomAxes, GridChoice, ModelChoice, Resolution, StartChoice, Sweep, SweepOptions};
 pub use merge::merge;
 pub use runner::{run_sweep, RunnerOptions, SweepReport};
 pub use shard::Shard;

@@ -8,7 +8,8 @@
 //! DIR/vtk/<id>.vtu      final shapes (with --vtk)
 //! DIR/states/<id>.f64   final positions, little-endian f64 (with
 //!                       --continuation: the next case of the chain starts
-//!                       from them, also after a resume)
+//!                       from them, also after a resume; with --states:
+//!                       for every finished case)
 //! DIR/results.json      all records, no timings (whole-sweep runs only)
 //! DIR/timings.json      every record's timing
 //! ```
@@ -16,7 +17,8 @@
 //! Each file is written atomically (`latcon::io::write_atomic`), the case
 //! file last, so its existence means the case is complete. On start a case
 //! is **skipped** when its file parses, carries this sweep's fingerprint
-//! and the case's overrides, and (with `--vtk`) its `.vtu` exists. A file
+//! and the case's overrides, and (with `--vtk`, `--states`) its `.vtu`
+//! and state file exist. A file
 //! that does not parse is re-run, and the run says so. A case that fails
 //! with an error (not mere non-convergence, which is a result) is recorded
 //! with `status: "error"` and its message, so a deterministic failure is
@@ -64,6 +66,10 @@ pub struct RunnerOptions {
     pub quiet: bool,
     /// Write `DIR/vtk/<id>.vtu` for every case.
     pub vtk: bool,
+    /// Write `DIR/states/<id>.f64` (final positions) for every finished
+    /// case, not only in continuation sweeps (analyses that need the
+    /// shapes, e.g. the Möbius study, read them back with [`read_state`]).
+    pub states: bool,
     /// Worker threads (cases run at once), at least 1.
     pub jobs: usize,
 }
@@ -154,7 +160,8 @@ fn vtk_path(out: &Path, id: &str) -> PathBuf {
     out.join("vtk").join(format!("{id}.vtu"))
 }
 
-fn state_path(out: &Path, id: &str) -> PathBuf {
+/// `DIR/states/<id>.f64`: a case's final positions.
+pub fn state_path(out: &Path, id: &str) -> PathBuf {
     out.join("states").join(format!("{id}.f64"))
 }
 
@@ -270,6 +277,13 @@ fn plan_case(
             Status::Error if options.retry_failed => Plan::Run,
             Status::Ok if options.vtk && !vtk_path(&options.out, &case.id).exists() => {
                 notes.push(format!("re-running {}: --vtk and no .vtu yet", case.id));
+                Plan::Run
+            }
+            Status::Ok if options.states && !state_path(&options.out, &case.id).exists() => {
+                notes.push(format!(
+                    "re-running {}: --states and no state file yet",
+                    case.id
+                ));
                 Plan::Run
             }
             s => Plan::Skip(s),
@@ -408,7 +422,8 @@ fn write_state(path: &Path, x: &[f64]) -> Result<(), String> {
     latcon::io::write_atomic(path, &bytes).map_err(|e| format!("writing {}: {e}", path.display()))
 }
 
-fn read_state(path: &Path) -> Result<Vec<f64>, String> {
+/// Reads a state file (raw little-endian f64) written by the runner.
+pub fn read_state(path: &Path) -> Result<Vec<f64>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
     if bytes.len() % 8 != 0 {
         return Err(format!("{}: length is not a multiple of 8", path.display()));
@@ -485,7 +500,7 @@ fn run_case(
                 )
                 .map_err(|e| e.to_string());
             }
-            if w.is_ok() && ctx.sweep.options.continuation {
+            if w.is_ok() && (ctx.sweep.options.continuation || ctx.options.states) {
                 w = write_state(&state_path(out, &case.id), &o.x);
             }
             w.and_then(|()| {
@@ -637,7 +652,7 @@ pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, 
         mk(out.join("vtk"))?;
         dirs.push(out.join("vtk"));
     }
-    if sweep.options.continuation {
+    if sweep.options.continuation || options.states {
         mk(out.join("states"))?;
         dirs.push(out.join("states"));
     }
