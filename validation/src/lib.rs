@@ -6,6 +6,8 @@
 //! * [`run`] — one scene from mesh to written results;
 //! * [`sweep`] — `latcon sweep` (many cases, resumable, shardable) and
 //!   `latcon merge`;
+//! * [`study`] — the Möbius study: the paper's claims, mesh convergence,
+//!   speed against accuracy, failure maps, paper-like figures;
 //! * [`report`] — `latcon report`;
 //! * [`cli`] — the command line.
 
@@ -15,4 +17,5 @@ pub mod fitted;
 pub mod report;
 pub mod run;
 pub mod scene;
+pub mod study;
 pub mod sweep;

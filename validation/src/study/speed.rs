@@ -1,0 +1,354 @@
+//! Speed against accuracy (deliverable 5): every minimiser at several
+//! resolutions, each run's error against the finest converged reference
+//! versus its wall time, the Pareto front, solver traces, and which
+//! configuration to pick for a target accuracy.
+//!
+//! Lives here: [`SpeedRun`], [`Reference`], [`speed_at`] (rows at one `k`
+//! → runs with errors and thinned traces), [`recommend`] (fastest
+//! configuration per target, pure) and [`solver_times`] (time for each
+//! method to get within a target of its own mesh's minimum).
+//!
+//! Definitions:
+//! * **reference** at a `k`: the usable Newton run with the largest `N_l`
+//!   of the mesh-convergence sweep; its own discretisation error is
+//!   estimated as `|Ψ_ref − Ψ*|/Ψ*` with the Richardson limit `Ψ*` (when
+//!   the convergence study has one);
+//! * **error** of a run: `|Ψ − Ψ_ref|/Ψ_ref` with the lattice `Ψ` where it
+//!   stopped (converged or not): discretisation plus solver error;
+//! * **time**: the minimiser's wall time (cases run single-threaded, two
+//!   at a time on a 2-core machine, so times carry that load);
+//! * **trace**: `|Ψ(t) − Ψ_ref|/Ψ_ref` along the run's history, thinned to
+//!   at most [`TRACE_POINTS`] log-spaced times;
+//! * **recommendation** for a target `ε`: the fastest run with error `≤ ε`;
+//!   none when the reference's own estimated error exceeds `ε` (the target
+//!   cannot be verified against it) or no run reaches it.
+
+use serde::{Deserialize, Serialize};
+
+use super::cases::CaseRow;
+use crate::report::charts::pareto_front;
+
+/// Targets of the recommendation table (relative accuracy of `Ψ`).
+pub const TARGETS: [f64; 3] = [1e-2, 1e-4, 1e-6];
+/// Points kept per solver trace.
+pub const TRACE_POINTS: usize = 160;
+
+/// One run of the speed study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpeedRun {
+    pub id: String,
+    pub method: String,
+    pub m: usize,
+    pub n_l: usize,
+    pub k: f64,
+    pub converged: bool,
+    pub stop: String,
+    pub iterations: usize,
+    /// Minimiser wall time (s).
+    pub time: f64,
+    pub psi: f64,
+    /// `|Ψ − Ψ_ref|/Ψ_ref`.
+    pub error: f64,
+    /// `(time, |Ψ(t) − Ψ_ref|/Ψ_ref)`, thinned.
+    pub trace: Vec<[f64; 2]>,
+    /// `(time, |Ψ(t) − Ψ_m|/Ψ_m)` against this mesh's lowest converged
+    /// `Ψ_m` (solver error alone), thinned.
+    pub solver_trace: Vec<[f64; 2]>,
+}
+
+impl SpeedRun {
+    pub fn label(&self) -> String {
+        format!("{} N_l={}", self.method, self.n_l)
+    }
+}
+
+/// The reference of one `k`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Reference {
+    pub id: String,
+    pub m: usize,
+    pub n_l: usize,
+    pub psi: f64,
+    /// `|Ψ_ref − Ψ*|/Ψ*` from the Richardson limit, if known.
+    pub estimated_error: Option<f64>,
+}
+
+/// A recommendation for one target.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Recommendation {
+    pub target: f64,
+    /// The fastest run that reaches the target: its index in the runs.
+    pub choice: Option<usize>,
+    pub label: Option<String>,
+    pub time: Option<f64>,
+    pub error: Option<f64>,
+    pub note: String,
+}
+
+/// The study at one `k`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpeedAtK {
+    pub k: f64,
+    pub reference: Option<Reference>,
+    pub runs: Vec<SpeedRun>,
+    /// Indices of the Pareto-optimal runs (time and error minimised).
+    pub front: Vec<usize>,
+    pub recommendations: Vec<Recommendation>,
+    /// `(m, target, method → seconds to reach the target on its own mesh)`.
+    pub solver_times: Vec<SolverTimes>,
+}
+
+/// Time each method needs to get within `target` of its mesh's minimum.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverTimes {
+    pub n_l: usize,
+    pub target: f64,
+    /// `(method, seconds)`; `None` when the run never got there.
+    pub times: Vec<(String, Option<f64>)>,
+    pub fastest: Option<String>,
+}
+
+/// Keeps at most `n` points, log-spaced in time (first and last kept).
+pub fn thin(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
+    if points.len() <= n || n < 2 {
+        return points.to_vec();
+    }
+    let t0 = points
+        .iter()
+        .map(|p| p[0])
+        .find(|t| *t > 0.0)
+        .unwrap_or(1e-6);
+    let t1 = points.last().map_or(1.0, |p| p[0]).max(t0 * (1.0 + 1e-12));
+    let mut out = vec![points[0]];
+    let mut next = 1;
+    for (i, p) in points.iter().enumerate().skip(1) {
+        let want = t0 * (t1 / t0).powf(next as f64 / (n - 1) as f64);
+        if p[0] >= want || i + 1 == points.len() {
+            out.push(*p);
+            while next < n && t0 * (t1 / t0).powf(next as f64 / (n - 1) as f64) <= p[0] {
+                next += 1;
+            }
+        }
+    }
+    out
+}
+
+/// The fastest run with error at most each target (module docs).
+pub fn recommend(runs: &[SpeedRun], reference: Option<&Reference>, targets: &[f64]) -> Vec<Recommendation> {
+    targets
+        .iter()
+        .map(|&target| {
+            let floor = reference.and_then(|r| r.estimated_error);
+            if let Some(f) = floor {
+                if f > target {
+                    return Recommendation {
+                        target,
+                        choice: None,
+                        label: None,
+                        time: None,
+                        error: None,
+                        note: format!(
+                            "not verifiable: the reference (N_l = {}) is itself only accurate to ≈ {f:.1e} (Richardson estimate)",
+                            reference.map_or(0, |r| r.n_l)
+                        ),
+                    };
+                }
+            }
+            let best = runs
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.error.is_finite() && r.error <= target && r.time.is_finite())
+                .min_by(|a, b| a.1.time.total_cmp(&b.1.time));
+            match best {
+                Some((i, r)) => Recommendation {
+                    target,
+                    choice: Some(i),
+                    label: Some(r.label()),
+                    time: Some(r.time),
+                    error: Some(r.error),
+                    note: if floor.is_none() {
+                        "the reference's own discretisation error is not known (no Richardson limit)".into()
+                    } else {
+                        String::new()
+                    },
+                },
+                None => Recommendation {
+                    target,
+                    choice: None,
+                    label: None,
+                    time: None,
+                    error: None,
+                    note: "no tested configuration reaches it (a finer mesh is needed)".into(),
+                },
+            }
+        })
+        .collect()
+}
+
+/// First time a trace gets to `≤ target`.
+pub fn time_to(trace: &[[f64; 2]], target: f64) -> Option<f64> {
+    trace.iter().find(|p| p[1] <= target).map(|p| p[0])
+}
+
+/// For each mesh and target: every method's time to get within the target
+/// of that mesh's minimum.
+pub fn solver_times(runs: &[SpeedRun], targets: &[f64]) -> Vec<SolverTimes> {
+    let mut n_ls: Vec<usize> = runs.iter().map(|r| r.n_l).collect();
+    n_ls.sort();
+    n_ls.dedup();
+    let mut out = Vec::new();
+    for n_l in n_ls {
+        for &target in targets {
+            let times: Vec<(String, Option<f64>)> = runs
+                .iter()
+                .filter(|r| r.n_l == n_l)
+                .map(|r| (r.method.clone(), time_to(&r.solver_trace, target)))
+                .collect();
+            let fastest = times
+                .iter()
+                .filter_map(|(m, t)| t.map(|t| (m, t)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(m, _)| m.clone());
+            out.push(SolverTimes {
+                n_l,
+                target,
+                times,
+                fastest,
+            });
+        }
+    }
+    out
+}
+
+fn trace_of(row: &CaseRow, psi_ref: f64) -> Vec<[f64; 2]> {
+    let pts: Vec<[f64; 2]> = row
+        .history
+        .iter()
+        .filter(|h| h.time.is_finite() && h.energy.is_finite())
+        .map(|h| [h.time, ((h.energy / row.area - psi_ref) / psi_ref).abs()])
+        .collect();
+    thin(&pts, TRACE_POINTS)
+}
+
+/// The runs at one `k`: every row of the speed sweeps (all methods and
+/// meshes) against `reference`.
+pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> SpeedAtK {
+    let mut runs = Vec::new();
+    for r in rows.iter().filter(|r| r.k == k && r.error.is_none()) {
+        let Some(psi) = r.psi() else { continue };
+        // this mesh's minimum: lowest Ψ among converged runs on it
+        let own = rows
+            .iter()
+            .filter(|o| o.k == k && o.n_l == r.n_l && o.usable())
+            .filter_map(|o| o.psi())
+            .fold(f64::INFINITY, f64::min);
+        let (error, trace) = match &reference {
+            Some(rf) => (((psi - rf.psi) / rf.psi).abs(), trace_of(r, rf.psi)),
+            None => (f64::NAN, Vec::new()),
+        };
+        runs.push(SpeedRun {
+            id: r.id.clone(),
+            method: r.method.clone(),
+            m: r.m,
+            n_l: r.n_l,
+            k,
+            converged: r.converged,
+            stop: r.stop.clone().unwrap_or_default(),
+            iterations: r.iterations,
+            time: r.minimiser_time,
+            psi,
+            error,
+            trace,
+            solver_trace: if own.is_finite() {
+                trace_of(r, own)
+            } else {
+                Vec::new()
+            },
+        });
+    }
+    runs.sort_by(|a, b| a.n_l.cmp(&b.n_l).then(a.method.cmp(&b.method)));
+    let pts: Vec<(f64, f64)> = runs.iter().map(|r| (r.time, r.error)).collect();
+    let front = pareto_front(&pts);
+    let recommendations = recommend(&runs, reference.as_ref(), &TARGETS);
+    let solver_times = solver_times(&runs, &TARGETS);
+    SpeedAtK {
+        k,
+        reference,
+        runs,
+        front,
+        recommendations,
+        solver_times,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(method: &str, n_l: usize, time: f64, error: f64) -> SpeedRun {
+        SpeedRun {
+            id: format!("{method}-{n_l}"),
+            method: method.into(),
+            m: n_l / 11,
+            n_l,
+            k: 1e-3,
+            converged: true,
+            stop: "converged-gradient".into(),
+            iterations: 1,
+            time,
+            psi: 1.0,
+            error,
+            trace: Vec::new(),
+            solver_trace: vec![[0.1, 1.0], [time / 2.0, 1e-3], [time, 1e-9]],
+        }
+    }
+
+    #[test]
+    fn pareto_and_recommendations_on_a_known_set() {
+        let runs = vec![
+            run("newton", 87, 0.4, 3e-2),
+            run("lbfgs", 87, 0.9, 3e-2),
+            run("newton", 174, 1.4, 8e-3),
+            run("cg", 174, 9.0, 8e-3),
+            run("newton", 261, 4.0, 2e-3),
+            run("fire", 261, 3.0, 5e-5),
+        ];
+        let pts: Vec<(f64, f64)> = runs.iter().map(|r| (r.time, r.error)).collect();
+        assert_eq!(pareto_front(&pts), vec![0, 2, 5]);
+        let reference = Reference {
+            id: "ref".into(),
+            m: 32,
+            n_l: 348,
+            psi: 1.0,
+            estimated_error: Some(1e-5),
+        };
+        let rec = recommend(&runs, Some(&reference), &TARGETS);
+        assert_eq!(rec[0].choice, Some(2), "1e-2: newton at 174 is fastest");
+        assert_eq!(rec[0].label.as_deref(), Some("newton N_l=174"));
+        assert_eq!(rec[1].choice, Some(5), "1e-4: only fire at 261 gets there");
+        assert_eq!(rec[2].choice, None);
+        assert!(rec[2].note.contains("not verifiable"), "{}", rec[2].note);
+        // without a floor the 1e-6 target is simply unreached
+        let rec = recommend(&runs, None, &[1e-6]);
+        assert!(rec[0].note.contains("no tested configuration"));
+    }
+
+    #[test]
+    fn solver_times_and_thinning() {
+        let runs = vec![run("newton", 87, 0.4, 0.0), run("cg", 87, 2.0, 0.0)];
+        let st = solver_times(&runs, &[1e-2, 1e-6]);
+        assert_eq!(st.len(), 2);
+        assert_eq!(st[0].times, vec![("newton".into(), Some(0.2)), ("cg".into(), Some(1.0))]);
+        assert_eq!(st[0].fastest.as_deref(), Some("newton"));
+        assert_eq!(st[1].times[1], ("cg".into(), Some(2.0)));
+        assert_eq!(time_to(&runs[0].solver_trace, 1e-12), None);
+        // thinning keeps first and last, at most n points, in order
+        let pts: Vec<[f64; 2]> = (0..10_000).map(|i| [i as f64 * 1e-3, 1.0 / (1.0 + i as f64)]).collect();
+        let t = thin(&pts, 50);
+        assert!(t.len() <= 50 && t.len() > 20, "{}", t.len());
+        assert_eq!(t[0], pts[0]);
+        assert_eq!(t.last(), pts.last());
+        assert!(t.windows(2).all(|w| w[0][0] < w[1][0]));
+        assert_eq!(thin(&pts[..10], 50).len(), 10);
+    }
+}
