@@ -202,14 +202,16 @@ pub enum BendingChoice {
     None,
 }
 
-/// Continuum membrane law.
+/// Continuum membrane law. The default is St Venant–Kirchhoff: the SI's
+/// area law penalises only area change, so a sheet minimised with it alone
+/// has zero-energy shear modes (see README, "Choices").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum StretchingChoice {
     /// The SI's area law `2μ_s ε²`, `ε = (J − 1)/2`.
-    #[default]
     Area,
     /// St Venant–Kirchhoff on the 2×2 Green strain.
+    #[default]
     Stvk,
     /// Compressible neo-Hookean.
     NeoHookean,
