@@ -134,6 +134,9 @@ pub enum Command {
         /// Output directory (default: report).
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Reduced sizes: finishes in about a minute on 2 cores.
+        #[arg(long)]
+        quick: bool,
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
@@ -278,9 +281,17 @@ pub fn run_command(command: Command) -> i32 {
                 e.exit_code()
             }
         },
-        Command::Report { out, quiet } => {
+        Command::Report { out, quick, quiet } => {
             let out = out.unwrap_or_else(|| PathBuf::from("report"));
-            match crate::report::run_report(&out, quiet) {
+            if out.exists() && !out.is_dir() {
+                eprintln!(
+                    "error: --out {}: exists and is not a directory",
+                    out.display()
+                );
+                return 2;
+            }
+            let options = crate::harness::ReportOptions { quick, quiet };
+            match crate::harness::run_report(&out, &options) {
                 Ok(summary) => {
                     println!("{summary}");
                     0

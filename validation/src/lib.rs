@@ -12,6 +12,7 @@
 pub mod checks;
 pub mod cli;
 pub mod fitted;
+pub mod harness;
 pub mod report;
 pub mod run;
 pub mod scene;

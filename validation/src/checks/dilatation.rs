@@ -90,10 +90,12 @@ impl Default for DilatationParams {
 }
 
 impl DilatationParams {
-    /// Reduced sizes for the quick report.
+    /// Reduced sizes for the quick report: uniform dilatation (an energy
+    /// evaluation, milliseconds even at n = 112) keeps every size; only the
+    /// relaxed variant (a minimisation per size) is cut.
     pub fn quick() -> Self {
         Self {
-            max_side: 28,
+            max_side: 112,
             relaxed_max_side: 14,
             ..Self::default()
         }

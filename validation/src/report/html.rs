@@ -18,7 +18,7 @@ use std::path::Path;
 use super::format::{escape_html as esc, fmt_num};
 use super::model::{
     check_anchor, erratum_anchor, section_anchor, Block, ChartRef, CheckRow, Datum, Report,
-    Summary, Table,
+    Summary, Table, Verdict,
 };
 
 /// A chart rendered to SVG with its file path relative to the report dir.
@@ -74,6 +74,7 @@ td.verdict.holds { background: var(--pass); color: var(--pass-ink); }
 td.verdict.fails { background: var(--fail); color: var(--fail-ink); }
 td.verdict.inconclusive { background: var(--unk); color: var(--unk-ink); }
 tr.fail { background: #fff8f7; }
+td.result.n\/a { background: var(--inconclusive, #fff4d6); }
 .counts { display: flex; flex-wrap: wrap; gap: 0.5rem; padding: 0; list-style: none; }
 .counts li { border-radius: 999px; padding: 0.15rem 0.8rem; background: #f0f2f4; font-weight: 600; }
 .counts li.pass, .counts li.holds { background: var(--pass); color: var(--pass-ink); }
@@ -184,7 +185,7 @@ fn summary_section(h: &mut String, s: &Summary) {
     h.push_str("<table class=\"checks summary\">\n<thead><tr><th>id</th><th>check</th><th>section</th><th>expected</th><th>measured</th><th>tolerance</th><th>deviation</th><th>result</th><th>verdict</th></tr></thead>\n<tbody>\n");
     for r in &s.rows {
         let c = &r.check;
-        let pf = pass_class(c.pass);
+        let pf = pass_class(c);
         h.push_str(&format!(
             "<tr class=\"{pf}\"><td><a href=\"#{}\">{}</a></td><td>{}</td><td><a href=\"#{}\">{}</a></td>{}{}<td>{}</td><td class=\"num\">{}</td><td class=\"result {pf}\">{pf}</td><td class=\"verdict {v}\">{v}</td></tr>\n",
             r.anchor,
@@ -224,11 +225,13 @@ fn errata_section(h: &mut String, report: &Report) {
     h.push_str("</tbody>\n</table>\n</section>\n");
 }
 
-fn pass_class(pass: bool) -> &'static str {
-    if pass {
-        "pass"
-    } else {
-        "fail"
+/// Result class of a check: `pass`, `fail`, or `n/a` for an inconclusive
+/// check (no pass/fail statement is possible).
+fn pass_class(c: &CheckRow) -> &'static str {
+    match (c.verdict, c.pass) {
+        (Verdict::Inconclusive, _) => "n/a",
+        (_, true) => "pass",
+        (_, false) => "fail",
     }
 }
 
@@ -248,7 +251,7 @@ fn datum_td(d: &Datum) -> String {
 fn check_table(h: &mut String, rows: &[CheckRow]) {
     h.push_str("<table class=\"checks\">\n<thead><tr><th>id</th><th>check</th><th>expected</th><th>measured</th><th>tolerance</th><th>deviation</th><th>result</th><th>verdict</th><th>note</th></tr></thead>\n<tbody>\n");
     for c in rows {
-        let pf = pass_class(c.pass);
+        let pf = pass_class(c);
         h.push_str(&format!(
             "<tr id=\"{}\" class=\"{pf}\"><td>{}</td><td>{}</td>{}{}<td>{}</td><td class=\"num\">{}</td><td class=\"result {pf}\">{pf}</td><td class=\"verdict {v}\">{v}</td><td>{}</td></tr>\n",
             check_anchor(&c.id),

@@ -7,7 +7,7 @@
 //! are passed through (they are markdown-ish already) with `<` and `&`
 //! escaped outside code spans.
 
-use super::model::{Block, CheckRow, Datum, Report, Table};
+use super::model::{Block, CheckRow, Datum, Report, Table, Verdict};
 
 /// The Markdown text of `report`.
 pub fn render_markdown(report: &Report) -> String {
@@ -50,7 +50,7 @@ pub fn render_markdown(report: &Report) -> String {
                     c.measured.display(),
                     c.tolerance.display(),
                     c.deviation_display(),
-                    result(c.pass).into(),
+                    result(c).into(),
                     c.verdict.label().into(),
                 ]
             })
@@ -129,11 +129,11 @@ pub fn render_markdown(report: &Report) -> String {
     m
 }
 
-fn result(pass: bool) -> &'static str {
-    if pass {
-        "✅ pass"
-    } else {
-        "❌ fail"
+fn result(c: &CheckRow) -> &'static str {
+    match (c.verdict, c.pass) {
+        (Verdict::Inconclusive, _) => "n/a (inconclusive)",
+        (_, true) => "✅ pass",
+        (_, false) => "❌ fail",
     }
 }
 
@@ -159,7 +159,7 @@ fn check_table(m: &mut String, rows: &[CheckRow]) {
                 c.measured.display(),
                 c.tolerance.display(),
                 c.deviation_display(),
-                result(c.pass).into(),
+                result(c).into(),
                 c.verdict.label().into(),
                 c.note.clone(),
             ]

@@ -385,9 +385,10 @@ impl Report {
         };
         for (sec, row) in self.checks() {
             s.checks += 1;
+            // an inconclusive check neither passes nor fails
             if row.pass {
                 s.passed += 1;
-            } else {
+            } else if row.verdict != Verdict::Inconclusive {
                 s.failed += 1;
             }
             match row.verdict {

@@ -56,9 +56,11 @@ fn summary_comes_first_then_errata_then_sections() {
     // The summary table lists every check, coloured by result and verdict.
     let s = &html[summary..errata];
     assert_eq!(s.matches("<tr class=\"pass\">").count(), 1);
-    assert_eq!(s.matches("<tr class=\"fail\">").count(), 3);
+    // an inconclusive check (C3) neither passes nor fails
+    assert_eq!(s.matches("<tr class=\"fail\">").count(), 2);
+    assert_eq!(s.matches("<tr class=\"n/a\">").count(), 1);
     assert!(s.contains("<li class=\"pass\">1 passed</li>"));
-    assert!(s.contains("<li class=\"fail\">3 failed</li>"));
+    assert!(s.contains("<li class=\"fail\">2 failed</li>"));
     assert!(s.contains("<td class=\"verdict inconclusive\">inconclusive</td>"));
     assert!(s.contains("<a href=\"#check-C2\">C2</a>"));
     assert!(html.contains("<tr id=\"check-C2\" class=\"fail\">"));

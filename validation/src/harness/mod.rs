@@ -1,0 +1,166 @@
+//! `latcon report`: runs every check and built-in scene and writes the
+//! validation report (DESIGN §9).
+//!
+//! Lives here: the orchestration — which checks and studies run, in which
+//! order, with a progress bar — and the assembly of their sections into one
+//! [`Report`], written by the report kit (`index.html`, `report.md`,
+//! `results.json`, `charts/*.svg`) next to the VTK files of every run.
+//! `results.json` holds the report's own data (every table, check and chart
+//! series) plus, under `data`, the raw results of every check and study.
+//!
+//! Sizes: `--quick` runs reduced checks (≤ 1 minute on 2 cores), the default
+//! the full checks (≤ 10 minutes).
+
+pub mod checks;
+pub mod scenes;
+pub mod speed;
+
+use std::path::Path;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+
+use crate::checks::{dilatation, graphene, helix, moduli};
+use crate::report::{write_report, Report};
+use crate::scene;
+
+/// How big a report to make.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ReportOptions {
+    /// Reduced sizes: finishes in about a minute.
+    pub quick: bool,
+    /// No progress bar.
+    pub quiet: bool,
+}
+
+fn load(name: &str) -> Result<scene::Scene, String> {
+    scene::load(name, &[])
+        .map(|(s, _)| s)
+        .map_err(|e| e.to_string())
+}
+
+/// Runs everything and writes the report into `out`; returns a summary line.
+pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String> {
+    let t0 = Instant::now();
+    let quick = options.quick;
+    let steps = [
+        "moduli",
+        "helix",
+        "dilatation",
+        "graphene",
+        "built-in scenes",
+        "speed vs accuracy",
+        "writing",
+    ];
+    let bar = if options.quiet {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(steps.len() as u64);
+        b.set_style(
+            ProgressStyle::with_template("{prefix} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b.set_prefix(if quick {
+            "latcon report --quick"
+        } else {
+            "latcon report"
+        });
+        b
+    };
+    let step = |i: usize| {
+        bar.set_position(i as u64);
+        bar.set_message(steps[i]);
+    };
+    let mode = if quick { "quick" } else { "default" };
+    let mut report = Report::new(
+        "latcon validation report",
+        format!("latcon {} ({mode} report)", env!("CARGO_PKG_VERSION")),
+    );
+    let mut data = serde_json::Map::new();
+
+    step(0);
+    let m = moduli::run_with(&moduli::ModuliParams::from_scene(&load("moduli")?, quick));
+    report.errata.extend(checks::errata(&m.results));
+    report.sections.push(checks::moduli_section(&m));
+    data.insert(
+        "moduli".into(),
+        serde_json::to_value(&m).map_err(|e| e.to_string())?,
+    );
+
+    step(1);
+    let h = helix::run_with(&helix::HelixParams::from_scene(&load("helix")?, quick));
+    report.errata.extend(checks::errata(&h.results));
+    report.sections.push(checks::helix_section(&h));
+    data.insert(
+        "helix".into(),
+        serde_json::to_value(&h).map_err(|e| e.to_string())?,
+    );
+
+    step(2);
+    let d = dilatation::run_with(&dilatation::DilatationParams::from_scene(
+        &load("dilatation")?,
+        quick,
+    ));
+    report.errata.extend(checks::errata(&d.results));
+    report.sections.push(checks::dilatation_section(&d));
+    data.insert(
+        "dilatation".into(),
+        serde_json::to_value(&d).map_err(|e| e.to_string())?,
+    );
+
+    step(3);
+    let g = graphene::run_with(&graphene::GrapheneParams::from_scene(
+        &load("graphene")?,
+        quick,
+    ));
+    report.errata.extend(checks::errata(&g.results));
+    report.sections.push(checks::graphene_section(&g));
+    data.insert(
+        "graphene".into(),
+        serde_json::to_value(&g).map_err(|e| e.to_string())?,
+    );
+
+    step(4);
+    let outcomes = scenes::run_builtin_scenes(out, false)?;
+    report.sections.push(scenes::scenes_section(&outcomes));
+    data.insert(
+        "scenes".into(),
+        serde_json::Value::Array(outcomes.iter().map(|o| o.summary_json()).collect()),
+    );
+
+    step(5);
+    let sp = speed::speed_accuracy(quick, false)?;
+    report.sections.push(speed::speed_section(&sp));
+    data.insert(
+        "speed_accuracy".into(),
+        serde_json::to_value(&sp).map_err(|e| e.to_string())?,
+    );
+
+    step(6);
+    let files = write_report(out, &report).map_err(|e| e.to_string())?;
+    // results.json: the report's data plus the raw results of every check
+    let mut results: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&files.json).map_err(|e| e.to_string())?)
+            .map_err(|e| e.to_string())?;
+    results["data"] = serde_json::Value::Object(data);
+    results["mode"] = json!(mode);
+    results["wall_time"] = json!(t0.elapsed().as_secs_f64());
+    latcon::io::write_json_atomic(&files.json, &results).map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let summary = report.summary();
+    for p in &files.problems {
+        eprintln!("report: {p}");
+    }
+    Ok(format!(
+        "report ({mode}): {} checks — {} hold, {} fail, {} inconclusive; {} errata; {} charts; {:.1} s → {}",
+        summary.checks,
+        summary.holds,
+        summary.fails,
+        summary.inconclusive,
+        summary.errata,
+        files.charts.len(),
+        t0.elapsed().as_secs_f64(),
+        out.display()
+    ))
+}

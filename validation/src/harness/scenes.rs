@@ -1,0 +1,140 @@
+//! Report section of the built-in minimisation scenes: each run's energies,
+//! stop reason and files, and the cross-evaluation of both models on every
+//! final shape.
+
+use std::path::Path;
+
+use crate::report::{Block, Datum, Section, Table};
+use crate::run::{run_scene, write_outputs, RunOutcome};
+use crate::scene;
+
+/// Runs every built-in scene that is not a check scene into
+/// `out/scenes/<name>/`; returns the outcomes.
+pub fn run_builtin_scenes(out: &Path, show_progress: bool) -> Result<Vec<RunOutcome>, String> {
+    let mut outcomes = Vec::new();
+    for b in scene::builtin_scenes() {
+        let (sc, source) = scene::load(b.name, &[]).map_err(|e| e.to_string())?;
+        if sc.check.is_some() {
+            continue;
+        }
+        let outcome =
+            run_scene(&sc, &source, show_progress).map_err(|e| format!("{}: {e}", b.name))?;
+        write_outputs(&outcome, &out.join("scenes").join(&sc.name))?;
+        outcomes.push(outcome);
+    }
+    Ok(outcomes)
+}
+
+/// The section listing the runs.
+pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
+    let mut runs = Table {
+        caption: "Built-in scenes: final energies of the minimised model (Ψ = E/(k_l A)), stop reason and cost. \
+                  Files: scenes/<name>/<name>.vtu (open in ParaView) and .json."
+            .into(),
+        columns: vec![
+            "scene".into(),
+            "model".into(),
+            "vertices".into(),
+            "Ψ".into(),
+            "Ψ_s".into(),
+            "Ψ_b".into(),
+            "stop".into(),
+            "iterations".into(),
+            "wall time (s)".into(),
+            "stable".into(),
+            "self-intersections".into(),
+            "files".into(),
+        ],
+        rows: Vec::new(),
+    };
+    let mut cross = Table {
+        caption: "Both models on the same shapes: lattice Ψ_b against the continuum bending energy \
+                  (vertex discretisation) with the SI's moduli and the true-area (lattice-exact) moduli, split \
+                  into the H² and K parts, at the start and at the end of each run."
+            .into(),
+        columns: vec![
+            "scene".into(),
+            "state".into(),
+            "lattice Ψ_b".into(),
+            "continuum Ψ_b (si)".into(),
+            "ratio si/lattice".into(),
+            "continuum Ψ_b (lattice-exact)".into(),
+            "ratio exact/lattice".into(),
+            "H² part (exact)".into(),
+            "K part (exact)".into(),
+            "lattice Ψ_s".into(),
+            "area-law Ψ_s".into(),
+        ],
+        rows: Vec::new(),
+    };
+    for o in outcomes {
+        let name = &o.scene.name;
+        let (psi, psi_s, psi_b) = match &o.final_energies.continuum {
+            Some(c) => (c.psi, c.psi_s, c.psi_b),
+            None => {
+                let l = &o.final_energies.lattice;
+                (l.psi, l.psi_s, l.psi_b)
+            }
+        };
+        let model = match &o.final_energies.continuum {
+            Some(c) => format!(
+                "continuum ({}, {:?}, {})",
+                c.bending, o.scene.model.stretching, c.moduli
+            )
+            .to_lowercase(),
+            None => "lattice".to_string(),
+        };
+        runs.rows.push(vec![
+            Datum::Text(name.clone()),
+            Datum::Text(model),
+            (o.mesh.lattice.n_vertices() as i64).into(),
+            psi.into(),
+            psi_s.into(),
+            psi_b.into(),
+            Datum::Text(
+                o.minimiser
+                    .as_ref()
+                    .map(|r| r.stop.as_str())
+                    .unwrap_or("none (evaluated)")
+                    .into(),
+            ),
+            o.minimiser.as_ref().map(|r| r.iterations as i64).into(),
+            o.minimiser.as_ref().map(|r| r.wall_time).into(),
+            o.measurements.stability.map(|s| s.stable).into(),
+            (o.measurements.self_intersections as i64).into(),
+            Datum::Text(format!(
+                "scenes/{name}/{name}.vtu, scenes/{name}/{name}.json"
+            )),
+        ]);
+        for (state, e) in [("start", &o.start_energies), ("final", &o.final_energies)] {
+            let si = e.cross.iter().find(|c| c.moduli == "si");
+            let ex = e.cross.iter().find(|c| c.moduli == "lattice-exact");
+            let (Some(si), Some(ex)) = (si, ex) else {
+                continue;
+            };
+            let lb = e.lattice.psi_b;
+            cross.rows.push(vec![
+                Datum::Text(name.clone()),
+                Datum::Text(state.into()),
+                lb.into(),
+                si.psi_b.into(),
+                (si.psi_b / lb).into(),
+                ex.psi_b.into(),
+                (ex.psi_b / lb).into(),
+                ex.psi_b_h2.into(),
+                ex.psi_b_k.into(),
+                e.lattice.psi_s.into(),
+                ex.psi_s.into(),
+            ]);
+        }
+    }
+    Section::new("scenes", "Built-in scenes and both models on each shape")
+        .with_intro(
+            "Each built-in scene is run as `latcon run <scene>` would run it. Every final shape is also \
+             evaluated with the other model: the continuum bending energy with the SI's printed moduli is \
+             about twice the lattice's, the true-area moduli match it to the discretisation error — the \
+             factor 2 of the SI's Riemann sum (one triangle per lattice point instead of two).",
+        )
+        .with_block(Block::Table(runs))
+        .with_block(Block::Table(cross))
+}
