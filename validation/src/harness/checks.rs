@@ -192,7 +192,7 @@ pub fn moduli_section(r: &checks::moduli::ModuliResults) -> Section {
     s = s.with_block(chart(
         "moduli-fit-residuals-membrane",
         "Fit residuals of the membrane probes against the imposed strain |e|: the deviation is the \
-         geometric nonlinearity of the springs, O(e).",
+         geometric nonlinearity of the springs — O(e) under uniaxial stretch, O(e²) under simple shear.",
         residual_chart(&membrane, "Membrane probes: deviation from the fitted leading order", "|strain|"),
     ));
     s
