@@ -9,20 +9,8 @@ use latcon::mesh::{mobius, StripSize};
 use latcon_lattice::{LatticeModel, LatticeTerms};
 
 fn twisted_annulus(mesh: &latcon::mesh::LatticeMesh) -> Vec<f64> {
-    let g = mesh.grid.unwrap();
-    let big_r = g.length / (2.0 * std::f64::consts::PI);
-    mesh.reference
-        .iter()
-        .flat_map(|p| {
-            let u = 2.0 * std::f64::consts::PI * p[0] / g.length;
-            let v = p[1];
-            [
-                (big_r + v * (u / 2.0).cos()) * u.cos(),
-                (big_r + v * (u / 2.0).cos()) * u.sin(),
-                v * (u / 2.0).sin(),
-            ]
-        })
-        .collect()
+    let t = latcon::embed::TwistedAnnulus::for_mesh(mesh).unwrap();
+    latcon::embed::flatten(&latcon::embed::embed(mesh, &t))
 }
 
 fn bench(c: &mut Criterion) {

@@ -11,21 +11,9 @@ use rand_chacha::ChaCha8Rng;
 
 /// Twisted-annulus embedding of a Möbius strip (smooth, closes across the
 /// seam: X(L, y) = X(0, −y)).
-fn twisted(mesh: &LatticeMesh) -> Vec<f64> {
-    let g = mesh.grid.unwrap();
-    let big_r = g.length / (2.0 * std::f64::consts::PI);
-    mesh.reference
-        .iter()
-        .flat_map(|p| {
-            let u = 2.0 * std::f64::consts::PI * p[0] / g.length;
-            let v = p[1];
-            [
-                (big_r + v * (u / 2.0).cos()) * u.cos(),
-                (big_r + v * (u / 2.0).cos()) * u.sin(),
-                v * (u / 2.0).sin(),
-            ]
-        })
-        .collect()
+fn twisted(mesh: &latcon::mesh::LatticeMesh) -> Vec<f64> {
+    let t = latcon::embed::TwistedAnnulus::for_mesh(mesh).unwrap();
+    latcon::embed::flatten(&latcon::embed::embed(mesh, &t))
 }
 
 #[test]

@@ -174,8 +174,10 @@ pub fn canonical_triplet(t: [usize; 3]) -> [usize; 3] {
     }
 }
 
-/// Builds rest-state data from unwrapped per-face / per-triplet positions.
-pub(crate) fn rest_state(
+/// Builds rest-state data from unwrapped per-face / per-triplet positions:
+/// edge references and rest lengths follow `mesh`'s edge numbering (for
+/// generators, and for tests that rebuild a mesh with reordered faces).
+pub fn rest_state(
     mesh: &TriMesh,
     face_reference: Vec<[[f64; 2]; 3]>,
     triplet_reference: Vec<[[f64; 2]; 3]>,

@@ -1,7 +1,7 @@
 //! Shared test meshes and embeddings: icosphere, cylinder wraps, the
 //! twisted-annulus Möbius embedding, random perturbations, face flips.
 
-use latcon::mesh::{LatticeMesh, RestState, TriMesh};
+use latcon::mesh::{LatticeMesh, TriMesh};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
@@ -129,31 +129,14 @@ pub fn flip_faces(lm: &LatticeMesh, flip: &[bool]) -> LatticeMesh {
     }
     let mesh = TriMesh::new(lm.n_vertices(), faces).unwrap();
     // edge data follow the new edge numbering
-    let mut edge_reference = vec![[[f64::NAN; 2]; 2]; mesh.n_edges()];
-    for (f, tri) in mesh.faces().iter().enumerate() {
-        for k in 0..3 {
-            let e = mesh.face_edges()[f][k];
-            let (p, q) = ((k + 1) % 3, (k + 2) % 3);
-            let (pa, pb) = if tri[p] == mesh.edges()[e][0] {
-                (face_reference[f][p], face_reference[f][q])
-            } else {
-                (face_reference[f][q], face_reference[f][p])
-            };
-            edge_reference[e] = [pa, pb];
-        }
-    }
-    let edge_lengths = edge_reference
-        .iter()
-        .map(|[a, b]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt())
-        .collect();
+    let rest = latcon::mesh::lattice_mesh::rest_state(
+        &mesh,
+        face_reference,
+        lm.rest.triplet_reference.clone(),
+    );
     LatticeMesh {
         mesh,
-        rest: RestState {
-            edge_lengths,
-            face_reference,
-            edge_reference,
-            triplet_reference: lm.rest.triplet_reference.clone(),
-        },
+        rest,
         ..lm.clone()
     }
 }
