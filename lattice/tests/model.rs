@@ -4,7 +4,7 @@
 
 use latcon::energy::testing::check_energy;
 use latcon::energy::HessianOptions;
-use latcon::mesh::{mobius, periodic_patch, rhombus, LatticeMesh};
+use latcon::mesh::{mobius, periodic_patch, rhombus};
 use latcon_lattice::{LatticeModel, LatticeTerms};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
