@@ -44,11 +44,20 @@ fn quick_report_writes_every_file_and_its_numbers_hold() {
             "no {section} checks"
         );
     }
+    // no check of the suite fails; the Möbius study's rows are the paper's
+    // claims, whose verdicts (some fail) are findings, listed as errata
     for r in rows {
         let c = &r["check"];
         assert!(c["pass"].is_boolean() && c["verdict"].is_string(), "{c}");
-        assert_ne!(c["verdict"], "fails", "a check fails: {c}");
+        if r["section_id"] != "mobius-claims" {
+            assert_ne!(c["verdict"], "fails", "a check fails: {c}");
+        }
     }
+    let claims = rows
+        .iter()
+        .filter(|r| r["section_id"] == "mobius-claims")
+        .count();
+    assert_eq!(claims, 12, "the Möbius claims table");
     assert!(results["summary"]["errata"].as_u64().unwrap() >= 3);
 
     // the moduli, measured: μ = 3√3kθ/4 (half the SI's), μ̄ = −√3kθ/2,

@@ -39,7 +39,10 @@ fn quick_study_end_to_end() {
         assert_eq!(r.pass, r.verdict == Verdict::Holds);
     }
     // the quick grid has no k = 10^(-1/3): that claim cannot be decided
-    let flat = rows.iter().find(|r| r.id == "mobius.flat-annulus-at-pi").unwrap();
+    let flat = rows
+        .iter()
+        .find(|r| r.id == "mobius.flat-annulus-at-pi")
+        .unwrap();
     assert_eq!(flat.verdict, Verdict::Inconclusive);
     // failing claims are errata
     let fails = rows.iter().filter(|r| r.verdict == Verdict::Fails).count();
@@ -52,16 +55,39 @@ fn quick_study_end_to_end() {
         sections: out.sections.clone(),
     };
     let names: Vec<&str> = report.charts().map(|c| c.name.as_str()).collect();
-    for n in ["mobius-failure-map", "mobius-speed-k1e-3", "mobius-kappa", "mobius-energy-psi"] {
+    for n in [
+        "mobius-failure-map",
+        "mobius-speed-k1e-3",
+        "mobius-kappa",
+        "mobius-energy-psi",
+    ] {
         assert!(names.contains(&n), "{n} missing from {names:?}");
     }
-    assert!(names.iter().any(|n| n.starts_with("mobius-field-h2-")), "{names:?}");
-    assert!(report.problems().iter().all(|p| !p.starts_with("duplicate")), "{:?}", report.problems());
+    assert!(
+        names.iter().any(|n| n.starts_with("mobius-field-h2-")),
+        "{names:?}"
+    );
+    assert!(
+        report
+            .problems()
+            .iter()
+            .all(|p| !p.starts_with("duplicate")),
+        "{:?}",
+        report.problems()
+    );
 
     let d = &out.data;
     for key in [
-        "size", "wall_time", "sweeps", "performance", "cases", "claims", "convergence", "speed",
-        "failures", "pairs",
+        "size",
+        "wall_time",
+        "sweeps",
+        "performance",
+        "cases",
+        "claims",
+        "convergence",
+        "speed",
+        "failures",
+        "pairs",
     ] {
         assert!(!d[key].is_null(), "data.{key} missing");
     }
@@ -76,7 +102,11 @@ fn quick_study_end_to_end() {
     for c in &lattice_main {
         assert!(c["lattice"]["psi"].as_f64().unwrap() > 0.0, "{}", c["id"]);
         // recomputed from the final state on disk
-        assert!(c["shape"]["psi_s_stvk"].as_f64().unwrap() >= 0.0, "{}", c["id"]);
+        assert!(
+            c["shape"]["psi_s_stvk"].as_f64().unwrap() >= 0.0,
+            "{}",
+            c["id"]
+        );
     }
     // the convergence study at a = π, k = 1e-3 on N_l = 11, 22, 33
     let conv = &d["convergence"]["per_k"][0];
@@ -87,12 +117,19 @@ fn quick_study_end_to_end() {
         .map(|l| l["n_l"].as_u64().unwrap())
         .collect();
     assert_eq!(n_l, [11, 22, 33]);
-    assert_eq!(d["failures"]["methods"], serde_json::json!(["newton", "lbfgs", "fire", "cg"]));
+    assert_eq!(
+        d["failures"]["methods"],
+        serde_json::json!(["newton", "lbfgs", "fire", "cg"])
+    );
     assert_eq!(d["failures"]["cells"].as_array().unwrap().len(), 4 * 6);
     // states and vtk files are on disk
     let main_dir = dir.path().join("sweeps/quick-main");
-    assert!(main_dir.join("states/lattice_sadowsky_m4_a1pi_k1e-03.f64").exists());
-    assert!(main_dir.join("vtk/lattice_sadowsky_m4_a1pi_k1e-03.vtu").exists());
+    assert!(main_dir
+        .join("states/lattice_sadowsky_m4_a1pi_k1e-03.f64")
+        .exists());
+    assert!(main_dir
+        .join("vtk/lattice_sadowsky_m4_a1pi_k1e-03.vtu")
+        .exists());
     assert!(main_dir.join("results.json").exists());
 
     // a rerun resumes: nothing runs, the verdicts are the same

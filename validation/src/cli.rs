@@ -138,8 +138,13 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Reduced sizes: finishes in about a minute on 2 cores.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "full")]
         quick: bool,
+        /// The Möbius study on the paper's whole grid (m = 8 and 16, three
+        /// models, two starts, N_l up to 435): hours on 2 cores; resumable
+        /// (rerun into the same --out to continue).
+        #[arg(long)]
+        full: bool,
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
@@ -287,7 +292,12 @@ pub fn run_command(command: Command) -> i32 {
                 e.exit_code()
             }
         },
-        Command::Report { out, quick, quiet } => {
+        Command::Report {
+            out,
+            quick,
+            full,
+            quiet,
+        } => {
             let out = out.unwrap_or_else(|| PathBuf::from("report"));
             if out.exists() && !out.is_dir() {
                 eprintln!(
@@ -296,7 +306,7 @@ pub fn run_command(command: Command) -> i32 {
                 );
                 return 2;
             }
-            let options = crate::harness::ReportOptions { quick, quiet };
+            let options = crate::harness::ReportOptions { quick, full, quiet };
             match crate::harness::run_report(&out, &options) {
                 Ok(summary) => {
                     println!("{summary}");

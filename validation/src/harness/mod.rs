@@ -8,8 +8,11 @@
 //! `results.json` holds the report's own data (every table, check and chart
 //! series) plus, under `data`, the raw results of every check and study.
 //!
-//! Sizes: `--quick` runs reduced checks (≤ 1 minute on 2 cores), the default
-//! the full checks (≤ 10 minutes).
+//! Sizes: `--quick` runs reduced checks and the quick Möbius study (≤ 1
+//! minute on 2 cores), the default the full checks and the default study
+//! (≤ 10 minutes), `--full` the default checks and the study on the paper's
+//! whole grid (hours; resumable: the study's sweeps live under
+//! `out/sweeps/` and a rerun into the same `out` skips finished cases).
 
 pub mod checks;
 pub mod scenes;
@@ -24,12 +27,15 @@ use serde_json::json;
 use crate::checks::{dilatation, graphene, helix, moduli};
 use crate::report::{write_report, Report};
 use crate::scene;
+use crate::study::{mobius_study, StudySize};
 
 /// How big a report to make.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ReportOptions {
     /// Reduced sizes: finishes in about a minute.
     pub quick: bool,
+    /// The Möbius study on the paper's whole grid (ignored with `quick`).
+    pub full: bool,
     /// No progress bar.
     pub quiet: bool,
 }
@@ -44,6 +50,14 @@ fn load(name: &str) -> Result<scene::Scene, String> {
 pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String> {
     let t0 = Instant::now();
     let quick = options.quick;
+    let size = if quick {
+        StudySize::Quick
+    } else if options.full {
+        StudySize::Full
+    } else {
+        StudySize::Default
+    };
+    let mode = size.as_str();
     let steps = [
         "moduli",
         "helix",
@@ -51,6 +65,7 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
         "graphene",
         "built-in scenes",
         "speed vs accuracy",
+        "Möbius study",
         "writing",
     ];
     let bar = if options.quiet {
@@ -61,10 +76,10 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
             ProgressStyle::with_template("{prefix} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
-        b.set_prefix(if quick {
-            "latcon report --quick"
-        } else {
-            "latcon report"
+        b.set_prefix(match size {
+            StudySize::Quick => "latcon report --quick",
+            StudySize::Default => "latcon report",
+            StudySize::Full => "latcon report --full",
         });
         b
     };
@@ -72,7 +87,6 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
         bar.set_position(i as u64);
         bar.set_message(steps[i]);
     };
-    let mode = if quick { "quick" } else { "default" };
     let mut report = Report::new(
         "latcon validation report",
         format!("latcon {} ({mode} report)", env!("CARGO_PKG_VERSION")),
@@ -138,6 +152,13 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     );
 
     step(6);
+    // the study's sweeps draw their own progress bars: hide ours meanwhile
+    let study = bar.suspend(|| mobius_study(size, out, !options.quiet))?;
+    report.errata.extend(study.errata);
+    report.sections.extend(study.sections);
+    data.insert("mobius_study".into(), study.data);
+
+    step(7);
     let files = write_report(out, &report).map_err(|e| e.to_string())?;
     // results.json: the report's data plus the raw results of every check
     let mut results: serde_json::Value =

@@ -215,7 +215,12 @@ fn f(v: &Value) -> f64 {
 
 fn indices(v: &Value) -> Vec<usize> {
     v.as_array()
-        .map(|a| a.iter().filter_map(|x| x.as_u64()).map(|x| x as usize).collect())
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x.as_u64())
+                .map(|x| x as usize)
+                .collect()
+        })
         .unwrap_or_default()
 }
 
@@ -260,13 +265,15 @@ impl CaseRow {
             if let Some(v) = o.strip_prefix("m=") {
                 row.m = v.parse().map_err(|_| format!("{id}: bad override {o}"))?;
             } else if let Some(v) = o.strip_prefix("a=") {
-                let v = v.strip_suffix("pi").ok_or(format!("{id}: bad override {o}"))?;
+                let v = v
+                    .strip_suffix("pi")
+                    .ok_or(format!("{id}: bad override {o}"))?;
                 row.a_pi = v.parse().map_err(|_| format!("{id}: bad override {o}"))?;
             } else if let Some(v) = o.strip_prefix("k=") {
                 row.k = v.parse().map_err(|_| format!("{id}: bad override {o}"))?;
             }
         }
-        if row.m == 0 || row.a_pi == 0 || !(row.k > 0.0) {
+        if row.m == 0 || row.a_pi == 0 || row.k.is_nan() || row.k <= 0.0 {
             return Err(format!("{id}: overrides do not give m, a and k"));
         }
         row.a = row.a_pi as f64 * std::f64::consts::PI;
@@ -346,7 +353,10 @@ impl CaseRow {
     /// not a saddle, with lattice energies. (Self-intersecting shapes are
     /// usable: the paper's model has no self-contact either.)
     pub fn usable(&self) -> bool {
-        self.error.is_none() && self.converged && self.stable != Some(false) && self.lattice.is_some()
+        self.error.is_none()
+            && self.converged
+            && self.stable != Some(false)
+            && self.lattice.is_some()
     }
 
     /// Why the case is not usable (for reasons in verdicts), or `None`.
@@ -404,10 +414,7 @@ pub fn paper_counts(c: &Centreline) -> PaperCounts {
     let mut switching = 0;
     let mut touching = 0;
     for &i in &c.curvature_zeros {
-        let near_sign_change = c
-            .torsion_zeros
-            .iter()
-            .any(|&e| dist(e, i) <= SWITCH_WINDOW);
+        let near_sign_change = c.torsion_zeros.iter().any(|&e| dist(e, i) <= SWITCH_WINDOW);
         let vanishes = n_edges > 0
             && (0..=2 * SWITCH_WINDOW).any(|d| {
                 let e = (i + n_edges * 2 + d - SWITCH_WINDOW) % n_edges;
@@ -432,12 +439,9 @@ pub fn paper_counts(c: &Centreline) -> PaperCounts {
 /// The Möbius mesh of a case (`a = a_pi π`, `m`, `w = 1`), as the scene
 /// builds it.
 pub fn case_mesh(a_pi: u32, m: usize) -> Result<LatticeMesh, String> {
-    let size = latcon::mesh::StripSize::from_aspect_ratio(
-        a_pi as f64 * std::f64::consts::PI,
-        m,
-        1.0,
-    )
-    .map_err(|e| e.to_string())?;
+    let size =
+        latcon::mesh::StripSize::from_aspect_ratio(a_pi as f64 * std::f64::consts::PI, m, 1.0)
+            .map_err(|e| e.to_string())?;
     latcon::mesh::mobius(m, size.per_row, size.spacing).map_err(|e| e.to_string())
 }
 
@@ -461,8 +465,8 @@ pub fn principal_axes(points: &[[f64; 3]]) -> ([f64; 3], [[f64; 3]; 3]) {
     order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
     let mut axes = [[0.0; 3]; 3];
     for (r, &o) in order.iter().enumerate() {
-        for d in 0..3 {
-            axes[r][d] = eig.eigenvectors[(d, o)];
+        for (d, axis) in axes[r].iter_mut().enumerate() {
+            *axis = eig.eigenvectors[(d, o)];
         }
     }
     (c, axes)
@@ -573,8 +577,8 @@ pub fn load_sweep(sweep: &Sweep, dir: &Path, key: &str) -> Result<Vec<CaseRow>, 
         .par_iter()
         .map(|case| {
             let path = runner::case_path(dir, &case.id);
-            let file = record::read_case(&path)
-                .map_err(|e| format!("reading {}: {e}", path.display()))?;
+            let file =
+                record::read_case(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
             let mut row = CaseRow::from_record(key, &file.value)?;
             let state = runner::state_path(dir, &case.id);
             if row.error.is_none() && state.exists() {

@@ -154,7 +154,10 @@ fn same_k(a: f64, b: f64) -> bool {
 }
 
 /// Groups `rows` by `key`, keys sorted.
-fn groups<'a, K: Ord + Clone>(rows: &[&'a CaseRow], key: impl Fn(&CaseRow) -> K) -> Vec<(K, Vec<&'a CaseRow>)> {
+fn groups<'a, K: Ord + Clone>(
+    rows: &[&'a CaseRow],
+    key: impl Fn(&CaseRow) -> K,
+) -> Vec<(K, Vec<&'a CaseRow>)> {
     let mut out: Vec<(K, Vec<&CaseRow>)> = Vec::new();
     for r in rows {
         let k = key(r);
@@ -182,7 +185,13 @@ fn monotone(seq: &[(String, f64, bool)], decreasing: bool) -> (Verdict, Vec<Stri
     let good: Vec<&(String, f64, bool)> = seq.iter().filter(|s| s.2 && s.1.is_finite()).collect();
     let violations: Vec<String> = good
         .windows(2)
-        .filter(|w| if decreasing { w[1].1 >= w[0].1 } else { w[1].1 <= w[0].1 })
+        .filter(|w| {
+            if decreasing {
+                w[1].1 >= w[0].1
+            } else {
+                w[1].1 <= w[0].1
+            }
+        })
         .map(|w| format!("{} → {}", w[0].0, w[1].0))
         .collect();
     let missing = seq.len() - good.len();
@@ -217,7 +226,10 @@ pub fn psi_decreases_with_k(rows: &[&CaseRow]) -> Claim {
             .map(|r| (k_label(r.k), r.psi().unwrap_or(f64::NAN), r.usable()))
             .collect();
         let (_, rv, _) = monotone(&raw, false);
-        raw_violations.extend(rv.iter().map(|s| format!("m = {m}, a = {}: {s}", a_label(a))));
+        raw_violations.extend(
+            rv.iter()
+                .map(|s| format!("m = {m}, a = {}: {s}", a_label(a))),
+        );
         match v {
             Verdict::Holds => held += 1,
             Verdict::Fails => reasons.push(format!(
@@ -245,7 +257,10 @@ pub fn psi_decreases_with_k(rows: &[&CaseRow]) -> Claim {
     }
     let verdict = combine(&verdicts);
     let mut reason = if reasons.is_empty() {
-        format!("Ψ/k decreases strictly with k at all {} (m, a) series", verdicts.len())
+        format!(
+            "Ψ/k decreases strictly with k at all {} (m, a) series",
+            verdicts.len()
+        )
     } else {
         reasons.join("; ")
     };
@@ -313,7 +328,7 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
                 let e = f.lattice.unwrap_or_default();
                 let q = e.psi_s / e.psi;
                 finest_values.push(q);
-                let ok = q >= PSI_S_FRACTION_BAND[0] && q <= PSI_S_FRACTION_BAND[1];
+                let ok = (PSI_S_FRACTION_BAND[0]..=PSI_S_FRACTION_BAND[1]).contains(&q);
                 verdicts.push(if ok { Verdict::Holds } else { Verdict::Fails });
                 parts.push(format!(
                     "a = {} (N_l = {}): {:.2} %{}",
@@ -350,13 +365,20 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
         }
     }
     if let Some((a, l)) = limit {
-        reason += &format!(", Richardson limit at a = {}: {:.2} %", a_label(a), 100.0 * l);
+        reason += &format!(
+            ", Richardson limit at a = {}: {:.2} %",
+            a_label(a),
+            100.0 * l
+        );
     }
     let measured = if finest_values.is_empty() {
         Datum::Null
     } else {
         let lo = finest_values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = finest_values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let hi = finest_values
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
         format!("{:.2} % – {:.2} %", 100.0 * lo, 100.0 * hi).into()
     };
     Claim {
@@ -384,7 +406,11 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
 /// `mobius.psi-decreases-with-a` (module docs). `rows` as in
 /// [`psi_decreases_with_k`].
 pub fn psi_decreases_with_a(rows: &[&CaseRow]) -> Claim {
-    let below: Vec<&CaseRow> = rows.iter().copied().filter(|r| r.k < K_C * (1.0 - 1e-9)).collect();
+    let below: Vec<&CaseRow> = rows
+        .iter()
+        .copied()
+        .filter(|r| r.k < K_C * (1.0 - 1e-9))
+        .collect();
     let mut verdicts = Vec::new();
     let mut reasons = Vec::new();
     let mut numbers = Vec::new();
@@ -429,12 +455,16 @@ pub fn psi_decreases_with_a(rows: &[&CaseRow]) -> Claim {
         title: "Below k_c ≈ 1e-2, Ψ decreases monotonically with a".into(),
         statement: "For each k less than k_c, Ψ decreases monotonically with a".into(),
         source: "main text §3.2 Energy measures".into(),
-        definition: "Ψ strictly decreasing in a along each (m, k < 1e-2) series of usable equilibria".into(),
+        definition:
+            "Ψ strictly decreasing in a along each (m, k < 1e-2) series of usable equilibria".into(),
         verdict,
         reason: if verdicts.is_empty() {
             "no k below k_c with two or more a".into()
         } else if reasons.is_empty() {
-            format!("Ψ decreases strictly with a in all {} series", verdicts.len())
+            format!(
+                "Ψ decreases strictly with a in all {} series",
+                verdicts.len()
+            )
         } else {
             reasons.join("; ")
         },
@@ -487,7 +517,9 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
                 reasons.push(format!(
                     "m = {m}, k = {}: a case is not usable ({})",
                     k_label(k),
-                    r1.unusable_reason().or(r2.unusable_reason()).unwrap_or_default()
+                    r1.unusable_reason()
+                        .or(r2.unusable_reason())
+                        .unwrap_or_default()
                 ));
                 Verdict::Inconclusive
             } else if rise <= 0.0 {
@@ -530,8 +562,17 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
                 Datum::from(p1),
                 Datum::from(p2),
                 Datum::from(rise),
-                Datum::from(if contrast.is_finite() { Some(contrast) } else { None }),
-                format!("{}; {}", usable_note(r1).display(), usable_note(r2).display()).into(),
+                Datum::from(if contrast.is_finite() {
+                    Some(contrast)
+                } else {
+                    None
+                }),
+                format!(
+                    "{}; {}",
+                    usable_note(r1).display(),
+                    usable_note(r2).display()
+                )
+                .into(),
             ]);
         }
     }
@@ -623,7 +664,11 @@ pub fn centreline_counts(rows: &[&CaseRow]) -> Claim {
                 Datum::from(p.switching_points),
                 format!(
                     "κ {}/{}, τ {}/{}, switching {}",
-                    c.curvature_peaks, c.curvature_zeros, c.torsion_peaks, c.torsion_zeros, c.switching_points
+                    c.curvature_peaks,
+                    c.curvature_zeros,
+                    c.torsion_peaks,
+                    c.torsion_zeros,
+                    c.switching_points
                 )
                 .into(),
                 usable_note(r),
@@ -709,7 +754,11 @@ pub fn mesh_converged(study: Option<&ConvergenceStudy>) -> Claim {
         ];
         let mut ok = de <= CONVERGED_ENERGY;
         if !ok {
-            reasons.push(format!("k = {}: Ψ changes by {:.2} %", k_label(at.k), 100.0 * de));
+            reasons.push(format!(
+                "k = {}: Ψ changes by {:.2} %",
+                k_label(at.k),
+                100.0 * de
+            ));
         }
         if i == 0 {
             let dk = rel(c.kappa_l2, f.kappa_l2);
@@ -749,7 +798,13 @@ pub fn mesh_converged(study: Option<&ConvergenceStudy>) -> Claim {
             row.extend([Datum::Null, Datum::Null, Datum::Null]);
         }
         if let Some(s) = at.sequence("psi") {
-            row.push(Datum::from(s.error_estimates.iter().zip(&s.n_l).find(|(_, n)| **n == c.n_l).and_then(|(e, _)| *e)));
+            row.push(Datum::from(
+                s.error_estimates
+                    .iter()
+                    .zip(&s.n_l)
+                    .find(|(_, n)| **n == c.n_l)
+                    .and_then(|(e, _)| *e),
+            ));
         } else {
             row.push(Datum::Null);
         }
@@ -837,7 +892,11 @@ pub fn self_intersecting_at_pi(rows: &[&CaseRow]) -> Claim {
                 ));
                 Verdict::Holds
             } else {
-                reasons.push(format!("m = {}, k = {}: no self-intersection", r.m, k_label(k)));
+                reasons.push(format!(
+                    "m = {}, k = {}: no self-intersection",
+                    r.m,
+                    k_label(k)
+                ));
                 Verdict::Fails
             };
             verdicts.push(v);
@@ -894,7 +953,11 @@ pub fn flat_annulus_at_pi(rows: &[&CaseRow]) -> Claim {
     for r in &found {
         let v = match (r.usable(), r.shape) {
             (false, _) => {
-                reasons.push(format!("m = {}: {}", r.m, r.unusable_reason().unwrap_or_default()));
+                reasons.push(format!(
+                    "m = {}: {}",
+                    r.m,
+                    r.unusable_reason().unwrap_or_default()
+                ));
                 Verdict::Inconclusive
             }
             (true, None) => {
@@ -981,7 +1044,11 @@ pub fn bending_agreement(rows: &[&CaseRow], set: ModuliUsed) -> Claim {
     let mut missing = 0;
     let mut numbers = Vec::new();
     let mut sorted: Vec<&CaseRow> = rows.to_vec();
-    sorted.sort_by(|a, b| a.m.cmp(&b.m).then(a.a_pi.cmp(&b.a_pi)).then(a.k.total_cmp(&b.k)));
+    sorted.sort_by(|a, b| {
+        a.m.cmp(&b.m)
+            .then(a.a_pi.cmp(&b.a_pi))
+            .then(a.k.total_cmp(&b.k))
+    });
     for r in &sorted {
         let (Some(e), Some(s)) = (r.lattice, r.shape) else {
             if r.k <= limit {
@@ -1019,7 +1086,10 @@ pub fn bending_agreement(rows: &[&CaseRow], set: ModuliUsed) -> Claim {
     let (verdict, reason) = match &worst {
         Some((d, at)) if d.abs() > AGREE => (
             Verdict::Fails,
-            format!("largest deviation for k ≤ 10^(-5/3): {:+.1} % at {at}", 100.0 * d),
+            format!(
+                "largest deviation for k ≤ 10^(-5/3): {:+.1} % at {at}",
+                100.0 * d
+            ),
         ),
         Some(_) if missing > 0 => (
             Verdict::Inconclusive,
@@ -1027,12 +1097,21 @@ pub fn bending_agreement(rows: &[&CaseRow], set: ModuliUsed) -> Claim {
         ),
         Some((d, at)) => (
             Verdict::Holds,
-            format!("largest deviation for k ≤ 10^(-5/3): {:+.1} % at {at}", 100.0 * d),
+            format!(
+                "largest deviation for k ≤ 10^(-5/3): {:+.1} % at {at}",
+                100.0 * d
+            ),
         ),
-        None => (Verdict::Inconclusive, "no usable equilibria with k ≤ 10^(-5/3)".into()),
+        None => (
+            Verdict::Inconclusive,
+            "no usable equilibria with k ≤ 10^(-5/3)".into(),
+        ),
     };
     let reason = match &above {
-        Some((d, at)) => format!("{reason}; above 10^(-5/3) the largest is {:+.1} % at {at}", 100.0 * d),
+        Some((d, at)) => format!(
+            "{reason}; above 10^(-5/3) the largest is {:+.1} % at {at}",
+            100.0 * d
+        ),
         None => reason,
     };
     Claim {
@@ -1068,7 +1147,11 @@ fn stretch_ratios(rows: &[&CaseRow], stvk: bool) -> (Vec<Vec<Datum>>, Vec<(f64, 
     let mut ratios = Vec::new();
     let mut missing = 0;
     let mut sorted: Vec<&CaseRow> = rows.to_vec();
-    sorted.sort_by(|a, b| a.m.cmp(&b.m).then(a.a_pi.cmp(&b.a_pi)).then(a.k.total_cmp(&b.k)));
+    sorted.sort_by(|a, b| {
+        a.m.cmp(&b.m)
+            .then(a.a_pi.cmp(&b.a_pi))
+            .then(a.k.total_cmp(&b.k))
+    });
     for r in sorted {
         let (Some(e), Some(s)) = (r.lattice, r.shape) else {
             missing += 1;
@@ -1109,7 +1192,10 @@ const STRETCH_COLUMNS: [&str; 8] = [
 /// `mobius.area-stretch-below-lattice` (module docs).
 pub fn area_stretch_below_lattice(rows: &[&CaseRow]) -> Claim {
     let (numbers, ratios, missing) = stretch_ratios(rows, false);
-    let above: Vec<&(f64, String)> = ratios.iter().filter(|r| !(r.0 < 1.0)).collect();
+    let above: Vec<&(f64, String)> = ratios
+        .iter()
+        .filter(|r| r.0.is_nan() || r.0 >= 1.0)
+        .collect();
     let hi = ratios.iter().map(|r| r.0).fold(f64::NEG_INFINITY, f64::max);
     let lo = ratios.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
     let (verdict, reason) = if !above.is_empty() {
@@ -1117,20 +1203,33 @@ pub fn area_stretch_below_lattice(rows: &[&CaseRow]) -> Claim {
             Verdict::Fails,
             format!(
                 "Ψ_s^area ≥ Ψ_s^lat at {}",
-                above.iter().map(|r| format!("{} ({:.2})", r.1, r.0)).collect::<Vec<_>>().join(", ")
+                above
+                    .iter()
+                    .map(|r| format!("{} ({:.2})", r.1, r.0))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         )
     } else if ratios.is_empty() {
-        (Verdict::Inconclusive, "no usable equilibria with shapes".into())
+        (
+            Verdict::Inconclusive,
+            "no usable equilibria with shapes".into(),
+        )
     } else if missing > 0 {
         (
             Verdict::Inconclusive,
-            format!("below in all {} usable cases (ratio {lo:.3} – {hi:.3}), {missing} not usable", ratios.len()),
+            format!(
+                "below in all {} usable cases (ratio {lo:.3} – {hi:.3}), {missing} not usable",
+                ratios.len()
+            ),
         )
     } else {
         (
             Verdict::Holds,
-            format!("Ψ_s^area/Ψ_s^lat = {lo:.3} – {hi:.3} over {} equilibria", ratios.len()),
+            format!(
+                "Ψ_s^area/Ψ_s^lat = {lo:.3} – {hi:.3} over {} equilibria",
+                ratios.len()
+            ),
         )
     };
     Claim {
@@ -1152,7 +1251,7 @@ pub fn stvk_closes_gap(rows: &[&CaseRow]) -> Claim {
     let (numbers, ratios, missing) = stretch_ratios(rows, true);
     let off: Vec<&(f64, String)> = ratios
         .iter()
-        .filter(|r| !((r.0 - 1.0).abs() <= STRETCH_AGREE))
+        .filter(|r| r.0.is_nan() || (r.0 - 1.0).abs() > STRETCH_AGREE)
         .collect();
     let hi = ratios.iter().map(|r| r.0).fold(f64::NEG_INFINITY, f64::max);
     let lo = ratios.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
@@ -1173,16 +1272,26 @@ pub fn stvk_closes_gap(rows: &[&CaseRow]) -> Claim {
             ),
         )
     } else if ratios.is_empty() {
-        (Verdict::Inconclusive, "no usable equilibria with shapes".into())
+        (
+            Verdict::Inconclusive,
+            "no usable equilibria with shapes".into(),
+        )
     } else if missing > 0 {
         (
             Verdict::Inconclusive,
-            format!("within ±{} % in the {} usable cases, {missing} not usable", 100.0 * STRETCH_AGREE, ratios.len()),
+            format!(
+                "within ±{} % in the {} usable cases, {missing} not usable",
+                100.0 * STRETCH_AGREE,
+                ratios.len()
+            ),
         )
     } else {
         (
             Verdict::Holds,
-            format!("Ψ_s^StVK/Ψ_s^lat = {lo:.3} – {hi:.3} over {} equilibria", ratios.len()),
+            format!(
+                "Ψ_s^StVK/Ψ_s^lat = {lo:.3} – {hi:.3} over {} equilibria",
+                ratios.len()
+            ),
         )
     };
     Claim {
@@ -1205,7 +1314,11 @@ pub fn stvk_closes_gap(rows: &[&CaseRow]) -> Claim {
 /// Every claim, in the report's order. `main`: lattice, Sadowsky-type
 /// start, Newton equilibria of the main sweep; `k6`: every such equilibrium
 /// at `k = 1e-6` (main and convergence sweeps).
-pub fn evaluate_all(main: &[&CaseRow], k6: &[&CaseRow], convergence: Option<&ConvergenceStudy>) -> Vec<Claim> {
+pub fn evaluate_all(
+    main: &[&CaseRow],
+    k6: &[&CaseRow],
+    convergence: Option<&ConvergenceStudy>,
+) -> Vec<Claim> {
     let limit = convergence.and_then(|c| {
         c.at(1e-6)
             .and_then(|at| at.sequence("psi_s_fraction"))
@@ -1292,13 +1405,22 @@ mod tests {
         let rows = grid(1.1);
         let c = psi_decreases_with_k(&refs(&rows));
         assert_eq!(c.verdict, Verdict::Fails);
-        assert!(c.reason.contains("a = 2π: Ψ/k does not decrease at 1e-6 → 1e-4"), "{}", c.reason);
+        assert!(
+            c.reason
+                .contains("a = 2π: Ψ/k does not decrease at 1e-6 → 1e-4"),
+            "{}",
+            c.reason
+        );
         // one non-converged case, otherwise fine: inconclusive for that a
         let mut rows = grid(0.9);
         rows[7] = not_converged(rows[7].clone());
         let c = psi_decreases_with_k(&refs(&rows));
         assert_eq!(c.verdict, Verdict::Inconclusive, "{}", c.reason);
-        assert!(c.reason.contains("a = 2π: 1 case(s) not usable"), "{}", c.reason);
+        assert!(
+            c.reason.contains("a = 2π: 1 case(s) not usable"),
+            "{}",
+            c.reason
+        );
         assert_eq!(c.measured, Datum::from("2/3 series hold"));
         // ...but a violation among the usable ones still fails
         let mut rows = grid(0.9);
@@ -1309,7 +1431,10 @@ mod tests {
         // a saddle is not usable either
         let mut rows = grid(0.9);
         rows[3].stable = Some(false);
-        assert_eq!(psi_decreases_with_k(&refs(&rows)).verdict, Verdict::Inconclusive);
+        assert_eq!(
+            psi_decreases_with_k(&refs(&rows)).verdict,
+            Verdict::Inconclusive
+        );
         assert_eq!(psi_decreases_with_k(&[]).verdict, Verdict::Inconclusive);
     }
 
@@ -1318,7 +1443,11 @@ mod tests {
         let mut rows = grid(0.9); // Ψ_s = 1 % of Ψ everywhere
         let c = psi_s_fraction(&refs(&rows), Some((4, 0.0098)));
         assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
-        assert!(c.reason.contains("Richardson limit at a = 4π: 0.98 %"), "{}", c.reason);
+        assert!(
+            c.reason.contains("Richardson limit at a = 4π: 0.98 %"),
+            "{}",
+            c.reason
+        );
         // a finer mesh at a = π with 0.3 %: the finest decides, and fails
         let mut fine = case(1, 1e-6, 1e-6);
         fine.m = 16;
@@ -1328,8 +1457,16 @@ mod tests {
         rows.push(fine);
         let c = psi_s_fraction(&refs(&rows), None);
         assert_eq!(c.verdict, Verdict::Fails, "{}", c.reason);
-        assert!(c.reason.contains("a = π (N_l = 44): 0.30 % (outside)"), "{}", c.reason);
-        assert!(c.reason.contains("1.00 % (N_l = 22) → 0.30 % (N_l = 44)"), "{}", c.reason);
+        assert!(
+            c.reason.contains("a = π (N_l = 44): 0.30 % (outside)"),
+            "{}",
+            c.reason
+        );
+        assert!(
+            c.reason.contains("1.00 % (N_l = 22) → 0.30 % (N_l = 44)"),
+            "{}",
+            c.reason
+        );
         // ...unless it did not converge: then the coarser one decides
         let n = rows.len();
         rows[n - 1] = not_converged(rows[n - 1].clone());
@@ -1355,12 +1492,21 @@ mod tests {
         assert_eq!(c.measured, Datum::from("2/2 series hold"), "k = 1e-6, 1e-4");
         let c = psi_increases_with_a(&refs(&rows));
         assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
-        assert!(c.reason.contains("k = 1e-1: Ψ rises by 5.0 % (below k_c it falls by ≥ 50.0 %)"), "{}", c.reason);
+        assert!(
+            c.reason
+                .contains("k = 1e-1: Ψ rises by 5.0 % (below k_c it falls by ≥ 50.0 %)"),
+            "{}",
+            c.reason
+        );
         // the original grid: Ψ falls with a above k_c too
         let rows2 = grid(0.9);
         let c = psi_increases_with_a(&refs(&rows2));
         assert_eq!(c.verdict, Verdict::Fails);
-        assert!(c.reason.contains("falls from a = π to 2π by 50.0 %"), "{}", c.reason);
+        assert!(
+            c.reason.contains("falls from a = π to 2π by 50.0 %"),
+            "{}",
+            c.reason
+        );
         // a strong rise (60 % > 50 %) is not "weak"
         let mut rows3 = rows.clone();
         for r in rows3.iter_mut().filter(|r| r.k > K_C && r.a_pi == 2) {
@@ -1372,10 +1518,19 @@ mod tests {
         // a non-converged case: inconclusive
         let i = rows.iter().position(|r| r.k == 1.0 && r.a_pi == 2).unwrap();
         rows[i] = not_converged(rows[i].clone());
-        assert_eq!(psi_increases_with_a(&refs(&rows)).verdict, Verdict::Inconclusive);
-        let j = rows.iter().position(|r| r.k == 1e-4 && r.a_pi == 4).unwrap();
+        assert_eq!(
+            psi_increases_with_a(&refs(&rows)).verdict,
+            Verdict::Inconclusive
+        );
+        let j = rows
+            .iter()
+            .position(|r| r.k == 1e-4 && r.a_pi == 4)
+            .unwrap();
         rows[j] = not_converged(rows[j].clone());
-        assert_eq!(psi_decreases_with_a(&refs(&rows)).verdict, Verdict::Inconclusive);
+        assert_eq!(
+            psi_decreases_with_a(&refs(&rows)).verdict,
+            Verdict::Inconclusive
+        );
         // Ψ rising with a below k_c fails
         let mut rows4 = grid(0.9);
         rows4[0].lattice.as_mut().unwrap().psi = 1e-9;
@@ -1405,10 +1560,17 @@ mod tests {
         rows[1].paper_counts = Some(paper(2, 1, 3, 2, 0));
         let c = centreline_counts(&refs(&rows));
         assert_eq!(c.verdict, Verdict::Fails);
-        assert!(c.reason.contains("τ 3 peaks / 2 zeros, 0 switching"), "{}", c.reason);
+        assert!(
+            c.reason.contains("τ 3 peaks / 2 zeros, 0 switching"),
+            "{}",
+            c.reason
+        );
         rows[1].paper_counts = Some(paper(2, 1, 2, 3, 1));
         rows[0] = not_converged(rows[0].clone());
-        assert_eq!(centreline_counts(&refs(&rows)).verdict, Verdict::Inconclusive);
+        assert_eq!(
+            centreline_counts(&refs(&rows)).verdict,
+            Verdict::Inconclusive
+        );
         // an even number of switching points fails
         rows[0] = case(1, 1e-6, 1.0);
         rows[0].paper_counts = Some(paper(2, 1, 2, 3, 2));
@@ -1438,7 +1600,9 @@ mod tests {
 
     fn conv(psi: [f64; 4], kl2: f64, shape: f64) -> ConvergenceStudy {
         let n = [87, 174, 261, 348];
-        let levels: Vec<Level> = (0..4).map(|i| level(n[i], psi[i], if i == 3 { kl2 } else { 1.0 }, 1.0)).collect();
+        let levels: Vec<Level> = (0..4)
+            .map(|i| level(n[i], psi[i], if i == 3 { kl2 } else { 1.0 }, 1.0))
+            .collect();
         let at = |k: f64| AtK {
             k,
             levels: levels.clone(),
@@ -1523,7 +1687,10 @@ mod tests {
         r2[1].self_intersections = 0;
         assert_eq!(self_intersecting_at_pi(&refs(&r2)).verdict, Verdict::Fails);
         r2[1] = not_converged(rows[1].clone());
-        assert_eq!(self_intersecting_at_pi(&refs(&r2)).verdict, Verdict::Inconclusive);
+        assert_eq!(
+            self_intersecting_at_pi(&refs(&r2)).verdict,
+            Verdict::Inconclusive
+        );
         // a band that is not flat, or has no hole, is no flat annulus
         let mut r3 = rows.clone();
         r3[2] = shaped(case(1, k3, 1.0), 0.2, 0.2, 0);
@@ -1531,11 +1698,22 @@ mod tests {
         r3[2] = shaped(case(1, k3, 1.0), 0.01, 0.0, 0);
         assert_eq!(flat_annulus_at_pi(&refs(&r3)).verdict, Verdict::Fails);
         r3[2] = case(1, k3, 1.0); // no shape on disk
-        assert_eq!(flat_annulus_at_pi(&refs(&r3)).verdict, Verdict::Inconclusive);
+        assert_eq!(
+            flat_annulus_at_pi(&refs(&r3)).verdict,
+            Verdict::Inconclusive
+        );
         assert_eq!(flat_annulus_at_pi(&[]).verdict, Verdict::Inconclusive);
     }
 
-    fn with_energies(mut r: CaseRow, lat_b: f64, si_b: f64, ex_b: f64, lat_s: f64, area: f64, stvk: f64) -> CaseRow {
+    fn with_energies(
+        mut r: CaseRow,
+        lat_b: f64,
+        si_b: f64,
+        ex_b: f64,
+        lat_s: f64,
+        area: f64,
+        stvk: f64,
+    ) -> CaseRow {
         r.lattice = Some(Energies {
             psi: lat_b + lat_s,
             psi_s: lat_s,
@@ -1568,16 +1746,35 @@ mod tests {
         ];
         let c = bending_agreement(&refs(&rows), ModuliUsed::LatticeExact);
         assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
-        assert!(c.reason.contains("+3.0 % at a = π, k = 1e-6"), "{}", c.reason);
-        assert!(c.reason.contains("above 10^(-5/3) the largest is +200.0 %"), "{}", c.reason);
+        assert!(
+            c.reason.contains("+3.0 % at a = π, k = 1e-6"),
+            "{}",
+            c.reason
+        );
+        assert!(
+            c.reason.contains("above 10^(-5/3) the largest is +200.0 %"),
+            "{}",
+            c.reason
+        );
         assert_eq!(c.measured, Datum::from(1.03));
         let c = bending_agreement(&refs(&rows), ModuliUsed::Si);
         assert_eq!(c.verdict, Verdict::Fails, "{}", c.reason);
         assert!(c.reason.contains("+100.0 %"), "{}", c.reason);
         // a non-converged small-k case leaves it inconclusive
         let mut r2 = rows.clone();
-        r2.push(not_converged(with_energies(case(4, 1e-4, 1.0), 1.0, 2.0, 1.0, 0.1, 0.05, 0.1)));
-        assert_eq!(bending_agreement(&refs(&r2), ModuliUsed::LatticeExact).verdict, Verdict::Inconclusive);
+        r2.push(not_converged(with_energies(
+            case(4, 1e-4, 1.0),
+            1.0,
+            2.0,
+            1.0,
+            0.1,
+            0.05,
+            0.1,
+        )));
+        assert_eq!(
+            bending_agreement(&refs(&r2), ModuliUsed::LatticeExact).verdict,
+            Verdict::Inconclusive
+        );
 
         let c = area_stretch_below_lattice(&refs(&rows));
         assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
@@ -1587,11 +1784,17 @@ mod tests {
         // the area law above the lattice somewhere: fails; StVK 20 % off: fails
         let mut r3 = rows.clone();
         r3[0] = with_energies(case(1, 1e-6, 1.0), 1.0, 2.0, 1.0, 0.01, 0.011, 0.012);
-        assert_eq!(area_stretch_below_lattice(&refs(&r3)).verdict, Verdict::Fails);
+        assert_eq!(
+            area_stretch_below_lattice(&refs(&r3)).verdict,
+            Verdict::Fails
+        );
         let c = stvk_closes_gap(&refs(&r3));
         assert_eq!(c.verdict, Verdict::Fails);
         assert!(c.reason.contains("worst 1.200"), "{}", c.reason);
-        assert_eq!(area_stretch_below_lattice(&refs(&r2)).verdict, Verdict::Inconclusive);
+        assert_eq!(
+            area_stretch_below_lattice(&refs(&r2)).verdict,
+            Verdict::Inconclusive
+        );
         assert_eq!(stvk_closes_gap(&refs(&r2)).verdict, Verdict::Inconclusive);
         assert_eq!(stvk_closes_gap(&[]).verdict, Verdict::Inconclusive);
     }

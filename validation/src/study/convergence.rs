@@ -105,8 +105,11 @@ pub fn sequence(quantity: &str, n_l: &[usize], values: &[f64]) -> Sequence {
     let n = values.len();
     let orders: Vec<Option<f64>> = (0..n.saturating_sub(2))
         .map(|i| {
-            observed_order([h[i], h[i + 1], h[i + 2]], [values[i], values[i + 1], values[i + 2]])
-                .ok()
+            observed_order(
+                [h[i], h[i + 1], h[i + 2]],
+                [values[i], values[i + 1], values[i + 2]],
+            )
+            .ok()
         })
         .collect();
     let (order, note) = if n >= 3 {
@@ -232,7 +235,13 @@ pub fn study(rows: &[&CaseRow], a_pi: u32) -> ConvergenceStudy {
         these.sort_by_key(|r| r.m);
         let curves: Vec<Option<Vec<[f64; 3]>>> = these
             .iter()
-            .map(|r| if r.usable() { centreline_points(r) } else { None })
+            .map(|r| {
+                if r.usable() {
+                    centreline_points(r)
+                } else {
+                    None
+                }
+            })
             .collect();
         let finest_curve = curves.iter().rev().flatten().next().cloned();
         let mut distances = Vec::new();
@@ -319,11 +328,17 @@ pub fn study(rows: &[&CaseRow], a_pi: u32) -> ConvergenceStudy {
     }
     let (lo, hi) = a_values
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &a| (l.min(a), h.max(a)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &a| {
+            (l.min(a), h.max(a))
+        });
     ConvergenceStudy {
         a_pi,
         per_k,
-        a_spread: if a_values.is_empty() { 0.0 } else { (hi - lo) / lo },
+        a_spread: if a_values.is_empty() {
+            0.0
+        } else {
+            (hi - lo) / lo
+        },
     }
 }
 
@@ -351,7 +366,10 @@ mod tests {
         // Ψ(h) = Ψ* + C h^p on N_l = 87, 174, 261, 348
         let (fstar, c, p) = (0.25, 3.0, 2.0);
         let n = [87usize, 174, 261, 348];
-        let v: Vec<f64> = n.iter().map(|&n| fstar + c * (1.0 / n as f64).powf(p)).collect();
+        let v: Vec<f64> = n
+            .iter()
+            .map(|&n| fstar + c * (1.0 / n as f64).powf(p))
+            .collect();
         let s = sequence("psi", &n, &v);
         assert!((s.order.unwrap() - p).abs() < 1e-9, "{:?}", s.order);
         for o in &s.orders {

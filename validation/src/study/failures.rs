@@ -305,25 +305,44 @@ mod tests {
 
     #[test]
     fn categories_from_case_json() {
-        assert_eq!(outcome(&row("converged-gradient", true, Some(true), 0)), Outcome::Converged);
+        assert_eq!(
+            outcome(&row("converged-gradient", true, Some(true), 0)),
+            Outcome::Converged
+        );
         assert_eq!(
             outcome(&row("converged-gradient", true, Some(true), 12)),
             Outcome::ConvergedSelfIntersecting
         );
         // a saddle outranks self-intersection
-        assert_eq!(outcome(&row("converged-gradient", true, Some(false), 12)), Outcome::Saddle);
+        assert_eq!(
+            outcome(&row("converged-gradient", true, Some(false), 12)),
+            Outcome::Saddle
+        );
         // no stability test (e.g. a method without Hessian): not a saddle
-        assert_eq!(outcome(&row("converged-energy", true, None, 0)), Outcome::Converged);
-        assert_eq!(outcome(&row("max-iterations", false, None, 0)), Outcome::MaxIterations);
+        assert_eq!(
+            outcome(&row("converged-energy", true, None, 0)),
+            Outcome::Converged
+        );
+        assert_eq!(
+            outcome(&row("max-iterations", false, None, 0)),
+            Outcome::MaxIterations
+        );
         assert_eq!(
             outcome(&row("line-search-failed", false, None, 3)),
             Outcome::LineSearchFailed
         );
-        assert_eq!(outcome(&row("non-finite", false, None, 0)), Outcome::NonFinite);
+        assert_eq!(
+            outcome(&row("non-finite", false, None, 0)),
+            Outcome::NonFinite
+        );
         assert_eq!(outcome(&row("interrupted", false, None, 0)), Outcome::Other);
         let err = CaseRow::from_record(
             "x",
-            &record("lattice_sadowsky_m8_a1pi_k1e-01", &["m=8", "a=1pi", "k=1e-1"], serde_json::Value::Null),
+            &record(
+                "lattice_sadowsky_m8_a1pi_k1e-01",
+                &["m=8", "a=1pi", "k=1e-1"],
+                serde_json::Value::Null,
+            ),
         )
         .unwrap();
         assert_eq!(outcome(&err), Outcome::Error);
@@ -344,7 +363,11 @@ mod tests {
             map.counts,
             vec![
                 ("cg".to_string(), "converged".to_string(), 1),
-                ("cg".to_string(), "converged, self-intersecting".to_string(), 1),
+                (
+                    "cg".to_string(),
+                    "converged, self-intersecting".to_string(),
+                    1
+                ),
                 ("cg".to_string(), "max iterations".to_string(), 1)
             ]
         );

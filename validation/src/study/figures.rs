@@ -38,7 +38,9 @@ use latcon::mesh::LatticeMesh;
 use latcon_fem::GaussianBoundary;
 
 use super::cases::{a_label, case_mesh, k_label, read_points, to_principal_frame, CaseRow};
-use crate::report::charts::{Axis, ChartSpec, FieldHeatmap, LineChart, Series, SeriesStyle, ValuesAt};
+use crate::report::charts::{
+    Axis, ChartSpec, FieldHeatmap, LineChart, Series, SeriesStyle, ValuesAt,
+};
 use crate::report::ChartRef;
 
 /// Decades of the field heatmaps' colour scale.
@@ -76,7 +78,13 @@ fn series_over_k(
         .filter_map(|r| value(r).map(|v| (r.k, v)))
         .filter(|p| p.1.is_finite())
         .collect();
-    (!pts.is_empty()).then(|| Series::new(name, pts.iter().map(|p| p.0).collect(), pts.iter().map(|p| p.1).collect()))
+    (!pts.is_empty()).then(|| {
+        Series::new(
+            name,
+            pts.iter().map(|p| p.0).collect(),
+            pts.iter().map(|p| p.1).collect(),
+        )
+    })
 }
 
 /// `Ψ/k`, `Ψ_s/k`, `Ψ_b/k` against `k`, one series per `a` (usable
@@ -84,7 +92,8 @@ fn series_over_k(
 /// as markers).
 pub fn energy_charts(rows: &[&CaseRow], extra: &[&CaseRow]) -> Vec<ChartRef> {
     let m = rows.first().map_or(0, |r| r.m);
-    let parts: [(&str, &str, fn(&CaseRow) -> Option<f64>); 3] = [
+    type Part = (&'static str, &'static str, fn(&CaseRow) -> Option<f64>);
+    let parts: [Part; 3] = [
         ("psi", "Ψ/k", |r| r.lattice.map(|e| e.psi / r.k)),
         ("psi-s", "Ψ_s/k", |r| r.lattice.map(|e| e.psi_s / r.k)),
         ("psi-b", "Ψ_b/k", |r| r.lattice.map(|e| e.psi_b / r.k)),
@@ -177,11 +186,15 @@ pub fn continuum_charts(rows: &[&CaseRow]) -> Vec<ChartRef> {
         );
         push(
             &mut h2,
-            series_over_k(&g, format!("a = {al}"), |r| Some(r.shape?.bending_exact.psi_b_h2 / r.k)),
+            series_over_k(&g, format!("a = {al}"), |r| {
+                Some(r.shape?.bending_exact.psi_b_h2 / r.k)
+            }),
         );
         push(
             &mut kpart,
-            series_over_k(&g, format!("a = {al}"), |r| Some(r.shape?.bending_exact.psi_b_k / r.k)),
+            series_over_k(&g, format!("a = {al}"), |r| {
+                Some(r.shape?.bending_exact.psi_b_k / r.k)
+            }),
         );
         push(
             &mut stretch,
@@ -245,7 +258,10 @@ fn profile(values: &[f64], centre: usize, edge: bool) -> (Vec<f64>, Vec<f64>) {
         })
         .collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-    (pts.iter().map(|p| p.0).collect(), pts.iter().map(|p| p.1).collect())
+    (
+        pts.iter().map(|p| p.0).collect(),
+        pts.iter().map(|p| p.1).collect(),
+    )
 }
 
 /// `κ(s/L)` and `τ(s/L)` at `k = 1e-6`, one series per `a`.
@@ -272,9 +288,13 @@ pub fn curvature_charts(rows: &[&CaseRow]) -> Vec<ChartRef> {
         let c = r.centreline.as_ref().expect("filtered");
         let i0 = centre_index(r);
         let (x, y) = profile(&c.curvature, i0, false);
-        kappa.series.push(Series::new(format!("a = {}", a_label(r.a_pi)), x, y).with_style(SeriesStyle::Line));
+        kappa.series.push(
+            Series::new(format!("a = {}", a_label(r.a_pi)), x, y).with_style(SeriesStyle::Line),
+        );
         let (x, y) = profile(&c.torsion, i0, true);
-        tau.series.push(Series::new(format!("a = {}", a_label(r.a_pi)), x, y).with_style(SeriesStyle::Line));
+        tau.series.push(
+            Series::new(format!("a = {}", a_label(r.a_pi)), x, y).with_style(SeriesStyle::Line),
+        );
     }
     tau = tau.with_ref_line(0.0, "τ = 0");
     vec![
@@ -336,7 +356,11 @@ fn projection_pair(
                 .with_style(SeriesStyle::Line),
             );
         }
-        out.push(chart(&format!("{name}-{axes}"), caption, ChartSpec::Line(c)));
+        out.push(chart(
+            &format!("{name}-{axes}"),
+            caption,
+            ChartSpec::Line(c),
+        ));
     }
     out
 }
@@ -418,8 +442,16 @@ pub fn strip_field(mesh: &LatticeMesh, values: &[f64], title: String, label: &st
     let mut points = Vec::with_capacity(3 * mesh.mesh.n_faces());
     let mut vals = Vec::with_capacity(points.capacity());
     let mut tris = Vec::with_capacity(mesh.mesh.n_faces());
-    let max = values.iter().copied().filter(|v| v.is_finite()).fold(0.0f64, f64::max);
-    let floor = if max > 0.0 { max * 10f64.powf(-FIELD_DECADES) } else { 1e-300 };
+    let max = values
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max);
+    let floor = if max > 0.0 {
+        max * 10f64.powf(-FIELD_DECADES)
+    } else {
+        1e-300
+    };
     for (t, face) in mesh.mesh.faces().iter().enumerate() {
         for c in 0..3 {
             points.push(mesh.rest.face_reference[t][c]);
@@ -441,9 +473,9 @@ pub fn field_charts(rows: &[&CaseRow], selection: &[(u32, f64)]) -> Vec<ChartRef
     let picked: Vec<&CaseRow> = selection
         .iter()
         .filter_map(|&(a, k)| {
-            rows.iter()
-                .copied()
-                .find(|r| r.a_pi == a && (r.k / k - 1.0).abs() < 1e-9 && r.usable() && r.state.is_some())
+            rows.iter().copied().find(|r| {
+                r.a_pi == a && (r.k / k - 1.0).abs() < 1e-9 && r.usable() && r.state.is_some()
+            })
         })
         .collect();
     let per: Vec<Vec<ChartRef>> = picked
@@ -498,7 +530,16 @@ mod tests {
         let mesh = latcon::mesh::strip(m, size.per_row, size.spacing).unwrap();
         let flat: Vec<f64> = mesh.flat_positions().iter().flatten().copied().collect();
         let f = vertex_fields(&mesh, &flat).unwrap();
-        assert!(f.h2.iter().chain(&f.abs_k).chain(&f.eps2).all(|v| v.abs() < 1e-20));
+        // H² and ε² are squares of round-off; |K| is an angle-sum round-off
+        // (~1e-15) over a vertex area (~0.05)
+        let worst = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        assert!(
+            worst(&f.h2) < 1e-20 && worst(&f.eps2) < 1e-20,
+            "{} {}",
+            worst(&f.h2),
+            worst(&f.eps2)
+        );
+        assert!(worst(&f.abs_k) < 1e-12, "{}", worst(&f.abs_k));
         // bend around a cylinder of radius 2 (isometric): interior H² = 1/16, K = 0, ε = 0
         let r = 2.0;
         let bent: Vec<f64> = mesh
@@ -507,12 +548,22 @@ mod tests {
             .flat_map(|p| [r * (p[0] / r).sin(), p[1], r * (1.0 - (p[0] / r).cos())])
             .collect();
         let f = vertex_fields(&mesh, &bent).unwrap();
-        let interior: Vec<usize> = (0..mesh.n_vertices()).filter(|&v| !mesh.mesh.is_boundary_vertex(v)).collect();
+        let interior: Vec<usize> = (0..mesh.n_vertices())
+            .filter(|&v| !mesh.mesh.is_boundary_vertex(v))
+            .collect();
         for &v in &interior {
             assert!((f.h2[v] - 1.0 / 16.0).abs() < 2e-3, "{}", f.h2[v]);
             assert!(f.abs_k[v] < 1e-2, "{}", f.abs_k[v]);
         }
-        assert!(f.eps2.iter().all(|e| *e < 1e-20));
+        // chords are shorter than arcs: a face of x-extent ≤ h loses area by a
+        // relative 1 − 2r sin(h/2r)/h ≈ h²/(24r²), so |ε| = |J − 1|/2 ≤ h²/(48r²)
+        let h = size.spacing;
+        let bound = (h * h / (48.0 * r * r)).powi(2);
+        let worst_eps2 = worst(&f.eps2);
+        assert!(
+            worst_eps2 > 0.0 && worst_eps2 <= bound * 1.01,
+            "{worst_eps2} vs {bound}"
+        );
         let chart = strip_field(&mesh, &f.h2, "H²".into(), "H²");
         assert_eq!(chart.triangles.len(), mesh.mesh.n_faces());
         assert_eq!(chart.points.len(), 3 * mesh.mesh.n_faces());

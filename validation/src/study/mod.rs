@@ -89,7 +89,10 @@ fn field_selection(size: StudySize) -> Vec<(u32, f64)> {
     ];
     let mut v: Vec<(u32, f64)> = match size {
         StudySize::Quick => vec![(1, 1e-6), (2, 1e-3)],
-        StudySize::Default => [1, 4].iter().flat_map(|&a| [(a, 1e-6), (a, 1e-2)]).collect(),
+        StudySize::Default => [1, 4]
+            .iter()
+            .flat_map(|&a| [(a, 1e-6), (a, 1e-2)])
+            .collect(),
         StudySize::Full => [1, 2, 4, 6, 8]
             .iter()
             .flat_map(|&a| [(a, 1e-6), (a, 1e-4), (a, 1e-2)])
@@ -109,7 +112,11 @@ fn field_selection(size: StudySize) -> Vec<(u32, f64)> {
 /// # Errors
 /// A sweep that cannot be built or written, or a case file that cannot be
 /// read back. Cases that fail or do not converge are results, not errors.
-pub fn mobius_study(size: StudySize, out: &Path, show_progress: bool) -> Result<StudyOutput, String> {
+pub fn mobius_study(
+    size: StudySize,
+    out: &Path,
+    show_progress: bool,
+) -> Result<StudyOutput, String> {
     let t0 = Instant::now();
     let plan = plan::plan(size);
     let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -118,7 +125,9 @@ pub fn mobius_study(size: StudySize, out: &Path, show_progress: bool) -> Result<
     for s in &plan.sweeps {
         let sweep = Sweep::build("mobius", s.options.clone())
             .map_err(|e| format!("study sweep {}: {e}", s.key))?;
-        let dir = out.join("sweeps").join(format!("{}-{}", size.as_str(), s.key));
+        let dir = out
+            .join("sweeps")
+            .join(format!("{}-{}", size.as_str(), s.key));
         if show_progress {
             eprintln!(
                 "study ({}): sweep {} — {} cases → {}",
@@ -137,7 +146,8 @@ pub fn mobius_study(size: StudySize, out: &Path, show_progress: bool) -> Result<
             states: true,
             jobs,
         };
-        let report = run_sweep(&sweep, &options).map_err(|e| format!("study sweep {}: {e}", s.key))?;
+        let report =
+            run_sweep(&sweep, &options).map_err(|e| format!("study sweep {}: {e}", s.key))?;
         let loaded = cases::load_sweep(&sweep, &dir, &s.key)?;
         runs.push(SweepRun {
             key: s.key.clone(),
@@ -151,13 +161,20 @@ pub fn mobius_study(size: StudySize, out: &Path, show_progress: bool) -> Result<
             skipped: report.skipped,
             failed: report.failed + report.skipped_errors,
             elapsed: report.elapsed,
-            case_time: loaded.iter().map(|r| r.wall_time).filter(|t| t.is_finite()).sum(),
+            case_time: loaded
+                .iter()
+                .map(|r| r.wall_time)
+                .filter(|t| t.is_finite())
+                .sum(),
         });
         rows.extend(loaded);
     }
     let sweeps_time = t0.elapsed().as_secs_f64();
     if show_progress {
-        eprintln!("study ({}): sweeps done in {sweeps_time:.1} s; analysing", size.as_str());
+        eprintln!(
+            "study ({}): sweeps done in {sweeps_time:.1} s; analysing",
+            size.as_str()
+        );
     }
     let t1 = Instant::now();
     let mut built = analyse(&plan, &rows, &runs);
@@ -171,7 +188,10 @@ pub fn mobius_study(size: StudySize, out: &Path, show_progress: bool) -> Result<
         s.blocks.push(Block::KeyValues(vec![
             ("study size".into(), size.as_str().into()),
             ("cases".into(), rows.len().into()),
-            ("cases run now".into(), runs.iter().map(|r| r.ran).sum::<usize>().into()),
+            (
+                "cases run now".into(),
+                runs.iter().map(|r| r.ran).sum::<usize>().into(),
+            ),
             ("wall time of the sweeps (s)".into(), sweeps_time.into()),
             ("wall time of the analysis (s)".into(), analysis_time.into()),
         ]));
@@ -204,8 +224,16 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
     let claims = claims::evaluate_all(&main, &k6, Some(&conv));
 
     // speed: the gradient sweeps plus Newton's convergence runs on the speed meshes
-    let mut speed_rows: Vec<&CaseRow> = rows.iter().filter(|r| r.sweep.starts_with("speed-")).collect();
-    speed_rows.extend(conv_rows.iter().copied().filter(|r| plan.speed_rows.contains(&r.m)));
+    let mut speed_rows: Vec<&CaseRow> = rows
+        .iter()
+        .filter(|r| r.sweep.starts_with("speed-"))
+        .collect();
+    speed_rows.extend(
+        conv_rows
+            .iter()
+            .copied()
+            .filter(|r| plan.speed_rows.contains(&r.m)),
+    );
     let speed: Vec<speed::SpeedAtK> = plan
         .speed_k
         .iter()
@@ -220,9 +248,12 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
                 m: r.m,
                 n_l: r.n_l,
                 psi: r.psi().unwrap_or(f64::NAN),
-                estimated_error: at
-                    .and_then(|a| a.sequence("psi"))
-                    .and_then(|s| s.n_l.iter().position(|&n| n == r.n_l).and_then(|i| s.error_estimates[i])),
+                estimated_error: at.and_then(|a| a.sequence("psi")).and_then(|s| {
+                    s.n_l
+                        .iter()
+                        .position(|&n| n == r.n_l)
+                        .and_then(|i| s.error_estimates[i])
+                }),
             });
             speed::speed_at(k, &speed_rows, reference)
         })
@@ -249,7 +280,14 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
 
     let sections = vec![
         claims_section(&claims),
-        energies_section(&main_m0, &main_fine, rows, &model_pairs, &start_pairs, &performance),
+        energies_section(
+            &main_m0,
+            &main_fine,
+            rows,
+            &model_pairs,
+            &start_pairs,
+            &performance,
+        ),
         failures_section(&fmap),
         speed_section(&speed, plan),
         convergence_section(&conv),
@@ -312,7 +350,9 @@ fn claims_section(claims: &[claims::Claim]) -> Section {
         count(Verdict::Fails),
         count(Verdict::Inconclusive)
     ));
-    s.blocks.push(Block::CheckTable(claims.iter().map(|c| c.check_row()).collect()));
+    s.blocks.push(Block::CheckTable(
+        claims.iter().map(|c| c.check_row()).collect(),
+    ));
     let mut previous: Option<&Table> = None;
     for c in claims {
         s.blocks.push(Block::Paragraph(format!(
@@ -343,9 +383,29 @@ fn case_table(rows: &[&CaseRow], caption: &str) -> Table {
     Table {
         caption: caption.into(),
         columns: [
-            "model", "start", "m", "N_l", "a", "k", "Ψ", "Ψ_s", "Ψ_b", "Ψ/k", "Ψ_s/k", "Ψ_b/k",
-            "continuum Ψ (own)", "H² part", "K part", "κ peaks/zeros", "τ peaks/zeros",
-            "switching", "self-int. pairs", "Hessian", "stop", "iterations", "wall time (s)",
+            "model",
+            "start",
+            "m",
+            "N_l",
+            "a",
+            "k",
+            "Ψ",
+            "Ψ_s",
+            "Ψ_b",
+            "Ψ/k",
+            "Ψ_s/k",
+            "Ψ_b/k",
+            "continuum Ψ (own)",
+            "H² part",
+            "K part",
+            "κ peaks/zeros",
+            "τ peaks/zeros",
+            "switching",
+            "self-int. pairs",
+            "Hessian",
+            "stop",
+            "iterations",
+            "wall time (s)",
         ]
         .map(String::from)
         .to_vec(),
@@ -371,8 +431,10 @@ fn case_table(rows: &[&CaseRow], caption: &str) -> Table {
                     r.continuum.map(|c| c.psi).into(),
                     b.map(|b| b.psi_b_h2).into(),
                     b.map(|b| b.psi_b_k).into(),
-                    p.map(|p| format!("{}/{}", p.curvature_peaks, p.curvature_zeros)).into(),
-                    p.map(|p| format!("{}/{}", p.torsion_peaks, p.torsion_zeros)).into(),
+                    p.map(|p| format!("{}/{}", p.curvature_peaks, p.curvature_zeros))
+                        .into(),
+                    p.map(|p| format!("{}/{}", p.torsion_peaks, p.torsion_zeros))
+                        .into(),
                     p.map(|p| p.switching_points).into(),
                     r.self_intersections.into(),
                     match r.stable {
@@ -406,7 +468,9 @@ fn energies_section(
             "this run of the sweep took {t:.1} s wall ({} bands, 2 at a time)",
             perf["sweep_ran_cases"]
         ),
-        None => "this run resumed the sweep (no case ran), so its wall time was not measured now".into(),
+        None => {
+            "this run resumed the sweep (no case ran), so its wall time was not measured now".into()
+        }
     };
     let mut s = Section::new("mobius-energies", "Möbius bands: energies").with_intro(format!(
         "Energies of the equilibria (SI nondimensionalisation Ψ = E/(k_l A), w = 1), normalised by k as in the paper. The H² and K parts are the continuum vertex bending energy (lattice-exact moduli) of the same shape for lattice runs, and the continuum model's own for continuum runs. Centreline counts are in the paper's convention (see the claims). Final shapes with point fields (H², K, ε², energy densities) are under sweeps/*/vtk/.\n\nPerformance (m = {}, lattice, Newton, single-threaded cases, 2 at a time): the {} bands with k a power of ten (the paper's 35 on the full grid) took {:.1} s of case time, all {} bands {:.1} s; {timing}.",
@@ -538,7 +602,13 @@ fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
                 "Error against wall time at k = {kl}, Pareto front marked; reference: {}",
                 at.reference
                     .as_ref()
-                    .map_or("none".to_string(), |r| format!("Newton at N_l = {}, Ψ = {:.10e}, estimated error {}", r.n_l, r.psi, r.estimated_error.map_or("unknown".into(), |e| format!("{e:.1e}"))))
+                    .map_or("none".to_string(), |r| format!(
+                        "Newton at N_l = {}, Ψ = {:.10e}, estimated error {}",
+                        r.n_l,
+                        r.psi,
+                        r.estimated_error
+                            .map_or("unknown".into(), |e| format!("{e:.1e}"))
+                    ))
             ),
             ChartSpec::Scatter(sc),
         ));
@@ -550,11 +620,19 @@ fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
         tr.x = Axis::log("wall time (s)");
         tr.y = Axis::log("relative error of Ψ(t)");
         for r in &at.runs {
-            let pts: Vec<&[f64; 2]> = r.trace.iter().filter(|p| p[0] > 0.0 && p[1] > 0.0).collect();
+            let pts: Vec<&[f64; 2]> = r
+                .trace
+                .iter()
+                .filter(|p| p[0] > 0.0 && p[1] > 0.0)
+                .collect();
             if pts.len() >= 2 {
                 tr.series.push(
-                    Series::new(r.label(), pts.iter().map(|p| p[0]).collect(), pts.iter().map(|p| p[1]).collect())
-                        .with_style(SeriesStyle::Line),
+                    Series::new(
+                        r.label(),
+                        pts.iter().map(|p| p[0]).collect(),
+                        pts.iter().map(|p| p[1]).collect(),
+                    )
+                    .with_style(SeriesStyle::Line),
                 );
             }
         }
@@ -565,9 +643,19 @@ fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
         ));
         s.blocks.push(Block::Table(Table {
             caption: format!("Runs at k = {kl}"),
-            columns: ["method", "m", "N_l", "stop", "iterations", "time (s)", "Ψ", "error vs reference", "Pareto"]
-                .map(String::from)
-                .to_vec(),
+            columns: [
+                "method",
+                "m",
+                "N_l",
+                "stop",
+                "iterations",
+                "time (s)",
+                "Ψ",
+                "error vs reference",
+                "Pareto",
+            ]
+            .map(String::from)
+            .to_vec(),
             rows: at
                 .runs
                 .iter()
@@ -694,7 +782,11 @@ fn convergence_section(conv: &convergence::ConvergenceStudy) -> Section {
                 ));
             }
         }
-        for (name, label) in [("kappa_l2", "∫κ² ds"), ("tau_l2", "∫τ² ds"), ("kappa_max", "max κ")] {
+        for (name, label) in [
+            ("kappa_l2", "∫κ² ds"),
+            ("tau_l2", "∫τ² ds"),
+            ("kappa_max", "max κ"),
+        ] {
             if let Some(q) = at.sequence(name) {
                 if let Some(&last) = q.values.last() {
                     curve_chart.series.push(Series::new(
@@ -706,17 +798,47 @@ fn convergence_section(conv: &convergence::ConvergenceStudy) -> Section {
             }
         }
     }
-    s.blocks.push(chart("mobius-convergence-psi", "Ψ against N_l at each k, relative to the finest mesh", ChartSpec::Line(psi_chart)));
-    s.blocks.push(chart("mobius-convergence-error", "Richardson estimate of the discretisation error of Ψ", ChartSpec::Line(err_chart)));
+    s.blocks.push(chart(
+        "mobius-convergence-psi",
+        "Ψ against N_l at each k, relative to the finest mesh",
+        ChartSpec::Line(psi_chart),
+    ));
+    s.blocks.push(chart(
+        "mobius-convergence-error",
+        "Richardson estimate of the discretisation error of Ψ",
+        ChartSpec::Line(err_chart),
+    ));
     s.blocks.push(chart("mobius-convergence-centreline", "Centreline curvature and torsion functionals against N_l (paper: κ, τ at N_l = 173 and 347)", ChartSpec::Line(curve_chart)));
     let mut seq_rows = Vec::new();
     for at in &conv.per_k {
         let kl = k_label(at.k);
         s.blocks.push(Block::Table(Table {
-            caption: format!("Meshes at k = {kl}{}", if at.notes.is_empty() { String::new() } else { format!(" ({})", at.notes.join("; ")) }),
-            columns: ["m", "N_l", "Ψ", "Ψ_s", "Ψ_b", "Ψ_s/Ψ", "max κ", "∫κ² ds", "max |τ|", "∫τ² ds", "centreline distance to finest (w)", "iterations", "wall time (s)", "usable"]
-                .map(String::from)
-                .to_vec(),
+            caption: format!(
+                "Meshes at k = {kl}{}",
+                if at.notes.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", at.notes.join("; "))
+                }
+            ),
+            columns: [
+                "m",
+                "N_l",
+                "Ψ",
+                "Ψ_s",
+                "Ψ_b",
+                "Ψ_s/Ψ",
+                "max κ",
+                "∫κ² ds",
+                "max |τ|",
+                "∫τ² ds",
+                "centreline distance to finest (w)",
+                "iterations",
+                "wall time (s)",
+                "usable",
+            ]
+            .map(String::from)
+            .to_vec(),
             rows: at
                 .levels
                 .iter()
@@ -747,7 +869,12 @@ fn convergence_section(conv: &convergence::ConvergenceStudy) -> Section {
             seq_rows.push(vec![
                 Datum::from(kl.clone()),
                 q.quantity.as_str().into(),
-                q.n_l.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ").into(),
+                q.n_l
+                    .iter()
+                    .map(|n| n.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+                    .into(),
                 q.order.into(),
                 q.orders
                     .iter()
@@ -766,9 +893,21 @@ fn convergence_section(conv: &convergence::ConvergenceStudy) -> Section {
     }
     s.blocks.push(Block::Table(Table {
         caption: "Observed order and Richardson limit of every quantity".into(),
-        columns: ["k", "quantity", "N_l", "order p (finest three)", "orders (each triple)", "finest value", "Richardson limit", "error est. coarsest", "error est. finest", "last relative change", "note"]
-            .map(String::from)
-            .to_vec(),
+        columns: [
+            "k",
+            "quantity",
+            "N_l",
+            "order p (finest three)",
+            "orders (each triple)",
+            "finest value",
+            "Richardson limit",
+            "error est. coarsest",
+            "error est. finest",
+            "last relative change",
+            "note",
+        ]
+        .map(String::from)
+        .to_vec(),
         rows: seq_rows,
     }));
     s

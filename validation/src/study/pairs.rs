@@ -314,7 +314,11 @@ mod tests {
         (0..n)
             .map(|i| {
                 let t = 2.0 * std::f64::consts::PI * i as f64 / n as f64 + phase;
-                [t.cos() * (2.0 + 0.3 * (3.0 * t).cos()), t.sin(), 0.4 * (2.0 * t).sin()]
+                [
+                    t.cos() * (2.0 + 0.3 * (3.0 * t).cos()),
+                    t.sin(),
+                    0.4 * (2.0 * t).sin(),
+                ]
             })
             .collect()
     }
@@ -322,7 +326,13 @@ mod tests {
     fn rotate(p: &[[f64; 3]]) -> Vec<[f64; 3]> {
         let (c, s) = (0.6f64, 0.8f64);
         p.iter()
-            .map(|q| [c * q[0] - s * q[1] + 1.0, s * q[0] + c * q[1] - 2.0, q[2] + 0.5])
+            .map(|q| {
+                [
+                    c * q[0] - s * q[1] + 1.0,
+                    s * q[0] + c * q[1] - 2.0,
+                    q[2] + 0.5,
+                ]
+            })
             .collect()
     }
 
@@ -357,7 +367,11 @@ mod tests {
             .map(|p| {
                 let t = 2.0 * std::f64::consts::PI * p[0] / grid.length;
                 let (r, y) = (2.0 + p[1] * (t / 2.0).cos(), p[1] * (t / 2.0).sin());
-                [r * t.cos() + 0.1 * (3.0 * t).sin(), r * t.sin(), y + 0.2 * t.cos()]
+                [
+                    r * t.cos() + 0.1 * (3.0 * t).sin(),
+                    r * t.sin(),
+                    y + 0.2 * t.cos(),
+                ]
             })
             .collect();
         // every glide permutation is a permutation

@@ -22,7 +22,9 @@
 //! 261, 348, 435` and the same realised `a = 87/(4√3)` (at `a = π`,
 //! `m = 4, 8, 12`: `N_l = 11, 22, 33`, also one realised `a`).
 
-use crate::sweep::grid::{CustomAxes, GridChoice, ModelChoice, Resolution, StartChoice, SweepOptions, MODELS, STARTS};
+use crate::sweep::grid::{
+    CustomAxes, GridChoice, ModelChoice, Resolution, StartChoice, SweepOptions, MODELS, STARTS,
+};
 
 /// How much of the study to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -133,18 +135,27 @@ pub fn plan(size: StudySize) -> Plan {
     let sadowsky = &STARTS[..1];
     let twisted = &STARTS[1..];
     let budget = size.gradient_budget();
-    let (conv_a, conv_k, conv_rows, speed_rows): (u32, Vec<f64>, Vec<usize>, Vec<usize>) = match size {
-        StudySize::Quick => (1, vec![1e-3], vec![4, 8, 12], vec![4, 8]),
-        StudySize::Default => (4, vec![1e-6, 1e-3, 1e-1], vec![8, 16, 24, 32], vec![8, 16]),
-        StudySize::Full => (4, vec![1e-6, 1e-3, 1e-1], vec![8, 16, 24, 32, 40], vec![8, 16, 24]),
-    };
+    let (conv_a, conv_k, conv_rows, speed_rows): (u32, Vec<f64>, Vec<usize>, Vec<usize>) =
+        match size {
+            StudySize::Quick => (1, vec![1e-3], vec![4, 8, 12], vec![4, 8]),
+            StudySize::Default => (4, vec![1e-6, 1e-3, 1e-1], vec![8, 16, 24, 32], vec![8, 16]),
+            StudySize::Full => (
+                4,
+                vec![1e-6, 1e-3, 1e-1],
+                vec![8, 16, 24, 32, 40],
+                vec![8, 16, 24],
+            ),
+        };
     let quick_pairs: Vec<(f64, u32)> = [1, 2]
         .iter()
         .flat_map(|&a| [1e-6, 1e-3, 1e-1].map(|k| (k, a)))
         .collect();
     // (grid, custom axes) of the main grid, its rows, and the reduced subset
     let main_axes = |name: &str| match size {
-        StudySize::Quick => (GridChoice::Quick, custom(name, quick_pairs.clone(), vec![4])),
+        StudySize::Quick => (
+            GridChoice::Quick,
+            custom(name, quick_pairs.clone(), vec![4]),
+        ),
         StudySize::Default => (GridChoice::Paper, None),
         StudySize::Full => (GridChoice::Paper, None),
     };
@@ -161,25 +172,48 @@ pub fn plan(size: StudySize) -> Plan {
         StudySize::Full => (GridChoice::Paper, None),
     };
     let mut sweeps = Vec::new();
-    let mut add = |key: &str, role: Role, method: &str, budget: Option<usize>, options: SweepOptions| {
-        sweeps.push(StudySweep {
-            key: key.into(),
-            role,
-            method: method.into(),
-            budget,
-            options,
-        })
-    };
+    let mut add =
+        |key: &str, role: Role, method: &str, budget: Option<usize>, options: SweepOptions| {
+            sweeps.push(StudySweep {
+                key: key.into(),
+                role,
+                method: method.into(),
+                budget,
+                options,
+            })
+        };
     let (g, c) = main_axes("study-main");
-    add("main", Role::Main, "newton", None, options(lattice, sadowsky, g, main_resolution, c, vec![]));
+    add(
+        "main",
+        Role::Main,
+        "newton",
+        None,
+        options(lattice, sadowsky, g, main_resolution, c, vec![]),
+    );
     let (g, c) = sub_axes("study-twisted");
-    add("twisted", Role::Twisted, "newton", None, options(lattice, twisted, g, main_resolution, c, vec![]));
+    add(
+        "twisted",
+        Role::Twisted,
+        "newton",
+        None,
+        options(lattice, twisted, g, main_resolution, c, vec![]),
+    );
     let (g, c) = match size {
         StudySize::Quick => main_axes("study-continuum"),
         _ => sub_axes("study-continuum"),
     };
-    let starts = if size == StudySize::Full { STARTS } else { sadowsky };
-    add("continuum", Role::Continuum, "newton", None, options(continuum, starts, g, main_resolution, c, vec![]));
+    let starts = if size == StudySize::Full {
+        STARTS
+    } else {
+        sadowsky
+    };
+    add(
+        "continuum",
+        Role::Continuum,
+        "newton",
+        None,
+        options(continuum, starts, g, main_resolution, c, vec![]),
+    );
     let conv_pairs: Vec<(f64, u32)> = conv_k.iter().map(|&k| (k, conv_a)).collect();
     add(
         "convergence",
@@ -207,7 +241,10 @@ pub fn plan(size: StudySize) -> Plan {
                 GridChoice::Quick,
                 Resolution::Paper,
                 custom("study-speed", conv_pairs.clone(), speed_rows.clone()),
-                vec![format!("method={method}"), format!("max_iterations={budget}")],
+                vec![
+                    format!("method={method}"),
+                    format!("max_iterations={budget}"),
+                ],
             ),
         );
     }
@@ -259,8 +296,16 @@ mod tests {
             assert_eq!(
                 keys,
                 [
-                    "main", "twisted", "continuum", "convergence", "speed-lbfgs", "speed-fire",
-                    "speed-cg", "failures-lbfgs", "failures-fire", "failures-cg"
+                    "main",
+                    "twisted",
+                    "continuum",
+                    "convergence",
+                    "speed-lbfgs",
+                    "speed-fire",
+                    "speed-cg",
+                    "failures-lbfgs",
+                    "failures-fire",
+                    "failures-cg"
                 ]
             );
             for s in &p.sweeps {
@@ -276,7 +321,10 @@ mod tests {
             }
             let count = |key: &str| {
                 let s = p.sweeps.iter().find(|s| s.key == key).unwrap();
-                Sweep::build("mobius", s.options.clone()).unwrap().cases.len()
+                Sweep::build("mobius", s.options.clone())
+                    .unwrap()
+                    .cases
+                    .len()
             };
             match size {
                 StudySize::Quick => {
@@ -307,9 +355,13 @@ mod tests {
             let a: Vec<f64> = rows
                 .iter()
                 .map(|&m| {
-                    latcon::mesh::StripSize::from_aspect_ratio(a_pi as f64 * std::f64::consts::PI, m, 1.0)
-                        .unwrap()
-                        .aspect_ratio
+                    latcon::mesh::StripSize::from_aspect_ratio(
+                        a_pi as f64 * std::f64::consts::PI,
+                        m,
+                        1.0,
+                    )
+                    .unwrap()
+                    .aspect_ratio
                 })
                 .collect();
             for x in &a {

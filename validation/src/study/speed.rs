@@ -134,7 +134,11 @@ pub fn thin(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
 }
 
 /// The fastest run with error at most each target (module docs).
-pub fn recommend(runs: &[SpeedRun], reference: Option<&Reference>, targets: &[f64]) -> Vec<Recommendation> {
+pub fn recommend(
+    runs: &[SpeedRun],
+    reference: Option<&Reference>,
+    targets: &[f64],
+) -> Vec<Recommendation> {
     targets
         .iter()
         .map(|&target| {
@@ -338,12 +342,17 @@ mod tests {
         let runs = vec![run("newton", 87, 0.4, 0.0), run("cg", 87, 2.0, 0.0)];
         let st = solver_times(&runs, &[1e-2, 1e-6]);
         assert_eq!(st.len(), 2);
-        assert_eq!(st[0].times, vec![("newton".into(), Some(0.2)), ("cg".into(), Some(1.0))]);
+        assert_eq!(
+            st[0].times,
+            vec![("newton".into(), Some(0.2)), ("cg".into(), Some(1.0))]
+        );
         assert_eq!(st[0].fastest.as_deref(), Some("newton"));
         assert_eq!(st[1].times[1], ("cg".into(), Some(2.0)));
         assert_eq!(time_to(&runs[0].solver_trace, 1e-12), None);
         // thinning keeps first and last, at most n points, in order
-        let pts: Vec<[f64; 2]> = (0..10_000).map(|i| [i as f64 * 1e-3, 1.0 / (1.0 + i as f64)]).collect();
+        let pts: Vec<[f64; 2]> = (0..10_000)
+            .map(|i| [i as f64 * 1e-3, 1.0 / (1.0 + i as f64)])
+            .collect();
         let t = thin(&pts, 50);
         assert!(t.len() <= 50 && t.len() > 20, "{}", t.len());
         assert_eq!(t[0], pts[0]);
