@@ -112,6 +112,9 @@ pub enum Command {
         /// Write DIR/vtk/<case-id>.vtu for every case.
         #[arg(long)]
         vtk: bool,
+        /// Write DIR/states/<case-id>.f64 (final positions, little-endian f64) for every case.
+        #[arg(long)]
+        states: bool,
         /// No progress bars and no per-case lines.
         #[arg(long)]
         quiet: bool,
@@ -135,8 +138,13 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Reduced sizes: finishes in about a minute on 2 cores.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "full")]
         quick: bool,
+        /// The Möbius study on the paper's whole grid (m = 8 and 16, three
+        /// models, two starts, N_l up to 435): hours on 2 cores; resumable
+        /// (rerun into the same --out to continue).
+        #[arg(long)]
+        full: bool,
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
@@ -203,6 +211,7 @@ pub fn run_command(command: Command) -> i32 {
             jobs,
             retry_failed,
             vtk,
+            states,
             quiet,
             list,
         } => {
@@ -213,6 +222,7 @@ pub fn run_command(command: Command) -> i32 {
                 starts,
                 continuation,
                 base_overrides: set,
+                custom: None,
             };
             let def = match sweep::Sweep::build(&scene, options) {
                 Ok(s) => s,
@@ -257,6 +267,7 @@ pub fn run_command(command: Command) -> i32 {
                 retry_failed,
                 quiet,
                 vtk,
+                states,
                 jobs: jobs
                     .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
             };
@@ -281,7 +292,12 @@ pub fn run_command(command: Command) -> i32 {
                 e.exit_code()
             }
         },
-        Command::Report { out, quick, quiet } => {
+        Command::Report {
+            out,
+            quick,
+            full,
+            quiet,
+        } => {
             let out = out.unwrap_or_else(|| PathBuf::from("report"));
             if out.exists() && !out.is_dir() {
                 eprintln!(
@@ -290,7 +306,7 @@ pub fn run_command(command: Command) -> i32 {
                 );
                 return 2;
             }
-            let options = crate::harness::ReportOptions { quick, quiet };
+            let options = crate::harness::ReportOptions { quick, full, quiet };
             match crate::harness::run_report(&out, &options) {
                 Ok(summary) => {
                     println!("{summary}");
