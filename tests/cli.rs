@@ -144,6 +144,11 @@ fn bad_input_exits_2_and_writes_nothing() {
         &["no-such-scene", "mobius"],
         &out,
     );
+    assert_rejected(
+        &["report", "--quick", "--full", "--out", o],
+        &["--quick", "--full"],
+        &out,
+    );
     // a scene file with an unknown key names the file and the key
     let file = dir.path().join("bad.toml");
     std::fs::write(

@@ -1616,6 +1616,7 @@ mod tests {
                 limit: None,
                 error_estimates: vec![None; 4],
                 last_relative_change: None,
+                limit_uncertainty: None,
             }],
             notes: vec![],
             distances: vec![PairDistance {

@@ -97,6 +97,11 @@ pub struct Sequence {
     pub error_estimates: Vec<Option<f64>>,
     /// `|f_n − f_{n−1}|/|f_n|` between the two finest resolutions.
     pub last_relative_change: Option<f64>,
+    /// How well the limit itself is known: `|f* − f*'|/|f*|` with `f*'` the
+    /// Richardson limit one level coarser (order and limit from the triple
+    /// and pair ending at the second finest resolution); needs four.
+    #[serde(default)]
+    pub limit_uncertainty: Option<f64>,
 }
 
 /// Order, limit and error estimates of `values` at `n_l` (increasing).
@@ -130,6 +135,14 @@ pub fn sequence(quantity: &str, n_l: &[usize], values: &[f64]) -> Sequence {
         .collect();
     let last_relative_change =
         (n >= 2).then(|| ((values[n - 1] - values[n - 2]) / values[n - 1]).abs());
+    let coarser_limit = (n >= 4)
+        .then(|| orders[n - 4])
+        .flatten()
+        .map(|p| richardson([h[n - 3], h[n - 2]], [values[n - 3], values[n - 2]], p));
+    let limit_uncertainty = match (limit, coarser_limit) {
+        (Some(l), Some(c)) => Some(((l - c) / l).abs()),
+        _ => None,
+    };
     Sequence {
         quantity: quantity.to_string(),
         n_l: n_l.to_vec(),
@@ -140,6 +153,7 @@ pub fn sequence(quantity: &str, n_l: &[usize], values: &[f64]) -> Sequence {
         limit,
         error_estimates,
         last_relative_change,
+        limit_uncertainty,
     }
 }
 
@@ -376,6 +390,12 @@ mod tests {
             assert!((o.unwrap() - p).abs() < 1e-9);
         }
         assert!((s.limit.unwrap() - fstar).abs() < 1e-14);
+        // an exact power law: the coarser limit agrees
+        assert!(
+            s.limit_uncertainty.unwrap() < 1e-12,
+            "{:?}",
+            s.limit_uncertainty
+        );
         let e = s.error_estimates[0].unwrap();
         assert!((e - c / 87f64.powi(2) / fstar).abs() < 1e-12, "{e}");
         // first order, decreasing towards the limit from above and below
@@ -392,6 +412,30 @@ mod tests {
         let textbook = ((f[0] - f[1]) / (f[1] - f[2])).ln() / 2f64.ln();
         assert!((p - textbook).abs() < 1e-9 && (p - 1.5).abs() < 1e-9);
         assert!((richardson([0.2, 0.1], [f[1], f[2]], p) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn limit_uncertainty_bounds_the_limit_error_within_a_factor_3() {
+        // not a pure power law: f = 1 + 5h + D h² on N_l = 87 … 435; the
+        // speed study trusts a limit to 3× its uncertainty
+        let n = [87usize, 174, 261, 348, 435];
+        for d in [100.0, 300.0] {
+            let v: Vec<f64> = n
+                .iter()
+                .map(|&n| {
+                    let h = 1.0 / n as f64;
+                    1.0 + 5.0 * h + d * h * h
+                })
+                .collect();
+            let s = sequence("x", &n, &v);
+            let (l, u) = (s.limit.unwrap(), s.limit_uncertainty.unwrap());
+            assert!(u > 1e-5, "{u}");
+            assert!(
+                (l - 1.0).abs() <= 3.0 * u,
+                "D = {d}: error {} vs uncertainty {u}",
+                l - 1.0
+            );
+        }
     }
 
     #[test]

@@ -223,17 +223,14 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
     let conv = convergence::study(&conv_rows, plan.convergence_a);
     let claims = claims::evaluate_all(&main, &k6, Some(&conv));
 
-    // speed: the gradient sweeps plus Newton's convergence runs on the speed meshes
+    // speed: the gradient sweeps plus Newton's convergence runs (the
+    // reference: the Richardson limit, else the finest run, which then is
+    // not a point of its own chart)
     let mut speed_rows: Vec<&CaseRow> = rows
         .iter()
         .filter(|r| r.sweep.starts_with("speed-"))
         .collect();
-    speed_rows.extend(
-        conv_rows
-            .iter()
-            .copied()
-            .filter(|r| plan.speed_rows.contains(&r.m)),
-    );
+    speed_rows.extend(conv_rows.iter().copied());
     let speed: Vec<speed::SpeedAtK> = plan
         .speed_k
         .iter()
@@ -243,17 +240,34 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
                 .iter()
                 .filter(|r| r.k == k && r.usable())
                 .max_by_key(|r| r.n_l);
-            let reference = finest.map(|r| speed::Reference {
-                id: r.id.clone(),
-                m: r.m,
-                n_l: r.n_l,
-                psi: r.psi().unwrap_or(f64::NAN),
-                estimated_error: at.and_then(|a| a.sequence("psi")).and_then(|s| {
-                    s.n_l
-                        .iter()
-                        .position(|&n| n == r.n_l)
-                        .and_then(|i| s.error_estimates[i])
-                }),
+            let seq = at.and_then(|a| a.sequence("psi"));
+            let reference = finest.map(|r| {
+                let limit = seq.and_then(|s| match (s.limit, s.limit_uncertainty) {
+                    (Some(l), Some(u)) if s.n_l.last() == Some(&r.n_l) => Some((l, u)),
+                    _ => None,
+                });
+                let (kind, psi, uncertainty) = match limit {
+                    Some((l, u)) => (speed::ReferenceKind::RichardsonLimit, l, Some(u)),
+                    None => (
+                        speed::ReferenceKind::FinestMesh,
+                        r.psi().unwrap_or(f64::NAN),
+                        seq.and_then(|s| {
+                            s.n_l
+                                .iter()
+                                .position(|&n| n == r.n_l)
+                                .and_then(|i| s.error_estimates[i])
+                        }),
+                    ),
+                };
+                speed::Reference {
+                    kind,
+                    id: r.id.clone(),
+                    m: r.m,
+                    n_l: r.n_l,
+                    psi,
+                    uncertainty,
+                    order: seq.and_then(|s| s.order),
+                }
             });
             speed::speed_at(k, &speed_rows, reference)
         })
@@ -580,7 +594,7 @@ fn failures_section(map: &failures::FailureMap) -> Section {
 
 fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
     let mut s = Section::new("mobius-speed", "Möbius bands: speed against accuracy").with_intro(format!(
-        "Lattice model at a = {}, Sadowsky-type start: every minimiser (Newton with adaptive shift, L-BFGS, FIRE, CG) on the meshes m ∈ {:?}, gradient methods with at most {} iterations. Error: |Ψ − Ψ_ref|/Ψ_ref against the finest converged Newton run of the mesh-convergence study (its own discretisation error, estimated by Richardson extrapolation, is stated: targets below it cannot be verified). Time: the minimiser's wall time, cases single-threaded and 2 at a time on 2 shared cores. The Pareto front (no run both faster and more accurate) is marked.",
+        "Lattice model at a = {}, Sadowsky-type start: every minimiser (Newton with adaptive shift, L-BFGS, FIRE, CG) on the meshes m ∈ {:?} (gradient methods with at most {} iterations), and Newton on every mesh of the convergence study. Error: |Ψ − Ψ_ref|/Ψ_ref against the Richardson limit Ψ* (N_l → ∞) of the mesh-convergence study's Newton runs (all of which are points here), or where it has none against the finest converged Newton run; the reference's own uncertainty is stated, and targets below 3× it cannot be verified. The error is discretisation plus solver error: a run's plateau in the traces is its mesh's discretisation error. Time: the minimiser's wall time, cases single-threaded and 2 at a time on 2 shared cores. The Pareto front (no run both faster and more accurate) is marked.",
         a_label(plan.convergence_a),
         plan.speed_rows,
         plan.size.gradient_budget()
@@ -602,13 +616,7 @@ fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
                 "Error against wall time at k = {kl}, Pareto front marked; reference: {}",
                 at.reference
                     .as_ref()
-                    .map_or("none".to_string(), |r| format!(
-                        "Newton at N_l = {}, Ψ = {:.10e}, estimated error {}",
-                        r.n_l,
-                        r.psi,
-                        r.estimated_error
-                            .map_or("unknown".into(), |e| format!("{e:.1e}"))
-                    ))
+                    .map_or("none".to_string(), |r| r.describe())
             ),
             ChartSpec::Scatter(sc),
         ));

@@ -10,12 +10,12 @@
 //! | `main`: lattice, Sadowsky-type start, Newton | `a ∈ {π, 2π}`, `k ∈ {1e-6, 1e-3, 1e-1}`, `m = 4` | paper grid (37), `m = 8` | paper grid, `m = 8, 16` |
 //! | `twisted`: lattice, twisted-annulus start, Newton | `a = 2π`, `k ∈ {1e-3, 1e-1}`, `m = 4` | reduced grid (12), `m = 8` | paper grid, `m = 8, 16` |
 //! | `continuum`: both continuum models (StVK), Newton | quick `main` axes, Sadowsky | reduced grid, `m = 8`, Sadowsky | paper grid, `m = 8, 16`, both starts |
-//! | `convergence`: lattice, Sadowsky, Newton | `a = π`, `k = 1e-3`, `m = 4, 8, 12` | `a = 4π`, `k ∈ {1e-6, 1e-3, 1e-1}`, `m = 8, 16, 24, 32` | … `m = 8, …, 40` |
+//! | `convergence`: lattice, Sadowsky, Newton | `a = π`, `k = 1e-3`, `m = 4, 8, 12` | `a = 4π`, `k ∈ {1e-6, 1e-3, 1e-1}`, `m = 8, 16, 24, 32, 40` (`N_l = 87 … 435`) | same |
 //! | `speed-<cg, fire, lbfgs>` | `a = π`, `k = 1e-3`, `m = 4, 8` | `a = 4π`, three `k`, `m = 8, 16` | `m = 8, 16, 24` |
 //! | `failures-<cg, fire, lbfgs>` (no history) | `main` axes | paper grid, `m = 8` | paper grid, `m = 8` |
 //!
-//! Newton's points of the speed study are the convergence sweep's runs at
-//! the speed study's meshes, and Newton's failure map is the `main` sweep
+//! Newton's points of the speed study are the convergence sweep's runs on
+//! every mesh but the finest (the reference), and Newton's failure map is the `main` sweep
 //! at its first `m`. Iteration budgets of the gradient methods: quick
 //! 2000, default 10 000, full 50 000 (Newton: the scene default, 2000).
 //! At `a = 4π` the meshes `m = 8, 16, 24, 32, 40` have `N_l = 87, 174,
@@ -138,7 +138,12 @@ pub fn plan(size: StudySize) -> Plan {
     let (conv_a, conv_k, conv_rows, speed_rows): (u32, Vec<f64>, Vec<usize>, Vec<usize>) =
         match size {
             StudySize::Quick => (1, vec![1e-3], vec![4, 8, 12], vec![4, 8]),
-            StudySize::Default => (4, vec![1e-6, 1e-3, 1e-1], vec![8, 16, 24, 32], vec![8, 16]),
+            StudySize::Default => (
+                4,
+                vec![1e-6, 1e-3, 1e-1],
+                vec![8, 16, 24, 32, 40],
+                vec![8, 16],
+            ),
             StudySize::Full => (
                 4,
                 vec![1e-6, 1e-3, 1e-1],
@@ -336,7 +341,7 @@ mod tests {
                     assert_eq!(count("main"), 37);
                     assert_eq!(count("twisted"), 12);
                     assert_eq!(count("continuum"), 24);
-                    assert_eq!(count("convergence"), 12);
+                    assert_eq!(count("convergence"), 15);
                     assert_eq!(count("speed-cg"), 6);
                     assert_eq!(count("failures-fire"), 37);
                 }

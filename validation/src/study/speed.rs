@@ -9,27 +9,40 @@
 //! method to get within a target of its own mesh's minimum).
 //!
 //! Definitions:
-//! * **reference** at a `k`: the usable Newton run with the largest `N_l`
-//!   of the mesh-convergence sweep; its own discretisation error is
-//!   estimated as `|Ψ_ref − Ψ*|/Ψ*` with the Richardson limit `Ψ*` (when
-//!   the convergence study has one);
+//! * **reference** at a `k`: the Richardson limit `Ψ*` (`N_l → ∞`) of the
+//!   mesh-convergence sweep's Newton runs when it has one with a known
+//!   uncertainty (the change of the limit from one level coarser, see
+//!   [`super::convergence::Sequence::limit_uncertainty`]); otherwise the
+//!   usable Newton run with the largest `N_l` (its own error estimated as
+//!   `|Ψ_ref − Ψ*|/Ψ*` when there is a limit, else unknown). With the limit
+//!   every Newton run of the convergence sweep is a point; with the finest
+//!   run, all but it;
 //! * **error** of a run: `|Ψ − Ψ_ref|/Ψ_ref` with the lattice `Ψ` where it
 //!   stopped (converged or not): discretisation plus solver error;
 //! * **time**: the minimiser's wall time (cases run single-threaded, two
 //!   at a time on a 2-core machine, so times carry that load);
 //! * **trace**: `|Ψ(t) − Ψ_ref|/Ψ_ref` along the run's history, thinned to
 //!   at most [`TRACE_POINTS`] log-spaced times;
-//! * **recommendation** for a target `ε`: the fastest run with error `≤ ε`;
-//!   none when the reference's own estimated error exceeds `ε` (the target
-//!   cannot be verified against it) or no run reaches it.
+//! * **recommendation** for a target `ε` ([`TARGETS`]): the fastest run with
+//!   error `≤ ε`; none when the reference's uncertainty exceeds `ε/3` (the
+//!   target cannot be verified against it; the factor 3 is the safety the
+//!   convergence tests show the uncertainty estimate needs) or no run
+//!   reaches it — then, with an observed order `p`, the mesh that would:
+//!   `N_l ≈ N_l,finest (e/ε)^(1/p)` from the finest converged run's error `e`.
 
 use serde::{Deserialize, Serialize};
 
 use super::cases::CaseRow;
 use crate::report::charts::pareto_front;
 
-/// Targets of the recommendation table (relative accuracy of `Ψ`).
-pub const TARGETS: [f64; 3] = [1e-2, 1e-4, 1e-6];
+/// Targets of the recommendation table (relative accuracy of `Ψ` against
+/// the reference).
+pub const TARGETS: [f64; 4] = [5e-2, 2e-2, 1e-2, 1e-3];
+/// Targets of the solver-only table (relative distance of `Ψ(t)` from its
+/// own mesh's minimum).
+pub const SOLVER_TARGETS: [f64; 3] = [1e-2, 1e-4, 1e-6];
+/// A reference is trusted to this many times its uncertainty.
+pub const UNCERTAINTY_SAFETY: f64 = 3.0;
 /// Points kept per solver trace.
 pub const TRACE_POINTS: usize = 160;
 
@@ -62,15 +75,52 @@ impl SpeedRun {
     }
 }
 
+/// What the reference of one `k` is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReferenceKind {
+    /// The Richardson limit `N_l → ∞` of the convergence sweep.
+    RichardsonLimit,
+    /// The finest converged Newton run.
+    FinestMesh,
+}
+
 /// The reference of one `k`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Reference {
+    pub kind: ReferenceKind,
+    /// The finest converged Newton run (the reference itself for
+    /// `FinestMesh`, the finest level extrapolated from for the limit).
     pub id: String,
     pub m: usize,
     pub n_l: usize,
     pub psi: f64,
-    /// `|Ψ_ref − Ψ*|/Ψ*` from the Richardson limit, if known.
-    pub estimated_error: Option<f64>,
+    /// Relative uncertainty of `psi` as a value of `Ψ(N_l → ∞)`: the
+    /// limit's [`super::convergence::Sequence::limit_uncertainty`], or for
+    /// the finest mesh `|Ψ_ref − Ψ*|/Ψ*` when there is a limit.
+    pub uncertainty: Option<f64>,
+    /// Observed order of the convergence of `Ψ` in `1/N_l`.
+    pub order: Option<f64>,
+}
+
+impl Reference {
+    pub fn describe(&self) -> String {
+        let u = self
+            .uncertainty
+            .map_or("unknown".into(), |e| format!("{e:.1e}"));
+        match self.kind {
+            ReferenceKind::RichardsonLimit => format!(
+                "Richardson limit Ψ* = {:.10e} (N_l → ∞, from Newton up to N_l = {}, order {}), uncertainty {u}",
+                self.psi,
+                self.n_l,
+                self.order.map_or("?".into(), |p| format!("{p:.2}"))
+            ),
+            ReferenceKind::FinestMesh => format!(
+                "Newton at N_l = {}, Ψ = {:.10e}, estimated error {u}",
+                self.n_l, self.psi
+            ),
+        }
+    }
 }
 
 /// A recommendation for one target.
@@ -142,9 +192,9 @@ pub fn recommend(
     targets
         .iter()
         .map(|&target| {
-            let floor = reference.and_then(|r| r.estimated_error);
+            let floor = reference.and_then(|r| r.uncertainty);
             if let Some(f) = floor {
-                if f > target {
+                if UNCERTAINTY_SAFETY * f > target {
                     return Recommendation {
                         target,
                         choice: None,
@@ -152,8 +202,7 @@ pub fn recommend(
                         time: None,
                         error: None,
                         note: format!(
-                            "not verifiable: the reference (N_l = {}) is itself only accurate to ≈ {f:.1e} (Richardson estimate)",
-                            reference.map_or(0, |r| r.n_l)
+                            "not verifiable: the reference is itself only known to ≈ {f:.1e} (×{UNCERTAINTY_SAFETY} > target)"
                         ),
                     };
                 }
@@ -182,11 +231,36 @@ pub fn recommend(
                     label: None,
                     time: None,
                     error: None,
-                    note: "no tested configuration reaches it (a finer mesh is needed)".into(),
+                    note: needed_mesh(runs, reference, target),
                 },
             }
         })
         .collect()
+}
+
+/// "No tested configuration reaches it", and the mesh that would (module
+/// docs) when the order is known.
+fn needed_mesh(runs: &[SpeedRun], reference: Option<&Reference>, target: f64) -> String {
+    let none = "no tested configuration reaches it".to_string();
+    let ok = |r: &&SpeedRun| r.converged && r.error.is_finite() && r.error > 0.0;
+    let n_max = runs.iter().filter(ok).map(|r| r.n_l).max();
+    let finest = runs
+        .iter()
+        .filter(ok)
+        .filter(|r| Some(r.n_l) == n_max)
+        .min_by(|a, b| a.error.total_cmp(&b.error));
+    match (finest, reference.and_then(|r| r.order)) {
+        (Some(f), Some(p)) if p > 0.0 => {
+            let n = f.n_l as f64 * (f.error / target).powf(1.0 / p);
+            format!(
+                "{none}; at order {p:.2} from {} (error {:.1e}) a mesh of N_l ≈ {:.0} would",
+                f.label(),
+                f.error,
+                n
+            )
+        }
+        _ => none,
+    }
 }
 
 /// First time a trace gets to `≤ target`.
@@ -238,7 +312,15 @@ fn trace_of(row: &CaseRow, psi_ref: f64) -> Vec<[f64; 2]> {
 /// meshes) against `reference`.
 pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> SpeedAtK {
     let mut runs = Vec::new();
-    for r in rows.iter().filter(|r| r.k == k && r.error.is_none()) {
+    let is_reference = |r: &CaseRow| {
+        reference
+            .as_ref()
+            .is_some_and(|rf| rf.kind == ReferenceKind::FinestMesh && rf.id == r.id)
+    };
+    for r in rows
+        .iter()
+        .filter(|r| r.k == k && r.error.is_none() && !is_reference(r))
+    {
         let Some(psi) = r.psi() else { continue };
         // this mesh's minimum: lowest Ψ among converged runs on it
         let own = rows
@@ -274,7 +356,7 @@ pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> Spee
     let pts: Vec<(f64, f64)> = runs.iter().map(|r| (r.time, r.error)).collect();
     let front = pareto_front(&pts);
     let recommendations = recommend(&runs, reference.as_ref(), &TARGETS);
-    let solver_times = solver_times(&runs, &TARGETS);
+    let solver_times = solver_times(&runs, &SOLVER_TARGETS);
     SpeedAtK {
         k,
         reference,
@@ -319,22 +401,37 @@ mod tests {
         ];
         let pts: Vec<(f64, f64)> = runs.iter().map(|r| (r.time, r.error)).collect();
         assert_eq!(pareto_front(&pts), vec![0, 2, 5]);
-        let reference = Reference {
+        let mut reference = Reference {
+            kind: ReferenceKind::RichardsonLimit,
             id: "ref".into(),
             m: 32,
             n_l: 348,
             psi: 1.0,
-            estimated_error: Some(1e-5),
+            uncertainty: Some(1e-5),
+            order: Some(2.0),
         };
+        assert_eq!(TARGETS, [5e-2, 2e-2, 1e-2, 1e-3]);
         let rec = recommend(&runs, Some(&reference), &TARGETS);
-        assert_eq!(rec[0].choice, Some(2), "1e-2: newton at 174 is fastest");
-        assert_eq!(rec[0].label.as_deref(), Some("newton N_l=174"));
-        assert_eq!(rec[1].choice, Some(5), "1e-4: only fire at 261 gets there");
-        assert_eq!(rec[2].choice, None);
-        assert!(rec[2].note.contains("not verifiable"), "{}", rec[2].note);
-        // without a floor the 1e-6 target is simply unreached
+        assert_eq!(rec[0].choice, Some(0), "5e-2: newton at 87 is fastest");
+        assert_eq!(rec[1].choice, Some(2), "2e-2: newton at 174 is fastest");
+        assert_eq!(rec[1].label.as_deref(), Some("newton N_l=174"));
+        assert_eq!(rec[2].choice, Some(2));
+        assert_eq!(rec[3].choice, Some(5), "1e-3: only fire at 261 gets there");
+        // a reference known to 4e-4 cannot verify 1e-3 (safety 3), but 1e-2
+        reference.uncertainty = Some(4e-4);
+        let rec = recommend(&runs, Some(&reference), &TARGETS);
+        assert_eq!(rec[2].choice, Some(2));
+        assert_eq!(rec[3].choice, None);
+        assert!(rec[3].note.contains("not verifiable"), "{}", rec[3].note);
+        // an unreached target names the mesh that would reach it at the
+        // observed order: from fire at N_l = 261 (5e-5), 261·√5 ≈ 584
+        reference.uncertainty = Some(1e-7);
+        let rec = recommend(&runs, Some(&reference), &[1e-5]);
+        assert_eq!(rec[0].choice, None);
+        assert!(rec[0].note.contains("N_l ≈ 584"), "{}", rec[0].note);
+        // without an order it is simply unreached
         let rec = recommend(&runs, None, &[1e-6]);
-        assert!(rec[0].note.contains("no tested configuration"));
+        assert_eq!(rec[0].note, "no tested configuration reaches it");
     }
 
     #[test]
