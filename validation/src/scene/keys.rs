@@ -134,7 +134,7 @@ pub const KEYS: &[KeyInfo] = &[
         "model.stretching",
         Some("stretching"),
         Str,
-        "area | stvk | neo-hookean | none (continuum model)"
+        "area | stvk | neo-hookean | none (continuum model; default stvk)"
     ),
     key!(
         "model.moduli",
