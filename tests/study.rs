@@ -36,7 +36,6 @@ fn quick_study_end_to_end() {
     for r in &rows {
         assert!(r.id.starts_with("mobius."), "{}", r.id);
         assert!(!r.note.is_empty(), "{}: no reason", r.id);
-        assert_eq!(r.pass, r.verdict == Verdict::Holds);
     }
     // the quick grid has no k = 10^(-1/3): that claim cannot be decided
     let flat = rows
@@ -101,10 +100,13 @@ fn quick_study_end_to_end() {
     assert_eq!(lattice_main.len(), 6);
     for c in &lattice_main {
         assert!(c["lattice"]["psi"].as_f64().unwrap() > 0.0, "{}", c["id"]);
-        // recomputed from the final state on disk
+        // recomputed from the final state on disk: the SI's printed bending
+        // moduli are exactly twice the lattice-exact ones (μ and μ̄)
+        let si = c["shape"]["bending_si"]["psi_b"].as_f64().unwrap();
+        let exact = c["shape"]["bending_exact"]["psi_b"].as_f64().unwrap();
         assert!(
-            c["shape"]["psi_s_stvk"].as_f64().unwrap() >= 0.0,
-            "{}",
+            exact > 0.0 && (si / exact - 2.0).abs() < 1e-12,
+            "{}: {si} / {exact}",
             c["id"]
         );
     }

@@ -308,6 +308,9 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
         g.sort_by_key(|r| r.n_l);
         g.dedup_by(|x, y| x.n_l == y.n_l && x.id == y.id);
         let finest = g.iter().rev().find(|r| r.usable());
+        // a finer mesh that did not give a usable equilibrium leaves the
+        // group undecided (module rule), unless the finest usable one fails
+        let finer_unusable = finest.map_or(0, |f| g.iter().filter(|r| r.n_l > f.n_l).count());
         for r in &g {
             let e = r.lattice.unwrap_or_default();
             numbers.push(vec![
@@ -329,13 +332,23 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
                 let q = e.psi_s / e.psi;
                 finest_values.push(q);
                 let ok = (PSI_S_FRACTION_BAND[0]..=PSI_S_FRACTION_BAND[1]).contains(&q);
-                verdicts.push(if ok { Verdict::Holds } else { Verdict::Fails });
+                let v = match (ok, finer_unusable) {
+                    (false, _) => Verdict::Fails,
+                    (true, 0) => Verdict::Holds,
+                    (true, _) => Verdict::Inconclusive,
+                };
+                verdicts.push(v);
                 parts.push(format!(
                     "a = {} (N_l = {}): {:.2} %{}",
                     a_label(a),
                     f.n_l,
                     100.0 * q,
-                    if ok { "" } else { " (outside)" }
+                    match v {
+                        Verdict::Fails => " (outside)".to_string(),
+                        Verdict::Holds => String::new(),
+                        Verdict::Inconclusive =>
+                            format!(" (inside, but {finer_unusable} finer mesh(es) not usable)"),
+                    }
                 ));
             }
         }
@@ -354,8 +367,9 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
             if c.n_l != f.n_l {
                 let q = |r: &CaseRow| r.lattice.map_or(f64::NAN, |e| e.psi_s / e.psi);
                 reason += &format!(
-                    "; at a = {} it grows with resolution: {:.2} % (N_l = {}) → {:.2} % (N_l = {})",
+                    "; at a = {} it {} with resolution: {:.2} % (N_l = {}) → {:.2} % (N_l = {})",
                     a_label(a),
+                    if q(f) >= q(c) { "grows" } else { "falls" },
                     100.0 * q(c),
                     c.n_l,
                     100.0 * q(f),
@@ -521,6 +535,9 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
                         .or(r2.unusable_reason())
                         .unwrap_or_default()
                 ));
+                Verdict::Inconclusive
+            } else if !rise.is_finite() {
+                reasons.push(format!("m = {m}, k = {}: Ψ is not finite", k_label(k)));
                 Verdict::Inconclusive
             } else if rise <= 0.0 {
                 reasons.push(format!(
@@ -733,7 +750,7 @@ pub fn mesh_converged(study: Option<&ConvergenceStudy>) -> Claim {
             reasons.push(format!("k = {}: no usable meshes", k_label(at.k)));
             continue;
         };
-        if c.n_l.abs_diff(174) > 10 || f.n_l < 340 || c.n_l == f.n_l {
+        if c.n_l.abs_diff(174) > 10 || f.n_l.abs_diff(348) > 10 || c.n_l == f.n_l {
             verdicts.push(Verdict::Inconclusive);
             reasons.push(format!(
                 "k = {}: the usable meshes (N_l = {} … {}) do not span 173 → 347",
@@ -771,7 +788,10 @@ pub fn mesh_converged(study: Option<&ConvergenceStudy>) -> Claim {
             row.push(Datum::from(dk));
             row.push(Datum::from(dt));
             row.push(Datum::from(shape));
-            if dk > CONVERGED_CURVE || dt > CONVERGED_CURVE {
+            if !(dk.is_finite() && dt.is_finite()) {
+                verdicts.push(Verdict::Inconclusive);
+                reasons.push(format!("k = {}: no centreline curvature", k_label(at.k)));
+            } else if dk > CONVERGED_CURVE || dt > CONVERGED_CURVE {
                 ok = false;
                 reasons.push(format!(
                     "k = {}: ∫κ² ds changes by {:.1} %, ∫τ² ds by {:.1} %",
@@ -1072,7 +1092,8 @@ pub fn bending_agreement(rows: &[&CaseRow], set: ModuliUsed) -> Claim {
             Datum::from(dev),
             usable_note(r),
         ]);
-        if !r.usable() {
+        // a non-finite deviation (no bending energy) cannot support the claim
+        if !r.usable() || !dev.is_finite() {
             if r.k <= limit {
                 missing += 1;
             }
@@ -1463,14 +1484,22 @@ mod tests {
             c.reason
         );
         assert!(
-            c.reason.contains("1.00 % (N_l = 22) → 0.30 % (N_l = 44)"),
+            c.reason
+                .contains("falls with resolution: 1.00 % (N_l = 22) → 0.30 % (N_l = 44)"),
             "{}",
             c.reason
         );
-        // ...unless it did not converge: then the coarser one decides
+        // ...unless it did not converge: the coarser one is inside, but the
+        // finer mesh leaves it undecided
         let n = rows.len();
         rows[n - 1] = not_converged(rows[n - 1].clone());
-        assert_eq!(psi_s_fraction(&refs(&rows), None).verdict, Verdict::Holds);
+        let c = psi_s_fraction(&refs(&rows), None);
+        assert_eq!(c.verdict, Verdict::Inconclusive, "{}", c.reason);
+        assert!(
+            c.reason.contains("1 finer mesh(es) not usable"),
+            "{}",
+            c.reason
+        );
         // no usable case at one a: inconclusive
         let mut rows = grid(0.9);
         rows[0] = not_converged(rows[0].clone());

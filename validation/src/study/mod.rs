@@ -80,6 +80,11 @@ pub struct SweepRun {
     pub case_time: f64,
 }
 
+/// Cases run at once: one per core (each single-threaded).
+fn sweep_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// The `(a/π, k)` of the field heatmaps at each size.
 fn field_selection(size: StudySize) -> Vec<(u32, f64)> {
     let collapsed = [
@@ -119,7 +124,7 @@ pub fn mobius_study(
 ) -> Result<StudyOutput, String> {
     let t0 = Instant::now();
     let plan = plan::plan(size);
-    let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = sweep_jobs();
     let mut runs = Vec::new();
     let mut rows: Vec<CaseRow> = Vec::new();
     for s in &plan.sweeps {
@@ -261,6 +266,7 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
                 };
                 speed::Reference {
                     kind,
+                    sweep: r.sweep.clone(),
                     id: r.id.clone(),
                     m: r.m,
                     n_l: r.n_l,
@@ -479,16 +485,18 @@ fn energies_section(
     let perf = performance;
     let timing = match perf["sweep_wall_time"].as_f64() {
         Some(t) => format!(
-            "this run of the sweep took {t:.1} s wall ({} bands, 2 at a time)",
-            perf["sweep_ran_cases"]
+            "this run of the sweep took {t:.1} s wall ({} bands, {} at a time)",
+            perf["sweep_ran_cases"],
+            sweep_jobs()
         ),
         None => {
             "this run resumed the sweep (no case ran), so its wall time was not measured now".into()
         }
     };
     let mut s = Section::new("mobius-energies", "Möbius bands: energies").with_intro(format!(
-        "Energies of the equilibria (SI nondimensionalisation Ψ = E/(k_l A), w = 1), normalised by k as in the paper. The H² and K parts are the continuum vertex bending energy (lattice-exact moduli) of the same shape for lattice runs, and the continuum model's own for continuum runs. Centreline counts are in the paper's convention (see the claims). Final shapes with point fields (H², K, ε², energy densities) are under sweeps/*/vtk/.\n\nPerformance (m = {}, lattice, Newton, single-threaded cases, 2 at a time): the {} bands with k a power of ten (the paper's 35 on the full grid) took {:.1} s of case time, all {} bands {:.1} s; {timing}.",
+        "Energies of the equilibria (SI nondimensionalisation Ψ = E/(k_l A), w = 1), normalised by k as in the paper. The H² and K parts are the continuum vertex bending energy (lattice-exact moduli) of the same shape for lattice runs, and the continuum model's own for continuum runs. Centreline counts are in the paper's convention (see the claims). Final shapes with point fields (H², K, ε², energy densities) are under sweeps/*/vtk/.\n\nPerformance (m = {}, lattice, Newton, single-threaded cases, {} at a time): the {} bands with k a power of ten (the paper's 35 on the full grid) took {:.1} s of case time, all {} bands {:.1} s; {timing}.",
         perf["m"],
+        sweep_jobs(),
         perf["decade_bands"],
         perf["decade_bands_case_time"].as_f64().unwrap_or(f64::NAN),
         perf["bands"],
@@ -594,10 +602,11 @@ fn failures_section(map: &failures::FailureMap) -> Section {
 
 fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
     let mut s = Section::new("mobius-speed", "Möbius bands: speed against accuracy").with_intro(format!(
-        "Lattice model at a = {}, Sadowsky-type start: every minimiser (Newton with adaptive shift, L-BFGS, FIRE, CG) on the meshes m ∈ {:?} (gradient methods with at most {} iterations), and Newton on every mesh of the convergence study. Error: |Ψ − Ψ_ref|/Ψ_ref against the Richardson limit Ψ* (N_l → ∞) of the mesh-convergence study's Newton runs (all of which are points here), or where it has none against the finest converged Newton run; the reference's own uncertainty is stated, and targets below 3× it cannot be verified. The error is discretisation plus solver error: a run's plateau in the traces is its mesh's discretisation error. Time: the minimiser's wall time, cases single-threaded and 2 at a time on 2 shared cores. The Pareto front (no run both faster and more accurate) is marked.",
+        "Lattice model at a = {}, Sadowsky-type start: every minimiser (Newton with adaptive shift, L-BFGS, FIRE, CG) on the meshes m ∈ {:?} (gradient methods with at most {} iterations), and Newton on every mesh of the convergence study. Error: |Ψ − Ψ_ref|/Ψ_ref against the Richardson limit Ψ* (N_l → ∞) of the mesh-convergence study's Newton runs (all of which are points here), or where it has none against the finest converged Newton run; the reference's own uncertainty is stated, and targets below 3× it cannot be verified. The error is discretisation plus solver error: a run's plateau in the traces is its mesh's discretisation error. Time: the minimiser's wall time, cases single-threaded and {} at a time (one per core). The Pareto front (no run both faster and more accurate) is marked.",
         a_label(plan.convergence_a),
         plan.speed_rows,
-        plan.size.gradient_budget()
+        plan.size.gradient_budget(),
+        sweep_jobs()
     ));
     let mut advice = Vec::new();
     for at in speed {

@@ -389,6 +389,14 @@ mod tests {
         let y = rotate(&y);
         let d = mesh_distance(&grid, &x, &y, false).unwrap();
         assert!(d.rms < 1e-9, "{d:?}");
+        // and by a reversed glide (the lattice's reflection symmetry)
+        let perm = glide_permutation(&grid, 13, true);
+        let mut y = vec![[0.0; 3]; x.len()];
+        for (v, &w) in perm.iter().enumerate() {
+            y[w] = x[v];
+        }
+        let d = mesh_distance(&grid, &x, &rotate(&y), false).unwrap();
+        assert!(d.rms < 1e-9, "{d:?}");
         // the mirror image is not a rigid motion away
         let mirrored: Vec<[f64; 3]> = x.iter().map(|p| [p[0], -p[1], p[2]]).collect();
         let d = mesh_distance(&grid, &x, &mirrored, false).unwrap();

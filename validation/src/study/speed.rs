@@ -64,9 +64,10 @@ pub struct SpeedRun {
     pub error: f64,
     /// `(time, |Ψ(t) − Ψ_ref|/Ψ_ref)`, thinned.
     pub trace: Vec<[f64; 2]>,
-    /// `(time, |Ψ(t) − Ψ_m|/Ψ_m)` against this mesh's lowest converged
-    /// `Ψ_m` (solver error alone), thinned.
-    pub solver_trace: Vec<[f64; 2]>,
+    /// Seconds until `|Ψ(t) − Ψ_m|/Ψ_m` ≤ each of [`SOLVER_TARGETS`], with
+    /// `Ψ_m` this mesh's lowest converged Ψ (solver error alone), from the
+    /// full history; `None`: never.
+    pub solver_times_to: Vec<Option<f64>>,
 }
 
 impl SpeedRun {
@@ -90,7 +91,9 @@ pub enum ReferenceKind {
 pub struct Reference {
     pub kind: ReferenceKind,
     /// The finest converged Newton run (the reference itself for
-    /// `FinestMesh`, the finest level extrapolated from for the limit).
+    /// `FinestMesh`, the finest level extrapolated from for the limit):
+    /// its sweep and case id (case ids do not name the method).
+    pub sweep: String,
     pub id: String,
     pub m: usize,
     pub n_l: usize,
@@ -270,17 +273,22 @@ pub fn time_to(trace: &[[f64; 2]], target: f64) -> Option<f64> {
 
 /// For each mesh and target: every method's time to get within the target
 /// of that mesh's minimum.
-pub fn solver_times(runs: &[SpeedRun], targets: &[f64]) -> Vec<SolverTimes> {
+pub fn solver_times(runs: &[SpeedRun]) -> Vec<SolverTimes> {
     let mut n_ls: Vec<usize> = runs.iter().map(|r| r.n_l).collect();
     n_ls.sort();
     n_ls.dedup();
     let mut out = Vec::new();
     for n_l in n_ls {
-        for &target in targets {
+        for (i, &target) in SOLVER_TARGETS.iter().enumerate() {
             let times: Vec<(String, Option<f64>)> = runs
                 .iter()
                 .filter(|r| r.n_l == n_l)
-                .map(|r| (r.method.clone(), time_to(&r.solver_trace, target)))
+                .map(|r| {
+                    (
+                        r.method.clone(),
+                        r.solver_times_to.get(i).copied().flatten(),
+                    )
+                })
                 .collect();
             let fastest = times
                 .iter()
@@ -298,14 +306,13 @@ pub fn solver_times(runs: &[SpeedRun], targets: &[f64]) -> Vec<SolverTimes> {
     out
 }
 
-fn trace_of(row: &CaseRow, psi_ref: f64) -> Vec<[f64; 2]> {
-    let pts: Vec<[f64; 2]> = row
-        .history
+/// `(time, |Ψ(t) − Ψ_ref|/Ψ_ref)` along the run's whole history.
+fn error_trace(row: &CaseRow, psi_ref: f64) -> Vec<[f64; 2]> {
+    row.history
         .iter()
         .filter(|h| h.time.is_finite() && h.energy.is_finite())
         .map(|h| [h.time, ((h.energy / row.area - psi_ref) / psi_ref).abs()])
-        .collect();
-    thin(&pts, TRACE_POINTS)
+        .collect()
 }
 
 /// The runs at one `k`: every row of the speed sweeps (all methods and
@@ -313,9 +320,9 @@ fn trace_of(row: &CaseRow, psi_ref: f64) -> Vec<[f64; 2]> {
 pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> SpeedAtK {
     let mut runs = Vec::new();
     let is_reference = |r: &CaseRow| {
-        reference
-            .as_ref()
-            .is_some_and(|rf| rf.kind == ReferenceKind::FinestMesh && rf.id == r.id)
+        reference.as_ref().is_some_and(|rf| {
+            rf.kind == ReferenceKind::FinestMesh && rf.sweep == r.sweep && rf.id == r.id
+        })
     };
     for r in rows
         .iter()
@@ -329,7 +336,10 @@ pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> Spee
             .filter_map(|o| o.psi())
             .fold(f64::INFINITY, f64::min);
         let (error, trace) = match &reference {
-            Some(rf) => (((psi - rf.psi) / rf.psi).abs(), trace_of(r, rf.psi)),
+            Some(rf) => (
+                ((psi - rf.psi) / rf.psi).abs(),
+                thin(&error_trace(r, rf.psi), TRACE_POINTS),
+            ),
             None => (f64::NAN, Vec::new()),
         };
         runs.push(SpeedRun {
@@ -345,10 +355,13 @@ pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> Spee
             psi,
             error,
             trace,
-            solver_trace: if own.is_finite() {
-                trace_of(r, own)
-            } else {
-                Vec::new()
+            solver_times_to: {
+                let full = if own.is_finite() {
+                    error_trace(r, own)
+                } else {
+                    Vec::new()
+                };
+                SOLVER_TARGETS.iter().map(|&t| time_to(&full, t)).collect()
             },
         });
     }
@@ -356,7 +369,7 @@ pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> Spee
     let pts: Vec<(f64, f64)> = runs.iter().map(|r| (r.time, r.error)).collect();
     let front = pareto_front(&pts);
     let recommendations = recommend(&runs, reference.as_ref(), &TARGETS);
-    let solver_times = solver_times(&runs, &SOLVER_TARGETS);
+    let solver_times = solver_times(&runs);
     SpeedAtK {
         k,
         reference,
@@ -385,7 +398,10 @@ mod tests {
             psi: 1.0,
             error,
             trace: Vec::new(),
-            solver_trace: vec![[0.1, 1.0], [time / 2.0, 1e-3], [time, 1e-9]],
+            solver_times_to: SOLVER_TARGETS
+                .iter()
+                .map(|&t| time_to(&[[0.1, 1.0], [time / 2.0, 1e-3], [time, 1e-9]], t))
+                .collect(),
         }
     }
 
@@ -403,6 +419,7 @@ mod tests {
         assert_eq!(pareto_front(&pts), vec![0, 2, 5]);
         let mut reference = Reference {
             kind: ReferenceKind::RichardsonLimit,
+            sweep: "convergence".into(),
             id: "ref".into(),
             m: 32,
             n_l: 348,
@@ -437,15 +454,17 @@ mod tests {
     #[test]
     fn solver_times_and_thinning() {
         let runs = vec![run("newton", 87, 0.4, 0.0), run("cg", 87, 2.0, 0.0)];
-        let st = solver_times(&runs, &[1e-2, 1e-6]);
-        assert_eq!(st.len(), 2);
+        // SOLVER_TARGETS = 1e-2, 1e-4, 1e-6 on traces reaching 1e-3 at t/2
+        let st = solver_times(&runs);
+        assert_eq!(st.len(), 3);
         assert_eq!(
             st[0].times,
             vec![("newton".into(), Some(0.2)), ("cg".into(), Some(1.0))]
         );
         assert_eq!(st[0].fastest.as_deref(), Some("newton"));
         assert_eq!(st[1].times[1], ("cg".into(), Some(2.0)));
-        assert_eq!(time_to(&runs[0].solver_trace, 1e-12), None);
+        assert_eq!(st[2].times[0], ("newton".into(), Some(0.4)));
+        assert_eq!(time_to(&[[0.1, 1.0], [0.2, 1e-3]], 1e-12), None);
         // thinning keeps first and last, at most n points, in order
         let pts: Vec<[f64; 2]> = (0..10_000)
             .map(|i| [i as f64 * 1e-3, 1.0 / (1.0 + i as f64)])
