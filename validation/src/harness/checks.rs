@@ -64,11 +64,7 @@ pub fn errata(results: &[CheckResult]) -> Vec<Erratum> {
 }
 
 fn chart(name: &str, caption: &str, spec: LineChart) -> Block {
-    Block::Chart(ChartRef {
-        name: name.into(),
-        caption: caption.into(),
-        spec: ChartSpec::Line(spec),
-    })
+    ChartRef::block(name, caption, ChartSpec::Line(spec))
 }
 
 fn series_of(s: &CheckSeries) -> Series {

@@ -92,6 +92,21 @@ pub struct ChartRef {
     pub spec: ChartSpec,
 }
 
+impl ChartRef {
+    pub fn new(name: impl Into<String>, caption: impl Into<String>, spec: ChartSpec) -> Self {
+        ChartRef {
+            name: name.into(),
+            caption: caption.into(),
+            spec,
+        }
+    }
+
+    /// The chart as a report block.
+    pub fn block(name: impl Into<String>, caption: impl Into<String>, spec: ChartSpec) -> Block {
+        Block::Chart(ChartRef::new(name, caption, spec))
+    }
+}
+
 /// A value in a table cell, key–value list, check or erratum.
 ///
 /// JSON form is untagged: `null`, `true`, `3`, `0.5`, `"NaN"`, `"text"`.

@@ -36,11 +36,7 @@ pub fn strip_mesh(len: f64, wid: f64, nx: usize, ny: usize) -> (Vec<[f64; 2]>, V
 }
 
 fn chart(name: &str, caption: &str, spec: ChartSpec) -> Block {
-    Block::Chart(ChartRef {
-        name: name.into(),
-        caption: caption.into(),
-        spec,
-    })
+    ChartRef::block(name, caption, spec)
 }
 
 /// The sample report.

@@ -47,11 +47,7 @@ use crate::report::ChartRef;
 pub const FIELD_DECADES: f64 = 5.0;
 
 fn chart(name: &str, caption: &str, spec: ChartSpec) -> ChartRef {
-    ChartRef {
-        name: name.into(),
-        caption: caption.into(),
-        spec,
-    }
+    ChartRef::new(name, caption, spec)
 }
 
 fn sorted_by_k<'a>(rows: &[&'a CaseRow]) -> Vec<&'a CaseRow> {

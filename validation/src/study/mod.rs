@@ -209,11 +209,7 @@ fn of<'a>(rows: &'a [CaseRow], key: &str) -> Vec<&'a CaseRow> {
 }
 
 fn chart(name: &str, caption: &str, spec: ChartSpec) -> Block {
-    Block::Chart(ChartRef {
-        name: name.into(),
-        caption: caption.into(),
-        spec,
-    })
+    ChartRef::block(name, caption, spec)
 }
 
 /// All analyses and sections from the loaded rows.
