@@ -350,6 +350,66 @@ fn killed_sweep_resumes_to_the_results_of_an_uninterrupted_run() {
 }
 
 #[test]
+fn ctrl_c_records_no_stopped_case_and_the_rerun_completes_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("interrupted");
+    let mut args = vec![
+        "sweep",
+        "mobius",
+        "--grid",
+        "quick",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(SLOW);
+    let child = Command::new(env!("CARGO_BIN_EXE_latcon"))
+        .args(&args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while case_files(&out).is_empty() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no case finished in 2 minutes"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    // SIGINT, as Ctrl-C: the running case stops at its next accepted point
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o.stdout));
+    assert!(
+        text(&o.stdout).contains("interrupted"),
+        "{}",
+        text(&o.stdout)
+    );
+    let done = case_files(&out).len();
+    assert!(
+        (1..QUICK_IDS).contains(&done),
+        "interrupted mid-way: {done} of {QUICK_IDS} recorded"
+    );
+    // every recorded case ran to its end; no results.json from a partial sweep
+    for id in case_files(&out) {
+        let c = read_json(&out.join("cases").join(&id));
+        assert_eq!(c["result"]["stop_reason"], "max-iterations", "{id}");
+    }
+    assert!(!out.join("results.json").exists());
+
+    let o = sweep(&out, SLOW, 0);
+    assert_eq!(counts(&o), (QUICK_IDS - done, done));
+    let fresh = dir.path().join("fresh");
+    sweep(&fresh, SLOW, 0);
+    assert_eq!(results(&out), results(&fresh));
+}
+
+#[test]
 fn shards_merge_to_the_unsharded_results() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");

@@ -314,7 +314,12 @@ pub fn run_command(command: Command) -> i32 {
                 }
                 Err(e) => {
                     eprintln!("error: {e}");
-                    1
+                    if crate::run::checkpoint::INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
+                    {
+                        130
+                    } else {
+                        1
+                    }
                 }
             }
         }

@@ -153,6 +153,14 @@ pub fn mobius_study(
         };
         let report =
             run_sweep(&sweep, &options).map_err(|e| format!("study sweep {}: {e}", s.key))?;
+        if report.interrupted > 0 {
+            return Err(format!(
+                "interrupted in study sweep {}: {} case(s) not finished and not recorded; finished cases are kept under {}, rerun the same command to resume",
+                s.key,
+                report.interrupted,
+                dir.display()
+            ));
+        }
         let loaded = cases::load_sweep(&sweep, &dir, &s.key)?;
         runs.push(SweepRun {
             key: s.key.clone(),

@@ -26,6 +26,12 @@
 //! of a *different* sweep (another fingerprint) in `DIR/cases` are bad
 //! input: one directory holds one sweep.
 //!
+//! Ctrl-C (the `latcon` binary's handler sets
+//! `run::checkpoint::INTERRUPTED`): running cases stop at their next
+//! accepted point and are **not** recorded (a stopped minimisation is not a
+//! result), no new case starts, results.json is not written, and the
+//! report counts them in `interrupted` (exit code 130); a rerun runs them.
+//!
 //! Parallelism: `jobs` worker threads take work units (a case, or a
 //! continuation chain) from a queue ordered biggest first. Each worker runs
 //! its case inside its own one-thread rayon pool, so the kernels' rayon
@@ -79,7 +85,7 @@ pub struct RunnerOptions {
 pub struct SweepReport {
     /// Cases in the selected shard.
     pub selected: usize,
-    /// Cases run now.
+    /// Cases run now (to a recorded result or error).
     pub ran: usize,
     /// Of those, how many ended with an error.
     pub failed: usize,
@@ -93,15 +99,21 @@ pub struct SweepReport {
     pub removed_temps: usize,
     /// Whether results.json was (re)built (whole-sweep runs).
     pub results_written: bool,
+    /// Cases that were to run but did not finish because of Ctrl-C: those
+    /// running were stopped and not recorded, the rest not started; a rerun
+    /// runs them. results.json is not written then.
+    pub interrupted: usize,
     /// Seconds.
     pub elapsed: f64,
 }
 
 impl SweepReport {
-    /// The exit code: 1 if any case of the selection has status error
-    /// (now or recorded), else 0.
+    /// The exit code: 130 if interrupted, 1 if any case of the selection
+    /// has status error (now or recorded), else 0.
     pub fn exit_code(&self) -> i32 {
-        if self.failed + self.skipped_errors > 0 {
+        if self.interrupted > 0 {
+            130
+        } else if self.failed + self.skipped_errors > 0 {
             1
         } else {
             0
@@ -126,7 +138,12 @@ impl SweepReport {
             );
         }
         s += &format!("), {:.1} s", self.elapsed);
-        if self.results_written {
+        if self.interrupted > 0 {
+            s += &format!(
+                "; interrupted: {} case(s) not finished and not recorded, rerun the same command to resume",
+                self.interrupted
+            );
+        } else if self.results_written {
             s += &format!("; wrote {}", options.out.join("results.json").display());
         } else if !options.shard.is_all() {
             s += "; results.json is written by a whole-sweep run or `latcon merge`";
@@ -415,6 +432,13 @@ struct Ctx<'a> {
     progress: Progress,
     failures: Mutex<Vec<String>>,
     errors: AtomicUsize,
+    /// Cases finished by Ctrl-C (not recorded).
+    interrupted: AtomicUsize,
+}
+
+/// Whether Ctrl-C asked everything to stop.
+fn interrupt_requested() -> bool {
+    crate::run::checkpoint::INTERRUPTED.load(Ordering::Relaxed)
 }
 
 fn write_state(path: &Path, x: &[f64]) -> Result<(), String> {
@@ -486,6 +510,21 @@ fn run_case(
         }))
         .unwrap_or_else(|p| Err(format!("panic: {}", panic_message(&*p))))
     });
+    // a run stopped by Ctrl-C is not a result: record nothing, so a rerun
+    // runs the case again
+    let stopped = |o: &run::RunOutcome| {
+        o.minimiser
+            .as_ref()
+            .is_some_and(|r| r.stop == latcon::minimise::StopReason::Interrupted)
+    };
+    if outcome.as_ref().is_ok_and(stopped) || (outcome.is_err() && interrupt_requested()) {
+        ctx.interrupted.fetch_add(1, Ordering::Relaxed);
+        ctx.progress.finished(&format!(
+            "{}: interrupted, not recorded (a rerun runs it)",
+            case.id
+        ));
+        return None;
+    }
     let written = match &outcome {
         Ok(o) => {
             let mut w = Ok(());
@@ -564,6 +603,10 @@ fn run_unit(ctx: &Ctx, pool: &rayon::ThreadPool, worker: usize, unit: &[usize], 
         let case = &ctx.sweep.cases[i];
         if let Plan::Skip(status) = plan {
             prev = Some((case.id.clone(), *status == Status::Ok, None));
+            continue;
+        }
+        if interrupt_requested() {
+            ctx.interrupted.fetch_add(1, Ordering::Relaxed);
             continue;
         }
         ctx.progress.started(worker, &case.id);
@@ -669,6 +712,7 @@ pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, 
         progress: Progress::new(options.quiet, &sweep.name, report.ran, jobs),
         failures: Mutex::new(Vec::new()),
         errors: AtomicUsize::new(0),
+        interrupted: AtomicUsize::new(0),
     };
     let next = AtomicUsize::new(0);
     let pools = (0..jobs)
@@ -690,6 +734,8 @@ pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, 
     });
     ctx.progress.finish();
     report.failed = ctx.errors.load(Ordering::Relaxed);
+    report.interrupted = ctx.interrupted.load(Ordering::Relaxed);
+    report.ran -= report.interrupted;
     let failures = ctx.failures.into_inner().expect("no poisoning");
     if !failures.is_empty() {
         return Err(SweepError::Failure(format!(
@@ -699,7 +745,7 @@ pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, 
         )));
     }
 
-    if options.shard.is_all() {
+    if options.shard.is_all() && report.interrupted == 0 {
         let mut records = Vec::with_capacity(sweep.cases.len());
         for c in &sweep.cases {
             let path = case_path(out, &c.id);
