@@ -171,9 +171,14 @@ fn groups<'a, K: Ord + Clone>(
 }
 
 fn usable_note(r: &CaseRow) -> Datum {
+    let by = if r.method.is_empty() || r.method == "newton" {
+        String::new()
+    } else {
+        format!(" ({} stands in)", r.method)
+    };
     match r.unusable_reason() {
-        None if r.self_intersections > 0 => "usable (self-intersecting)".into(),
-        None => "usable".into(),
+        None if r.self_intersections > 0 => format!("usable (self-intersecting){by}").into(),
+        None => format!("usable{by}").into(),
         Some(why) => why.into(),
     }
 }

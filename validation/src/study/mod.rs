@@ -227,10 +227,15 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
     let main_m0: Vec<&CaseRow> = main.iter().copied().filter(|r| r.m == m0).collect();
     let main_fine: Vec<&CaseRow> = main.iter().copied().filter(|r| r.m != m0).collect();
     let conv_rows = of(rows, "convergence");
-    let mut k6: Vec<&CaseRow> = main.clone();
+    let failure_rows: Vec<&CaseRow> = rows
+        .iter()
+        .filter(|r| r.sweep.starts_with("failures-"))
+        .collect();
+    let (main_claims, stand_ins) = with_stand_ins(&main, &failure_rows);
+    let mut k6: Vec<&CaseRow> = main_claims.clone();
     k6.extend(conv_rows.iter().copied());
     let conv = convergence::study(&conv_rows, plan.convergence_a);
-    let claims = claims::evaluate_all(&main, &k6, Some(&conv));
+    let claims = claims::evaluate_all(&main_claims, &k6, Some(&conv));
 
     // speed: the gradient sweeps plus Newton's convergence runs (the
     // reference: the Richardson limit, else the finest run, which then is
@@ -303,7 +308,7 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
     let performance = performance(&main_m0, main_run);
 
     let sections = vec![
-        claims_section(&claims),
+        claims_section(&claims, &stand_ins),
         energies_section(
             &main_m0,
             &main_fine,
@@ -366,10 +371,68 @@ fn performance(main_m0: &[&CaseRow], run: Option<&SweepRun>) -> serde_json::Valu
     })
 }
 
-fn claims_section(claims: &[claims::Claim]) -> Section {
+/// The claims' equilibria: each Newton row of `main`, or where it is not
+/// usable, the lowest-Ψ usable equilibrium another minimiser found for the
+/// same band (`others`: the failure sweeps, same start and mesh). Returns
+/// the rows and one line per stand-in.
+fn with_stand_ins<'a>(
+    main: &[&'a CaseRow],
+    others: &[&'a CaseRow],
+) -> (Vec<&'a CaseRow>, Vec<String>) {
+    let mut notes = Vec::new();
+    let rows = main
+        .iter()
+        .map(|&r| {
+            if r.usable() {
+                return r;
+            }
+            let best = others
+                .iter()
+                .copied()
+                .filter(|o| {
+                    o.usable()
+                        && o.m == r.m
+                        && o.a_pi == r.a_pi
+                        && (o.k / r.k - 1.0).abs() < 1e-9
+                        && o.start == r.start
+                })
+                .filter(|o| o.psi().is_some_and(f64::is_finite))
+                .min_by(|a, b| {
+                    a.psi()
+                        .unwrap_or(f64::NAN)
+                        .total_cmp(&b.psi().unwrap_or(f64::NAN))
+                });
+            match best {
+                Some(b) => {
+                    notes.push(format!(
+                        "{} (m = {}): Newton {}; {} stands in (Ψ = {:.6e})",
+                        r.label(),
+                        r.m,
+                        r.unusable_reason().unwrap_or_default(),
+                        b.method,
+                        b.psi().unwrap_or(f64::NAN)
+                    ));
+                    b
+                }
+                None => r,
+            }
+        })
+        .collect();
+    (rows, notes)
+}
+
+fn claims_section(claims: &[claims::Claim], stand_ins: &[String]) -> Section {
     let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
+    let stand_ins = if stand_ins.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "\n\nWhere Newton's equilibrium does not count, the lowest-Ψ counting equilibrium of another minimiser on the same band stands in:\n\n{}",
+            stand_ins.iter().map(|l| format!("- {l}")).collect::<Vec<_>>().join("\n")
+        )
+    };
     let mut s = Section::new("mobius-claims", "Möbius bands: the paper's claims").with_intro(format!(
-        "Each claim of the paper about Möbius bands is tested as a hypothesis on the study's equilibria (lattice model, Sadowsky-type start, Newton, unless the claim says otherwise). A case counts only if it converged and is not a saddle (self-intersecting shapes count: the paper's model has no self-contact either); a case that does not count makes the claim inconclusive for its group unless the others already contradict it. Thresholds are stated in each row (tolerance column) and were fixed before the results were seen.\n\n{} hold, {} fail, {} inconclusive. The numbers behind each verdict follow the table.",
+        "Each claim of the paper about Möbius bands is tested as a hypothesis on the study's equilibria (lattice model, Sadowsky-type start, Newton, unless the claim says otherwise). A case counts only if it converged and is not a saddle (self-intersecting shapes count: the paper's model has no self-contact either); a case that does not count makes the claim inconclusive for its group unless the others already contradict it. Thresholds are stated in each row (tolerance column) and were fixed before the results were seen.{stand_ins}\n\n{} hold, {} fail, {} inconclusive. The numbers behind each verdict follow the table.",
         count(Verdict::Holds),
         count(Verdict::Fails),
         count(Verdict::Inconclusive)
@@ -948,4 +1011,60 @@ fn figures_section(main_m0: &[&CaseRow], size: StudySize) -> Section {
         s.blocks.push(Block::Chart(c));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cases::Energies;
+
+    fn row(method: &str, k: f64, psi: f64, converged: bool) -> CaseRow {
+        CaseRow {
+            sweep: if method == "newton" {
+                "main".into()
+            } else {
+                format!("failures-{method}")
+            },
+            id: format!("lattice_sadowsky_m8_a1pi_k{k:e}"),
+            model: "lattice".into(),
+            start: "sadowsky".into(),
+            method: method.into(),
+            m: 8,
+            a_pi: 1,
+            k,
+            converged,
+            lattice: Some(Energies {
+                psi,
+                psi_s: 0.0,
+                psi_b: psi,
+            }),
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn a_failed_newton_row_gets_the_lowest_counting_stand_in() {
+        let main = [
+            row("newton", 1.0, 3.2, false),
+            row("newton", 0.1, 0.4, true),
+        ];
+        let others = [
+            row("cg", 1.0, 2.8, true),
+            row("lbfgs", 1.0, 2.7, true),
+            row("fire", 1.0, 1.0, false), // lower, but did not converge
+            row("lbfgs", 0.1, 0.3, true), // Newton counts here: no stand-in
+        ];
+        let main_refs: Vec<&CaseRow> = main.iter().collect();
+        let other_refs: Vec<&CaseRow> = others.iter().collect();
+        let (rows, notes) = with_stand_ins(&main_refs, &other_refs);
+        assert_eq!(rows[0].method, "lbfgs");
+        assert_eq!(rows[0].psi(), Some(2.7));
+        assert_eq!(rows[1].method, "newton");
+        assert_eq!(notes.len(), 1);
+        assert!(notes[0].contains("lbfgs stands in"), "{}", notes[0]);
+        // nothing counts: the Newton row stays (and keeps the claim undecided)
+        let (rows, notes) = with_stand_ins(&main_refs[..1], &other_refs[2..3]);
+        assert_eq!(rows[0].method, "newton");
+        assert!(notes.is_empty());
+    }
 }
