@@ -47,6 +47,7 @@ use serde::Serialize;
 
 use super::fit::{leading_coefficients, least_squares};
 use super::fixed_dofs::FixedDofs;
+use super::keys::CheckKeys;
 use super::probe::{spring_sum, LocalMap};
 use super::{CheckResult, Series, ToleranceKind};
 use crate::scene::{MeshKind, Scene};
@@ -109,23 +110,15 @@ impl DilatationParams {
         } else {
             Self::default()
         };
-        let c = scene.check.as_ref();
-        let q = c.map(|c| &c.quick);
+        let k = CheckKeys::new(scene, quick);
         Self {
-            max_side: if quick {
-                q.and_then(|q| q.side).unwrap_or(base.max_side)
-            } else {
-                scene.mesh.side.unwrap_or(base.max_side)
-            },
-            max_strain: c.and_then(|c| c.max_strain).unwrap_or(base.max_strain),
-            relaxed_max_side: if quick {
-                q.and_then(|q| q.relaxed_max_side)
-                    .or(c.and_then(|c| c.relaxed_max_side))
-                    .unwrap_or(base.relaxed_max_side)
-            } else {
-                c.and_then(|c| c.relaxed_max_side)
-                    .unwrap_or(base.relaxed_max_side)
-            },
+            max_side: k.side(base.max_side),
+            max_strain: k.value(|c| c.max_strain, base.max_strain),
+            relaxed_max_side: k.size(
+                |c| c.relaxed_max_side,
+                |q| q.relaxed_max_side,
+                base.relaxed_max_side,
+            ),
             gradient_tolerance: scene.minimiser.gradient_tolerance,
             spacing: scene.mesh.spacing,
             k_l: scene.model.spring_stiffness,

@@ -36,6 +36,7 @@ use std::time::Instant;
 use latcon::SQRT3;
 use serde::Serialize;
 
+use super::keys::CheckKeys;
 use super::moduli::{self, ModuliParams};
 use super::{CheckResult, ToleranceKind, Verdict};
 use crate::scene::Scene;
@@ -105,16 +106,12 @@ impl GrapheneParams {
     /// `[check]` keys override the inputs.
     pub fn from_scene(scene: &Scene, _quick: bool) -> Self {
         let d = Self::default();
-        let c = scene.check.as_ref();
+        let k = CheckKeys::new(scene, false);
         Self {
-            young_modulus: c.and_then(|c| c.young_modulus).unwrap_or(d.young_modulus),
-            poisson_ratio: c.and_then(|c| c.poisson_ratio).unwrap_or(d.poisson_ratio),
-            bending_modulus: c
-                .and_then(|c| c.bending_modulus)
-                .unwrap_or(d.bending_modulus),
-            area_modulus_bound: c
-                .and_then(|c| c.area_modulus_bound)
-                .unwrap_or(d.area_modulus_bound),
+            young_modulus: k.value(|c| c.young_modulus, d.young_modulus),
+            poisson_ratio: k.value(|c| c.poisson_ratio, d.poisson_ratio),
+            bending_modulus: k.value(|c| c.bending_modulus, d.bending_modulus),
+            area_modulus_bound: k.value(|c| c.area_modulus_bound, d.area_modulus_bound),
             target_stretchability: scene.model.stretchability,
             aspect_ratio: d.aspect_ratio,
             moduli: ModuliParams {

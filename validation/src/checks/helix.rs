@@ -45,6 +45,7 @@ use latcon_lattice::{LatticeModel, LatticeTerms};
 use serde::Serialize;
 
 use super::fit::{leading_coefficients, least_squares};
+use super::keys::CheckKeys;
 use super::probe::{angular_sum, triplet_energy, LocalMap};
 use super::{geometric, log_log_slope, CheckResult, Series, ToleranceKind};
 use crate::scene::Scene;
@@ -109,45 +110,17 @@ impl HelixParams {
         } else {
             Self::default()
         };
-        let c = scene.check.as_ref();
-        let q = c.map(|c| &c.quick);
-        let pick = |full: Option<usize>, quick_v: Option<usize>, d: usize| {
-            if quick {
-                quick_v.or(full).unwrap_or(d)
-            } else {
-                full.unwrap_or(d)
-            }
-        };
+        let k = CheckKeys::new(scene, quick);
         Self {
-            side: if quick {
-                q.and_then(|q| q.side).unwrap_or(base.side)
-            } else {
-                scene.mesh.side.unwrap_or(base.side)
-            },
+            side: k.side(base.side),
             spacing: scene.mesh.spacing,
             k_theta: scene.model.stretchability * scene.model.spring_stiffness,
-            angles: pick(
-                c.and_then(|c| c.angles),
-                q.and_then(|q| q.angles),
-                base.angles,
-            ),
-            radii: pick(c.and_then(|c| c.radii), q.and_then(|q| q.radii), base.radii),
-            min_curvature: c
-                .and_then(|c| c.min_curvature)
-                .unwrap_or(base.min_curvature),
-            max_curvature: c
-                .and_then(|c| c.max_curvature)
-                .unwrap_or(base.max_curvature),
-            max_rows: pick(
-                c.and_then(|c| c.max_rows),
-                q.and_then(|q| q.max_rows),
-                base.max_rows,
-            ),
-            per_row: pick(
-                c.and_then(|c| c.per_row),
-                q.and_then(|q| q.per_row),
-                base.per_row,
-            ),
+            angles: k.size(|c| c.angles, |q| q.angles, base.angles),
+            radii: k.size(|c| c.radii, |q| q.radii, base.radii),
+            min_curvature: k.value(|c| c.min_curvature, base.min_curvature),
+            max_curvature: k.value(|c| c.max_curvature, base.max_curvature),
+            max_rows: k.size(|c| c.max_rows, |q| q.max_rows, base.max_rows),
+            per_row: k.size(|c| c.per_row, |q| q.per_row, base.per_row),
         }
     }
 }

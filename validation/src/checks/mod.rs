@@ -16,7 +16,8 @@
 //! * [`graphene`] — the main text's graphene numbers (eqs. `klgraphene`,
 //!   `kthetagraphene`, the width bound).
 //!
-//! Helpers: [`fit`] (clarabel QP least squares, small dense least squares),
+//! Helpers: `keys` (a check scene's `[check]`/`[check.quick]` sizes),
+//! [`fit`] (clarabel QP least squares, small dense least squares),
 //! [`probe`] (stencil-local energies of maps of the plane),
 //! [`fixed_dofs`] (an [`Objective`](latcon::minimise::Objective) adapter
 //! that holds some degrees of freedom fixed).
@@ -34,6 +35,7 @@ pub mod fit;
 pub mod fixed_dofs;
 pub mod graphene;
 pub mod helix;
+mod keys;
 pub mod moduli;
 pub mod probe;
 

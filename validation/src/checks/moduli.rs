@@ -45,6 +45,7 @@ use latcon_fem::{Moduli, ModuliSet};
 use serde::Serialize;
 
 use super::fit::{constrained_least_squares, leading_coefficients, ConstrainedFit, Inequality};
+use super::keys::CheckKeys;
 use super::probe::{angular_sum, spring_sum, LocalMap};
 use super::{geometric, CheckResult, Series, ToleranceKind};
 use crate::scene::Scene;
@@ -113,42 +114,18 @@ impl ModuliParams {
         } else {
             Self::default()
         };
-        let c = scene.check.as_ref();
-        let q = c.map(|c| &c.quick);
-        let pick = |full: Option<usize>, quick_v: Option<usize>, d: usize| {
-            if quick {
-                quick_v.or(full).unwrap_or(d)
-            } else {
-                full.unwrap_or(d)
-            }
-        };
+        let k = CheckKeys::new(scene, quick);
         Self {
-            side: if quick {
-                q.and_then(|q| q.side).unwrap_or(base.side)
-            } else {
-                scene.mesh.side.unwrap_or(base.side)
-            },
+            side: k.side(base.side),
             spacing: scene.mesh.spacing,
             k_l: scene.model.spring_stiffness,
             k_theta: scene.model.stretchability * scene.model.spring_stiffness,
-            angles: pick(
-                c.and_then(|c| c.angles),
-                q.and_then(|q| q.angles),
-                base.angles,
-            ),
-            radii: pick(c.and_then(|c| c.radii), q.and_then(|q| q.radii), base.radii),
-            min_curvature: c
-                .and_then(|c| c.min_curvature)
-                .unwrap_or(base.min_curvature),
-            max_curvature: c
-                .and_then(|c| c.max_curvature)
-                .unwrap_or(base.max_curvature),
-            strains: pick(
-                c.and_then(|c| c.strains),
-                q.and_then(|q| q.strains),
-                base.strains,
-            ),
-            max_strain: c.and_then(|c| c.max_strain).unwrap_or(base.max_strain),
+            angles: k.size(|c| c.angles, |q| q.angles, base.angles),
+            radii: k.size(|c| c.radii, |q| q.radii, base.radii),
+            min_curvature: k.value(|c| c.min_curvature, base.min_curvature),
+            max_curvature: k.value(|c| c.max_curvature, base.max_curvature),
+            strains: k.size(|c| c.strains, |q| q.strains, base.strains),
+            max_strain: k.value(|c| c.max_strain, base.max_strain),
         }
     }
 
