@@ -39,18 +39,8 @@ impl Cylinder {
     /// Cylinder of radius `radius` (length, > 0) with the lattice rotated by
     /// `angle` (radians, finite).
     pub fn new(radius: f64, angle: f64) -> Result<Self, EmbedError> {
-        if !(radius.is_finite() && radius > 0.0) {
-            return Err(EmbedError::BadLength {
-                name: "cylinder radius r",
-                value: radius,
-            });
-        }
-        if !angle.is_finite() {
-            return Err(EmbedError::NotFinite {
-                name: "lattice angle φ",
-                value: angle,
-            });
-        }
+        let radius = EmbedError::check_length("cylinder radius r", radius)?;
+        let [angle] = EmbedError::check_finite("lattice angle φ", [angle])?;
         Ok(Self { radius, angle })
     }
 

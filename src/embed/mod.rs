@@ -76,6 +76,29 @@ pub enum EmbedError {
     NotMobius(&'static str),
 }
 
+impl EmbedError {
+    /// `value` as a length: finite and positive, else [`EmbedError::BadLength`].
+    pub(crate) fn check_length(name: &'static str, value: f64) -> Result<f64, Self> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(EmbedError::BadLength { name, value })
+        }
+    }
+
+    /// Every component finite, else [`EmbedError::NotFinite`] naming the
+    /// first that is not.
+    pub(crate) fn check_finite<const N: usize>(
+        name: &'static str,
+        value: [f64; N],
+    ) -> Result<[f64; N], Self> {
+        match value.iter().find(|v| !v.is_finite()) {
+            None => Ok(value),
+            Some(&v) => Err(EmbedError::NotFinite { name, value: v }),
+        }
+    }
+}
+
 /// Embeds every vertex of `mesh`: `X(reference[v])`, one `[x, y, z]` per vertex.
 pub fn embed(mesh: &LatticeMesh, e: &dyn Embedding) -> Vec<[f64; 3]> {
     mesh.reference.iter().map(|&p| e.map(p)).collect()

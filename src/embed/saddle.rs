@@ -25,22 +25,8 @@ pub struct Saddle {
 impl Saddle {
     /// Saddle of principal radii `±radius` (length, > 0) at flat point `centre`.
     pub fn new(radius: f64, centre: [f64; 2]) -> Result<Self, EmbedError> {
-        if !(radius.is_finite() && radius > 0.0) {
-            return Err(EmbedError::BadLength {
-                name: "saddle radius R",
-                value: radius,
-            });
-        }
-        if !(centre[0].is_finite() && centre[1].is_finite()) {
-            return Err(EmbedError::NotFinite {
-                name: "saddle centre",
-                value: if centre[0].is_finite() {
-                    centre[1]
-                } else {
-                    centre[0]
-                },
-            });
-        }
+        let radius = EmbedError::check_length("saddle radius R", radius)?;
+        let centre = EmbedError::check_finite("saddle centre", centre)?;
         Ok(Self { radius, centre })
     }
 

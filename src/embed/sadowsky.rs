@@ -258,18 +258,8 @@ impl SadowskyBand {
     /// straight edges of pieces A and C shrink to zero (B keeps
     /// `(L − √3w)/3 − (2π/√3) r > 0` there). Errors as [`Self::new`].
     pub fn max_radius(length: f64, width: f64) -> Result<f64, EmbedError> {
-        if !(length.is_finite() && length > 0.0) {
-            return Err(EmbedError::BadLength {
-                name: "strip length L",
-                value: length,
-            });
-        }
-        if !(width.is_finite() && width > 0.0) {
-            return Err(EmbedError::BadLength {
-                name: "strip width w",
-                value: width,
-            });
-        }
+        let length = EmbedError::check_length("strip length L", length)?;
+        let width = EmbedError::check_length("strip width w", width)?;
         let a = length / width;
         if a <= SQRT3 {
             return Err(EmbedError::AspectRatioTooSmall { aspect_ratio: a });

@@ -71,22 +71,8 @@ impl Sphere {
     /// Sphere of radius `radius` (length, > 0) touching the plane at the
     /// image of flat point `centre`.
     pub fn new(radius: f64, centre: [f64; 2]) -> Result<Self, EmbedError> {
-        if !(radius.is_finite() && radius > 0.0) {
-            return Err(EmbedError::BadLength {
-                name: "sphere radius R",
-                value: radius,
-            });
-        }
-        if !(centre[0].is_finite() && centre[1].is_finite()) {
-            return Err(EmbedError::NotFinite {
-                name: "projection centre",
-                value: if centre[0].is_finite() {
-                    centre[1]
-                } else {
-                    centre[0]
-                },
-            });
-        }
+        let radius = EmbedError::check_length("sphere radius R", radius)?;
+        let centre = EmbedError::check_finite("projection centre", centre)?;
         Ok(Self { radius, centre })
     }
 

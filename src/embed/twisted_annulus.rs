@@ -37,18 +37,8 @@ impl TwistedAnnulus {
     /// Twisted annulus of period `length` (> 0) and centreline radius
     /// `radius` (> 0).
     pub fn new(length: f64, radius: f64) -> Result<Self, EmbedError> {
-        if !(length.is_finite() && length > 0.0) {
-            return Err(EmbedError::BadLength {
-                name: "strip length L",
-                value: length,
-            });
-        }
-        if !(radius.is_finite() && radius > 0.0) {
-            return Err(EmbedError::BadLength {
-                name: "centreline radius R",
-                value: radius,
-            });
-        }
+        let length = EmbedError::check_length("strip length L", length)?;
+        let radius = EmbedError::check_length("centreline radius R", radius)?;
         Ok(Self { length, radius })
     }
 
