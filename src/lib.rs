@@ -10,6 +10,8 @@
 //! * [`measure`] — centreline curvature and torsion, strains and per-vertex
 //!   densities, Kabsch alignment, self-intersection tests (DESIGN §8).
 //! * [`io`] — atomic file writes, VTK `.vtu` and JSON output.
+//! * [`mutant`] — deliberately wrong models that test the validation
+//!   harness (`latcon report --mutants`).
 //!
 //! Dependencies point down: the model crates (`latcon-lattice`,
 //! `latcon-fem`) build on this one, `latcon-validation` on all three.
@@ -20,6 +22,7 @@ pub mod io;
 pub mod measure;
 pub mod mesh;
 pub mod minimise;
+pub mod mutant;
 
 /// `√3`, which appears in every lattice formula.
 pub const SQRT3: f64 = 1.732_050_807_568_877_2;

@@ -16,6 +16,7 @@
 use latcon::energy::{Energy, TermValue};
 use latcon::mesh::lattice_mesh::triangle_area_2d;
 use latcon::mesh::LatticeMesh;
+use latcon::mutant::{self, Mutant};
 
 use crate::bending::shape_operator::{ShapeOperatorGaussianTerm, ShapeOperatorMeanTerm};
 use crate::bending::vertex::{VertexGaussianCurvatureTerm, VertexMeanCurvatureTerm};
@@ -133,7 +134,12 @@ impl ContinuumModel {
     /// its per-face rest shapes `rest.face_reference`).
     pub fn build(lattice: &LatticeMesh, spec: &ContinuumSpec) -> Result<Self, FemError> {
         let mesh = &lattice.mesh;
-        let moduli = spec.moduli.moduli(spec.k_l, spec.k_theta);
+        let moduli = mutated(spec.moduli.moduli(spec.k_l, spec.k_theta), mutant::active());
+        let gaussian_weight = if mutant::is_active(Mutant::GaussianSignFlipped) {
+            -moduli.saddle_splay
+        } else {
+            moduli.saddle_splay
+        };
         let mut energy = Energy::new(mesh.n_vertices());
         let mut attribution = Vec::new();
         match spec.bending {
@@ -143,7 +149,7 @@ impl ContinuumModel {
                     Box::new(VertexMeanCurvatureTerm::new(mesh)?),
                 );
                 energy.add_term(
-                    moduli.saddle_splay,
+                    gaussian_weight,
                     Box::new(VertexGaussianCurvatureTerm::new(
                         mesh,
                         spec.gaussian_boundary,
@@ -157,7 +163,7 @@ impl ContinuumModel {
                     Box::new(ShapeOperatorMeanTerm::new(mesh)),
                 );
                 energy.add_term(
-                    moduli.saddle_splay,
+                    gaussian_weight,
                     Box::new(ShapeOperatorGaussianTerm::new(mesh)),
                 );
                 attribution.extend([Attribution::Face, Attribution::Face]);
@@ -275,6 +281,21 @@ impl ContinuumModel {
     /// Barycentric rest area of every vertex.
     pub fn vertex_rest_areas(&self) -> &[f64] {
         &self.vertex_rest_area
+    }
+}
+
+/// The moduli a model is built with: `moduli`, unless a continuum mutant is
+/// in effect ([`latcon::mutant`]).
+pub fn mutated(moduli: Moduli, mutant: Option<Mutant>) -> Moduli {
+    match mutant {
+        Some(Mutant::ContinuumModuli) => Moduli {
+            splay: 1.05 * moduli.splay,
+            saddle_splay: 1.05 * moduli.saddle_splay,
+            area: 1.05 * moduli.area,
+            lame_lambda: 1.05 * moduli.lame_lambda,
+            shear: 1.05 * moduli.shear,
+        },
+        _ => moduli,
     }
 }
 

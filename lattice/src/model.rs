@@ -6,10 +6,32 @@
 //! `Ψ = E/(k_l A)`, `Ψ_s`, `Ψ_b`, DESIGN §2).
 
 use latcon::energy::Energy;
+use latcon::mesh::lattice_mesh::LineDirection;
 use latcon::mesh::LatticeMesh;
+use latcon::mutant::{self, Mutant};
 
 use crate::angular_springs::AngularSprings;
 use crate::springs::Springs;
+
+/// Name of the springs term.
+pub const SPRINGS: &str = "springs";
+/// Name of the angular-springs term.
+pub const ANGULAR_SPRINGS: &str = "angular-springs";
+
+/// [`LatticeModel::angular_weight`] under an explicit `mutant`.
+pub fn angular_weight_with(
+    bending_stiffness: f64,
+    direction: LineDirection,
+    mutant: Option<Mutant>,
+) -> f64 {
+    match mutant {
+        Some(Mutant::AngularStiffness) => 1.01 * bending_stiffness,
+        Some(Mutant::AngularStiffnessAlongX) if direction == LineDirection::D0 => {
+            1.01 * bending_stiffness
+        }
+        _ => bending_stiffness,
+    }
+}
 
 /// Lattice moduli: linear spring stiffness `k_l` and angular `kθ`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -63,13 +85,25 @@ impl LatticeModel {
         self.bending_stiffness / (width * width * self.spring_stiffness)
     }
 
+    /// Weight of the springs term: `k_l`.
+    pub fn spring_weight(&self) -> f64 {
+        self.spring_stiffness
+    }
+
+    /// Weight of an angular spring along lattice direction `direction`:
+    /// `kθ` (unless a stiffness mutant is in effect, [`latcon::mutant`]).
+    pub fn angular_weight(&self, direction: LineDirection) -> f64 {
+        angular_weight_with(self.bending_stiffness, direction, mutant::active())
+    }
+
     /// The lattice energy on `mesh` with the named terms. Term names are
-    /// `"springs"` (weight `k_l`) and `"angular-springs"` (weight `kθ`).
+    /// `"springs"` (weight `k_l`) and `"angular-springs"` (weight `kθ`; one
+    /// term per distinct weight, so an anisotropic mutant adds a second).
     pub fn energy(&self, mesh: &LatticeMesh, terms: LatticeTerms) -> Energy {
         let mut e = Energy::new(mesh.n_vertices());
         if terms != LatticeTerms::AngularOnly {
             e.add_term(
-                self.spring_stiffness,
+                self.spring_weight(),
                 Box::new(Springs::new(
                     mesh.mesh.edges().to_vec(),
                     mesh.rest.edge_lengths.clone(),
@@ -77,27 +111,32 @@ impl LatticeModel {
             );
         }
         if terms != LatticeTerms::SpringsOnly {
-            e.add_term(
-                self.bending_stiffness,
-                Box::new(AngularSprings::new(mesh.triplets.clone())),
-            );
+            let mut groups: Vec<(f64, Vec<[usize; 3]>)> = Vec::new();
+            for (t, &d) in mesh.triplets.iter().zip(&mesh.triplet_direction) {
+                let w = self.angular_weight(d);
+                match groups.iter_mut().find(|(gw, _)| *gw == w) {
+                    Some((_, g)) => g.push(*t),
+                    None => groups.push((w, vec![*t])),
+                }
+            }
+            for (w, g) in groups {
+                e.add_term(w, Box::new(AngularSprings::new(g)));
+            }
         }
         e
     }
 
     /// Stretching and bending energies of positions `x` (`3V`) on `mesh`.
     pub fn energies(&self, mesh: &LatticeMesh, x: &[f64]) -> LatticeEnergies {
-        let springs = Springs::new(mesh.mesh.edges().to_vec(), mesh.rest.edge_lengths.clone());
-        let angular = AngularSprings::new(mesh.triplets.clone());
-        let stretching = self.spring_stiffness
-            * Energy::new(mesh.n_vertices())
-                .with_term(1.0, Box::new(springs))
-                .value(x);
-        let bending = self.bending_stiffness
-            * Energy::new(mesh.n_vertices())
-                .with_term(1.0, Box::new(angular))
-                .value(x);
-        self.nondimensionalise(mesh, stretching, bending)
+        let values = self.energy(mesh, LatticeTerms::All).term_values(x);
+        let sum = |name: &str| -> f64 {
+            values
+                .iter()
+                .filter(|t| t.name == name)
+                .map(|t| t.value)
+                .sum()
+        };
+        self.nondimensionalise(mesh, sum(SPRINGS), sum(ANGULAR_SPRINGS))
     }
 
     /// Nondimensional energies from raw `E_s`, `E_b` on `mesh`.

@@ -11,6 +11,7 @@
 //! order) and `triplet_reference[t]`.
 
 use super::topology::TriMesh;
+use crate::mutant::{self, Mutant};
 
 /// Which generator produced a lattice mesh, with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -125,9 +126,15 @@ impl LatticeMesh {
         self.mesh.n_vertices()
     }
 
-    /// Reference (flat) area of the mesh: sum of reference face areas.
+    /// Reference (flat) area of the mesh: sum of reference face areas
+    /// (halved under [`Mutant::AreaOneTrianglePerPoint`]).
     pub fn reference_area(&self) -> f64 {
-        self.rest.face_reference.iter().map(triangle_area_2d).sum()
+        let area: f64 = self.rest.face_reference.iter().map(triangle_area_2d).sum();
+        if mutant::is_active(Mutant::AreaOneTrianglePerPoint) {
+            0.5 * area
+        } else {
+            area
+        }
     }
 
     /// Flat reference positions lifted to 3D (`z = 0`), one per vertex.
@@ -177,10 +184,23 @@ pub fn canonical_triplet(t: [usize; 3]) -> [usize; 3] {
 /// Builds rest-state data from unwrapped per-face / per-triplet positions:
 /// edge references and rest lengths follow `mesh`'s edge numbering (for
 /// generators, and for tests that rebuild a mesh with reordered faces).
+///
+/// Rest lengths are the reference edge lengths, unless a spring mutant is
+/// in effect ([`crate::mutant`]).
 pub fn rest_state(
     mesh: &TriMesh,
     face_reference: Vec<[[f64; 2]; 3]>,
     triplet_reference: Vec<[[f64; 2]; 3]>,
+) -> RestState {
+    rest_state_with(mesh, face_reference, triplet_reference, mutant::active())
+}
+
+/// [`rest_state`] under an explicit `mutant` (`None`: the true model).
+pub fn rest_state_with(
+    mesh: &TriMesh,
+    face_reference: Vec<[[f64; 2]; 3]>,
+    triplet_reference: Vec<[[f64; 2]; 3]>,
+    mutant: Option<Mutant>,
 ) -> RestState {
     let mut edge_reference = vec![[[f64::NAN; 2]; 2]; mesh.n_edges()];
     for (f, tri) in mesh.faces().iter().enumerate() {
@@ -198,7 +218,16 @@ pub fn rest_state(
     }
     let edge_lengths = edge_reference
         .iter()
-        .map(|[a, b]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt())
+        .map(|[a, b]| {
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let r = (dx * dx + dy * dy).sqrt();
+            let along_x = dy.abs() <= 1e-9 * dx.abs();
+            match mutant {
+                Some(Mutant::SpringRestLength) => 1.005 * r,
+                Some(Mutant::SpringRestLengthAlongX) if along_x => 1.005 * r,
+                _ => r,
+            }
+        })
         .collect();
     RestState {
         edge_lengths,

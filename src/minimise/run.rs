@@ -8,6 +8,7 @@
 use std::time::Instant;
 
 use super::observer::Observer;
+use crate::mutant::{self, Mutant};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
 
 /// The record of one run in progress.
@@ -30,6 +31,9 @@ pub(crate) struct Run<'a> {
     /// Consecutive accepted points at which neither the energy nor the
     /// gradient norm changed (to a few ulps).
     stalled: usize,
+    /// Under [`Mutant::StopsOneIterationEarly`] only: the last two accepted
+    /// points (previous, latest).
+    mutant_points: Option<(Option<Vec<f64>>, Option<Vec<f64>>)>,
 }
 
 /// A run whose accepted points stop changing for this many consecutive
@@ -50,6 +54,7 @@ impl<'a> Run<'a> {
             hessian_evaluations: 0,
             factorisations: 0,
             stalled: 0,
+            mutant_points: mutant::is_active(Mutant::StopsOneIterationEarly).then_some((None, None)),
         }
     }
 
@@ -79,6 +84,10 @@ impl<'a> Run<'a> {
                 && (h.gradient_norm - gradient_norm).abs() <= 4.0 * f64::EPSILON * gradient_norm
         });
         self.stalled = if unchanged { self.stalled + 1 } else { 0 };
+        if let Some((previous, latest)) = &mut self.mutant_points {
+            *previous = latest.take();
+            *latest = Some(x.to_vec());
+        }
         let entry = HistoryEntry {
             iteration,
             time: self.start.elapsed().as_secs_f64(),
@@ -114,7 +123,12 @@ impl<'a> Run<'a> {
     }
 
     /// Ends the run at `x` (the last recorded point) with reason `stop`.
-    pub fn finish(self, x: Vec<f64>, stop: StopReason) -> MinimiseResult {
+    pub fn finish(mut self, x: Vec<f64>, stop: StopReason) -> MinimiseResult {
+        // the mutant: hand back the point before the converged one
+        let x = match self.mutant_points.take() {
+            Some((Some(previous), _)) if stop.converged() => previous,
+            _ => x,
+        };
         let last = self.history.last().copied().unwrap_or(HistoryEntry {
             iteration: 0,
             time: 0.0,

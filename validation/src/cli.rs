@@ -148,7 +148,26 @@ pub enum Command {
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
+        /// Build the whole report under one deliberately wrong model (a
+        /// mutant, see docs/mutants.md), to see what the checks say about it.
+        #[arg(long, value_name = "NAME", value_parser = parse_mutant, conflicts_with = "mutants")]
+        mutant: Option<latcon::mutant::Mutant>,
+        /// Also rerun the report under every mutant (into DIR/mutants/<name>/)
+        /// and add the section "Can these checks fail?" (data.mutants in
+        /// results.json).
+        #[arg(long)]
+        mutants: bool,
     },
+}
+
+fn parse_mutant(s: &str) -> Result<latcon::mutant::Mutant, String> {
+    latcon::mutant::Mutant::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = latcon::mutant::Mutant::ALL
+            .iter()
+            .map(|m| m.name())
+            .collect();
+        format!("unknown mutant `{s}`; allowed: {}", names.join(", "))
+    })
 }
 
 /// Entry point used by `main.rs`; returns the process exit code.
@@ -297,6 +316,8 @@ pub fn run_command(command: Command) -> i32 {
             quick,
             full,
             quiet,
+            mutant,
+            mutants,
         } => {
             let out = out.unwrap_or_else(|| PathBuf::from("report"));
             if out.exists() && !out.is_dir() {
@@ -306,7 +327,13 @@ pub fn run_command(command: Command) -> i32 {
                 );
                 return 2;
             }
-            let options = crate::harness::ReportOptions { quick, full, quiet };
+            let options = crate::harness::ReportOptions {
+                quick,
+                full,
+                quiet,
+                mutant,
+                mutants,
+            };
             match crate::harness::run_report(&out, &options) {
                 Ok(summary) => {
                     println!("{summary}");

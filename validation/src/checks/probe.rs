@@ -26,6 +26,7 @@ use latcon::energy::Order;
 use latcon::mesh::LatticeMesh;
 use latcon_lattice::angular_springs::triplet_kernel;
 use latcon_lattice::springs::spring_kernel;
+use latcon_lattice::LatticeModel;
 
 /// A map of the plane, possibly recentred on each stencil.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,14 +66,21 @@ impl LocalMap {
     }
 }
 
-/// `Σ_triplets ½ (θ − π)²` with each triplet's three unwrapped reference
-/// points mapped by `map` centred at the triplet's centre point (SI eq.
-/// `eq:EB` without the factor `kθ`).
+/// `Σ_triplets (w_t/kθ) ½ (θ − π)²` with each triplet's three unwrapped
+/// reference points mapped by `map` centred at the triplet's centre point
+/// (SI eq. `eq:EB` without the factor `kθ`). `w_t` is the lattice model's
+/// weight of triplet `t` ([`LatticeModel::angular_weight`]): `kθ` for the
+/// true model, so the probes measure the model, mutants included.
 pub fn angular_sum(mesh: &LatticeMesh, map: &LocalMap) -> f64 {
+    let unit = LatticeModel {
+        spring_stiffness: 1.0,
+        bending_stiffness: 1.0,
+    };
     mesh.rest
         .triplet_reference
         .iter()
-        .map(|t| triplet_energy(t, map))
+        .zip(&mesh.triplet_direction)
+        .map(|(t, &d)| unit.angular_weight(d) * triplet_energy(t, map))
         .sum()
 }
 
@@ -110,7 +118,7 @@ mod tests {
     use super::*;
     use latcon::embed::embed;
     use latcon::mesh::{periodic_patch, triangle_patch};
-    use latcon_lattice::{LatticeModel, LatticeTerms};
+    use latcon_lattice::LatticeTerms;
 
     #[test]
     fn stencil_sums_equal_the_assembled_energy_for_a_global_map() {

@@ -15,6 +15,7 @@
 //! `out/sweeps/` and a rerun into the same `out` skips finished cases).
 
 pub mod checks;
+pub mod mutants;
 pub mod scenes;
 pub mod speed;
 
@@ -25,11 +26,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
 use crate::checks::{dilatation, graphene, helix, moduli};
-use crate::report::{write_report, Report};
+use crate::report::{write_report_with, Report};
+use latcon::mutant::Mutant;
 use crate::scene;
 use crate::study::{mobius_study, StudySize};
 
-/// How big a report to make.
+/// How big a report to make, and under which model.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ReportOptions {
     /// Reduced sizes: finishes in about a minute.
@@ -38,6 +40,24 @@ pub struct ReportOptions {
     pub full: bool,
     /// No progress bar.
     pub quiet: bool,
+    /// Build the whole report under this deliberately wrong model
+    /// ([`latcon::mutant`]); `None`: the true model.
+    pub mutant: Option<Mutant>,
+    /// Also rerun every check under each mutant into `out/mutants/<name>/`
+    /// and add the section "Can these checks fail?" ([`mutants`]).
+    pub mutants: bool,
+}
+
+impl ReportOptions {
+    fn size(&self) -> StudySize {
+        if self.quick {
+            StudySize::Quick
+        } else if self.full {
+            StudySize::Full
+        } else {
+            StudySize::Default
+        }
+    }
 }
 
 fn load(name: &str) -> Result<scene::Scene, String> {
@@ -46,17 +66,83 @@ fn load(name: &str) -> Result<scene::Scene, String> {
         .map_err(|e| e.to_string())
 }
 
+/// A computed report and the raw data that goes under `data` in
+/// `results.json`.
+pub struct BuiltReport {
+    pub report: Report,
+    pub data: serde_json::Map<String, serde_json::Value>,
+}
+
+fn to_value<T: serde::Serialize>(t: &T) -> Result<serde_json::Value, String> {
+    serde_json::to_value(t).map_err(|e| e.to_string())
+}
+
 /// Runs everything and writes the report into `out`; returns a summary line.
+///
+/// With `options.mutants`, first reruns the report under every mutant
+/// (each into `out/mutants/<name>/`, written there), then builds the true
+/// model's report with the table of which check catches which mutant.
 pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String> {
     let t0 = Instant::now();
-    let quick = options.quick;
-    let size = if quick {
-        StudySize::Quick
-    } else if options.full {
-        StudySize::Full
+    let mode = options.size().as_str();
+    let runs = if options.mutants {
+        mutants::run_mutants(out, options)?
     } else {
-        StudySize::Default
+        Vec::new()
     };
+    let mut built = latcon::mutant::scoped(options.mutant, || build_report(out, options))?;
+    let table = options
+        .mutants
+        .then(|| mutants::MutantTable::build(&built.report, &runs));
+    if let Some(t) = &table {
+        built.report.sections.push(mutants::section(t));
+        built.data.insert("mutants".into(), to_value(&t.verdicts())?);
+        built.data.insert("mutants_detail".into(), to_value(t)?);
+    }
+    let files = write_built(out, &built, mode, t0.elapsed().as_secs_f64(), options.mutant)?;
+    let summary = built.report.summary();
+    for p in &files.problems {
+        eprintln!("report: {p}");
+    }
+    let mutant_note = options
+        .mutant
+        .map(|m| format!(" under mutant {m}"))
+        .unwrap_or_default();
+    Ok(format!(
+        "report ({mode}){mutant_note}: {} checks — {} hold, {} fail, {} inconclusive; {} errata; {} charts{}; {:.1} s → {}",
+        summary.checks,
+        summary.holds,
+        summary.fails,
+        summary.inconclusive,
+        summary.errata,
+        files.charts.len(),
+        table.as_ref().map(|t| format!("; {}", t.summary_line())).unwrap_or_default(),
+        t0.elapsed().as_secs_f64(),
+        out.display()
+    ))
+}
+
+/// Writes `built` into `out` (`results.json` once, complete).
+fn write_built(
+    out: &Path,
+    built: &BuiltReport,
+    mode: &str,
+    wall_time: f64,
+    mutant: Option<Mutant>,
+) -> Result<crate::report::ReportFiles, String> {
+    let mut extra = serde_json::Map::new();
+    extra.insert("data".into(), serde_json::Value::Object(built.data.clone()));
+    extra.insert("mode".into(), json!(mode));
+    extra.insert("mutant".into(), json!(mutant.map(|m| m.name())));
+    extra.insert("wall_time".into(), json!(wall_time));
+    write_report_with(out, &built.report, extra).map_err(|e| e.to_string())
+}
+
+/// Computes every check, scene and study of the report (writing the runs'
+/// and sweeps' files under `out`), under whatever model is in effect.
+pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, String> {
+    let quick = options.quick;
+    let size = options.size();
     let mode = size.as_str();
     let steps = [
         "moduli",
@@ -66,7 +152,6 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
         "built-in scenes",
         "speed vs accuracy",
         "Möbius study",
-        "writing",
     ];
     let bar = if options.quiet {
         ProgressBar::hidden()
@@ -87,9 +172,15 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
         bar.set_position(i as u64);
         bar.set_message(steps[i]);
     };
+    let mutant_note = latcon::mutant::active()
+        .map(|m| format!(", MUTANT {m}: a deliberately wrong model"))
+        .unwrap_or_default();
     let mut report = Report::new(
         "latcon validation report",
-        format!("latcon {} ({mode} report)", env!("CARGO_PKG_VERSION")),
+        format!(
+            "latcon {} ({mode} report{mutant_note})",
+            env!("CARGO_PKG_VERSION")
+        ),
     );
     let mut data = serde_json::Map::new();
 
@@ -99,7 +190,7 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     report.sections.push(checks::moduli_section(&m));
     data.insert(
         "moduli".into(),
-        serde_json::to_value(&m).map_err(|e| e.to_string())?,
+        to_value(&m)?,
     );
 
     step(1);
@@ -108,7 +199,7 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     report.sections.push(checks::helix_section(&h));
     data.insert(
         "helix".into(),
-        serde_json::to_value(&h).map_err(|e| e.to_string())?,
+        to_value(&h)?,
     );
 
     step(2);
@@ -120,7 +211,7 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     report.sections.push(checks::dilatation_section(&d));
     data.insert(
         "dilatation".into(),
-        serde_json::to_value(&d).map_err(|e| e.to_string())?,
+        to_value(&d)?,
     );
 
     step(3);
@@ -132,7 +223,7 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     report.sections.push(checks::graphene_section(&g));
     data.insert(
         "graphene".into(),
-        serde_json::to_value(&g).map_err(|e| e.to_string())?,
+        to_value(&g)?,
     );
 
     step(4);
@@ -148,7 +239,7 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     report.sections.push(speed::speed_section(&sp));
     data.insert(
         "speed_accuracy".into(),
-        serde_json::to_value(&sp).map_err(|e| e.to_string())?,
+        to_value(&sp)?,
     );
 
     step(6);
@@ -158,30 +249,6 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     report.sections.extend(study.sections);
     data.insert("mobius_study".into(), study.data);
 
-    step(7);
-    let files = write_report(out, &report).map_err(|e| e.to_string())?;
-    // results.json: the report's data plus the raw results of every check
-    let mut results: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&files.json).map_err(|e| e.to_string())?)
-            .map_err(|e| e.to_string())?;
-    results["data"] = serde_json::Value::Object(data);
-    results["mode"] = json!(mode);
-    results["wall_time"] = json!(t0.elapsed().as_secs_f64());
-    latcon::io::write_json_atomic(&files.json, &results).map_err(|e| e.to_string())?;
     bar.finish_and_clear();
-    let summary = report.summary();
-    for p in &files.problems {
-        eprintln!("report: {p}");
-    }
-    Ok(format!(
-        "report ({mode}): {} checks — {} hold, {} fail, {} inconclusive; {} errata; {} charts; {:.1} s → {}",
-        summary.checks,
-        summary.holds,
-        summary.fails,
-        summary.inconclusive,
-        summary.errata,
-        files.charts.len(),
-        t0.elapsed().as_secs_f64(),
-        out.display()
-    ))
+    Ok(BuiltReport { report, data })
 }

@@ -48,6 +48,16 @@ fn at(path: &Path) -> impl FnOnce(io::Error) -> ReportError + '_ {
 
 /// Writes `index.html`, `report.md`, `results.json` and `charts/*.svg`.
 pub fn write_report(dir: &Path, report: &Report) -> Result<ReportFiles, ReportError> {
+    write_report_with(dir, report, serde_json::Map::new())
+}
+
+/// [`write_report`] with `extra` top-level entries in `results.json` (the
+/// producer's raw data), written with the rest in one atomic write.
+pub fn write_report_with(
+    dir: &Path,
+    report: &Report,
+    extra: serde_json::Map<String, serde_json::Value>,
+) -> Result<ReportFiles, ReportError> {
     std::fs::create_dir_all(dir).map_err(at(dir))?;
     let rendered = render_charts(report);
     let mut charts = Vec::new();
@@ -61,7 +71,11 @@ pub fn write_report(dir: &Path, report: &Report) -> Result<ReportFiles, ReportEr
         charts.push(write_chart(&parent, &name, &c.svg).map_err(at(&path))?);
     }
     let json = dir.join("results.json");
-    latcon::io::write_json_atomic(&json, &results_json(report))
+    let mut results = results_json(report);
+    if let Some(obj) = results.as_object_mut() {
+        obj.extend(extra);
+    }
+    latcon::io::write_json_atomic(&json, &results)
         .map_err(|e| io::Error::other(e.to_string()))
         .map_err(at(&json))?;
     let markdown = dir.join("report.md");

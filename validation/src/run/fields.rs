@@ -34,6 +34,8 @@ pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFie
         }
     } else {
         let energy = model.energy();
+        // terms of one kind (e.g. angular springs split by weight) add up
+        let mut fields: Vec<(String, Vec<f64>)> = Vec::new();
         for (t, wt) in energy.terms().iter().enumerate() {
             let (share, name) = match wt.term.name() {
                 "springs" => (StencilShare::Equal, "stretching_energy_density".to_string()),
@@ -46,10 +48,14 @@ pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFie
                     format!("{}_energy_density", other.replace('-', "_")),
                 ),
             };
-            f.add_point_scalar(
-                &name,
-                term_vertex_density(energy, t, x, share, &vertex_areas),
-            );
+            let density = term_vertex_density(energy, t, x, share, &vertex_areas);
+            match fields.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, acc)) => acc.iter_mut().zip(&density).for_each(|(a, d)| *a += d),
+                None => fields.push((name, density)),
+            }
+        }
+        for (name, field) in fields {
+            f.add_point_scalar(&name, field);
         }
     }
     let strains = edge_strains(&mesh.mesh, &mesh.rest.edge_lengths, &points);

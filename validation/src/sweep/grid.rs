@@ -514,6 +514,10 @@ impl Sweep {
             h["resolution"] = json!("custom");
             h["pairs"] = json!(o.pairs());
         }
+        if let Some(m) = latcon::mutant::active() {
+            // a deliberately wrong model's cases never mix with true ones
+            h["mutant"] = json!(m.name());
+        }
         h
     }
 
