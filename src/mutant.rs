@@ -10,7 +10,8 @@
 //! Mechanism: one process-wide setting, `None` unless [`scoped`] sets it,
 //! read only where models are *built* — the mesh generators' stencil lists
 //! and rest state, the lattice model's term weights, the continuum model's
-//! moduli, the minimisers' run record — never inside an energy kernel, so
+//! moduli, the minimisers' run record, the study's series order — never
+//! inside an energy kernel, so
 //! the true model pays one relaxed atomic load per model built.
 //! [`scoped`] holds a lock, so two mutant runs never overlap; code that runs
 //! concurrently with a scoped mutant *in the same process* sees it, which
@@ -48,11 +49,17 @@ pub enum Mutant {
     /// Minimisers return the point one iteration before the converged one,
     /// still reporting convergence and the converged point's numbers.
     StopsOneIterationEarly,
+    /// The lattice energies' split books the angular springs under a
+    /// misspelt term name, so `Ψ_b = 0` and `Ψ = Ψ_s` in every record.
+    BendingTermMisnamed,
+    /// The study's claim evaluators see each series (along `k` or `a`) in
+    /// descending order (a sorting bug in the analysis).
+    StudyAxesReversed,
 }
 
 impl Mutant {
     /// Every mutant, in the order reports list them.
-    pub const ALL: [Mutant; 9] = [
+    pub const ALL: [Mutant; 11] = [
         Mutant::AngularStiffness,
         Mutant::AngularStiffnessAlongX,
         Mutant::SpringRestLength,
@@ -62,6 +69,8 @@ impl Mutant {
         Mutant::ContinuumModuli,
         Mutant::GaussianSignFlipped,
         Mutant::StopsOneIterationEarly,
+        Mutant::BendingTermMisnamed,
+        Mutant::StudyAxesReversed,
     ];
 
     /// Stable name (reports, `--mutant`).
@@ -76,6 +85,8 @@ impl Mutant {
             Mutant::ContinuumModuli => "continuum-moduli-x1.05",
             Mutant::GaussianSignFlipped => "gaussian-sign-flipped",
             Mutant::StopsOneIterationEarly => "minimiser-stops-one-iteration-early",
+            Mutant::BendingTermMisnamed => "bending-term-misnamed",
+            Mutant::StudyAxesReversed => "study-axes-reversed",
         }
     }
 
@@ -100,6 +111,12 @@ impl Mutant {
             Mutant::GaussianSignFlipped => "continuum: Gaussian term weight −μ̄ instead of μ̄",
             Mutant::StopsOneIterationEarly => {
                 "minimisers: return the point before the converged one, reporting the converged numbers"
+            }
+            Mutant::BendingTermMisnamed => {
+                "records: the Ψ split looks the angular springs up by a misspelt name (Ψ_b = 0)"
+            }
+            Mutant::StudyAxesReversed => {
+                "analysis: the claims see every series along k or a in descending order"
             }
         }
     }

@@ -136,7 +136,12 @@ impl LatticeModel {
                 .map(|t| t.value)
                 .sum()
         };
-        self.nondimensionalise(mesh, sum(SPRINGS), sum(ANGULAR_SPRINGS))
+        let bending = if mutant::is_active(Mutant::BendingTermMisnamed) {
+            "angular-spring"
+        } else {
+            ANGULAR_SPRINGS
+        };
+        self.nondimensionalise(mesh, sum(SPRINGS), sum(bending))
     }
 
     /// Nondimensional energies from raw `E_s`, `E_b` on `mesh`.

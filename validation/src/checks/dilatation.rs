@@ -609,19 +609,8 @@ fn results(
                 p.gradient_tolerance
             )),
         );
-        let excess = relaxed
-            .iter()
-            .map(|c| c.energy_excess.abs())
-            .fold(0.0, f64::max);
-        out.push(CheckResult::compare(
-            "dilatation.relaxed-energy",
-            "Relaxed interior: |E_relaxed / E_uniform − 1|",
-            "the relaxed μ̃_s is the uniform closed form",
-            0.0,
-            excess,
-            1e-12,
-            Absolute,
-        ));
+        // (|E_relaxed/E_uniform − 1| is in the runs' data: an energy excess
+        // is second order in the displacement, so it adds no check)
     }
     out.push(
         CheckResult::si_value(

@@ -38,7 +38,7 @@ use serde::Serialize;
 
 use super::keys::CheckKeys;
 use super::moduli::{self, ModuliParams};
-use super::{CheckResult, ToleranceKind, Verdict};
+use super::{CheckResult, ToleranceKind};
 use crate::scene::Scene;
 
 /// 2D Young's modulus of graphene (N/m), typical literature value.
@@ -166,23 +166,6 @@ fn width_bound(k_theta: f64, k_l: f64, k: f64) -> f64 {
     (k_theta / (k * k_l)).sqrt()
 }
 
-/// A lower bound: holds iff `measured ≥ bound`.
-fn at_least(id: &str, title: &str, claim: &str, bound: f64, measured: f64) -> CheckResult {
-    let mut r = CheckResult::compare(
-        id,
-        title,
-        claim,
-        bound,
-        measured,
-        0.0,
-        ToleranceKind::Absolute,
-    );
-    let ok = measured >= bound;
-    r.pass = ok;
-    r.verdict = if ok { Verdict::Holds } else { Verdict::Fails };
-    r.with_note("a lower bound: holds when measured ≥ expected")
-}
-
 /// Runs the graphene check with explicit parameters.
 pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
     use ToleranceKind::Relative;
@@ -238,6 +221,31 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
         measured_moduli: meas,
         verdict: verdict.into(),
     };
+    // the verdict column, computed from the numbers in its row
+    let agreement = |printed: f64, recomputed: f64, tol: f64| {
+        let ratio = printed / recomputed;
+        if (ratio - 1.0).abs() <= tol {
+            format!("printed = recomputed within {:.0} %", 100.0 * tol)
+        } else {
+            format!("printed = {ratio:.3} × recomputed: does not follow from the paper's formula")
+        }
+    };
+    let bound_verdict = if mu_a_paper >= p.area_modulus_bound {
+        format!(
+            "Y/2(1+ν) = {mu_a_paper:.1} ≥ {}: the bound holds for it, but Y/2(1+ν) is the shear modulus; the area modulus Y/2(1−ν) = {mu_a_bulk:.1}",
+            p.area_modulus_bound
+        )
+    } else {
+        format!(
+            "Y/2(1+ν) = {mu_a_paper:.1} < {}: the bound fails for these inputs",
+            p.area_modulus_bound
+        )
+    };
+    let direction = if exponent < 0.0 {
+        "k falls with w: a lower bound (w ≥), not the printed upper bound"
+    } else {
+        "k grows with w: an upper bound, as printed"
+    };
     let table = vec![
         row(
             "area modulus μ_a (paper: Y/2(1+ν); bulk: Y/2(1−ν))",
@@ -245,7 +253,7 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
             p.area_modulus_bound,
             mu_a_paper,
             mu_a_bulk,
-            "Y/2(1+ν) is the shear modulus; ≥ 130 holds for it",
+            &bound_verdict,
         ),
         row(
             "k_l (eq. klgraphene)",
@@ -253,7 +261,11 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
             printed::K_L,
             k_l_paper,
             k_l_bulk,
-            "150 follows from 130 N/m; with the bulk modulus Y/2(1−ν): larger",
+            &format!(
+                "{}; k_l matching graphene's bulk modulus Y/2(1−ν): {k_l_bulk:.1}, its shear modulus: \
+                 {k_l_shear:.1}, its Y: {k_l_young:.1} (lattice ν = {nu_lat:.3}, graphene ν = {nu})",
+                agreement(printed::K_L, k_l_paper, 0.01)
+            ),
         ),
         row(
             "kθ (eq. kthetagraphene)",
@@ -261,7 +273,11 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
             printed::K_THETA,
             k_theta_paper,
             k_theta_measured,
-            "printed value 100× the paper's own formula; measured μ doubles it",
+            &format!(
+                "{}; the measured μ gives {:.2} × the recomputed value",
+                agreement(printed::K_THETA, k_theta_paper, 0.01),
+                k_theta_measured / k_theta_paper
+            ),
         ),
         row(
             "width bound for k ≤ 1e-2",
@@ -269,7 +285,11 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
             printed::WIDTH * nm,
             w_paper * nm,
             w_measured * nm,
-            "a lower bound (w ≥), not an upper bound; 2.4 nm needs the printed kθ",
+            &format!(
+                "{}; {direction}; the printed kθ and k_l give {:.3} nm",
+                agreement(printed::WIDTH, w_paper, 0.025),
+                w_printed_inputs * nm
+            ),
         ),
         row(
             "width bound in unit cells (0.246 nm)",
@@ -277,7 +297,11 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
             printed::UNIT_CELLS,
             cells(w_paper),
             cells(w_measured),
-            "about one unit cell",
+            &format!(
+                "{:.1} unit cells recomputed, {:.1} with the measured moduli",
+                cells(w_paper),
+                cells(w_measured)
+            ),
         ),
         row(
             "length bound L ≥ a·w at a = π",
@@ -285,52 +309,14 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
             printed::WIDTH * nm * p.aspect_ratio,
             w_paper * nm * p.aspect_ratio,
             w_measured * nm * p.aspect_ratio,
-            "L = a w: a lower bound on w is a lower bound on L",
+            &format!(
+                "L = a w: L ≥ {:.3} nm with the measured moduli",
+                w_measured * nm * p.aspect_ratio
+            ),
         ),
     ];
 
     let results = vec![
-        at_least(
-            "graphene.area-modulus-bound",
-            "Y/2(1+ν) of graphene ≥ 130 N/m",
-            "main text, Graphene: μ_a = Y/2(1+ν) should be no less than 130 N/m",
-            p.area_modulus_bound,
-            mu_a_paper,
-        ),
-        CheckResult::si_value(
-            "graphene.area-formula-si",
-            "Lattice: measured area modulus μ_s vs Y/2(1+ν)",
-            "main text, Graphene: area modulus μ_a = Y/2(1+ν), used in eq. areamodulus",
-            y_lat / (2.0 * (1.0 + nu_lat)),
-            mus_kl,
-            1e-6,
-            Relative,
-        )
-        .with_note("Y, ν of the lattice from its measured λ, μ_sh; Y/2(1+ν) = μ_sh, the shear modulus."),
-        CheckResult::compare(
-            "graphene.area-formula",
-            "Lattice: measured area modulus μ_s vs Y/2(1−ν)",
-            "2D isotropic elasticity: bulk (area) modulus λ + μ_sh = Y/2(1−ν) (DESIGN §6.1)",
-            y_lat / (2.0 * (1.0 - nu_lat)),
-            mus_kl,
-            1e-6,
-            Relative,
-        ),
-        CheckResult::compare(
-            "graphene.k-l",
-            "k_l = 2μ_a/√3 at μ_a = 130 N/m",
-            "main eq. klgraphene: k_l ≥ 150 N/m",
-            printed::K_L,
-            k_l_paper,
-            0.01,
-            Relative,
-        )
-        .with_note(format!(
-            "with the measured μ_s/k_l = {mus_kl:.9}: {k_l_measured_bound:.3} N/m; with the bulk \
-             modulus Y/2(1−ν) = {mu_a_bulk:.2} N/m: {k_l_bulk:.2} N/m; matching the shear modulus: \
-             {k_l_shear:.2} N/m; matching Y: {k_l_young:.2} N/m (the lattice has ν = 1/3, graphene \
-             ν = {nu}, so no single k_l matches all three)"
-        )),
         CheckResult::si_value(
             "graphene.k-theta-si",
             "kθ from the bending modulus, printed",
@@ -367,25 +353,6 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
             ToleranceKind::Absolute,
         )
         .with_note("k = kθ/(w²k_l) (eq. nondimParam_01) falls with w: k ≤ 1e-2 ⇔ w ≥ √(kθ/(1e-2 k_l))."),
-        CheckResult::compare(
-            "graphene.width-direction",
-            "Exponent d ln k / d ln w",
-            "eq. nondimParam_01: k ∝ w⁻²",
-            -2.0,
-            exponent,
-            1e-9,
-            ToleranceKind::Absolute,
-        ),
-        CheckResult::compare(
-            "graphene.width-from-printed",
-            "√(kθ/(1e-2 k_l)) with the printed kθ and k_l",
-            "main text: 2.4 nm (two printed digits)",
-            printed::WIDTH,
-            w_printed_inputs,
-            0.025,
-            Relative,
-        )
-        .with_note("The printed width follows from the printed kθ = 85·10⁻¹⁹ N m: the factor 100 propagated."),
         CheckResult::si_value(
             "graphene.width-si",
             "Width bound with the paper's own kθ formula",
@@ -437,6 +404,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_verdict_column_follows_the_inputs() {
+        // Y = 200 N/m: Y/2(1+ν) = 85.5 < 130, the bound fails, and the
+        // table says so (it said "holds" when the verdict was a fixed string)
+        let r = run_with(&GrapheneParams {
+            young_modulus: 200.0,
+            ..GrapheneParams::default()
+        });
+        assert!(r.table[0].verdict.contains("< 130: the bound fails"), "{}", r.table[0].verdict);
+        // a misprinted k_l would not follow from the formula
+        let r = run_with(&GrapheneParams {
+            area_modulus_bound: 100.0,
+            ..GrapheneParams::default()
+        });
+        assert!(r.table[1].verdict.contains("does not follow"), "{}", r.table[1].verdict);
+    }
+
+    #[test]
     fn graphene_numbers() {
         let r = run(true);
         for c in &r.results {
@@ -446,8 +430,6 @@ mod tests {
         // the paper's own formula: kθ = 2·22e-20/(3√3) = 8.4675e-20 N m
         assert!((get("graphene.k-theta-si").measured - 8.4675e-20).abs() < 1e-23);
         assert!(get("graphene.k-theta-si").is_erratum);
-        // the printed width is reproduced by the printed kθ (to 2 digits)
-        assert!(get("graphene.width-from-printed").pass);
         // the correct bound is ten times smaller (√100)
         let w = get("graphene.width-si").measured;
         assert!((w - 0.2376e-9).abs() < 0.0005e-9, "{w}");
@@ -456,9 +438,10 @@ mod tests {
         assert!((get("graphene.k-theta").measured / 8.4675e-20 - 2.0).abs() < 1e-4);
         let wm = get("graphene.width-measured").measured;
         assert!((wm / (w * 1e9) - 2f64.sqrt()).abs() < 1e-5, "{wm}");
-        // Y/2(1+ν) is the lattice's shear modulus (ratio μ_s / that = 2)
-        assert!((get("graphene.area-formula-si").ratio() - 2.0).abs() < 1e-6);
-        // inputs: Y/2(1+ν) = 340/2.34
-        assert!((get("graphene.area-modulus-bound").measured - 145.2991).abs() < 1e-3);
+        // the table's verdicts come from its numbers
+        assert!(r.table[0].verdict.contains("145.3 ≥ 130"), "{}", r.table[0].verdict);
+        assert!(r.table[1].verdict.starts_with("printed = recomputed"));
+        assert!(r.table[2].verdict.contains("printed = 100.382 × recomputed"), "{}", r.table[2].verdict);
+        assert!(r.table[3].verdict.contains("a lower bound"), "{}", r.table[3].verdict);
     }
 }

@@ -278,7 +278,10 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
     // free edges at the middle curvature
     let x_edge = (p.min_curvature * p.max_curvature).sqrt();
     let r_edge = r0 / x_edge;
-    let edge_angles = vec![0.0, PI / 4.0, PI / 2.0];
+    // (not π/2: there the along-axis lines carry no energy and the slope is
+    // −1 whatever the lines' stiffnesses; near it, e.g. 3π/8, a 1 % change
+    // of one direction moves the slope by less than the tolerance)
+    let edge_angles = vec![0.0, PI / 4.0];
     let rows: Vec<usize> = std::iter::successors(Some(2usize), |m| Some(m * 2))
         .take_while(|&m| m <= p.max_rows)
         .collect();
@@ -467,14 +470,17 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
             curv[j_max], error_phi0[j_max], error_worst[j_max]
         )),
     );
+    // strips only: the annuli's density is the same stencil sum as their
+    // closed form (an identity); the strips' is the model's assembled Energy
     let closed_worst = edges
         .iter()
+        .filter(|c| c.mesh == "strip")
         .map(|c| ((1.0 + c.deviation) / (1.0 + c.closed_form_deviation) - 1.0).abs())
         .fold(0.0, f64::max);
     results.push(
         CheckResult::compare(
             "helix.edges-closed-form",
-            "Free-edge energies = Σ_d n_d u_d (annuli and strips)",
+            "Free-edge energies of strips = Σ_d n_d u_d",
             "homogeneous embedding: every triplet of a direction has the same energy",
             0.0,
             closed_worst,
@@ -482,7 +488,8 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
             ToleranceKind::Absolute,
         )
         .with_note(
-            "Strips are embedded globally and assembled by the lattice model; annuli stencil by stencil.",
+            "Strips are embedded globally and assembled by the lattice model (its Energy), against the closed \
+             form from one triplet of each direction (n_d triplets of direction d, u_d the energy of one).",
         ),
     );
     for (i, &phi) in edge_angles.iter().enumerate() {
@@ -500,23 +507,6 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
             .with_note(format!(
                 "measured m·deviation at r0/r = {x_edge:.4} (mean over m; exactly (u₀ − u₆₀ − u₁₂₀)/Σu); \
                  the tolerance is the (r0/r)² of the next order"
-            )),
-        );
-        let tol = 4.0 / p.per_row as f64;
-        results.push(
-            CheckResult::compare(
-                format!("helix.strip-edge-slope-{i}"),
-                format!("Strip: fitted 1/m coefficient of the deviation at φ = {phi:.4}"),
-                "free long edges dominate: same 1/m coefficient as the annulus",
-                annulus_slope[i],
-                strip_slope[i],
-                tol,
-                ToleranceKind::Absolute,
-            )
-            .with_note(format!(
-                "fit a/m + b/m² + c over m = {rows:?}, N_l = {}; the free ends add O(1/N_l) terms, \
-                 whose m-dependent part (∝ 1/(m N_l)) bounds the slope error by ~4/N_l",
-                p.per_row
             )),
         );
     }

@@ -172,6 +172,63 @@ impl CheckResult {
         }
     }
 
+    /// A bound: `Holds` iff `measured ≤ bound` (`at_most`) or `measured ≥
+    /// bound` (not `at_most`); `Inconclusive` when either is not finite.
+    fn bounded(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        claim: impl Into<String>,
+        bound: f64,
+        measured: f64,
+        at_most: bool,
+    ) -> Self {
+        let mut r = Self::compare(
+            id,
+            title,
+            claim,
+            bound,
+            measured,
+            0.0,
+            ToleranceKind::Absolute,
+        );
+        if bound.is_finite() && measured.is_finite() {
+            let ok = if at_most {
+                measured <= bound
+            } else {
+                measured >= bound
+            };
+            r.pass = ok;
+            r.verdict = if ok { Verdict::Holds } else { Verdict::Fails };
+        }
+        r.with_note(if at_most {
+            "an upper bound: holds when measured ≤ expected"
+        } else {
+            "a lower bound: holds when measured ≥ expected"
+        })
+    }
+
+    /// An upper bound: holds iff `measured ≤ bound`.
+    pub fn at_most(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        claim: impl Into<String>,
+        bound: f64,
+        measured: f64,
+    ) -> Self {
+        Self::bounded(id, title, claim, bound, measured, true)
+    }
+
+    /// A lower bound: holds iff `measured ≥ bound`.
+    pub fn at_least(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        claim: impl Into<String>,
+        bound: f64,
+        measured: f64,
+    ) -> Self {
+        Self::bounded(id, title, claim, bound, measured, false)
+    }
+
     /// Sets the note.
     pub fn with_note(mut self, note: impl Into<String>) -> Self {
         self.note = note.into();

@@ -576,6 +576,23 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
     }
 }
 
+/// `λ + μ_sh` fitted to the membrane probes other than the dilatation
+/// (`membrane[0]`), in units `k_l`; NaN if that fit fails.
+fn bulk_without_dilatation(membrane: &[Probe]) -> f64 {
+    let others = &membrane[1..];
+    let a: Vec<Vec<f64>> = others.iter().map(|pr| pr.row.to_vec()).collect();
+    let b: Vec<f64> = others.iter().map(|pr| pr.leading).collect();
+    constrained_least_squares(
+        &a,
+        &b,
+        &[
+            Inequality::new("μ_sh > 0", vec![0.0, 1.0], 0.0),
+            Inequality::new("λ + μ_sh > 0", vec![1.0, 1.0], 0.0),
+        ],
+    )
+    .map_or(f64::NAN, |f| f.coefficients[0] + f.coefficients[1])
+}
+
 /// Tolerance on a fitted modulus: the polynomial extrapolation to zero
 /// amplitude leaves errors of the order of the first omitted term (`~x⁸`
 /// relative to `x²` at `x ≤ 0.1`, i.e. ≲ 1e-7), far below any claim.
@@ -774,12 +791,16 @@ fn results(
         ),
         CheckResult::compare(
             "moduli.bulk",
-            "Bulk modulus λ + μ_sh vs area modulus μ_s",
-            "SI eq. k_l_mu_s is consistent with Seung & Nelson: λ + μ_sh = μ_s",
-            fitted.area,
-            fitted.bulk(),
+            "Bulk modulus λ + μ_sh from shear and uniaxial probes vs dilatation measured directly",
+            "linear isotropic elasticity: the dilatation density 2(λ + μ_sh)e² follows from the shear and uniaxial responses (SI eq. k_l_mu_s with Seung & Nelson: μ_s = λ + μ_sh)",
+            0.5 * membrane[0].leading * kl,
+            bulk_without_dilatation(membrane) * kl,
             FIT_TOLERANCE,
             Relative,
+        )
+        .with_note(
+            "expected: the dilatation probe's own c₂/2; measured: λ + μ_sh fitted to the other membrane probes only \
+             (the full fit contains the dilatation row, so comparing it with μ_s would be an identity)",
         ),
         CheckResult::compare(
             "moduli.membrane-poisson",

@@ -16,6 +16,7 @@
 
 pub mod checks;
 pub mod mutants;
+pub mod scene_checks;
 pub mod scenes;
 pub mod speed;
 

@@ -128,6 +128,8 @@ pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
             ]);
         }
     }
+    let checks: Vec<crate::checks::CheckResult> =
+        outcomes.iter().flat_map(super::scene_checks::scene_checks).collect();
     Section::new("scenes", "Built-in scenes and both models on each shape")
         .with_intro(
             "Each built-in scene is run as `latcon run <scene>` would run it. Every final shape is also \
@@ -135,6 +137,7 @@ pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
              about twice the lattice's, the true-area moduli match it to the discretisation error — the \
              factor 2 of the SI's Riemann sum (one triangle per lattice point instead of two).",
         )
+        .with_block(Block::CheckTable(super::checks::check_rows(&checks)))
         .with_block(Block::Table(runs))
         .with_block(Block::Table(cross))
 }

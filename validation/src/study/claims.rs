@@ -15,15 +15,17 @@
 //!   fails, else **inconclusive** if any is inconclusive, else **holds**;
 //!   no data at all is inconclusive;
 //! * every threshold below is a named constant, stated in the claim's
-//!   definition, chosen before looking at the results.
+//!   definition and in the declared table of [`super::rules`], which says
+//!   when each was set (not all before the first results).
+//!
+//! Not a claim: main §3.2's "Ψ decreases monotonically as k increases"
+//! (read as `Ψ/k`, what Fig. Moebius_energy plots) is an identity for
+//! minima on one branch (`d(Ψ/k)/dk = −Ψ_s/k² ≤ 0`, and `Ψ(k₂)/k₂ ≤
+//! Ψ(k₁)/k₁` between global minima by minimality); raw `Ψ` cannot decrease
+//! (`dΨ/dk = Ψ_b/k ≥ 0`). What can fail is its premise, tested by
+//! [`super::minimality`].
 //!
 //! The claims (ids `mobius.<name>`):
-//! * [`psi_decreases_with_k`] — main §3.2: "Ψ decreases monotonically as k
-//!   increases". Read as `Ψ/k`, the quantity the paper's Fig.
-//!   Moebius_energy plots: `Ψ` itself cannot decrease (at a minimum
-//!   `dΨ/dk = Ψ_b/k ≥ 0`, envelope theorem), while `d(Ψ/k)/dk = −Ψ_s/k² ≤ 0`
-//!   on a branch of minima, so a violation of either means the minimiser
-//!   found different branches. Both are checked;
 //! * [`psi_s_fraction`] — SI §2: "for k = 10⁻⁶, Ψ_s is approximately 1 %
 //!   of Ψ": `Ψ_s/Ψ ∈ [0.5 %, 2 %]` (within a factor 2) at the finest
 //!   resolution available for each `a`;
@@ -187,7 +189,11 @@ fn usable_note(r: &CaseRow) -> Datum {
 /// along `seq`" where `seq` holds `(label, value, usable)` in axis order.
 /// Returns the verdict and the violations (label pairs).
 fn monotone(seq: &[(String, f64, bool)], decreasing: bool) -> (Verdict, Vec<String>, usize) {
-    let good: Vec<&(String, f64, bool)> = seq.iter().filter(|s| s.2 && s.1.is_finite()).collect();
+    let mut good: Vec<&(String, f64, bool)> =
+        seq.iter().filter(|s| s.2 && s.1.is_finite()).collect();
+    if latcon::mutant::is_active(latcon::mutant::Mutant::StudyAxesReversed) {
+        good.reverse();
+    }
     let violations: Vec<String> = good
         .windows(2)
         .filter(|w| {
@@ -208,94 +214,6 @@ fn monotone(seq: &[(String, f64, bool)], decreasing: bool) -> (Verdict, Vec<Stri
         Verdict::Holds
     };
     (v, violations, missing)
-}
-
-/// `mobius.psi-decreases-with-k` (module docs). `rows`: the lattice,
-/// Sadowsky-start, Newton equilibria (any meshes).
-pub fn psi_decreases_with_k(rows: &[&CaseRow]) -> Claim {
-    let mut verdicts = Vec::new();
-    let mut reasons = Vec::new();
-    let mut numbers = Vec::new();
-    let mut raw_violations = Vec::new();
-    let mut held = 0;
-    let gs = groups(rows, |r| (r.m, r.a_pi));
-    for ((m, a), mut g) in gs.clone() {
-        g.sort_by(|x, y| x.k.total_cmp(&y.k));
-        let seq: Vec<(String, f64, bool)> = g
-            .iter()
-            .map(|r| (k_label(r.k), r.psi().unwrap_or(f64::NAN) / r.k, r.usable()))
-            .collect();
-        let (v, viol, missing) = monotone(&seq, true);
-        let raw: Vec<(String, f64, bool)> = g
-            .iter()
-            .map(|r| (k_label(r.k), r.psi().unwrap_or(f64::NAN), r.usable()))
-            .collect();
-        let (_, rv, _) = monotone(&raw, false);
-        raw_violations.extend(
-            rv.iter()
-                .map(|s| format!("m = {m}, a = {}: {s}", a_label(a))),
-        );
-        match v {
-            Verdict::Holds => held += 1,
-            Verdict::Fails => reasons.push(format!(
-                "m = {m}, a = {}: Ψ/k does not decrease at {}",
-                a_label(a),
-                viol.join(", ")
-            )),
-            Verdict::Inconclusive => reasons.push(format!(
-                "m = {m}, a = {}: {missing} case(s) not usable, no violation among the others",
-                a_label(a)
-            )),
-        }
-        verdicts.push(v);
-        for r in &g {
-            let psi = r.psi().unwrap_or(f64::NAN);
-            numbers.push(vec![
-                Datum::from(m),
-                Datum::from(a_label(a)),
-                Datum::from(k_label(r.k)),
-                Datum::from(psi),
-                Datum::from(psi / r.k),
-                usable_note(r),
-            ]);
-        }
-    }
-    let verdict = combine(&verdicts);
-    let mut reason = if reasons.is_empty() {
-        format!(
-            "Ψ/k decreases strictly with k at all {} (m, a) series",
-            verdicts.len()
-        )
-    } else {
-        reasons.join("; ")
-    };
-    if verdicts.is_empty() {
-        reason = "no cases".into();
-    }
-    reason += &if raw_violations.is_empty() {
-        ". Raw Ψ increases with k everywhere, as it must at minima (dΨ/dk = Ψ_b/k ≥ 0)".to_string()
-    } else {
-        format!(
-            ". Raw Ψ fails to increase with k at {} (impossible on one branch of minima: different branches were found)",
-            raw_violations.join(", ")
-        )
-    };
-    Claim {
-        id: "mobius.psi-decreases-with-k".into(),
-        title: "Ψ (normalised by k) decreases monotonically as k increases, for every a".into(),
-        statement: "Ψ = Ψ_s + Ψ_b decreases monotonically as k increases and the minimum value of Ψ for any band is attained at the largest value of k considered (energies normalised by k)".into(),
-        source: "main text §3.2 Energy measures, Fig. Moebius_energy".into(),
-        definition: "Ψ/k strictly decreasing in k along each (m, a) series of usable equilibria".into(),
-        verdict,
-        reason,
-        expected: "Ψ/k decreasing for every a".into(),
-        measured: format!("{held}/{} series hold", verdicts.len()).into(),
-        numbers: table(
-            "Ψ and Ψ/k along k (lattice, Sadowsky-type start, Newton)",
-            &["m", "a", "k", "Ψ", "Ψ/k", "case"],
-            numbers,
-        ),
-    }
 }
 
 /// `mobius.psi-s-fraction` (module docs). `rows`: every lattice,
@@ -423,7 +341,7 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
 }
 
 /// `mobius.psi-decreases-with-a` (module docs). `rows` as in
-/// [`psi_decreases_with_k`].
+/// [`psi_s_fraction`]'s `main`.
 pub fn psi_decreases_with_a(rows: &[&CaseRow]) -> Claim {
     let below: Vec<&CaseRow> = rows
         .iter()
@@ -498,7 +416,7 @@ pub fn psi_decreases_with_a(rows: &[&CaseRow]) -> Claim {
 }
 
 /// `mobius.psi-increases-with-a` (module docs). `rows` as in
-/// [`psi_decreases_with_k`].
+/// [`psi_s_fraction`]'s `main`.
 pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
     let mut verdicts = Vec::new();
     let mut reasons = Vec::new();
@@ -628,7 +546,7 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
 }
 
 /// `mobius.centreline-counts` (module docs). `rows` as in
-/// [`psi_decreases_with_k`].
+/// [`psi_s_fraction`]'s `main`.
 pub fn centreline_counts(rows: &[&CaseRow]) -> Claim {
     let at: Vec<&CaseRow> = rows.iter().copied().filter(|r| same_k(r.k, 1e-6)).collect();
     let mut verdicts = Vec::new();
@@ -888,7 +806,7 @@ fn at_pi<'a>(rows: &[&'a CaseRow], k: f64) -> Vec<&'a CaseRow> {
 }
 
 /// `mobius.self-intersecting-at-pi` (module docs). `rows` as in
-/// [`psi_decreases_with_k`].
+/// [`psi_s_fraction`]'s `main`.
 pub fn self_intersecting_at_pi(rows: &[&CaseRow]) -> Claim {
     let ks = [1e-1, 10f64.powf(-2.0 / 3.0)];
     let mut verdicts = Vec::new();
@@ -964,7 +882,7 @@ pub fn self_intersecting_at_pi(rows: &[&CaseRow]) -> Claim {
 }
 
 /// `mobius.flat-annulus-at-pi` (module docs). `rows` as in
-/// [`psi_decreases_with_k`].
+/// [`psi_s_fraction`]'s `main`.
 pub fn flat_annulus_at_pi(rows: &[&CaseRow]) -> Claim {
     let k = 10f64.powf(-1.0 / 3.0);
     let found = at_pi(rows, k);
@@ -1352,7 +1270,6 @@ pub fn evaluate_all(
             .map(|l| (c.a_pi, l))
     });
     vec![
-        psi_decreases_with_k(main),
         psi_s_fraction(k6, limit),
         psi_decreases_with_a(main),
         psi_increases_with_a(main),
@@ -1417,51 +1334,6 @@ mod tests {
             }
         }
         rows
-    }
-
-    #[test]
-    fn psi_over_k_monotone_holds_fails_inconclusive() {
-        let rows = grid(0.9);
-        let c = psi_decreases_with_k(&refs(&rows));
-        assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
-        assert_eq!(c.measured, Datum::from("3/3 series hold"));
-        assert!(c.reason.contains("Raw Ψ increases"), "{}", c.reason);
-        assert_eq!(c.numbers.rows.len(), 15);
-        // Ψ ∝ k^1.1: Ψ/k increases — fails, for every a
-        let rows = grid(1.1);
-        let c = psi_decreases_with_k(&refs(&rows));
-        assert_eq!(c.verdict, Verdict::Fails);
-        assert!(
-            c.reason
-                .contains("a = 2π: Ψ/k does not decrease at 1e-6 → 1e-4"),
-            "{}",
-            c.reason
-        );
-        // one non-converged case, otherwise fine: inconclusive for that a
-        let mut rows = grid(0.9);
-        rows[7] = not_converged(rows[7].clone());
-        let c = psi_decreases_with_k(&refs(&rows));
-        assert_eq!(c.verdict, Verdict::Inconclusive, "{}", c.reason);
-        assert!(
-            c.reason.contains("a = 2π: 1 case(s) not usable"),
-            "{}",
-            c.reason
-        );
-        assert_eq!(c.measured, Datum::from("2/3 series hold"));
-        // ...but a violation among the usable ones still fails
-        let mut rows = grid(0.9);
-        rows[7] = not_converged(rows[7].clone());
-        rows[1].lattice.as_mut().unwrap().psi = 1.0; // a = π, k = 1e-4: Ψ/k = 1e4 > Ψ/k(1e-6)
-        let c = psi_decreases_with_k(&refs(&rows));
-        assert_eq!(c.verdict, Verdict::Fails);
-        // a saddle is not usable either
-        let mut rows = grid(0.9);
-        rows[3].stable = Some(false);
-        assert_eq!(
-            psi_decreases_with_k(&refs(&rows)).verdict,
-            Verdict::Inconclusive
-        );
-        assert_eq!(psi_decreases_with_k(&[]).verdict, Verdict::Inconclusive);
     }
 
     #[test]

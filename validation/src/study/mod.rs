@@ -14,6 +14,9 @@
 //! * [`cases`] — the case table read from the sweeps (and quantities
 //!   recomputed from the final states);
 //! * [`claims`] — the claim evaluators (pure);
+//! * [`minimality`] — the study's consistency check across `k` (the
+//!   premise of an identity the paper states as a finding);
+//! * [`rules`] — the declared thresholds and rules, with when each was set;
 //! * [`convergence`] — observed order, Richardson extrapolation;
 //! * [`speed`] — speed against accuracy, Pareto front, recommendations;
 //! * [`failures`] — outcome categories, the failure map;
@@ -29,8 +32,10 @@ pub mod claims;
 pub mod convergence;
 pub mod failures;
 pub mod figures;
+pub mod minimality;
 pub mod pairs;
 pub mod plan;
+pub mod rules;
 pub mod speed;
 
 use std::path::Path;
@@ -236,6 +241,8 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
     k6.extend(conv_rows.iter().copied());
     let conv = convergence::study(&conv_rows, plan.convergence_a);
     let claims = claims::evaluate_all(&main_claims, &k6, Some(&conv));
+    let lattice_rows: Vec<&CaseRow> = rows.iter().filter(|r| r.model == "lattice").collect();
+    let minimality = minimality::minimality_across_k(&main_claims, &lattice_rows);
 
     // speed: the gradient sweeps plus Newton's convergence runs (the
     // reference: the Richardson limit, else the finest run, which then is
@@ -308,7 +315,7 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
     let performance = performance(&main_m0, main_run);
 
     let sections = vec![
-        claims_section(&claims, &stand_ins),
+        claims_section(&claims, &minimality, &stand_ins),
         energies_section(
             &main_m0,
             &main_fine,
@@ -341,6 +348,8 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
         "performance": performance,
         "cases": rows,
         "claims": claims,
+        "consistency": [&minimality],
+        "rules": rules::rules(),
         "convergence": conv,
         "speed": speed,
         "failures": fmap,
@@ -421,18 +430,22 @@ fn with_stand_ins<'a>(
     (rows, notes)
 }
 
-fn claims_section(claims: &[claims::Claim], stand_ins: &[String]) -> Section {
+fn claims_section(
+    claims: &[claims::Claim],
+    minimality: &claims::Claim,
+    stand_ins: &[String],
+) -> Section {
     let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
     let stand_ins = if stand_ins.is_empty() {
         String::new()
     } else {
         format!(
-            "\n\nWhere Newton's equilibrium does not count, the lowest-Ψ counting equilibrium of another minimiser on the same band stands in:\n\n{}",
+            "\n\nWhere Newton's equilibrium does not count, the lowest-Ψ counting equilibrium of another minimiser on the same band stands in (a rule introduced after the results were seen, see the rules table):\n\n{}",
             stand_ins.iter().map(|l| format!("- {l}")).collect::<Vec<_>>().join("\n")
         )
     };
     let mut s = Section::new("mobius-claims", "Möbius bands: the paper's claims").with_intro(format!(
-        "Each claim of the paper about Möbius bands is tested as a hypothesis on the study's equilibria (lattice model, Sadowsky-type start, Newton, unless the claim says otherwise). A case counts only if it converged and is not a saddle (self-intersecting shapes count: the paper's model has no self-contact either); a case that does not count makes the claim inconclusive for its group unless the others already contradict it. Thresholds are stated in each row (tolerance column) and were fixed before the results were seen.{stand_ins}\n\n{} hold, {} fail, {} inconclusive. The numbers behind each verdict follow the table.",
+        "Each claim of the paper about Möbius bands is tested as a hypothesis on the study's equilibria (lattice model, Sadowsky-type start, Newton, unless the claim says otherwise). A case counts only if it converged and is not a saddle (self-intersecting shapes count: the paper's model has no self-contact either); a case that does not count makes the claim inconclusive for its group unless the others already contradict it. Thresholds are stated in each row (tolerance column) and declared, with when each was set, in the rules table below: they were written while the study was developed, and two rules came after results had been seen.{stand_ins}\n\n{} hold, {} fail, {} inconclusive. The numbers behind each verdict follow the table.",
         count(Verdict::Holds),
         count(Verdict::Fails),
         count(Verdict::Inconclusive)
@@ -440,6 +453,25 @@ fn claims_section(claims: &[claims::Claim], stand_ins: &[String]) -> Section {
     s.blocks.push(Block::CheckTable(
         claims.iter().map(|c| c.check_row()).collect(),
     ));
+    s.blocks.push(Block::Paragraph(
+        "Not a claim but an identity: the paper's “Ψ (normalised by k) decreases monotonically as k increases” \
+         holds for every model whose minimiser finds minima on one branch. Proof: with Ψ(k; x) = Ψ_s(x) + Ψ_b(x) \
+         and Ψ_b ∝ k, the envelope theorem gives d(Ψ/k)/dk = −Ψ_s/k² ≤ 0 along a branch of minima; between \
+         global minima at k₁ < k₂, Ψ(k₂)/k₂ ≤ Ψ(k₂; x₁)/k₂ = Ψ_s(x₁)/k₂ + Ψ_b(x₁)/k₁ ≤ Ψ(k₁)/k₁. \
+         (Raw Ψ cannot decrease: dΨ/dk = Ψ_b/k ≥ 0.) What can fail is the premise, and this consistency check \
+         of the study tests it:"
+            .into(),
+    ));
+    s.blocks.push(Block::CheckTable(vec![minimality.check_row()]));
+    s.blocks.push(Block::Paragraph(format!(
+        "`{}` — {}. Verdict: {} — {}",
+        minimality.id,
+        minimality.title,
+        minimality.verdict.label(),
+        minimality.reason
+    )));
+    s.blocks.push(Block::Table(minimality.numbers.clone()));
+    s.blocks.push(Block::Table(rules::rules_table()));
     let mut previous: Option<&Table> = None;
     for c in claims {
         s.blocks.push(Block::Paragraph(format!(

@@ -1,0 +1,210 @@
+//! The declared table of every threshold and selection rule the Möbius
+//! claims use, with when each was set.
+//!
+//! Lives here: [`rules`]. The values are read from the constants the
+//! evaluators use (one source), the "set" column is the history of the
+//! rule in this repository. Honesty about that history is the point: a
+//! threshold chosen while looking at the numbers it judges is weaker
+//! evidence than one fixed before. Every threshold below was written in
+//! the commit that first ran the study (0ce3a39, 2026-12-13), while the
+//! study was being developed, so none can be shown to predate every
+//! result; the rules marked "after" were added once results had been seen.
+
+use serde::Serialize;
+
+use super::claims::{
+    k_agree, AGREE, CONVERGED_CURVE, CONVERGED_ENERGY, CONVERGED_SHAPE, FLAT, HOLE, K_C,
+    PSI_S_FRACTION_BAND, STRETCH_AGREE,
+};
+use super::minimality::MINIMALITY_TOLERANCE;
+use crate::report::{Datum, Table};
+
+/// One declared threshold or rule.
+#[derive(Debug, Clone, Serialize)]
+pub struct Rule {
+    pub name: &'static str,
+    pub value: String,
+    /// The claim ids (or "all") that use it.
+    pub used_by: &'static str,
+    /// Where the value comes from.
+    pub origin: &'static str,
+    /// When it was set, relative to the results.
+    pub set: &'static str,
+}
+
+const WITH_STUDY: &str = "with the study's first run (0ce3a39, 2026-12-13): not shown to predate the results";
+
+/// Every threshold and rule, in the order the claims use them.
+pub fn rules() -> Vec<Rule> {
+    vec![
+        Rule {
+            name: "usable equilibrium",
+            value: "finished, converged, not a saddle by the Hessian test; self-intersecting shapes count".into(),
+            used_by: "all",
+            origin: "the paper's model has no self-contact",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "inconclusive, not holds",
+            value: "a group with an unusable case is inconclusive unless the usable ones already contradict the claim".into(),
+            used_by: "all",
+            origin: "the study",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "non-finite values",
+            value: "never support a claim".into(),
+            used_by: "mobius.bending-agreement-*, mobius.psi-decreases-with-a, mobius.mesh-converged",
+            origin: "review of the first results",
+            set: "after the first results (a512907, 2026-12-14)",
+        },
+        Rule {
+            name: "stand-in equilibrium",
+            value: "where Newton's equilibrium does not count, the lowest-Ψ counting equilibrium of another minimiser on the same band (same start) stands in".into(),
+            used_by: "all claims on the main sweep",
+            origin: "introduced when Newton stalled at a = π, k = 1; it turned mobius.psi-decreases-with-k from inconclusive into holds",
+            set: "after the results were seen (4517b4a, 2026-12-14)",
+        },
+        Rule {
+            name: "k_c",
+            value: format!("{K_C:e}"),
+            used_by: "mobius.psi-decreases-with-a, mobius.psi-increases-with-a",
+            origin: "the paper (main §3.2)",
+            set: "the paper's value",
+        },
+        Rule {
+            name: "k below which bending energies coincide",
+            value: format!("10^(-5/3) = {:.4e}", k_agree()),
+            used_by: "mobius.bending-agreement-*",
+            origin: "the paper (SI §3.3)",
+            set: "the paper's value",
+        },
+        Rule {
+            name: "“approximately 1 %”",
+            value: format!(
+                "Ψ_s/Ψ within [{} %, {} %] (a factor 2)",
+                100.0 * PSI_S_FRACTION_BAND[0],
+                100.0 * PSI_S_FRACTION_BAND[1]
+            ),
+            used_by: "mobius.psi-s-fraction",
+            origin: "the study's reading of the SI",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "“weakly” increasing",
+            value: "relative increase π → 2π below the smallest relative decrease among k < k_c".into(),
+            used_by: "mobius.psi-increases-with-a",
+            origin: "the contrast the paper draws",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "converged energy",
+            value: format!("|ΔΨ|/Ψ ≤ {CONVERGED_ENERGY} between N_l ≈ 174 and ≈ 348"),
+            used_by: "mobius.mesh-converged",
+            origin: "the study",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "converged curve",
+            value: format!("∫κ² ds, ∫τ² ds change ≤ {CONVERGED_CURVE}"),
+            used_by: "mobius.mesh-converged",
+            origin: "the study",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "converged shape",
+            value: format!("centreline RMS distance ≤ {CONVERGED_SHAPE} w"),
+            used_by: "mobius.mesh-converged",
+            origin: "the study",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "N_l ≈ 348 level",
+            value: "the level compared must be near N_l = 348".into(),
+            used_by: "mobius.mesh-converged",
+            origin: "review of the first results",
+            set: "after the first results (a512907, 2026-12-14)",
+        },
+        Rule {
+            name: "flat",
+            value: format!("max |z'| ≤ {FLAT} R in the principal-axes frame"),
+            used_by: "mobius.flat-annulus-at-pi",
+            origin: "the study",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "annulus",
+            value: format!("in-plane hole min r ≥ {HOLE} R, centreline winding around it"),
+            used_by: "mobius.flat-annulus-at-pi",
+            origin: "the study",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "“coincide”",
+            value: format!("|Ψ_b^cont/Ψ_b^lat − 1| ≤ {AGREE}"),
+            used_by: "mobius.bending-agreement-*",
+            origin: "the study",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "a membrane law accounts for the stretching",
+            value: format!("|Ψ_s^law/Ψ_s^lat − 1| ≤ {STRETCH_AGREE}"),
+            used_by: "mobius.stvk-closes-gap",
+            origin: "the study",
+            set: WITH_STUDY,
+        },
+        Rule {
+            name: "minimality margin",
+            value: format!("{MINIMALITY_TOLERANCE:e} (relative)"),
+            used_by: "mobius.minimality-across-k",
+            origin: "energy error of |∇E| ≤ 1e-8 at the softest modes (module docs of study::minimality)",
+            set: "before the check was first run (2026-12-17)",
+        },
+    ]
+}
+
+/// The rules as a report table.
+pub fn rules_table() -> Table {
+    Table {
+        caption: "Every threshold and selection rule of the claims, declared in one place, with when it was set. \
+                  Rules set after the results were seen are marked so."
+            .into(),
+        columns: ["rule", "value", "used by", "origin", "set"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        rows: rules()
+            .into_iter()
+            .map(|r| {
+                vec![
+                    Datum::from(r.name),
+                    Datum::from(r.value),
+                    Datum::from(r.used_by),
+                    Datum::from(r.origin),
+                    Datum::from(r.set),
+                ]
+            })
+            .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_carries_the_constants_the_claims_use() {
+        let t = rules_table();
+        let text = serde_json::to_string(&t).unwrap();
+        // the values come from the constants: change one and the table changes
+        assert!(text.contains(&format!("{CONVERGED_ENERGY}")));
+        assert!(text.contains(&format!("{MINIMALITY_TOLERANCE:e}")));
+        // the late rules say so
+        let late: Vec<_> = rules()
+            .into_iter()
+            .filter(|r| r.set.starts_with("after"))
+            .map(|r| r.name)
+            .collect();
+        assert!(late.contains(&"stand-in equilibrium"), "{late:?}");
+    }
+}
