@@ -8,8 +8,8 @@
 use std::time::Instant;
 
 use super::observer::Observer;
-use crate::mutant::{self, Mutant};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
+use crate::mutant::{self, Mutant};
 
 /// The record of one run in progress.
 ///
@@ -54,7 +54,8 @@ impl<'a> Run<'a> {
             hessian_evaluations: 0,
             factorisations: 0,
             stalled: 0,
-            mutant_points: mutant::is_active(Mutant::StopsOneIterationEarly).then_some((None, None)),
+            mutant_points: mutant::is_active(Mutant::StopsOneIterationEarly)
+                .then_some((None, None)),
         }
     }
 

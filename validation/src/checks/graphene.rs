@@ -411,13 +411,21 @@ mod tests {
             young_modulus: 200.0,
             ..GrapheneParams::default()
         });
-        assert!(r.table[0].verdict.contains("< 130: the bound fails"), "{}", r.table[0].verdict);
+        assert!(
+            r.table[0].verdict.contains("< 130: the bound fails"),
+            "{}",
+            r.table[0].verdict
+        );
         // a misprinted k_l would not follow from the formula
         let r = run_with(&GrapheneParams {
             area_modulus_bound: 100.0,
             ..GrapheneParams::default()
         });
-        assert!(r.table[1].verdict.contains("does not follow"), "{}", r.table[1].verdict);
+        assert!(
+            r.table[1].verdict.contains("does not follow"),
+            "{}",
+            r.table[1].verdict
+        );
     }
 
     #[test]
@@ -439,9 +447,23 @@ mod tests {
         let wm = get("graphene.width-measured").measured;
         assert!((wm / (w * 1e9) - 2f64.sqrt()).abs() < 1e-5, "{wm}");
         // the table's verdicts come from its numbers
-        assert!(r.table[0].verdict.contains("145.3 ≥ 130"), "{}", r.table[0].verdict);
+        assert!(
+            r.table[0].verdict.contains("145.3 ≥ 130"),
+            "{}",
+            r.table[0].verdict
+        );
         assert!(r.table[1].verdict.starts_with("printed = recomputed"));
-        assert!(r.table[2].verdict.contains("printed = 100.382 × recomputed"), "{}", r.table[2].verdict);
-        assert!(r.table[3].verdict.contains("a lower bound"), "{}", r.table[3].verdict);
+        assert!(
+            r.table[2]
+                .verdict
+                .contains("printed = 100.380 × recomputed"), // 85e-19 / (2·22e-20/(3√3)) = 100.380
+            "{}",
+            r.table[2].verdict
+        );
+        assert!(
+            r.table[3].verdict.contains("a lower bound"),
+            "{}",
+            r.table[3].verdict
+        );
     }
 }

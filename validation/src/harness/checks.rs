@@ -4,6 +4,7 @@
 //! Lives here: the translation of `checks::*Results` into report blocks.
 //! The checks compute; this file only chooses what to show and how.
 
+use super::prose;
 use crate::checks::{self, CheckResult, Series as CheckSeries, ToleranceKind};
 use crate::report::charts::{Axis, ChartSpec, LineChart, Series, SeriesStyle};
 use crate::report::{
@@ -102,6 +103,43 @@ fn series_chart(
     Some(c)
 }
 
+/// Observed order of `|y − 1|` against `|x|` for each series `keep` picks
+/// (the residual charts' data).
+fn residual_orders(all: &[CheckSeries], keep: &dyn Fn(&CheckSeries) -> bool) -> Vec<f64> {
+    all.iter()
+        .filter(|x| keep(x))
+        .map(|x| {
+            let (xs, ys): (Vec<f64>, Vec<f64>) =
+                x.x.iter()
+                    .zip(&x.y)
+                    .map(|(a, b)| (a.abs(), b - 1.0))
+                    .unzip();
+            prose::observed_order(&xs, &ys)
+        })
+        .collect()
+}
+
+/// "orders a–b, the derived order q" from per-series orders (tolerance
+/// 0.25: the fits' next terms bend the log–log lines slightly).
+fn orders_sentence(what: &str, orders: &[f64], derived: f64) -> String {
+    match prose::range(orders) {
+        None => format!("{what}: no order can be measured"),
+        Some((lo, hi)) => {
+            let tol = 0.25;
+            let ok = (lo - derived).abs() <= tol && (hi - derived).abs() <= tol;
+            format!(
+                "{what} falls at orders {lo:.2} to {hi:.2} over {} series — {}",
+                orders.len(),
+                if ok {
+                    format!("the derived order {derived} (within {tol})")
+                } else {
+                    format!("NOT the derived order {derived} (tolerance {tol})")
+                }
+            )
+        }
+    }
+}
+
 /// The moduli section: probes, constrained fit, measured vs SI.
 pub fn moduli_section(r: &checks::moduli::ModuliResults) -> Section {
     let table = Table {
@@ -178,17 +216,28 @@ pub fn moduli_section(r: &checks::moduli::ModuliResults) -> Section {
         .iter()
         .any(|p| x.id.starts_with(p))
     };
+    let bending_orders = residual_orders(&r.series, &bending);
     s = s.with_block(chart(
         "moduli-fit-residuals-bending",
-        "Fit residuals of the bending probes: relative deviation of each probe's energy density from the \
-         fitted leading-order law, against r0/R. It falls like (r0/R)²: the fitted coefficient is the \
-         leading order, not a fit artefact.",
+        &format!(
+            "Fit residuals of the bending probes: relative deviation of each probe's energy density from the \
+             fitted leading-order law, against r0/R. Derived: the next term of the expansion in (r0/R)² makes \
+             it O((r0/R)²). Measured: {}.",
+            orders_sentence("the deviation", &bending_orders, 2.0)
+        ),
         residual_chart(&bending, "Bending probes: deviation from the fitted leading order", "r0/R"),
     ));
+    let uniaxial = |x: &CheckSeries| x.id.starts_with("moduli.uniaxial-0.0000");
+    let shear = |x: &CheckSeries| x.id.starts_with("moduli.shear-0.0000");
     s = s.with_block(chart(
         "moduli-fit-residuals-membrane",
-        "Fit residuals of the membrane probes against the imposed strain |e|: the deviation is the \
-         geometric nonlinearity of the springs — O(e) under uniaxial stretch, O(e²) under simple shear.",
+        &format!(
+            "Fit residuals of the membrane probes against the imposed strain |e|: the deviation is the \
+             geometric nonlinearity of the springs. Derived: O(e) under uniaxial stretch (the density has an e³ \
+             term), O(e²) under simple shear (even in γ). Measured: uniaxial — {}; shear — {}.",
+            orders_sentence("the deviation", &residual_orders(&r.series, &uniaxial), 1.0),
+            orders_sentence("the deviation", &residual_orders(&r.series, &shear), 2.0)
+        ),
         residual_chart(&membrane, "Membrane probes: deviation from the fitted leading order", "|strain|"),
     ));
     s
@@ -214,7 +263,15 @@ pub fn helix_section(r: &checks::helix::HelixResults) -> Section {
     ) {
         s = s.with_block(chart(
             "helix-vs-phi",
-            "Leading-order helix energy against φ: flat, i.e. the lattice is isotropic in bending (the SI's claim holds).",
+            &format!(
+                "Leading-order helix energy against φ: {}.",
+                prose::verdict_of(
+                    &r.results,
+                    "helix.isotropy-leading",
+                    "flat, i.e. the lattice is isotropic in bending (the SI's claim holds)",
+                    "NOT flat: the bending energy depends on the lattice orientation (the SI's claim fails)"
+                )
+            ),
             c.with_ref_line(1.0, "SI with its area convention"),
         ));
     }
@@ -250,24 +307,79 @@ pub fn helix_section(r: &checks::helix::HelixResults) -> Section {
     ) {
         s = s.with_block(chart(
             "helix-free-edges",
-            "Energy per area of finite strips (and annuli) divided by the periodic value, minus 1, against \
-             1/m (m row gaps): the free-edge correction is linear in 1/width with a slope that depends on φ.",
+            &format!(
+                "Energy per area of finite strips (and annuli) divided by the periodic value, minus 1, against \
+                 1/m (m row gaps). {}",
+                free_edge_sentence(r)
+            ),
             c,
         ));
     }
     s
 }
 
+/// What the annuli say about the free-edge correction: is `m·deviation`
+/// constant in `m` (linear in 1/width), and do the slopes depend on `φ`?
+fn free_edge_sentence(r: &checks::helix::HelixResults) -> String {
+    let mut spread = 0.0f64;
+    for (i, &phi) in r.edge_angles.iter().enumerate() {
+        for c in r
+            .edges
+            .iter()
+            .filter(|c| c.mesh == "annulus" && c.angle == phi)
+        {
+            let md = c.rows as f64 * c.deviation;
+            spread =
+                spread.max((md - r.annulus_slope[i]).abs() / r.annulus_slope[i].abs().max(1e-300));
+        }
+    }
+    let linear = if spread <= 1e-6 {
+        format!("On the annuli m·deviation is constant in m to {spread:.1e} (relative): the free-edge correction is linear in 1/width")
+    } else {
+        format!("On the annuli m·deviation varies with m by {spread:.1e} (relative): the correction is not linear in 1/width")
+    };
+    let slopes: Vec<String> = r
+        .edge_angles
+        .iter()
+        .zip(&r.annulus_slope)
+        .map(|(phi, s)| format!("{s:.4} at φ = {phi:.4}"))
+        .collect();
+    let depends = match prose::range(&r.annulus_slope) {
+        Some((lo, hi)) if hi - lo > 1e-6 * hi.abs().max(lo.abs()) => "depends on φ",
+        Some(_) => "does not depend on φ",
+        None => "cannot be measured",
+    };
+    format!("{linear}; its slope {depends} ({}).", slopes.join(", "))
+}
+
 /// The dilatation section (SI Fig. numValBulk01).
 pub fn dilatation_section(r: &checks::dilatation::DilatationResults) -> Section {
-    let mut s = Section::new("dilatation", "Dilatation convergence (SI Fig. numValBulk01)").with_intro(
+    let mut s = Section::new("dilatation", "Dilatation convergence (SI Fig. numValBulk01)").with_intro(format!(
         "μ̃_s(n, ε) = E_s/(2ε² N_UC A0 k_l) (SI eq. lammps_mu_s_nd) for triangle patches of side n \
          (n = 1 is the isolated triangle) and n×n rhombi, strains −0.1 … 0.1, with both strain measures. \
-         Uniform dilatation is exact, so the measured μ̃_s equals the closed forms to round-off: \
+         Uniform dilatation stretches every spring by the same factor, so μ̃_s has a closed form: \
          (√3/2)(1 + 1/n) for triangle patches and (√3/2)(1 + 2/(3n)) for rhombi with ε = (r − r0)/r0, \
-         divided by (1 + e/2)² with ε = (J − 1)/2. A relaxed variant prescribes the boundary and minimises \
-         the interior.",
-    );
+         divided by (1 + e/2)² with ε = (J − 1)/2. Measured: {}; {}. A relaxed variant prescribes the \
+         boundary and minimises the interior: {}.",
+        prose::verdict_of(
+            &r.results,
+            "dilatation.triangle-closed-form",
+            "triangle patches match it to round-off",
+            "triangle patches do NOT match it"
+        ),
+        prose::verdict_of(
+            &r.results,
+            "dilatation.rhombus-closed-form",
+            "rhombi match it to round-off",
+            "rhombi do NOT match it"
+        ),
+        prose::verdict_of(
+            &r.results,
+            "dilatation.relaxed-is-uniform",
+            "the relaxed interior stays uniform",
+            "the relaxed interior does NOT stay uniform"
+        ),
+    ));
     s = s.with_block(Block::CheckTable(check_rows(&r.results)));
     let s3 = 3f64.sqrt();
     for shape in ["triangle", "rhombus"] {
@@ -315,7 +427,7 @@ pub fn dilatation_section(r: &checks::dilatation::DilatationResults) -> Section 
         s = s.with_block(chart(
             "dilatation-strain",
             "μ̃_s against the imposed strain e = (r − r0)/r0 when μ̃_s is defined with the area strain \
-             ε = (J − 1)/2: the two strain measures differ at O(e).",
+             ε = (J − 1)/2: by the derivation the two differ by the factor (1 + e/2)², i.e. at O(e).",
             c.with_ref_line(s3 / 2.0, "√3/2"),
         ));
     }

@@ -16,6 +16,7 @@
 
 pub mod checks;
 pub mod mutants;
+pub mod prose;
 pub mod scene_checks;
 pub mod scenes;
 pub mod speed;
@@ -28,9 +29,9 @@ use serde_json::json;
 
 use crate::checks::{dilatation, graphene, helix, moduli};
 use crate::report::{write_report_with, Report};
-use latcon::mutant::Mutant;
 use crate::scene;
 use crate::study::{mobius_study, StudySize};
+use latcon::mutant::Mutant;
 
 /// How big a report to make, and under which model.
 #[derive(Debug, Clone, Copy, Default)]
@@ -97,10 +98,18 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
         .then(|| mutants::MutantTable::build(&built.report, &runs));
     if let Some(t) = &table {
         built.report.sections.push(mutants::section(t));
-        built.data.insert("mutants".into(), to_value(&t.verdicts())?);
+        built
+            .data
+            .insert("mutants".into(), to_value(&t.verdicts())?);
         built.data.insert("mutants_detail".into(), to_value(t)?);
     }
-    let files = write_built(out, &built, mode, t0.elapsed().as_secs_f64(), options.mutant)?;
+    let files = write_built(
+        out,
+        &built,
+        mode,
+        t0.elapsed().as_secs_f64(),
+        options.mutant,
+    )?;
     let summary = built.report.summary();
     for p in &files.problems {
         eprintln!("report: {p}");
@@ -189,19 +198,13 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     let m = moduli::run_with(&moduli::ModuliParams::from_scene(&load("moduli")?, quick));
     report.errata.extend(checks::errata(&m.results));
     report.sections.push(checks::moduli_section(&m));
-    data.insert(
-        "moduli".into(),
-        to_value(&m)?,
-    );
+    data.insert("moduli".into(), to_value(&m)?);
 
     step(1);
     let h = helix::run_with(&helix::HelixParams::from_scene(&load("helix")?, quick));
     report.errata.extend(checks::errata(&h.results));
     report.sections.push(checks::helix_section(&h));
-    data.insert(
-        "helix".into(),
-        to_value(&h)?,
-    );
+    data.insert("helix".into(), to_value(&h)?);
 
     step(2);
     let d = dilatation::run_with(&dilatation::DilatationParams::from_scene(
@@ -210,10 +213,7 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     ));
     report.errata.extend(checks::errata(&d.results));
     report.sections.push(checks::dilatation_section(&d));
-    data.insert(
-        "dilatation".into(),
-        to_value(&d)?,
-    );
+    data.insert("dilatation".into(), to_value(&d)?);
 
     step(3);
     let g = graphene::run_with(&graphene::GrapheneParams::from_scene(
@@ -222,10 +222,7 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     ));
     report.errata.extend(checks::errata(&g.results));
     report.sections.push(checks::graphene_section(&g));
-    data.insert(
-        "graphene".into(),
-        to_value(&g)?,
-    );
+    data.insert("graphene".into(), to_value(&g)?);
 
     step(4);
     let outcomes = scenes::run_builtin_scenes(out, false)?;
@@ -238,10 +235,7 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     step(5);
     let sp = speed::speed_accuracy(quick, false)?;
     report.sections.push(speed::speed_section(&sp));
-    data.insert(
-        "speed_accuracy".into(),
-        to_value(&sp)?,
-    );
+    data.insert("speed_accuracy".into(), to_value(&sp)?);
 
     step(6);
     // the study's sweeps draw their own progress bars: hide ours meanwhile

@@ -34,7 +34,11 @@ use crate::report::{Block, Datum, Report, Section, Table, Verdict};
 /// table with what it restates, never counted among the checks.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Identity {
+    /// What the report used to show (display).
     pub id: &'static str,
+    /// The check ids that therefore must not be counted (none where only
+    /// part of a check was an identity).
+    pub ids: &'static [&'static str],
     /// `identity` (cannot come out otherwise), `corollary` (implied by
     /// another check), `paper arithmetic` (no model enters).
     pub kind: &'static str,
@@ -49,48 +53,56 @@ pub struct Identity {
 pub const IDENTITIES: &[Identity] = &[
     Identity {
         id: "graphene.area-formula",
+        ids: &["graphene.area-formula"],
         kind: "identity",
         restates: "λ + μ_sh of the membrane fit against μ_s of the dilatation probe: the dilatation probe is a row of that fit ([2, 2]), so the two agree whenever the fit does",
         instead: "moduli.bulk: λ + μ_sh fitted without the dilatation probe (shear and uniaxial probes only) against the dilatation probe",
     },
     Identity {
         id: "graphene.area-formula-si",
+        ids: &["graphene.area-formula-si"],
         kind: "identity",
         restates: "Y/2(1 + ν) with Y, ν computed from the lattice's λ, μ_sh is μ_sh, algebraically",
         instead: "the graphene table states that Y/2(1 + ν) is the shear modulus; moduli.shear measures μ_sh",
     },
     Identity {
         id: "graphene.width-direction",
+        ids: &["graphene.width-direction"],
         kind: "identity",
         restates: "the exponent of k in w, computed from k = kθ/(w²k_l) itself: −2 by construction",
         instead: "the erratum graphene.width-direction-si keeps the finding (the paper's upper bound needs k to grow with w)",
     },
     Identity {
         id: "graphene.area-modulus-bound, graphene.k-l, graphene.width-from-printed",
+        ids: &["graphene.area-modulus-bound", "graphene.k-l", "graphene.width-from-printed"],
         kind: "paper arithmetic",
         restates: "the paper's own arithmetic on its own inputs (Y, ν, the printed k_l, kθ): no model enters, so no model mutant can reach them",
         instead: "rows of the graphene table with verdicts computed from their numbers (a misprint shows as “does not follow”, as for kθ: the erratum graphene.k-theta-si)",
     },
     Identity {
         id: "helix.edges-closed-form (annulus half)",
+        ids: &[],
         kind: "identity",
         restates: "the annulus energy summed stencil by stencil against the per-direction energies times the direction counts of the same stencils: the same sum",
         instead: "helix.edges-closed-form compares the assembled strip energy (the model's Energy) with the per-direction closed form",
     },
     Identity {
         id: "helix.strip-edge-slope-0, -1, -2",
+        ids: &["helix.strip-edge-slope-0", "helix.strip-edge-slope-1", "helix.strip-edge-slope-2"],
         kind: "corollary",
         restates: "given helix.edges-closed-form (a strip's energy is Σ_d n_d u_d exactly), a strip's free-edge slope is fixed by its triplet counts; its difference from the annulus slope measures the strip's end columns, not the model",
         instead: "the strip slopes stay in results.json (data.helix.strip_slope) and in the free-edge chart, for reading",
     },
     Identity {
         id: "dilatation.relaxed-energy",
+        ids: &["dilatation.relaxed-energy"],
         kind: "corollary",
         restates: "|E_relaxed/E_uniform − 1| is second order in the relaxed state's displacement from the uniform one",
         instead: "dilatation.relaxed-is-uniform (the displacement itself, at 1e-8)",
     },
     Identity {
         id: "mobius.psi-decreases-with-k",
+        ids: &["mobius.psi-decreases-with-k"],
         kind: "identity",
         restates: "Ψ/k decreasing in k along a branch of minima is the envelope theorem, d(Ψ/k)/dk = −Ψ_s/k² ≤ 0 (and for global minima Ψ(k₂)/k₂ ≤ Ψ(k₁)/k₁ follows from minimality): true for every model",
         instead: "mobius.minimality-across-k: each equilibrium's Ψ against every other shape found on its mesh, evaluated at its k (fails when a minimiser or start landed on a higher branch)",
@@ -215,9 +227,7 @@ impl MutantTable {
                 .filter(|(_, v)| v.get(id) != Some(&t))
                 .map(|(m, _)| m.name().to_string())
                 .collect();
-            let caught = runs
-                .iter()
-                .any(|(_, v)| v.get(id) == Some(&Verdict::Fails));
+            let caught = runs.iter().any(|(_, v)| v.get(id) == Some(&Verdict::Fails));
             let status = match t {
                 Verdict::Holds if caught => Status::Caught,
                 Verdict::Holds => Status::NotCaught,

@@ -172,7 +172,11 @@ fn declared_saddle_splay(o: &RunOutcome, which: &str) -> Option<f64> {
             .continuum_record()
             .map(|r| r.moduli.moduli.saddle_splay),
         "si" => Some(latcon_fem::ModuliSet::Si.moduli(kl, kt).saddle_splay),
-        "lattice-exact" => Some(latcon_fem::ModuliSet::LatticeExact.moduli(kl, kt).saddle_splay),
+        "lattice-exact" => Some(
+            latcon_fem::ModuliSet::LatticeExact
+                .moduli(kl, kt)
+                .saddle_splay,
+        ),
         _ => None,
     }
 }
@@ -218,7 +222,9 @@ fn straight_triplets(lm: &LatticeMesh) -> usize {
             let v = [b[0] - c[0], b[1] - c[1]];
             let len = |w: [f64; 2]| (w[0] * w[0] + w[1] * w[1]).sqrt();
             let tol = 1e-9 * r0;
-            (len(u) - r0).abs() < tol && (len(v) - r0).abs() < tol && len([u[0] + v[0], u[1] + v[1]]) < tol
+            (len(u) - r0).abs() < tol
+                && (len(v) - r0).abs() < tol
+                && len([u[0] + v[0], u[1] + v[1]]) < tol
         })
         .count()
 }

@@ -67,6 +67,7 @@ pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
         ],
         rows: Vec::new(),
     };
+    let (mut si_ratios, mut exact_ratios) = (Vec::new(), Vec::new());
     for o in outcomes {
         let name = &o.scene.name;
         let (psi, psi_s, psi_b) = match &o.final_energies.continuum {
@@ -113,6 +114,8 @@ pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
                 continue;
             };
             let lb = e.lattice.psi_b;
+            si_ratios.push(si.psi_b / lb);
+            exact_ratios.push(ex.psi_b / lb);
             cross.rows.push(vec![
                 Datum::Text(name.clone()),
                 Datum::Text(state.into()),
@@ -128,16 +131,51 @@ pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
             ]);
         }
     }
-    let checks: Vec<crate::checks::CheckResult> =
-        outcomes.iter().flat_map(super::scene_checks::scene_checks).collect();
+    let checks: Vec<crate::checks::CheckResult> = outcomes
+        .iter()
+        .flat_map(super::scene_checks::scene_checks)
+        .collect();
     Section::new("scenes", "Built-in scenes and both models on each shape")
-        .with_intro(
-            "Each built-in scene is run as `latcon run <scene>` would run it. Every final shape is also \
-             evaluated with the other model: the continuum bending energy with the SI's printed moduli is \
-             about twice the lattice's, the true-area moduli match it to the discretisation error — the \
-             factor 2 of the SI's Riemann sum (one triangle per lattice point instead of two).",
-        )
+        .with_intro(cross_sentence(&si_ratios, &exact_ratios))
         .with_block(Block::CheckTable(super::checks::check_rows(&checks)))
         .with_block(Block::Table(runs))
         .with_block(Block::Table(cross))
+}
+
+/// The section's conclusion, from the cross-evaluation ratios (continuum
+/// Ψ_b over lattice Ψ_b on every start and final shape).
+fn cross_sentence(si: &[f64], exact: &[f64]) -> String {
+    format!(
+        "Each built-in scene is run as `latcon run <scene>` would run it, and every shape is also evaluated with \
+         the other model. Over the {} shapes, {}; {}. A ratio near 2 for the SI's moduli with the true-area \
+         moduli near 1 is the factor 2 of the SI's Riemann sum (one triangle per lattice point instead of two).",
+        si.len(),
+        super::prose::ratio_sentence(
+            "the continuum bending energy with the SI's printed moduli over the lattice's",
+            si,
+            2.0,
+            0.1
+        ),
+        super::prose::ratio_sentence("with the true-area (lattice-exact) moduli", exact, 1.0, 0.1),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_conclusion_follows_the_ratios() {
+        let t = cross_sentence(&[1.9, 1.94], &[0.95, 0.97]);
+        assert!(
+            t.contains("within 10 % of 2") && t.contains("within 10 % of 1"),
+            "{t}"
+        );
+        // a continuum model that disagrees with the lattice says so
+        let t = cross_sentence(&[1.9, 1.94], &[0.77, 0.97]);
+        assert!(
+            t.contains("moduli lies between 0.770 and 0.970: not within 10 % of 1"),
+            "{t}"
+        );
+    }
 }

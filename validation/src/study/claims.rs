@@ -282,10 +282,24 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
     } else {
         format!("Ψ_s/Ψ at the finest mesh: {}", parts.join(", "))
     };
-    // resolution dependence, where there are several meshes at one a
+    // resolution dependence, where there are several meshes of one
+    // realised a (N_l/m fixed; meshes of another realised a would mix the
+    // resolution with the aspect ratio)
     for (a, g) in groups(&at, |r| r.a_pi) {
         let mut u: Vec<&CaseRow> = g.into_iter().filter(|r| r.usable()).collect();
         u.sort_by_key(|r| r.n_l);
+        let finest_a = u.last().map_or(f64::NAN, |f| f.a);
+        let other_a = u
+            .iter()
+            .filter(|r| (r.a / finest_a - 1.0).abs() > 1e-9)
+            .count();
+        u.retain(|r| (r.a / finest_a - 1.0).abs() <= 1e-9);
+        if other_a > 0 {
+            reason += &format!(
+                "; at a = {} {other_a} mesh(es) of another realised a are not compared with the finest",
+                a_label(a)
+            );
+        }
         if let (Some(c), Some(f)) = (u.first(), u.last()) {
             if c.n_l != f.n_l {
                 let q = |r: &CaseRow| r.lattice.map_or(f64::NAN, |e| e.psi_s / e.psi);
@@ -1715,11 +1729,11 @@ mod tests {
         assert_eq!(combine(&[]), Inconclusive);
         let rows = grid(0.9);
         let all = evaluate_all(&refs(&rows), &refs(&rows), None);
-        assert_eq!(all.len(), 12);
+        assert_eq!(all.len(), 11);
         let mut ids: Vec<&str> = all.iter().map(|c| c.id.as_str()).collect();
         ids.sort();
         ids.dedup();
-        assert_eq!(ids.len(), 12);
+        assert_eq!(ids.len(), 11);
         for c in &all {
             let r = c.check_row();
             assert_eq!(r.pass, c.verdict == Holds);

@@ -53,7 +53,10 @@ pub fn minimality_across_k(used: &[&CaseRow], candidates: &[&CaseRow]) -> Claim 
             .filter_map(|c| psi_at(c, r.k).filter(|p| p.is_finite()).map(|p| (c, p)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         let (beaten, margin) = match best {
-            Some((c, p)) => ((p < own * (1.0 - MINIMALITY_TOLERANCE)).then_some(c), p / own - 1.0),
+            Some((c, p)) => (
+                (p < own * (1.0 - MINIMALITY_TOLERANCE)).then_some(c),
+                p / own - 1.0,
+            ),
             None => (None, f64::NAN),
         };
         if let Some(c) = beaten {
@@ -173,6 +176,9 @@ mod tests {
         let close = row("close", 1e-6, 1e-8, 2e-6 * (1.0 - 1e-8));
         let cands = [&a, &b, &close];
         assert_eq!(minimality_across_k(&used, &cands).verdict, Verdict::Holds);
-        assert_eq!(minimality_across_k(&[], &cands).verdict, Verdict::Inconclusive);
+        assert_eq!(
+            minimality_across_k(&[], &cands).verdict,
+            Verdict::Inconclusive
+        );
     }
 }

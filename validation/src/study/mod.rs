@@ -286,6 +286,7 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
                     id: r.id.clone(),
                     m: r.m,
                     n_l: r.n_l,
+                    a: r.a,
                     psi,
                     uncertainty,
                     order: seq.and_then(|s| s.order),
@@ -462,7 +463,8 @@ fn claims_section(
          of the study tests it:"
             .into(),
     ));
-    s.blocks.push(Block::CheckTable(vec![minimality.check_row()]));
+    s.blocks
+        .push(Block::CheckTable(vec![minimality.check_row()]));
     s.blocks.push(Block::Paragraph(format!(
         "`{}` — {}. Verdict: {} — {}",
         minimality.id,
@@ -699,6 +701,27 @@ fn failures_section(map: &failures::FailureMap) -> Section {
     s
 }
 
+/// Which realised aspect ratio the speed charts compare, from their runs.
+fn same_a_sentence(speed: &[speed::SpeedAtK]) -> String {
+    let a: Vec<f64> = speed
+        .iter()
+        .filter_map(|s| s.reference.as_ref().map(|r| r.a))
+        .collect();
+    let excluded: usize = speed.iter().map(|s| s.excluded_other_a).sum();
+    match crate::harness::prose::range(&a) {
+        None => " No reference: no error can be computed.".into(),
+        Some((lo, hi)) => format!(
+            " Every mesh compared has the reference's realised aspect ratio a = {lo:.6}{} (m chosen with N_l/m fixed), so the error mixes no change of a with the resolution{}.",
+            if hi > lo { format!(" to {hi:.6}") } else { String::new() },
+            if excluded > 0 {
+                format!("; {excluded} run(s) of another realised a are left out")
+            } else {
+                String::new()
+            }
+        ),
+    }
+}
+
 fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
     let mut s = Section::new("mobius-speed", "Möbius bands: speed against accuracy").with_intro(format!(
         "Lattice model at a = {}, Sadowsky-type start: every minimiser (Newton with adaptive shift, L-BFGS, FIRE, CG) on the meshes m ∈ {:?} (gradient methods with at most {} iterations), and Newton on every mesh of the convergence study. Error: |Ψ − Ψ_ref|/Ψ_ref against the Richardson limit Ψ* (N_l → ∞) of the mesh-convergence study's Newton runs (all of which are points here), or where it has none against the finest converged Newton run; the reference's own uncertainty is stated, and targets below 3× it cannot be verified. The error is discretisation plus solver error: a run's plateau in the traces is its mesh's discretisation error. Time: the minimiser's wall time, cases single-threaded and {} at a time (one per core). The Pareto front (no run both faster and more accurate) is marked.",
@@ -706,7 +729,7 @@ fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
         plan.speed_rows,
         plan.size.gradient_budget(),
         sweep_jobs()
-    ));
+    ) + &same_a_sentence(speed));
     let mut advice = Vec::new();
     for at in speed {
         let kl = k_label(at.k);

@@ -32,7 +32,8 @@ pub struct Rule {
     pub set: &'static str,
 }
 
-const WITH_STUDY: &str = "with the study's first run (0ce3a39, 2026-12-13): not shown to predate the results";
+const WITH_STUDY: &str =
+    "with the study's first run (0ce3a39, 2026-12-13): not shown to predate the results";
 
 /// Every threshold and rule, in the order the claims use them.
 pub fn rules() -> Vec<Rule> {

@@ -97,6 +97,9 @@ pub struct Reference {
     pub id: String,
     pub m: usize,
     pub n_l: usize,
+    /// Realised aspect ratio of the reference mesh: only runs of the same
+    /// realised `a` are compared with it.
+    pub a: f64,
     pub psi: f64,
     /// Relative uncertainty of `psi` as a value of `Ψ(N_l → ∞)`: the
     /// limit's [`super::convergence::Sequence::limit_uncertainty`], or for
@@ -149,6 +152,11 @@ pub struct SpeedAtK {
     pub recommendations: Vec<Recommendation>,
     /// `(m, target, method → seconds to reach the target on its own mesh)`.
     pub solver_times: Vec<SolverTimes>,
+    /// Runs left out because their mesh has another realised aspect ratio
+    /// than the reference (`N_l = round(a√3m/2)` moves `a` with `m`): their
+    /// error would mix resolution with the change of `a`.
+    #[serde(default)]
+    pub excluded_other_a: usize,
 }
 
 /// Time each method needs to get within `target` of its mesh's minimum.
@@ -324,10 +332,17 @@ pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> Spee
             rf.kind == ReferenceKind::FinestMesh && rf.sweep == r.sweep && rf.id == r.id
         })
     };
-    for r in rows
+    let same_a = |r: &CaseRow| {
+        reference
+            .as_ref()
+            .is_none_or(|rf| (r.a / rf.a - 1.0).abs() <= 1e-9)
+    };
+    let candidates: Vec<&&CaseRow> = rows
         .iter()
         .filter(|r| r.k == k && r.error.is_none() && !is_reference(r))
-    {
+        .collect();
+    let excluded_other_a = candidates.iter().filter(|r| !same_a(r)).count();
+    for r in candidates.into_iter().filter(|r| same_a(r)) {
         let Some(psi) = r.psi() else { continue };
         // this mesh's minimum: lowest Ψ among converged runs on it
         let own = rows
@@ -377,12 +392,58 @@ pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> Spee
         front,
         recommendations,
         solver_times,
+        excluded_other_a,
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn meshes_of_another_realised_aspect_ratio_are_left_out() {
+        // m = 8 and 12 at a = 2π: N_l = 44 and 65, realised a 6.3509 and
+        // 6.2546: comparing them would mix resolution with a change of a
+        let row = |id: &str, m: usize, n_l: usize, psi: f64| CaseRow {
+            sweep: "speed-newton".into(),
+            id: id.into(),
+            model: "lattice".into(),
+            method: "newton".into(),
+            m,
+            n_l,
+            a: 2.0 * n_l as f64 / (3f64.sqrt() * m as f64),
+            k: 1e-3,
+            converged: true,
+            stable: Some(true),
+            lattice: Some(crate::study::cases::Energies {
+                psi,
+                psi_s: 0.0,
+                psi_b: psi,
+            }),
+            ..Default::default()
+        };
+        let rows = [
+            row("a", 8, 44, 1.01),
+            row("b", 12, 65, 1.02),
+            row("c", 16, 88, 1.001),
+        ];
+        let refs: Vec<&CaseRow> = rows.iter().collect();
+        let reference = Reference {
+            kind: ReferenceKind::RichardsonLimit,
+            sweep: "convergence".into(),
+            id: "ref".into(),
+            m: 16,
+            n_l: 88,
+            a: rows[2].a,
+            psi: 1.0,
+            uncertainty: None,
+            order: None,
+        };
+        let at = speed_at(1e-3, &refs, Some(reference));
+        assert_eq!(at.excluded_other_a, 1);
+        let ids: Vec<&str> = at.runs.iter().map(|r| r.id.as_str()).collect();
+        assert_eq!(ids, ["a", "c"]);
+    }
 
     fn run(method: &str, n_l: usize, time: f64, error: f64) -> SpeedRun {
         SpeedRun {
@@ -423,6 +484,7 @@ mod tests {
             id: "ref".into(),
             m: 32,
             n_l: 348,
+            a: 12.557,
             psi: 1.0,
             uncertainty: Some(1e-5),
             order: Some(2.0),

@@ -1,0 +1,132 @@
+//! Can the report's checks fail? `latcon report --quick --mutants` reruns
+//! the whole quick report under every deliberately wrong model
+//! (`latcon::mutant`) and this test asserts what that must show:
+//!
+//! * every check of the summary has an entry under `data.mutants`, with
+//!   its verdict under the true model (`none`) and under each mutant;
+//! * every check that holds under the true model fails under at least one
+//!   mutant (otherwise it is an identity and must not be a check);
+//! * no declared identity is among the counted checks;
+//! * every mutant is caught by at least one check (no blind spot);
+//! * the claims section states the Ψ/k identity and the rules table, and
+//!   `mobius.psi-decreases-with-k` is not a claim.
+//!
+//! It runs the binary in its own process: mutants are process-wide.
+
+use std::collections::BTreeSet;
+use std::process::Command;
+
+#[test]
+fn every_counted_check_fails_under_some_mutant() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("report");
+    let o = Command::new(env!("CARGO_BIN_EXE_latcon"))
+        .args(["report", "--quick", "--mutants", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .expect("run latcon");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{stdout}\n{stderr}");
+    let results: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let table = &results["data"]["mutants"];
+    let detail = &results["data"]["mutants_detail"];
+    let mutants: Vec<String> = detail["mutants"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(mutants.len(), latcon::mutant::Mutant::ALL.len());
+
+    let ids: Vec<String> = results["summary"]["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["check"]["id"].as_str().unwrap().to_string())
+        .collect();
+    assert!(ids.len() > 40, "{} checks", ids.len());
+    let mut not_caught = Vec::new();
+    for id in &ids {
+        let row = &table[id.as_str()];
+        assert!(row.is_object(), "no mutant entry for {id}");
+        for m in &mutants {
+            assert!(row[m.as_str()].is_string(), "{id}: no verdict under {m}");
+        }
+        let truth = row["none"].as_str().unwrap();
+        if truth == "holds" && !mutants.iter().any(|m| row[m.as_str()] == "fails") {
+            not_caught.push(id.clone());
+        }
+    }
+    assert!(
+        not_caught.is_empty(),
+        "checks that hold under the true model and under every mutant (identities, not checks): {not_caught:?}"
+    );
+
+    let counted: BTreeSet<&str> = ids.iter().map(String::as_str).collect();
+    for i in detail["identities"].as_array().unwrap() {
+        for id in i["ids"].as_array().unwrap() {
+            let id = id.as_str().unwrap();
+            assert!(!counted.contains(id), "identity {id} is counted as a check");
+        }
+    }
+    for m in detail["mutants"].as_array().unwrap() {
+        assert!(
+            !m["caught_by"].as_array().unwrap().is_empty(),
+            "mutant {} is caught by no check",
+            m["name"]
+        );
+    }
+
+    // each mutant's whole report is kept, and says which model it is
+    for m in &mutants {
+        let r: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(out.join("mutants").join(m).join("results.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(r["mutant"], m.as_str());
+    }
+    assert!(results["mutant"].is_null());
+
+    // the claims: the identity is stated, the rules are declared
+    assert!(!counted.contains("mobius.psi-decreases-with-k"));
+    assert!(counted.contains("mobius.minimality-across-k"));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("Not a claim but an identity"),
+        "no identity text"
+    );
+    assert!(md.contains("after the results were seen"), "no rules table");
+    assert!(md.contains("Can these checks fail?"));
+}
+
+#[test]
+fn a_mutant_is_scoped_and_restored() {
+    use latcon::mutant::{active, scoped, Mutant};
+    // (the only in-process use of `scoped` in the test suite: this binary
+    // holds nothing else that could observe it)
+    assert_eq!(active(), None);
+    let seen = scoped(Some(Mutant::AngularStiffness), active);
+    assert_eq!(seen, Some(Mutant::AngularStiffness));
+    assert_eq!(active(), None);
+    let r =
+        std::panic::catch_unwind(|| scoped(Some(Mutant::GaussianSignFlipped), || panic!("inside")));
+    assert!(r.is_err());
+    assert_eq!(
+        active(),
+        None,
+        "a panic inside the scope restores the true model"
+    );
+    // the explicit forms see the mutant they are given
+    let lm = latcon::mesh::periodic_patch(3, 1.0).unwrap();
+    let rest = latcon::mesh::lattice_mesh::rest_state_with(
+        &lm.mesh,
+        lm.rest.face_reference.clone(),
+        lm.rest.triplet_reference.clone(),
+        Some(Mutant::SpringRestLength),
+    );
+    for (a, b) in rest.edge_lengths.iter().zip(&lm.rest.edge_lengths) {
+        assert!((a / b - 1.005).abs() < 1e-14);
+    }
+}
