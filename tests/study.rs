@@ -32,7 +32,7 @@ fn quick_study_end_to_end() {
             _ => None,
         })
         .expect("a claims table");
-    assert_eq!(rows.len(), 12);
+    assert_eq!(rows.len(), 11);
     for r in &rows {
         assert!(r.id.starts_with("mobius."), "{}", r.id);
         assert!(!r.note.is_empty(), "{}: no reason", r.id);
@@ -52,6 +52,7 @@ fn quick_study_end_to_end() {
         generated_by: "t".into(),
         errata: out.errata.clone(),
         sections: out.sections.clone(),
+        lead_sections: 0,
     };
     let names: Vec<&str> = report.charts().map(|c| c.name.as_str()).collect();
     for n in [

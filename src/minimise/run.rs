@@ -32,9 +32,12 @@ pub(crate) struct Run<'a> {
     /// gradient norm changed (to a few ulps).
     stalled: usize,
     /// Under [`Mutant::StopsOneIterationEarly`] only: the last two accepted
-    /// points (previous, latest).
-    mutant_points: Option<(Option<Vec<f64>>, Option<Vec<f64>>)>,
+    /// points.
+    mutant_points: Option<LastTwo>,
 }
+
+/// The previous and the latest accepted point.
+type LastTwo = (Option<Vec<f64>>, Option<Vec<f64>>);
 
 /// A run whose accepted points stop changing for this many consecutive
 /// iterations ends with `LineSearchFailed` (the line search "succeeds" with

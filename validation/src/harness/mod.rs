@@ -15,11 +15,11 @@
 //! `out/sweeps/` and a rerun into the same `out` skips finished cases).
 
 pub mod checks;
+pub mod headline;
 pub mod mutants;
 pub mod prose;
 pub mod scene_checks;
 pub mod scenes;
-pub mod speed;
 
 use std::path::Path;
 use std::time::Instant;
@@ -97,6 +97,19 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
         .mutants
         .then(|| mutants::MutantTable::build(&built.report, &runs));
     if let Some(t) = &table {
+        if let Some(h) = built
+            .report
+            .sections
+            .first_mut()
+            .filter(|s| s.id == "findings")
+        {
+            h.intro += &format!(
+                "\n- Under {} deliberately wrong models: {} ([Can these checks fail?](#{})).",
+                t.mutants.len(),
+                t.summary_line(),
+                crate::report::model::section_anchor("mutants")
+            );
+        }
         built.report.sections.push(mutants::section(t));
         built
             .data
@@ -160,7 +173,6 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
         "dilatation",
         "graphene",
         "built-in scenes",
-        "speed vs accuracy",
         "Möbius study",
     ];
     let bar = if options.quiet {
@@ -233,16 +245,20 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     );
 
     step(5);
-    let sp = speed::speed_accuracy(quick, false)?;
-    report.sections.push(speed::speed_section(&sp));
-    data.insert("speed_accuracy".into(), to_value(&sp)?);
-
-    step(6);
     // the study's sweeps draw their own progress bars: hide ours meanwhile
     let study = bar.suspend(|| mobius_study(size, out, !options.quiet))?;
     report.errata.extend(study.errata);
     report.sections.extend(study.sections);
     data.insert("mobius_study".into(), study.data);
+
+    let opening = headline::headline(&headline::Findings {
+        report: &report,
+        moduli: &m,
+        helix: &h,
+        speed: &study.speed,
+    });
+    report.sections.insert(0, opening);
+    report.lead_sections = 1;
 
     bar.finish_and_clear();
     Ok(BuiltReport { report, data })

@@ -174,12 +174,12 @@ pub fn verdicts_of(report: &Report) -> BTreeMap<String, Verdict> {
     out
 }
 
+/// One mutant's verdicts, by check id.
+pub type MutantRun = (Mutant, BTreeMap<String, Verdict>);
+
 /// Builds the report under each mutant in [`Mutant::ALL`], writing each into
 /// `out/mutants/<name>/`; returns each mutant's verdicts.
-pub fn run_mutants(
-    out: &Path,
-    options: &ReportOptions,
-) -> Result<Vec<(Mutant, BTreeMap<String, Verdict>)>, String> {
+pub fn run_mutants(out: &Path, options: &ReportOptions) -> Result<Vec<MutantRun>, String> {
     let mut runs = Vec::new();
     for (i, m) in Mutant::ALL.into_iter().enumerate() {
         if !options.quiet {
@@ -214,7 +214,7 @@ pub fn run_mutants(
 
 impl MutantTable {
     /// The table from the true model's report and each mutant's verdicts.
-    pub fn build(truth: &Report, runs: &[(Mutant, BTreeMap<String, Verdict>)]) -> Self {
+    pub fn build(truth: &Report, runs: &[MutantRun]) -> Self {
         let truth_verdicts = verdicts_of(truth);
         let mut rows = Vec::new();
         for (id, &t) in &truth_verdicts {

@@ -107,22 +107,31 @@ pub fn render_html(report: &Report, charts: &[RenderedChart], base_dir: Option<&
     ));
     // Table of contents.
     h.push_str("<nav id=\"toc\" aria-label=\"Contents\">\n<h2>Contents</h2>\n<ol>\n");
-    h.push_str("<li><a href=\"#summary\">Summary</a></li>\n");
-    if !report.errata.is_empty() {
-        h.push_str("<li><a href=\"#errata\">Errata</a></li>\n");
-    }
-    for s in &report.sections {
+    let lead = report.lead_sections.min(report.sections.len());
+    let toc_entry = |h: &mut String, s: &super::model::Section| {
         h.push_str(&format!(
             "<li><a href=\"#{}\">{}</a></li>\n",
             section_anchor(&s.id),
             esc(&s.title)
         ));
+    };
+    for s in &report.sections[..lead] {
+        toc_entry(&mut h, s);
+    }
+    h.push_str("<li><a href=\"#summary\">Summary</a></li>\n");
+    if !report.errata.is_empty() {
+        h.push_str("<li><a href=\"#errata\">Errata</a></li>\n");
+    }
+    for s in &report.sections[lead..] {
+        toc_entry(&mut h, s);
     }
     h.push_str("</ol>\n</nav>\n<main>\n");
-    summary_section(&mut h, &summary);
-    errata_section(&mut h, report);
     let mut chart_index = 0;
-    for s in &report.sections {
+    for (i, s) in report.sections.iter().enumerate() {
+        if i == lead {
+            summary_section(&mut h, &summary);
+            errata_section(&mut h, report);
+        }
         h.push_str(&format!(
             "<section id=\"{}\">\n<h2>{}</h2>\n",
             section_anchor(&s.id),
@@ -143,6 +152,10 @@ pub fn render_html(report: &Report, charts: &[RenderedChart], base_dir: Option<&
             }
         }
         h.push_str("</section>\n");
+    }
+    if lead == report.sections.len() {
+        summary_section(&mut h, &summary);
+        errata_section(&mut h, report);
     }
     h.push_str("</main>\n");
     h.push_str(&format!(
@@ -455,8 +468,38 @@ pub fn prose(s: &str) -> String {
 }
 
 /// Inline text: escaped, with `` `code` `` spans (an unmatched backtick
-/// stays literal).
+/// stays literal) and internal links `[text](#anchor)`.
 pub fn inline(s: &str) -> String {
+    let mut out = String::new();
+    let mut rest = s;
+    while let Some(i) = rest.find("](#") {
+        let Some(open) = rest[..i].rfind('[') else {
+            break;
+        };
+        let Some(close) = rest[i + 3..].find(')') else {
+            break;
+        };
+        let anchor = &rest[i + 3..i + 3 + close];
+        if anchor.is_empty()
+            || !anchor
+                .chars()
+                .all(|c| c.is_alphanumeric() || c == '-' || c == '_' || c == '.')
+        {
+            break;
+        }
+        out.push_str(&code_spans(&rest[..open]));
+        out.push_str(&format!(
+            "<a href=\"#{anchor}\">{}</a>",
+            code_spans(&rest[open + 1..i])
+        ));
+        rest = &rest[i + 4 + close..];
+    }
+    out.push_str(&code_spans(rest));
+    out
+}
+
+/// Escaped text with `` `code` `` spans.
+fn code_spans(s: &str) -> String {
     let mut out = String::new();
     let mut rest = s;
     while let Some(i) = rest.find('`') {

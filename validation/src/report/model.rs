@@ -35,6 +35,10 @@ pub struct Report {
     #[serde(default)]
     pub errata: Vec<Erratum>,
     pub sections: Vec<Section>,
+    /// The first `lead_sections` sections (a headline) are rendered before
+    /// the summary; the rest after the errata.
+    #[serde(default)]
+    pub lead_sections: usize,
 }
 
 /// One section: a heading, an introduction and content blocks.
@@ -341,6 +345,7 @@ impl Report {
             generated_by: generated_by.into(),
             errata: Vec::new(),
             sections: Vec::new(),
+            lead_sections: 0,
         }
     }
 

@@ -60,6 +60,9 @@ pub struct StudyOutput {
     pub sections: Vec<Section>,
     /// Claims the measurements contradict.
     pub errata: Vec<crate::report::Erratum>,
+    /// Speed against accuracy at each `k` (also in `data`), for the
+    /// report's headline.
+    pub speed: Vec<speed::SpeedAtK>,
     /// Every case and every analysis, as JSON (keys: `size`, `wall_time`,
     /// `sweeps`, `performance`, `cases`, `claims`, `convergence`, `speed`,
     /// `failures`, `pairs`).
@@ -359,6 +362,7 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
     StudyOutput {
         sections,
         errata,
+        speed,
         data,
     }
 }

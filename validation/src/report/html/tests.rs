@@ -135,3 +135,45 @@ fn base64_and_prose() {
     );
     assert_eq!(inline("a ` b"), "a ` b");
 }
+
+#[test]
+fn lead_sections_come_before_the_summary() {
+    let mut r = sample_report();
+    r.sections.insert(
+        0,
+        Section::new("findings", "What this report found").with_intro("- one"),
+    );
+    r.lead_sections = 1;
+    let html = to_html(&r, None);
+    check_html(&html);
+    let lead = html.find("<section id=\"sec-findings\"").unwrap();
+    let summary = html.find("<section id=\"summary\"").unwrap();
+    let rest = html
+        .find(&format!("<section id=\"sec-{}\"", r.sections[1].id))
+        .unwrap();
+    assert!(lead < summary && summary < rest);
+    let md = crate::report::markdown::render_markdown(&r);
+    let (a, b) = (
+        md.find("## What this report found").unwrap(),
+        md.find("## Summary").unwrap(),
+    );
+    assert!(a < b);
+    // every section is rendered once, charts still in document order
+    assert_eq!(html.matches("<section ").count(), 2 + r.sections.len());
+    assert_eq!(html.matches("<svg ").count(), r.charts().count());
+    // all sections in the lead: the summary still follows them
+    r.lead_sections = r.sections.len();
+    let html = to_html(&r, None);
+    assert_eq!(html.matches("<section id=\"summary\"").count(), 1);
+}
+
+#[test]
+fn internal_links_render_and_other_brackets_stay_text() {
+    assert_eq!(
+        inline("see [the moduli](#sec-moduli), `x`"),
+        "see <a href=\"#sec-moduli\">the moduli</a>, <code>x</code>"
+    );
+    // not an internal link: left as escaped text
+    assert_eq!(inline("[a](http://x) <b>"), "[a](http://x) &lt;b&gt;");
+    assert_eq!(inline("[a](#bad\"q)"), "[a](#bad&quot;q)");
+}
