@@ -450,7 +450,15 @@ fn claims_section(
         )
     };
     let mut s = Section::new("mobius-claims", "Möbius bands: the paper's claims").with_intro(format!(
-        "Each claim of the paper about Möbius bands is tested as a hypothesis on the study's equilibria (lattice model, Sadowsky-type start, Newton, unless the claim says otherwise). A case counts only if it converged and is not a saddle (self-intersecting shapes count: the paper's model has no self-contact either); a case that does not count makes the claim inconclusive for its group unless the others already contradict it. Thresholds are stated in each row (tolerance column) and declared, with when each was set, in the rules table below: they were written while the study was developed, and two rules came after results had been seen.{stand_ins}\n\n{} hold, {} fail, {} inconclusive. The numbers behind each verdict follow the table.",
+        "Each claim of the paper about Möbius bands is tested as a hypothesis on the study's equilibria (lattice model, Sadowsky-type start, Newton, unless the claim says otherwise). A case counts only if it converged and is not a saddle (self-intersecting shapes count: the paper's model has no self-contact either); a case that does not count makes the claim inconclusive for its group unless the others already contradict it. Thresholds are stated in each row (tolerance column) and declared, with when each was set, in the rules table below: they were written while the study was developed, and {} came after results had been seen.{stand_ins}\n\n{} hold, {} fail, {} inconclusive. The numbers behind each verdict follow the table.",
+        {
+            let late: Vec<&str> = rules::rules()
+                .into_iter()
+                .filter(|r| r.set.starts_with("after"))
+                .map(|r| r.name)
+                .collect();
+            format!("{} ({})", late.len(), late.join(", "))
+        },
         count(Verdict::Holds),
         count(Verdict::Fails),
         count(Verdict::Inconclusive)
