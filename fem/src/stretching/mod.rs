@@ -7,7 +7,7 @@
 //! [`RestFrame`], and the registry [`StretchingLaw`] (the single place a law
 //! is registered). The laws: [`area`] (the SI's area law), [`stvk`]
 //! (St Venant–Kirchhoff), [`neo_hookean`] (the worked example of adding a
-//! law, see the crate documentation).
+//! law, see the crate documentation), [`skalak`] (red-blood-cell membranes).
 //!
 //! # Kinematics
 //!
@@ -29,6 +29,7 @@
 
 pub mod area;
 pub mod neo_hookean;
+pub mod skalak;
 pub mod stvk;
 
 use latcon::energy::{Order, Term};
@@ -40,6 +41,7 @@ use crate::FemError;
 
 pub use area::AreaLaw;
 pub use neo_hookean::NeoHookean;
+pub use skalak::Skalak;
 pub use stvk::StVenantKirchhoff;
 
 /// An isotropic hyperelastic membrane law (fenris-style: a unit struct with
@@ -227,6 +229,8 @@ pub enum StretchingLaw {
     StVenantKirchhoff,
     /// [`NeoHookean`], `(μ_sh/2)(tr C − 2 − 2 ln J) + (λ/2)(ln J)²`.
     NeoHookean,
+    /// [`Skalak`], `(G/4)(I₁² + 2I₁ − 2I₂ + c I₂²)` (red-blood-cell membranes).
+    Skalak,
 }
 
 /// Constructor of a law's term: mesh, per-face rest positions, moduli.
@@ -260,7 +264,12 @@ impl LawEntry {
 
 impl StretchingLaw {
     /// Every registered law.
-    pub const ALL: [StretchingLaw; 3] = [Self::Area, Self::StVenantKirchhoff, Self::NeoHookean];
+    pub const ALL: [StretchingLaw; 4] = [
+        Self::Area,
+        Self::StVenantKirchhoff,
+        Self::NeoHookean,
+        Self::Skalak,
+    ];
 
     /// The registration: one line per law.
     pub fn entry(self) -> LawEntry {
@@ -268,6 +277,7 @@ impl StretchingLaw {
             Self::Area => LawEntry::of::<AreaLaw>(),
             Self::StVenantKirchhoff => LawEntry::of::<StVenantKirchhoff>(),
             Self::NeoHookean => LawEntry::of::<NeoHookean>(),
+            Self::Skalak => LawEntry::of::<Skalak>(),
         }
     }
 
