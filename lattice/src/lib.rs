@@ -4,12 +4,15 @@
 //! * [`springs`] — linear springs on edges, exact gradient and Hessian;
 //! * [`angular_springs`] — angular springs on straight triplets, exact and
 //!   smooth at `θ = π` (no `acos`, DESIGN §5);
+//! * [`dihedral_springs`] — Seung–Nelson dihedral bending springs on
+//!   hinges, an alternative lattice bending term;
 //! * [`model`] — the model on a mesh: terms, moduli, `Ψ, Ψ_s, Ψ_b`.
 //!
 //! Both kernels are [`latcon::energy::Term`]s, assembled by the core's one
 //! shared routine.
 
 pub mod angular_springs;
+pub mod dihedral_springs;
 pub mod model;
 pub mod springs;
 
