@@ -149,6 +149,14 @@ fn bad_input_exits_2_and_writes_nothing() {
         &["--quick", "--full"],
         &out,
     );
+    // a check scene below the fit's minimum sample count (the membrane fit
+    // has 5 unknowns c₂…c₆ and each strain magnitude gives 2 samples, ±e):
+    // rejected before the fit, not a panic in it (exit 101 before the fix)
+    assert_rejected(
+        &["run", "moduli", "--set", "strains=2", "--out", o],
+        &["`strains`", "check.strains", "3 ..= 64", "moduli"],
+        &out,
+    );
     // a scene file with an unknown key names the file and the key
     let file = dir.path().join("bad.toml");
     std::fs::write(

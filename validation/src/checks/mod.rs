@@ -460,6 +460,20 @@ mod tests {
         assert!(bad(&["terms=all"]).contains("angular-only"));
         assert!(bad(&["start=cylinder"]).contains("[start]"));
         assert!(bad(&["check=dilatation"]).contains("triangle or rhombus"));
+        // fewer strain magnitudes than the membrane fit has unknowns
+        // (moduli::MIN_STRAINS, from MEMBRANE_POWERS) is rejected, the
+        // minimum itself accepted; the key table states the same minimum
+        let m = crate::scene::builtin_scene("moduli").unwrap().toml;
+        let below = format!("strains={}", moduli::MIN_STRAINS - 1);
+        let e = crate::scene::parse(m, "test", &[below]).unwrap_err();
+        assert!(e.to_string().contains("check.strains"), "{e}");
+        let at = format!("strains={}", moduli::MIN_STRAINS);
+        assert!(crate::scene::parse(m, "test", &[at]).is_ok());
+        for path in ["check.strains", "check.quick.strains"] {
+            let allowed = crate::scene::keys::find_key(path).unwrap().allowed;
+            let want = format!("integer {} ..=", moduli::MIN_STRAINS);
+            assert!(allowed.starts_with(&want), "{path}: {allowed}");
+        }
         let g = crate::scene::builtin_scene("graphene").unwrap().toml;
         let e = crate::scene::parse(g, "test", &["check.poisson_ratio=1.5".into()]).unwrap_err();
         assert!(e.to_string().contains("check.poisson_ratio"));

@@ -50,6 +50,22 @@ use super::probe::{angular_sum, spring_sum, LocalMap};
 use super::{geometric, CheckResult, Series, ToleranceKind};
 use crate::scene::Scene;
 
+/// Powers of the bending probes' fit `c₂x² + c₄x⁴ + c₆x⁶` (even in `1/R`).
+pub(crate) const BENDING_POWERS: [i32; 3] = [2, 4, 6];
+
+/// Powers of the membrane probes' fit `c₂e² + … + c₆e⁶` (not even in `e`).
+pub(crate) const MEMBRANE_POWERS: [i32; 5] = [2, 3, 4, 5, 6];
+
+/// Fewest strain magnitudes the membrane fit can take: each magnitude gives
+/// two samples (`±e`) and the fit has `MEMBRANE_POWERS.len() = 5` unknowns,
+/// so `2 · strains ≥ 5`, i.e. `strains ≥ 3` (with 2 the least-squares
+/// system is underdetermined). Scene validation enforces it.
+pub const MIN_STRAINS: usize = MEMBRANE_POWERS.len().div_ceil(2);
+
+/// Fewest radii the bending fit can take: one sample per radius,
+/// `BENDING_POWERS.len() = 3` unknowns.
+pub const MIN_BENDING_RADII: usize = BENDING_POWERS.len();
+
 /// Parameters of the moduli check.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModuliParams {
@@ -72,7 +88,7 @@ pub struct ModuliParams {
     pub max_curvature: f64,
     /// Strain magnitudes per membrane probe, geometric from
     /// `max_strain/10` to `max_strain`, each with both signs (default 4,
-    /// `max_strain = 1e-2`).
+    /// `max_strain = 1e-2`; at least [`MIN_STRAINS`]).
     pub strains: usize,
     pub max_strain: f64,
 }
@@ -263,7 +279,7 @@ fn bending_probe(
         .iter()
         .map(|&x| bending_density(mesh, &make(r0 / x)))
         .collect();
-    let fit = leading_coefficients(curvatures, &density, &[2, 4, 6]);
+    let fit = leading_coefficients(curvatures, &density, &BENDING_POWERS);
     let exact = ModuliSet::LatticeExact.moduli(1.0, 1.0);
     Probe {
         kind: kind.into(),
@@ -290,7 +306,7 @@ fn membrane_probe(
         .iter()
         .map(|&e| spring_density(mesh, &LocalMap::Affine { f: make(e) }))
         .collect();
-    let fit = leading_coefficients(strains, &density, &[2, 3, 4, 5, 6]);
+    let fit = leading_coefficients(strains, &density, &MEMBRANE_POWERS);
     let exact = ModuliSet::LatticeExact.moduli(1.0, 1.0);
     Probe {
         kind: kind.into(),
@@ -413,7 +429,7 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
     // ε_r = (r − r0)/r0 = e, ε_J = (J − 1)/2 = e + e²/2.
     let dil = &membrane[0];
     let eps_j: Vec<f64> = strains.iter().map(|e| e + 0.5 * e * e).collect();
-    let area_law_j = leading_coefficients(&eps_j, &dil.density, &[2, 3, 4, 5, 6]);
+    let area_law_j = leading_coefficients(&eps_j, &dil.density, &MEMBRANE_POWERS);
     let mu_s_j = 0.5 * area_law_j.coefficient(2);
     let mu_s_r = 0.5 * dil.leading;
 
@@ -922,6 +938,20 @@ mod tests {
             let rel = (v / (2.0 * SQRT3 * e * e) - 1.0).abs();
             assert!(rel < 1e-15 / e.abs(), "{e}: {v}");
         }
+    }
+
+    #[test]
+    fn the_fewest_strains_scene_validation_allows_still_fit() {
+        // MIN_STRAINS magnitudes give 2·MIN_STRAINS ≥ 5 samples for the
+        // 5-unknown membrane fit (one fewer panicked in the fit's QR)
+        let p = ModuliParams {
+            strains: MIN_STRAINS,
+            ..ModuliParams::quick()
+        };
+        let r = run_with(&p);
+        assert!(2 * MIN_STRAINS >= MEMBRANE_POWERS.len());
+        assert!(r.membrane_fit.coefficients.iter().all(|c| c.is_finite()));
+        assert!((r.fitted.shear / (SQRT3 / 4.0) - 1.0).abs() < 1e-6);
     }
 
     #[test]

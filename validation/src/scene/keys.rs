@@ -208,7 +208,7 @@ pub const KEYS: &[KeyInfo] = &[
         "check.strains",
         Some("strains"),
         Int,
-        "integer 2 ..= 64 (strain magnitudes, each ±)"
+        "integer 3 ..= 64 (strain magnitudes, each ±; the membrane fit has 5 unknowns)"
     ),
     key!("check.max_strain", None, Float, "0 < max_strain ≤ 0.5"),
     key!(
@@ -256,7 +256,7 @@ pub const KEYS: &[KeyInfo] = &[
     ),
     key!("check.quick.angles", None, Int, "integer 1 ..= 360"),
     key!("check.quick.radii", None, Int, "integer 4 ..= 64"),
-    key!("check.quick.strains", None, Int, "integer 2 ..= 64"),
+    key!("check.quick.strains", None, Int, "integer 3 ..= 64"),
     key!("check.quick.max_rows", None, Int, "power of two 8 ..= 256"),
     key!("check.quick.per_row", None, Int, "integer 8 ..= 4096"),
     key!(

@@ -3,6 +3,7 @@
 
 use super::keys::{describe, find_key};
 use super::schema::*;
+use crate::checks::moduli;
 
 /// Everything that can be wrong with a scene. `source` names the file (or
 /// built-in) and, for overrides, the `--set` that caused it.
@@ -256,6 +257,15 @@ fn int_in(
     }
 }
 
+/// Fewest strain magnitudes: the moduli check's membrane fit needs
+/// `2 · strains ≥` its unknown count ([`moduli::MIN_STRAINS`]).
+const MIN_STRAINS: usize = moduli::MIN_STRAINS;
+
+/// Fewest radii: the bending fits (moduli and helix) have
+/// [`moduli::MIN_BENDING_RADII`] unknowns; one more sample than unknowns
+/// leaves the fit a residual (its misfit is reported).
+const MIN_RADII: usize = moduli::MIN_BENDING_RADII + 1;
+
 fn power_of_two_rows(source: &str, path: &str, v: Option<usize>) -> Result<(), SceneError> {
     match v {
         Some(v) if !((8..=256).contains(&v) && v.is_power_of_two()) => Err(bad(source, path, v)),
@@ -273,8 +283,8 @@ fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), Scen
         ));
     }
     int_in(source, "check.angles", c.angles, 1..=360)?;
-    int_in(source, "check.radii", c.radii, 4..=64)?;
-    int_in(source, "check.strains", c.strains, 2..=64)?;
+    int_in(source, "check.radii", c.radii, MIN_RADII..=64)?;
+    int_in(source, "check.strains", c.strains, MIN_STRAINS..=64)?;
     power_of_two_rows(source, "check.max_rows", c.max_rows)?;
     int_in(source, "check.per_row", c.per_row, 8..=4096)?;
     int_in(
@@ -291,8 +301,8 @@ fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), Scen
     };
     int_in(source, "check.quick.side", q.side, min_side..=2048)?;
     int_in(source, "check.quick.angles", q.angles, 1..=360)?;
-    int_in(source, "check.quick.radii", q.radii, 4..=64)?;
-    int_in(source, "check.quick.strains", q.strains, 2..=64)?;
+    int_in(source, "check.quick.radii", q.radii, MIN_RADII..=64)?;
+    int_in(source, "check.quick.strains", q.strains, MIN_STRAINS..=64)?;
     power_of_two_rows(source, "check.quick.max_rows", q.max_rows)?;
     int_in(source, "check.quick.per_row", q.per_row, 8..=4096)?;
     int_in(
