@@ -47,7 +47,7 @@ use serde::Serialize;
 use super::fit::{leading_coefficients, least_squares};
 use super::keys::CheckKeys;
 use super::probe::{angular_sum, triplet_energy, LocalMap};
-use super::{geometric, log_log_slope, CheckResult, Series, ToleranceKind};
+use super::{geometric, isotropy, log_log_slope, CheckResult, Series, ToleranceKind, MIN_ANGLES};
 use crate::scene::Scene;
 
 /// Parameters of the helix check.
@@ -247,15 +247,17 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
         .map(|e| leading_coefficients(&curv, e, &[2, 4, 6]).coefficient(2))
         .collect();
     let c2_mean = leading.iter().sum::<f64>() / leading.len() as f64;
-    let spread_of = |v: &[f64]| {
-        let max = v.iter().copied().fold(f64::MIN, f64::max);
-        let min = v.iter().copied().fold(f64::MAX, f64::min);
-        (max - min) / (v.iter().sum::<f64>() / v.len() as f64)
-    };
+    // spread over φ at each radius (0 where there are too few angles to
+    // take one: the isotropy results then say so and compare nothing)
     let spread: Vec<f64> = (0..curv.len())
-        .map(|j| spread_of(&energy.iter().map(|e| e[j]).collect::<Vec<_>>()))
+        .map(|j| super::spread(&energy.iter().map(|e| e[j]).collect::<Vec<_>>()).unwrap_or(0.0))
         .collect();
-    let spread_order = log_log_slope(&curv, &spread);
+    let enough_angles = angles.len() >= MIN_ANGLES;
+    let spread_order = if enough_angles {
+        log_log_slope(&curv, &spread)
+    } else {
+        f64::NAN
+    };
     let law = |x: f64| 9.0 / 16.0 * x * x;
     let error_phi0: Vec<f64> = curv
         .iter()
@@ -414,18 +416,17 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
         1e-6,
         ToleranceKind::Relative,
     ));
-    results.push(
-        CheckResult::compare(
-            "helix.isotropy-leading",
-            "Spread of the leading coefficient over φ ∈ [0, π/3)",
-            "SI after eq. EL: E_B is independent of φ",
-            0.0,
-            spread_of(&leading),
-            1e-6,
-            ToleranceKind::Absolute,
-        )
-        .with_note(format!("{} angles", angles.len())),
+    let mut iso = isotropy(
+        "helix.isotropy-leading",
+        "Spread of the leading coefficient over φ ∈ [0, π/3)",
+        "SI after eq. EL: E_B is independent of φ",
+        &leading,
+        1e-6,
     );
+    if enough_angles {
+        iso = iso.with_note(format!("{} angles", angles.len()));
+    }
+    results.push(iso);
     let j_max = curv.len() - 1;
     results.push(
         CheckResult::informational(
@@ -440,18 +441,29 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
             curv[j_max], spread[j_max], curv[0], spread[0]
         )),
     );
-    results.push(
+    let (title, claim) = (
+        "Observed order of the φ-spread in r0/r",
+        "the first φ-dependent term of the turning angles is O((r0/r)³), so the spread is O((r0/r)²) (cos 6φ)",
+    );
+    results.push(if enough_angles {
         CheckResult::compare(
             "helix.isotropy-order",
-            "Observed order of the φ-spread in r0/r",
-            "the first φ-dependent term of the turning angles is O((r0/r)³), so the spread is O((r0/r)²) (cos 6φ)",
+            title,
+            claim,
             2.0,
             spread_order,
             0.05,
             ToleranceKind::Absolute,
         )
-        .with_note("Slope of the least-squares line through (ln r0/r, ln spread)."),
-    );
+        .with_note("Slope of the least-squares line through (ln r0/r, ln spread).")
+    } else {
+        CheckResult::informational("helix.isotropy-order", title, claim, 2.0, 0.0).with_note(
+            format!(
+                "{} lattice angle(s): no spread to take (an isotropy check needs at least {MIN_ANGLES})",
+                angles.len()
+            ),
+        )
+    });
     results.push(
         CheckResult::compare(
             "helix.convergence-order",
@@ -622,6 +634,38 @@ mod tests {
         for c2 in &r.leading {
             assert!((c2 / (9.0 / 16.0) - 1.0).abs() < 1e-8, "{c2}");
         }
+    }
+
+    #[test]
+    fn too_few_angles_leave_the_isotropy_checks_inconclusive() {
+        // one angle: the spread over φ was 0 by construction and the
+        // isotropy checks passed with nothing compared; two: one difference
+        for angles in [1, MIN_ANGLES - 1] {
+            let r = run_with(&HelixParams {
+                angles,
+                ..HelixParams::quick()
+            });
+            for id in ["helix.isotropy-leading", "helix.isotropy-order"] {
+                let c = r.results.iter().find(|c| c.id == id).unwrap();
+                assert_eq!(
+                    c.verdict,
+                    super::super::Verdict::Inconclusive,
+                    "{angles}: {c:?}"
+                );
+                assert!(c.note.contains("no spread"), "{c:?}");
+            }
+        }
+        // at the minimum they compare again (and hold)
+        let r = run_with(&HelixParams {
+            angles: MIN_ANGLES,
+            ..HelixParams::quick()
+        });
+        let c = r
+            .results
+            .iter()
+            .find(|c| c.id == "helix.isotropy-leading")
+            .unwrap();
+        assert!(c.pass, "{c:?}");
     }
 
     #[test]

@@ -305,6 +305,46 @@ fn to_json<T: Serialize>(t: &T) -> Result<serde_json::Value, String> {
     serde_json::to_value(t).map_err(|e| e.to_string())
 }
 
+/// Fewest lattice angles an isotropy check compares (moduli: cylinders,
+/// saddles, shear, uniaxial stretch; helix: the energy over `φ`). Each takes
+/// the spread `(max − min)/|mean|` of a coefficient over the angles: with
+/// one angle nothing is compared (the spread is 0, a pass by construction)
+/// and with two it is a single difference, so at least three. Scene
+/// validation enforces it; [`isotropy`] reports fewer as inconclusive.
+pub const MIN_ANGLES: usize = 3;
+
+/// `(max − min)/|mean|` of `values`; `None` with fewer than
+/// [`MIN_ANGLES`] values (no spread to take).
+pub(crate) fn spread(values: &[f64]) -> Option<f64> {
+    if values.len() < MIN_ANGLES {
+        return None;
+    }
+    let max = values.iter().copied().fold(f64::MIN, f64::max);
+    let min = values.iter().copied().fold(f64::MAX, f64::min);
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    Some((max - min) / mean.abs())
+}
+
+/// An isotropy result: the [`spread`] of `values` over the lattice angles
+/// against 0 within `tolerance` (absolute), or, with fewer than
+/// [`MIN_ANGLES`] angles, inconclusive with a note saying nothing was
+/// compared.
+pub(crate) fn isotropy(
+    id: &str,
+    title: &str,
+    claim: &str,
+    values: &[f64],
+    tolerance: f64,
+) -> CheckResult {
+    match spread(values) {
+        Some(s) => CheckResult::compare(id, title, claim, 0.0, s, tolerance, ToleranceKind::Absolute),
+        None => CheckResult::informational(id, title, claim, 0.0, 0.0).with_note(format!(
+            "{} lattice angle(s): no spread to compare (an isotropy check needs at least {MIN_ANGLES})",
+            values.len()
+        )),
+    }
+}
+
 /// `n` values from `lo` to `hi` spaced evenly in `log`.
 pub(crate) fn geometric(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     if n == 1 {
@@ -469,11 +509,22 @@ mod tests {
         assert!(e.to_string().contains("check.strains"), "{e}");
         let at = format!("strains={}", moduli::MIN_STRAINS);
         assert!(crate::scene::parse(m, "test", &[at]).is_ok());
-        for path in ["check.strains", "check.quick.strains"] {
+        for (path, min) in [
+            ("check.strains", moduli::MIN_STRAINS),
+            ("check.quick.strains", moduli::MIN_STRAINS),
+            ("check.angles", MIN_ANGLES),
+            ("check.quick.angles", MIN_ANGLES),
+        ] {
             let allowed = crate::scene::keys::find_key(path).unwrap().allowed;
-            let want = format!("integer {} ..=", moduli::MIN_STRAINS);
+            let want = format!("integer {min} ..=");
             assert!(allowed.starts_with(&want), "{path}: {allowed}");
         }
+        // isotropy needs a spread: fewer angles than MIN_ANGLES are refused
+        // (one angle used to pass every isotropy check with nothing compared)
+        for set in ["angles=1", "angles=2", "check.quick.angles=2"] {
+            assert!(bad(&[set]).contains("angles"), "{set}");
+        }
+        assert!(crate::scene::parse(base, "test", &["angles=3".into()]).is_ok());
         let g = crate::scene::builtin_scene("graphene").unwrap().toml;
         let e = crate::scene::parse(g, "test", &["check.poisson_ratio=1.5".into()]).unwrap_err();
         assert!(e.to_string().contains("check.poisson_ratio"));

@@ -47,7 +47,7 @@ use serde::Serialize;
 use super::fit::{constrained_least_squares, leading_coefficients, ConstrainedFit, Inequality};
 use super::keys::CheckKeys;
 use super::probe::{angular_sum, spring_sum, LocalMap};
-use super::{geometric, CheckResult, Series, ToleranceKind};
+use super::{geometric, isotropy, CheckResult, Series, ToleranceKind};
 use crate::scene::Scene;
 
 /// Powers of the bending probes' fit `c₂x² + c₄x⁴ + c₆x⁶` (even in `1/R`).
@@ -699,34 +699,29 @@ fn results(
             bending_fit.active
         )),
     ];
-    let cyl: Vec<&Probe> = bending.iter().filter(|p| p.kind == "cylinder").collect();
-    let spread = |ps: &[&Probe]| {
-        let max = ps.iter().map(|p| p.leading).fold(f64::MIN, f64::max);
-        let min = ps.iter().map(|p| p.leading).fold(f64::MAX, f64::min);
-        let mean = ps.iter().map(|p| p.leading).sum::<f64>() / ps.len() as f64;
-        (max - min) / mean.abs()
+    let leading = |kind: &str, probes: &[Probe]| -> Vec<f64> {
+        probes
+            .iter()
+            .filter(|p| p.kind == kind)
+            .map(|p| p.leading)
+            .collect()
     };
     out.push(
-        CheckResult::compare(
+        isotropy(
             "moduli.cylinder-isotropy",
             "Spread of the cylinder coefficient over φ",
             "SI after eq. EL: the bending energy does not depend on the lattice orientation",
-            0.0,
-            spread(&cyl),
+            &leading("cylinder", bending),
             FIT_TOLERANCE,
-            Absolute,
         )
         .with_note("(max − min)/mean of the leading coefficient c₂(φ) over the lattice angles."),
     );
-    let sad: Vec<&Probe> = bending.iter().filter(|p| p.kind == "saddle").collect();
-    out.push(CheckResult::compare(
+    out.push(isotropy(
         "moduli.saddle-isotropy",
         "Spread of the saddle coefficient over φ",
         "isotropy of the K term",
-        0.0,
-        spread(&sad),
+        &leading("saddle", bending),
         FIT_TOLERANCE,
-        Absolute,
     ));
     let sphere = bending.iter().find(|p| p.kind == "sphere").expect("sphere");
     out.push(CheckResult::compare(
@@ -740,8 +735,6 @@ fn results(
     ));
 
     // membrane
-    let shear_probes: Vec<&Probe> = membrane.iter().filter(|p| p.kind == "shear").collect();
-    let uni: Vec<&Probe> = membrane.iter().filter(|p| p.kind == "uniaxial").collect();
     out.extend([
         CheckResult::compare(
             "moduli.area",
@@ -820,23 +813,19 @@ fn results(
             membrane.len(),
             membrane_fit.active
         )),
-        CheckResult::compare(
+        isotropy(
             "moduli.shear-isotropy",
             "Spread of the shear coefficient over φ",
             "in-plane isotropy of the triangular lattice (SI objective II)",
-            0.0,
-            spread(&shear_probes),
+            &leading("shear", membrane),
             FIT_TOLERANCE,
-            Absolute,
         ),
-        CheckResult::compare(
+        isotropy(
             "moduli.uniaxial-isotropy",
             "Spread of the uniaxial coefficient over φ",
             "in-plane isotropy of the triangular lattice",
-            0.0,
-            spread(&uni),
+            &leading("uniaxial", membrane),
             FIT_TOLERANCE,
-            Absolute,
         ),
     ]);
     out
@@ -937,6 +926,39 @@ mod tests {
         for (e, v) in t.amplitude.iter().zip(&t.density) {
             let rel = (v / (2.0 * SQRT3 * e * e) - 1.0).abs();
             assert!(rel < 1e-15 / e.abs(), "{e}: {v}");
+        }
+    }
+
+    #[test]
+    fn too_few_angles_leave_the_isotropy_checks_inconclusive() {
+        // one angle made every spread 0 and the four isotropy checks pass
+        // with nothing compared
+        let ids = [
+            "moduli.cylinder-isotropy",
+            "moduli.saddle-isotropy",
+            "moduli.shear-isotropy",
+            "moduli.uniaxial-isotropy",
+        ];
+        for angles in [1, crate::checks::MIN_ANGLES - 1] {
+            let r = run_with(&ModuliParams {
+                angles,
+                ..ModuliParams::quick()
+            });
+            for id in ids {
+                let c = r.results.iter().find(|c| c.id == id).unwrap();
+                assert_eq!(
+                    c.verdict,
+                    crate::checks::Verdict::Inconclusive,
+                    "{angles}: {c:?}"
+                );
+            }
+        }
+        let r = run_with(&ModuliParams {
+            angles: crate::checks::MIN_ANGLES,
+            ..ModuliParams::quick()
+        });
+        for id in ids {
+            assert!(r.results.iter().find(|c| c.id == id).unwrap().pass, "{id}");
         }
     }
 

@@ -184,7 +184,7 @@ pub const KEYS: &[KeyInfo] = &[
         "check.angles",
         Some("angles"),
         Int,
-        "integer 1 ..= 360 (lattice angles φ)"
+        "integer 3 ..= 360 (lattice angles φ; an isotropy spread needs at least 3)"
     ),
     key!(
         "check.radii",
@@ -254,7 +254,7 @@ pub const KEYS: &[KeyInfo] = &[
         Int,
         "integer 1 ..= 2048 (≥ 3 for periodic)"
     ),
-    key!("check.quick.angles", None, Int, "integer 1 ..= 360"),
+    key!("check.quick.angles", None, Int, "integer 3 ..= 360"),
     key!("check.quick.radii", None, Int, "integer 4 ..= 64"),
     key!("check.quick.strains", None, Int, "integer 3 ..= 64"),
     key!("check.quick.max_rows", None, Int, "power of two 8 ..= 256"),

@@ -3,7 +3,7 @@
 
 use super::keys::{describe, find_key};
 use super::schema::*;
-use crate::checks::moduli;
+use crate::checks::{moduli, MIN_ANGLES};
 
 /// Everything that can be wrong with a scene. `source` names the file (or
 /// built-in) and, for overrides, the `--set` that caused it.
@@ -282,7 +282,7 @@ fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), Scen
             "a check scene builds its own configurations; remove the [start] section".into(),
         ));
     }
-    int_in(source, "check.angles", c.angles, 1..=360)?;
+    int_in(source, "check.angles", c.angles, MIN_ANGLES..=360)?;
     int_in(source, "check.radii", c.radii, MIN_RADII..=64)?;
     int_in(source, "check.strains", c.strains, MIN_STRAINS..=64)?;
     power_of_two_rows(source, "check.max_rows", c.max_rows)?;
@@ -300,7 +300,7 @@ fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), Scen
         1
     };
     int_in(source, "check.quick.side", q.side, min_side..=2048)?;
-    int_in(source, "check.quick.angles", q.angles, 1..=360)?;
+    int_in(source, "check.quick.angles", q.angles, MIN_ANGLES..=360)?;
     int_in(source, "check.quick.radii", q.radii, MIN_RADII..=64)?;
     int_in(source, "check.quick.strains", q.strains, MIN_STRAINS..=64)?;
     power_of_two_rows(source, "check.quick.max_rows", q.max_rows)?;
