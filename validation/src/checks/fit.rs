@@ -212,6 +212,38 @@ pub fn least_squares(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
     c.iter().zip(&scale).map(|(v, s)| v / s).collect()
 }
 
+/// Relative round-off of a sampled probe density, as [`extrapolation_gain`]
+/// assumes it: a density is a sum of positive stencil energies, each good
+/// to a few ulps, so a sum of `n` of them is good to `≲ n ε` (worst case)
+/// and typically `√n ε`; `1e-13 ≈ 450 ε` covers the worst case of the
+/// default patches (`3n²` triplets, `n ≤ 6`: ≤ 108 terms) and the typical
+/// case of any patch scene validation allows.
+pub const SAMPLE_NOISE: f64 = 1e-13;
+
+/// How much [`leading_coefficients`] over the bending powers `x², x⁴, …,
+/// x^(2d+2)` can amplify a relative error of its samples `x ∈ [lo, hi]`
+/// when it extrapolates to `x → 0`.
+///
+/// The fit is a polynomial of degree `d` in `u = x²` for `y/x²`, and
+/// `c₂` is its value at `u = 0`. For every polynomial `p` of degree `d`,
+/// `|p(0)| ≤ T_d(t) · max_[u_lo, u_hi] |p|` with `t = (u_hi + u_lo)/(u_hi −
+/// u_lo)` (the extremal property of the Chebyshev polynomial `T_d`), so a
+/// relative error `δ` of the samples moves `c₂` by up to about `T_d(t) δ`.
+/// `T_d(t) = cosh(d · acosh t)`; infinite for `lo = hi`.
+pub fn extrapolation_gain(lo: f64, hi: f64, degree: u32) -> f64 {
+    let (ul, uh) = (lo * lo, hi * hi);
+    let t = (uh + ul) / (uh - ul).abs();
+    (f64::from(degree) * t.acosh()).cosh()
+}
+
+/// The smallest `hi/lo` with [`extrapolation_gain`]`(lo, hi, degree) ≤
+/// gain`: `T_d(t) = gain` at `t = cosh(acosh(gain)/d)`, and `t = (1 +
+/// ρ)/(1 − ρ)` with `ρ = (lo/hi)²`.
+pub fn min_range_ratio(gain: f64, degree: u32) -> f64 {
+    let t = (gain.acosh() / f64::from(degree)).cosh();
+    ((t + 1.0) / (t - 1.0)).sqrt()
+}
+
 /// A polynomial fit `y ≈ Σ_p c_p xᵖ` over the given `powers`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PolynomialFit {
@@ -267,6 +299,38 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn extrapolation_gain_bounds_the_error_of_the_leading_coefficient() {
+        // noise of relative size δ on y = x²(1 + x² + x⁴) sampled on a
+        // narrow range moves c₂ by at most ≈ gain · δ, and by more than
+        // δ (the bound is not vacuous): the alternating noise ±δ·y is the
+        // worst case for an interpolating fit
+        for (lo, hi) in [(0.09, 0.1), (0.0999, 0.1), (0.02, 0.1)] {
+            let x = crate::checks::geometric(lo, hi, 3);
+            let delta = 1e-10;
+            let y: Vec<f64> = x
+                .iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    let exact = v * v * (1.0 + v * v + v.powi(4));
+                    exact * (1.0 + if i % 2 == 0 { delta } else { -delta })
+                })
+                .collect();
+            let c2 = leading_coefficients(&x, &y, &[2, 4, 6]).coefficient(2);
+            let gain = extrapolation_gain(lo, hi, 2);
+            let err = (c2 - 1.0).abs();
+            assert!(
+                err <= 2.0 * gain * delta,
+                "[{lo}, {hi}]: {err:e} vs gain {gain:e}"
+            );
+            assert!(err >= delta, "[{lo}, {hi}]: {err:e}");
+        }
+        // the inverse: at the ratio min_range_ratio gives, the gain is the target
+        let r = min_range_ratio(1e7, 2);
+        assert!((extrapolation_gain(0.1, 0.1 * r, 2) / 1e7 - 1.0).abs() < 1e-6);
+        assert!(extrapolation_gain(0.1, 0.1, 2).is_infinite());
+    }
 
     #[test]
     fn qr_solves_an_overdetermined_consistent_system() {

@@ -273,7 +273,7 @@ pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, 
     let (value, results) = match check.kind {
         CheckKind::Moduli => {
             let p = moduli::ModuliParams::from_scene(scene, quick);
-            let r = moduli::run_with(&p);
+            let r = moduli::try_run_with(&p)?;
             (to_json(&r)?, r.results.clone())
         }
         CheckKind::Helix => {
@@ -525,6 +525,59 @@ mod tests {
             assert!(bad(&[set]).contains("angles"), "{set}");
         }
         assert!(crate::scene::parse(base, "test", &["angles=3".into()]).is_ok());
+        // curvature ranges the bending fit cannot extrapolate from (the
+        // moduli QP failed on them, or μ came out 50 % off): equal bounds,
+        // a range narrower than the derived minimum ratio, a lower bound
+        // below the fit's underflow floor, and a bound that crosses the
+        // check's default other bound
+        let ratio = crate::scene::validate::min_curvature_ratio();
+        let floor = probe::smallest_curvature();
+        for scene in ["moduli", "helix"] {
+            let toml = crate::scene::builtin_scene(scene).unwrap().toml;
+            let parse = |set: &[String]| crate::scene::parse(toml, "test", set);
+            let narrow = format!("check.max_curvature={}", 0.1 * ratio * (1.0 - 1e-9));
+            let wide = format!("check.max_curvature={}", 0.1 * ratio * (1.0 + 1e-9));
+            for set in [
+                vec![
+                    "check.min_curvature=0.1".into(),
+                    "check.max_curvature=0.1".into(),
+                ],
+                vec![
+                    "check.min_curvature=0.1".into(),
+                    "check.max_curvature=0.1000000001".into(),
+                ],
+                vec!["check.min_curvature=0.1".into(), narrow],
+                vec![
+                    "check.min_curvature=1e-300".into(),
+                    "check.max_curvature=2e-300".into(),
+                ],
+                vec![
+                    format!("check.min_curvature={}", floor * 0.99),
+                    "check.max_curvature=0.1".into(),
+                ],
+                vec!["check.min_curvature=0.2".into()],
+            ] {
+                let e = parse(&set).unwrap_err().to_string();
+                assert!(e.contains("min_curvature"), "{scene} {set:?}: {e}");
+            }
+            // at the limits the checks run (and do not panic in the fit)
+            for set in [
+                vec!["check.min_curvature=0.1".into(), wide],
+                vec![
+                    format!("check.min_curvature={}", floor * 1.01),
+                    format!("check.max_curvature={}", floor * 10.0),
+                ],
+            ] {
+                let s = parse(&set).unwrap_or_else(|e| panic!("{scene} {set:?}: {e}"));
+                run_check_scene(&s, true).unwrap_or_else(|e| panic!("{scene} {set:?}: {e}"));
+            }
+        }
+        // the key table states the derived limits
+        let allowed = crate::scene::keys::find_key("check.min_curvature")
+            .unwrap()
+            .allowed;
+        assert!(allowed.contains(&format!("{floor:.1e}")), "{allowed}");
+        assert!(allowed.contains(&format!("{ratio:.5}")), "{allowed}");
         let g = crate::scene::builtin_scene("graphene").unwrap().toml;
         let e = crate::scene::parse(g, "test", &["check.poisson_ratio=1.5".into()]).unwrap_err();
         assert!(e.to_string().contains("check.poisson_ratio"));

@@ -328,7 +328,18 @@ fn signed_strains(p: &ModuliParams) -> Vec<f64> {
 }
 
 /// Runs the moduli check with explicit parameters.
+///
+/// # Panics
+/// If a fit's QP fails, which it does not for the parameters scene
+/// validation accepts (a curvature range too narrow to extrapolate from is
+/// refused there); [`try_run_with`] returns the error instead.
 pub fn run_with(p: &ModuliParams) -> ModuliResults {
+    try_run_with(p).unwrap_or_else(|e| panic!("moduli check: {e}"))
+}
+
+/// [`run_with`], with a failed fit (clarabel not solving the QP) as an
+/// error naming the fit.
+pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
     let t0 = Instant::now();
     let mesh = periodic_patch(p.side, p.spacing).expect("valid periodic patch");
     let curv = geometric(p.min_curvature, p.max_curvature, p.radii);
@@ -381,7 +392,7 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
             Inequality::new("μ̄ > −2μ", vec![2.0, 1.0], 0.0),
         ],
     )
-    .expect("the bending fit is a well-posed QP");
+    .map_err(|e| format!("the bending fit (μ, μ̄) over {} probes: {e}", bending.len()))?;
 
     // --- membrane probes ------------------------------------------------
     let strains = signed_strains(p);
@@ -423,7 +434,12 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
             Inequality::new("λ + μ_sh > 0", vec![1.0, 1.0], 0.0),
         ],
     )
-    .expect("the membrane fit is a well-posed QP");
+    .map_err(|e| {
+        format!(
+            "the membrane fit (λ, μ_sh) over {} probes: {e}",
+            membrane.len()
+        )
+    })?;
 
     // area law, both strain measures, from the dilatation densities:
     // ε_r = (r − r0)/r0 = e, ε_J = (J − 1)/2 = e + e²/2.
@@ -577,7 +593,7 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
             y,
         ));
     }
-    ModuliResults {
+    Ok(ModuliResults {
         params: p.clone(),
         bending_probes: bending,
         membrane_probes: membrane,
@@ -589,13 +605,13 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
         results,
         series,
         wall_time: t0.elapsed().as_secs_f64(),
-    }
+    })
 }
 
 /// Tolerance on a fitted modulus: the polynomial extrapolation to zero
 /// amplitude leaves errors of the order of the first omitted term (`~x⁸`
 /// relative to `x²` at `x ≤ 0.1`, i.e. ≲ 1e-7), far below any claim.
-const FIT_TOLERANCE: f64 = 1e-6;
+pub(crate) const FIT_TOLERANCE: f64 = 1e-6;
 
 #[allow(clippy::too_many_arguments)]
 fn results(

@@ -27,6 +27,17 @@ use latcon::mesh::LatticeMesh;
 use latcon_lattice::angular_springs::triplet_kernel;
 use latcon_lattice::springs::spring_kernel;
 
+/// The smallest curvature `r0/R` a bending probe resolves to
+/// [`SAMPLE_NOISE`](super::fit::SAMPLE_NOISE): the triplet kernel takes
+/// the turning angle `≈ r0/R` from `|u × v|` of chords of length `r0`,
+/// whose round-off (`~ε r0²`, orthogonal to the exact cross product) adds
+/// in quadrature, so the density `∝ angle²` is off by about `2(ε/x)²`
+/// relative at `x = r0/R`. `2(ε/x)² ≤ SAMPLE_NOISE` gives `x ≥
+/// ε √(2/SAMPLE_NOISE)` ≈ 9.9e-10.
+pub fn smallest_curvature() -> f64 {
+    f64::EPSILON * (2.0 / super::fit::SAMPLE_NOISE).sqrt()
+}
+
 /// A map of the plane, possibly recentred on each stencil.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LocalMap {
@@ -170,6 +181,30 @@ mod tests {
         let s3 = angular_sum(&periodic_patch(3, 1.0).unwrap(), &sphere) / 9.0;
         let s7 = angular_sum(&periodic_patch(7, 1.0).unwrap(), &sphere) / 49.0;
         assert!((s3 - s7).abs() < 1e-14 * s3);
+    }
+
+    #[test]
+    fn sphere_density_is_resolved_down_to_the_smallest_curvature() {
+        // on the sphere every triplet turns by r0/R exactly, so density/x²
+        // is 3N·½/N = 3/2 per point up to O(x²) — at x ≤ 1e-8 only the
+        // round-off of the turning angle is left: within SAMPLE_NOISE at
+        // smallest_curvature(), far outside it a factor 100 below
+        let lm = periodic_patch(3, 1.0).unwrap();
+        let rel = |x: f64| {
+            let s = angular_sum(&lm, &LocalMap::Sphere { radius: 1.0 / x });
+            (s / (1.5 * 9.0 * x * x) - 1.0).abs()
+        };
+        let floor = smallest_curvature();
+        assert!(
+            rel(floor) <= super::super::fit::SAMPLE_NOISE,
+            "{:e}",
+            rel(floor)
+        );
+        assert!(
+            rel(floor / 100.0) > super::super::fit::SAMPLE_NOISE,
+            "{:e}",
+            rel(floor / 100.0)
+        );
     }
 
     #[test]

@@ -196,7 +196,7 @@ pub const KEYS: &[KeyInfo] = &[
         "check.min_curvature",
         None,
         Float,
-        "0 < min_curvature < max_curvature (r0/r)"
+        "9.9e-10 ≤ min_curvature, max_curvature/min_curvature ≥ 1.00045 (r0/r; the bending fit extrapolates to r0/r → 0)"
     ),
     key!(
         "check.max_curvature",

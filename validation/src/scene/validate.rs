@@ -3,7 +3,7 @@
 
 use super::keys::{describe, find_key};
 use super::schema::*;
-use crate::checks::{moduli, MIN_ANGLES};
+use crate::checks::{fit, helix, moduli, probe, MIN_ANGLES};
 
 /// Everything that can be wrong with a scene. `source` names the file (or
 /// built-in) and, for overrides, the `--set` that caused it.
@@ -266,6 +266,74 @@ const MIN_STRAINS: usize = moduli::MIN_STRAINS;
 /// leaves the fit a residual (its misfit is reported).
 const MIN_RADII: usize = moduli::MIN_BENDING_RADII + 1;
 
+/// The curvature range `[lo, hi]` (`r0/r`) a moduli or helix check will
+/// use (its defaults where the scene sets none), if it uses one.
+fn effective_curvatures(c: &CheckSpec) -> Option<(f64, f64)> {
+    let (lo, hi) = match c.kind {
+        CheckKind::Moduli => {
+            let d = moduli::ModuliParams::default();
+            (d.min_curvature, d.max_curvature)
+        }
+        CheckKind::Helix => {
+            let d = helix::HelixParams::default();
+            (d.min_curvature, d.max_curvature)
+        }
+        CheckKind::Dilatation | CheckKind::Graphene => return None,
+    };
+    Some((c.min_curvature.unwrap_or(lo), c.max_curvature.unwrap_or(hi)))
+}
+
+/// The curvature range the bending fits can extrapolate from: the
+/// leading coefficient is fit by `c₂x² + c₄x⁴ + c₆x⁶` over `x ∈ [lo, hi]`
+/// and read at `x → 0` (moduli and helix, tolerance
+/// [`moduli::FIT_TOLERANCE`] = 1e-6 in both). `lo` must be resolved by the
+/// probes ([`probe::smallest_curvature`]) and the range wide enough that
+/// the samples' round-off ([`fit::SAMPLE_NOISE`]), amplified by the
+/// extrapolation ([`fit::extrapolation_gain`]), stays below the tolerance:
+/// `hi/lo ≥` [`min_curvature_ratio`]. Narrower ranges made the fit
+/// meaningless (the QP then failed, or `μ` came out wrong by 50 %).
+fn curvature_range(c: &CheckSpec, source: &str) -> Result<(), SceneError> {
+    let Some((lo, hi)) = effective_curvatures(c) else {
+        return Ok(());
+    };
+    let floor = probe::smallest_curvature();
+    if lo < floor {
+        return Err(bad(
+            source,
+            "check.min_curvature",
+            format!(
+                "{lo:e} (below {floor:.1e}, where round-off swamps the probes' turning angles)"
+            ),
+        ));
+    }
+    if lo >= hi {
+        return Err(bad(
+            source,
+            "check.min_curvature",
+            format!("{lo:e} (not below max_curvature = {hi:e})"),
+        ));
+    }
+    let ratio = min_curvature_ratio();
+    if hi / lo < ratio {
+        return Err(bad(
+            source,
+            "check.min_curvature",
+            format!(
+                "{lo:e} (max_curvature = {hi:e}: the range is too narrow to extrapolate the fit to r0/r → 0; need max/min ≥ {ratio:.6})"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The smallest `max_curvature/min_curvature` with the bending fit's
+/// extrapolation gain times [`fit::SAMPLE_NOISE`] at most
+/// [`moduli::FIT_TOLERANCE`].
+pub fn min_curvature_ratio() -> f64 {
+    let degree = moduli::BENDING_POWERS.len() as u32 - 1;
+    fit::min_range_ratio(moduli::FIT_TOLERANCE / fit::SAMPLE_NOISE, degree)
+}
+
 fn power_of_two_rows(source: &str, path: &str, v: Option<usize>) -> Result<(), SceneError> {
     match v {
         Some(v) if !((8..=256).contains(&v) && v.is_power_of_two()) => Err(bad(source, path, v)),
@@ -328,6 +396,7 @@ fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), Scen
             format!("{lo} (not below max_curvature = {hi})"),
         ));
     }
+    curvature_range(c, source)?;
     if let Some(v) = c.max_strain {
         if !(v.is_finite() && v > 0.0 && v <= 0.5) {
             return Err(bad(source, "check.max_strain", v));
