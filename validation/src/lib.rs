@@ -9,12 +9,14 @@
 //! * [`study`] — the Möbius study: the paper's claims, mesh convergence,
 //!   speed against accuracy, failure maps, paper-like figures;
 //! * [`report`] — `latcon report`;
-//! * [`cli`] — the command line.
+//! * [`cli`] — the command line;
+//! * [`panics`] — panics inside a check or case reported as errors.
 
 pub mod checks;
 pub mod cli;
 pub mod fitted;
 pub mod harness;
+pub mod panics;
 pub mod report;
 pub mod run;
 pub mod scene;

@@ -265,7 +265,15 @@ impl Summary {
 ///
 /// `quick` selects the reduced sizes (`[check.quick]`) for a report that
 /// takes at most about a minute.
+///
+/// A panic inside a check is returned as an error (`panic: …`), as the
+/// sweep runner does for its cases: `latcon run` then exits 1 with the
+/// message instead of aborting with 101.
 pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
+    crate::panics::catch(|| run_check_scene_uncaught(scene, quick))
+}
+
+fn run_check_scene_uncaught(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
     let check = scene
         .check
         .as_ref()
@@ -479,6 +487,19 @@ mod tests {
         // a scene without [check] is refused
         let (mobius, _) = crate::scene::load("mobius", &[]).unwrap();
         assert!(run_check_scene(&mobius, true).is_err());
+    }
+
+    #[test]
+    fn a_panic_inside_a_check_is_an_error() {
+        // parameters scene validation refuses (2 strain magnitudes: an
+        // underdetermined membrane fit, which asserts in its QR), set
+        // behind the validator's back: the check panics, and
+        // run_check_scene reports it instead of unwinding into `latcon run`
+        // (exit 101 before)
+        let (mut scene, _) = crate::scene::load("moduli", &[]).unwrap();
+        scene.check.as_mut().unwrap().quick.strains = Some(2);
+        let e = run_check_scene(&scene, true).unwrap_err();
+        assert!(e.starts_with("panic: ") && e.contains("unknowns"), "{e}");
     }
 
     #[test]

@@ -458,13 +458,6 @@ pub fn read_state(path: &Path) -> Result<Vec<f64>, String> {
         .collect())
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
-}
-
 /// Where a case to run starts from.
 enum Initial {
     /// The scene's `[start]`.
@@ -505,10 +498,9 @@ fn run_case(
         ),
     };
     let outcome = start.and_then(|start| {
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        crate::panics::catch(|| {
             pool.install(|| run::run_scene_from(&case.scene, &source, start, false))
-        }))
-        .unwrap_or_else(|p| Err(format!("panic: {}", panic_message(&*p))))
+        })
     });
     // a run stopped by Ctrl-C is not a result: record nothing, so a rerun
     // runs the case again
