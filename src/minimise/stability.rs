@@ -7,7 +7,10 @@
 //! near-zero soft modes of a Möbius band pass; a saddle, with a negative
 //! eigenvalue below `−σ`, fails. When it fails, the shift at which the
 //! factorisation first succeeds (doubling) bounds the most negative
-//! eigenvalue from below: `λ_min ≥ −shift`.
+//! eigenvalue from below: `λ_min ≥ −shift`. The doubling stops past the
+//! Gershgorin bound `g = max_i Σ_j |H_ij| ≥ |λ|` (beyond which `H + sI` is
+//! positive definite); if even that does not factorise (round-off), there
+//! is no bound to report.
 
 use serde::Serialize;
 
@@ -22,7 +25,9 @@ pub struct Stability {
     /// `σ` used for the test.
     pub test_shift: f64,
     /// If unstable: the smallest shift `s` (by doubling from `σ`) with
-    /// `H + sI` positive definite, so `λ_min ∈ [−s, −s/2)`.
+    /// `H + sI` positive definite, so `λ_min ∈ [−s, −s/2)`; `None` when no
+    /// shift up to twice the Gershgorin bound factorised (never the last
+    /// shift tried: that one failed, so it bounds nothing).
     pub negative_eigenvalue_bound: Option<f64>,
 }
 
@@ -44,9 +49,14 @@ pub fn stability(objective: &dyn Objective, x: &[f64], relative_shift: f64) -> O
             negative_eigenvalue_bound: None,
         });
     }
+    // every eigenvalue lies in [−g, g]: H + sI is positive definite for
+    // s > g, so doubling past 2g without success means round-off
+    let limit = 2.0 * gershgorin_bound(&h).max(sigma);
     let mut s = 2.0 * sigma;
-    while s < 1e6 * scale {
+    let mut bound = None;
+    while s <= limit {
         if chol.factor(s).is_some() {
+            bound = Some(s);
             break;
         }
         s *= 2.0;
@@ -54,14 +64,25 @@ pub fn stability(objective: &dyn Objective, x: &[f64], relative_shift: f64) -> O
     Some(Stability {
         stable: false,
         test_shift: sigma,
-        negative_eigenvalue_bound: Some(s),
+        negative_eigenvalue_bound: bound,
     })
+}
+
+/// `max_i Σ_j |H_ij|`, an upper bound on every `|λ|` (Gershgorin).
+fn gershgorin_bound(h: &crate::energy::SymmetricCsc) -> f64 {
+    let mut rows = vec![0.0f64; h.n];
+    for c in 0..h.n {
+        for p in h.col_ptr[c]..h.col_ptr[c + 1] {
+            rows[h.row_idx[p]] += h.values[p].abs();
+        }
+    }
+    rows.into_iter().fold(0.0, f64::max)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::minimise::test_problems::Rosenbrock;
+    use crate::minimise::test_problems::{banded_csc, Quadratic, Rosenbrock};
 
     #[test]
     fn minimum_is_stable_and_a_saddle_is_not() {
@@ -74,5 +95,24 @@ mod tests {
         assert!(!s.stable);
         let bound = s.negative_eigenvalue_bound.unwrap();
         assert!((398.0..2.0 * 398.0).contains(&bound), "{bound}");
+    }
+
+    #[test]
+    fn the_bound_is_a_shift_that_factorised() {
+        // H = [[0, 1], [1, 0]]: eigenvalues ±1, but max|H_ii| = 0, so the
+        // test shift is tiny and doubling from it up to 1e6·max|H_ii| never
+        // factorised; the last shift tried (≈ 2e-302) was reported as the
+        // bound, claiming λ_min ≥ −2e-302. The bound must be a shift s
+        // with H + sI positive definite: s > 1, and s ≤ 2 by doubling.
+        let q = Quadratic {
+            a: banded_csc(2, 1, |r, c| if r == c { 0.0 } else { 1.0 }),
+            minimiser: vec![0.0, 0.0],
+        };
+        let s = stability(&q, &[0.0, 0.0], 1e-9).unwrap();
+        assert!(!s.stable);
+        let bound = s
+            .negative_eigenvalue_bound
+            .expect("a shift past 1 factorises");
+        assert!(bound > 1.0 && bound <= 2.0, "{bound}");
     }
 }

@@ -350,13 +350,12 @@ impl CaseRow {
     }
 
     /// A result the claims may rest on: finished without error, converged,
-    /// not a saddle, with lattice energies. (Self-intersecting shapes are
-    /// usable: the paper's model has no self-contact either.)
+    /// shown stable by the Hessian test (a saddle, or a state whose
+    /// stability was not tested — no finite Hessian — is not a minimum the
+    /// claims can use), with lattice energies. (Self-intersecting shapes
+    /// are usable: the paper's model has no self-contact either.)
     pub fn usable(&self) -> bool {
-        self.error.is_none()
-            && self.converged
-            && self.stable != Some(false)
-            && self.lattice.is_some()
+        self.unusable_reason().is_none()
     }
 
     /// Why the case is not usable (for reasons in verdicts), or `None`.
@@ -370,8 +369,14 @@ impl CaseRow {
                 self.stop.as_deref().unwrap_or("no stop reason")
             ));
         }
-        if self.stable == Some(false) {
-            return Some("converged to a saddle (Hessian not positive definite)".into());
+        match self.stable {
+            Some(true) => {}
+            Some(false) => {
+                return Some("converged to a saddle (Hessian not positive definite)".into())
+            }
+            None => {
+                return Some("stability not tested (no finite Hessian at the final state)".into())
+            }
         }
         if self.lattice.is_none() {
             return Some("no lattice energies".into());
@@ -669,6 +674,22 @@ pub(crate) mod tests {
         .unwrap();
         assert!(!saddle.usable());
         assert!(saddle.unusable_reason().unwrap().contains("saddle"));
+        // a converged state whose stability was never tested is not usable
+        // either (it counted as usable before: `stable != Some(false)`)
+        let untested = CaseRow::from_record(
+            "main",
+            &record(
+                "lattice_sadowsky_m8_a4pi_k1e-03",
+                &["m=8", "a=4pi", "k=1e-3"],
+                result("converged-gradient", true, 0.5, None),
+            ),
+        )
+        .unwrap();
+        assert!(!untested.usable());
+        assert!(untested
+            .unusable_reason()
+            .unwrap()
+            .contains("stability not tested"));
         let err = CaseRow::from_record(
             "main",
             &record(

@@ -1033,6 +1033,9 @@ mod tests {
             a_pi: 1,
             k,
             converged,
+            // converged rows passed the Hessian test (untested rows do not
+            // count, see CaseRow::usable)
+            stable: converged.then_some(true),
             lattice: Some(Energies {
                 psi,
                 psi_s: 0.0,
