@@ -22,7 +22,7 @@ pub mod json;
 pub mod markdown;
 pub mod model;
 pub mod sample;
-mod serde_num;
+pub(crate) mod serde_num;
 #[cfg(test)]
 mod testutil;
 pub mod write;

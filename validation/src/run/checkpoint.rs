@@ -27,10 +27,17 @@ pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 pub const CHECKPOINT_EVERY: Duration = Duration::from_secs(10);
 
 /// A saved state.
+///
+/// Positions are finite (a state with non-finite positions is never
+/// written: there is nothing to resume from); the energy may not be (a
+/// finite state can have an infinite energy, e.g. a collapsed triangle
+/// under a barrier law) and is written as `"NaN"`/`"inf"` then, since JSON
+/// has no such numbers and `null` would not read back as `f64`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Checkpoint {
     pub scene: serde_json::Value,
     pub iteration: usize,
+    #[serde(with = "crate::report::serde_num::f64_or_str")]
     pub energy: f64,
     pub x: Vec<f64>,
 }
@@ -68,8 +75,12 @@ pub fn read_checkpoint(
     Ok(Some(c))
 }
 
-/// Writes a checkpoint atomically.
+/// Writes a checkpoint atomically; a state with non-finite positions is
+/// not written (an earlier checkpoint, if any, stays).
 pub fn write_checkpoint(path: &Path, c: &Checkpoint) -> Result<(), String> {
+    if !c.x.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -122,5 +133,55 @@ impl Observer for RunObserver<'_> {
     }
     fn interrupted(&mut self) -> bool {
         INTERRUPTED.load(Ordering::Relaxed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn checkpoint(energy: f64, x: Vec<f64>) -> Checkpoint {
+        Checkpoint {
+            scene: serde_json::json!({"name": "t"}),
+            iteration: 7,
+            energy,
+            x,
+        }
+    }
+
+    #[test]
+    fn a_checkpoint_at_a_non_finite_energy_reads_back() {
+        // JSON has no NaN: serde_json wrote the energy as null, and reading
+        // the checkpoint back failed ("not a latcon checkpoint")
+        let dir = tempfile::tempdir().unwrap();
+        let path = checkpoint_path(dir.path(), "t");
+        for energy in [f64::NAN, f64::INFINITY, 1.5] {
+            write_checkpoint(&path, &checkpoint(energy, vec![0.0, 1.0, 2.0])).unwrap();
+            let c = read_checkpoint(&path, &serde_json::json!({"name": "t"}), 3)
+                .unwrap()
+                .expect("a checkpoint");
+            assert_eq!((c.iteration, c.x.clone()), (7, vec![0.0, 1.0, 2.0]));
+            assert!(
+                c.energy == energy || (c.energy.is_nan() && energy.is_nan()),
+                "{energy} → {}",
+                c.energy
+            );
+        }
+    }
+
+    #[test]
+    fn a_state_with_non_finite_positions_is_not_written() {
+        // it wrote x with nulls, which did not read back; a NaN state is
+        // nothing to resume from, so the previous checkpoint stays
+        let dir = tempfile::tempdir().unwrap();
+        let path = checkpoint_path(dir.path(), "t");
+        write_checkpoint(&path, &checkpoint(f64::NAN, vec![f64::NAN, 0.0, 0.0])).unwrap();
+        assert!(!path.exists());
+        write_checkpoint(&path, &checkpoint(2.0, vec![0.0; 3])).unwrap();
+        write_checkpoint(&path, &checkpoint(3.0, vec![0.0, f64::INFINITY, 0.0])).unwrap();
+        let c = read_checkpoint(&path, &serde_json::json!({"name": "t"}), 3)
+            .unwrap()
+            .unwrap();
+        assert_eq!(c.energy, 2.0);
     }
 }
