@@ -25,7 +25,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
 use crate::checks::{dilatation, graphene, helix, moduli};
-use crate::report::{write_report, Report};
+use crate::report::{write_report_with, Report};
 use crate::scene;
 use crate::study::{mobius_study, StudySize};
 
@@ -159,15 +159,13 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     data.insert("mobius_study".into(), study.data);
 
     step(7);
-    let files = write_report(out, &report).map_err(|e| e.to_string())?;
-    // results.json: the report's data plus the raw results of every check
-    let mut results: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&files.json).map_err(|e| e.to_string())?)
-            .map_err(|e| e.to_string())?;
-    results["data"] = serde_json::Value::Object(data);
-    results["mode"] = json!(mode);
-    results["wall_time"] = json!(t0.elapsed().as_secs_f64());
-    latcon::io::write_json_atomic(&files.json, &results).map_err(|e| e.to_string())?;
+    // results.json: the report's data plus the raw results of every check,
+    // in one write
+    let mut extra = serde_json::Map::new();
+    extra.insert("data".into(), serde_json::Value::Object(data));
+    extra.insert("mode".into(), json!(mode));
+    extra.insert("wall_time".into(), json!(t0.elapsed().as_secs_f64()));
+    let files = write_report_with(out, &report, &extra).map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let summary = report.summary();
     for p in &files.problems {

@@ -10,6 +10,9 @@
 //!   "report":   { title, generated_by, errata, sections … } }
 //! ```
 //!
+//! plus any top-level members the caller adds ([`results_json_with`]:
+//! `latcon report` adds `data`, `mode` and `wall_time`), in the same write.
+//!
 //! `report` is the serialised [`Report`] itself, so every number shown in a
 //! table, check, key–value list or chart (the chart specs hold their data
 //! series) is present as a JSON number; non-finite numbers are the strings
@@ -24,6 +27,31 @@ use super::model::Report;
 /// Format name and version written into `results.json`.
 pub const FORMAT: &str = "latcon-report";
 pub const VERSION: u32 = 1;
+
+/// The members [`results_json`] writes itself; [`results_json_with`]
+/// refuses extra members of these names.
+pub const RESERVED: [&str; 6] = [
+    "format", "version", "summary", "charts", "problems", "report",
+];
+
+/// The `results.json` value of `report` with `extra` top-level members
+/// (e.g. `data`: raw results the report's tables were made from).
+///
+/// # Panics
+/// If `extra` has a member of a [`RESERVED`] name (a programming error:
+/// it would silently replace the report's own).
+pub fn results_json_with(report: &Report, extra: &serde_json::Map<String, Value>) -> Value {
+    let mut v = results_json(report);
+    let obj = v.as_object_mut().expect("results.json is an object");
+    for (k, x) in extra {
+        assert!(
+            !RESERVED.contains(&k.as_str()),
+            "results.json member `{k}` is reserved"
+        );
+        obj.insert(k.clone(), x.clone());
+    }
+    v
+}
 
 /// The `results.json` value of `report`.
 pub fn results_json(report: &Report) -> Value {

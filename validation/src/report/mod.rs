@@ -32,4 +32,4 @@ pub use format::{fmt_num, fmt_num_sig};
 pub use model::{
     Block, ChartRef, CheckRow, Datum, Erratum, Report, Section, Summary, Table, Tolerance, Verdict,
 };
-pub use write::{write_report, ReportFiles};
+pub use write::{write_report, write_report_with, ReportFiles};
