@@ -80,7 +80,7 @@ pub fn conjugate_gradient_observed(
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
     assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
-    let mut run = Run::new("cg", stop, observer);
+    let mut run = Run::new("cg", stop, observer).guard_rise(params.line_search.roundoff);
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
     let mut energy = obj.value_gradient(&x, &mut g);

@@ -138,7 +138,7 @@ pub fn lbfgs_observed(
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
     assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
-    let mut run = Run::new("lbfgs", stop, observer);
+    let mut run = Run::new("lbfgs", stop, observer).guard_rise(params.line_search.roundoff);
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
     let mut energy = obj.value_gradient(&x, &mut g);

@@ -26,6 +26,12 @@ pub enum StopReason {
     /// ([`Objective::value_gradient_hessian`](super::Objective::value_gradient_hessian)
     /// returned `None`).
     NoHessian,
+    /// A line-search method (CG, L-BFGS) drifted uphill: its line search
+    /// accepts a value up to its round-off allowance above the previous
+    /// one, and the accepted energies stayed more than that allowance above
+    /// the best point seen for `RISE_WINDOW` (10) iterations. The result is
+    /// the best point, not the last.
+    EnergyRising,
 }
 
 impl StopReason {
@@ -45,6 +51,7 @@ impl StopReason {
             StopReason::NonFinite => "non-finite",
             StopReason::Interrupted => "interrupted",
             StopReason::NoHessian => "no-hessian",
+            StopReason::EnergyRising => "energy-rising",
         }
     }
 }
@@ -88,6 +95,11 @@ impl Default for StopCriteria {
 }
 
 /// Final state and record of a run.
+///
+/// `x`, `energy` and `gradient_norm` are of the returned point: the last
+/// accepted one, except for [`StopReason::EnergyRising`], which returns the
+/// best point seen (the history still lists every accepted point, and
+/// `iterations` counts them all).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MinimiseResult {
     pub method: String,

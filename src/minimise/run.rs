@@ -30,12 +30,40 @@ pub(crate) struct Run<'a> {
     /// Consecutive accepted points at which neither the energy nor the
     /// gradient norm changed (to a few ulps).
     stalled: usize,
+    /// The uphill-drift guard ([`Run::guard_rise`]), if on.
+    rise: Option<RiseGuard>,
+}
+
+/// The best accepted point of a run and how long the energy has stayed
+/// above it.
+struct RiseGuard {
+    /// Relative rise above the best energy that is more than round-off.
+    tolerance: f64,
+    best: Option<Best>,
+    /// Consecutive accepted points more than `tolerance · |E_best|` above
+    /// the best energy.
+    above: usize,
+}
+
+struct Best {
+    energy: f64,
+    gradient_norm: f64,
+    x: Vec<f64>,
 }
 
 /// A run whose accepted points stop changing for this many consecutive
 /// iterations ends with `LineSearchFailed` (the line search "succeeds" with
 /// steps too small to move the state, e.g. at a kink of the energy).
 pub(crate) const STALL_LIMIT: usize = 50;
+
+/// A guarded run whose accepted energies stay above the best seen by more
+/// than its round-off tolerance for this many consecutive iterations ends
+/// with `EnergyRising`. One accepted step can rise by at most the line
+/// search's allowance (`roundoff · |E|`) above its start, so a point more
+/// than that above the best is already the sum of several uphill steps;
+/// requiring it for a window of points (not one) leaves a single noisy
+/// trial that the next step undoes alone.
+pub(crate) const RISE_WINDOW: usize = 10;
 
 impl<'a> Run<'a> {
     /// Starts the clock for a run of `method` under `stop`.
@@ -50,7 +78,22 @@ impl<'a> Run<'a> {
             hessian_evaluations: 0,
             factorisations: 0,
             stalled: 0,
+            rise: None,
         }
+    }
+
+    /// Turns on the uphill-drift guard for a method whose line search
+    /// accepts values up to `roundoff · |E|` above its start: the run
+    /// tracks its best point and stops with [`StopReason::EnergyRising`],
+    /// returning that point, once the accepted energies have stayed more
+    /// than `roundoff · |E_best|` above it for [`RISE_WINDOW`] iterations.
+    pub fn guard_rise(mut self, roundoff: f64) -> Self {
+        self.rise = Some(RiseGuard {
+            tolerance: roundoff,
+            best: None,
+            above: 0,
+        });
+        self
     }
 
     /// Records the accepted point of `iteration` (energy and gradient),
@@ -59,6 +102,8 @@ impl<'a> Run<'a> {
     /// Tests, in order: non-finite energy or gradient norm; `‖g‖₂ ≤
     /// gradient_tolerance`; `|ΔE| ≤ energy_tolerance · (|E| + |E_prev|)/2`
     /// (if the tolerance is positive and there is a previous point);
+    /// with the guard on ([`Run::guard_rise`]), [`RISE_WINDOW`] points
+    /// above the best beyond round-off (`EnergyRising`);
     /// `iteration ≥ max_iterations`; [`STALL_LIMIT`] consecutive points with
     /// unchanged energy and gradient norm (`LineSearchFailed`: no progress);
     /// an interrupt requested by the observer.
@@ -88,6 +133,10 @@ impl<'a> Run<'a> {
         self.history.push(entry);
         self.observer.entry(&entry);
         self.observer.state(&entry, x);
+        let rising = self
+            .rise
+            .as_mut()
+            .is_some_and(|guard| guard.record(energy, gradient_norm, x));
         if !energy.is_finite() || !gradient_norm.is_finite() {
             return Some(StopReason::NonFinite);
         }
@@ -101,6 +150,9 @@ impl<'a> Run<'a> {
                 return Some(StopReason::ConvergedEnergy);
             }
         }
+        if rising {
+            return Some(StopReason::EnergyRising);
+        }
         if iteration >= self.stop.max_iterations {
             return Some(StopReason::MaxIterations);
         }
@@ -113,7 +165,8 @@ impl<'a> Run<'a> {
         None
     }
 
-    /// Ends the run at `x` (the last recorded point) with reason `stop`.
+    /// Ends the run at `x` (the last recorded point) with reason `stop`;
+    /// for [`StopReason::EnergyRising`] at the best recorded point instead.
     pub fn finish(self, x: Vec<f64>, stop: StopReason) -> MinimiseResult {
         let last = self.history.last().copied().unwrap_or(HistoryEntry {
             iteration: 0,
@@ -121,11 +174,17 @@ impl<'a> Run<'a> {
             energy: f64::NAN,
             gradient_norm: f64::NAN,
         });
+        let (x, energy, gradient_norm) = match self.rise.and_then(|g| g.best) {
+            Some(best) if stop == StopReason::EnergyRising => {
+                (best.x, best.energy, best.gradient_norm)
+            }
+            _ => (x, last.energy, last.gradient_norm),
+        };
         MinimiseResult {
             method: self.method.to_string(),
             x,
-            energy: last.energy,
-            gradient_norm: last.gradient_norm,
+            energy,
+            gradient_norm,
             iterations: last.iteration,
             evaluations: self.evaluations,
             hessian_evaluations: self.hessian_evaluations,
@@ -134,6 +193,34 @@ impl<'a> Run<'a> {
             wall_time: self.start.elapsed().as_secs_f64(),
             history: self.history,
         }
+    }
+}
+
+impl RiseGuard {
+    /// Records an accepted point; true once the energy has stayed above the
+    /// best beyond round-off for [`RISE_WINDOW`] points.
+    fn record(&mut self, energy: f64, gradient_norm: f64, x: &[f64]) -> bool {
+        if !energy.is_finite() {
+            return false;
+        }
+        match &mut self.best {
+            Some(best) if energy >= best.energy => {
+                if energy - best.energy > self.tolerance * best.energy.abs() {
+                    self.above += 1;
+                } else {
+                    self.above = 0;
+                }
+            }
+            _ => {
+                self.best = Some(Best {
+                    energy,
+                    gradient_norm,
+                    x: x.to_vec(),
+                });
+                self.above = 0;
+            }
+        }
+        self.above >= RISE_WINDOW
     }
 }
 
@@ -195,6 +282,76 @@ mod tests {
         for i in 0..3 * STALL_LIMIT {
             let e = if i % 40 == 0 { 1.0 + i as f64 } else { 1.0 };
             assert_eq!(run.record(i, e, &g, &x), None, "iteration {i}");
+        }
+    }
+
+    #[test]
+    fn a_guarded_run_drifting_uphill_stops_at_its_best_point() {
+        // energies falling to a best at iteration 5, then each accepted
+        // point 3e-13 higher (each within a 1e-12 round-off allowance of
+        // its predecessor, so a line search takes them all): unguarded this
+        // ran on to the iteration limit with E climbing; guarded it stops
+        // RISE_WINDOW points after the rise passed 1e-12·|E_best|
+        let stop = StopCriteria {
+            max_iterations: 1000,
+            ..Default::default()
+        };
+        let mut observer = |_: &HistoryEntry| {};
+        let mut obs = crate::minimise::FnObserver(&mut observer);
+        let mut run = Run::new("test", &stop, &mut obs).guard_rise(1e-12);
+        let g = [1.0];
+        let energy = |i: usize| {
+            if i <= 5 {
+                1.0 + 1e-9 * (5 - i) as f64
+            } else {
+                1.0 + 3e-13 * (i - 5) as f64
+            }
+        };
+        let mut stopped = None;
+        for i in 0..1000 {
+            if let Some(r) = run.record(i, energy(i), &g, &[i as f64]) {
+                stopped = Some((i, r));
+                break;
+            }
+        }
+        // E − E_best > 1e-12 from iteration 9 (4 · 3e-13): the 10th such
+        // point is iteration 18
+        assert_eq!(stopped, Some((18, StopReason::EnergyRising)));
+        let r = run.finish(vec![18.0], StopReason::EnergyRising);
+        assert_eq!((r.x, r.energy, r.iterations), (vec![5.0], 1.0, 18));
+        assert_eq!(r.history.len(), 19);
+    }
+
+    #[test]
+    fn noise_without_drift_and_unguarded_runs_do_not_stop_rising() {
+        // ±4e-13 noise around a flat energy never gets 1e-12 above the
+        // best; a rise that comes back down within the window resets the
+        // count; and an unguarded run (FIRE, Newton) ignores rises
+        let stop = StopCriteria {
+            max_iterations: 2000,
+            ..Default::default()
+        };
+        let mut observer = |_: &HistoryEntry| {};
+        let mut obs = crate::minimise::FnObserver(&mut observer);
+        let g = [1.0];
+        let mut run = Run::new("test", &stop, &mut obs).guard_rise(1e-12);
+        for i in 0..1000 {
+            let noise = 4e-13 * ((i * 7919) % 13) as f64 / 6.0 - 4e-13;
+            assert_eq!(run.record(i, 1.0 + noise, &g, &[0.0]), None, "{i}");
+        }
+        let mut run = Run::new("test", &stop, &mut obs).guard_rise(1e-12);
+        for i in 0..1000 {
+            let bump = if i % 20 < RISE_WINDOW - 1 { 5e-12 } else { 0.0 };
+            let e = 1.0 - 1e-15 * i as f64 + if i == 0 { 0.0 } else { bump };
+            assert_eq!(run.record(i, e, &g, &[0.0]), None, "{i}");
+        }
+        let mut run = Run::new("test", &stop, &mut obs);
+        for i in 0..1000 {
+            assert_eq!(
+                run.record(i, 1.0 + 1e-9 * i as f64, &g, &[0.0]),
+                None,
+                "{i}"
+            );
         }
     }
 }

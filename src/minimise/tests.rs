@@ -2,7 +2,9 @@
 //! ([`super::test_problems`]), stop reasons, history and the Newton
 //! convergence rate.
 
-use super::test_problems::{spring_network, PseudoHuber, Quadratic, Rosenbrock, WithNanRegion};
+use super::test_problems::{
+    spring_network, NoisyQuadratic, PseudoHuber, Quadratic, Rosenbrock, WithNanRegion,
+};
 use super::*;
 use crate::energy::HessianOptions;
 
@@ -519,4 +521,60 @@ fn method_names_round_trip() {
     assert_eq!(partial.method, Method::Fire);
     assert_eq!(partial.fire.dt, 0.05);
     assert_eq!(partial.fire.dt_max, FireParams::default().dt_max);
+}
+
+#[test]
+fn line_search_methods_stop_when_the_energy_drifts_uphill() {
+    // each evaluation reads 2e-13 higher than the last: near the minimum
+    // the genuine decrease per step falls below the drift, every step is
+    // accepted as round-off (≤ 1e-12 |E| above its start) and the energy
+    // climbs. Unguarded, L-BFGS climbed for 628 iterations to 1.3e-10
+    // above its best and CG for 100 to 2.9e-11, then both stopped as
+    // line-search-failed at the last (higher) point; now they stop
+    // RISE_WINDOW iterations after the rise passes round-off and return
+    // the best point.
+    let stop = StopCriteria {
+        gradient_tolerance: 0.0,
+        max_iterations: 2000,
+        ..Default::default()
+    };
+    for method in [Method::Lbfgs, Method::ConjugateGradient] {
+        let obj = NoisyQuadratic::new(20, 2e-13, 0.0);
+        let r = run(method, &obj, vec![0.01; 20], stop);
+        report("drifting quadratic", &r);
+        assert_eq!(r.stop, StopReason::EnergyRising, "{method}");
+        let best = r
+            .history
+            .iter()
+            .map(|h| h.energy)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(r.energy, best, "{method}: the best point is returned");
+        let last = r.history.last().unwrap().energy;
+        assert!(last > best * (1.0 + 1e-12), "{method}: {last} vs {best}");
+        assert!(r.iterations < 2000, "{method}");
+        // the best point is the one recorded with the best energy: its
+        // gradient norm is that entry's
+        let at = r.history.iter().find(|h| h.energy == best).unwrap();
+        assert_eq!(r.gradient_norm, at.gradient_norm, "{method}");
+        assert_eq!(r.x.len(), 20);
+    }
+}
+
+#[test]
+fn noise_that_does_not_drift_is_not_energy_rising() {
+    // the same quadratic with state-dependent noise of 4e-13 (no drift):
+    // the energy wanders within ±4e-13 of the minimum, never 1e-12 above
+    // the best, so no run stops as energy-rising
+    let stop = StopCriteria {
+        gradient_tolerance: 0.0,
+        max_iterations: 500,
+        ..Default::default()
+    };
+    for method in [Method::ConjugateGradient, Method::Lbfgs] {
+        let obj = NoisyQuadratic::new(20, 0.0, 4e-13);
+        let r = run(method, &obj, vec![0.01; 20], stop);
+        report("rough quadratic", &r);
+        assert_ne!(r.stop, StopReason::EnergyRising, "{method}");
+        check_history(&r);
+    }
 }
