@@ -10,6 +10,7 @@ use latcon_fem::fields::{face_shape_operators, vertex_curvatures};
 use latcon_fem::geometry::{face_areas, vertex_angle_defects};
 use latcon_fem::{ContinuumModel, ContinuumSpec, GaussianBoundary, ModuliSet, StretchingLaw};
 
+use super::cylinder_ring::{self, Along};
 use super::support::*;
 
 fn assert_orders(what: &str, h: &[f64], err: &[f64], lo: f64, hi: f64) {
@@ -31,8 +32,27 @@ fn cylinder_mean_curvature_converges_at_second_order_and_k_vanishes() {
         let r = n as f64 / (2.0 * PI);
         let x = embed(&lm, |x, y| [r * (x / r).cos(), r * (x / r).sin(), y]);
         let c = vertex_curvatures(&lm.mesh, &x, GaussianBoundary::Interior).unwrap();
+        // every interior one-ring is the same six congruent isosceles
+        // triangles: H = |L|/(4A) in closed form (cylinder_ring.rs), which
+        // expands as H r = ½ + δ²/96 + O(δ⁴), δ = r0/r. Fails for a wrong
+        // cotangent weight, an area of the wrong configuration (the rest
+        // area is shown to differ below) or the boundary rule applied inside.
+        let ring = cylinder_ring::ring(1.0, r, Along::Circumference);
+        // a plausible wrong area: the rest (flat) vertex area √3r0²/2
+        // instead of the current mixed area
+        let rest = ring.laplacian / (4.0 * 3f64.sqrt() / 2.0);
         let mut e: f64 = 0.0;
         for v in (0..lm.n_vertices()).filter(|&v| !c.boundary[v]) {
+            assert!(
+                (c.mean[v] / ring.mean_curvature - 1.0).abs() < 1e-12,
+                "n = {n}: H = {} vs closed form {}",
+                c.mean[v],
+                ring.mean_curvature
+            );
+            assert!(
+                (rest / ring.mean_curvature - 1.0).abs() > 1e-6,
+                "n = {n}: the rest area would pass too"
+            );
             e = e.max((c.mean[v] * r - 0.5).abs());
             // the angle defect of the inscribed lattice vanishes to rounding
             assert!(
@@ -44,8 +64,11 @@ fn cylinder_mean_curvature_converges_at_second_order_and_k_vanishes() {
         hs.push(1.0 / r);
         eh.push(e);
     }
-    // measured: |H r − 1/2| = 2.81e-3, 7.11e-4, 1.78e-4, 4.46e-5, 1.12e-5
-    assert!((eh[0] - 2.81e-3).abs() < 1e-5);
+    // second order, as derived: |H r − ½| = δ²/96 + O(δ⁴) with δ = 1/r
+    // (the coefficient itself is checked in cylinder_ring.rs); at the
+    // finest mesh the δ² term is within its O(δ⁴) remainder of it
+    let d = hs[4];
+    assert!((eh[4] / (d * d / 96.0) - 1.0).abs() < d * d, "{}", eh[4]);
     assert_orders("cylinder H (vertex)", &hs, &eh, 1.95, 2.05);
 }
 

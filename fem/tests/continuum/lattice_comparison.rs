@@ -3,6 +3,7 @@
 use latcon::mesh::{annulus, rhombus, LatticeMesh};
 use latcon_fem::{BendingDiscretisation, ContinuumModel, ContinuumSpec, ModuliSet};
 
+use super::cylinder_ring::{self, Along};
 use super::support::*;
 
 /// `(kθ/2) (π − θ)²` of triplet `t` at positions `x`, with
@@ -92,7 +93,16 @@ fn wrapped_annulus(n: usize) -> (LatticeMesh, Vec<f64>, f64) {
 
 #[test]
 fn cylinder_lattice_exact_matches_lattice_at_second_order_and_si_is_twice() {
+    // Expected values from the one-ring's closed forms (cylinder_ring.rs:
+    // geometry only, no fem or lattice code) with the moduli written here
+    // from their derivations, not read from ModuliSet: lattice-exact μ =
+    // 3√3kθ/4 (DESIGN §6.1: Σcos⁴ = 9/8 over the true area √3r0²/2) and the
+    // SI's printed μ = 3√3kθ/2 (SI eq. moduli01). K = 0 on this ring, so μ̄
+    // does not enter (the probes of the moduli check test it).
     let k = 1e-2;
+    let vertex_area = 3f64.sqrt() / 2.0;
+    let mu_exact = 0.75 * 3f64.sqrt() * k;
+    let mu_si = 1.5 * 3f64.sqrt() * k;
     let mut hs = Vec::new();
     let mut err = Vec::new();
     for n in [12usize, 24, 48, 96] {
@@ -105,33 +115,47 @@ fn cylinder_lattice_exact_matches_lattice_at_second_order_and_si_is_twice() {
             k,
         );
         let (_, si) = interior_densities(&lm, &x, ModuliSet::Si, BendingDiscretisation::Vertex, k);
-        // the lattice density itself is (3√3/8) kθ / r² to O((r0/r)²)
-        let closed = 3.0 * 3f64.sqrt() / 8.0 * k / (r * r);
+        let ring = cylinder_ring::ring(1.0, r, Along::Circumference);
         println!(
-            "r0/r = {:.4}: lattice/closed = {:.6}, lattice-exact/lattice = {:.8}, si/lattice = {:.8}",
+            "r0/r = {:.4}: lattice-exact/lattice = {:.8}, si/lattice = {:.8}",
             1.0 / r,
-            lat / closed,
             exact / lat,
             si / lat
         );
-        assert!((lat / closed - 1.0).abs() < 0.1 / (r * r));
-        assert!(
-            (si / exact - 2.0).abs() < 1e-12,
-            "si / lattice-exact = {}",
-            si / exact
-        );
+        // the lattice: Σ ½kθψ² of the three triplets per vertex area.
+        // Fails for a wrong turning angle (e.g. the chord-free θ = s/r for
+        // the oblique lines) or a wrong triplet set.
+        let want = k * ring.triplet_sum / vertex_area;
+        assert!((lat / want - 1.0).abs() < 1e-12, "lattice {lat} vs {want}");
+        // the continuum with each moduli set: μ|L|²/(8A) per vertex area.
+        // Fails for a wrong moduli set value (lattice-exact set to the SI's,
+        // or the SI set not the printed one), a wrong cotangent weight or
+        // an area of the wrong configuration (the rest area √3r0²/2 is
+        // shown to differ), or a K term that does not vanish on this ring.
+        for (what, got, mu) in [("lattice-exact", exact, mu_exact), ("si", si, mu_si)] {
+            let want = ring.vertex_energy(mu) / vertex_area;
+            assert!((got / want - 1.0).abs() < 1e-12, "{what}: {got} vs {want}");
+            let rest = mu * ring.laplacian.powi(2) / (8.0 * vertex_area) / vertex_area;
+            assert!(
+                (rest / want - 1.0).abs() > 1e-6,
+                "{what}: the rest area passes too"
+            );
+        }
         hs.push(1.0 / r);
         err.push((exact / lat - 1.0).abs());
     }
-    // measured: ratio − 1 = 3.52e-3, 9.34e-4, 2.37e-4, 5.94e-5 (orders 1.91, 1.98, 1.99)
+    // lattice-exact/lattice − 1 = δ²/72 + O(δ⁴) (cylinder_ring.rs; the
+    // exact value at every n is checked above), so the order is 2 and at
+    // the finest mesh the error is δ²/72 within its O(δ²) relative
+    // remainder: this fails if the continuum's H or the lattice's turning
+    // angles lost their second-order accuracy.
     let p = orders(&hs, &err);
     println!("lattice-exact/lattice − 1: {}, orders {p:.3?}", sci(&err));
-    assert!((err[0] - 3.52e-3).abs() < 1e-5);
     for o in &p {
         assert!(*o > 1.85 && *o < 2.05, "order {o}");
     }
-    // so si / lattice = 2 (1 + O((r0/r)²)): 2.00704, 2.00187, 2.00047, 2.00012
-    assert!((2.0 * (1.0 + err[3]) - 2.0001188).abs() < 1e-6);
+    let d = hs[3];
+    assert!((err[3] / (d * d / 72.0) - 1.0).abs() < d * d, "{}", err[3]);
 }
 
 #[test]
@@ -150,6 +174,30 @@ fn helix_wraps_are_isotropic_and_converge_for_both_discretisations() {
                 let lm = rhombus(n, r0).unwrap();
                 let x = embed(&lm, cylinder(r, phi));
                 let (lat, c) = interior_densities(&lm, &x, ModuliSet::LatticeExact, bending, k);
+                // at φ = 0 and π/6 a lattice line runs around / along the
+                // cylinder and the one-ring has a closed form
+                // (cylinder_ring.rs): both densities must equal it
+                let along = if phi == 0.0 {
+                    Some(Along::Circumference)
+                } else if phi == std::f64::consts::FRAC_PI_6 {
+                    Some(Along::Axis)
+                } else {
+                    None
+                };
+                if let (BendingDiscretisation::Vertex, Some(along)) = (bending, along) {
+                    let ring = cylinder_ring::ring(r0, r, along);
+                    let va = 3f64.sqrt() / 2.0 * r0 * r0;
+                    let want_lat = k * ring.triplet_sum / va;
+                    let want_c = ring.vertex_energy(0.75 * 3f64.sqrt() * k) / va;
+                    assert!(
+                        (lat / want_lat - 1.0).abs() < 1e-11,
+                        "φ = {phi}: {lat} vs {want_lat}"
+                    );
+                    assert!(
+                        (c / want_c - 1.0).abs() < 1e-11,
+                        "φ = {phi}: {c} vs {want_c}"
+                    );
+                }
                 hs.push(r0 / r);
                 err.push((c / lat - 1.0).abs());
             }
@@ -160,9 +208,13 @@ fn helix_wraps_are_isotropic_and_converge_for_both_discretisations() {
                 sci(&err)
             );
             assert!(err[3] < 2e-4, "{} φ = {phi}: {}", bending.name(), err[3]);
-            // measured: second order everywhere, except the vertex
-            // discretisation at φ = π/6 (a lattice line along the axis),
-            // where the (r0/r)² terms cancel and the order is 4
+            // second order (both models are consistent at second order;
+            // at φ = 0 the vertex discretisation's coefficient is 1/72),
+            // except the vertex discretisation at φ = π/6, a lattice line
+            // along the axis: there the closed forms (cylinder_ring.rs)
+            // give both densities as (3√3/8)kθδ²(1 − δ²/32), the δ² terms
+            // cancel and the order is 4 (derived; the closed-form
+            // comparison above shows the code has that ring)
             let expect =
                 if bending == BendingDiscretisation::Vertex && phi == std::f64::consts::FRAC_PI_6 {
                     4.0
