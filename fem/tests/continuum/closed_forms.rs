@@ -11,6 +11,7 @@ use latcon_fem::geometry::{face_areas, vertex_angle_defects};
 use latcon_fem::{ContinuumModel, ContinuumSpec, GaussianBoundary, ModuliSet, StretchingLaw};
 
 use super::cylinder_ring::{self, Along};
+use super::inscribed;
 use super::support::*;
 
 fn assert_orders(what: &str, h: &[f64], err: &[f64], lo: f64, hi: f64) {
@@ -128,6 +129,7 @@ fn helix_wrap_converges_for_both_discretisations() {
 fn sphere_curvatures_and_gauss_bonnet() {
     let mut hs = Vec::new();
     let (mut eh, mut eh2, mut sk, mut sh2, mut soh) = (vec![], vec![], vec![], vec![], vec![]);
+    let (mut mismatch, mut remainder) = (vec![], vec![]);
     for level in 2..6 {
         let (mesh, x) = icosphere(level, 1.0);
         let c = vertex_curvatures(&mesh, &x, GaussianBoundary::Interior).unwrap();
@@ -162,19 +164,76 @@ fn sphere_curvatures_and_gauss_bonnet() {
                 .map(|h| (h.abs() - 1.0).abs())
                 .fold(0.0, f64::max),
         );
+        // the hinge shape operator from the geometry alone (inscribed.rs):
+        // hinge angles exactly from circumcentres, so the code's H must
+        // match to round-off (fails for a wrong hinge angle, edge weight or
+        // area in S), and R H − 1 = M + O(h²), M from the faces' angles
+        let exact = inscribed::hinge_mean_curvature(mesh.faces(), &x);
+        let (mut m_max, mut rem) = (0.0f64, 0.0f64);
+        for (f, row) in exact.iter().enumerate() {
+            let (h, m) = row.expect("closed mesh");
+            assert!(
+                (so.mean[f].abs() / h - 1.0).abs() < 1e-9,
+                "face {f}: H = {} vs {h} from circumcentres",
+                so.mean[f]
+            );
+            m_max = m_max.max(m.abs());
+            rem = rem.max((h - 1.0 - m).abs());
+        }
+        mismatch.push(m_max);
+        remainder.push(rem);
     }
     // measured (levels 2–5): max|H − 1| = 1.39e-4, 3.48e-5, 8.71e-6, 2.18e-6
     assert_orders("sphere H (vertex)", &hs, &eh, 1.95, 2.05);
     // ∫H² dA → 4π (error dominated by the inscribed area deficit)
     assert_orders("sphere ∫H² (vertex)", &hs, &eh2, 1.95, 2.05);
     assert_orders("sphere ∫K (shape operator)", &hs, &sk, 1.9, 2.1);
-    // measured: the shape-operator ∫H² converges more slowly (orders
-    // ≈ 1.6, 1.4, 1.3) and its pointwise H does not converge at all on the
-    // icosphere (max |H − 1| ≈ 0.09–0.11 at every level): the hinge formula
-    // is consistent on equilateral meshes only (Grinspun et al. 2006)
+    // the shape operator's pointwise H on the icosphere: R H − 1 = M_T +
+    // O(h²) (inscribed.rs, derived), M_T the angle mismatch across each
+    // face's edges, scale-free. The remainder converges at second order;
+    // M itself, read off the mesh's angles, does not shrink under this
+    // subdivision (neighbouring triangles stay unlike), so max |H − 1|
+    // converges at order 0 — it tracks max |M| to O(h²). (The hinge
+    // formula is consistent only where M = 0, e.g. on the lattice:
+    // Grinspun et al. 2006.) Fails if the code's H differs from the
+    // hinge formula, or if the error were a discretisation error that
+    // shrinks (order > 0).
+    println!(
+        "sphere max |H − 1| (shape operator): {}, max |M|: {}, remainder {}",
+        sci(&soh),
+        sci(&mismatch),
+        sci(&remainder)
+    );
+    assert_orders(
+        "sphere H − 1 − M (shape operator)",
+        &hs,
+        &remainder,
+        1.8,
+        2.2,
+    );
+    // no convergence: orders ≤ 0 up to noise (max |M| grows slightly
+    // towards its limit ≈ 0.11: measured orders −0.19, −0.05, −0.01), the
+    // last pair near 0
+    for (what, e) in [
+        ("max |M|", &mismatch),
+        ("max |H − 1| (shape operator)", &soh),
+    ] {
+        let p = orders(&hs, e);
+        assert!(p.iter().all(|&o| o < 0.1), "sphere {what}: orders {p:?}");
+        assert!(p[p.len() - 1].abs() < 0.05, "sphere {what}: orders {p:?}");
+    }
+    // and max |H − 1| is max |M| up to the remainder (|max|a| − max|b|| ≤
+    // max|a − b|)
+    for ((e, m), r) in soh.iter().zip(&mismatch).zip(&remainder) {
+        assert!(
+            (e - m).abs() <= r + 1e-15,
+            "max |H − 1| = {e}, max |M| = {m}, remainder {r}"
+        );
+    }
+    // its ∫H² converges, but more slowly (measured orders ≈ 1.6, 1.4, 1.3:
+    // the mismatches of neighbouring faces partly cancel in the integral;
+    // this band is measured, not derived)
     assert_orders("sphere ∫H² (shape operator)", &hs, &sh2, 1.1, 1.8);
-    println!("sphere max |H − 1| (shape operator): {}", sci(&soh));
-    assert!(soh.iter().all(|&e| e > 0.05 && e < 0.15));
 }
 
 #[test]

@@ -2,11 +2,13 @@
 //! finite-difference checks of every kernel, orientation invariance,
 //! closed forms (cylinder, sphere, saddle, Gauss–Bonnet, dilatation), and
 //! the lattice-vs-continuum comparison on a cylinder, and the hand-derived
-//! closed forms of the wrapped lattice's one-ring those tests compare with.
+//! closed forms of the wrapped lattice's one-ring and of the hinge shape
+//! operator on inscribed meshes that those tests compare with.
 
 mod closed_forms;
 mod cylinder_ring;
 mod derivatives;
+mod inscribed;
 mod lattice_comparison;
 mod model;
 mod orientation;
