@@ -100,15 +100,7 @@ fn quick_study_end_to_end() {
     assert_eq!(lattice_main.len(), 6);
     for c in &lattice_main {
         assert!(c["lattice"]["psi"].as_f64().unwrap() > 0.0, "{}", c["id"]);
-        // recomputed from the final state on disk: the SI's printed bending
-        // moduli are exactly twice the lattice-exact ones (μ and μ̄)
-        let si = c["shape"]["bending_si"]["psi_b"].as_f64().unwrap();
-        let exact = c["shape"]["bending_exact"]["psi_b"].as_f64().unwrap();
-        assert!(
-            exact > 0.0 && (si / exact - 2.0).abs() < 1e-12,
-            "{}: {si} / {exact}",
-            c["id"]
-        );
+        check_bending_moduli(dir.path(), c);
     }
     // the convergence study at a = π, k = 1e-3 on N_l = 11, 22, 33
     let conv = &d["convergence"]["per_k"][0];
@@ -144,4 +136,74 @@ fn quick_study_end_to_end() {
         .sum();
     assert_eq!(ran, 0);
     assert_eq!(again.data["claims"], out.data["claims"]);
+}
+
+/// The study's continuum bending of a case (`shape.bending_si`,
+/// `shape.bending_exact`, recomputed from the final state on disk) against
+/// an independent evaluation: the vertex curvatures of the same state
+/// (`latcon_fem::fields`, not the energy terms) with each set's moduli
+/// written from their sources, not read from `ModuliSet` — the SI's printed
+/// `μ = 3√3kθ/2`, `μ̄ = −√3kθ` (SI eq. moduli01) and the true-area
+/// `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2` (DESIGN §6.1) — so `Ψ_b,H² = 2μ Σ A_i H_i²
+/// / A` and `Ψ_b,K = μ̄ Σ A_i K_i / A`.
+///
+/// Fails if the study evaluates a set with the wrong moduli (the two sets
+/// swapped or equal, `kθ` not the case's `k`), on another shape or mesh, or
+/// if the energy terms and the curvature fields disagree. (It replaces
+/// `si / exact = 2`, which held by the sets' definitions whatever the
+/// study computed.)
+fn check_bending_moduli(dir: &std::path::Path, c: &serde_json::Value) {
+    use latcon_fem::fields::vertex_curvatures;
+    use latcon_validation::study::cases::case_mesh;
+    let id = c["id"].as_str().unwrap();
+    let (a_pi, m) = (
+        c["a_pi"].as_u64().unwrap() as u32,
+        c["m"].as_u64().unwrap() as usize,
+    );
+    let k = c["k"].as_f64().unwrap();
+    let mesh = case_mesh(a_pi, m).unwrap();
+    let state = latcon_validation::sweep::runner::state_path(&dir.join("sweeps/quick-main"), id);
+    let x = latcon_validation::sweep::runner::read_state(&state).unwrap();
+    let curv = vertex_curvatures(&mesh.mesh, &x, Default::default()).unwrap();
+    let int_h2: f64 = curv
+        .area
+        .iter()
+        .zip(&curv.mean)
+        .map(|(a, h)| a * h * h)
+        .sum();
+    let int_k: f64 = curv
+        .area
+        .iter()
+        .zip(&curv.gaussian)
+        .map(|(a, g)| a * g)
+        .sum();
+    let area = mesh.reference_area();
+    let s3 = 3f64.sqrt();
+    for (set, mu, mubar) in [
+        ("bending_exact", 0.75 * s3 * k, -0.5 * s3 * k),
+        ("bending_si", 1.5 * s3 * k, -s3 * k),
+    ] {
+        let parts = &c["shape"][set];
+        let h2 = parts["psi_b_h2"].as_f64().unwrap();
+        let kk = parts["psi_b_k"].as_f64().unwrap();
+        let psi_b = parts["psi_b"].as_f64().unwrap();
+        let (want_h2, want_k) = (2.0 * mu * int_h2 / area, mubar * int_k / area);
+        let tol = 1e-10 * psi_b.abs();
+        assert!(
+            (h2 - want_h2).abs() <= tol,
+            "{id} {set}: Ψ_b,H² = {h2} vs {want_h2}"
+        );
+        assert!(
+            (kk - want_k).abs() <= tol,
+            "{id} {set}: Ψ_b,K = {kk} vs {want_k}"
+        );
+        assert!(
+            (psi_b - h2 - kk).abs() <= tol,
+            "{id} {set}: parts do not add up"
+        );
+        // the other set's moduli do not pass (the comparison can tell them
+        // apart: they differ by a factor 2)
+        let other = if set == "bending_si" { 0.5 } else { 2.0 };
+        assert!((h2 - other * want_h2).abs() > tol, "{id} {set}");
+    }
 }
