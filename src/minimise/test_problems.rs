@@ -347,6 +347,53 @@ pub fn min_eigenvalue(h: &SymmetricCsc) -> f64 {
     nalgebra::SymmetricEigen::new(m).eigenvalues.min()
 }
 
+/// `E = 1 + ½ Σ a_i x_i²` (`a_i` from 1 to 100, minimum 1 at the origin)
+/// with the exact gradient, whose reported value carries noise: `drift · k`
+/// on the `k`-th evaluation (every evaluation reads higher than the one
+/// before, like an accumulating error: a run that keeps evaluating drifts
+/// uphill) plus `rough · sin(1e7 Σ x_i)` (state-dependent noise that does
+/// not accumulate). Both stay below the line searches' round-off
+/// allowance `1e-12 |E|` per step for the amplitudes the tests use.
+pub struct NoisyQuadratic {
+    pub a: Vec<f64>,
+    pub drift: f64,
+    pub rough: f64,
+    calls: AtomicUsize,
+}
+
+impl NoisyQuadratic {
+    pub fn new(n: usize, drift: f64, rough: f64) -> Self {
+        Self {
+            a: (0..n)
+                .map(|i| 1.0 + 99.0 * i as f64 / (n - 1).max(1) as f64)
+                .collect(),
+            drift,
+            rough,
+            calls: AtomicUsize::new(0),
+        }
+    }
+}
+
+impl Objective for NoisyQuadratic {
+    fn dim(&self) -> usize {
+        self.a.len()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        let mut g = vec![0.0; x.len()];
+        self.value_gradient(x, &mut g)
+    }
+    fn value_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
+        let k = self.calls.fetch_add(1, Ordering::Relaxed) as f64;
+        let mut e = 0.0;
+        for ((gi, xi), ai) in g.iter_mut().zip(x).zip(&self.a) {
+            *gi = ai * xi;
+            e += 0.5 * ai * xi * xi;
+        }
+        let sum: f64 = x.iter().sum();
+        1.0 + e + self.drift * k + self.rough * (1e7 * sum).sin()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -402,52 +449,5 @@ mod tests {
         let mut g = vec![0.0; x0.len()];
         let (_, h) = e.value_gradient_hessian(&x0, &mut g, HessianOptions::default());
         assert!(min_eigenvalue(&h) < -1e-2, "λ_min = {}", min_eigenvalue(&h));
-    }
-}
-
-/// `E = 1 + ½ Σ a_i x_i²` (`a_i` from 1 to 100, minimum 1 at the origin)
-/// with the exact gradient, whose reported value carries noise: `drift · k`
-/// on the `k`-th evaluation (every evaluation reads higher than the one
-/// before, like an accumulating error: a run that keeps evaluating drifts
-/// uphill) plus `rough · sin(1e7 Σ x_i)` (state-dependent noise that does
-/// not accumulate). Both stay below the line searches' round-off
-/// allowance `1e-12 |E|` per step for the amplitudes the tests use.
-pub struct NoisyQuadratic {
-    pub a: Vec<f64>,
-    pub drift: f64,
-    pub rough: f64,
-    calls: AtomicUsize,
-}
-
-impl NoisyQuadratic {
-    pub fn new(n: usize, drift: f64, rough: f64) -> Self {
-        Self {
-            a: (0..n)
-                .map(|i| 1.0 + 99.0 * i as f64 / (n - 1).max(1) as f64)
-                .collect(),
-            drift,
-            rough,
-            calls: AtomicUsize::new(0),
-        }
-    }
-}
-
-impl Objective for NoisyQuadratic {
-    fn dim(&self) -> usize {
-        self.a.len()
-    }
-    fn value(&self, x: &[f64]) -> f64 {
-        let mut g = vec![0.0; x.len()];
-        self.value_gradient(x, &mut g)
-    }
-    fn value_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
-        let k = self.calls.fetch_add(1, Ordering::Relaxed) as f64;
-        let mut e = 0.0;
-        for ((gi, xi), ai) in g.iter_mut().zip(x).zip(&self.a) {
-            *gi = ai * xi;
-            e += 0.5 * ai * xi * xi;
-        }
-        let sum: f64 = x.iter().sum();
-        1.0 + e + self.drift * k + self.rough * (1e7 * sum).sin()
     }
 }
