@@ -322,7 +322,15 @@ impl Summary {
 ///
 /// `quick` selects the reduced sizes (`[check.quick]`) for a report that
 /// takes at most about a minute.
+///
+/// A panic inside a check is returned as an error (`panic: …`), as the
+/// sweep runner does for its cases: `latcon run` then exits 1 with the
+/// message instead of aborting with 101.
 pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
+    crate::panics::catch(|| run_check_scene_uncaught(scene, quick))
+}
+
+fn run_check_scene_uncaught(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
     let check = scene
         .check
         .as_ref()
@@ -330,7 +338,7 @@ pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, 
     let (value, results) = match check.kind {
         CheckKind::Moduli => {
             let p = moduli::ModuliParams::from_scene(scene, quick);
-            let r = moduli::run_with(&p);
+            let r = moduli::try_run_with(&p)?;
             (to_json(&r)?, r.results.clone())
         }
         CheckKind::Helix => {
@@ -360,6 +368,46 @@ pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, 
 
 fn to_json<T: Serialize>(t: &T) -> Result<serde_json::Value, String> {
     serde_json::to_value(t).map_err(|e| e.to_string())
+}
+
+/// Fewest lattice angles an isotropy check compares (moduli: cylinders,
+/// saddles, shear, uniaxial stretch; helix: the energy over `φ`). Each takes
+/// the spread `(max − min)/|mean|` of a coefficient over the angles: with
+/// one angle nothing is compared (the spread is 0, a pass by construction)
+/// and with two it is a single difference, so at least three. Scene
+/// validation enforces it; [`isotropy`] reports fewer as inconclusive.
+pub const MIN_ANGLES: usize = 3;
+
+/// `(max − min)/|mean|` of `values`; `None` with fewer than
+/// [`MIN_ANGLES`] values (no spread to take).
+pub(crate) fn spread(values: &[f64]) -> Option<f64> {
+    if values.len() < MIN_ANGLES {
+        return None;
+    }
+    let max = values.iter().copied().fold(f64::MIN, f64::max);
+    let min = values.iter().copied().fold(f64::MAX, f64::min);
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    Some((max - min) / mean.abs())
+}
+
+/// An isotropy result: the [`spread`] of `values` over the lattice angles
+/// against 0 within `tolerance` (absolute), or, with fewer than
+/// [`MIN_ANGLES`] angles, inconclusive with a note saying nothing was
+/// compared.
+pub(crate) fn isotropy(
+    id: &str,
+    title: &str,
+    claim: &str,
+    values: &[f64],
+    tolerance: f64,
+) -> CheckResult {
+    match spread(values) {
+        Some(s) => CheckResult::compare(id, title, claim, 0.0, s, tolerance, ToleranceKind::Absolute),
+        None => CheckResult::informational(id, title, claim, 0.0, 0.0).with_note(format!(
+            "{} lattice angle(s): no spread to compare (an isotropy check needs at least {MIN_ANGLES})",
+            values.len()
+        )),
+    }
 }
 
 /// `n` values from `lo` to `hi` spaced evenly in `log`.
@@ -499,6 +547,19 @@ mod tests {
     }
 
     #[test]
+    fn a_panic_inside_a_check_is_an_error() {
+        // parameters scene validation refuses (2 strain magnitudes: an
+        // underdetermined membrane fit, which asserts in its QR), set
+        // behind the validator's back: the check panics, and
+        // run_check_scene reports it instead of unwinding into `latcon run`
+        // (exit 101 before)
+        let (mut scene, _) = crate::scene::load("moduli", &[]).unwrap();
+        scene.check.as_mut().unwrap().quick.strains = Some(2);
+        let e = run_check_scene(&scene, true).unwrap_err();
+        assert!(e.starts_with("panic: ") && e.contains("unknowns"), "{e}");
+    }
+
+    #[test]
     fn check_scene_validation() {
         let base = crate::scene::builtin_scene("helix").unwrap().toml;
         let bad = |set: &[&str]| {
@@ -517,6 +578,84 @@ mod tests {
         assert!(bad(&["terms=all"]).contains("angular-only"));
         assert!(bad(&["start=cylinder"]).contains("[start]"));
         assert!(bad(&["check=dilatation"]).contains("triangle or rhombus"));
+        // fewer strain magnitudes than the membrane fit has unknowns
+        // (moduli::MIN_STRAINS, from MEMBRANE_POWERS) is rejected, the
+        // minimum itself accepted; the key table states the same minimum
+        let m = crate::scene::builtin_scene("moduli").unwrap().toml;
+        let below = format!("strains={}", moduli::MIN_STRAINS - 1);
+        let e = crate::scene::parse(m, "test", &[below]).unwrap_err();
+        assert!(e.to_string().contains("check.strains"), "{e}");
+        let at = format!("strains={}", moduli::MIN_STRAINS);
+        assert!(crate::scene::parse(m, "test", &[at]).is_ok());
+        for (path, min) in [
+            ("check.strains", moduli::MIN_STRAINS),
+            ("check.quick.strains", moduli::MIN_STRAINS),
+            ("check.angles", MIN_ANGLES),
+            ("check.quick.angles", MIN_ANGLES),
+        ] {
+            let allowed = crate::scene::keys::find_key(path).unwrap().allowed;
+            let want = format!("integer {min} ..=");
+            assert!(allowed.starts_with(&want), "{path}: {allowed}");
+        }
+        // isotropy needs a spread: fewer angles than MIN_ANGLES are refused
+        // (one angle used to pass every isotropy check with nothing compared)
+        for set in ["angles=1", "angles=2", "check.quick.angles=2"] {
+            assert!(bad(&[set]).contains("angles"), "{set}");
+        }
+        assert!(crate::scene::parse(base, "test", &["angles=3".into()]).is_ok());
+        // curvature ranges the bending fit cannot extrapolate from (the
+        // moduli QP failed on them, or μ came out 50 % off): equal bounds,
+        // a range narrower than the derived minimum ratio, a lower bound
+        // below the fit's underflow floor, and a bound that crosses the
+        // check's default other bound
+        let ratio = crate::scene::validate::min_curvature_ratio();
+        let floor = probe::smallest_curvature();
+        for scene in ["moduli", "helix"] {
+            let toml = crate::scene::builtin_scene(scene).unwrap().toml;
+            let parse = |set: &[String]| crate::scene::parse(toml, "test", set);
+            let narrow = format!("check.max_curvature={}", 0.1 * ratio * (1.0 - 1e-9));
+            let wide = format!("check.max_curvature={}", 0.1 * ratio * (1.0 + 1e-9));
+            for set in [
+                vec![
+                    "check.min_curvature=0.1".into(),
+                    "check.max_curvature=0.1".into(),
+                ],
+                vec![
+                    "check.min_curvature=0.1".into(),
+                    "check.max_curvature=0.1000000001".into(),
+                ],
+                vec!["check.min_curvature=0.1".into(), narrow],
+                vec![
+                    "check.min_curvature=1e-300".into(),
+                    "check.max_curvature=2e-300".into(),
+                ],
+                vec![
+                    format!("check.min_curvature={}", floor * 0.99),
+                    "check.max_curvature=0.1".into(),
+                ],
+                vec!["check.min_curvature=0.2".into()],
+            ] {
+                let e = parse(&set).unwrap_err().to_string();
+                assert!(e.contains("min_curvature"), "{scene} {set:?}: {e}");
+            }
+            // at the limits the checks run (and do not panic in the fit)
+            for set in [
+                vec!["check.min_curvature=0.1".into(), wide],
+                vec![
+                    format!("check.min_curvature={}", floor * 1.01),
+                    format!("check.max_curvature={}", floor * 10.0),
+                ],
+            ] {
+                let s = parse(&set).unwrap_or_else(|e| panic!("{scene} {set:?}: {e}"));
+                run_check_scene(&s, true).unwrap_or_else(|e| panic!("{scene} {set:?}: {e}"));
+            }
+        }
+        // the key table states the derived limits
+        let allowed = crate::scene::keys::find_key("check.min_curvature")
+            .unwrap()
+            .allowed;
+        assert!(allowed.contains(&format!("{floor:.1e}")), "{allowed}");
+        assert!(allowed.contains(&format!("{ratio:.5}")), "{allowed}");
         let g = crate::scene::builtin_scene("graphene").unwrap().toml;
         let e = crate::scene::parse(g, "test", &["check.poisson_ratio=1.5".into()]).unwrap_err();
         assert!(e.to_string().contains("check.poisson_ratio"));

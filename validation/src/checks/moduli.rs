@@ -47,8 +47,24 @@ use serde::Serialize;
 use super::fit::{constrained_least_squares, leading_coefficients, ConstrainedFit, Inequality};
 use super::keys::CheckKeys;
 use super::probe::{angular_sum, spring_sum, LocalMap};
-use super::{geometric, CheckResult, Series, ToleranceKind};
+use super::{geometric, isotropy, CheckResult, Series, ToleranceKind};
 use crate::scene::Scene;
+
+/// Powers of the bending probes' fit `c₂x² + c₄x⁴ + c₆x⁶` (even in `1/R`).
+pub(crate) const BENDING_POWERS: [i32; 3] = [2, 4, 6];
+
+/// Powers of the membrane probes' fit `c₂e² + … + c₆e⁶` (not even in `e`).
+pub(crate) const MEMBRANE_POWERS: [i32; 5] = [2, 3, 4, 5, 6];
+
+/// Fewest strain magnitudes the membrane fit can take: each magnitude gives
+/// two samples (`±e`) and the fit has `MEMBRANE_POWERS.len() = 5` unknowns,
+/// so `2 · strains ≥ 5`, i.e. `strains ≥ 3` (with 2 the least-squares
+/// system is underdetermined). Scene validation enforces it.
+pub const MIN_STRAINS: usize = MEMBRANE_POWERS.len().div_ceil(2);
+
+/// Fewest radii the bending fit can take: one sample per radius,
+/// `BENDING_POWERS.len() = 3` unknowns.
+pub const MIN_BENDING_RADII: usize = BENDING_POWERS.len();
 
 /// Parameters of the moduli check.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -72,7 +88,7 @@ pub struct ModuliParams {
     pub max_curvature: f64,
     /// Strain magnitudes per membrane probe, geometric from
     /// `max_strain/10` to `max_strain`, each with both signs (default 4,
-    /// `max_strain = 1e-2`).
+    /// `max_strain = 1e-2`; at least [`MIN_STRAINS`]).
     pub strains: usize,
     pub max_strain: f64,
 }
@@ -263,7 +279,7 @@ fn bending_probe(
         .iter()
         .map(|&x| bending_density(mesh, &make(r0 / x)))
         .collect();
-    let fit = leading_coefficients(curvatures, &density, &[2, 4, 6]);
+    let fit = leading_coefficients(curvatures, &density, &BENDING_POWERS);
     let exact = ModuliSet::LatticeExact.moduli(1.0, 1.0);
     Probe {
         kind: kind.into(),
@@ -290,7 +306,7 @@ fn membrane_probe(
         .iter()
         .map(|&e| spring_density(mesh, &LocalMap::Affine { f: make(e) }))
         .collect();
-    let fit = leading_coefficients(strains, &density, &[2, 3, 4, 5, 6]);
+    let fit = leading_coefficients(strains, &density, &MEMBRANE_POWERS);
     let exact = ModuliSet::LatticeExact.moduli(1.0, 1.0);
     Probe {
         kind: kind.into(),
@@ -312,7 +328,18 @@ fn signed_strains(p: &ModuliParams) -> Vec<f64> {
 }
 
 /// Runs the moduli check with explicit parameters.
+///
+/// # Panics
+/// If a fit's QP fails, which it does not for the parameters scene
+/// validation accepts (a curvature range too narrow to extrapolate from is
+/// refused there); [`try_run_with`] returns the error instead.
 pub fn run_with(p: &ModuliParams) -> ModuliResults {
+    try_run_with(p).unwrap_or_else(|e| panic!("moduli check: {e}"))
+}
+
+/// [`run_with`], with a failed fit (clarabel not solving the QP) as an
+/// error naming the fit.
+pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
     let t0 = Instant::now();
     let mesh = periodic_patch(p.side, p.spacing).expect("valid periodic patch");
     let curv = geometric(p.min_curvature, p.max_curvature, p.radii);
@@ -365,7 +392,7 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
             Inequality::new("μ̄ > −2μ", vec![2.0, 1.0], 0.0),
         ],
     )
-    .expect("the bending fit is a well-posed QP");
+    .map_err(|e| format!("the bending fit (μ, μ̄) over {} probes: {e}", bending.len()))?;
 
     // --- membrane probes ------------------------------------------------
     let strains = signed_strains(p);
@@ -407,13 +434,18 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
             Inequality::new("λ + μ_sh > 0", vec![1.0, 1.0], 0.0),
         ],
     )
-    .expect("the membrane fit is a well-posed QP");
+    .map_err(|e| {
+        format!(
+            "the membrane fit (λ, μ_sh) over {} probes: {e}",
+            membrane.len()
+        )
+    })?;
 
     // area law, both strain measures, from the dilatation densities:
     // ε_r = (r − r0)/r0 = e, ε_J = (J − 1)/2 = e + e²/2.
     let dil = &membrane[0];
     let eps_j: Vec<f64> = strains.iter().map(|e| e + 0.5 * e * e).collect();
-    let area_law_j = leading_coefficients(&eps_j, &dil.density, &[2, 3, 4, 5, 6]);
+    let area_law_j = leading_coefficients(&eps_j, &dil.density, &MEMBRANE_POWERS);
     let mu_s_j = 0.5 * area_law_j.coefficient(2);
     let mu_s_r = 0.5 * dil.leading;
 
@@ -561,7 +593,7 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
             y,
         ));
     }
-    ModuliResults {
+    Ok(ModuliResults {
         params: p.clone(),
         bending_probes: bending,
         membrane_probes: membrane,
@@ -573,7 +605,7 @@ pub fn run_with(p: &ModuliParams) -> ModuliResults {
         results,
         series,
         wall_time: t0.elapsed().as_secs_f64(),
-    }
+    })
 }
 
 /// `λ + μ_sh` fitted to the membrane probes other than the dilatation
@@ -596,7 +628,7 @@ fn bulk_without_dilatation(membrane: &[Probe]) -> f64 {
 /// Tolerance on a fitted modulus: the polynomial extrapolation to zero
 /// amplitude leaves errors of the order of the first omitted term (`~x⁸`
 /// relative to `x²` at `x ≤ 0.1`, i.e. ≲ 1e-7), far below any claim.
-const FIT_TOLERANCE: f64 = 1e-6;
+pub(crate) const FIT_TOLERANCE: f64 = 1e-6;
 
 #[allow(clippy::too_many_arguments)]
 fn results(
@@ -700,34 +732,29 @@ fn results(
             bending_fit.active
         )),
     ];
-    let cyl: Vec<&Probe> = bending.iter().filter(|p| p.kind == "cylinder").collect();
-    let spread = |ps: &[&Probe]| {
-        let max = ps.iter().map(|p| p.leading).fold(f64::MIN, f64::max);
-        let min = ps.iter().map(|p| p.leading).fold(f64::MAX, f64::min);
-        let mean = ps.iter().map(|p| p.leading).sum::<f64>() / ps.len() as f64;
-        (max - min) / mean.abs()
+    let leading = |kind: &str, probes: &[Probe]| -> Vec<f64> {
+        probes
+            .iter()
+            .filter(|p| p.kind == kind)
+            .map(|p| p.leading)
+            .collect()
     };
     out.push(
-        CheckResult::compare(
+        isotropy(
             "moduli.cylinder-isotropy",
             "Spread of the cylinder coefficient over φ",
             "SI after eq. EL: the bending energy does not depend on the lattice orientation",
-            0.0,
-            spread(&cyl),
+            &leading("cylinder", bending),
             FIT_TOLERANCE,
-            Absolute,
         )
         .with_note("(max − min)/mean of the leading coefficient c₂(φ) over the lattice angles."),
     );
-    let sad: Vec<&Probe> = bending.iter().filter(|p| p.kind == "saddle").collect();
-    out.push(CheckResult::compare(
+    out.push(isotropy(
         "moduli.saddle-isotropy",
         "Spread of the saddle coefficient over φ",
         "isotropy of the K term",
-        0.0,
-        spread(&sad),
+        &leading("saddle", bending),
         FIT_TOLERANCE,
-        Absolute,
     ));
     let sphere = bending.iter().find(|p| p.kind == "sphere").expect("sphere");
     out.push(CheckResult::compare(
@@ -741,8 +768,6 @@ fn results(
     ));
 
     // membrane
-    let shear_probes: Vec<&Probe> = membrane.iter().filter(|p| p.kind == "shear").collect();
-    let uni: Vec<&Probe> = membrane.iter().filter(|p| p.kind == "uniaxial").collect();
     out.extend([
         CheckResult::compare(
             "moduli.area",
@@ -825,23 +850,19 @@ fn results(
             membrane.len(),
             membrane_fit.active
         )),
-        CheckResult::compare(
+        isotropy(
             "moduli.shear-isotropy",
             "Spread of the shear coefficient over φ",
             "in-plane isotropy of the triangular lattice (SI objective II)",
-            0.0,
-            spread(&shear_probes),
+            &leading("shear", membrane),
             FIT_TOLERANCE,
-            Absolute,
         ),
-        CheckResult::compare(
+        isotropy(
             "moduli.uniaxial-isotropy",
             "Spread of the uniaxial coefficient over φ",
             "in-plane isotropy of the triangular lattice",
-            0.0,
-            spread(&uni),
+            &leading("uniaxial", membrane),
             FIT_TOLERANCE,
-            Absolute,
         ),
     ]);
     out
@@ -943,6 +964,53 @@ mod tests {
             let rel = (v / (2.0 * SQRT3 * e * e) - 1.0).abs();
             assert!(rel < 1e-15 / e.abs(), "{e}: {v}");
         }
+    }
+
+    #[test]
+    fn too_few_angles_leave_the_isotropy_checks_inconclusive() {
+        // one angle made every spread 0 and the four isotropy checks pass
+        // with nothing compared
+        let ids = [
+            "moduli.cylinder-isotropy",
+            "moduli.saddle-isotropy",
+            "moduli.shear-isotropy",
+            "moduli.uniaxial-isotropy",
+        ];
+        for angles in [1, crate::checks::MIN_ANGLES - 1] {
+            let r = run_with(&ModuliParams {
+                angles,
+                ..ModuliParams::quick()
+            });
+            for id in ids {
+                let c = r.results.iter().find(|c| c.id == id).unwrap();
+                assert_eq!(
+                    c.verdict,
+                    crate::checks::Verdict::Inconclusive,
+                    "{angles}: {c:?}"
+                );
+            }
+        }
+        let r = run_with(&ModuliParams {
+            angles: crate::checks::MIN_ANGLES,
+            ..ModuliParams::quick()
+        });
+        for id in ids {
+            assert!(r.results.iter().find(|c| c.id == id).unwrap().pass, "{id}");
+        }
+    }
+
+    #[test]
+    fn the_fewest_strains_scene_validation_allows_still_fit() {
+        // MIN_STRAINS magnitudes give 2·MIN_STRAINS ≥ 5 samples for the
+        // 5-unknown membrane fit (one fewer panicked in the fit's QR)
+        let p = ModuliParams {
+            strains: MIN_STRAINS,
+            ..ModuliParams::quick()
+        };
+        let r = run_with(&p);
+        assert!(2 * MIN_STRAINS >= MEMBRANE_POWERS.len());
+        assert!(r.membrane_fit.coefficients.iter().all(|c| c.is_finite()));
+        assert!((r.fitted.shear / (SQRT3 / 4.0) - 1.0).abs() < 1e-6);
     }
 
     #[test]

@@ -158,7 +158,7 @@ fn write_built(
     extra.insert("mode".into(), json!(mode));
     extra.insert("mutant".into(), json!(mutant.map(|m| m.name())));
     extra.insert("wall_time".into(), json!(wall_time));
-    write_report_with(out, &built.report, extra).map_err(|e| e.to_string())
+    write_report_with(out, &built.report, &extra).map_err(|e| e.to_string())
 }
 
 /// Computes every check, scene and study of the report (writing the runs'

@@ -184,7 +184,7 @@ pub const KEYS: &[KeyInfo] = &[
         "check.angles",
         Some("angles"),
         Int,
-        "integer 1 ..= 360 (lattice angles φ)"
+        "integer 3 ..= 360 (lattice angles φ; an isotropy spread needs at least 3)"
     ),
     key!(
         "check.radii",
@@ -196,7 +196,7 @@ pub const KEYS: &[KeyInfo] = &[
         "check.min_curvature",
         None,
         Float,
-        "0 < min_curvature < max_curvature (r0/r)"
+        "9.9e-10 ≤ min_curvature, max_curvature/min_curvature ≥ 1.00045 (r0/r; the bending fit extrapolates to r0/r → 0)"
     ),
     key!(
         "check.max_curvature",
@@ -208,7 +208,7 @@ pub const KEYS: &[KeyInfo] = &[
         "check.strains",
         Some("strains"),
         Int,
-        "integer 2 ..= 64 (strain magnitudes, each ±)"
+        "integer 3 ..= 64 (strain magnitudes, each ±; the membrane fit has 5 unknowns)"
     ),
     key!("check.max_strain", None, Float, "0 < max_strain ≤ 0.5"),
     key!(
@@ -254,9 +254,9 @@ pub const KEYS: &[KeyInfo] = &[
         Int,
         "integer 1 ..= 2048 (≥ 3 for periodic)"
     ),
-    key!("check.quick.angles", None, Int, "integer 1 ..= 360"),
+    key!("check.quick.angles", None, Int, "integer 3 ..= 360"),
     key!("check.quick.radii", None, Int, "integer 4 ..= 64"),
-    key!("check.quick.strains", None, Int, "integer 2 ..= 64"),
+    key!("check.quick.strains", None, Int, "integer 3 ..= 64"),
     key!("check.quick.max_rows", None, Int, "power of two 8 ..= 256"),
     key!("check.quick.per_row", None, Int, "integer 8 ..= 4096"),
     key!(

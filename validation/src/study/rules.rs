@@ -40,7 +40,7 @@ pub fn rules() -> Vec<Rule> {
     vec![
         Rule {
             name: "usable equilibrium",
-            value: "finished, converged, not a saddle by the Hessian test; self-intersecting shapes count".into(),
+            value: "finished, converged, and stable by the Hessian test (a saddle or an untested state does not count); self-intersecting shapes count".into(),
             used_by: "all",
             origin: "the paper's model has no self-contact",
             set: WITH_STUDY,
