@@ -63,6 +63,51 @@ impl Term for AngularSprings {
     }
 }
 
+/// The angular springs as a registered bending interaction
+/// ([`crate::bending`]). Continuum limit (derived in `crate::model`'s and
+/// the moduli check's docs: three triplets per point turning by
+/// `r0 cos²ψ/r` on a cylinder, `Σ cos⁴ = 9/8`, true area `√3r0²/2` per
+/// point): `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2`.
+pub fn entry() -> crate::bending::BendingEntry {
+    use crate::bending::{BendingEntry, ProbeStencil};
+    use crate::model::angular_weight_with;
+    fn terms(mesh: &latcon::mesh::LatticeMesh) -> Vec<(f64, Box<dyn Term>)> {
+        let mutant = latcon::mutant::active();
+        let mut groups: Vec<(f64, Vec<[usize; 3]>)> = Vec::new();
+        for (t, &d) in mesh.triplets.iter().zip(&mesh.triplet_direction) {
+            let w = angular_weight_with(1.0, d, mutant);
+            match groups.iter_mut().find(|(gw, _)| *gw == w) {
+                Some((_, g)) => g.push(*t),
+                None => groups.push((w, vec![*t])),
+            }
+        }
+        groups
+            .into_iter()
+            .map(|(w, g)| (w, Box::new(AngularSprings::new(g)) as Box<dyn Term>))
+            .collect()
+    }
+    fn probe_stencils(mesh: &latcon::mesh::LatticeMesh) -> Vec<ProbeStencil> {
+        let mutant = latcon::mutant::active();
+        mesh.rest
+            .triplet_reference
+            .iter()
+            .zip(&mesh.triplet_direction)
+            .map(|(t, &d)| ProbeStencil {
+                reference: t.to_vec(),
+                weight: angular_weight_with(1.0, d, mutant),
+            })
+            .collect()
+    }
+    BendingEntry {
+        name: "angular",
+        term_name: "angular-springs",
+        terms,
+        probe_stencils,
+        kernel: |x| triplet_kernel(x, Order::Value, &mut [], &mut []),
+        continuum_limit: [0.75 * latcon::SQRT3, -0.5 * latcon::SQRT3],
+    }
+}
+
 /// Bend angle `φ = π − θ ∈ [0, π]` of the triplet `x₀, x₁ (centre), x₂`.
 pub fn bend_angle(x0: [f64; 3], x1: [f64; 3], x2: [f64; 3]) -> f64 {
     let u = sub(x0, x1);

@@ -19,14 +19,28 @@
 //! coordinates `b − a, c − a, d − a` (the energy is translation invariant),
 //! mapped to the 12 local coordinates.
 //!
-//! Continuum limit on the equilateral lattice (derived here, checked by the
-//! moduli probes): across an edge at angle `ψ` to a cylinder's axis the
-//! normal turns by `δ = (r0/√3)·cos²ψ/R` (the centroids are `r0/√3` apart,
-//! the normal curvature across the edge is `cos²ψ/R`), and `1 − cos δ ≈
-//! δ²/2`; three edge directions per point (`Σ cos⁴ = 9/8`) over the area
-//! `√3r0²/2` per point give `√3k_b/(8R²) = 2μH²`: `μ = √3k_b/4`. On a
-//! sphere every edge turns by `r0/(√3R)`: `2μ + μ̄ = k_b/√3`, so
-//! `μ̄ = −√3k_b/6 = −2μ/3`.
+//! Continuum limit on the equilateral lattice (derived here, measured by
+//! the moduli probes): lay the lattice on `z = ½ xᵀSx` (second fundamental
+//! form `S`). A flat triangle's normal is `(−g, 1)` with `g` the gradient of
+//! the linear interpolant of the vertex heights, and for a quadratic height
+//! `g·(p_j − p_i) = (p_j − p_i)ᵀ S (p_i + p_j)/2` exactly. In the frame of
+//! a hinge (edge `a = 0 → b = (r0, 0)`, `c, d = (r0/2, ±h)`, `h = √3r0/2`)
+//! the two triangles' gradients agree along the edge and jump across it by
+//! `δ = (r0/(2√3))(3S_⊥⊥ − S_∥∥)` (`∥` along the edge, `⊥` across), so
+//! `1 − n₁·n₂ ≈ δ²/2`. (Not the normal curvature across the edge times the
+//! centroid distance: that holds on a sphere only.) With three edge
+//! directions per point and the area `√3r0²/2` per point:
+//! * sphere (`S = I/R`): `δ = r0/(√3R)`, density `k_b/(√3R²) = (2μ + μ̄)/R²`;
+//! * cylinder (`S = t tᵀ/R`, edge at angle `ψ` to the axis): `δ =
+//!   (r0/(2√3R))(4cos²ψ − 1)`, `Σ_ψ (4cos²ψ − 1)² = 9`, density
+//!   `√3k_b/(4R²) = μ/(2R²)`:
+//!
+//! `μ = √3k_b/2`, `μ̄ = k_b/√3 − 2μ = −2k_b/√3`, so `μ̄/μ = −4/3` (bending
+//! Poisson ratio `−1/3`; the angular springs have `−2/3` and `1/3`). The
+//! `μ` agrees with the value usually quoted for the Seung–Nelson model,
+//! `κ = √3k_b/2`; published limits of dihedral models depend on the
+//! triangulation and the test shape (Schmidt & Fraternali, *J. Mech. Phys.
+//! Solids* 60 (2012) 172), so the probes compare with this derivation.
 
 use latcon::energy::{Order, Term};
 use num_dual::{Dual2SVec64, DualNum, DualSVec64};
@@ -68,6 +82,90 @@ impl Term for DihedralSprings {
         hessian: &mut [f64],
     ) -> f64 {
         hinge_kernel(x, order, gradient, hessian)
+    }
+}
+
+/// Hinges `[a, b, c, d]` of every interior edge of `mesh` (edge `a–b`,
+/// `c` opposite in the first face, `d` in the second).
+pub fn hinges(mesh: &latcon::mesh::TriMesh) -> Vec<[usize; 4]> {
+    (0..mesh.n_edges())
+        .filter_map(|e| {
+            let [a, b] = mesh.edges()[e];
+            match mesh.edge_opposite_vertices(e)[..] {
+                [c, d] => Some([a, b, c, d]),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
+/// Unwrapped flat reference of each hinge of [`hinges`]: the first face's
+/// reference positions of `a, b, c`, and `d` placed from the second face's
+/// reference by its coordinates along and across the edge, on the side
+/// away from `c` (the two faces' references may differ by a periodic shift
+/// or, across a Möbius seam, a glide reflection).
+pub fn hinge_references(mesh: &latcon::mesh::LatticeMesh) -> Vec<[[f64; 2]; 4]> {
+    let m = &mesh.mesh;
+    let at = |f: usize, v: usize| {
+        let k = m.faces()[f]
+            .iter()
+            .position(|&u| u == v)
+            .expect("vertex of face");
+        mesh.rest.face_reference[f][k]
+    };
+    let sub = |p: [f64; 2], q: [f64; 2]| [p[0] - q[0], p[1] - q[1]];
+    let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
+    (0..m.n_edges())
+        .filter_map(|e| {
+            let [a, b] = m.edges()[e];
+            let opposite = m.edge_opposite_vertices(e);
+            let (&[f1, f2], &[c, d]) = (m.edge_faces(e), opposite.as_slice()) else {
+                return None;
+            };
+            let (pa, pb, pc) = (at(f1, a), at(f1, b), at(f1, c));
+            let (qa, qb, qd) = (at(f2, a), at(f2, b), at(f2, d));
+            let (e1, e2, w) = (sub(pb, pa), sub(qb, qa), sub(qd, qa));
+            let l2 = e2[0] * e2[0] + e2[1] * e2[1];
+            let along = (w[0] * e2[0] + w[1] * e2[1]) / l2;
+            let across = cross(e2, w).abs() / l2;
+            let side = if cross(e1, sub(pc, pa)) > 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            let pd = [
+                pa[0] + along * e1[0] - side * across * e1[1],
+                pa[1] + along * e1[1] + side * across * e1[0],
+            ];
+            Some([pa, pb, pc, pd])
+        })
+        .collect()
+}
+
+/// The dihedral springs as a registered bending interaction
+/// ([`crate::bending`]); continuum limit derived in the module docs.
+pub fn entry() -> crate::bending::BendingEntry {
+    use crate::bending::{BendingEntry, ProbeStencil};
+    BendingEntry {
+        name: "dihedral",
+        term_name: "dihedral-springs",
+        terms: |mesh| {
+            vec![(
+                1.0,
+                Box::new(DihedralSprings::new(hinges(&mesh.mesh))) as Box<dyn Term>,
+            )]
+        },
+        probe_stencils: |mesh| {
+            hinge_references(mesh)
+                .into_iter()
+                .map(|r| ProbeStencil {
+                    reference: r.to_vec(),
+                    weight: 1.0,
+                })
+                .collect()
+        },
+        kernel: |x| hinge_kernel(x, Order::Value, &mut [], &mut []),
+        continuum_limit: [0.5 * latcon::SQRT3, -2.0 / latcon::SQRT3],
     }
 }
 

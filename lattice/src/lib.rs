@@ -6,16 +6,20 @@
 //!   smooth at `θ = π` (no `acos`, DESIGN §5);
 //! * [`dihedral_springs`] — Seung–Nelson dihedral bending springs on
 //!   hinges, an alternative lattice bending term;
+//! * [`bending`] — the registry of bending interactions (angular,
+//!   dihedral);
 //! * [`model`] — the model on a mesh: terms, moduli, `Ψ, Ψ_s, Ψ_b`.
 //!
 //! Both kernels are [`latcon::energy::Term`]s, assembled by the core's one
 //! shared routine.
 
 pub mod angular_springs;
+pub mod bending;
 pub mod dihedral_springs;
 pub mod model;
 pub mod springs;
 
 pub use angular_springs::{bend_angle, AngularSprings};
+pub use bending::LatticeBending;
 pub use model::{LatticeEnergies, LatticeModel, LatticeTerms};
 pub use springs::Springs;

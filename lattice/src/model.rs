@@ -10,13 +10,11 @@ use latcon::mesh::lattice_mesh::LineDirection;
 use latcon::mesh::LatticeMesh;
 use latcon::mutant::{self, Mutant};
 
-use crate::angular_springs::AngularSprings;
+use crate::bending::LatticeBending;
 use crate::springs::Springs;
 
 /// Name of the springs term.
 pub const SPRINGS: &str = "springs";
-/// Name of the angular-springs term.
-pub const ANGULAR_SPRINGS: &str = "angular-springs";
 
 /// [`LatticeModel::angular_weight`] under an explicit `mutant`.
 pub fn angular_weight_with(
@@ -33,13 +31,17 @@ pub fn angular_weight_with(
     }
 }
 
-/// Lattice moduli: linear spring stiffness `k_l` and angular `kθ`.
+/// Lattice moduli: linear spring stiffness `k_l` and bending `kθ`, and the
+/// bending interaction they weight.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LatticeModel {
     /// `k_l` (energy / length²).
     pub spring_stiffness: f64,
-    /// `kθ` (energy / rad²).
+    /// `kθ` (energy / rad² for the angular springs).
     pub bending_stiffness: f64,
+    /// The bending interaction (default: the paper's angular springs).
+    #[serde(default)]
+    pub bending: LatticeBending,
 }
 
 /// Which lattice terms an energy contains.
@@ -50,8 +52,10 @@ pub enum LatticeTerms {
     All,
     /// Linear springs only (dilatation and shear probes).
     SpringsOnly,
-    /// Angular springs only (bending probes on prescribed embeddings).
-    AngularOnly,
+    /// The bending interaction only (bending probes on prescribed
+    /// embeddings); `angular-only` is accepted for it.
+    #[serde(alias = "angular-only")]
+    BendingOnly,
 }
 
 /// Energies of a lattice configuration, raw and nondimensional.
@@ -74,10 +78,7 @@ pub struct LatticeEnergies {
 impl LatticeModel {
     /// The paper's units: `w = 1`, `k_l = 1`, `kθ = k` (stretchability).
     pub fn from_stretchability(stretchability: f64) -> Self {
-        Self {
-            spring_stiffness: 1.0,
-            bending_stiffness: stretchability,
-        }
+        Self::new(1.0, stretchability)
     }
 
     /// Stretchability `k = kθ / (w² k_l)` (paper eq. nondimParam_01).
@@ -85,25 +86,28 @@ impl LatticeModel {
         self.bending_stiffness / (width * width * self.spring_stiffness)
     }
 
-    /// Weight of the springs term: `k_l`.
-    pub fn spring_weight(&self) -> f64 {
-        self.spring_stiffness
+    /// The paper's angular-spring lattice with `k_l`, `kθ`.
+    pub fn new(spring_stiffness: f64, bending_stiffness: f64) -> Self {
+        Self {
+            spring_stiffness,
+            bending_stiffness,
+            bending: LatticeBending::Angular,
+        }
     }
 
-    /// Weight of an angular spring along lattice direction `direction`:
-    /// `kθ` (unless a stiffness mutant is in effect, [`latcon::mutant`]).
-    pub fn angular_weight(&self, direction: LineDirection) -> f64 {
-        angular_weight_with(self.bending_stiffness, direction, mutant::active())
+    /// The same stiffnesses with another bending interaction.
+    pub fn with_bending(self, bending: LatticeBending) -> Self {
+        Self { bending, ..self }
     }
 
-    /// The lattice energy on `mesh` with the named terms. Term names are
-    /// `"springs"` (weight `k_l`) and `"angular-springs"` (weight `kθ`; one
-    /// term per distinct weight, so an anisotropic mutant adds a second).
+    /// The lattice energy on `mesh` with the named terms: `"springs"`
+    /// (weight `k_l`) and the bending interaction's term (weight `kθ`
+    /// times its per-stencil factor; one term per distinct factor).
     pub fn energy(&self, mesh: &LatticeMesh, terms: LatticeTerms) -> Energy {
         let mut e = Energy::new(mesh.n_vertices());
-        if terms != LatticeTerms::AngularOnly {
+        if terms != LatticeTerms::BendingOnly {
             e.add_term(
-                self.spring_weight(),
+                self.spring_stiffness,
                 Box::new(Springs::new(
                     mesh.mesh.edges().to_vec(),
                     mesh.rest.edge_lengths.clone(),
@@ -111,16 +115,8 @@ impl LatticeModel {
             );
         }
         if terms != LatticeTerms::SpringsOnly {
-            let mut groups: Vec<(f64, Vec<[usize; 3]>)> = Vec::new();
-            for (t, &d) in mesh.triplets.iter().zip(&mesh.triplet_direction) {
-                let w = self.angular_weight(d);
-                match groups.iter_mut().find(|(gw, _)| *gw == w) {
-                    Some((_, g)) => g.push(*t),
-                    None => groups.push((w, vec![*t])),
-                }
-            }
-            for (w, g) in groups {
-                e.add_term(w, Box::new(AngularSprings::new(g)));
+            for (w, term) in (self.bending.entry().terms)(mesh) {
+                e.add_term(w * self.bending_stiffness, term);
             }
         }
         e
@@ -139,7 +135,7 @@ impl LatticeModel {
         let bending = if mutant::is_active(Mutant::BendingTermMisnamed) {
             "angular-spring"
         } else {
-            ANGULAR_SPRINGS
+            self.bending.entry().term_name
         };
         self.nondimensionalise(mesh, sum(SPRINGS), sum(bending))
     }

@@ -19,10 +19,7 @@ fn twisted(mesh: &latcon::mesh::LatticeMesh) -> Vec<f64> {
 #[test]
 fn assembled_derivatives_across_the_mobius_seam() {
     let mesh = mobius(4, 9, 0.4).unwrap();
-    let model = LatticeModel {
-        spring_stiffness: 1.3,
-        bending_stiffness: 0.02,
-    };
+    let model = LatticeModel::new(1.3, 0.02);
     let energy = model.energy(&mesh, LatticeTerms::All);
     let mut rng = ChaCha8Rng::seed_from_u64(42);
     let base = twisted(&mesh);
@@ -42,10 +39,7 @@ fn assembled_derivatives_across_the_mobius_seam() {
 fn assembled_derivatives_near_flat() {
     // exactly flat has every triplet at θ = π; perturb by 1e-6 and 1e-3
     let mesh = rhombus(4, 1.0).unwrap();
-    let model = LatticeModel {
-        spring_stiffness: 1.0,
-        bending_stiffness: 0.5,
-    };
+    let model = LatticeModel::new(1.0, 0.5);
     let energy = model.energy(&mesh, LatticeTerms::All);
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for amplitude in [0.0, 1e-6, 1e-3] {
@@ -109,11 +103,8 @@ fn cylinder_wrap_matches_chord_geometry() {
     let r0 = 1.0;
     let mesh = rhombus(10, r0).unwrap();
     let k_theta = 0.7;
-    let model = LatticeModel {
-        spring_stiffness: 1.0,
-        bending_stiffness: k_theta,
-    };
-    let energy = model.energy(&mesh, LatticeTerms::AngularOnly);
+    let model = LatticeModel::new(1.0, k_theta);
+    let energy = model.energy(&mesh, LatticeTerms::BendingOnly);
     for &radius in &[3.0, 7.5] {
         for &phi in &[0.0, 0.1, 0.4, 0.7, 1.0, 1.3] {
             let (c, s) = (f64::cos(phi), f64::sin(phi));

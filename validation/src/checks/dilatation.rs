@@ -239,10 +239,7 @@ fn dilated(mesh: &LatticeMesh, e: f64) -> Vec<f64> {
 pub fn run_with(p: &DilatationParams) -> DilatationResults {
     let t0 = Instant::now();
     let r0 = p.spacing;
-    let model = LatticeModel {
-        spring_stiffness: p.k_l,
-        bending_stiffness: 0.0,
-    };
+    let model = LatticeModel::new(p.k_l, 0.0);
     let shapes = ["triangle", "rhombus"];
     let strains = p.strains();
     let mut uniform = Vec::new();

@@ -141,10 +141,7 @@ mod tests {
     #[test]
     fn gradient_and_hessian_are_the_free_blocks() {
         let lm = triangle_patch(4, 1.0).unwrap();
-        let model = LatticeModel {
-            spring_stiffness: 1.0,
-            bending_stiffness: 0.1,
-        };
+        let model = LatticeModel::new(1.0, 0.1);
         let e = model.energy(&lm, LatticeTerms::All);
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let x: Vec<f64> = latcon::embed::flatten(&lm.flat_positions())

@@ -46,9 +46,10 @@ use serde::Serialize;
 
 use super::fit::{leading_coefficients, least_squares};
 use super::keys::CheckKeys;
-use super::probe::{angular_sum, triplet_energy, LocalMap};
+use super::probe::{bending_sum, triplet_energy, LocalMap};
 use super::{geometric, isotropy, log_log_slope, CheckResult, Series, ToleranceKind, MIN_ANGLES};
 use crate::scene::Scene;
+use latcon_lattice::LatticeBending;
 
 /// Parameters of the helix check.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -71,6 +72,9 @@ pub struct HelixParams {
     pub max_rows: usize,
     /// Points per row of the strips (default 512).
     pub per_row: usize,
+    /// The lattice's bending interaction (default: the angular springs; the
+    /// SI's rows and the free edges' per-triplet closed form are theirs).
+    pub bending: LatticeBending,
 }
 
 impl Default for HelixParams {
@@ -85,6 +89,7 @@ impl Default for HelixParams {
             max_curvature: 0.1,
             max_rows: 16,
             per_row: 512,
+            bending: LatticeBending::Angular,
         }
     }
 }
@@ -121,6 +126,7 @@ impl HelixParams {
             max_curvature: k.value(|c| c.max_curvature, base.max_curvature),
             max_rows: k.size(|c| c.max_rows, |q| q.max_rows, base.max_rows),
             per_row: k.size(|c| c.per_row, |q| q.per_row, base.per_row),
+            bending: scene.model.lattice_bending,
         }
     }
 }
@@ -231,8 +237,9 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
         .map(|&phi| {
             curv.iter()
                 .map(|&x| {
-                    angular_sum(
+                    bending_sum(
                         &mesh,
+                        p.bending,
                         &LocalMap::Cylinder {
                             radius: r0 / x,
                             angle: phi,
@@ -258,7 +265,10 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
     } else {
         f64::NAN
     };
-    let law = |x: f64| 9.0 / 16.0 * x * x;
+    // E_B/(N kθ) to leading order: μ/(2r²) per area, √3r0²/2 per point,
+    // μ/kθ from the interaction's derived limit (9/16 for angular springs)
+    let c2_law = p.bending.entry().continuum_limit[0] * SQRT3 / 4.0;
+    let law = |x: f64| c2_law * x * x;
     let error_phi0: Vec<f64> = curv
         .iter()
         .enumerate()
@@ -283,14 +293,16 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
     // (not π/2: there the along-axis lines carry no energy and the slope is
     // −1 whatever the lines' stiffnesses; near it, e.g. 3π/8, a 1 % change
     // of one direction moves the slope by less than the tolerance)
-    let edge_angles = vec![0.0, PI / 4.0];
+    let edge_angles = if p.bending == LatticeBending::Angular {
+        vec![0.0, PI / 4.0]
+    } else {
+        // the free-edge closed form counts triplets: the angular springs'
+        Vec::new()
+    };
     let rows: Vec<usize> = std::iter::successors(Some(2usize), |m| Some(m * 2))
         .take_while(|&m| m <= p.max_rows)
         .collect();
-    let model = LatticeModel {
-        spring_stiffness: 1.0,
-        bending_stiffness: kt,
-    };
+    let model = LatticeModel::new(1.0, kt);
     let mut edges = Vec::new();
     let mut strip_slope = Vec::new();
     let mut annulus_slope = Vec::new();
@@ -300,11 +312,11 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
             angle: phi,
         };
         let u = per_direction(&mesh, &map);
-        let periodic = kt * angular_sum(&mesh, &map) / mesh.reference_area();
+        let periodic = kt * bending_sum(&mesh, p.bending, &map) / mesh.reference_area();
         for &m in &rows {
             let ann = annulus(m, p.per_row, r0).expect("valid annulus");
             let n = counts(&ann);
-            let density = kt * angular_sum(&ann, &map) / ann.reference_area();
+            let density = kt * bending_sum(&ann, p.bending, &map) / ann.reference_area();
             let closed: f64 =
                 (0..3).map(|k| n[k] as f64 * u[k]).sum::<f64>() * kt / ann.reference_area();
             edges.push(EdgeCase {
@@ -321,7 +333,7 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
             let n = counts(&st);
             let cyl = Cylinder::new(r_edge, phi).expect("valid cylinder");
             let x = flatten(&embed(&st, &cyl));
-            let e = model.energy(&st, LatticeTerms::AngularOnly).value(&x);
+            let e = model.energy(&st, LatticeTerms::BendingOnly).value(&x);
             let density = e / st.reference_area();
             let closed: f64 =
                 (0..3).map(|k| n[k] as f64 * u[k]).sum::<f64>() * kt / st.reference_area();
@@ -391,7 +403,7 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
         "helix.EL-true-area",
         "E_B = 3√3kθA/(8r²) with the sheet's area",
         "eq. EL corrected for the area per point (DESIGN §6.1)",
-        3.0 * SQRT3 / 8.0 * true_area,
+        c2_law,
         c2_mean,
         1e-6,
         ToleranceKind::Relative,
@@ -414,7 +426,7 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
         "helix.splay",
         "μ from the helix, true area",
         "μ = 3√3kθ/4 (DESIGN §6.1)",
-        0.75 * SQRT3 * kt,
+        p.bending.entry().continuum_limit[0] * kt,
         mu_measured,
         1e-6,
         ToleranceKind::Relative,
@@ -470,7 +482,7 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
     results.push(
         CheckResult::compare(
             "helix.convergence-order",
-            "Observed order of the error against (9/16)kθN(r0/r)² (worst φ)",
+            "Observed order of the error against the leading order c₂kθN(r0/r)² (worst φ)",
             "chord corrections of the turning angles are O((r0/r)²) relative",
             2.0,
             convergence_order_worst,
@@ -489,21 +501,23 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
         .filter(|c| c.mesh == "strip")
         .map(|c| ((1.0 + c.deviation) / (1.0 + c.closed_form_deviation) - 1.0).abs())
         .fold(0.0, f64::max);
-    results.push(
-        CheckResult::compare(
-            "helix.edges-closed-form",
-            "Free-edge energies of strips = Σ_d n_d u_d",
-            "homogeneous embedding: every triplet of a direction has the same energy",
-            0.0,
-            closed_worst,
-            1e-12,
-            ToleranceKind::Absolute,
-        )
-        .with_note(
-            "Strips are embedded globally and assembled by the lattice model (its Energy), against the closed \
-             form from one triplet of each direction (n_d triplets of direction d, u_d the energy of one).",
-        ),
-    );
+    if !edges.is_empty() {
+        results.push(
+            CheckResult::compare(
+                "helix.edges-closed-form",
+                "Free-edge energies of strips = Σ_d n_d u_d",
+                "homogeneous embedding: every triplet of a direction has the same energy",
+                0.0,
+                closed_worst,
+                1e-12,
+                ToleranceKind::Absolute,
+            )
+            .with_note(
+                "Strips are embedded globally and assembled by the lattice model (its Energy), against the closed \
+                 form from one triplet of each direction (n_d triplets of direction d, u_d the energy of one).",
+            ),
+        );
+    }
     for (i, &phi) in edge_angles.iter().enumerate() {
         let lead = 16.0 * phi.cos().powi(4) / 9.0 - 1.0;
         results.push(
@@ -521,6 +535,27 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
                  the tolerance is the (r0/r)² of the next order"
             )),
         );
+    }
+
+    if p.bending != LatticeBending::Angular {
+        // the SI's eq. EL is a claim about the angular springs; another
+        // interaction is compared with its own derived limit
+        results.retain(|r| {
+            !matches!(
+                r.id.as_str(),
+                "helix.EL-si-area" | "helix.EL-true-area-si" | "helix.splay-si"
+            )
+        });
+        let [mu, _] = p.bending.entry().continuum_limit;
+        for r in results
+            .iter_mut()
+            .filter(|r| matches!(r.id.as_str(), "helix.EL-true-area" | "helix.splay"))
+        {
+            r.claim = format!(
+                "the {} interaction's derived continuum limit: μ = {mu:.6}kθ",
+                p.bending.name()
+            );
+        }
     }
 
     let mut series = Vec::new();
@@ -562,7 +597,7 @@ pub fn run_with(p: &HelixParams) -> HelixResults {
         "φ (rad)",
         "c₂ / (9/16)",
         angles.clone(),
-        leading.iter().map(|c| c / (9.0 / 16.0)).collect(),
+        leading.iter().map(|c| c / c2_law).collect(),
     ));
     for (i, &phi) in edge_angles.iter().enumerate() {
         for kind in ["annulus", "strip"] {

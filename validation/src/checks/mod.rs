@@ -593,7 +593,7 @@ mod tests {
             ("check.angles", MIN_ANGLES),
             ("check.quick.angles", MIN_ANGLES),
         ] {
-            let allowed = crate::scene::keys::find_key(path).unwrap().allowed;
+            let allowed = crate::scene::keys::find_key(path).unwrap().allowed.text();
             let want = format!("integer {min} ..=");
             assert!(allowed.starts_with(&want), "{path}: {allowed}");
         }
@@ -653,7 +653,8 @@ mod tests {
         // the key table states the derived limits
         let allowed = crate::scene::keys::find_key("check.min_curvature")
             .unwrap()
-            .allowed;
+            .allowed
+            .text();
         assert!(allowed.contains(&format!("{floor:.1e}")), "{allowed}");
         assert!(allowed.contains(&format!("{ratio:.5}")), "{allowed}");
         let g = crate::scene::builtin_scene("graphene").unwrap().toml;

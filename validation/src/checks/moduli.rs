@@ -46,9 +46,10 @@ use serde::Serialize;
 
 use super::fit::{constrained_least_squares, leading_coefficients, ConstrainedFit, Inequality};
 use super::keys::CheckKeys;
-use super::probe::{angular_sum, spring_sum, LocalMap};
+use super::probe::{bending_sum, spring_sum, LocalMap};
 use super::{geometric, isotropy, CheckResult, Series, ToleranceKind};
 use crate::scene::Scene;
+use latcon_lattice::LatticeBending;
 
 /// Powers of the bending probes' fit `c₂x² + c₄x⁴ + c₆x⁶` (even in `1/R`).
 pub(crate) const BENDING_POWERS: [i32; 3] = [2, 4, 6];
@@ -91,6 +92,9 @@ pub struct ModuliParams {
     /// `max_strain = 1e-2`; at least [`MIN_STRAINS`]).
     pub strains: usize,
     pub max_strain: f64,
+    /// The lattice's bending interaction (default: the paper's angular
+    /// springs; scene key `model.lattice_bending`).
+    pub bending: LatticeBending,
 }
 
 impl Default for ModuliParams {
@@ -106,6 +110,7 @@ impl Default for ModuliParams {
             max_curvature: 0.1,
             strains: 4,
             max_strain: 1e-2,
+            bending: LatticeBending::Angular,
         }
     }
 }
@@ -142,6 +147,7 @@ impl ModuliParams {
             max_curvature: k.value(|c| c.max_curvature, base.max_curvature),
             strains: k.size(|c| c.strains, |q| q.strains, base.strains),
             max_strain: k.value(|c| c.max_strain, base.max_strain),
+            bending: scene.model.lattice_bending,
         }
     }
 
@@ -235,11 +241,11 @@ pub fn run(quick: bool) -> ModuliResults {
     })
 }
 
-/// Bending energy density `kθ Σ ½(θ−π)² / A_ref` of `map` on `mesh`, in
-/// units `kθ/r0²` (so that its leading coefficient in `r0/R` is
-/// dimensionless).
-fn bending_density(mesh: &LatticeMesh, map: &LocalMap) -> f64 {
-    angular_sum(mesh, map) * mesh.spacing * mesh.spacing / mesh.reference_area()
+/// Bending energy density of `map` on `mesh` (for the angular springs
+/// `kθ Σ ½(θ−π)² / A_ref`), in units `kθ/r0²` (so that its leading
+/// coefficient in `r0/R` is dimensionless).
+fn bending_density(mesh: &LatticeMesh, bending: LatticeBending, map: &LocalMap) -> f64 {
+    bending_sum(mesh, bending, map) * mesh.spacing * mesh.spacing / mesh.reference_area()
 }
 
 /// Spring energy density `Σ ½(r−r0)² / A_ref` in units `k_l`.
@@ -266,8 +272,22 @@ fn rotated(g: [[f64; 2]; 2], phi: f64) -> [[f64; 2]; 2] {
     out
 }
 
+/// The moduli the check expects: the membrane constants of the true-area
+/// derivation (`lattice-exact`) and the bending moduli of the lattice's
+/// bending interaction, derived in its own file (for the angular springs
+/// the `lattice-exact` values, `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2`).
+pub fn expected_moduli(bending: LatticeBending, k_l: f64, k_theta: f64) -> Moduli {
+    let [mu, mubar] = bending.entry().continuum_limit;
+    Moduli {
+        splay: mu * k_theta,
+        saddle_splay: mubar * k_theta,
+        ..ModuliSet::LatticeExact.moduli(k_l, k_theta)
+    }
+}
+
 fn bending_probe(
     mesh: &LatticeMesh,
+    bending: LatticeBending,
     kind: &str,
     angle: f64,
     curvatures: &[f64],
@@ -277,10 +297,10 @@ fn bending_probe(
     let r0 = mesh.spacing;
     let density: Vec<f64> = curvatures
         .iter()
-        .map(|&x| bending_density(mesh, &make(r0 / x)))
+        .map(|&x| bending_density(mesh, bending, &make(r0 / x)))
         .collect();
     let fit = leading_coefficients(curvatures, &density, &BENDING_POWERS);
-    let exact = ModuliSet::LatticeExact.moduli(1.0, 1.0);
+    let exact = expected_moduli(bending, 1.0, 1.0);
     Probe {
         kind: kind.into(),
         angle,
@@ -350,6 +370,7 @@ pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
     for &phi in &angles {
         bending.push(bending_probe(
             &mesh,
+            p.bending,
             "cylinder",
             phi,
             &curv,
@@ -362,6 +383,7 @@ pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
     }
     bending.push(bending_probe(
         &mesh,
+        p.bending,
         "sphere",
         0.0,
         &curv,
@@ -371,6 +393,7 @@ pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
     for &phi in &angles {
         bending.push(bending_probe(
             &mesh,
+            p.bending,
             "saddle",
             phi,
             &curv,
@@ -465,7 +488,10 @@ pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
 
     let (kt, kl) = (p.k_theta, p.k_l);
     let si = ModuliSet::Si.moduli(kl, kt);
-    let exact = ModuliSet::LatticeExact.moduli(kl, kt);
+    let exact = expected_moduli(p.bending, kl, kt);
+    // the SI's bending values are claims about the paper's angular springs
+    let paper = p.bending == LatticeBending::Angular;
+    let si_bending = |v: f64| if paper { v } else { f64::NAN };
     let mu = bending_fit.coefficients[0] * kt;
     let mubar = bending_fit.coefficients[1] * kt;
     let lambda = membrane_fit.coefficients[0] * kl;
@@ -495,18 +521,26 @@ pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
             "μ",
             "splay",
             mu,
-            si.splay,
+            si_bending(si.splay),
             exact.splay,
-            "SI eq. moduli01: 3√3kθ/2",
+            if paper {
+                "SI eq. moduli01: 3√3kθ/2"
+            } else {
+                "— (the SI's value is for the angular springs)"
+            },
             bending_fit.relative_residual,
         ),
         row(
             "μ̄",
             "saddle splay",
             mubar,
-            si.saddle_splay,
+            si_bending(si.saddle_splay),
             exact.saddle_splay,
-            "SI eq. moduli01: −√3kθ",
+            if paper {
+                "SI eq. moduli01: −√3kθ"
+            } else {
+                "— (the SI's value is for the angular springs)"
+            },
             bending_fit.relative_residual,
         ),
         row(
@@ -644,7 +678,8 @@ fn results(
     use ToleranceKind::{Absolute, Relative};
     let (kt, kl) = (p.k_theta, p.k_l);
     let si = ModuliSet::Si.moduli(kl, kt);
-    let exact = ModuliSet::LatticeExact.moduli(kl, kt);
+    let exact = expected_moduli(p.bending, kl, kt);
+    let [mu_limit, mubar_limit] = p.bending.entry().continuum_limit;
     let mut out = vec![
         CheckResult::si_value(
             "moduli.splay-si",
@@ -701,7 +736,7 @@ fn results(
             "moduli.saddle-splay-ratio",
             "Ratio μ̄/μ",
             "main eq. splaymoduli: μ̄ = −2μ/3 (unaffected by the area factor)",
-            -2.0 / 3.0,
+            mubar_limit / mu_limit,
             fitted.saddle_splay / fitted.splay,
             FIT_TOLERANCE,
             Relative,
@@ -710,7 +745,7 @@ fn results(
             "moduli.bending-poisson",
             "Bending Poisson ratio ν = 1 + μ̄/μ",
             "SI after eq. flex: consistency with D(2H² − (1−ν)K) needs ν = 1/3",
-            1.0 / 3.0,
+            1.0 + mubar_limit / mu_limit,
             fitted.bending_poisson_ratio(),
             FIT_TOLERANCE,
             Relative,
@@ -761,7 +796,7 @@ fn results(
         "moduli.sphere-density",
         "Sphere: density · R²/kθ",
         "2μH² + μ̄K with the true-area moduli at H = 1/R, K = 1/R²: √3",
-        SQRT3,
+        2.0 * mu_limit + mubar_limit,
         sphere.leading,
         FIT_TOLERANCE,
         Relative,
@@ -865,6 +900,33 @@ fn results(
             FIT_TOLERANCE,
         ),
     ]);
+    if p.bending != LatticeBending::Angular {
+        // the SI's printed bending moduli, the ratio −2/3 and ν = 1/3 it
+        // quotes are claims about the angular springs: another interaction
+        // is compared with its own derived limit (the expected values
+        // above), not with them
+        out.retain(|r| {
+            !matches!(
+                r.id.as_str(),
+                "moduli.splay-si" | "moduli.saddle-splay-si" | "moduli.saddle-splay-main-text"
+            )
+        });
+        let name = p.bending.name();
+        for r in out.iter_mut().filter(|r| {
+            matches!(
+                r.id.as_str(),
+                "moduli.splay"
+                    | "moduli.saddle-splay"
+                    | "moduli.saddle-splay-ratio"
+                    | "moduli.bending-poisson"
+                    | "moduli.sphere-density"
+            )
+        }) {
+            r.claim = format!(
+                "the {name} interaction's continuum limit derived in its file: μ = {mu_limit:.6}kθ, μ̄ = {mubar_limit:.6}kθ"
+            );
+        }
+    }
     out
 }
 
@@ -883,8 +945,9 @@ mod tests {
             let phi = i as f64 * PI / 36.0;
             for &x in &[0.01, 0.03, 0.1] {
                 let r = r0 / x;
-                let e = angular_sum(
+                let e = bending_sum(
                     &mesh,
+                    LatticeBending::Angular,
                     &LocalMap::Cylinder {
                         radius: r,
                         angle: phi,

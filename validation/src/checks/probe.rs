@@ -1,7 +1,7 @@
 //! Stencil-local lattice energies of prescribed maps of the plane.
 //!
-//! Lives here: [`angular_sum`] and [`spring_sum`] (the lattice kernels
-//! `triplet_kernel` and `spring_kernel` summed over a mesh's stencils, each
+//! Lives here: [`bending_sum`] and [`spring_sum`] (a bending interaction's
+//! kernel and `spring_kernel` summed over a mesh's stencils, each
 //! stencil mapped from its own *unwrapped* reference coordinates,
 //! `rest.triplet_reference` / `rest.edge_reference`), and the local maps the
 //! probes use ([`LocalMap`]).
@@ -26,7 +26,7 @@ use latcon::energy::Order;
 use latcon::mesh::LatticeMesh;
 use latcon_lattice::angular_springs::triplet_kernel;
 use latcon_lattice::springs::spring_kernel;
-use latcon_lattice::LatticeModel;
+use latcon_lattice::LatticeBending;
 
 /// The smallest curvature `r0/R` a bending probe resolves to
 /// [`SAMPLE_NOISE`](super::fit::SAMPLE_NOISE): the triplet kernel takes
@@ -77,21 +77,26 @@ impl LocalMap {
     }
 }
 
-/// `Σ_triplets (w_t/kθ) ½ (θ − π)²` with each triplet's three unwrapped
-/// reference points mapped by `map` centred at the triplet's centre point
-/// (SI eq. `eq:EB` without the factor `kθ`). `w_t` is the lattice model's
-/// weight of triplet `t` ([`LatticeModel::angular_weight`]): `kθ` for the
-/// true model, so the probes measure the model, mutants included.
-pub fn angular_sum(mesh: &LatticeMesh, map: &LocalMap) -> f64 {
-    let unit = LatticeModel {
-        spring_stiffness: 1.0,
-        bending_stiffness: 1.0,
-    };
-    mesh.rest
-        .triplet_reference
+/// `Σ_stencils (w_s/kθ) e_s` of the bending interaction `bending`: each
+/// stencil's unwrapped reference points mapped by `map` centred at the
+/// stencil's centroid (a straight triplet's centre point, a hinge's edge
+/// midpoint), `e_s` the interaction's kernel, `w_s` its weight per `kθ`
+/// ([`latcon_lattice::bending::BendingEntry`]: 1 for the true model). For
+/// the angular springs this is SI eq. `eq:EB` without the factor `kθ`. The
+/// probes thus measure the registered model, mutants included.
+pub fn bending_sum(mesh: &LatticeMesh, bending: LatticeBending, map: &LocalMap) -> f64 {
+    let entry = bending.entry();
+    (entry.probe_stencils)(mesh)
         .iter()
-        .zip(&mesh.triplet_direction)
-        .map(|(t, &d)| unit.angular_weight(d) * triplet_energy(t, map))
+        .map(|st| {
+            let n = st.reference.len() as f64;
+            let c = st
+                .reference
+                .iter()
+                .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+            let x: Vec<f64> = st.reference.iter().flat_map(|p| map.map(c, *p)).collect();
+            st.weight * (entry.kernel)(&x)
+        })
         .sum()
 }
 
@@ -138,22 +143,29 @@ mod tests {
         let lm = triangle_patch(9, 0.3).unwrap();
         let cyl = Cylinder::new(1.7, 0.41).unwrap();
         let x = latcon::embed::flatten(&embed(&lm, &cyl));
-        let model = LatticeModel {
-            spring_stiffness: 1.0,
-            bending_stiffness: 1.0,
-        };
-        let assembled = model.energy(&lm, LatticeTerms::AngularOnly).value(&x);
-        let local = angular_sum(
-            &lm,
-            &LocalMap::Cylinder {
-                radius: 1.7,
-                angle: 0.41,
-            },
-        );
-        assert!(
-            (assembled - local).abs() < 1e-14 * assembled,
-            "{assembled} {local}"
-        );
+        let model = latcon_lattice::LatticeModel::new(1.0, 1.0);
+        // every registered bending interaction: its probe stencils are its
+        // term's stencils with their reference positions
+        for b in LatticeBending::ALL {
+            let assembled = model
+                .with_bending(b)
+                .energy(&lm, LatticeTerms::BendingOnly)
+                .value(&x);
+            let local = bending_sum(
+                &lm,
+                b,
+                &LocalMap::Cylinder {
+                    radius: 1.7,
+                    angle: 0.41,
+                },
+            );
+            assert!(assembled > 0.0);
+            assert!(
+                (assembled - local).abs() < 1e-13 * assembled,
+                "{}: {assembled} {local}",
+                b.name()
+            );
+        }
         let f = [[1.01, 0.02], [-0.01, 0.98]];
         let xa: Vec<f64> = lm
             .reference
@@ -182,12 +194,28 @@ mod tests {
             radius: 10.0,
             angle: 0.3,
         };
-        let e3 = angular_sum(&periodic_patch(3, 1.0).unwrap(), &map) / 9.0;
-        let e7 = angular_sum(&periodic_patch(7, 1.0).unwrap(), &map) / 49.0;
+        let e3 = bending_sum(
+            &periodic_patch(3, 1.0).unwrap(),
+            LatticeBending::Angular,
+            &map,
+        ) / 9.0;
+        let e7 = bending_sum(
+            &periodic_patch(7, 1.0).unwrap(),
+            LatticeBending::Angular,
+            &map,
+        ) / 49.0;
         assert!((e3 - e7).abs() < 1e-15 * e3);
         let sphere = LocalMap::Sphere { radius: 10.0 };
-        let s3 = angular_sum(&periodic_patch(3, 1.0).unwrap(), &sphere) / 9.0;
-        let s7 = angular_sum(&periodic_patch(7, 1.0).unwrap(), &sphere) / 49.0;
+        let s3 = bending_sum(
+            &periodic_patch(3, 1.0).unwrap(),
+            LatticeBending::Angular,
+            &sphere,
+        ) / 9.0;
+        let s7 = bending_sum(
+            &periodic_patch(7, 1.0).unwrap(),
+            LatticeBending::Angular,
+            &sphere,
+        ) / 49.0;
         assert!((s3 - s7).abs() < 1e-14 * s3);
     }
 
@@ -199,7 +227,11 @@ mod tests {
         // smallest_curvature(), far outside it a factor 100 below
         let lm = periodic_patch(3, 1.0).unwrap();
         let rel = |x: f64| {
-            let s = angular_sum(&lm, &LocalMap::Sphere { radius: 1.0 / x });
+            let s = bending_sum(
+                &lm,
+                LatticeBending::Angular,
+                &LocalMap::Sphere { radius: 1.0 / x },
+            );
             (s / (1.5 * 9.0 * x * x) - 1.0).abs()
         };
         let floor = smallest_curvature();
@@ -222,7 +254,11 @@ mod tests {
         // Σ ½(θ − π)² = 3N · ½ (r0/R)².
         let lm = periodic_patch(4, 0.5).unwrap();
         let r = 3.0;
-        let s = angular_sum(&lm, &LocalMap::Sphere { radius: r });
+        let s = bending_sum(
+            &lm,
+            LatticeBending::Angular,
+            &LocalMap::Sphere { radius: r },
+        );
         let want = 3.0 * 16.0 * 0.5 * (0.5f64 / r).powi(2);
         assert!((s - want).abs() < 1e-14 * want, "{s} {want}");
     }

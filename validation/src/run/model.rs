@@ -103,10 +103,11 @@ impl SceneModel {
         let spec = &scene.model;
         // k = kθ/(w² k_l)  ⇒  kθ = k w² k_l
         let width = mesh.grid.map(|g| g.width).unwrap_or(scene.mesh.width);
-        let lattice = LatticeModel {
-            spring_stiffness: spec.spring_stiffness,
-            bending_stiffness: spec.stretchability * width * width * spec.spring_stiffness,
-        };
+        let lattice = LatticeModel::new(
+            spec.spring_stiffness,
+            spec.stretchability * width * width * spec.spring_stiffness,
+        )
+        .with_bending(spec.lattice_bending);
         let (lattice_energy, continuum) = match spec.kind {
             ModelKind::Lattice => (Some(lattice.energy(mesh, spec.terms)), None),
             ModelKind::Continuum => {

@@ -15,6 +15,42 @@ pub enum ValueKind {
     Bool,
 }
 
+/// The allowed values of a key, as shown in errors and docs.
+#[derive(Debug, Clone, Copy)]
+pub enum Allowed {
+    /// A range or rule in words.
+    Text(&'static str),
+    /// The names of a registry (its `ALL`), with a note: a new variant is
+    /// listed without editing this table.
+    Names {
+        names: fn() -> Vec<&'static str>,
+        note: &'static str,
+    },
+}
+
+impl Allowed {
+    /// The text shown: the rule, or `a | b | c (note)`.
+    pub fn text(&self) -> String {
+        match self {
+            Allowed::Text(t) => t.to_string(),
+            Allowed::Names { names, note } => {
+                let list = names().join(" | ");
+                if note.is_empty() {
+                    list
+                } else {
+                    format!("{list} ({note})")
+                }
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for Allowed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text())
+    }
+}
+
 /// One settable scene key.
 #[derive(Debug, Clone, Copy)]
 pub struct KeyInfo {
@@ -24,7 +60,7 @@ pub struct KeyInfo {
     pub alias: Option<&'static str>,
     pub kind: ValueKind,
     /// Allowed values, as shown in errors and docs.
-    pub allowed: &'static str,
+    pub allowed: Allowed,
 }
 
 macro_rules! key {
@@ -33,7 +69,22 @@ macro_rules! key {
             path: $path,
             alias: $alias,
             kind: ValueKind::$kind,
-            allowed: $allowed,
+            allowed: Allowed::Text($allowed),
+        }
+    };
+}
+
+/// A key whose values are a registry's names.
+macro_rules! names_key {
+    ($path:literal, $alias:expr, $names:expr, $note:literal) => {
+        KeyInfo {
+            path: $path,
+            alias: $alias,
+            kind: ValueKind::Str,
+            allowed: Allowed::Names {
+                names: $names,
+                note: $note,
+            },
         }
     };
 }
@@ -122,7 +173,16 @@ pub const KEYS: &[KeyInfo] = &[
         "model.terms",
         Some("terms"),
         Str,
-        "all | springs-only | angular-only (lattice model)"
+        "all | springs-only | bending-only (angular-only accepted; lattice model)"
+    ),
+    names_key!(
+        "model.lattice_bending",
+        Some("lattice_bending"),
+        || latcon_lattice::LatticeBending::ALL
+            .iter()
+            .map(|b| b.name())
+            .collect(),
+        "lattice model; default angular, the paper's"
     ),
     key!(
         "model.bending",

@@ -152,9 +152,14 @@ pub struct ModelSpec {
     /// Linear spring stiffness `k_l` (default 1).
     #[serde(default = "one")]
     pub spring_stiffness: f64,
-    /// Lattice terms to assemble: `all`, `springs-only`, `angular-only`.
+    /// Lattice terms to assemble: `all`, `springs-only`, `bending-only`
+    /// (`angular-only` accepted).
     #[serde(default = "all_terms")]
     pub terms: latcon_lattice::LatticeTerms,
+    /// The lattice's bending interaction (`angular`: the paper's angular
+    /// springs; `dihedral`: Seung–Nelson dihedral springs).
+    #[serde(default)]
+    pub lattice_bending: latcon_lattice::LatticeBending,
     /// Continuum bending discretisation (continuum model only).
     #[serde(default)]
     pub bending: BendingChoice,

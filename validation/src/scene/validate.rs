@@ -425,7 +425,7 @@ fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), Scen
         ),
         CheckKind::Helix => (
             &[MeshKind::Periodic],
-            &[LatticeTerms::AngularOnly],
+            &[LatticeTerms::BendingOnly],
             "mesh.kind = periodic and model.terms = angular-only",
         ),
         CheckKind::Dilatation => (
