@@ -18,8 +18,6 @@ use latcon::mesh::lattice_mesh::triangle_area_2d;
 use latcon::mesh::LatticeMesh;
 use latcon::mutant::{self, Mutant};
 
-use crate::bending::shape_operator::{ShapeOperatorGaussianTerm, ShapeOperatorMeanTerm};
-use crate::bending::vertex::{VertexGaussianCurvatureTerm, VertexMeanCurvatureTerm};
 use crate::bending::{BendingDiscretisation, GaussianBoundary};
 use crate::moduli::{Moduli, ModuliRecord, ModuliSet};
 use crate::stretching::StretchingLaw;
@@ -142,33 +140,16 @@ impl ContinuumModel {
         };
         let mut energy = Energy::new(mesh.n_vertices());
         let mut attribution = Vec::new();
-        match spec.bending {
-            Some(BendingDiscretisation::Vertex) => {
-                energy.add_term(
-                    2.0 * moduli.splay,
-                    Box::new(VertexMeanCurvatureTerm::new(mesh)?),
-                );
-                energy.add_term(
-                    gaussian_weight,
-                    Box::new(VertexGaussianCurvatureTerm::new(
-                        mesh,
-                        spec.gaussian_boundary,
-                    )?),
-                );
-                attribution.extend([Attribution::Centre, Attribution::Centre]);
-            }
-            Some(BendingDiscretisation::ShapeOperator) => {
-                energy.add_term(
-                    2.0 * moduli.splay,
-                    Box::new(ShapeOperatorMeanTerm::new(mesh)),
-                );
-                energy.add_term(
-                    gaussian_weight,
-                    Box::new(ShapeOperatorGaussianTerm::new(mesh)),
-                );
-                attribution.extend([Attribution::Face, Attribution::Face]);
-            }
-            None => {}
+        if let Some(b) = spec.bending {
+            let terms = b.build(mesh, spec.gaussian_boundary)?;
+            energy.add_term(2.0 * moduli.splay, terms.mean);
+            energy.add_term(gaussian_weight, terms.gaussian);
+            let a = if terms.per_vertex {
+                Attribution::Centre
+            } else {
+                Attribution::Face
+            };
+            attribution.extend([a, a]);
         }
         if let Some(law) = spec.stretching {
             energy.add_term(1.0, law.build(mesh, &lattice.rest.face_reference, &moduli)?);

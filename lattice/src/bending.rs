@@ -138,6 +138,52 @@ mod tests {
     }
 
     #[test]
+    fn every_interaction_is_invariant_under_flipping_faces_of_a_mobius_band() {
+        // reverse the vertex order of every other face: a differently
+        // oriented description of the same non-orientable surface
+        let lm = mobius(4, 11, 0.5).unwrap();
+        let mut faces = lm.mesh.faces().to_vec();
+        let mut face_reference = lm.rest.face_reference.clone();
+        for f in (0..faces.len()).step_by(2) {
+            faces[f].reverse();
+            face_reference[f].reverse();
+        }
+        let mesh = latcon::mesh::TriMesh::new(lm.n_vertices(), faces).unwrap();
+        let rest = latcon::mesh::lattice_mesh::rest_state(
+            &mesh,
+            face_reference,
+            lm.rest.triplet_reference.clone(),
+        );
+        let flipped = LatticeMesh {
+            mesh,
+            rest,
+            ..lm.clone()
+        };
+        let t = latcon::embed::TwistedAnnulus::for_mesh(&lm).unwrap();
+        let x = latcon::embed::flatten(&latcon::embed::embed(&lm, &t));
+        for b in LatticeBending::ALL {
+            let model = crate::LatticeModel::new(1.0, 0.3).with_bending(b);
+            let ea = model.energy(&lm, crate::LatticeTerms::All);
+            let eb = model.energy(&flipped, crate::LatticeTerms::All);
+            let (mut ga, mut gb) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+            let va = ea.value_gradient(&x, &mut ga);
+            let vb = eb.value_gradient(&x, &mut gb);
+            assert!(
+                va > 0.0 && (va - vb).abs() < 1e-13 * va,
+                "{}: {va} {vb}",
+                b.name()
+            );
+            let gmax = ga.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (p, q) in ga.iter().zip(&gb) {
+                assert!((p - q).abs() < 1e-12 * gmax, "{}", b.name());
+            }
+            // and the probes see the same stencils
+            let pa = (b.entry().probe_stencils)(&lm).len();
+            assert_eq!(pa, (b.entry().probe_stencils)(&flipped).len());
+        }
+    }
+
+    #[test]
     fn probe_stencils_cover_every_term_stencil_on_a_periodic_patch() {
         let mesh = periodic_patch(4, 1.0).unwrap();
         for b in LatticeBending::ALL {

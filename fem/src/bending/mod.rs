@@ -21,6 +21,11 @@
 pub mod shape_operator;
 pub mod vertex;
 
+use latcon::energy::Term;
+use latcon::mesh::TriMesh;
+
+use crate::FemError;
+
 /// Which bending discretisation a continuum model uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -31,14 +36,48 @@ pub enum BendingDiscretisation {
     ShapeOperator,
 }
 
+/// A discretisation's two terms on a mesh.
+pub struct BendingTerms {
+    /// `∫H² dA` (weighted `2μ` by the model).
+    pub mean: Box<dyn Term>,
+    /// `∫K dA` (weighted `μ̄`).
+    pub gaussian: Box<dyn Term>,
+    /// Whether a stencil's value belongs to its first vertex (`true`:
+    /// vertex stencils) or is shared by the first three (a face).
+    pub per_vertex: bool,
+}
+
+/// What a discretisation supplies: its scene name and its terms.
+pub struct BendingEntry {
+    pub name: &'static str,
+    pub build: fn(&TriMesh, GaussianBoundary) -> Result<BendingTerms, FemError>,
+}
+
 impl BendingDiscretisation {
     pub const ALL: [BendingDiscretisation; 2] = [Self::Vertex, Self::ShapeOperator];
+
+    /// The registration: one line per discretisation. Adding one: its file
+    /// (two [`Term`]s), a variant here, its line below.
+    pub fn entry(self) -> BendingEntry {
+        match self {
+            Self::Vertex => vertex::entry(),
+            Self::ShapeOperator => shape_operator::entry(),
+        }
+    }
+
     /// `vertex` or `shape-operator`.
     pub fn name(&self) -> &'static str {
-        match self {
-            Self::Vertex => "vertex",
-            Self::ShapeOperator => "shape-operator",
-        }
+        self.entry().name
+    }
+
+    /// The two terms on `mesh` (`boundary`: what the vertex `K` term does
+    /// at boundary vertices; ignored by triangle-based discretisations).
+    pub fn build(
+        self,
+        mesh: &TriMesh,
+        boundary: GaussianBoundary,
+    ) -> Result<BendingTerms, FemError> {
+        (self.entry().build)(mesh, boundary)
     }
 }
 

@@ -65,6 +65,21 @@ use num_dual::{Dual2SVec64, DualSVec64};
 use crate::ad::{atan2, compose, values, Block, Jets, Outer, Scalar};
 use crate::geometry::{cross3, dot3, triangle_area};
 
+/// The shape-operator discretisation as a registered entry
+/// ([`super::BendingDiscretisation::entry`]); it has no boundary option.
+pub fn entry() -> super::BendingEntry {
+    super::BendingEntry {
+        name: "shape-operator",
+        build: |mesh, _boundary| {
+            Ok(super::BendingTerms {
+                mean: Box::new(ShapeOperatorMeanTerm::new(mesh)),
+                gaussian: Box::new(ShapeOperatorGaussianTerm::new(mesh)),
+                per_vertex: false,
+            })
+        },
+    }
+}
+
 /// Shape-operator stencils: `[p0, p1, p2, o_k…]` per face, with `o_k` the
 /// vertex across edge `k` (opposite `p_k`) where that edge is interior.
 #[derive(Debug, Clone)]

@@ -46,6 +46,21 @@ use crate::ad::{compose, values, Block, ExplicitBlock, Jets, Outer, Scalar};
 use crate::geometry::{angle_opposite, cot_opposite, cross3, dot3, mixed_area_corner};
 use crate::FemError;
 
+/// The vertex discretisation as a registered entry
+/// ([`super::BendingDiscretisation::entry`]).
+pub fn entry() -> super::BendingEntry {
+    super::BendingEntry {
+        name: "vertex",
+        build: |mesh, boundary| {
+            Ok(super::BendingTerms {
+                mean: Box::new(VertexMeanCurvatureTerm::new(mesh)?),
+                gaussian: Box::new(VertexGaussianCurvatureTerm::new(mesh, boundary)?),
+                per_vertex: true,
+            })
+        },
+    }
+}
+
 /// One-ring stencils: for each listed vertex, `[v, r_0, …, r_{d−1}]` with
 /// the link in cyclic order (interior) or path order from one boundary
 /// neighbour to the other (boundary), as [`TriMesh::vertex_link`] gives it.

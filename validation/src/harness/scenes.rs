@@ -79,8 +79,10 @@ pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
         };
         let model = match &o.final_energies.continuum {
             Some(c) => format!(
-                "continuum ({}, {:?}, {})",
-                c.bending, o.scene.model.stretching, c.moduli
+                "continuum ({}, {}, {})",
+                c.bending,
+                o.scene.model.stretching.map_or("none", |l| l.name()),
+                c.moduli
             )
             .to_lowercase(),
             None => "lattice".to_string(),

@@ -96,8 +96,10 @@ impl RunOutcome {
         );
         if let Some(c) = &self.final_energies.continuum {
             s += &format!(
-                " (bending {}, stretching {:?}, moduli {})",
-                c.bending, self.scene.model.stretching, c.moduli
+                " (bending {}, stretching {}, moduli {})",
+                c.bending,
+                self.scene.model.stretching.map_or("none", |l| l.name()),
+                c.moduli
             );
             s += &format!(
                 "\ncontinuum: Ψ = {:.12e}   Ψ_s = {:.12e}   Ψ_b = {:.12e} (H² part {:.12e}, K part {:.12e})",

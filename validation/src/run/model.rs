@@ -14,12 +14,12 @@ use latcon::energy::Energy;
 use latcon::mesh::LatticeMesh;
 use latcon_fem::{
     BendingDiscretisation, ContinuumModel, ContinuumRecord, ContinuumSpec, EnergySplit, Moduli,
-    ModuliSet, StretchingLaw,
+    ModuliSet,
 };
 use latcon_lattice::{LatticeEnergies, LatticeModel};
 use serde::Serialize;
 
-use crate::scene::{BendingChoice, ModelKind, ModuliChoice, NamedModuli, Scene, StretchingChoice};
+use crate::scene::{ModelKind, ModuliChoice, NamedModuli, Scene};
 
 /// The model of a scene, ready to evaluate.
 pub struct SceneModel {
@@ -63,23 +63,6 @@ pub struct EnergyReport {
     pub total: f64,
 }
 
-fn fem_bending(b: BendingChoice) -> Option<BendingDiscretisation> {
-    match b {
-        BendingChoice::Vertex => Some(BendingDiscretisation::Vertex),
-        BendingChoice::ShapeOperator => Some(BendingDiscretisation::ShapeOperator),
-        BendingChoice::None => None,
-    }
-}
-
-fn fem_stretching(s: StretchingChoice) -> Option<StretchingLaw> {
-    match s {
-        StretchingChoice::Area => Some(StretchingLaw::Area),
-        StretchingChoice::Stvk => Some(StretchingLaw::StVenantKirchhoff),
-        StretchingChoice::NeoHookean => Some(StretchingLaw::NeoHookean),
-        StretchingChoice::None => None,
-    }
-}
-
 /// The fem moduli set a scene names.
 pub fn moduli_set(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<ModuliSet, String> {
     Ok(match choice {
@@ -116,8 +99,8 @@ impl SceneModel {
                     lattice.spring_stiffness,
                     lattice.bending_stiffness,
                 )
-                .with_bending(fem_bending(spec.bending))
-                .with_stretching(fem_stretching(spec.stretching))
+                .with_bending(spec.bending)
+                .with_stretching(spec.stretching)
                 .with_gaussian_boundary(spec.gaussian_boundary);
                 let built = ContinuumModel::build(mesh, &fem_spec).map_err(|e| e.to_string())?;
                 (None, Some(built))

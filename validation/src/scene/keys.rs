@@ -184,17 +184,31 @@ pub const KEYS: &[KeyInfo] = &[
             .collect(),
         "lattice model; default angular, the paper's"
     ),
-    key!(
+    names_key!(
         "model.bending",
         Some("bending"),
-        Str,
-        "vertex | shape-operator | none (continuum model)"
+        || {
+            let mut v: Vec<&str> = latcon_fem::BendingDiscretisation::ALL
+                .iter()
+                .map(|b| b.name())
+                .collect();
+            v.push("none");
+            v
+        },
+        "continuum model; default vertex"
     ),
-    key!(
+    names_key!(
         "model.stretching",
         Some("stretching"),
-        Str,
-        "area | stvk | neo-hookean | none (continuum model; default stvk)"
+        || {
+            let mut v: Vec<&str> = latcon_fem::StretchingLaw::ALL
+                .iter()
+                .map(|l| l.name())
+                .collect();
+            v.push("none");
+            v
+        },
+        "continuum model; default stvk"
     ),
     key!(
         "model.moduli",
@@ -430,6 +444,42 @@ mod tests {
         assert_eq!(parse_float("2π"), Some(2.0 * std::f64::consts::PI));
         assert_eq!(parse_float("1e-3"), Some(1e-3));
         assert_eq!(parse_float("abc"), None);
+    }
+
+    /// Every registered variant of every registry is listed by `latcon
+    /// scenes --keys`, selectable from a scene, and runs there. (Their
+    /// derivatives and orientation invariance are tested in their crates,
+    /// over the same `ALL`: `latcon-fem`'s `tests/continuum/derivatives.rs`
+    /// and `orientation.rs`, `latcon-lattice`'s `bending` tests.)
+    #[test]
+    fn every_registered_variant_is_listed_and_selectable() {
+        let listed = |path: &str| find_key(path).unwrap().allowed.text();
+        let run = |scene: &str, set: &[String]| {
+            let mut set = set.to_vec();
+            set.extend(["m=4".to_string(), "method=none".to_string()]);
+            let (sc, source) = crate::scene::load(scene, &set).unwrap();
+            let o = crate::run::run_scene(&sc, &source, false).unwrap();
+            assert!(o.final_energies.total.is_finite(), "{set:?}");
+            sc
+        };
+        for law in latcon_fem::StretchingLaw::ALL {
+            assert!(listed("model.stretching").contains(law.name()));
+            let sc = run("mobius-continuum", &[format!("stretching={}", law.name())]);
+            assert_eq!(sc.model.stretching, Some(law));
+        }
+        for b in latcon_fem::BendingDiscretisation::ALL {
+            assert!(listed("model.bending").contains(b.name()));
+            let sc = run("mobius-continuum", &[format!("bending={}", b.name())]);
+            assert_eq!(sc.model.bending, Some(b));
+        }
+        for b in latcon_lattice::LatticeBending::ALL {
+            assert!(listed("model.lattice_bending").contains(b.name()));
+            let sc = run("mobius", &[format!("lattice_bending={}", b.name())]);
+            assert_eq!(sc.model.lattice_bending, b);
+        }
+        // "none" switches a continuum term off
+        let sc = run("mobius-continuum", &["stretching=none".to_string()]);
+        assert_eq!(sc.model.stretching, None);
     }
 
     #[test]

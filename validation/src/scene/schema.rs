@@ -4,6 +4,7 @@
 //! k_l = 1, gradient tolerance 1e-8); every default is written in the
 //! README's scene-key table (generated from [`super::keys::KEYS`]).
 
+use latcon_fem::{BendingDiscretisation, StretchingLaw};
 use serde::{Deserialize, Serialize};
 
 /// A whole scene.
@@ -160,12 +161,17 @@ pub struct ModelSpec {
     /// springs; `dihedral`: Seung–Nelson dihedral springs).
     #[serde(default)]
     pub lattice_bending: latcon_lattice::LatticeBending,
-    /// Continuum bending discretisation (continuum model only).
-    #[serde(default)]
-    pub bending: BendingChoice,
-    /// Continuum membrane law (continuum model only).
-    #[serde(default)]
-    pub stretching: StretchingChoice,
+    /// Continuum bending discretisation, or none (continuum model only;
+    /// the registry's names, [`BendingDiscretisation::ALL`]).
+    #[serde(default = "vertex_bending", with = "none_or")]
+    pub bending: Option<BendingDiscretisation>,
+    /// Continuum membrane law, or none (continuum model only; the
+    /// registry's names, [`StretchingLaw::ALL`]). The default is St
+    /// Venant–Kirchhoff: the SI's area law penalises only area change, so a
+    /// sheet minimised with it alone has zero-energy shear modes (README,
+    /// "Choices").
+    #[serde(default = "stvk_stretching", with = "none_or")]
+    pub stretching: Option<StretchingLaw>,
     /// Continuum moduli: `si`, `lattice-exact`, `fitted`, or a table of
     /// values (continuum model only).
     #[serde(default)]
@@ -194,34 +200,38 @@ impl ModelKind {
     }
 }
 
-/// Continuum bending discretisation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum BendingChoice {
-    /// Vertex-based DDG (cotangent Laplacian, angle defect).
-    #[default]
-    Vertex,
-    /// Triangle-based discrete shape operator (hinge angles).
-    ShapeOperator,
-    /// No bending term.
-    None,
+/// Serde of an optional registry choice: `"none"` is `None`, anything
+/// else the registered name.
+mod none_or {
+    use serde::de::IntoDeserializer;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<T: Serialize, S: Serializer>(v: &Option<T>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            None => s.serialize_str("none"),
+            Some(t) => t.serialize(s),
+        }
+    }
+
+    pub fn deserialize<'de, T, D>(d: D) -> Result<Option<T>, D::Error>
+    where
+        T: Deserialize<'de>,
+        D: Deserializer<'de>,
+    {
+        let name = String::deserialize(d)?;
+        if name == "none" {
+            return Ok(None);
+        }
+        T::deserialize(name.into_deserializer()).map(Some)
+    }
 }
 
-/// Continuum membrane law. The default is St Venant–Kirchhoff: the SI's
-/// area law penalises only area change, so a sheet minimised with it alone
-/// has zero-energy shear modes (see README, "Choices").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum StretchingChoice {
-    /// The SI's area law `2μ_s ε²`, `ε = (J − 1)/2`.
-    Area,
-    /// St Venant–Kirchhoff on the 2×2 Green strain.
-    #[default]
-    Stvk,
-    /// Compressible neo-Hookean.
-    NeoHookean,
-    /// No membrane term.
-    None,
+fn vertex_bending() -> Option<BendingDiscretisation> {
+    Some(BendingDiscretisation::Vertex)
+}
+
+fn stvk_stretching() -> Option<StretchingLaw> {
+    Some(StretchingLaw::StVenantKirchhoff)
 }
 
 /// Moduli of the continuum model: a named set or explicit values.

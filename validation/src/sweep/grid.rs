@@ -754,7 +754,7 @@ mod tests {
             assert_eq!(c.scene.model.kind, crate::scene::ModelKind::Continuum);
             assert_eq!(
                 c.scene.model.stretching,
-                crate::scene::StretchingChoice::Stvk,
+                Some(latcon_fem::StretchingLaw::StVenantKirchhoff),
                 "{}",
                 c.id
             );
