@@ -43,6 +43,9 @@ pub struct ProbeStencil {
     pub weight: f64,
 }
 
+/// A term with its weight per `kθ`.
+pub type WeightedTerm = (f64, Box<dyn Term>);
+
 /// What an interaction supplies.
 pub struct BendingEntry {
     /// Scene name (`angular`, `dihedral`).
@@ -51,7 +54,7 @@ pub struct BendingEntry {
     pub term_name: &'static str,
     /// Its terms on a mesh, each with its weight per `kθ` (one term per
     /// distinct weight).
-    pub terms: fn(&LatticeMesh) -> Vec<(f64, Box<dyn Term>)>,
+    pub terms: fn(&LatticeMesh) -> Vec<WeightedTerm>,
     /// Its stencils for the probes.
     pub probe_stencils: fn(&LatticeMesh) -> Vec<ProbeStencil>,
     /// Value of one stencil at local positions (`3n`), per unit weight.
