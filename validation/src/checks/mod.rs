@@ -41,7 +41,7 @@ pub mod probe;
 
 use serde::{Deserialize, Serialize};
 
-use crate::scene::{CheckKind, Scene};
+use crate::scene::Scene;
 
 /// How a tolerance is applied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -53,18 +53,10 @@ pub enum ToleranceKind {
     Absolute,
 }
 
-/// What a comparison says about the claim.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Verdict {
-    /// The measurement agrees with the expectation within tolerance.
-    Holds,
-    /// It does not.
-    Fails,
-    /// No pass/fail statement is possible (a qualitative claim, or a
-    /// non-finite measurement); the numbers are reported for reading.
-    Inconclusive,
-}
+/// What a comparison says about the claim: the report kit's one verdict
+/// type (holds / fails / inconclusive — the last when no pass/fail
+/// statement is possible: a qualitative claim, or a non-finite measurement).
+pub use crate::report::Verdict;
 
 /// One compared number: what was claimed, what was measured, the verdict.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -327,47 +319,7 @@ impl Summary {
 /// sweep runner does for its cases: `latcon run` then exits 1 with the
 /// message instead of aborting with 101.
 pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
-    crate::panics::catch(|| run_check_scene_uncaught(scene, quick))
-}
-
-fn run_check_scene_uncaught(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
-    let check = scene
-        .check
-        .as_ref()
-        .ok_or_else(|| format!("scene `{}` has no [check] section", scene.name))?;
-    let (value, results) = match check.kind {
-        CheckKind::Moduli => {
-            let p = moduli::ModuliParams::from_scene(scene, quick);
-            let r = moduli::try_run_with(&p)?;
-            (to_json(&r)?, r.results.clone())
-        }
-        CheckKind::Helix => {
-            let p = helix::HelixParams::from_scene(scene, quick);
-            let r = helix::run_with(&p);
-            (to_json(&r)?, r.results.clone())
-        }
-        CheckKind::Dilatation => {
-            let p = dilatation::DilatationParams::from_scene(scene, quick);
-            let r = dilatation::run_with(&p);
-            (to_json(&r)?, r.results.clone())
-        }
-        CheckKind::Graphene => {
-            let p = graphene::GrapheneParams::from_scene(scene, quick);
-            let r = graphene::run_with(&p);
-            (to_json(&r)?, r.results.clone())
-        }
-    };
-    Ok(serde_json::json!({
-        "scene": scene.name,
-        "kind": check.kind.as_str(),
-        "quick": quick,
-        "summary": Summary::of(&results),
-        "results": value,
-    }))
-}
-
-fn to_json<T: Serialize>(t: &T) -> Result<serde_json::Value, String> {
-    serde_json::to_value(t).map_err(|e| e.to_string())
+    crate::harness::registry::run_check_scene(scene, quick).map(|(_, json)| json)
 }
 
 /// Fewest lattice angles an isotropy check compares (moduli: cylinders,
@@ -436,6 +388,7 @@ pub(crate) fn log_log_slope(x: &[f64], y: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::CheckKind;
 
     #[test]
     fn compare_sets_verdicts() {
@@ -575,7 +528,7 @@ mod tests {
             bad(&["check.min_curvature=0.2", "check.max_curvature=0.1"]).contains("min_curvature")
         );
         assert!(bad(&["method=newton"]).contains("minimiser.method = none"));
-        assert!(bad(&["terms=all"]).contains("angular-only"));
+        assert!(bad(&["terms=all"]).contains("bending-only"));
         assert!(bad(&["start=cylinder"]).contains("[start]"));
         assert!(bad(&["check=dilatation"]).contains("triangle or rhombus"));
         // fewer strain magnitudes than the membrane fit has unknowns

@@ -11,14 +11,6 @@ use crate::report::{
     Block, ChartRef, CheckRow, Datum, Erratum, Section, Table, Tolerance, Verdict,
 };
 
-fn verdict(v: checks::Verdict) -> Verdict {
-    match v {
-        checks::Verdict::Holds => Verdict::Holds,
-        checks::Verdict::Fails => Verdict::Fails,
-        checks::Verdict::Inconclusive => Verdict::Inconclusive,
-    }
-}
-
 /// Check rows of the results that are not errata.
 pub fn check_rows(results: &[CheckResult]) -> Vec<CheckRow> {
     results
@@ -30,12 +22,12 @@ pub fn check_rows(results: &[CheckResult]) -> Vec<CheckRow> {
             expected: r.expected.into(),
             measured: r.measured.into(),
             tolerance: match (r.verdict, r.tolerance_kind) {
-                (checks::Verdict::Inconclusive, _) => Tolerance::None,
+                (Verdict::Inconclusive, _) => Tolerance::None,
                 (_, ToleranceKind::Relative) => Tolerance::Relative(r.tolerance),
                 (_, ToleranceKind::Absolute) => Tolerance::Absolute(r.tolerance),
             },
             pass: r.pass,
-            verdict: verdict(r.verdict),
+            verdict: r.verdict,
             note: if r.claim.is_empty() {
                 r.note.clone()
             } else if r.note.is_empty() {
@@ -57,7 +49,7 @@ pub fn errata(results: &[CheckResult]) -> Vec<Erratum> {
             claim: r.title.clone(),
             printed: r.expected.into(),
             measured: r.measured.into(),
-            verdict: verdict(r.verdict),
+            verdict: r.verdict,
             location: r.claim.clone(),
             note: r.note.clone(),
         })

@@ -5,19 +5,9 @@
 //! Lives here: [`headline`]. Every sentence is computed (see
 //! [`super::prose`]): a flipped verdict flips its sentence.
 
-use crate::checks::helix::HelixResults;
-use crate::checks::moduli::ModuliResults;
 use crate::report::model::section_anchor;
 use crate::report::{Block, CheckRow, Datum, Report, Section, Verdict};
 use crate::study::speed::SpeedAtK;
-
-/// What the headline is computed from.
-pub struct Findings<'a> {
-    pub report: &'a Report,
-    pub moduli: &'a ModuliResults,
-    pub helix: &'a HelixResults,
-    pub speed: &'a [SpeedAtK],
-}
 
 fn link(section: &str, text: &str) -> String {
     format!("[{text}](#{})", section_anchor(section))
@@ -25,6 +15,17 @@ fn link(section: &str, text: &str) -> String {
 
 fn row<'a>(report: &'a Report, id: &str) -> Option<&'a CheckRow> {
     report.checks().map(|(_, r)| r).find(|r| r.id == id)
+}
+
+/// `(expected or printed, measured)` of check or erratum `id`.
+fn pair(report: &Report, id: &str) -> Option<(f64, f64)> {
+    match row(report, id) {
+        Some(r) => Some((r.expected.as_f64()?, r.measured.as_f64()?)),
+        None => {
+            let e = report.errata.iter().find(|e| e.id == id)?;
+            Some((e.printed.as_f64()?, e.measured.as_f64()?))
+        }
+    }
 }
 
 fn number(d: &Datum) -> String {
@@ -35,14 +36,9 @@ fn number(d: &Datum) -> String {
 }
 
 /// The moduli sentence: the measured bending moduli against the SI's.
-fn moduli_sentence(m: &ModuliResults, report: &Report) -> String {
-    let ratio = |symbol: &str| {
-        m.table
-            .iter()
-            .find(|r| r.symbol == symbol)
-            .map_or(f64::NAN, |r| r.ratio_to_si)
-    };
-    let (mu, mubar) = (ratio("μ"), ratio("μ̄"));
+fn moduli_sentence(report: &Report) -> String {
+    let ratio = |id: &str| pair(report, id).map_or(f64::NAN, |(si, m)| m / si);
+    let (mu, mubar) = (ratio("moduli.splay-si"), ratio("moduli.saddle-splay-si"));
     let exact = row(report, "moduli.splay").map(|r| r.verdict);
     format!(
         "The lattice's bending moduli are {mu:.4} (μ) and {mubar:.4} (μ̄) times the SI's printed values{}. {}",
@@ -66,17 +62,14 @@ fn moduli_sentence(m: &ModuliResults, report: &Report) -> String {
 }
 
 /// The helix and dilatation sentence: observed orders against derived.
-fn convergence_sentence(h: &HelixResults, report: &Report) -> String {
+fn convergence_sentence(report: &Report) -> String {
     let verdict = |id: &str| row(report, id).map(|r| r.verdict);
+    let order = pair(report, "helix.convergence-order").map_or(f64::NAN, |(_, m)| m);
     let helix = match verdict("helix.convergence-order") {
         Some(Verdict::Holds) => format!(
-            "the helix energy converges to the continuum law at order {:.3} in r0/r (derived: 2)",
-            h.convergence_order_worst
+            "the helix energy converges to the continuum law at order {order:.3} in r0/r (derived: 2)"
         ),
-        _ => format!(
-            "the helix energy converges at order {:.3} in r0/r, NOT the derived 2",
-            h.convergence_order_worst
-        ),
+        _ => format!("the helix energy converges at order {order:.3} in r0/r, NOT the derived 2"),
     };
     let dil = match (
         verdict("dilatation.triangle-closed-form"),
@@ -198,15 +191,13 @@ fn speed_sentence(speed: &[SpeedAtK]) -> Option<String> {
     })
 }
 
-/// The headline section (id `findings`) of `f.report`.
-pub fn headline(f: &Findings) -> Section {
-    let mut items = vec![
-        moduli_sentence(f.moduli, f.report),
-        convergence_sentence(f.helix, f.report),
-    ];
-    items.extend(claims_sentence(f.report));
-    items.extend(agreement_sentence(f.report));
-    items.extend(speed_sentence(f.speed));
+/// The headline section (id `findings`) of `report`, computed from its
+/// check rows and errata and the study's speed results.
+pub fn headline(report: &Report, speed: &[SpeedAtK]) -> Section {
+    let mut items = vec![moduli_sentence(report), convergence_sentence(report)];
+    items.extend(claims_sentence(report));
+    items.extend(agreement_sentence(report));
+    items.extend(speed_sentence(speed));
     let intro = items
         .iter()
         .map(|s| format!("- {s}"))
@@ -214,7 +205,7 @@ pub fn headline(f: &Findings) -> Section {
         .join("\n");
     let mut s = Section::new("findings", "What this report found").with_intro(intro);
     // the charts that carry the story, where this report drew them
-    let files = f.report.chart_files();
+    let files = report.chart_files();
     for (name, caption) in [
         (
             "helix-convergence",
@@ -230,7 +221,7 @@ pub fn headline(f: &Findings) -> Section {
         ),
         ("mobius-speed-k1e-3", "Speed against accuracy at k = 1e-3."),
     ] {
-        if let Some((_, file)) = f.report.charts().zip(&files).find(|(c, _)| c.name == name) {
+        if let Some((_, file)) = report.charts().zip(&files).find(|(c, _)| c.name == name) {
             s = s.with_block(Block::Image(file.clone(), caption.into()));
         }
     }

@@ -18,6 +18,7 @@ pub mod checks;
 pub mod headline;
 pub mod mutants;
 pub mod prose;
+pub mod registry;
 pub mod scene_checks;
 pub mod scenes;
 
@@ -27,9 +28,9 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use crate::checks::{dilatation, graphene, helix, moduli};
 use crate::report::{write_report_with, Report};
 use crate::scene;
+use crate::scene::CheckKind;
 use crate::study::{mobius_study, StudySize};
 use latcon::mutant::Mutant;
 
@@ -167,14 +168,8 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     let quick = options.quick;
     let size = options.size();
     let mode = size.as_str();
-    let steps = [
-        "moduli",
-        "helix",
-        "dilatation",
-        "graphene",
-        "built-in scenes",
-        "Möbius study",
-    ];
+    let mut steps: Vec<&str> = CheckKind::ALL.iter().map(|k| k.entry().name).collect();
+    steps.extend(["built-in scenes", "Möbius study"]);
     let bar = if options.quiet {
         ProgressBar::hidden()
     } else {
@@ -206,37 +201,19 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     );
     let mut data = serde_json::Map::new();
 
-    step(0);
-    let m = moduli::run_with(&moduli::ModuliParams::from_scene(&load("moduli")?, quick));
-    report.errata.extend(checks::errata(&m.results));
-    report.sections.push(checks::moduli_section(&m));
-    data.insert("moduli".into(), to_value(&m)?);
+    // the registered checks, each from its built-in scene
+    for (i, kind) in CheckKind::ALL.into_iter().enumerate() {
+        step(i);
+        let name = kind.entry().name;
+        let (run, _) = registry::run_check_scene(&load(name)?, quick)
+            .map_err(|e| format!("check {name}: {e}"))?;
+        report.errata.extend(checks::errata(&run.results));
+        report.sections.push(run.section);
+        data.insert(name.into(), run.data);
+    }
+    let n_checks = CheckKind::ALL.len();
 
-    step(1);
-    let h = helix::run_with(&helix::HelixParams::from_scene(&load("helix")?, quick));
-    report.errata.extend(checks::errata(&h.results));
-    report.sections.push(checks::helix_section(&h));
-    data.insert("helix".into(), to_value(&h)?);
-
-    step(2);
-    let d = dilatation::run_with(&dilatation::DilatationParams::from_scene(
-        &load("dilatation")?,
-        quick,
-    ));
-    report.errata.extend(checks::errata(&d.results));
-    report.sections.push(checks::dilatation_section(&d));
-    data.insert("dilatation".into(), to_value(&d)?);
-
-    step(3);
-    let g = graphene::run_with(&graphene::GrapheneParams::from_scene(
-        &load("graphene")?,
-        quick,
-    ));
-    report.errata.extend(checks::errata(&g.results));
-    report.sections.push(checks::graphene_section(&g));
-    data.insert("graphene".into(), to_value(&g)?);
-
-    step(4);
+    step(n_checks);
     let outcomes = scenes::run_builtin_scenes(out, false)?;
     report.sections.push(scenes::scenes_section(&outcomes));
     data.insert(
@@ -244,19 +221,14 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
         serde_json::Value::Array(outcomes.iter().map(|o| o.summary_json()).collect()),
     );
 
-    step(5);
+    step(n_checks + 1);
     // the study's sweeps draw their own progress bars: hide ours meanwhile
     let study = bar.suspend(|| mobius_study(size, out, !options.quiet))?;
     report.errata.extend(study.errata);
     report.sections.extend(study.sections);
     data.insert("mobius_study".into(), study.data);
 
-    let opening = headline::headline(&headline::Findings {
-        report: &report,
-        moduli: &m,
-        helix: &h,
-        speed: &study.speed,
-    });
+    let opening = headline::headline(&report, &study.speed);
     report.sections.insert(0, opening);
     report.lead_sections = 1;
 

@@ -3,7 +3,7 @@
 
 use super::keys::{describe, find_key};
 use super::schema::*;
-use crate::checks::{fit, helix, moduli, probe, MIN_ANGLES};
+use crate::checks::{fit, moduli, probe, MIN_ANGLES};
 
 /// Everything that can be wrong with a scene. `source` names the file (or
 /// built-in) and, for overrides, the `--set` that caused it.
@@ -269,17 +269,7 @@ const MIN_RADII: usize = moduli::MIN_BENDING_RADII + 1;
 /// The curvature range `[lo, hi]` (`r0/r`) a moduli or helix check will
 /// use (its defaults where the scene sets none), if it uses one.
 fn effective_curvatures(c: &CheckSpec) -> Option<(f64, f64)> {
-    let (lo, hi) = match c.kind {
-        CheckKind::Moduli => {
-            let d = moduli::ModuliParams::default();
-            (d.min_curvature, d.max_curvature)
-        }
-        CheckKind::Helix => {
-            let d = helix::HelixParams::default();
-            (d.min_curvature, d.max_curvature)
-        }
-        CheckKind::Dilatation | CheckKind::Graphene => return None,
-    };
+    let (lo, hi) = (c.kind.entry().requires.curvatures)()?;
     Some((c.min_curvature.unwrap_or(lo), c.max_curvature.unwrap_or(hi)))
 }
 
@@ -416,47 +406,22 @@ fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), Scen
             return Err(bad(source, "check.poisson_ratio", nu));
         }
     }
-    use latcon_lattice::LatticeTerms;
-    let (kinds, terms, what): (&[MeshKind], &[LatticeTerms], &str) = match c.kind {
-        CheckKind::Moduli | CheckKind::Graphene => (
-            &[MeshKind::Periodic],
-            &[LatticeTerms::All],
-            "mesh.kind = periodic and model.terms = all",
-        ),
-        CheckKind::Helix => (
-            &[MeshKind::Periodic],
-            &[LatticeTerms::BendingOnly],
-            "mesh.kind = periodic and model.terms = angular-only",
-        ),
-        CheckKind::Dilatation => (
-            &[MeshKind::Triangle, MeshKind::Rhombus],
-            &[LatticeTerms::SpringsOnly],
-            "mesh.kind = triangle or rhombus (side = largest n) and model.terms = springs-only",
-        ),
-    };
-    if !kinds.contains(&scene.mesh.kind) || !terms.contains(&scene.model.terms) {
+    // the registered check's own requirements (harness::registry)
+    let req = c.kind.entry().requires;
+    if !req.mesh.contains(&scene.mesh.kind)
+        || !req.terms.contains(&scene.model.terms)
+        || scene.minimiser.method != req.method
+    {
         return Err(inconsistent(
             source,
             format!(
-                "check.kind = {} needs {what} (got mesh.kind = {}, model.terms = {:?})",
+                "check.kind = {} needs {} (got mesh.kind = {}, model.terms = {:?}, minimiser.method = {})",
                 c.kind.as_str(),
+                req.what,
                 scene.mesh.kind.as_str(),
-                scene.model.terms
+                scene.model.terms,
+                scene.minimiser.method.as_str()
             ),
-        ));
-    }
-    if c.kind == CheckKind::Helix && scene.minimiser.method != MethodChoice::None {
-        return Err(inconsistent(
-            source,
-            "check.kind = helix evaluates prescribed embeddings: set minimiser.method = none"
-                .into(),
-        ));
-    }
-    if c.kind == CheckKind::Dilatation && scene.minimiser.method != MethodChoice::Newton {
-        return Err(inconsistent(
-            source,
-            "check.kind = dilatation relaxes the interior with Newton: set minimiser.method = newton"
-                .into(),
         ));
     }
     Ok(())

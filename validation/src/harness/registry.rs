@@ -1,0 +1,251 @@
+//! The registry of numerical checks: the single place a check is
+//! registered, and the [`Check`] trait a check implements.
+//!
+//! Lives here: [`Check`] (from a check scene to results, check rows and a
+//! report section), [`CheckEntry`] (the type-erased form the report, `latcon
+//! run <check scene>` and scene validation use), [`CheckKind::ALL`] and
+//! [`CheckKind::entry`], and the four registered checks' `impl`s (their
+//! computations live in `checks/`, their report sections in
+//! [`super::checks`]).
+//!
+//! Adding a check: one file with its parameters (from the scene's `[check]`
+//! keys), its computation returning [`CheckResult`]s, its section and an
+//! `impl Check`; a `CheckKind` variant (scene name) and its line in
+//! [`CheckKind::entry`]; and its built-in scene file. The report, `latcon
+//! run`, `scenes` and scene validation then pick it up.
+
+use serde::Serialize;
+
+use super::checks::{dilatation_section, graphene_section, helix_section, moduli_section};
+use crate::checks::{dilatation, graphene, helix, moduli, CheckResult, Summary};
+use crate::report::Section;
+use crate::scene::{CheckKind, MeshKind, MethodChoice, Scene};
+use latcon_lattice::LatticeTerms;
+
+/// A numerical check.
+pub trait Check {
+    /// Everything it computed (serialised under `data.<name>` in the
+    /// report's `results.json` and by `latcon run`).
+    type Output: Serialize;
+    /// Runs it with the sizes of `scene` (`quick`: its `[check.quick]`).
+    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String>;
+    /// Its compared numbers.
+    fn results(output: &Self::Output) -> &[CheckResult];
+    /// Its report section.
+    fn section(output: &Self::Output) -> Section;
+}
+
+/// What a check scene must be, for scene validation.
+#[derive(Debug, Clone, Copy)]
+pub struct Requirements {
+    pub mesh: &'static [MeshKind],
+    pub terms: &'static [LatticeTerms],
+    pub method: MethodChoice,
+    /// The same in words, for the error message.
+    pub what: &'static str,
+    /// The `(min, max)` curvature range `r0/r` the check uses by default
+    /// (its parameters' defaults), if it fits in curvature (validated
+    /// against the fit's limits).
+    pub curvatures: fn() -> Option<(f64, f64)>,
+}
+
+/// One run of a check, type-erased.
+pub struct CheckRun {
+    pub results: Vec<CheckResult>,
+    pub section: Section,
+    pub data: serde_json::Value,
+}
+
+/// A registered check.
+pub struct CheckEntry {
+    pub name: &'static str,
+    pub run: fn(&Scene, bool) -> Result<CheckRun, String>,
+    pub requires: Requirements,
+}
+
+fn run_erased<C: Check>(scene: &Scene, quick: bool) -> Result<CheckRun, String> {
+    let out = C::run(scene, quick)?;
+    Ok(CheckRun {
+        results: C::results(&out).to_vec(),
+        section: C::section(&out),
+        data: serde_json::to_value(&out).map_err(|e| e.to_string())?,
+    })
+}
+
+impl CheckKind {
+    /// Every registered check, in the report's order.
+    pub const ALL: [CheckKind; 4] = [
+        CheckKind::Moduli,
+        CheckKind::Helix,
+        CheckKind::Dilatation,
+        CheckKind::Graphene,
+    ];
+
+    /// The registration: one line per check.
+    pub fn entry(self) -> CheckEntry {
+        match self {
+            CheckKind::Moduli => entry::<ModuliCheck>("moduli", ModuliCheck::REQUIRES),
+            CheckKind::Helix => entry::<HelixCheck>("helix", HelixCheck::REQUIRES),
+            CheckKind::Dilatation => {
+                entry::<DilatationCheck>("dilatation", DilatationCheck::REQUIRES)
+            }
+            CheckKind::Graphene => entry::<GrapheneCheck>("graphene", GrapheneCheck::REQUIRES),
+        }
+    }
+}
+
+fn entry<C: Check>(name: &'static str, requires: Requirements) -> CheckEntry {
+    CheckEntry {
+        name,
+        run: run_erased::<C>,
+        requires,
+    }
+}
+
+/// Runs the check a scene names and returns its results as JSON (the
+/// check's output plus `summary`); a panic inside is an error.
+pub fn run_check_scene(
+    scene: &Scene,
+    quick: bool,
+) -> Result<(CheckRun, serde_json::Value), String> {
+    let check = scene
+        .check
+        .as_ref()
+        .ok_or_else(|| format!("scene `{}` has no [check] section", scene.name))?;
+    let entry = check.kind.entry();
+    let run = crate::panics::catch(|| (entry.run)(scene, quick))?;
+    let json = serde_json::json!({
+        "scene": scene.name,
+        "kind": entry.name,
+        "quick": quick,
+        "summary": Summary::of(&run.results),
+        "results": run.data,
+    });
+    Ok((run, json))
+}
+
+/// The moduli probes and fit.
+pub struct ModuliCheck;
+impl ModuliCheck {
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Periodic],
+        terms: &[LatticeTerms::All],
+        method: MethodChoice::None,
+        what: "mesh.kind = periodic, model.terms = all, minimiser.method = none",
+        curvatures: || {
+            let d = moduli::ModuliParams::default();
+            Some((d.min_curvature, d.max_curvature))
+        },
+    };
+}
+impl Check for ModuliCheck {
+    type Output = moduli::ModuliResults;
+    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
+        moduli::try_run_with(&moduli::ModuliParams::from_scene(scene, quick))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        moduli_section(o)
+    }
+}
+
+/// The helix test.
+pub struct HelixCheck;
+impl HelixCheck {
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Periodic],
+        terms: &[LatticeTerms::BendingOnly],
+        method: MethodChoice::None,
+        what: "mesh.kind = periodic, model.terms = bending-only, minimiser.method = none (prescribed embeddings)",
+        curvatures: || {
+            let d = helix::HelixParams::default();
+            Some((d.min_curvature, d.max_curvature))
+        },
+    };
+}
+impl Check for HelixCheck {
+    type Output = helix::HelixResults;
+    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
+        Ok(helix::run_with(&helix::HelixParams::from_scene(
+            scene, quick,
+        )))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        helix_section(o)
+    }
+}
+
+/// Dilatation convergence.
+pub struct DilatationCheck;
+impl DilatationCheck {
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Triangle, MeshKind::Rhombus],
+        terms: &[LatticeTerms::SpringsOnly],
+        method: MethodChoice::Newton,
+        what: "mesh.kind = triangle or rhombus (side = largest n), model.terms = springs-only, minimiser.method = newton (it relaxes the interior)",
+        curvatures: || None,
+    };
+}
+impl Check for DilatationCheck {
+    type Output = dilatation::DilatationResults;
+    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
+        Ok(dilatation::run_with(
+            &dilatation::DilatationParams::from_scene(scene, quick),
+        ))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        dilatation_section(o)
+    }
+}
+
+/// The graphene mapping.
+pub struct GrapheneCheck;
+impl GrapheneCheck {
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Periodic],
+        terms: &[LatticeTerms::All],
+        method: MethodChoice::None,
+        what: "mesh.kind = periodic, model.terms = all, minimiser.method = none",
+        curvatures: || None,
+    };
+}
+impl Check for GrapheneCheck {
+    type Output = graphene::GrapheneResults;
+    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
+        Ok(graphene::run_with(&graphene::GrapheneParams::from_scene(
+            scene, quick,
+        )))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        graphene_section(o)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_registered_check_has_a_builtin_scene_that_satisfies_its_requirements() {
+        for kind in CheckKind::ALL {
+            let e = kind.entry();
+            assert_eq!(e.name, kind.as_str());
+            let (scene, _) = crate::scene::load(e.name, &[]).unwrap();
+            assert_eq!(scene.check.as_ref().map(|c| c.kind), Some(kind));
+            assert!(e.requires.mesh.contains(&scene.mesh.kind), "{}", e.name);
+            assert!(e.requires.terms.contains(&scene.model.terms), "{}", e.name);
+            assert_eq!(e.requires.method, scene.minimiser.method, "{}", e.name);
+        }
+    }
+}
