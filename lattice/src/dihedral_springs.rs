@@ -264,7 +264,7 @@ mod tests {
         for fold in [0.0, 0.1, 1.0, 2.5] {
             let x = hinge(fold);
             let e = hinge_kernel(&x, Order::Value, &mut [], &mut []);
-            assert!((e - (1.0 - fold.cos())).abs() < 1e-14, "{fold}: {e}");
+            approx::assert_abs_diff_eq!(e, 1.0 - fold.cos(), epsilon = 1e-14);
         }
     }
 
@@ -298,12 +298,12 @@ mod tests {
         }
         let ex = hinge_kernel(&x, Order::Value, &mut [], &mut []);
         let ey = hinge_kernel(&y, Order::Value, &mut [], &mut []);
-        assert!((ex - ey).abs() < 1e-15);
+        approx::assert_abs_diff_eq!(ex, ey, epsilon = 1e-15);
         // reversing only the edge flips both normals: same energy too
         let mut z = x;
         z[..3].copy_from_slice(&x[3..6]);
         z[3..6].copy_from_slice(&x[..3]);
         let ez = hinge_kernel(&z, Order::Value, &mut [], &mut []);
-        assert!((ex - ez).abs() < 1e-15);
+        approx::assert_abs_diff_eq!(ex, ez, epsilon = 1e-15);
     }
 }

@@ -157,11 +157,11 @@ mod tests {
         let s: f64 = 1.3;
         let w: f64 = Skalak::energy_density(&p, &[s * s, 0.0, s * s]);
         let want = 0.5 * (2.0 * (s * s - 1.0).powi(2) + 1.0 * (s.powi(4) - 1.0).powi(2));
-        assert!((w - want).abs() < 1e-13 * want, "{w} {want}");
+        approx::assert_relative_eq!(w, want, max_relative = 1e-13);
         // area-preserving stretch λ₁ = 1/λ₂ = s: I₂ = 0, W = (G/4)(I₁² + 2I₁)
         let w: f64 = Skalak::energy_density(&p, &[s * s, 0.0, 1.0 / (s * s)]);
         let i1 = s * s + 1.0 / (s * s) - 2.0;
-        assert!((w - 0.5 * (i1 * i1 + 2.0 * i1)).abs() < 1e-13);
+        approx::assert_relative_eq!(w, 0.5 * (i1 * i1 + 2.0 * i1), max_relative = 1e-13);
         // rest state: no energy
         let w0: f64 = Skalak::energy_density(&p, &[1.0, 0.0, 1.0]);
         assert_eq!(w0, 0.0);
