@@ -8,13 +8,10 @@
 //! * [`json`] — `results.json` (every number in the report, as data);
 //! * [`write`] — all of the above into a report directory;
 //! * [`format`] — number formatting and escaping helpers;
-//! * [`builtin_runs`] — the current `latcon report` (runs the built-in
-//!   scenes and writes an index).
 //!
 //! The kit is content-independent: checks and sweeps build a [`Report`]
 //! and call [`write_report`]; nothing here knows what is being validated.
 
-pub mod builtin_runs;
 pub mod charts;
 pub mod format;
 pub mod html;
@@ -27,7 +24,6 @@ pub(crate) mod serde_num;
 mod testutil;
 pub mod write;
 
-pub use builtin_runs::run_report;
 pub use format::{fmt_num, fmt_num_sig};
 pub use model::{
     Block, ChartRef, CheckRow, Datum, Erratum, Report, Section, Summary, Table, Tolerance, Verdict,
