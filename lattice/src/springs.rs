@@ -39,6 +39,9 @@ impl Springs {
 }
 
 impl Term for Springs {
+    fn is_stretching(&self) -> bool {
+        true
+    }
     fn name(&self) -> &str {
         "springs"
     }

@@ -113,10 +113,34 @@ impl Energy {
 
     /// Total energy.
     pub fn value(&self, x: &[f64]) -> f64 {
+        self.value_scaled(x, 1.0)
+    }
+
+    /// True if some terms are stretching ([`Term::is_stretching`]) and some
+    /// are not: the energy splits as `E = E_stretch + E_rest`.
+    pub fn has_stretching_split(&self) -> bool {
+        self.terms.iter().any(|t| t.term.is_stretching())
+            && self.terms.iter().any(|t| !t.term.is_stretching())
+    }
+
+    /// Factor on term `t`'s weight in `E_stretch + soft_scale · E_rest`.
+    fn factor(t: &WeightedTerm, soft_scale: f64) -> f64 {
+        if t.term.is_stretching() {
+            1.0
+        } else {
+            soft_scale
+        }
+    }
+
+    /// `E_stretch + soft_scale · E_rest` (terms with factor 0 are not
+    /// evaluated); `soft_scale = 1` is [`Energy::value`].
+    pub fn value_scaled(&self, x: &[f64], soft_scale: f64) -> f64 {
         self.terms
             .iter()
+            .filter(|t| Self::factor(t, soft_scale) != 0.0)
             .map(|t| {
-                t.weight
+                Self::factor(t, soft_scale)
+                    * t.weight
                     * per_stencil(t.term.as_ref(), x, Order::Value)
                         .values()
                         .sum::<f64>()
@@ -148,24 +172,34 @@ impl Energy {
 
     /// Energy and gradient (`g` is overwritten).
     pub fn value_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
+        self.value_gradient_scaled(x, g, 1.0)
+    }
+
+    /// [`Energy::value_gradient`] of `E_stretch + soft_scale · E_rest`.
+    pub fn value_gradient_scaled(&self, x: &[f64], g: &mut [f64], soft_scale: f64) -> f64 {
         assert_eq!(x.len(), self.dim());
         assert_eq!(g.len(), self.dim());
         g.iter_mut().for_each(|v| *v = 0.0);
         let mut total = 0.0;
         for t in &self.terms {
-            let outs = per_stencil(t.term.as_ref(), x, Order::Gradient);
+            let factor = Self::factor(t, soft_scale);
+            if factor == 0.0 {
+                continue;
+            }
+            let (weight, term) = (factor * t.weight, t.term.as_ref());
+            let outs = per_stencil(term, x, Order::Gradient);
             let mut value = 0.0;
             for s in 0..outs.len() {
                 value += outs.value(s);
-                let st = t.term.stencil(s);
+                let st = term.stencil(s);
                 let gl = outs.gradient(s, st.len());
                 for (a, &v) in st.iter().enumerate() {
                     for d in 0..3 {
-                        g[3 * v + d] += t.weight * gl[3 * a + d];
+                        g[3 * v + d] += weight * gl[3 * a + d];
                     }
                 }
             }
-            total += t.weight * value;
+            total += weight * value;
         }
         total
     }
@@ -177,17 +211,35 @@ impl Energy {
         g: &mut [f64],
         options: HessianOptions,
     ) -> (f64, SymmetricCsc) {
+        self.value_gradient_hessian_scaled(x, g, options, 1.0)
+    }
+
+    /// [`Energy::value_gradient_hessian`] of `E_stretch + soft_scale ·
+    /// E_rest`, on the same sparsity pattern whatever `soft_scale` (so one
+    /// symbolic factorisation serves every scale; terms with factor 0 are
+    /// not evaluated and leave explicit zeros).
+    pub fn value_gradient_hessian_scaled(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        options: HessianOptions,
+        soft_scale: f64,
+    ) -> (f64, SymmetricCsc) {
         assert_eq!(x.len(), self.dim());
         assert_eq!(g.len(), self.dim());
         let pattern = self.pattern.get_or_init(|| self.build_pattern());
         let mut values = vec![0.0; pattern.row_idx.len()];
         g.iter_mut().for_each(|v| *v = 0.0);
         let mut total = 0.0;
-        for (ti, t) in self.terms.iter().enumerate() {
-            let mut outs = per_stencil(t.term.as_ref(), x, Order::Hessian);
+        for (ti, wt) in self.terms.iter().enumerate() {
+            let factor = Self::factor(wt, soft_scale);
+            if factor == 0.0 {
+                continue;
+            }
+            let (weight, term) = (factor * wt.weight, wt.term.as_ref());
+            let mut outs = per_stencil(term, x, Order::Hessian);
             if options.project_psd {
-                let sign = t.weight.signum();
-                let term = t.term.as_ref();
+                let sign = weight.signum();
                 let parallel = outs.len() >= PARALLEL_THRESHOLD;
                 let mut blocks = outs.hessians_mut();
                 let project = |(s, h): (usize, &mut &mut [f64])| {
@@ -203,14 +255,14 @@ impl Energy {
             let mut value = 0.0;
             for s in 0..outs.len() {
                 value += outs.value(s);
-                let st = t.term.stencil(s);
+                let st = term.stencil(s);
                 let n = st.len();
                 let gl = outs.gradient(s, n);
                 let hl = outs.hessian(s, n);
                 let sc = &pattern.scatter[ti][pattern.scatter_offsets[ti][s]..];
                 for (a, &v) in st.iter().enumerate() {
                     for d in 0..3 {
-                        g[3 * v + d] += t.weight * gl[3 * a + d];
+                        g[3 * v + d] += weight * gl[3 * a + d];
                     }
                 }
                 for a in 0..n {
@@ -222,13 +274,13 @@ impl Energy {
                             let col_start = pattern.col_ptr[3 * cb + d2] - pattern.col_ptr[3 * cb];
                             for d1 in 0..3 {
                                 values[base + col_start + d1] +=
-                                    t.weight * hl[(3 * a + d1) * 3 * n + 3 * b + d2];
+                                    weight * hl[(3 * a + d1) * 3 * n + 3 * b + d2];
                             }
                         }
                     }
                 }
             }
-            total += t.weight * value;
+            total += weight * value;
         }
         let h = SymmetricCsc {
             n: self.dim(),

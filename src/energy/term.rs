@@ -49,4 +49,13 @@ pub trait Term: Send + Sync {
         gradient: &mut [f64],
         hessian: &mut [f64],
     ) -> f64;
+
+    /// True for a stretching (membrane, spring) term: the stiff part of a
+    /// thin-sheet energy, whose Hessian is well conditioned away from the
+    /// near-isometric modes. Newton's stretching corrector and its
+    /// stiffness homotopy (`minimise::newton`) use the split into
+    /// stretching and the rest; default `false` (the soft, bending part).
+    fn is_stretching(&self) -> bool {
+        false
+    }
 }

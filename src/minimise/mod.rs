@@ -17,6 +17,9 @@ pub mod fire;
 pub mod lbfgs;
 pub mod line_search;
 pub mod newton;
+mod newton_corrector;
+mod newton_homotopy;
+mod newton_tr;
 pub mod objective;
 pub mod observer;
 pub mod report;
@@ -33,7 +36,10 @@ pub use cg::{conjugate_gradient, CgParams};
 pub use fire::{fire, FireParams};
 pub use lbfgs::{lbfgs, LbfgsParams};
 pub use line_search::{ArmijoParams, LineSearchFailure, WolfeParams};
-pub use newton::{newton, NewtonParams, PsdProjection};
+pub use newton::{
+    newton, CorrectorParams, Globalisation, HomotopyParams, HomotopyStage, NewtonParams,
+    PsdProjection, TrustRegionParams,
+};
 pub use objective::Objective;
 pub use observer::{FnObserver, Observer};
 pub use report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};

@@ -37,6 +37,31 @@
 //! is removed. The descent test uses `P g`. The stopping test uses the full
 //! `‖g‖₂` (for an invariant energy `Z ᵀg = 0` anyway).
 //!
+//! **Globalisation at small bending stiffness** (issue 10). Where the
+//! smallest Hessian eigenvalues are `~k` (near-isometric modes of a thin
+//! sheet), full steps along them stretch at second order and the plain
+//! line search cuts them: 171 iterations at k = 1e-6 on the a = 4π,
+//! m = 16 Möbius band. Three remedies, combinable, for objectives that
+//! split into stretching and the rest ([`Objective::splits`]):
+//!
+//! * the **stretching corrector** ([`NewtonParams::corrector`], default
+//!   on; `newton_corrector.rs`): a rejected step is corrected by a
+//!   Gauss–Newton step on the stretching gradient at the trial point and
+//!   searched along the arc `x + α d + α² c`, with extrapolation past
+//!   accepted full steps;
+//! * the **stiffness homotopy** ([`NewtonParams::homotopy`], default on;
+//!   `newton_homotopy.rs`): stages with the bending part scaled up by
+//!   decades, warm-started, recorded in [`MinimiseResult::homotopy`];
+//! * the **trust region** ([`Globalisation::TrustRegion`]; `newton_tr.rs`)
+//!   in the per-vertex max-displacement norm, instead of the line search.
+//!
+//! The shift falls by `shift_decrease = 1000` after a full step (it was
+//! 10: after a homotopy stage change or an indefinite start the shift then
+//! took up to 8 iterations to return to `λ_min`). The README's Newton
+//! section records the measurements that chose these defaults. Objectives
+//! without the split get the plain shifted Newton with either
+//! globalisation.
+//!
 //! If the search fails, the step is recomputed with `λ` raised to at least
 //! `max_i |H_ii|` (a short, gradient-like step), up to `line_search_retries`
 //! times, before the run stops with [`StopReason::LineSearchFailed`] (or
@@ -50,6 +75,9 @@ use faer::{MatMut, Side};
 use serde::{Deserialize, Serialize};
 
 use super::line_search::{armijo_backtracking, ArmijoParams, ArmijoStep};
+pub use super::newton_corrector::CorrectorParams;
+pub use super::newton_homotopy::{HomotopyParams, HomotopyStage};
+pub use super::newton_tr::TrustRegionParams;
 use super::objective::Objective;
 use super::observer::{FnObserver, Observer};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
@@ -102,6 +130,40 @@ pub struct NewtonParams {
     pub line_search_retries: usize,
     /// The backtracking search.
     pub line_search: ArmijoParams,
+    /// How a step is made acceptable far from the minimum.
+    pub globalisation: Globalisation,
+    /// Apply the stretching corrector to a rejected step (objectives with a
+    /// stiff/soft split, [`Objective::splits`]; ignored otherwise).
+    pub corrector: bool,
+    /// Parameters of the corrector.
+    pub corrector_params: CorrectorParams,
+    /// Parameters of the trust region.
+    pub trust_region: TrustRegionParams,
+    /// Solve a sequence of stiffer problems first (objectives with a split).
+    pub homotopy: bool,
+    /// Parameters of the homotopy.
+    pub homotopy_params: HomotopyParams,
+}
+
+/// How Newton's step is globalised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Globalisation {
+    /// Shifted Newton direction, Armijo backtracking along it.
+    #[default]
+    LineSearch,
+    /// Trust region in the per-vertex maximum-displacement norm, the shift
+    /// `λ` fitted to the radius (Moré–Sorensen), see `newton_tr.rs`.
+    TrustRegion,
+}
+
+impl Globalisation {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Globalisation::LineSearch => "line-search",
+            Globalisation::TrustRegion => "trust-region",
+        }
+    }
 }
 
 impl Default for NewtonParams {
@@ -110,10 +172,16 @@ impl Default for NewtonParams {
             psd_projection: PsdProjection::Never,
             shift_floor: 1e-12,
             shift_increase: 10.0,
-            shift_decrease: 10.0,
+            shift_decrease: 1e3,
             max_shift_increases: 60,
             line_search_retries: 2,
             line_search: ArmijoParams::default(),
+            globalisation: Globalisation::LineSearch,
+            corrector: true,
+            corrector_params: CorrectorParams::default(),
+            trust_region: TrustRegionParams::default(),
+            homotopy: true,
+            homotopy_params: HomotopyParams::default(),
         }
     }
 }
@@ -178,6 +246,20 @@ impl ShiftedCholesky {
         }
     }
 
+    /// A solver for another matrix with the same pattern, sharing this
+    /// one's symbolic analysis (values of `h` loaded).
+    pub fn sibling(&self, h: &SymmetricCsc) -> Self {
+        let (_, _, lower) = lower_triangle(h);
+        debug_assert_eq!(lower.len(), self.lower.len());
+        Self {
+            pattern: self.pattern.clone(),
+            symbolic: self.symbolic.clone(),
+            shifted: lower.clone(),
+            lower,
+            symbolic_factorisations: 0,
+        }
+    }
+
     /// Numeric factorisation of `H + shift·I`; `None` if not positive
     /// definite (a pivot ≤ 0 or NaN).
     pub fn factor(&mut self, shift: f64) -> Option<Llt<usize, f64>> {
@@ -193,7 +275,7 @@ impl ShiftedCholesky {
 }
 
 /// Solves `L Lᵀ x = b` in place.
-fn solve_in_place(llt: &Llt<usize, f64>, b: &mut [f64]) {
+pub(super) fn solve_in_place(llt: &Llt<usize, f64>, b: &mut [f64]) {
     let n = b.len();
     llt.solve_in_place(MatMut::from_column_major_slice_mut(b, n, 1));
 }
@@ -232,6 +314,9 @@ pub fn newton_observed(
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
     assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
+    if params.homotopy && obj.splits() {
+        return super::newton_homotopy::newton_homotopy(obj, x0, stop, params, observer);
+    }
     let mut run = Run::new("newton", stop, observer);
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
@@ -256,11 +341,7 @@ pub fn newton_observed(
     if !all_finite(&h.values) {
         return run.finish(x, StopReason::NonFinite);
     }
-    let mut stepper = Stepper {
-        cholesky: ShiftedCholesky::new(&h),
-        shift: 0.0,
-        params,
-    };
+    let mut stepper = Stepper::new(&h, params);
     let mut iteration = 0;
     loop {
         let accepted = match stepper.step(obj, &x, energy, &g, &h, &mut run) {
@@ -284,14 +365,54 @@ pub fn newton_observed(
 }
 
 /// What a Newton run carries from one iteration to the next: the
-/// factorisation (with its symbolic analysis) and the shift `λ`.
-struct Stepper<'p> {
-    cholesky: ShiftedCholesky,
-    shift: f64,
-    params: &'p NewtonParams,
+/// factorisation (with its symbolic analysis), the shift `λ`, the trust
+/// radius and the corrector's solver.
+pub(super) struct Stepper<'p> {
+    pub(super) cholesky: ShiftedCholesky,
+    pub(super) shift: f64,
+    pub(super) params: &'p NewtonParams,
+    /// Trust radius (per-vertex max norm); `∞` until a step fails.
+    pub(super) radius: f64,
+    /// The corrector's factorisation of `H_stiff + σI` (same pattern).
+    pub(super) stiff: Option<ShiftedCholesky>,
+    /// The corrector's shift `σ`.
+    pub(super) stiff_shift: f64,
+    /// Corrections computed and corrected steps accepted.
+    pub(super) corrections: usize,
+    pub(super) corrections_accepted: usize,
 }
 
-impl Stepper<'_> {
+impl<'p> Stepper<'p> {
+    pub(super) fn new(h: &SymmetricCsc, params: &'p NewtonParams) -> Self {
+        Self {
+            cholesky: ShiftedCholesky::new(h),
+            shift: 0.0,
+            params,
+            radius: f64::INFINITY,
+            stiff: None,
+            stiff_shift: 0.0,
+            corrections: 0,
+            corrections_accepted: 0,
+        }
+    }
+
+    /// One globalised step, as [`NewtonParams::globalisation`] and
+    /// [`NewtonParams::corrector`] say.
+    pub(super) fn step(
+        &mut self,
+        obj: &dyn Objective,
+        x: &[f64],
+        energy: f64,
+        g: &[f64],
+        h: &SymmetricCsc,
+        run: &mut Run<'_>,
+    ) -> Result<ArmijoStep, StopReason> {
+        match self.params.globalisation {
+            Globalisation::LineSearch => self.step_line_search(obj, x, energy, g, h, run),
+            Globalisation::TrustRegion => self.step_trust_region(obj, x, energy, g, h, run),
+        }
+    }
+
     /// One globalised step from `x` (energy, gradient `g`, Hessian `h`):
     /// the shifted, projected Newton direction, Armijo backtracking, the
     /// shift update of the module doc. Fails with
@@ -299,7 +420,7 @@ impl Stepper<'_> {
     /// `line_search_retries` recomputations (or no descent direction), with
     /// [`StopReason::NonFinite`] if the last search saw only non-finite
     /// trials.
-    fn step(
+    fn step_line_search(
         &mut self,
         obj: &dyn Objective,
         x: &[f64],
@@ -309,6 +430,7 @@ impl Stepper<'_> {
         run: &mut Run<'_>,
     ) -> Result<ArmijoStep, StopReason> {
         let params = self.params;
+        let corrector = params.corrector && obj.splits();
         let modes = obj.zero_modes(x);
         let max_diag = h.max_abs_diagonal();
         let floor = params.shift_floor * if max_diag > 0.0 { max_diag } else { 1.0 };
@@ -318,14 +440,18 @@ impl Stepper<'_> {
         project_out(&modes, &mut pg);
         let mut failure = StopReason::LineSearchFailed;
         for _ in 0..=params.line_search_retries {
-            let (d, slope) = self
+            let (d, slope, _) = self
                 .direction(&pg, &modes, run)
                 .ok_or(StopReason::LineSearchFailed)?;
-            let ls = armijo_backtracking(obj, x, energy, slope, &d, 1.0, &params.line_search);
+            let ls = if corrector {
+                self.arc_search(obj, x, energy, slope, &d, &modes, run)
+            } else {
+                armijo_backtracking(obj, x, energy, slope, &d, 1.0, &params.line_search)
+            };
             run.evaluations += ls.evaluations;
             match ls.outcome {
                 Ok(step) => {
-                    if step.step == 1.0 {
+                    if step.step >= 1.0 {
                         self.shift = (self.shift / params.shift_decrease).max(floor);
                     }
                     return Ok(step);
@@ -340,12 +466,12 @@ impl Stepper<'_> {
     /// The shifted Newton direction `d = −P (H + λI)⁻¹ P g` and its slope
     /// `(Pg)ᵀd < 0`, raising `λ` until the factorisation succeeds and `d`
     /// descends; `None` after `max_shift_increases` raises.
-    fn direction(
+    pub(super) fn direction(
         &mut self,
         pg: &[f64],
         modes: &[Vec<f64>],
         run: &mut Run<'_>,
-    ) -> Option<(Vec<f64>, f64)> {
+    ) -> Option<(Vec<f64>, f64, Llt<usize, f64>)> {
         for _ in 0..=self.params.max_shift_increases {
             run.factorisations += 1;
             if let Some(llt) = self.cholesky.factor(self.shift) {
@@ -354,7 +480,7 @@ impl Stepper<'_> {
                 project_out(modes, &mut d);
                 let slope = dot(pg, &d);
                 if all_finite(&d) && slope < 0.0 {
-                    return Some((d, slope));
+                    return Some((d, slope, llt));
                 }
             }
             self.shift = if self.shift > 0.0 {
@@ -371,7 +497,7 @@ impl Stepper<'_> {
 /// says for the gradient norm found there. The projection flag is first
 /// guessed from `hint` (the previous gradient norm) and the Hessian
 /// reassembled only if the guess was wrong.
-fn assemble(
+pub(super) fn assemble(
     obj: &dyn Objective,
     x: &[f64],
     g: &mut [f64],

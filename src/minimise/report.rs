@@ -108,4 +108,9 @@ pub struct MinimiseResult {
     /// Wall time in seconds.
     pub wall_time: f64,
     pub history: Vec<HistoryEntry>,
+    /// Newton's stiffness homotopy, stage by stage (empty without one):
+    /// the run followed these stiffer problems before the true one, which
+    /// can change the minimum reached.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub homotopy: Vec<super::newton::HomotopyStage>,
 }

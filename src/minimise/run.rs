@@ -133,6 +133,7 @@ impl<'a> Run<'a> {
             stop,
             wall_time: self.start.elapsed().as_secs_f64(),
             history: self.history,
+            homotopy: Vec::new(),
         }
     }
 }

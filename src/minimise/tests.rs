@@ -520,3 +520,80 @@ fn method_names_round_trip() {
     assert_eq!(partial.fire.dt, 0.05);
     assert_eq!(partial.fire.dt_max, FireParams::default().dt_max);
 }
+
+fn trust_region() -> MinimiseOptions {
+    MinimiseOptions {
+        newton: NewtonParams {
+            globalisation: Globalisation::TrustRegion,
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
+
+#[test]
+fn trust_region_newton_minimises_the_test_problems() {
+    // Rosenbrock (curved valley: the radius must shrink and grow), the
+    // convex quadratic (one full step: an interior step is never cut), the
+    // indefinite spring network (the shift must be fitted), the nonconvex
+    // pseudo-Huber; catches a trust region that rejects good steps, never
+    // leaves the boundary, or accepts increases
+    let rosen = Rosenbrock::new(2);
+    let r = run_with(Method::Newton, &rosen, vec![-1.2, 1.0], trust_region());
+    report("tr rosenbrock n=2", &r);
+    assert_eq!(r.stop, StopReason::ConvergedGradient);
+    assert!(max_dev_from_one(&r.x) < 1e-7);
+    check_history(&r);
+    let quad = Quadratic::tridiagonal(20);
+    let r = run_with(Method::Newton, &quad, vec![0.0; 20], trust_region());
+    assert_eq!(r.stop, StopReason::ConvergedGradient);
+    assert_eq!(r.iterations, 1, "a convex quadratic takes one full step");
+    let (energy, x0) = spring_network(10, 7);
+    let mut options = trust_region();
+    options.stop.gradient_tolerance = 1e-10;
+    let r = run_with(Method::Newton, &energy, x0, options);
+    report("tr springs n=10", &r);
+    assert_eq!(r.stop, StopReason::ConvergedGradient);
+    check_history(&r);
+    // quadratic at the end (a trust region that kept cutting interior
+    // steps converges linearly)
+    let g = gradient_norms(&r);
+    let k = g.len() - 1;
+    assert!(
+        g[k] <= 10.0 * g[k - 1] * g[k - 1] || g[k] < 1e-12,
+        "tr springs: quadratic last step, {g:?}"
+    );
+    // a full Newton step from |x| = 3 overshoots to −27: the radius must cut it
+    let obj = PseudoHuber { n: 3 };
+    let r = run_with(Method::Newton, &obj, vec![3.0, -2.0, 1.5], trust_region());
+    assert_eq!(r.stop, StopReason::ConvergedGradient);
+    check_history(&r);
+}
+
+#[test]
+fn corrector_and_homotopy_are_ignored_without_a_split() {
+    // the test problems do not split (Objective::splits is false): the
+    // default Newton (corrector and homotopy on) must be the plain shifted
+    // Newton there, step for step (catches a homotopy or corrector that
+    // runs on an objective that cannot scale its parts)
+    let plain = MinimiseOptions {
+        newton: NewtonParams {
+            corrector: false,
+            homotopy: false,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let (energy, x0) = spring_network(10, 7);
+    assert!(!energy.splits());
+    let a = run_with(
+        Method::Newton,
+        &energy,
+        x0.clone(),
+        MinimiseOptions::default(),
+    );
+    let b = run_with(Method::Newton, &energy, x0, plain);
+    assert_eq!(a.iterations, b.iterations);
+    assert_eq!(a.x, b.x);
+    assert!(a.homotopy.is_empty());
+}

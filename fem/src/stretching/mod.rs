@@ -192,6 +192,9 @@ impl<L: MembraneLaw> MembraneTerm<L> {
 }
 
 impl<L: MembraneLaw> Term for MembraneTerm<L> {
+    fn is_stretching(&self) -> bool {
+        true
+    }
     fn name(&self) -> &str {
         &self.name
     }

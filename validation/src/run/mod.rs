@@ -231,6 +231,10 @@ pub fn minimiser_options(
         },
         ..Default::default()
     };
+    options.newton.globalisation = spec.globalisation;
+    options.newton.corrector = spec.corrector;
+    options.newton.homotopy = spec.homotopy;
+    options.newton.shift_decrease = spec.shift_decrease;
     if method == Method::Fire {
         options.fire = FireParams::scaled_to(objective, x0, 0.1 * spacing);
     }

@@ -172,6 +172,30 @@ pub const KEYS: &[KeyInfo] = &[
         Int,
         "integer ≥ 1"
     ),
+    key!(
+        "minimiser.globalisation",
+        Some("globalisation"),
+        Str,
+        "line-search | trust-region (Newton)"
+    ),
+    key!(
+        "minimiser.corrector",
+        Some("corrector"),
+        Bool,
+        "true | false (Newton's stretching corrector)"
+    ),
+    key!(
+        "minimiser.homotopy",
+        Some("homotopy"),
+        Bool,
+        "true | false (Newton's stiffness homotopy)"
+    ),
+    key!(
+        "minimiser.shift_decrease",
+        None,
+        Float,
+        "finite, > 1 (Newton's shift reduction after a full step)"
+    ),
     key!("output.vtu", None, Bool, "true | false"),
     key!("output.history", None, Bool, "true | false"),
     key!(

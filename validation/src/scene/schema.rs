@@ -4,6 +4,7 @@
 //! k_l = 1, gradient tolerance 1e-8); every default is written in the
 //! README's scene-key table (generated from [`super::keys::KEYS`]).
 
+use latcon::minimise::Globalisation;
 use serde::{Deserialize, Serialize};
 
 /// A whole scene.
@@ -286,6 +287,21 @@ pub struct MinimiserSpec {
     pub energy_tolerance: f64,
     /// Iteration limit (default: 2000 for Newton, 200000 otherwise).
     pub max_iterations: Option<usize>,
+    /// Newton's globalisation: `line-search` (default) or `trust-region`.
+    #[serde(default)]
+    pub globalisation: Globalisation,
+    /// Newton's stretching corrector with arc search and extrapolation
+    /// (models with a stretching part; default on).
+    #[serde(default = "yes")]
+    pub corrector: bool,
+    /// Newton's internal stiffness homotopy (models with a stretching part;
+    /// default on; recorded in the result's `minimiser.homotopy`).
+    #[serde(default = "yes")]
+    pub homotopy: bool,
+    /// Factor by which Newton's shift falls after a full step (default
+    /// 1000; 10 is the Newton of latcon ≤ the corrector's introduction).
+    #[serde(default = "shift_decrease")]
+    pub shift_decrease: f64,
 }
 
 impl Default for MinimiserSpec {
@@ -295,6 +311,10 @@ impl Default for MinimiserSpec {
             gradient_tolerance: gtol(),
             energy_tolerance: 0.0,
             max_iterations: None,
+            globalisation: Globalisation::default(),
+            corrector: true,
+            homotopy: true,
+            shift_decrease: shift_decrease(),
         }
     }
 }
@@ -423,6 +443,9 @@ fn one() -> f64 {
 }
 fn yes() -> bool {
     true
+}
+fn shift_decrease() -> f64 {
+    latcon::minimise::NewtonParams::default().shift_decrease
 }
 fn gtol() -> f64 {
     1e-8

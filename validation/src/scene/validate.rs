@@ -158,6 +158,9 @@ pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
     if let Some(0) = mn.max_iterations {
         return Err(bad(source, "minimiser.max_iterations", 0));
     }
+    if !(mn.shift_decrease.is_finite() && mn.shift_decrease > 1.0) {
+        return Err(bad(source, "minimiser.shift_decrease", mn.shift_decrease));
+    }
     Ok(())
 }
 
