@@ -204,7 +204,14 @@ pub(super) fn newton_homotopy(
             }
             let accepted = match st.step(&sobj, &x, es, &gs, &h, &mut run) {
                 Ok(step) => step,
-                Err(reason) => return finish(run, x, reason, stages),
+                Err(reason) => {
+                    stages.push(HomotopyStage {
+                        soft_scale: sobj.scale,
+                        last_iteration: iteration,
+                        gradient_norm: norm(&gs),
+                    });
+                    return finish(run, x, reason, stages);
+                }
             };
             iteration += 1;
             stage_iterations += 1;
