@@ -68,10 +68,15 @@
 //! [`StopReason::NonFinite`] if every trial of the last search was
 //! non-finite).
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use std::sync::Arc;
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::{MatMut, Side};
+use faer::{Conj, MatMut, Par, Side};
 use serde::{Deserialize, Serialize};
 
 use super::line_search::{armijo_backtracking, ArmijoParams, ArmijoStep};
@@ -187,14 +192,27 @@ impl Default for NewtonParams {
 }
 
 /// Sparse Cholesky of `H + λI` for a fixed pattern: the lower triangle's
-/// pattern and symbolic factorisation are kept, only values change.
+/// pattern and symbolic factorisation are kept, only values change; the
+/// factor's storage and the workspaces are allocated once and reused by
+/// every factorisation (measured on the a = 4π, m = 16 band: 21 ms per
+/// sequential factorisation into reused storage against 40–60 ms for
+/// faer's allocating `Llt` with its 2-thread global parallelism,
+/// `cargo bench -p latcon-lattice --bench ordering`).
 pub(crate) struct ShiftedCholesky {
     pattern: SymbolicSparseColMat<usize>,
-    symbolic: SymbolicLlt<usize>,
+    symbolic: Arc<SymbolicCholesky<usize>>,
     /// Lower-triangle values of `H`.
     lower: Vec<f64>,
     /// Scratch for `H + λI`.
     shifted: Vec<f64>,
+    /// Values of the factor `L` of the last factorisation.
+    factor: Vec<f64>,
+    /// Whether `factor` holds a successful factorisation.
+    factored: bool,
+    /// Workspace of the numeric factorisation.
+    work: MemBuffer,
+    /// Workspace of the triangular solves.
+    solve_work: MemBuffer,
     /// Symbolic factorisations done so far.
     pub symbolic_factorisations: usize,
 }
@@ -217,19 +235,44 @@ fn lower_triangle(h: &SymmetricCsc) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
     (col_ptr, rows, vals)
 }
 
+/// The factorisations run on one thread: sweeps run cases in parallel, and
+/// on 2 shared cores faer's parallel factorisation was slower (above).
+const PAR: Par = Par::Seq;
+
 impl ShiftedCholesky {
     /// Symbolic analysis of `h`'s pattern (values loaded too).
     pub fn new(h: &SymmetricCsc) -> Self {
         let (col_ptr, rows, lower) = lower_triangle(h);
         let pattern = SymbolicSparseColMat::new_checked(h.n, h.n, col_ptr, None, rows);
-        let symbolic = SymbolicLlt::try_new(pattern.as_ref(), Side::Lower)
-            .expect("symbolic Cholesky: out of memory or index overflow");
+        let symbolic = factorize_symbolic_cholesky(
+            pattern.as_ref(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .expect("symbolic Cholesky: out of memory or index overflow");
+        Self::with_symbolic(pattern, Arc::new(symbolic), lower, 1)
+    }
+
+    fn with_symbolic(
+        pattern: SymbolicSparseColMat<usize>,
+        symbolic: Arc<SymbolicCholesky<usize>>,
+        lower: Vec<f64>,
+        symbolic_factorisations: usize,
+    ) -> Self {
+        let work =
+            MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(PAR, Default::default()));
+        let solve_work = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, PAR));
         Self {
             pattern,
+            factor: vec![0.0; symbolic.len_val()],
+            factored: false,
             symbolic,
             shifted: lower.clone(),
             lower,
-            symbolic_factorisations: 1,
+            work,
+            solve_work,
+            symbolic_factorisations,
         }
     }
 
@@ -243,6 +286,7 @@ impl ShiftedCholesky {
             self.symbolic_factorisations += count;
         } else {
             self.lower = lower;
+            self.factored = false;
         }
     }
 
@@ -251,18 +295,12 @@ impl ShiftedCholesky {
     pub fn sibling(&self, h: &SymmetricCsc) -> Self {
         let (_, _, lower) = lower_triangle(h);
         debug_assert_eq!(lower.len(), self.lower.len());
-        Self {
-            pattern: self.pattern.clone(),
-            symbolic: self.symbolic.clone(),
-            shifted: lower.clone(),
-            lower,
-            symbolic_factorisations: 0,
-        }
+        Self::with_symbolic(self.pattern.clone(), self.symbolic.clone(), lower, 0)
     }
 
-    /// Numeric factorisation of `H + shift·I`; `None` if not positive
-    /// definite (a pivot ≤ 0 or NaN).
-    pub fn factor(&mut self, shift: f64) -> Option<Llt<usize, f64>> {
+    /// Numeric factorisation of `H + shift·I` into the stored factor;
+    /// `false` if not positive definite (a pivot ≤ 0 or NaN).
+    pub fn factor(&mut self, shift: f64) -> bool {
         self.shifted.copy_from_slice(&self.lower);
         let col_ptr = self.pattern.col_ptr();
         for c in 0..col_ptr.len() - 1 {
@@ -270,14 +308,36 @@ impl ShiftedCholesky {
             self.shifted[col_ptr[c]] += shift;
         }
         let mat = SparseColMatRef::new(self.pattern.as_ref(), &self.shifted);
-        Llt::try_new_with_symbolic(self.symbolic.clone(), mat, Side::Lower).ok()
+        self.factored = self
+            .symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut self.factor,
+                mat,
+                Side::Lower,
+                LltRegularization::default(),
+                PAR,
+                MemStack::new(&mut self.work),
+                Default::default(),
+            )
+            .is_ok();
+        self.factored
     }
-}
 
-/// Solves `L Lᵀ x = b` in place.
-pub(super) fn solve_in_place(llt: &Llt<usize, f64>, b: &mut [f64]) {
-    let n = b.len();
-    llt.solve_in_place(MatMut::from_column_major_slice_mut(b, n, 1));
+    /// Solves `(H + shift·I) x = b` in place with the last successful
+    /// factorisation.
+    ///
+    /// # Panics
+    /// If the last [`ShiftedCholesky::factor`] failed or none was made.
+    pub fn solve_in_place(&mut self, b: &mut [f64]) {
+        assert!(self.factored, "solve without a successful factorisation");
+        let n = b.len();
+        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(b, n, 1),
+            PAR,
+            MemStack::new(&mut self.solve_work),
+        );
+    }
 }
 
 /// Minimises `obj` from `x0` by shifted Newton with Armijo backtracking.
@@ -440,7 +500,7 @@ impl<'p> Stepper<'p> {
         project_out(&modes, &mut pg);
         let mut failure = StopReason::LineSearchFailed;
         for _ in 0..=params.line_search_retries {
-            let (d, slope, _) = self
+            let (d, slope) = self
                 .direction(&pg, &modes, run)
                 .ok_or(StopReason::LineSearchFailed)?;
             let ls = if corrector {
@@ -471,16 +531,16 @@ impl<'p> Stepper<'p> {
         pg: &[f64],
         modes: &[Vec<f64>],
         run: &mut Run<'_>,
-    ) -> Option<(Vec<f64>, f64, Llt<usize, f64>)> {
+    ) -> Option<(Vec<f64>, f64)> {
         for _ in 0..=self.params.max_shift_increases {
             run.factorisations += 1;
-            if let Some(llt) = self.cholesky.factor(self.shift) {
+            if self.cholesky.factor(self.shift) {
                 let mut d: Vec<f64> = pg.iter().map(|v| -v).collect();
-                solve_in_place(&llt, &mut d);
+                self.cholesky.solve_in_place(&mut d);
                 project_out(modes, &mut d);
                 let slope = dot(pg, &d);
                 if all_finite(&d) && slope < 0.0 {
-                    return Some((d, slope, llt));
+                    return Some((d, slope));
                 }
             }
             self.shift = if self.shift > 0.0 {
@@ -538,9 +598,9 @@ mod tests {
         let b: Vec<f64> = (0..5).map(|i| i as f64 - 1.5).collect();
         for shift in [1.0, 1e-3] {
             chol.load(&a);
-            let llt = chol.factor(shift).expect("positive definite");
+            assert!(chol.factor(shift), "positive definite");
             let mut x = b.clone();
-            solve_in_place(&llt, &mut x);
+            chol.solve_in_place(&mut x);
             let mut ax = vec![0.0; 5];
             a.mul_vec(&x, &mut ax);
             for i in 0..5 {
@@ -551,13 +611,13 @@ mod tests {
         // indefinite: −A + 0.5 I has a negative pivot
         let neg = banded_csc(5, 1, |r, c| if r == c { -2.0 } else { 1.0 });
         chol.load(&neg);
-        assert!(chol.factor(0.5).is_none());
-        assert!(chol.factor(4.5).is_some(), "−A + 4.5 I is definite");
+        assert!(!chol.factor(0.5));
+        assert!(chol.factor(4.5), "−A + 4.5 I is definite");
         assert_eq!(chol.symbolic_factorisations, 1);
         // a different pattern forces a new analysis
         chol.load(&banded_csc(5, 2, |r, c| if r == c { 4.0 } else { -1.0 }));
         assert_eq!(chol.symbolic_factorisations, 2);
-        assert!(chol.factor(0.0).is_some());
+        assert!(chol.factor(0.0));
     }
 
     #[test]

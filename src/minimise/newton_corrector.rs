@@ -45,7 +45,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::line_search::{ArmijoStep, LineSearchFailure, LineSearchResult, NON_FINITE_SHRINK};
-use super::newton::{solve_in_place, ShiftedCholesky, Stepper};
+use super::newton::{ShiftedCholesky, Stepper};
 use super::objective::Objective;
 use super::run::{all_finite, dot, offset, project_out, Run};
 use crate::energy::HessianOptions;
@@ -108,9 +108,9 @@ impl Stepper<'_> {
         let stiff: &mut ShiftedCholesky = self.stiff.as_mut()?;
         for _ in 0..=self.params.max_shift_increases {
             run.factorisations += 1;
-            if let Some(llt) = stiff.factor(self.stiff_shift) {
+            if stiff.factor(self.stiff_shift) {
                 let mut c: Vec<f64> = r.iter().map(|v| -v).collect();
-                solve_in_place(&llt, &mut c);
+                stiff.solve_in_place(&mut c);
                 project_out(modes, &mut c);
                 self.corrections += 1;
                 // a raised shift is relaxed (halved) on later corrections

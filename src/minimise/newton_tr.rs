@@ -24,7 +24,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::line_search::ArmijoStep;
-use super::newton::{solve_in_place, Stepper};
+use super::newton::Stepper;
 use super::objective::Objective;
 use super::report::StopReason;
 use super::run::{all_finite, dot, offset, project_out, Run};
@@ -99,14 +99,14 @@ impl Stepper<'_> {
         let noise = params.line_search.roundoff * energy.abs();
         let mut hd = vec![0.0; x.len()];
         for _ in 0..tr.max_trials {
-            let (mut d, mut slope, mut llt) = self
+            let (mut d, mut slope) = self
                 .direction(&pg, &modes, run)
                 .ok_or(StopReason::LineSearchFailed)?;
             let mut nd = vertex_max_norm(&d);
             let mut fits = 0;
             while nd > tr.fit_high * self.radius && fits < tr.max_fits {
                 let mut w = d.clone();
-                solve_in_place(&llt, &mut w);
+                self.cholesky.solve_in_place(&mut w);
                 project_out(&modes, &mut w);
                 let (dd, dw) = (dot(&d, &d), dot(&d, &w));
                 let raise = dd / dw * (nd / self.radius - 1.0);
@@ -115,7 +115,7 @@ impl Stepper<'_> {
                 }
                 self.shift += raise;
                 fits += 1;
-                (d, slope, llt) = self
+                (d, slope) = self
                     .direction(&pg, &modes, run)
                     .ok_or(StopReason::LineSearchFailed)?;
                 nd = vertex_max_norm(&d);

@@ -37,7 +37,7 @@ pub fn stability(objective: &dyn Objective, x: &[f64], relative_shift: f64) -> O
     let scale = h.max_abs_diagonal().max(f64::MIN_POSITIVE);
     let sigma = relative_shift * scale;
     let mut chol = ShiftedCholesky::new(&h);
-    if chol.factor(sigma).is_some() {
+    if chol.factor(sigma) {
         return Some(Stability {
             stable: true,
             test_shift: sigma,
@@ -46,7 +46,7 @@ pub fn stability(objective: &dyn Objective, x: &[f64], relative_shift: f64) -> O
     }
     let mut s = 2.0 * sigma;
     while s < 1e6 * scale {
-        if chol.factor(s).is_some() {
+        if chol.factor(s) {
             break;
         }
         s *= 2.0;
