@@ -42,7 +42,7 @@ pub fn stability(objective: &dyn Objective, x: &[f64], relative_shift: f64) -> O
     let scale = h.max_abs_diagonal().max(f64::MIN_POSITIVE);
     let sigma = relative_shift * scale;
     let mut chol = ShiftedCholesky::new(&h);
-    if chol.factor(sigma).is_some() {
+    if chol.factor(sigma) {
         return Some(Stability {
             stable: true,
             test_shift: sigma,
@@ -55,7 +55,7 @@ pub fn stability(objective: &dyn Objective, x: &[f64], relative_shift: f64) -> O
     let mut s = 2.0 * sigma;
     let mut bound = None;
     while s <= limit {
-        if chol.factor(s).is_some() {
+        if chol.factor(s) {
             bound = Some(s);
             break;
         }
