@@ -191,6 +191,7 @@ pub(super) fn newton_homotopy(
             return finish(run, x, StopReason::NoHessian, stages);
         };
         let stage_start = norm(&gs);
+        run.restart_progress();
         let target = (hp.stage_tolerance * stage_start).max(stop.gradient_tolerance);
         let st = stepper.get_or_insert_with(|| Stepper::new(&h, &inner));
         st.radius = f64::INFINITY;

@@ -28,9 +28,12 @@ pub(crate) struct Run<'a> {
     pub hessian_evaluations: usize,
     /// Numeric factorisations attempted.
     pub factorisations: usize,
-    /// Consecutive accepted points at which neither the energy nor the
-    /// gradient norm changed (to a few ulps).
+    /// Consecutive accepted points that improved neither the best energy
+    /// (by more than a few ulps) nor the best gradient norm.
     stalled: usize,
+    /// The lowest energy and gradient norm recorded so far.
+    best_energy: f64,
+    best_gradient_norm: f64,
     /// Under [`Mutant::StopsOneIterationEarly`] only: the last two accepted
     /// points.
     mutant_points: Option<LastTwo>,
@@ -58,9 +61,13 @@ struct Best {
 /// The previous and the latest accepted point.
 type LastTwo = (Option<Vec<f64>>, Option<Vec<f64>>);
 
-/// A run whose accepted points stop changing for this many consecutive
-/// iterations ends with `LineSearchFailed` (the line search "succeeds" with
-/// steps too small to move the state, e.g. at a kink of the energy).
+/// A run whose accepted points improve neither the best energy nor the best
+/// gradient norm for this many consecutive iterations ends with
+/// `LineSearchFailed`: no progress — the line search "succeeds" with steps
+/// too small to move the state (e.g. at a kink of the energy), or the
+/// iterates cycle between the same few states (seen: Newton at a collapsed
+/// edge, a = π, k = 1, alternating between two energies for 2000
+/// iterations).
 pub(crate) const STALL_LIMIT: usize = 50;
 
 /// A guarded run whose accepted energies stay above the best seen by more
@@ -85,6 +92,8 @@ impl<'a> Run<'a> {
             hessian_evaluations: 0,
             factorisations: 0,
             stalled: 0,
+            best_energy: f64::INFINITY,
+            best_gradient_norm: f64::INFINITY,
             mutant_points: mutant::is_active(Mutant::StopsOneIterationEarly)
                 .then_some((None, None)),
             rise: None,
@@ -105,6 +114,16 @@ impl<'a> Run<'a> {
         self
     }
 
+    /// Forgets the progress measured so far (the best energy and gradient
+    /// norm of the stall test): for a driver whose objective changes
+    /// between stages (the homotopy), where the true energy need not fall
+    /// while a stage solves its own problem.
+    pub fn restart_progress(&mut self) {
+        self.stalled = 0;
+        self.best_energy = f64::INFINITY;
+        self.best_gradient_norm = f64::INFINITY;
+    }
+
     /// Records the accepted point of `iteration` (energy and gradient),
     /// notifies the observer, and returns why to stop, if the run should.
     ///
@@ -113,8 +132,9 @@ impl<'a> Run<'a> {
     /// (if the tolerance is positive and there is a previous point);
     /// with the guard on ([`Run::guard_rise`]), [`RISE_WINDOW`] points
     /// above the best beyond round-off (`EnergyRising`);
-    /// `iteration ≥ max_iterations`; [`STALL_LIMIT`] consecutive points with
-    /// unchanged energy and gradient norm (`LineSearchFailed`: no progress);
+    /// `iteration ≥ max_iterations`; [`STALL_LIMIT`] consecutive points
+    /// improving neither the best energy nor the best gradient norm
+    /// (`LineSearchFailed`: no progress);
     /// an interrupt requested by the observer.
     /// Convergence is thus checked before the iteration limit, and before
     /// any further step is attempted. `x` is the accepted point (offered to
@@ -128,11 +148,15 @@ impl<'a> Run<'a> {
     ) -> Option<StopReason> {
         let gradient_norm = norm(gradient);
         let previous = self.history.last().map(|h| h.energy);
-        let unchanged = self.history.last().is_some_and(|h| {
-            (h.energy - energy).abs() <= 4.0 * f64::EPSILON * energy.abs()
-                && (h.gradient_norm - gradient_norm).abs() <= 4.0 * f64::EPSILON * gradient_norm
-        });
-        self.stalled = if unchanged { self.stalled + 1 } else { 0 };
+        let better_energy = energy < self.best_energy - 4.0 * f64::EPSILON * energy.abs();
+        let better_gradient = gradient_norm < self.best_gradient_norm;
+        self.stalled = if better_energy || better_gradient {
+            0
+        } else {
+            self.stalled + 1
+        };
+        self.best_energy = self.best_energy.min(energy);
+        self.best_gradient_norm = self.best_gradient_norm.min(gradient_norm);
         if let Some((previous, latest)) = &mut self.mutant_points {
             *previous = latest.take();
             *latest = Some(x.to_vec());
@@ -296,10 +320,45 @@ mod tests {
             run.record(STALL_LIMIT, 1.5, &g, &x),
             Some(StopReason::LineSearchFailed)
         );
-        // any change resets the count
+        // a run that keeps improving (energy or gradient) is never stalled
         let mut run = Run::new("test", &stop, &mut obs);
         for i in 0..3 * STALL_LIMIT {
-            let e = if i % 40 == 0 { 1.0 + i as f64 } else { 1.0 };
+            let e = if i % 2 == 0 {
+                1.0 - 1e-3 * i as f64
+            } else {
+                1.0
+            };
+            let gi = [3.0 / (1.0 + i as f64), 0.0];
+            assert_eq!(run.record(i, e, &gi, &x), None, "iteration {i}");
+        }
+        // a 2-cycle between the same two states (the old rule, "unchanged
+        // from the previous point", reset on every step and let it run to
+        // the iteration limit) is no progress
+        let mut run = Run::new("test", &stop, &mut obs);
+        let (ga, gb) = ([3.0, 4.0], [2.0, 4.0]);
+        let mut stopped = None;
+        for i in 0..4 * STALL_LIMIT {
+            let (e, g) = if i % 2 == 0 {
+                (1.5, &ga)
+            } else {
+                (1.5 + 1e-14, &gb)
+            };
+            if let Some(r) = run.record(i, e, g, &x) {
+                stopped = Some((i, r));
+                break;
+            }
+        }
+        assert_eq!(
+            stopped,
+            Some((STALL_LIMIT + 1, StopReason::LineSearchFailed))
+        );
+        // a driver that restarts the progress test (a new homotopy stage)
+        // is not stalled by points worse than an earlier stage's best
+        let mut run = Run::new("test", &stop, &mut obs);
+        assert_eq!(run.record(0, 1.0, &[1e-3, 0.0], &x), None);
+        run.restart_progress();
+        for i in 1..2 * STALL_LIMIT {
+            let e = 2.0 - 1e-3 * i as f64;
             assert_eq!(run.record(i, e, &g, &x), None, "iteration {i}");
         }
     }
@@ -345,29 +404,31 @@ mod tests {
     fn noise_without_drift_and_unguarded_runs_do_not_stop_rising() {
         // ±4e-13 noise around a flat energy never gets 1e-12 above the
         // best; a rise that comes back down within the window resets the
-        // count; and an unguarded run (FIRE, Newton) ignores rises
+        // count; and an unguarded run (FIRE, Newton) ignores rises (the
+        // gradient norms fall, so the stall test, which would end a run
+        // making no progress at all, stays quiet)
         let stop = StopCriteria {
             max_iterations: 2000,
             ..Default::default()
         };
         let mut observer = |_: &HistoryEntry| {};
         let mut obs = crate::minimise::FnObserver(&mut observer);
-        let g = [1.0];
+        let g = |i: usize| [1.0 / (1.0 + i as f64)];
         let mut run = Run::new("test", &stop, &mut obs).guard_rise(1e-12);
         for i in 0..1000 {
             let noise = 4e-13 * ((i * 7919) % 13) as f64 / 6.0 - 4e-13;
-            assert_eq!(run.record(i, 1.0 + noise, &g, &[0.0]), None, "{i}");
+            assert_eq!(run.record(i, 1.0 + noise, &g(i), &[0.0]), None, "{i}");
         }
         let mut run = Run::new("test", &stop, &mut obs).guard_rise(1e-12);
         for i in 0..1000 {
             let bump = if i % 20 < RISE_WINDOW - 1 { 5e-12 } else { 0.0 };
             let e = 1.0 - 1e-15 * i as f64 + if i == 0 { 0.0 } else { bump };
-            assert_eq!(run.record(i, e, &g, &[0.0]), None, "{i}");
+            assert_eq!(run.record(i, e, &g(i), &[0.0]), None, "{i}");
         }
         let mut run = Run::new("test", &stop, &mut obs);
         for i in 0..1000 {
             assert_eq!(
-                run.record(i, 1.0 + 1e-9 * i as f64, &g, &[0.0]),
+                run.record(i, 1.0 + 1e-9 * i as f64, &g(i), &[0.0]),
                 None,
                 "{i}"
             );
