@@ -34,6 +34,8 @@ pub(crate) struct Run<'a> {
     /// The lowest energy and gradient norm recorded so far.
     best_energy: f64,
     best_gradient_norm: f64,
+    /// Which points count as stalled ([`Run::stall_when_unchanged`]).
+    stall_when_unchanged: bool,
     /// Under [`Mutant::StopsOneIterationEarly`] only: the last two accepted
     /// points.
     mutant_points: Option<LastTwo>,
@@ -94,6 +96,7 @@ impl<'a> Run<'a> {
             stalled: 0,
             best_energy: f64::INFINITY,
             best_gradient_norm: f64::INFINITY,
+            stall_when_unchanged: false,
             mutant_points: mutant::is_active(Mutant::StopsOneIterationEarly)
                 .then_some((None, None)),
             rise: None,
@@ -111,6 +114,20 @@ impl<'a> Run<'a> {
             best: None,
             above: 0,
         });
+        self
+    }
+
+    /// Counts a point as stalled only when its energy and gradient norm
+    /// equal the previous point's (to 4 ulps), instead of when it improves
+    /// neither best: for FIRE, whose gradient norm oscillates while it
+    /// and its energy is not monotone while it still makes progress
+    /// (measured: a = 2π, m = 4, k = 0.1 with `gtol = 0`, the progress
+    /// rule stopped it after 856 iterations at E = 0.7270555241696208;
+    /// run on, it reaches 0.7270555241685078 by iteration 20000). Its
+    /// accepted points are not descent steps, so a 2-cycle is not how it
+    /// fails.
+    pub fn stall_when_unchanged(mut self) -> Self {
+        self.stall_when_unchanged = true;
         self
     }
 
@@ -148,13 +165,16 @@ impl<'a> Run<'a> {
     ) -> Option<StopReason> {
         let gradient_norm = norm(gradient);
         let previous = self.history.last().map(|h| h.energy);
-        let better_energy = energy < self.best_energy - 4.0 * f64::EPSILON * energy.abs();
-        let better_gradient = gradient_norm < self.best_gradient_norm;
-        self.stalled = if better_energy || better_gradient {
-            0
+        let progress = if self.stall_when_unchanged {
+            !self.history.last().is_some_and(|h| {
+                (h.energy - energy).abs() <= 4.0 * f64::EPSILON * energy.abs()
+                    && (h.gradient_norm - gradient_norm).abs() <= 4.0 * f64::EPSILON * gradient_norm
+            })
         } else {
-            self.stalled + 1
+            energy < self.best_energy - 4.0 * f64::EPSILON * energy.abs()
+                || gradient_norm < self.best_gradient_norm
         };
+        self.stalled = if progress { 0 } else { self.stalled + 1 };
         self.best_energy = self.best_energy.min(energy);
         self.best_gradient_norm = self.best_gradient_norm.min(gradient_norm);
         if let Some((previous, latest)) = &mut self.mutant_points {
@@ -351,6 +371,25 @@ mod tests {
         assert_eq!(
             stopped,
             Some((STALL_LIMIT + 1, StopReason::LineSearchFailed))
+        );
+        // with stall_when_unchanged (FIRE) the 2-cycle is not a stall, an
+        // unchanged point is
+        let mut run = Run::new("test", &stop, &mut obs).stall_when_unchanged();
+        for i in 0..4 * STALL_LIMIT {
+            let (e, g) = if i % 2 == 0 {
+                (1.5, &ga)
+            } else {
+                (1.5 + 1e-14, &gb)
+            };
+            assert_eq!(run.record(i, e, g, &x), None, "iteration {i}");
+        }
+        let mut run = Run::new("test", &stop, &mut obs).stall_when_unchanged();
+        for i in 0..STALL_LIMIT {
+            assert_eq!(run.record(i, 1.5, &g, &x), None);
+        }
+        assert_eq!(
+            run.record(STALL_LIMIT, 1.5, &g, &x),
+            Some(StopReason::LineSearchFailed)
         );
         // a driver that restarts the progress test (a new homotopy stage)
         // is not stalled by points worse than an earlier stage's best
