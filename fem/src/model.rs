@@ -76,7 +76,7 @@ impl ContinuumSpec {
 }
 
 /// One term of a built model: its name and weight.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TermRecord {
     pub name: String,
     pub weight: f64,
@@ -84,7 +84,7 @@ pub struct TermRecord {
 
 /// What a model was built from (for reports): the spec's choices, the
 /// moduli set with every value, and the terms with their weights.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContinuumRecord {
     pub moduli: ModuliRecord,
     pub bending: Option<BendingDiscretisation>,
@@ -94,7 +94,7 @@ pub struct ContinuumRecord {
 }
 
 /// Energies of a state, split as the reports need them (weighted values).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnergySplit {
     /// `2μ ∫H² dA`.
     pub bending_h2: f64,

@@ -59,7 +59,7 @@ pub enum LatticeTerms {
 }
 
 /// Energies of a lattice configuration, raw and nondimensional.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LatticeEnergies {
     /// `E_s = (k_l/2) Σ (r − r0)²`.
     pub stretching: f64,

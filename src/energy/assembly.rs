@@ -49,7 +49,7 @@ pub struct Energy {
 }
 
 /// Result of evaluating every term separately.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct TermValue {
     pub name: String,
     pub weight: f64,

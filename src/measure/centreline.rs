@@ -152,13 +152,15 @@ pub struct CurveCounts {
 /// edge `(i, i+1)`: `n` on a closed curve, `n − 1` on an open one. Values
 /// that need points beyond the ends of an open curve are `NaN` (`null` in
 /// JSON): `curvature[0]`, `curvature[n−1]`, `torsion[0]`, `torsion[n−2]`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CurveMeasures {
     /// Whether the last point joins the first.
     pub closed: bool,
     /// The `r0` the angles were divided by.
     pub spacing: f64,
     /// Arclength `s(i)` of the polyline from point 0 (sum of chord lengths).
+    /// (Records that leave it out, e.g. sweep case files, read back empty.)
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub arclength: Vec<f64>,
     /// Total polyline length (including the closing edge if closed).
     pub length: f64,

@@ -12,13 +12,13 @@
 //! positive definite); if even that does not factorise (round-off), there
 //! is no bound to report.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::newton::ShiftedCholesky;
 use super::objective::Objective;
 
 /// The verdict on a state.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Stability {
     /// `H + σI` is positive definite: a (numerically) stable minimum.
     pub stable: bool,

@@ -2,16 +2,19 @@
 //! measurements → `.vtu` + JSON summary.
 //!
 //! Lives here: [`run_scene`] (computes, writes nothing), [`write_outputs`]
-//! (writes atomically) and [`RunOutcome`] (everything a summary reports).
+//! (writes atomically) and [`RunOutcome`] (everything a run produced, with
+//! its record [`RunOutcome::summary`], a [`summary::RunSummary`]).
 //! Errors in the scene are caught before this (scene validation); what can
 //! still fail here is reported as a message, and nothing is written.
 
 pub mod checkpoint;
 pub mod fields;
+pub mod lenient;
 pub mod mesh;
 pub mod model;
 pub mod progress;
 pub mod start;
+pub mod summary;
 
 use std::path::Path;
 use std::time::Instant;
@@ -24,12 +27,13 @@ use latcon::minimise::{
     minimise_observed, FireParams, Method, MinimiseOptions, MinimiseResult, Objective,
     StopCriteria, StopReason,
 };
-use serde::Serialize;
-use serde_json::json;
+use serde::{Deserialize, Serialize};
 
 use crate::scene::{MethodChoice, Scene};
 use mesh::{build_mesh, BuiltMesh};
 use model::{EnergyReport, SceneModel};
+pub use summary::RunSummary;
+use summary::{ResumedFrom, StartRecord};
 
 /// Everything one run produced.
 pub struct RunOutcome {
@@ -37,7 +41,7 @@ pub struct RunOutcome {
     pub source: String,
     pub mesh: BuiltMesh,
     pub model: SceneModel,
-    pub start_info: serde_json::Value,
+    pub start_info: StartRecord,
     pub x0: Vec<f64>,
     pub x: Vec<f64>,
     pub start_energies: EnergyReport,
@@ -51,7 +55,7 @@ pub struct RunOutcome {
 }
 
 /// Shape measurements of the final state.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Measurements {
     /// Centreline (row m/2) curvature and torsion, for strip kinds.
     pub centreline: Option<latcon::measure::CurveMeasures>,
@@ -149,57 +153,9 @@ impl RunOutcome {
         s
     }
 
-    /// The JSON summary (every parameter, energies, stop reason, history).
-    pub fn summary_json(&self) -> serde_json::Value {
-        let lm = &self.mesh.lattice;
-        let mut mesh = json!({
-            "kind": lm.kind.name(),
-            "vertices": lm.n_vertices(),
-            "edges": lm.mesh.n_edges(),
-            "faces": lm.mesh.n_faces(),
-            "triplets": lm.triplets.len(),
-            "spacing": lm.spacing,
-            "reference_area": lm.reference_area(),
-        });
-        if let Some(sz) = &self.mesh.strip {
-            mesh["rows"] = json!(sz.rows);
-            mesh["per_row"] = json!(sz.per_row);
-            mesh["aspect_ratio"] = json!(sz.aspect_ratio);
-            mesh["requested_aspect_ratio"] = json!(sz.requested_aspect_ratio);
-            mesh["aspect_ratio_relative_error"] = json!(sz.aspect_ratio_error());
-            mesh["width"] = json!(self.scene.mesh.width);
-        }
-        let mut minimiser =
-            serde_json::to_value(&self.minimiser).unwrap_or(serde_json::Value::Null);
-        if !self.scene.output.history {
-            if let Some(m) = minimiser.as_object_mut() {
-                m.remove("history");
-            }
-        }
-        json!({
-            "latcon_version": env!("CARGO_PKG_VERSION"),
-            "scene": self.scene,
-            "source": self.source,
-            "mesh": mesh,
-            "model": {
-                "kind": self.scene.model.kind.as_str(),
-                "stretchability": self.scene.model.stretchability,
-                "spring_stiffness": self.model.lattice.spring_stiffness,
-                "bending_stiffness": self.model.lattice.bending_stiffness,
-                "lattice_terms": (self.model.kind == crate::scene::ModelKind::Lattice).then_some(self.scene.model.terms),
-                "continuum": self.model.continuum_record(),
-            },
-            "start": self.start_info,
-            "energies_start": self.start_energies,
-            "energies": self.final_energies,
-            "converged": self.converged(),
-            "stop_reason": self.minimiser.as_ref().map(|r| r.stop.as_str()),
-            "iterations": self.minimiser.as_ref().map(|r| r.iterations),
-            "minimiser": minimiser,
-            "minimiser_options": self.minimiser_options,
-            "measurements": self.measurements,
-            "wall_time": self.wall_time,
-        })
+    /// The run's record (every parameter, energies, stop reason, history).
+    pub fn summary(&self) -> RunSummary {
+        RunSummary::new(self)
     }
 }
 
@@ -333,7 +289,11 @@ pub fn run_scene_with(
     if control.resume {
         if let Some((path, _)) = &checkpoint {
             if let Some(c) = checkpoint::read_checkpoint(path, &scene_json, start.x.len())? {
-                start.info["resumed_from"] = json!({"checkpoint": path.display().to_string(), "iteration": c.iteration, "energy": c.energy});
+                start.info.resumed_from = Some(ResumedFrom {
+                    checkpoint: path.display().to_string(),
+                    iteration: c.iteration,
+                    energy: c.energy,
+                });
                 resumed_from = Some(c.iteration);
                 start.x = c.x;
             }
@@ -438,7 +398,7 @@ pub fn write_outputs(outcome: &RunOutcome, out: &Path) -> Result<(), String> {
         )
         .map_err(|e| e.to_string())?;
     }
-    latcon::io::write_json_atomic(out.join(format!("{name}.json")), &outcome.summary_json())
+    latcon::io::write_json_atomic(out.join(format!("{name}.json")), &outcome.summary())
         .map_err(|e| e.to_string())?;
     Ok(())
 }

@@ -14,10 +14,10 @@ use latcon::energy::Energy;
 use latcon::mesh::LatticeMesh;
 use latcon_fem::{
     BendingDiscretisation, ContinuumModel, ContinuumRecord, ContinuumSpec, EnergySplit, Moduli,
-    ModuliSet,
+    ModuliSet, StretchingLaw,
 };
 use latcon_lattice::{LatticeEnergies, LatticeModel};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::scene::{ModelKind, ModuliChoice, NamedModuli, Scene};
 
@@ -34,11 +34,13 @@ pub struct SceneModel {
 
 /// Continuum energies of a configuration, nondimensional like the paper's
 /// (`Ψ = E/(k_l A)`), bending split into its `H²` and `K` parts.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ContinuumEnergies {
     /// Moduli set name (`si`, `lattice-exact`, `fitted`, `user`).
     pub moduli: String,
     pub bending: String,
+    /// The membrane law of `psi_s` (`None`: no stretching term).
+    pub stretching: Option<StretchingLaw>,
     pub split: EnergySplit,
     pub psi: f64,
     pub psi_s: f64,
@@ -48,14 +50,15 @@ pub struct ContinuumEnergies {
 }
 
 /// Energies of one configuration, for the summary.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct EnergyReport {
     /// Lattice energies of the configuration (whatever model was minimised).
     pub lattice: LatticeEnergies,
     /// The minimised continuum model's energies (continuum scenes).
     pub continuum: Option<ContinuumEnergies>,
-    /// Continuum vertex bending + area law with the `si` and
-    /// `lattice-exact` moduli on the same positions (strip kinds).
+    /// Continuum vertex bending + the area law (named, not the fem
+    /// default) with the `si` and `lattice-exact` moduli on the same
+    /// positions (strip kinds).
     pub cross: Vec<ContinuumEnergies>,
     /// Every assembled term's weighted value.
     pub terms: Vec<latcon::energy::TermValue>,
@@ -143,7 +146,9 @@ impl SceneModel {
                     set,
                     self.lattice.spring_stiffness,
                     self.lattice.bending_stiffness,
-                );
+                )
+                .with_bending(Some(BendingDiscretisation::Vertex))
+                .with_stretching(Some(StretchingLaw::Area));
                 if let Ok(c) = ContinuumModel::build(mesh, &spec) {
                     cross.push(continuum_energies(&c, x, scale));
                 }
@@ -169,6 +174,7 @@ fn continuum_energies(c: &ContinuumModel, x: &[f64], scale: f64) -> ContinuumEne
             Some(BendingDiscretisation::ShapeOperator) => "shape-operator".into(),
             None => "none".into(),
         },
+        stretching: record.stretching,
         psi: split.total / scale,
         psi_s: split.stretching / scale,
         psi_b: split.bending / scale,

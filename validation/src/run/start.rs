@@ -5,15 +5,15 @@ use latcon::embed::{
 };
 use latcon::mesh::LatticeMesh;
 use rand::{Rng, SeedableRng};
-use serde_json::json;
 
+use super::summary::{StartMade, StartRecord};
 use crate::scene::{StartShape, StartSpec};
 
 /// Initial positions (`x[3v + d]`) and a record of how they were made.
 #[derive(Debug, Clone)]
 pub struct Start {
     pub x: Vec<f64>,
-    pub info: serde_json::Value,
+    pub info: StartRecord,
 }
 
 fn centroid(mesh: &LatticeMesh) -> [f64; 2] {
@@ -28,31 +28,27 @@ fn centroid(mesh: &LatticeMesh) -> [f64; 2] {
 /// Embeds `mesh` as `spec` says, then adds the optional seeded perturbation.
 pub fn build_start(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, String> {
     let err = |e: embed::EmbedError| e.to_string();
-    let (positions, mut info): (Vec<[f64; 3]>, serde_json::Value) = match spec.shape {
-        StartShape::Flat => (embed::embed(mesh, &Flat), json!({"shape": "flat"})),
+    let mut info = StartRecord::new(StartMade::Scene(spec.shape));
+    let positions: Vec<[f64; 3]> = match spec.shape {
+        StartShape::Flat => embed::embed(mesh, &Flat),
         StartShape::Cylinder => {
             let r = spec.radius.expect("validated");
             let c = Cylinder::new(r, spec.lattice_angle).map_err(err)?;
-            (
-                embed::embed(mesh, &c),
-                json!({"shape": "cylinder", "radius": r, "lattice_angle": spec.lattice_angle}),
-            )
+            info.radius = Some(r);
+            info.lattice_angle = Some(spec.lattice_angle);
+            embed::embed(mesh, &c)
         }
         StartShape::Sphere => {
             let r = spec.radius.expect("validated");
             let s = Sphere::new(r, centroid(mesh)).map_err(err)?;
-            (
-                embed::embed(mesh, &s),
-                json!({"shape": "sphere", "radius": r}),
-            )
+            info.radius = Some(r);
+            embed::embed(mesh, &s)
         }
         StartShape::Saddle => {
             let r = spec.radius.expect("validated");
             let s = Saddle::new(r, centroid(mesh)).map_err(err)?;
-            (
-                embed::embed(mesh, &s),
-                json!({"shape": "saddle", "radius": r}),
-            )
+            info.radius = Some(r);
+            embed::embed(mesh, &s)
         }
         StartShape::Sadowsky => {
             let band = match spec.bend_radius {
@@ -63,22 +59,18 @@ pub fn build_start(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, String
                 None => SadowskyBand::for_mesh(mesh, spec.rho.unwrap_or(DEFAULT_RHO)),
             }
             .map_err(err)?;
-            let info = json!({
-                "shape": "sadowsky",
-                "construction": "smoothed triangular (Sadowsky-type) developable band",
-                "bend_radius": band.radius(),
-                "bend_radius_max": band.r_max(),
-                "rho": band.rho(),
-                "zone_entries": band.entries(),
-            });
-            (embed::embed(mesh, &band as &dyn Embedding), info)
+            info.construction =
+                Some("smoothed triangular (Sadowsky-type) developable band".into());
+            info.bend_radius = Some(band.radius());
+            info.bend_radius_max = Some(band.r_max());
+            info.rho = Some(band.rho());
+            info.zone_entries = Some(band.entries());
+            embed::embed(mesh, &band as &dyn Embedding)
         }
         StartShape::TwistedAnnulus => {
             let t = TwistedAnnulus::for_mesh(mesh).map_err(err)?;
-            (
-                embed::embed(mesh, &t),
-                json!({"shape": "twisted-annulus", "centreline_radius": t.length() / (2.0 * std::f64::consts::PI)}),
-            )
+            info.centreline_radius = Some(t.length() / (2.0 * std::f64::consts::PI));
+            embed::embed(mesh, &t)
         }
     };
     let mut x = embed::flatten(&positions);
@@ -87,8 +79,8 @@ pub fn build_start(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, String
         for v in &mut x {
             *v += spec.perturbation * rng.gen_range(-1.0..1.0);
         }
-        info["perturbation"] = json!(spec.perturbation);
-        info["seed"] = json!(spec.seed);
+        info.perturbation = Some(spec.perturbation);
+        info.seed = Some(spec.seed);
     }
     Ok(Start { x, info })
 }

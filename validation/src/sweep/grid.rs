@@ -13,6 +13,11 @@
 //! `lattice_sadowsky_m8_a4pi_k1e-03`): file-name safe, unique within the
 //! sweep, and a pure function of the overrides.
 //!
+//! Each case also carries its **typed axes** ([`CaseAxes`]: model, start,
+//! `m`, `a` requested and realised, `k` as the grid's number), set here
+//! when the case is built, so a reader of its record never parses the id
+//! or the overrides back.
+//!
 //! The fingerprint is FNV-1a (64 bit) of the canonical JSON of the sweep
 //! header (base scene as resolved, the sweep's `--set`, grid, axes,
 //! continuation, latcon version) and the full case list. Two directories
@@ -26,10 +31,11 @@
 
 use std::collections::BTreeSet;
 
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use super::SweepError;
-use crate::scene::{self, Scene};
+use crate::scene::{self, Scene, StartShape};
 
 /// Which `(k, a)` pairs a sweep covers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -124,68 +130,123 @@ impl Resolution {
     }
 }
 
+/// The models of the model axis.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize, Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum SweepModel {
+    /// The spring lattice.
+    #[default]
+    Lattice,
+    /// The continuum model with the `lattice-exact` moduli (StVK membrane).
+    ContinuumLatticeExact,
+    /// The continuum model with the SI's printed moduli (StVK membrane).
+    ContinuumSi,
+}
+
+impl SweepModel {
+    /// Name on the command line, in case ids and in records.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SweepModel::Lattice => "lattice",
+            SweepModel::ContinuumLatticeExact => "continuum-lattice-exact",
+            SweepModel::ContinuumSi => "continuum-si",
+        }
+    }
+
+    /// A continuum model.
+    pub fn is_continuum(self) -> bool {
+        self != SweepModel::Lattice
+    }
+}
+
+/// A typed axis value's name (`[a-z0-9-]+`).
+pub trait AxisName: Copy + PartialEq + 'static {
+    fn axis_name(self) -> &'static str;
+}
+
+impl AxisName for SweepModel {
+    fn axis_name(self) -> &'static str {
+        self.as_str()
+    }
+}
+
+impl AxisName for StartShape {
+    fn axis_name(self) -> &'static str {
+        self.as_str()
+    }
+}
+
 /// One value of a sweep axis given as overrides (a model or a start).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct AxisValue {
-    /// Name on the command line and in case ids (`[a-z0-9-]+`).
-    pub name: &'static str,
+pub struct AxisValue<T: 'static> {
+    /// The typed value, recorded in every case's [`CaseAxes`].
+    pub value: T,
     /// The `--set` overrides that select it.
     pub overrides: &'static [&'static str],
+}
+
+impl<T: AxisName> AxisValue<T> {
+    /// Name on the command line and in case ids.
+    pub fn name(&self) -> &'static str {
+        self.value.axis_name()
+    }
 }
 
 /// The model axis. The continuum rows name their membrane law explicitly
 /// (St Venant–Kirchhoff: the SI's area law alone has zero-energy shear
 /// modes and cannot be minimised), so they do not depend on the scene's
 /// default.
-pub const MODELS: &[AxisValue] = &[
+pub const MODELS: &[ModelChoice] = &[
     AxisValue {
-        name: "lattice",
+        value: SweepModel::Lattice,
         overrides: &["model=lattice"],
     },
     AxisValue {
-        name: "continuum-lattice-exact",
+        value: SweepModel::ContinuumLatticeExact,
         overrides: &["model=continuum", "moduli=lattice-exact", "stretching=stvk"],
     },
     AxisValue {
-        name: "continuum-si",
+        value: SweepModel::ContinuumSi,
         overrides: &["model=continuum", "moduli=si", "stretching=stvk"],
     },
 ];
 
 /// The start axis.
-pub const STARTS: &[AxisValue] = &[
+pub const STARTS: &[StartChoice] = &[
     AxisValue {
-        name: "sadowsky",
+        value: StartShape::Sadowsky,
         overrides: &["start=sadowsky"],
     },
     AxisValue {
-        name: "twisted-annulus",
+        value: StartShape::TwistedAnnulus,
         overrides: &["start=twisted-annulus"],
     },
 ];
 
 /// Finds `name` in an axis table; the error lists the known names.
-pub fn axis_value(
-    table: &'static [AxisValue],
+pub fn axis_value<T: AxisName>(
+    table: &'static [AxisValue<T>],
     what: &str,
     name: &str,
-) -> Result<AxisValue, String> {
+) -> Result<AxisValue<T>, String> {
     table
         .iter()
-        .find(|v| v.name == name)
+        .find(|v| v.name() == name)
         .copied()
         .ok_or_else(|| {
             format!(
                 "unknown {what} `{name}`; known: {}",
-                table.iter().map(|v| v.name).collect::<Vec<_>>().join(", ")
+                table.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ")
             )
         })
 }
 
 /// Model names for `--models` (clap value parser).
-pub type ModelChoice = AxisValue;
+pub type ModelChoice = AxisValue<SweepModel>;
 /// Start names for `--starts` (clap value parser).
-pub type StartChoice = AxisValue;
+pub type StartChoice = AxisValue<StartShape>;
 
 /// Parses one `--models` entry.
 pub fn parse_model(name: &str) -> Result<ModelChoice, String> {
@@ -195,6 +256,26 @@ pub fn parse_model(name: &str) -> Result<ModelChoice, String> {
 /// Parses one `--starts` entry.
 pub fn parse_start(name: &str) -> Result<StartChoice, String> {
     axis_value(STARTS, "start", name)
+}
+
+/// A case's place on the sweep's axes, as numbers and enums: what a reader
+/// of its record groups and compares by.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CaseAxes {
+    pub model: SweepModel,
+    pub start: StartShape,
+    /// Row gaps `m`.
+    pub m: usize,
+    /// Requested `a/π`.
+    pub a_pi: u32,
+    /// Requested aspect ratio (the case scene's `mesh.aspect_ratio`).
+    pub a_requested: f64,
+    /// Realised aspect ratio `2N_l/(√3m)` of the case's mesh (the
+    /// lattice stays equilateral), from the mesh builder's own
+    /// [`latcon::mesh::StripSize`].
+    pub a: f64,
+    /// Stretchability `k`: the grid's number, compared by equality.
+    pub k: f64,
 }
 
 /// Everything that defines a sweep besides its base scene.
@@ -282,12 +363,56 @@ pub struct Case {
     pub id: String,
     /// The case's own overrides (after the sweep's `--set`).
     pub overrides: Vec<String>,
+    /// Its typed axes (recorded in its case file).
+    pub axes: CaseAxes,
     /// Its continuation chain (same model, start, `m`, `a`).
     pub chain: usize,
     /// The validated scene the case runs.
     pub scene: Scene,
     /// Vertex count, for scheduling the biggest cases first.
     pub vertices: usize,
+}
+
+/// The sweep header stored in every case file and in `results.json`: the
+/// definition without the case list. Its canonical JSON (without
+/// `fingerprint`) and the case list are what the fingerprint hashes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepHeader {
+    /// `<scene name>-<grid>`.
+    pub name: String,
+    /// The base scene's name.
+    pub scene: String,
+    /// The base scene after the sweep's `--set` overrides, as resolved.
+    pub base_scene: Scene,
+    pub base_overrides: Vec<String>,
+    /// The named grid, or the custom axes' name.
+    pub grid: String,
+    /// `paper`, `fine`, `both`, or `custom` (custom axes).
+    pub resolution: String,
+    /// Row gaps `m`.
+    pub rows: Vec<usize>,
+    pub models: Vec<ModelHeader>,
+    pub starts: Vec<StartShape>,
+    pub continuation: bool,
+    pub total_cases: usize,
+    pub latcon_version: String,
+    /// Custom axes: the `(k, a/π)` pairs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pairs: Option<Vec<(f64, u32)>>,
+    /// The deliberately wrong model the sweep ran under (`latcon report
+    /// --mutants`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mutant: Option<String>,
+    /// `fnv1a64:<16 hex digits>` (absent while it is being computed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fingerprint: Option<String>,
+}
+
+/// A model of the header: its name and the overrides that select it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelHeader {
+    pub name: SweepModel,
+    pub overrides: Vec<String>,
 }
 
 /// A validated sweep: base scene, cases and work units.
@@ -341,8 +466,9 @@ fn case_key_paths(options: &SweepOptions) -> BTreeSet<&'static str> {
     let all = options
         .models
         .iter()
-        .chain(&options.starts)
-        .flat_map(|v| v.overrides.iter().copied())
+        .map(|v| v.overrides)
+        .chain(options.starts.iter().map(|v| v.overrides))
+        .flat_map(|o| o.iter().copied())
         .chain(["m=", "a=", "k="]);
     for o in all {
         let name = o.split_once('=').map_or(o, |(n, _)| n);
@@ -432,8 +558,8 @@ impl Sweep {
                             overrides.push(format!("k={k:e}"));
                             let id = format!(
                                 "{}_{}_m{m}_{}_{}",
-                                model.name,
-                                start.name,
+                                model.name(),
+                                start.name(),
                                 a_slug(a),
                                 k_slug(k)
                             );
@@ -447,18 +573,36 @@ impl Sweep {
                             let scene = scene::parse(&text, &source, &all).map_err(|e| {
                                 bad(format!(
                                     "case {id} (model {}, overrides {}): {e}",
-                                    model.name,
+                                    model.name(),
                                     overrides.join(" ")
                                 ))
                             })?;
-                            let vertices = estimated_vertices(&scene);
+                            let a_requested = scene.mesh.aspect_ratio.ok_or_else(|| {
+                                bad(format!("case {id}: the scene's mesh has no aspect ratio"))
+                            })?;
+                            let size = latcon::mesh::StripSize::from_aspect_ratio(
+                                a_requested,
+                                m,
+                                scene.mesh.width,
+                            )
+                            .map_err(|e| bad(format!("case {id}: {e}")))?;
+                            let axes = CaseAxes {
+                                model: model.value,
+                                start: start.value,
+                                m,
+                                a_pi: a,
+                                a_requested,
+                                a: size.aspect_ratio,
+                                k,
+                            };
                             cases.push(Case {
                                 index: cases.len(),
                                 id,
                                 overrides,
+                                axes,
                                 chain: chains,
                                 scene,
-                                vertices,
+                                vertices: size.per_row * (m + 1),
                             });
                         }
                         chains += 1;
@@ -484,8 +628,10 @@ impl Sweep {
             units,
             fingerprint: String::new(),
         };
+        // (through a JSON value: its keys are sorted, the canonical form)
+        let header = serde_json::to_value(sweep.header_unsigned()).expect("headers serialise");
         let canonical = json!({
-            "header": sweep.header_unsigned(),
+            "header": header,
             "cases": sweep.cases.iter().map(|c| json!([c.id, c.overrides])).collect::<Vec<_>>(),
         });
         let bytes = serde_json::to_vec(&canonical).expect("JSON values serialise");
@@ -493,56 +639,53 @@ impl Sweep {
         Ok(sweep)
     }
 
-    fn header_unsigned(&self) -> serde_json::Value {
+    fn header_unsigned(&self) -> SweepHeader {
         let o = &self.options;
-        let mut h = json!({
-            "name": self.name,
-            "scene": self.base.name,
-            "base_scene": self.base,
-            "base_overrides": o.base_overrides,
-            "grid": o.grid_name(),
-            "resolution": o.resolution.as_str(),
-            "rows": o.rows(),
-            "models": o.models.iter().map(|m| json!({"name": m.name, "overrides": m.overrides})).collect::<Vec<_>>(),
-            "starts": o.starts.iter().map(|s| s.name).collect::<Vec<_>>(),
-            "continuation": o.continuation,
-            "total_cases": self.cases.len(),
-            "latcon_version": env!("CARGO_PKG_VERSION"),
-        });
-        if o.custom.is_some() {
+        let custom = o.custom.is_some();
+        SweepHeader {
+            name: self.name.clone(),
+            scene: self.base.name.clone(),
+            base_scene: self.base.clone(),
+            base_overrides: o.base_overrides.clone(),
+            grid: o.grid_name().to_string(),
             // (named grids keep their header, and so their fingerprint)
-            h["resolution"] = json!("custom");
-            h["pairs"] = json!(o.pairs());
-        }
-        if let Some(m) = latcon::mutant::active() {
+            resolution: if custom {
+                "custom".into()
+            } else {
+                o.resolution.as_str().into()
+            },
+            rows: o.rows(),
+            models: o
+                .models
+                .iter()
+                .map(|m| ModelHeader {
+                    name: m.value,
+                    overrides: m.overrides.iter().map(|s| s.to_string()).collect(),
+                })
+                .collect(),
+            starts: o.starts.iter().map(|s| s.value).collect(),
+            continuation: o.continuation,
+            total_cases: self.cases.len(),
+            latcon_version: env!("CARGO_PKG_VERSION").to_string(),
+            pairs: custom.then(|| o.pairs()),
             // a deliberately wrong model's cases never mix with true ones
-            h["mutant"] = json!(m.name());
+            mutant: latcon::mutant::active().map(|m| m.name().to_string()),
+            fingerprint: None,
         }
-        h
     }
 
     /// The sweep header stored in every case file and in `results.json`
     /// (the definition without the case list, plus the fingerprint).
-    pub fn header(&self) -> serde_json::Value {
-        let mut h = self.header_unsigned();
-        h["fingerprint"] = json!(self.fingerprint);
-        h
+    pub fn header(&self) -> SweepHeader {
+        SweepHeader {
+            fingerprint: Some(self.fingerprint.clone()),
+            ..self.header_unsigned()
+        }
     }
 
     /// The case with id `id`.
     pub fn case(&self, id: &str) -> Option<&Case> {
         self.cases.iter().find(|c| c.id == id)
-    }
-}
-
-/// `N_l (m + 1)` for strip kinds, the number of vertices the mesh will have.
-fn estimated_vertices(scene: &Scene) -> usize {
-    match (scene.mesh.aspect_ratio, scene.mesh.rows) {
-        (Some(a), Some(m)) => {
-            let per_row = (a * latcon::SQRT3 * m as f64 / 2.0).round() as usize;
-            per_row * (m + 1)
-        }
-        _ => 1,
     }
 }
 
@@ -635,6 +778,50 @@ mod tests {
         assert_eq!(s.units.len(), s.cases.len());
     }
 
+    /// Catches axes recorded apart from what the case runs: a `k`, `m`,
+    /// `a` or start of another case, a model row whose name and overrides
+    /// disagree, or a realised `a` computed unlike the mesh builder's.
+    #[test]
+    fn typed_axes_are_what_each_case_runs() {
+        let o = SweepOptions {
+            grid: GridChoice::Paper,
+            resolution: Resolution::Both,
+            models: MODELS.to_vec(),
+            starts: STARTS.to_vec(),
+            ..Default::default()
+        };
+        let s = Sweep::build("mobius", o).unwrap();
+        assert_eq!(s.cases.len(), 37 * 2 * 2 * 3);
+        for c in &s.cases {
+            let (x, sc) = (&c.axes, &c.scene);
+            assert_eq!(x.k.to_bits(), sc.model.stretchability.to_bits(), "{}", c.id);
+            assert_eq!(Some(x.m), sc.mesh.rows, "{}", c.id);
+            assert_eq!(Some(x.a_requested), sc.mesh.aspect_ratio, "{}", c.id);
+            assert_eq!(x.a_requested, x.a_pi as f64 * std::f64::consts::PI);
+            assert_eq!(x.start, sc.start.shape, "{}", c.id);
+            let moduli = match x.model {
+                SweepModel::Lattice => None,
+                SweepModel::ContinuumLatticeExact => Some(scene::NamedModuli::LatticeExact),
+                SweepModel::ContinuumSi => Some(scene::NamedModuli::Si),
+            };
+            assert_eq!(x.model.is_continuum(), sc.model.kind == scene::ModelKind::Continuum);
+            if let Some(m) = moduli {
+                assert_eq!(sc.model.moduli, scene::ModuliChoice::Named(m), "{}", c.id);
+            }
+            let built = crate::run::mesh::build_mesh(&sc.mesh).unwrap();
+            let size = built.strip.unwrap();
+            assert_eq!(x.a.to_bits(), size.aspect_ratio.to_bits(), "{}", c.id);
+            assert_eq!(c.vertices, built.lattice.n_vertices(), "{}", c.id);
+            assert!(c.id.starts_with(&format!("{}_{}_m{}_", x.model.as_str(), x.start.as_str(), x.m)));
+        }
+        // the grid's own numbers, not approximations of them
+        let c = s.case("continuum-si_twisted-annulus_m16_a1pi_k4.64e-01").unwrap();
+        assert_eq!(c.axes.k, 10f64.powf(-1.0 / 3.0));
+        for m in MODELS {
+            assert_eq!(parse_model(m.name()).unwrap(), *m);
+        }
+    }
+
     #[test]
     fn continuation_chains_run_k_ascending() {
         let mut o = options(GridChoice::Paper, Resolution::Paper);
@@ -705,7 +892,7 @@ mod tests {
             ]
         );
         assert_eq!(s.name, "mobius-convergence");
-        let h = s.header();
+        let h = serde_json::to_value(s.header()).unwrap();
         assert_eq!(h["grid"], "convergence");
         assert_eq!(h["resolution"], "custom");
         assert_eq!(h["rows"], json!([8, 16]));
@@ -716,8 +903,9 @@ mod tests {
         assert_ne!(other.fingerprint, s.fingerprint);
         // a named grid's header has no custom keys
         let q = Sweep::build("mobius", options(GridChoice::Quick, Resolution::Paper)).unwrap();
-        assert!(q.header().get("pairs").is_none());
-        assert_eq!(q.header()["resolution"], "paper");
+        let h = serde_json::to_value(q.header()).unwrap();
+        assert!(h.get("pairs").is_none());
+        assert_eq!(h["resolution"], "paper");
         for bad in [
             custom(vec![], vec![8]),
             custom(vec![(1e-3, 4)], vec![]),
