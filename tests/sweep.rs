@@ -155,7 +155,7 @@ fn sweep_writes_every_case_file_and_results() {
         let c = read_json(&out.join("cases").join(f));
         let id = c["id"].as_str().unwrap();
         assert_eq!(format!("{id}.json"), *f);
-        assert_eq!(c["format"], "latcon-sweep-case/1");
+        assert_eq!(c["format"], "latcon-sweep-case/2");
         assert_eq!(c["status"], "ok", "{id}");
         assert!(c["error"].is_null());
         // the overrides say what the id says, and the run used them
@@ -205,7 +205,7 @@ fn sweep_writes_every_case_file_and_results() {
     }
 
     let res = read_json(&out.join("results.json"));
-    assert_eq!(res["format"], "latcon-sweep-results/1");
+    assert_eq!(res["format"], "latcon-sweep-results/2");
     assert_eq!(res["sweep"]["grid"], "quick");
     assert_eq!(res["sweep"]["total_cases"], QUICK_IDS);
     assert_eq!(res["counts"]["present"], QUICK_IDS);
@@ -522,6 +522,45 @@ fn bad_input_exits_2_and_writes_nothing() {
         merged.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2));
+}
+
+/// Catches a sweep directory of the old case-file format being misread,
+/// or silently re-run over: the sweep refuses it (exit 2), names the file
+/// and says to re-run, and touches nothing.
+#[test]
+fn an_old_format_sweep_directory_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    sweep(&out, &["--shard", "1/12"], 0);
+    let f = &case_files(&out)[0];
+    let p = out.join("cases").join(f);
+    // what a case file of format 1 looked like: no typed axes
+    let mut c = read_json(&p);
+    c["format"] = Value::from("latcon-sweep-case/1");
+    c.as_object_mut().unwrap().remove("axes");
+    std::fs::write(&p, serde_json::to_vec(&c).unwrap()).unwrap();
+    let before = snapshot(&out);
+    let o = sweep(&out, &[], 2);
+    let e = text(&o.stderr);
+    assert!(e.contains(p.to_str().unwrap()), "{e}");
+    assert!(
+        e.contains("latcon-sweep-case/1") && e.contains("re-run"),
+        "{e}"
+    );
+    assert_eq!(snapshot(&out), before);
+    // merging it is refused too, naming the file
+    let o = latcon(&[
+        "merge",
+        out.to_str().unwrap(),
+        "--out",
+        dir.path().join("merged").to_str().unwrap(),
+    ]);
+    assert_ne!(o.status.code(), Some(0));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains(p.to_str().unwrap()) && e.contains("re-run"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -218,7 +218,8 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     report.sections.push(scenes::scenes_section(&outcomes));
     data.insert(
         "scenes".into(),
-        serde_json::Value::Array(outcomes.iter().map(|o| o.summary_json()).collect()),
+        serde_json::to_value(outcomes.iter().map(|o| o.summary()).collect::<Vec<_>>())
+            .map_err(|e| e.to_string())?,
     );
 
     step(n_checks + 1);
@@ -226,7 +227,10 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     let study = bar.suspend(|| mobius_study(size, out, !options.quiet))?;
     report.errata.extend(study.errata);
     report.sections.extend(study.sections);
-    data.insert("mobius_study".into(), study.data);
+    data.insert(
+        "mobius_study".into(),
+        serde_json::to_value(&study.data).map_err(|e| e.to_string())?,
+    );
 
     let opening = headline::headline(&report, &study.speed);
     report.sections.insert(0, opening);

@@ -18,7 +18,7 @@
 use std::cell::RefCell;
 
 use serde::de::value::BorrowedStrDeserializer;
-use serde::de::{self, DeserializeOwned, DeserializeSeed, IntoDeserializer, Visitor};
+use serde::de::{self, DeserializeOwned, DeserializeSeed, Visitor};
 use serde::Deserializer;
 use serde_json::{Error, Value};
 
@@ -190,11 +190,14 @@ struct Map<'a, 'de, 'l> {
 impl<'de> de::MapAccess<'de> for Map<'_, 'de, '_> {
     type Error = Error;
 
-    fn next_key_seed<K: DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, Error> {
+    fn next_key_seed<K: DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> Result<Option<K::Value>, Error> {
         match self.entries.next() {
             Some((k, v)) => {
                 self.pending = Some((k.as_str(), v));
-                let key: BorrowedStrDeserializer<'de, Error> = k.as_str().into_deserializer();
+                let key = BorrowedStrDeserializer::<'de, Error>::new(k.as_str());
                 seed.deserialize(key).map(Some)
             }
             None => Ok(None),
@@ -283,13 +286,15 @@ mod tests {
     /// accepts a `null` count: only `f64` targets take `null` as NaN.
     #[test]
     fn null_is_not_a_count_and_errors_name_the_path() {
-        let text = br#"{"inner": {"x": 1, "v": [], "o": null, "n": null}, "kind": "one", "list": []}"#;
+        let text =
+            br#"{"inner": {"x": 1, "v": [], "o": null, "n": null}, "kind": "one", "list": []}"#;
         let e = from_slice::<Outer>(text).unwrap_err();
         assert!(e.starts_with("/inner/n: "), "{e}");
         let text = br#"{"inner": {"x": 1, "v": [], "o": null, "n": 1}, "kind": "one", "list": [{"x": 1, "v": [true], "o": null, "n": 1}]}"#;
         let e = from_slice::<Outer>(text).unwrap_err();
         assert!(e.starts_with("/list/0/v/0: "), "{e}");
-        let text = br#"{"inner": {"x": 1, "v": [], "o": null, "n": 1}, "kind": "three", "list": []}"#;
+        let text =
+            br#"{"inner": {"x": 1, "v": [], "o": null, "n": 1}, "kind": "three", "list": []}"#;
         let e = from_slice::<Outer>(text).unwrap_err();
         assert!(e.starts_with("/kind: ") && e.contains("three"), "{e}");
         let text = br#"{"inner": {"x": 1, "v": [], "n": 1}, "kind": "one"}"#;

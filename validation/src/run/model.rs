@@ -56,14 +56,35 @@ pub struct EnergyReport {
     pub lattice: LatticeEnergies,
     /// The minimised continuum model's energies (continuum scenes).
     pub continuum: Option<ContinuumEnergies>,
-    /// Continuum vertex bending + the area law (named, not the fem
-    /// default) with the `si` and `lattice-exact` moduli on the same
-    /// positions (strip kinds).
+    /// The continuum energies of the same positions, one per entry of
+    /// [`CROSS`] in its order (strip kinds; vertex bending, named membrane
+    /// laws, not the fem defaults).
     pub cross: Vec<ContinuumEnergies>,
     /// Every assembled term's weighted value.
     pub terms: Vec<latcon::energy::TermValue>,
     /// Value of the minimised energy.
     pub total: f64,
+}
+
+/// The continuum models every strip configuration is also evaluated with
+/// ([`EnergyReport::cross`]): vertex bending with the SI's printed moduli
+/// and the area law, with the `lattice-exact` moduli and the area law, and
+/// with the `lattice-exact` moduli and St Venant–Kirchhoff
+/// (`λ = μ_sh = √3k_l/4`).
+pub const CROSS: [(ModuliSet, StretchingLaw); 3] = [
+    (ModuliSet::Si, StretchingLaw::Area),
+    (ModuliSet::LatticeExact, StretchingLaw::Area),
+    (ModuliSet::LatticeExact, StretchingLaw::StVenantKirchhoff),
+];
+
+impl EnergyReport {
+    /// The [`EnergyReport::cross`] entry of moduli `set` with membrane law
+    /// `law` (one of [`CROSS`]), if it was evaluated.
+    pub fn cross_of(&self, set: ModuliSet, law: StretchingLaw) -> Option<&ContinuumEnergies> {
+        self.cross
+            .iter()
+            .find(|c| c.moduli == set.name() && c.stretching == Some(law))
+    }
 }
 
 /// The fem moduli set a scene names.
@@ -141,14 +162,14 @@ impl SceneModel {
             .map(|c| continuum_energies(c, x, scale));
         let mut cross = Vec::new();
         if mesh.grid.is_some() {
-            for set in [ModuliSet::Si, ModuliSet::LatticeExact] {
+            for (set, law) in CROSS {
                 let spec = ContinuumSpec::new(
                     set,
                     self.lattice.spring_stiffness,
                     self.lattice.bending_stiffness,
                 )
                 .with_bending(Some(BendingDiscretisation::Vertex))
-                .with_stretching(Some(StretchingLaw::Area));
+                .with_stretching(Some(law));
                 if let Ok(c) = ContinuumModel::build(mesh, &spec) {
                     cross.push(continuum_energies(&c, x, scale));
                 }

@@ -59,8 +59,7 @@ pub fn build_start(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, String
                 None => SadowskyBand::for_mesh(mesh, spec.rho.unwrap_or(DEFAULT_RHO)),
             }
             .map_err(err)?;
-            info.construction =
-                Some("smoothed triangular (Sadowsky-type) developable band".into());
+            info.construction = Some("smoothed triangular (Sadowsky-type) developable band".into());
             info.bend_radius = Some(band.radius());
             info.bend_radius_max = Some(band.r_max());
             info.rho = Some(band.rho());

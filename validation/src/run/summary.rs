@@ -22,7 +22,7 @@
 //! `minimiser_options`, `measurements`, `wall_time`, `source`,
 //! `latcon_version`).
 
-use latcon::minimise::{MinimiseOptions, MinimiseResult, StopReason};
+use latcon::minimise::{HomotopyStage, MinimiseOptions, MinimiseResult, StopReason};
 use latcon_lattice::LatticeTerms;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -232,6 +232,9 @@ pub struct MinimiserRecord {
     /// off).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub history: Option<Vec<HistoryRecord>>,
+    /// Newton's stiffness homotopy, stage by stage (empty without one).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub homotopy: Vec<HomotopyStage>,
 }
 
 /// One history row.
@@ -262,6 +265,7 @@ impl MinimiserRecord {
             stop,
             wall_time,
             history: rows,
+            homotopy,
         } = r;
         Self {
             method: method.clone(),
@@ -283,6 +287,7 @@ impl MinimiserRecord {
                     })
                     .collect()
             }),
+            homotopy: homotopy.clone(),
         }
     }
 }
@@ -367,5 +372,41 @@ impl RunSummary {
     /// The minimiser's method (`newton`, `lbfgs`, …), `none` without one.
     pub fn method(&self) -> &str {
         self.scene.minimiser.method.as_str()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::sweep::record::fixture::fixture;
+
+    use super::*;
+
+    /// Catches a record that does not read back (a non-finite number
+    /// written as `null` into an `f64`), or reads back changed: the
+    /// summary serialises, reads back through the lenient reader with its
+    /// NaNs, and serialises to the same bytes.
+    #[test]
+    fn a_run_summary_round_trips_with_a_nan() {
+        let mut s = fixture().summary.clone();
+        assert!(s.wall_time.is_some() && s.source.is_some());
+        s.measurements.max_abs_strain = f64::NAN;
+        s.energies.cross[0].psi_b_k = f64::NAN;
+        s.energies.lattice.psi = f64::INFINITY;
+        let bytes = latcon::io::to_json_pretty(&s).unwrap();
+        assert!(
+            serde_json::from_slice::<RunSummary>(&bytes).is_err(),
+            "plain serde_json reads no null into an f64"
+        );
+        let back: RunSummary = super::super::lenient::from_slice(&bytes).unwrap();
+        assert!(back.measurements.max_abs_strain.is_nan());
+        assert!(back.energies.cross[0].psi_b_k.is_nan());
+        // (JSON has no inf: it is written as null and reads back as NaN)
+        assert!(back.energies.lattice.psi.is_nan());
+        assert_eq!(back.energies.lattice.psi_b, s.energies.lattice.psi_b);
+        assert_eq!(back.mesh, s.mesh);
+        assert_eq!(back.start, s.start);
+        assert_eq!(back.minimiser, s.minimiser);
+        assert_eq!(back.scene, s.scene);
+        assert_eq!(latcon::io::to_json_pretty(&back).unwrap(), bytes);
     }
 }

@@ -1,29 +1,32 @@
 //! The study's case table: one [`CaseRow`] per case of every study sweep.
 //!
-//! Lives here: [`CaseRow`] (everything an analysis of one case needs, read
-//! from its sweep case file), [`CaseRow::from_record`] (the parser, pure:
-//! testable on hand-built JSON), [`ShapeData`] (quantities recomputed from
-//! the final positions `states/<id>.f64`: principal-axes flatness, the
-//! continuum energies of the lattice's shape with explicit membrane laws),
-//! [`PaperCounts`] (the centreline counts in the paper's convention) and
-//! [`load_sweep`].
+//! Lives here: [`CaseRow`] (everything an analysis of one case needs),
+//! [`CaseRow::from_record`] (built from a sweep's typed [`CaseRecord`]:
+//! the case's axes as the sweep recorded them, everything else from its
+//! [`RunSummary`](crate::run::RunSummary) and timing — pure, testable on a
+//! record of a real run), [`ShapeData`] (the shape quantities the study
+//! adds from the final positions `states/<id>.f64`: principal-axes
+//! flatness, hole and winding; with them the run's own records of the
+//! centreline length and the continuum energies of the final shape with
+//! explicit membrane laws, [`crate::run::model::CROSS`]), [`PaperCounts`]
+//! (the centreline counts in the paper's convention) and [`load_sweep`].
 //!
-//! Why recompute from the state and not use `energies.cross`: the cross
-//! energies use the continuum model's default membrane law, which is being
-//! switched; the study names its laws explicitly (area law and St
-//! Venant–Kirchhoff, both with the `lattice-exact` Lamé constants
-//! `λ = μ_sh = √3k_l/4`, `μ_s = √3k_l/2`), so its claims do not change
-//! meaning with a default.
+//! Nothing here parses a case id or an override, or recomputes what the
+//! run recorded: the mesh is the run's own (built from the recorded scene
+//! by the run's builder), the energies and the centreline are the
+//! record's.
 
 use std::path::{Path, PathBuf};
 
 use latcon::mesh::LatticeMesh;
-use latcon_fem::{ContinuumModel, ContinuumSpec, ModuliSet, StretchingLaw};
+use latcon_fem::{ModuliSet, StretchingLaw};
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
-use crate::sweep::grid::Sweep;
-use crate::sweep::{record, runner};
+use crate::run::model::{ContinuumEnergies, EnergyReport};
+use crate::scene::{MeshSpec, StartShape};
+use crate::sweep::grid::{Sweep, SweepModel};
+use crate::sweep::record::{self, CaseRecord};
+use crate::sweep::runner;
 
 /// Lattice energies of a shape, nondimensional (`Ψ = E/(k_l A)`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
@@ -141,9 +144,9 @@ pub struct CaseRow {
     pub sweep: String,
     pub id: String,
     /// `lattice`, `continuum-lattice-exact`, `continuum-si`.
-    pub model: String,
+    pub model: SweepModel,
     /// `sadowsky`, `twisted-annulus`.
-    pub start: String,
+    pub start: StartShape,
     /// `newton`, `lbfgs`, `cg`, `fire`.
     pub method: String,
     /// Row gaps.
@@ -152,8 +155,9 @@ pub struct CaseRow {
     pub n_l: usize,
     /// Requested `a / π`.
     pub a_pi: u32,
-    /// Realised aspect ratio (requested if unknown).
+    /// Realised aspect ratio `2N_l/(√3m)`.
     pub a: f64,
+    /// Stretchability: the sweep grid's number (compare with `==`).
     pub k: f64,
     /// The case's error (`status: "error"`), else `None`.
     pub error: Option<String>,
@@ -186,6 +190,10 @@ pub struct CaseRow {
     /// Final positions on disk.
     #[serde(skip)]
     pub state: Option<PathBuf>,
+    /// The mesh the case ran on, as its scene specified it (`None`: the
+    /// case failed before recording a result).
+    #[serde(skip)]
+    pub mesh: Option<MeshSpec>,
 }
 
 /// `a/π` as a label: `π`, `4π`.
@@ -209,144 +217,118 @@ pub fn k_label(k: f64) -> String {
     }
 }
 
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or(f64::NAN)
+/// The study's parts of a recorded continuum evaluation.
+fn parts(c: &ContinuumEnergies) -> ContinuumParts {
+    ContinuumParts {
+        psi: c.psi,
+        psi_s: c.psi_s,
+        psi_b: c.psi_b,
+        psi_b_h2: c.psi_b_h2,
+        psi_b_k: c.psi_b_k,
+    }
 }
 
-fn indices(v: &Value) -> Vec<usize> {
-    v.as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|x| x.as_u64())
-                .map(|x| x as usize)
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .map(|a| a.iter().map(f).collect())
-        .unwrap_or_default()
-}
-
-fn continuum_parts(v: &Value) -> Option<ContinuumParts> {
-    v.is_object().then(|| ContinuumParts {
-        psi: f(&v["psi"]),
-        psi_s: f(&v["psi_s"]),
-        psi_b: f(&v["psi_b"]),
-        psi_b_h2: f(&v["psi_b_h2"]),
-        psi_b_k: f(&v["psi_b_k"]),
-    })
+/// The bending parts alone of a recorded evaluation (`Ψ = Ψ_b`, `Ψ_s = 0`).
+fn bending_parts(c: &ContinuumEnergies) -> ContinuumParts {
+    ContinuumParts {
+        psi: c.psi_b,
+        psi_s: 0.0,
+        ..parts(c)
+    }
 }
 
 impl CaseRow {
-    /// Parses a sweep case file (`latcon-sweep-case/1`; `timing` optional).
-    ///
-    /// Model and start come from the id (`<model>_<start>_m…`), `m`, `a/π`
-    /// and `k` from the overrides.
-    pub fn from_record(sweep: &str, record: &Value) -> Result<CaseRow, String> {
-        let id = record["id"]
-            .as_str()
-            .ok_or("case record without an id")?
-            .to_string();
-        let mut parts = id.split('_');
-        let model = parts.next().unwrap_or_default().to_string();
-        let start = parts.next().unwrap_or_default().to_string();
+    /// The row of a sweep case record: its axes as the sweep recorded them
+    /// ([`crate::sweep::grid::CaseAxes`]), the rest from its result and
+    /// timing. [`CaseRow::shape`] and [`CaseRow::state`] are left for
+    /// [`load_sweep`] (they need the state file).
+    pub fn from_record(sweep: &str, record: &CaseRecord) -> CaseRow {
+        let axes = &record.axes;
+        let timing = &record.timing;
         let mut row = CaseRow {
             sweep: sweep.to_string(),
-            id: id.clone(),
-            model,
-            start,
+            id: record.id.clone(),
+            model: axes.model,
+            start: axes.start,
+            m: axes.m,
+            a_pi: axes.a_pi,
+            a: axes.a,
+            k: axes.k,
+            wall_time: timing.wall_time,
+            minimiser_time: timing.minimiser_wall_time.unwrap_or(f64::NAN),
             ..Default::default()
         };
-        for o in record["overrides"].as_array().into_iter().flatten() {
-            let o = o.as_str().unwrap_or_default();
-            if let Some(v) = o.strip_prefix("m=") {
-                row.m = v.parse().map_err(|_| format!("{id}: bad override {o}"))?;
-            } else if let Some(v) = o.strip_prefix("a=") {
-                let v = v
-                    .strip_suffix("pi")
-                    .ok_or(format!("{id}: bad override {o}"))?;
-                row.a_pi = v.parse().map_err(|_| format!("{id}: bad override {o}"))?;
-            } else if let Some(v) = o.strip_prefix("k=") {
-                row.k = v.parse().map_err(|_| format!("{id}: bad override {o}"))?;
-            }
-        }
-        if row.m == 0 || row.a_pi == 0 || row.k.is_nan() || row.k <= 0.0 {
-            return Err(format!("{id}: overrides do not give m, a and k"));
-        }
-        row.a = row.a_pi as f64 * std::f64::consts::PI;
-        let timing = &record["timing"];
-        row.wall_time = f(&timing["wall_time"]);
-        row.minimiser_time = f(&timing["minimiser_wall_time"]);
-        if record["status"] != "ok" {
+        let Some(r) = &record.result else {
             row.error = Some(
-                record["error"]
-                    .as_str()
-                    .unwrap_or("error (no message)")
-                    .to_string(),
+                record
+                    .error
+                    .clone()
+                    .unwrap_or_else(|| "error (no message)".to_string()),
             );
-            return Ok(row);
-        }
-        let r = &record["result"];
-        row.method = r["scene"]["minimiser"]["method"]
-            .as_str()
-            .unwrap_or_default()
-            .to_string();
-        row.n_l = r["mesh"]["per_row"].as_u64().unwrap_or(0) as usize;
-        if let Some(a) = r["mesh"]["aspect_ratio"].as_f64() {
-            row.a = a;
-        }
-        row.area = f(&r["mesh"]["reference_area"]);
-        row.stop = r["stop_reason"].as_str().map(String::from);
-        row.converged = r["converged"].as_bool().unwrap_or(false);
-        row.iterations = r["iterations"].as_u64().unwrap_or(0) as usize;
-        row.gradient_norm = f(&r["minimiser"]["gradient_norm"]);
-        let l = &r["energies"]["lattice"];
-        if l.is_object() {
-            row.lattice = Some(Energies {
-                psi: f(&l["psi"]),
-                psi_s: f(&l["psi_s"]),
-                psi_b: f(&l["psi_b"]),
-            });
-        }
-        row.continuum = continuum_parts(&r["energies"]["continuum"]);
-        let meas = &r["measurements"];
-        if let Ok(c) = serde_json::from_value::<Counts>(meas["centreline_counts"].clone()) {
-            row.counts = Some(c);
-        }
-        row.self_intersections = meas["self_intersections"].as_u64().unwrap_or(0) as usize;
-        row.stable = meas["stability"]["stable"].as_bool();
-        row.max_abs_strain = f(&meas["max_abs_strain"]);
-        let c = &meas["centreline"];
-        if c.is_object() {
+            return row;
+        };
+        row.method = r.method().to_string();
+        row.mesh = Some(r.scene.mesh.clone());
+        row.n_l = r.mesh.per_row.unwrap_or(0);
+        row.area = r.mesh.reference_area;
+        row.stop = r.stop_reason.map(|s| s.as_str().to_string());
+        row.converged = r.converged;
+        row.iterations = r.iterations.unwrap_or(0);
+        row.gradient_norm = r.minimiser.as_ref().map_or(f64::NAN, |m| m.gradient_norm);
+        let l = &r.energies.lattice;
+        row.lattice = Some(Energies {
+            psi: l.psi,
+            psi_s: l.psi_s,
+            psi_b: l.psi_b,
+        });
+        row.continuum = r.energies.continuum.as_ref().map(parts);
+        let meas = &r.measurements;
+        row.counts = meas.centreline_counts.map(|c| Counts {
+            curvature_zeros: c.curvature_zeros,
+            curvature_peaks: c.curvature_peaks,
+            torsion_zeros: c.torsion_zeros,
+            torsion_peaks: c.torsion_peaks,
+            switching_points: c.switching_points,
+        });
+        row.self_intersections = meas.self_intersections;
+        row.stable = meas.stability.map(|s| s.stable);
+        row.max_abs_strain = meas.max_abs_strain;
+        if let Some(c) = &meas.centreline {
             let cl = Centreline {
-                curvature: floats(&c["curvature"]),
-                torsion: floats(&c["torsion"]),
-                curvature_zeros: indices(&c["curvature_zeros"]),
-                curvature_peaks: indices(&c["curvature_peaks"]),
-                torsion_zeros: indices(&c["torsion_zeros"]),
-                torsion_peaks: indices(&c["torsion_peaks"]),
-                spacing: f(&c["spacing"]),
+                curvature: c.curvature.clone(),
+                torsion: c.torsion.clone(),
+                curvature_zeros: c.curvature_zeros.clone(),
+                curvature_peaks: c.curvature_peaks.clone(),
+                torsion_zeros: c.torsion_zeros.clone(),
+                torsion_peaks: c.torsion_peaks.clone(),
+                spacing: c.spacing,
             };
             row.paper_counts = Some(paper_counts(&cl));
             row.centreline = Some(cl);
         }
-        let times = floats(&timing["history_time"]);
-        if let Some(h) = r["minimiser"]["history"].as_array() {
+        if let Some(h) = r.minimiser.as_ref().and_then(|m| m.history.as_ref()) {
             row.history = h
                 .iter()
                 .enumerate()
                 .map(|(i, e)| TracePoint {
-                    iteration: e["iteration"].as_u64().unwrap_or(i as u64) as usize,
-                    time: times.get(i).copied().unwrap_or(f64::NAN),
-                    energy: f(&e["energy"]),
-                    gradient_norm: f(&e["gradient_norm"]),
+                    iteration: e.iteration,
+                    time: timing.history_time.get(i).copied().unwrap_or(f64::NAN),
+                    energy: e.energy,
+                    gradient_norm: e.gradient_norm,
                 })
                 .collect();
         }
-        Ok(row)
+        row
+    }
+
+    /// The case's mesh, built from its recorded scene by the run's own
+    /// builder.
+    pub fn lattice_mesh(&self) -> Result<LatticeMesh, String> {
+        let spec = self
+            .mesh
+            .as_ref()
+            .ok_or_else(|| format!("{}: no recorded mesh", self.id))?;
+        Ok(crate::run::mesh::build_mesh(spec)?.lattice)
     }
 
     /// A result the claims may rest on: finished without error, converged,
@@ -441,15 +423,6 @@ pub fn paper_counts(c: &Centreline) -> PaperCounts {
     }
 }
 
-/// The Möbius mesh of a case (`a = a_pi π`, `m`, `w = 1`), as the scene
-/// builds it.
-pub fn case_mesh(a_pi: u32, m: usize) -> Result<LatticeMesh, String> {
-    let size =
-        latcon::mesh::StripSize::from_aspect_ratio(a_pi as f64 * std::f64::consts::PI, m, 1.0)
-            .map_err(|e| e.to_string())?;
-    latcon::mesh::mobius(m, size.per_row, size.spacing).map_err(|e| e.to_string())
-}
-
 /// Principal axes of a point set: centroid and the axes sorted by
 /// decreasing variance (rows of the returned matrix).
 pub fn principal_axes(points: &[[f64; 3]]) -> ([f64; 3], [[f64; 3]; 3]) {
@@ -514,19 +487,15 @@ pub fn flatness(points: &[[f64; 3]], centreline: &[usize]) -> (f64, f64, i32) {
     }
 }
 
-fn parts_of(model: &ContinuumModel, x: &[f64], area: f64) -> ContinuumParts {
-    let s = model.energy_split(x);
-    ContinuumParts {
-        psi: s.total / area,
-        psi_s: s.stretching / area,
-        psi_b: s.bending / area,
-        psi_b_h2: s.bending_h2 / area,
-        psi_b_k: s.bending_k / area,
-    }
-}
-
-/// [`ShapeData`] of positions `x` on `mesh` at stretchability `k`.
-pub fn shape_data(mesh: &LatticeMesh, x: &[f64], k: f64) -> Result<ShapeData, String> {
+/// [`ShapeData`] of positions `x` on `mesh`, with the run's own records of
+/// the same positions (`energies`: the final energies; `centreline_length`:
+/// the recorded centreline's polyline length).
+pub fn shape_data(
+    mesh: &LatticeMesh,
+    x: &[f64],
+    energies: &EnergyReport,
+    centreline_length: f64,
+) -> Result<ShapeData, String> {
     let points: Vec<[f64; 3]> = x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
     if points.len() != mesh.n_vertices() {
         return Err(format!(
@@ -536,40 +505,24 @@ pub fn shape_data(mesh: &LatticeMesh, x: &[f64], k: f64) -> Result<ShapeData, St
         ));
     }
     let grid = mesh.grid.ok_or("not a strip mesh")?;
-    let centreline = grid.centreline();
-    let (flat, hole, winding) = flatness(&points, &centreline);
-    let area = mesh.reference_area();
-    let build = |spec: ContinuumSpec| ContinuumModel::build(mesh, &spec).map_err(|e| e.to_string());
-    let si = build(ContinuumSpec::new(ModuliSet::Si, 1.0, k).with_stretching(None))?;
-    let exact = build(
-        ContinuumSpec::new(ModuliSet::LatticeExact, 1.0, k)
-            .with_stretching(Some(StretchingLaw::Area)),
-    )?;
-    let stvk = build(
-        ContinuumSpec::new(ModuliSet::LatticeExact, 1.0, k)
-            .with_bending(None)
-            .with_stretching(Some(StretchingLaw::StVenantKirchhoff)),
-    )?;
-    let exact_parts = parts_of(&exact, x, area);
-    let mut length = 0.0;
-    for (i, &v) in centreline.iter().enumerate() {
-        let w = centreline[(i + 1) % centreline.len()];
-        let d: f64 = (0..3).map(|c| (points[v][c] - points[w][c]).powi(2)).sum();
-        length += d.sqrt();
-    }
+    let (flat, hole, winding) = flatness(&points, &grid.centreline());
+    let cross = |set: ModuliSet, law: StretchingLaw| {
+        energies
+            .cross_of(set, law)
+            .ok_or_else(|| format!("no recorded {} evaluation with the {law:?} law", set.name()))
+    };
+    let si = cross(ModuliSet::Si, StretchingLaw::Area)?;
+    let exact = cross(ModuliSet::LatticeExact, StretchingLaw::Area)?;
+    let stvk = cross(ModuliSet::LatticeExact, StretchingLaw::StVenantKirchhoff)?;
     Ok(ShapeData {
         flatness: flat,
         hole,
         winding,
-        bending_si: parts_of(&si, x, area),
-        bending_exact: ContinuumParts {
-            psi: exact_parts.psi_b,
-            psi_s: 0.0,
-            ..exact_parts
-        },
-        psi_s_area: exact_parts.psi_s,
-        psi_s_stvk: parts_of(&stvk, x, area).psi_s,
-        centreline_length: length,
+        bending_si: bending_parts(si),
+        bending_exact: bending_parts(exact),
+        psi_s_area: exact.psi_s,
+        psi_s_stvk: stvk.psi_s,
+        centreline_length,
     })
 }
 
@@ -584,12 +537,20 @@ pub fn load_sweep(sweep: &Sweep, dir: &Path, key: &str) -> Result<Vec<CaseRow>, 
             let path = runner::case_path(dir, &case.id);
             let file =
                 record::read_case(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
-            let mut row = CaseRow::from_record(key, &file.value)?;
+            let mut row = CaseRow::from_record(key, &file.record);
             let state = runner::state_path(dir, &case.id);
-            if row.error.is_none() && state.exists() {
+            if let (Some(result), true) = (&file.record.result, state.exists()) {
                 let x = runner::read_state(&state)?;
-                let mesh = case_mesh(row.a_pi, row.m)?;
-                row.shape = Some(shape_data(&mesh, &x, row.k)?);
+                let mesh = row.lattice_mesh()?;
+                let length = result
+                    .measurements
+                    .centreline
+                    .as_ref()
+                    .map_or(f64::NAN, |c| c.length);
+                row.shape = Some(
+                    shape_data(&mesh, &x, &result.energies, length)
+                        .map_err(|e| format!("{}: {e}", case.id))?,
+                );
                 row.state = Some(state);
             }
             Ok(row)
@@ -606,105 +567,139 @@ pub fn read_points(row: &CaseRow) -> Option<Vec<[f64; 3]>> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use serde_json::json;
+    use crate::sweep::record::fixture;
+    use latcon::minimise::StopReason;
 
-    /// A case record as the sweep writes it (the fields the study reads).
-    pub fn record(id: &str, overrides: &[&str], result: Value) -> Value {
-        json!({
-            "format": "latcon-sweep-case/1",
-            "id": id,
-            "overrides": overrides,
-            "status": if result.is_null() { "error" } else { "ok" },
-            "error": if result.is_null() { json!("boom") } else { Value::Null },
-            "result": result,
-            "timing": {"wall_time": 1.5, "minimiser_wall_time": 1.25, "history_time": [0.0, 0.5, 1.0]},
-        })
+    /// A real case record (the quick grid's first case) with its outcome
+    /// set: stop reason, convergence and the Hessian test.
+    pub fn record(stop: StopReason, converged: bool, stable: Option<bool>) -> CaseRecord {
+        let mut r = fixture::record();
+        let res = r.result.as_mut().unwrap();
+        res.stop_reason = Some(stop);
+        res.converged = converged;
+        res.measurements.stability = stable.map(|stable| latcon::minimise::Stability {
+            stable,
+            ..res
+                .measurements
+                .stability
+                .expect("the fixture converged and was tested")
+        });
+        r
     }
 
-    pub fn result(stop: &str, converged: bool, psi: f64, stable: Option<bool>) -> Value {
-        json!({
-            "scene": {"minimiser": {"method": "newton"}},
-            "mesh": {"per_row": 87, "aspect_ratio": 12.557, "reference_area": 12.557},
-            "stop_reason": stop,
-            "converged": converged,
-            "iterations": 2,
-            "minimiser": {"gradient_norm": 1e-9, "history": [
-                {"iteration": 0, "energy": 3.0, "gradient_norm": 1.0},
-                {"iteration": 1, "energy": 2.0, "gradient_norm": 0.1},
-                {"iteration": 2, "energy": 1.0, "gradient_norm": 1e-9}]},
-            "energies": {"lattice": {"psi": psi, "psi_s": 0.1 * psi, "psi_b": 0.9 * psi}, "continuum": null},
-            "measurements": {
-                "centreline_counts": {"curvature_zeros": 1, "curvature_peaks": 2, "torsion_zeros": 2, "torsion_peaks": 3, "switching_points": 0},
-                "self_intersections": 0,
-                "stability": stable.map(|s| json!({"stable": s})).unwrap_or(Value::Null),
-                "max_abs_strain": 0.01,
-            },
-        })
+    /// The same case recorded as an error.
+    pub fn error_record() -> CaseRecord {
+        let mut r = fixture::record();
+        r.status = record::Status::Error;
+        r.error = Some("boom".into());
+        r.result = None;
+        r
     }
 
+    /// Catches a row that takes its axes from anywhere but the record's
+    /// axes (the id, the overrides), or drops the run's numbers on the way.
     #[test]
     fn parses_a_case_record() {
-        let r = record(
-            "lattice_sadowsky_m8_a4pi_k1e-03",
-            &["model=lattice", "start=sadowsky", "m=8", "a=4pi", "k=1e-3"],
-            result("converged-gradient", true, 0.5, Some(true)),
-        );
-        let row = CaseRow::from_record("main", &r).unwrap();
+        let mut rec = record(StopReason::ConvergedGradient, true, Some(true));
+        // an id that says something else: the row must not read it
+        rec.id = "continuum-si_twisted-annulus_m16_a8pi_k1e+00".into();
+        rec.overrides = vec!["m=16".into(), "a=8pi".into(), "k=1".into()];
+        let row = CaseRow::from_record("main", &rec);
         assert_eq!(
-            (row.model.as_str(), row.start.as_str(), row.method.as_str()),
-            ("lattice", "sadowsky", "newton")
+            (row.model, row.start, row.method.as_str()),
+            (SweepModel::Lattice, StartShape::Sadowsky, "newton")
         );
-        assert_eq!((row.m, row.a_pi, row.k, row.n_l), (8, 4, 1e-3, 87));
-        assert_eq!(row.a, 12.557);
-        assert_eq!(row.lattice.unwrap().psi_s, 0.05);
-        assert_eq!(row.history.len(), 3);
-        assert_eq!(row.history[2].time, 1.0);
-        assert_eq!(row.history[1].energy, 2.0);
-        assert_eq!(row.counts.unwrap().torsion_peaks, 3);
+        // the quick grid's first case: m = 4, a = π, k = 1e-3, N_l = 11
+        assert_eq!((row.m, row.a_pi, row.k, row.n_l), (4, 1, 1e-3, 11));
+        assert!((row.a - 22.0 / (3f64.sqrt() * 4.0)).abs() < 1e-15);
+        let res = rec.result.as_ref().unwrap();
+        assert_eq!(row.lattice.unwrap().psi_s, res.energies.lattice.psi_s);
+        assert_eq!(row.area, res.energies.lattice.reference_area);
+        let h = res.minimiser.as_ref().unwrap().history.as_ref().unwrap();
+        assert_eq!(row.history.len(), h.len());
+        assert_eq!(row.history.len(), row.iterations + 1);
+        let last = row.history.last().unwrap();
+        assert_eq!(last.time, *rec.timing.history_time.last().unwrap());
+        assert_eq!(last.energy, h.last().unwrap().energy);
+        assert_eq!(row.wall_time, rec.timing.wall_time);
+        let counts = res.measurements.centreline_counts.unwrap();
+        assert_eq!(row.counts.unwrap().torsion_peaks, counts.torsion_peaks);
+        let c = row.centreline.as_ref().unwrap();
+        assert_eq!(c.curvature.len(), 11);
         assert!(row.usable());
+        assert!(row.mesh.is_some());
+        assert_eq!(row.lattice_mesh().unwrap().n_vertices(), 11 * 5);
         // a saddle and a non-converged run are not usable; an error is kept
         let saddle = CaseRow::from_record(
             "main",
-            &record(
-                "lattice_sadowsky_m8_a4pi_k1e-03",
-                &["m=8", "a=4pi", "k=1e-3"],
-                result("converged-gradient", true, 0.5, Some(false)),
-            ),
-        )
-        .unwrap();
+            &record(StopReason::ConvergedGradient, true, Some(false)),
+        );
         assert!(!saddle.usable());
         assert!(saddle.unusable_reason().unwrap().contains("saddle"));
         // a converged state whose stability was never tested is not usable
         // either (it counted as usable before: `stable != Some(false)`)
-        let untested = CaseRow::from_record(
-            "main",
-            &record(
-                "lattice_sadowsky_m8_a4pi_k1e-03",
-                &["m=8", "a=4pi", "k=1e-3"],
-                result("converged-gradient", true, 0.5, None),
-            ),
-        )
-        .unwrap();
+        let untested =
+            CaseRow::from_record("main", &record(StopReason::ConvergedGradient, true, None));
         assert!(!untested.usable());
         assert!(untested
             .unusable_reason()
             .unwrap()
             .contains("stability not tested"));
-        let err = CaseRow::from_record(
-            "main",
-            &record(
-                "continuum-si_twisted-annulus_m8_a1pi_k1e+00",
-                &["m=8", "a=1pi", "k=1e0"],
-                Value::Null,
-            ),
-        )
-        .unwrap();
+        let stalled = CaseRow::from_record("main", &record(StopReason::MaxIterations, false, None));
+        assert!(stalled
+            .unusable_reason()
+            .unwrap()
+            .contains("max-iterations"));
+        let err = CaseRow::from_record("main", &error_record());
         assert_eq!(err.error.as_deref(), Some("boom"));
-        assert_eq!(err.model, "continuum-si");
-        assert_eq!(err.start, "twisted-annulus");
+        assert_eq!(
+            (err.model, err.start, err.m, err.k),
+            (SweepModel::Lattice, StartShape::Sadowsky, 4, 1e-3)
+        );
         assert!(!err.usable());
-        // missing axes are an error
-        assert!(CaseRow::from_record("main", &record("x_y", &["m=8"], Value::Null)).is_err());
+        assert!(err.lattice_mesh().is_err());
+    }
+
+    /// Catches shape data that recomputes (or mislabels) what the run
+    /// recorded: the continuum parts are the record's cross evaluations
+    /// with the named laws, the length the recorded centreline's.
+    #[test]
+    fn shape_data_takes_the_runs_records() {
+        let rec = fixture::record();
+        let row = CaseRow::from_record("main", &rec);
+        let res = rec.result.as_ref().unwrap();
+        let mesh = row.lattice_mesh().unwrap();
+        let x: Vec<f64> = latcon::embed::embed(&mesh, &latcon::embed::Flat)
+            .into_iter()
+            .flatten()
+            .collect();
+        let s = shape_data(&mesh, &x, &res.energies, 7.5).unwrap();
+        assert_eq!(s.centreline_length, 7.5);
+        let find = |set: &str, law| {
+            res.energies
+                .cross
+                .iter()
+                .find(|c| c.moduli == set && c.stretching == Some(law))
+                .unwrap()
+        };
+        let si = find("si", StretchingLaw::Area);
+        let exact = find("lattice-exact", StretchingLaw::Area);
+        let stvk = find("lattice-exact", StretchingLaw::StVenantKirchhoff);
+        assert_eq!(s.bending_si.psi_b, si.psi_b);
+        assert_eq!(s.bending_si.psi, si.psi_b, "bending alone");
+        assert_eq!(s.bending_si.psi_s, 0.0);
+        assert_eq!(s.bending_exact.psi_b_h2, exact.psi_b_h2);
+        assert_eq!(s.psi_s_area, exact.psi_s);
+        assert_eq!(s.psi_s_stvk, stvk.psi_s);
+        assert_ne!(s.psi_s_area, s.psi_s_stvk, "two laws, two numbers");
+        // the SI's bending moduli are twice the exact ones (μ = 3√3kθ/2 vs /4)
+        assert!((si.psi_b / exact.psi_b - 2.0).abs() < 1e-12);
+        // a flat embedding is flat
+        assert!(s.flatness < 1e-12);
+        // no recorded evaluation: an error, not a recomputation
+        let mut bare = res.energies.clone();
+        bare.cross.clear();
+        assert!(shape_data(&mesh, &x, &bare, 1.0).is_err());
     }
 
     #[test]

@@ -151,8 +151,9 @@ fn table(caption: &str, columns: &[&str], rows: Vec<Vec<Datum>>) -> Table {
     }
 }
 
+/// `k` values are the sweep grid's numbers, recorded as such: equal or not.
 fn same_k(a: f64, b: f64) -> bool {
-    (a / b - 1.0).abs() < 1e-9
+    a == b
 }
 
 /// Groups `rows` by `key`, keys sorted.
@@ -357,11 +358,7 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
 /// `mobius.psi-decreases-with-a` (module docs). `rows` as in
 /// [`psi_s_fraction`]'s `main`.
 pub fn psi_decreases_with_a(rows: &[&CaseRow]) -> Claim {
-    let below: Vec<&CaseRow> = rows
-        .iter()
-        .copied()
-        .filter(|r| r.k < K_C * (1.0 - 1e-9))
-        .collect();
+    let below: Vec<&CaseRow> = rows.iter().copied().filter(|r| r.k < K_C).collect();
     let mut verdicts = Vec::new();
     let mut reasons = Vec::new();
     let mut numbers = Vec::new();
@@ -452,7 +449,7 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
         ks.dedup();
         // the contrast: smallest relative decrease below k_c
         let mut contrast = f64::INFINITY;
-        for &k in ks.iter().filter(|&&k| k < K_C * (1.0 - 1e-9)) {
+        for &k in ks.iter().filter(|&&k| k < K_C) {
             if let Some((r1, r2)) = pair(k) {
                 if r1.usable() && r2.usable() {
                     let (p1, p2) = (r1.psi().unwrap_or(f64::NAN), r2.psi().unwrap_or(f64::NAN));
@@ -460,7 +457,7 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
                 }
             }
         }
-        for &k in ks.iter().filter(|&&k| k > K_C * (1.0 + 1e-9)) {
+        for &k in ks.iter().filter(|&&k| k > K_C) {
             let Some((r1, r2)) = pair(k) else { continue };
             let (p1, p2) = (r1.psi().unwrap_or(f64::NAN), r2.psi().unwrap_or(f64::NAN));
             let rise = (p2 - p1) / p1;
@@ -995,7 +992,7 @@ pub fn bending_agreement(rows: &[&CaseRow], set: ModuliUsed) -> Claim {
         ModuliUsed::Si => "si",
         ModuliUsed::LatticeExact => "lattice-exact",
     };
-    let limit = k_agree() * (1.0 + 1e-9);
+    let limit = k_agree();
     let mut worst: Option<(f64, String)> = None;
     let mut above: Option<(f64, String)> = None;
     let mut missing = 0;
@@ -1309,8 +1306,8 @@ mod tests {
         CaseRow {
             sweep: "main".into(),
             id: format!("lattice_sadowsky_m8_a{a_pi}pi_k{k:e}"),
-            model: "lattice".into(),
-            start: "sadowsky".into(),
+            model: crate::sweep::grid::SweepModel::Lattice,
+            start: crate::scene::StartShape::Sadowsky,
             method: "newton".into(),
             m: 8,
             n_l: (a_pi as f64 * std::f64::consts::PI * 3f64.sqrt() * 4.0).round() as usize,

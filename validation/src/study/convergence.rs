@@ -228,7 +228,7 @@ pub struct ConvergenceStudy {
 
 impl ConvergenceStudy {
     pub fn at(&self, k: f64) -> Option<&AtK> {
-        self.per_k.iter().find(|c| (c.k / k - 1.0).abs() < 1e-9)
+        self.per_k.iter().find(|c| c.k == k)
     }
 }
 

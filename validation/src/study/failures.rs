@@ -290,17 +290,16 @@ pub fn table(map: &FailureMap) -> Table {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::cases::tests::{record, result};
+    use crate::study::cases::tests::{error_record, record};
+    use latcon::minimise::StopReason;
 
-    fn row(stop: &str, converged: bool, stable: Option<bool>, crossings: u64) -> CaseRow {
-        let mut res = result(stop, converged, 0.5, stable);
-        res["measurements"]["self_intersections"] = crossings.into();
-        let r = record(
-            "lattice_sadowsky_m8_a1pi_k1e-01",
-            &["m=8", "a=1pi", "k=1e-1"],
-            res,
-        );
-        CaseRow::from_record("failures-cg", &r).unwrap()
+    fn row(stop: &str, converged: bool, stable: Option<bool>, crossings: usize) -> CaseRow {
+        let stop: StopReason = serde_json::from_value(stop.into()).unwrap();
+        let mut r = record(stop, converged, stable);
+        // (the map's cells are placed by the recorded axes)
+        (r.axes.m, r.axes.k) = (8, 1e-1);
+        r.result.as_mut().unwrap().measurements.self_intersections = crossings;
+        CaseRow::from_record("failures-cg", &r)
     }
 
     #[test]
@@ -336,15 +335,7 @@ mod tests {
             Outcome::NonFinite
         );
         assert_eq!(outcome(&row("interrupted", false, None, 0)), Outcome::Other);
-        let err = CaseRow::from_record(
-            "x",
-            &record(
-                "lattice_sadowsky_m8_a1pi_k1e-01",
-                &["m=8", "a=1pi", "k=1e-1"],
-                serde_json::Value::Null,
-            ),
-        )
-        .unwrap();
+        let err = CaseRow::from_record("x", &error_record());
         assert_eq!(outcome(&err), Outcome::Error);
     }
 

@@ -37,7 +37,7 @@ use latcon::measure::strain::{
 use latcon::mesh::LatticeMesh;
 use latcon_fem::GaussianBoundary;
 
-use super::cases::{a_label, case_mesh, k_label, read_points, to_principal_frame, CaseRow};
+use super::cases::{a_label, k_label, read_points, to_principal_frame, CaseRow};
 use crate::report::charts::{
     Axis, ChartSpec, FieldHeatmap, LineChart, Series, SeriesStyle, ValuesAt,
 };
@@ -265,7 +265,7 @@ pub fn curvature_charts(rows: &[&CaseRow]) -> Vec<ChartRef> {
     let at: Vec<&CaseRow> = rows
         .iter()
         .copied()
-        .filter(|r| (r.k / 1e-6 - 1.0).abs() < 1e-9 && r.usable() && r.centreline.is_some())
+        .filter(|r| r.k == 1e-6 && r.usable() && r.centreline.is_some())
         .collect();
     let m = at.first().map_or(0, |r| r.m);
     let mut kappa = LineChart::new(
@@ -367,7 +367,7 @@ pub fn centreline_charts(rows: &[&CaseRow]) -> Vec<ChartRef> {
     let mut by_a: Vec<&CaseRow> = rows
         .iter()
         .copied()
-        .filter(|r| (r.k / 1e-6 - 1.0).abs() < 1e-9 && r.usable())
+        .filter(|r| r.k == 1e-6 && r.usable())
         .collect();
     by_a.sort_by_key(|r| r.a_pi);
     let curves: Vec<(String, Vec<[f64; 3]>)> = by_a
@@ -469,15 +469,15 @@ pub fn field_charts(rows: &[&CaseRow], selection: &[(u32, f64)]) -> Vec<ChartRef
     let picked: Vec<&CaseRow> = selection
         .iter()
         .filter_map(|&(a, k)| {
-            rows.iter().copied().find(|r| {
-                r.a_pi == a && (r.k / k - 1.0).abs() < 1e-9 && r.usable() && r.state.is_some()
-            })
+            rows.iter()
+                .copied()
+                .find(|r| r.a_pi == a && r.k == k && r.usable() && r.state.is_some())
         })
         .collect();
     let per: Vec<Vec<ChartRef>> = picked
         .par_iter()
         .map(|r| {
-            let (Ok(mesh), Some(points)) = (case_mesh(r.a_pi, r.m), read_points(r)) else {
+            let (Ok(mesh), Some(points)) = (r.lattice_mesh(), read_points(r)) else {
                 return Vec::new();
             };
             let x: Vec<f64> = points.iter().flatten().copied().collect();

@@ -21,6 +21,7 @@
 use super::cases::{a_label, k_label, CaseRow};
 use super::claims::Claim;
 use crate::report::{Datum, Table, Verdict};
+use crate::sweep::grid::SweepModel;
 
 /// Relative margin by which another shape must beat an equilibrium.
 pub const MINIMALITY_TOLERANCE: f64 = 1e-6;
@@ -45,7 +46,7 @@ pub fn minimality_across_k(used: &[&CaseRow], candidates: &[&CaseRow]) -> Claim 
             .iter()
             .filter(|c| {
                 c.usable()
-                    && c.model == "lattice"
+                    && c.model == SweepModel::Lattice
                     && c.m == r.m
                     && c.n_l == r.n_l
                     && !(c.sweep == r.sweep && c.id == r.id)
@@ -65,7 +66,7 @@ pub fn minimality_across_k(used: &[&CaseRow], candidates: &[&CaseRow]) -> Claim 
                 r.m,
                 r.label(),
                 c.id,
-                c.start,
+                c.start.as_str(),
                 c.method,
                 k_label(c.k),
                 -margin
@@ -77,7 +78,9 @@ pub fn minimality_across_k(used: &[&CaseRow], candidates: &[&CaseRow]) -> Claim 
             Datum::from(k_label(r.k)),
             Datum::from(own),
             Datum::from(best.map(|(_, p)| p)),
-            Datum::from(best.map(|(c, _)| format!("{} ({}, {})", c.id, c.start, c.method))),
+            Datum::from(
+                best.map(|(c, _)| format!("{} ({}, {})", c.id, c.start.as_str(), c.method)),
+            ),
             Datum::from(margin),
         ]);
     }
@@ -135,8 +138,8 @@ mod tests {
         let mut r = CaseRow {
             sweep: "main".into(),
             id: id.into(),
-            model: "lattice".into(),
-            start: "sadowsky".into(),
+            model: crate::sweep::grid::SweepModel::Lattice,
+            start: crate::scene::StartShape::Sadowsky,
             method: "newton".into(),
             m: 8,
             n_l: 44,

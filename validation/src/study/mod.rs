@@ -42,12 +42,12 @@ use std::path::Path;
 use std::time::Instant;
 
 use serde::Serialize;
-use serde_json::json;
 
 pub use plan::StudySize;
 
 use crate::report::charts::{Axis, ChartSpec, LineChart, ScatterChart, Series, SeriesStyle};
 use crate::report::{Block, ChartRef, Datum, Erratum, Section, Table, Verdict};
+use crate::sweep::grid::SweepModel;
 use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep};
 use cases::{a_label, k_label, CaseRow};
 use plan::Role;
@@ -63,10 +63,59 @@ pub struct StudyOutput {
     /// Speed against accuracy at each `k` (also in `data`), for the
     /// report's headline.
     pub speed: Vec<speed::SpeedAtK>,
-    /// Every case and every analysis, as JSON (keys: `size`, `wall_time`,
-    /// `sweeps`, `performance`, `cases`, `claims`, `convergence`, `speed`,
-    /// `failures`, `pairs`).
-    pub data: serde_json::Value,
+    /// Every case and every analysis (serialised into the report's
+    /// `results.json`).
+    pub data: StudyData,
+}
+
+/// Every case and every analysis of the study, as the report records them.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyData {
+    pub size: &'static str,
+    /// Seconds spent (absent until the study has run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_time: Option<WallTime>,
+    pub sweeps: Vec<SweepRun>,
+    pub performance: Performance,
+    pub cases: Vec<CaseRow>,
+    pub claims: Vec<claims::Claim>,
+    pub consistency: [claims::Claim; 1],
+    pub rules: Vec<rules::Rule>,
+    pub convergence: convergence::ConvergenceStudy,
+    pub speed: Vec<speed::SpeedAtK>,
+    pub failures: failures::FailureMap,
+    pub pairs: Pairs,
+}
+
+/// The study's wall times (s).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct WallTime {
+    pub sweeps: f64,
+    pub analysis: f64,
+    pub total: f64,
+}
+
+/// Shape pairs: lattice against continuum, start against start.
+#[derive(Debug, Clone, Serialize)]
+pub struct Pairs {
+    pub lattice_vs_continuum: Vec<pairs::ModelPair>,
+    pub starts: Vec<pairs::StartPair>,
+}
+
+/// The paper-resolution lattice sweep's timing (deliverable 9).
+#[derive(Debug, Clone, Serialize)]
+pub struct Performance {
+    /// The paper-resolution `m`.
+    pub m: Option<usize>,
+    pub bands: usize,
+    /// Bands whose `k` is a power of ten.
+    pub decade_bands: usize,
+    pub decade_bands_case_time: f64,
+    pub all_bands_case_time: f64,
+    /// This run's wall time of the sweep (`None`: no case ran now).
+    pub sweep_wall_time: Option<f64>,
+    pub sweep_ran_cases: Option<usize>,
+    pub converged: usize,
 }
 
 /// One sweep as it ran.
@@ -200,10 +249,10 @@ pub fn mobius_study(
     let t1 = Instant::now();
     let mut built = analyse(&plan, &rows, &runs);
     let analysis_time = t1.elapsed().as_secs_f64();
-    built.data["wall_time"] = json!({
-        "sweeps": sweeps_time,
-        "analysis": analysis_time,
-        "total": t0.elapsed().as_secs_f64(),
+    built.data.wall_time = Some(WallTime {
+        sweeps: sweeps_time,
+        analysis: analysis_time,
+        total: t0.elapsed().as_secs_f64(),
     });
     if let Some(s) = built.sections.first_mut() {
         s.blocks.push(Block::KeyValues(vec![
@@ -244,7 +293,10 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
     k6.extend(conv_rows.iter().copied());
     let conv = convergence::study(&conv_rows, plan.convergence_a);
     let claims = claims::evaluate_all(&main_claims, &k6, Some(&conv));
-    let lattice_rows: Vec<&CaseRow> = rows.iter().filter(|r| r.model == "lattice").collect();
+    let lattice_rows: Vec<&CaseRow> = rows
+        .iter()
+        .filter(|r| r.model == SweepModel::Lattice)
+        .collect();
     let minimality = minimality::minimality_across_k(&main_claims, &lattice_rows);
 
     // speed: the gradient sweeps plus Newton's convergence runs (the
@@ -346,19 +398,23 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
             note: c.reason.clone(),
         })
         .collect();
-    let data = json!({
-        "size": plan.size.as_str(),
-        "sweeps": runs,
-        "performance": performance,
-        "cases": rows,
-        "claims": claims,
-        "consistency": [&minimality],
-        "rules": rules::rules(),
-        "convergence": conv,
-        "speed": speed,
-        "failures": fmap,
-        "pairs": {"lattice_vs_continuum": model_pairs, "starts": start_pairs},
-    });
+    let data = StudyData {
+        size: plan.size.as_str(),
+        wall_time: None,
+        sweeps: runs.to_vec(),
+        performance,
+        cases: rows.to_vec(),
+        claims,
+        consistency: [minimality],
+        rules: rules::rules(),
+        convergence: conv,
+        speed: speed.clone(),
+        failures: fmap,
+        pairs: Pairs {
+            lattice_vs_continuum: model_pairs,
+            starts: start_pairs,
+        },
+    };
     StudyOutput {
         sections,
         errata,
@@ -368,21 +424,21 @@ fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutpu
 }
 
 /// The paper-resolution lattice sweep's timing (deliverable 9).
-fn performance(main_m0: &[&CaseRow], run: Option<&SweepRun>) -> serde_json::Value {
+fn performance(main_m0: &[&CaseRow], run: Option<&SweepRun>) -> Performance {
     let decades: Vec<&&CaseRow> = main_m0
         .iter()
         .filter(|r| (r.k.log10() - r.k.log10().round()).abs() < 1e-9)
         .collect();
-    json!({
-        "m": main_m0.first().map(|r| r.m),
-        "bands": main_m0.len(),
-        "decade_bands": decades.len(),
-        "decade_bands_case_time": decades.iter().map(|r| r.wall_time).sum::<f64>(),
-        "all_bands_case_time": main_m0.iter().map(|r| r.wall_time).sum::<f64>(),
-        "sweep_wall_time": run.filter(|r| r.ran > 0).map(|r| r.elapsed),
-        "sweep_ran_cases": run.map(|r| r.ran),
-        "converged": main_m0.iter().filter(|r| r.converged).count(),
-    })
+    Performance {
+        m: main_m0.first().map(|r| r.m),
+        bands: main_m0.len(),
+        decade_bands: decades.len(),
+        decade_bands_case_time: decades.iter().map(|r| r.wall_time).sum::<f64>(),
+        all_bands_case_time: main_m0.iter().map(|r| r.wall_time).sum::<f64>(),
+        sweep_wall_time: run.filter(|r| r.ran > 0).map(|r| r.elapsed),
+        sweep_ran_cases: run.map(|r| r.ran),
+        converged: main_m0.iter().filter(|r| r.converged).count(),
+    }
 }
 
 /// The claims' equilibria: each Newton row of `main`, or where it is not
@@ -404,11 +460,7 @@ fn with_stand_ins<'a>(
                 .iter()
                 .copied()
                 .filter(|o| {
-                    o.usable()
-                        && o.m == r.m
-                        && o.a_pi == r.a_pi
-                        && (o.k / r.k - 1.0).abs() < 1e-9
-                        && o.start == r.start
+                    o.usable() && o.m == r.m && o.a_pi == r.a_pi && o.k == r.k && o.start == r.start
                 })
                 .filter(|o| o.psi().is_some_and(f64::is_finite))
                 .min_by(|a, b| {
@@ -593,13 +645,14 @@ fn energies_section(
     rows: &[CaseRow],
     model_pairs: &[pairs::ModelPair],
     start_pairs: &[pairs::StartPair],
-    performance: &serde_json::Value,
+    performance: &Performance,
 ) -> Section {
     let perf = performance;
-    let timing = match perf["sweep_wall_time"].as_f64() {
+    let shown = |v: Option<usize>| v.map_or("null".to_string(), |v| v.to_string());
+    let timing = match perf.sweep_wall_time {
         Some(t) => format!(
             "this run of the sweep took {t:.1} s wall ({} bands, {} at a time)",
-            perf["sweep_ran_cases"],
+            shown(perf.sweep_ran_cases),
             sweep_jobs()
         ),
         None => {
@@ -608,12 +661,12 @@ fn energies_section(
     };
     let mut s = Section::new("mobius-energies", "Möbius bands: energies").with_intro(format!(
         "Energies of the equilibria (SI nondimensionalisation Ψ = E/(k_l A), w = 1), normalised by k as in the paper. The H² and K parts are the continuum vertex bending energy (lattice-exact moduli) of the same shape for lattice runs, and the continuum model's own for continuum runs. Centreline counts are in the paper's convention (see the claims). Final shapes with point fields (H², K, ε², energy densities) are under sweeps/*/vtk/.\n\nPerformance (m = {}, lattice, Newton, single-threaded cases, {} at a time): the {} bands with k a power of ten (the paper's 35 on the full grid) took {:.1} s of case time, all {} bands {:.1} s; {timing}.",
-        perf["m"],
+        shown(perf.m),
         sweep_jobs(),
-        perf["decade_bands"],
-        perf["decade_bands_case_time"].as_f64().unwrap_or(f64::NAN),
-        perf["bands"],
-        perf["all_bands_case_time"].as_f64().unwrap_or(f64::NAN),
+        perf.decade_bands,
+        perf.decade_bands_case_time,
+        perf.bands,
+        perf.all_bands_case_time,
     ));
     for c in figures::energy_charts(main_m0, main_fine) {
         s.blocks.push(Block::Chart(c));
@@ -1093,8 +1146,8 @@ mod tests {
                 format!("failures-{method}")
             },
             id: format!("lattice_sadowsky_m8_a1pi_k{k:e}"),
-            model: "lattice".into(),
-            start: "sadowsky".into(),
+            model: crate::sweep::grid::SweepModel::Lattice,
+            start: crate::scene::StartShape::Sadowsky,
             method: method.into(),
             m: 8,
             a_pi: 1,

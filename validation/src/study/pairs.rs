@@ -24,6 +24,8 @@ use latcon::mesh::StripGrid;
 use serde::{Deserialize, Serialize};
 
 use super::cases::{read_points, CaseRow};
+use crate::scene::StartShape;
+use crate::sweep::grid::SweepModel;
 
 /// A distance after the best relabelling and rigid motion.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -149,13 +151,13 @@ pub fn mesh_distance(
 
 /// Distances between two rows' final shapes (same mesh): proper, mirror.
 pub fn row_distance(a: &CaseRow, b: &CaseRow) -> (Option<Distance>, Option<Distance>) {
-    if (a.a_pi, a.m) != (b.a_pi, b.m) {
+    if a.mesh.is_none() || a.mesh != b.mesh {
         return (None, None);
     }
     let (Some(pa), Some(pb)) = (read_points(a), read_points(b)) else {
         return (None, None);
     };
-    let Ok(mesh) = super::cases::case_mesh(a.a_pi, a.m) else {
+    let Ok(mesh) = a.lattice_mesh() else {
         return (None, None);
     };
     let Some(grid) = mesh.grid else {
@@ -170,8 +172,8 @@ pub fn row_distance(a: &CaseRow, b: &CaseRow) -> (Option<Distance>, Option<Dista
 /// A lattice equilibrium and a continuum one on the same mesh and start.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelPair {
-    pub continuum_model: String,
-    pub start: String,
+    pub continuum_model: SweepModel,
+    pub start: StartShape,
     pub m: usize,
     pub a_pi: u32,
     pub k: f64,
@@ -191,8 +193,8 @@ pub struct ModelPair {
     pub max: Option<f64>,
 }
 
-fn key(r: &CaseRow) -> (String, usize, u32, u64) {
-    (r.start.clone(), r.m, r.a_pi, r.k.to_bits())
+fn key(r: &CaseRow) -> (StartShape, usize, u32, u64) {
+    (r.start, r.m, r.a_pi, r.k.to_bits())
 }
 
 /// Lattice (Newton) vs every continuum model, where both exist.
@@ -213,8 +215,8 @@ pub fn model_pairs(lattice: &[&CaseRow], continuum: &[&CaseRow]) -> Vec<ModelPai
                 (None, None)
             };
             ModelPair {
-                continuum_model: c.model.clone(),
-                start: c.start.clone(),
+                continuum_model: c.model,
+                start: c.start,
                 m: c.m,
                 a_pi: c.a_pi,
                 k: c.k,
@@ -236,7 +238,7 @@ pub fn model_pairs(lattice: &[&CaseRow], continuum: &[&CaseRow]) -> Vec<ModelPai
 /// The two starts' equilibria of one model on one mesh.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StartPair {
-    pub model: String,
+    pub model: SweepModel,
     pub m: usize,
     pub a_pi: u32,
     pub k: f64,
@@ -267,9 +269,9 @@ pub fn own_psi(r: &CaseRow) -> f64 {
 pub fn start_pairs(rows: &[&CaseRow]) -> Vec<StartPair> {
     use rayon::prelude::*;
     let mut todo = Vec::new();
-    for s in rows.iter().filter(|r| r.start == "sadowsky") {
+    for s in rows.iter().filter(|r| r.start == StartShape::Sadowsky) {
         if let Some(t) = rows.iter().find(|t| {
-            t.start == "twisted-annulus"
+            t.start == StartShape::TwistedAnnulus
                 && t.model == s.model
                 && t.method == s.method
                 && (t.m, t.a_pi, t.k.to_bits()) == (s.m, s.a_pi, s.k.to_bits())
@@ -287,7 +289,7 @@ pub fn start_pairs(rows: &[&CaseRow]) -> Vec<StartPair> {
             };
             let (ps, pt) = (own_psi(s), own_psi(t));
             StartPair {
-                model: s.model.clone(),
+                model: s.model,
                 m: s.m,
                 a_pi: s.a_pi,
                 k: s.k,

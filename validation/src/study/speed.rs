@@ -407,7 +407,7 @@ mod tests {
         let row = |id: &str, m: usize, n_l: usize, psi: f64| CaseRow {
             sweep: "speed-newton".into(),
             id: id.into(),
-            model: "lattice".into(),
+            model: crate::sweep::grid::SweepModel::Lattice,
             method: "newton".into(),
             m,
             n_l,

@@ -238,7 +238,11 @@ pub fn axis_value<T: AxisName>(
         .ok_or_else(|| {
             format!(
                 "unknown {what} `{name}`; known: {}",
-                table.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ")
+                table
+                    .iter()
+                    .map(|v| v.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )
         })
 }
@@ -804,7 +808,10 @@ mod tests {
                 SweepModel::ContinuumLatticeExact => Some(scene::NamedModuli::LatticeExact),
                 SweepModel::ContinuumSi => Some(scene::NamedModuli::Si),
             };
-            assert_eq!(x.model.is_continuum(), sc.model.kind == scene::ModelKind::Continuum);
+            assert_eq!(
+                x.model.is_continuum(),
+                sc.model.kind == scene::ModelKind::Continuum
+            );
             if let Some(m) = moduli {
                 assert_eq!(sc.model.moduli, scene::ModuliChoice::Named(m), "{}", c.id);
             }
@@ -812,10 +819,17 @@ mod tests {
             let size = built.strip.unwrap();
             assert_eq!(x.a.to_bits(), size.aspect_ratio.to_bits(), "{}", c.id);
             assert_eq!(c.vertices, built.lattice.n_vertices(), "{}", c.id);
-            assert!(c.id.starts_with(&format!("{}_{}_m{}_", x.model.as_str(), x.start.as_str(), x.m)));
+            assert!(c.id.starts_with(&format!(
+                "{}_{}_m{}_",
+                x.model.as_str(),
+                x.start.as_str(),
+                x.m
+            )));
         }
         // the grid's own numbers, not approximations of them
-        let c = s.case("continuum-si_twisted-annulus_m16_a1pi_k4.64e-01").unwrap();
+        let c = s
+            .case("continuum-si_twisted-annulus_m16_a1pi_k4.64e-01")
+            .unwrap();
         assert_eq!(c.axes.k, 10f64.powf(-1.0 / 3.0));
         for m in MODELS {
             assert_eq!(parse_model(m.name()).unwrap(), *m);

@@ -189,16 +189,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> {
                 "{} and {} hold different sweeps ({}, fingerprint {} vs {}, fingerprint {}); merge only shards of one sweep",
                 first_dir.display(),
                 d.display(),
-                first.header()["name"].as_str().unwrap_or("?"),
+                first.header().name,
                 first.fingerprint,
-                f.record.header()["name"].as_str().unwrap_or("?"),
+                f.record.header().name,
                 f.record.fingerprint
             )));
         }
     }
     let mut report = MergeReport {
-        total: first.header()["total_cases"].as_u64().unwrap_or(0) as usize,
-        sweep: first.header()["name"].as_str().unwrap_or("?").to_string(),
+        total: first.header().total_cases,
+        sweep: first.header().name.clone(),
         ..Default::default()
     };
 

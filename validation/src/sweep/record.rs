@@ -1,21 +1,29 @@
 //! The case-file format, its timing split, and `results.json`.
 //!
-//! A case file `DIR/cases/<id>.json` is one JSON object:
+//! A case file `DIR/cases/<id>.json` is one [`CaseRecord`]:
 //!
 //! ```text
-//! format         "latcon-sweep-case/1"
+//! format         "latcon-sweep-case/2"
 //! sweep          the sweep header (definition, total_cases, fingerprint)
 //! id, index      case id and position in the sweep's case list
+//! axes           the case's typed axes (model, start, m, a/π, requested
+//!                and realised a, k as the grid's number)
 //! overrides      the case's own overrides, in order
 //! status         "ok" (the run finished, converged or not) | "error"
 //! error          the message (status "error"), else null
 //! initial_shape  {"kind": "scene-start", "shape": …} or, with
 //!                --continuation, {"kind": "continuation", "from": <id>}
-//! result         `RunOutcome::summary_json()` without `source`,
-//!                `latcon_version` (both in the header), the centreline's
-//!                `arclength` and every timing field; null on error
+//! result         the run's `RunSummary` without `source`, `latcon_version`
+//!                (both in the header), the centreline's `arclength` and
+//!                every timing field; null on error
 //! timing         {"wall_time", "minimiser_wall_time", "history_time"}
 //! ```
+//!
+//! Case files are read back into the same types (through
+//! [`crate::run::lenient`]: non-finite numbers, written as `null`, read
+//! back as `NaN`). A file of an older format (`latcon-sweep-case/1`, whose
+//! records had no typed axes) is refused with [`CaseError::OldFormat`],
+//! never misread: re-run the sweep.
 //!
 //! Everything but `timing` is a deterministic function of the definition,
 //! so [`results_json`] (the records sorted by id, without `format`, `sweep`
@@ -27,96 +35,78 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
-use super::grid::{Case, Sweep};
-use crate::run::RunOutcome;
+use super::grid::{Case, CaseAxes, Sweep, SweepHeader};
+use crate::run::summary::{RunSummary, Timing};
+use crate::run::{lenient, RunOutcome};
+use crate::scene::StartShape;
 
 /// `format` of a case file.
-pub const CASE_FORMAT: &str = "latcon-sweep-case/1";
+pub const CASE_FORMAT: &str = "latcon-sweep-case/2";
+/// Earlier `format`s of case files, refused with [`CaseError::OldFormat`].
+pub const OLD_CASE_FORMATS: &[&str] = &["latcon-sweep-case/1"];
 /// `format` of `results.json`.
-pub const RESULTS_FORMAT: &str = "latcon-sweep-results/1";
+pub const RESULTS_FORMAT: &str = "latcon-sweep-results/2";
 /// `format` of `timings.json`.
 pub const TIMINGS_FORMAT: &str = "latcon-sweep-timings/1";
 
 /// How a case's initial shape was made.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum InitialShape {
     /// The scene's `[start]` (after the case's overrides).
-    SceneStart { shape: String },
+    SceneStart { shape: StartShape },
     /// The final shape of the previous case of the chain.
     Continuation { from: String },
 }
 
-impl InitialShape {
-    pub fn to_json(&self) -> Value {
-        match self {
-            InitialShape::SceneStart { shape } => json!({"kind": "scene-start", "shape": shape}),
-            InitialShape::Continuation { from } => json!({"kind": "continuation", "from": from}),
-        }
-    }
+/// Status of a recorded case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Ok,
+    Error,
 }
 
 /// A case file's content, fields in the order they are written.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CaseRecord {
-    pub format: &'static str,
-    pub sweep: Value,
+    pub format: String,
+    pub sweep: SweepHeader,
     pub id: String,
     pub index: usize,
+    pub axes: CaseAxes,
     pub overrides: Vec<String>,
-    pub status: &'static str,
+    pub status: Status,
     pub error: Option<String>,
-    pub initial_shape: Value,
-    pub result: Value,
-    pub timing: Value,
+    pub initial_shape: InitialShape,
+    /// The run's record (`None` with status error).
+    pub result: Option<RunSummary>,
+    pub timing: Timing,
 }
 
 /// One entry of `results.json`: a case record without `format`, `sweep`
 /// and `timing`.
 #[derive(Debug, Serialize)]
 struct ResultEntry<'a> {
-    id: &'a Value,
-    index: &'a Value,
-    overrides: &'a Value,
-    status: &'a Value,
-    error: &'a Value,
-    initial_shape: &'a Value,
-    result: &'a Value,
+    id: &'a str,
+    index: usize,
+    axes: &'a CaseAxes,
+    overrides: &'a [String],
+    status: Status,
+    error: &'a Option<String>,
+    initial_shape: &'a InitialShape,
+    result: &'a Option<RunSummary>,
 }
 
 #[derive(Debug, Serialize)]
 struct Results<'a> {
     format: &'static str,
-    sweep: Value,
+    sweep: Option<&'a SweepHeader>,
     counts: Value,
     cases: Vec<ResultEntry<'a>>,
-}
-
-/// Moves every timing field out of a run summary; returns them.
-pub fn split_timing(summary: &mut Value) -> Value {
-    let wall_time = summary
-        .as_object_mut()
-        .and_then(|o| o.remove("wall_time"))
-        .unwrap_or(Value::Null);
-    let mut minimiser_wall_time = Value::Null;
-    let mut history_time = Vec::new();
-    if let Some(m) = summary.get_mut("minimiser").and_then(Value::as_object_mut) {
-        minimiser_wall_time = m.remove("wall_time").unwrap_or(Value::Null);
-        if let Some(h) = m.get_mut("history").and_then(Value::as_array_mut) {
-            for entry in h {
-                if let Some(t) = entry.as_object_mut().and_then(|e| e.remove("time")) {
-                    history_time.push(t);
-                }
-            }
-        }
-    }
-    json!({
-        "wall_time": wall_time,
-        "minimiser_wall_time": minimiser_wall_time,
-        "history_time": history_time,
-    })
 }
 
 /// The record of a finished run (converged or not).
@@ -126,28 +116,24 @@ pub fn ok_record(
     outcome: &RunOutcome,
     initial: &InitialShape,
 ) -> CaseRecord {
-    let mut result = outcome.summary_json();
-    let timing = split_timing(&mut result);
-    if let Some(o) = result.as_object_mut() {
-        o.remove("source");
-        o.remove("latcon_version");
-    }
-    if let Some(c) = result
-        .pointer_mut("/measurements/centreline")
-        .and_then(Value::as_object_mut)
-    {
-        c.remove("arclength");
+    let mut result = outcome.summary();
+    let timing = result.take_timing();
+    result.source = None;
+    result.latcon_version = None;
+    if let Some(c) = &mut result.measurements.centreline {
+        c.arclength.clear();
     }
     CaseRecord {
-        format: CASE_FORMAT,
+        format: CASE_FORMAT.into(),
         sweep: sweep.header(),
         id: case.id.clone(),
         index: case.index,
+        axes: case.axes,
         overrides: case.overrides.clone(),
-        status: "ok",
+        status: Status::Ok,
         error: None,
-        initial_shape: initial.to_json(),
-        result,
+        initial_shape: initial.clone(),
+        result: Some(result),
         timing,
     }
 }
@@ -161,35 +147,34 @@ pub fn error_record(
     wall_time: f64,
 ) -> CaseRecord {
     CaseRecord {
-        format: CASE_FORMAT,
+        format: CASE_FORMAT.into(),
         sweep: sweep.header(),
         id: case.id.clone(),
         index: case.index,
+        axes: case.axes,
         overrides: case.overrides.clone(),
-        status: "error",
+        status: Status::Error,
         error: Some(message.to_string()),
-        initial_shape: initial.to_json(),
-        result: Value::Null,
-        timing: json!({"wall_time": wall_time, "minimiser_wall_time": null, "history_time": []}),
+        initial_shape: initial.clone(),
+        result: None,
+        timing: Timing {
+            wall_time,
+            ..Default::default()
+        },
     }
 }
 
-/// Status of a recorded case.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    Ok,
-    Error,
-}
-
 /// A parsed case file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct CaseFile {
     pub id: String,
     pub index: usize,
     pub fingerprint: String,
     pub overrides: Vec<String>,
     pub status: Status,
-    /// The whole record.
+    /// The typed record.
+    pub record: Box<CaseRecord>,
+    /// The whole record as parsed (for comparing two runs of a case).
     pub value: Value,
 }
 
@@ -200,8 +185,8 @@ impl CaseFile {
     }
 
     /// The sweep header stored in the record.
-    pub fn header(&self) -> &Value {
-        &self.value["sweep"]
+    pub fn header(&self) -> &SweepHeader {
+        &self.record.sweep
     }
 }
 
@@ -214,44 +199,74 @@ pub fn without_timing(value: &Value) -> Value {
     v
 }
 
-/// Parses and checks a case file's bytes.
-pub fn parse_case(bytes: &[u8]) -> Result<CaseFile, String> {
-    let value: Value = serde_json::from_slice(bytes).map_err(|e| format!("not JSON: {e}"))?;
-    if value["format"] != CASE_FORMAT {
-        return Err(format!(
-            "format is {}, expected \"{CASE_FORMAT}\"",
-            value["format"]
-        ));
+/// Why a case file was not read.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CaseError {
+    /// A case file of an earlier format (its `format`).
+    OldFormat(String),
+    /// Not a case file (the reason).
+    Bad(String),
+}
+
+impl std::fmt::Display for CaseError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CaseError::OldFormat(found) => write!(
+                f,
+                "a case file of an older format ({found}; this latcon reads \"{CASE_FORMAT}\", \
+                 which records each case's typed axes); it is not read: re-run the sweep \
+                 into a new directory, or remove the old one"
+            ),
+            CaseError::Bad(why) => f.write_str(why),
+        }
     }
-    let field = |name: &str| format!("field `{name}` missing or of the wrong type");
-    let id = value["id"].as_str().ok_or_else(|| field("id"))?.to_string();
-    let index = value["index"].as_u64().ok_or_else(|| field("index"))? as usize;
-    let fingerprint = value["sweep"]["fingerprint"]
-        .as_str()
-        .ok_or_else(|| field("sweep.fingerprint"))?
-        .to_string();
-    let overrides = value["overrides"]
-        .as_array()
-        .and_then(|a| a.iter().map(|v| v.as_str().map(String::from)).collect())
-        .ok_or_else(|| field("overrides"))?;
-    let status = match value["status"].as_str() {
-        Some("ok") if value["result"].is_object() => Status::Ok,
-        Some("error") => Status::Error,
-        _ => return Err(field("status/result")),
-    };
+}
+
+/// Parses and checks a case file's bytes.
+pub fn parse_case(bytes: &[u8]) -> Result<CaseFile, CaseError> {
+    let value: Value =
+        serde_json::from_slice(bytes).map_err(|e| CaseError::Bad(format!("not JSON: {e}")))?;
+    match value.get("format").and_then(Value::as_str) {
+        Some(CASE_FORMAT) => {}
+        Some(old) if OLD_CASE_FORMATS.contains(&old) => {
+            return Err(CaseError::OldFormat(old.to_string()))
+        }
+        other => {
+            return Err(CaseError::Bad(format!(
+                "format is {}, expected \"{CASE_FORMAT}\"",
+                other.map_or("missing".to_string(), |f| format!("\"{f}\""))
+            )))
+        }
+    }
+    let record: CaseRecord = lenient::from_value(&value).map_err(CaseError::Bad)?;
+    match (record.status, &record.result) {
+        (Status::Ok, None) => {
+            return Err(CaseError::Bad("status \"ok\" without a result".to_string()))
+        }
+        (Status::Error, Some(_)) => {
+            return Err(CaseError::Bad("status \"error\" with a result".to_string()))
+        }
+        _ => {}
+    }
+    let fingerprint = record
+        .sweep
+        .fingerprint
+        .clone()
+        .ok_or_else(|| CaseError::Bad("field `sweep.fingerprint` missing".to_string()))?;
     Ok(CaseFile {
-        id,
-        index,
+        id: record.id.clone(),
+        index: record.index,
         fingerprint,
-        overrides,
-        status,
+        overrides: record.overrides.clone(),
+        status: record.status,
+        record: Box::new(record),
         value,
     })
 }
 
 /// Reads and parses `path`.
-pub fn read_case(path: &Path) -> Result<CaseFile, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read: {e}"))?;
+pub fn read_case(path: &Path) -> Result<CaseFile, CaseError> {
+    let bytes = std::fs::read(path).map_err(|e| CaseError::Bad(format!("cannot read: {e}")))?;
     parse_case(&bytes)
 }
 
@@ -259,50 +274,41 @@ pub fn read_case(path: &Path) -> Result<CaseFile, String> {
 /// (without `format`, `sweep`, `timing`). All records must share one
 /// fingerprint; `records` must not be empty.
 pub fn results_json(records: &[CaseFile]) -> Vec<u8> {
-    let mut sorted: Vec<&CaseFile> = records.iter().collect();
+    let mut sorted: Vec<&CaseRecord> = records.iter().map(|r| &*r.record).collect();
     sorted.sort_by(|a, b| a.id.cmp(&b.id));
-    let header = sorted
-        .first()
-        .map(|r| r.header().clone())
-        .unwrap_or(Value::Null);
-    let total = header["total_cases"].as_u64().unwrap_or(0) as usize;
+    let header = sorted.first().map(|r| &r.sweep);
+    let total = header.map_or(0, |h| h.total_cases);
     let mut by_stop: BTreeMap<String, usize> = BTreeMap::new();
     let (mut ok, mut error, mut converged, mut intersecting) = (0, 0, 0, 0);
     let cases: Vec<ResultEntry> = sorted
         .iter()
         .map(|r| {
-            match r.status {
-                Status::Ok => {
+            match &r.result {
+                Some(result) => {
                     ok += 1;
-                    if r.value["result"]["converged"] == true {
+                    if result.converged {
                         converged += 1;
                     }
-                    if r.value["result"]["measurements"]["self_intersections"]
-                        .as_u64()
-                        .is_some_and(|n| n > 0)
-                    {
+                    if result.measurements.self_intersections > 0 {
                         intersecting += 1;
                     }
-                    let stop = r.value["result"]["stop_reason"]
-                        .as_str()
-                        .unwrap_or("none")
-                        .to_string();
-                    *by_stop.entry(stop).or_default() += 1;
+                    let stop = result.stop_reason.map_or("none", |s| s.as_str());
+                    *by_stop.entry(stop.to_string()).or_default() += 1;
                 }
-                Status::Error => {
+                None => {
                     error += 1;
                     *by_stop.entry("error".into()).or_default() += 1;
                 }
             }
-            let v = &r.value;
             ResultEntry {
-                id: &v["id"],
-                index: &v["index"],
-                overrides: &v["overrides"],
-                status: &v["status"],
-                error: &v["error"],
-                initial_shape: &v["initial_shape"],
-                result: &v["result"],
+                id: &r.id,
+                index: r.index,
+                axes: &r.axes,
+                overrides: &r.overrides,
+                status: r.status,
+                error: &r.error,
+                initial_shape: &r.initial_shape,
+                result: &r.result,
             }
         })
         .collect();
@@ -329,8 +335,11 @@ pub fn timings_json(records: &[CaseFile]) -> Value {
     let mut cases = BTreeMap::new();
     let mut total = 0.0;
     for r in records {
-        total += r.value["timing"]["wall_time"].as_f64().unwrap_or(0.0);
-        cases.insert(r.id.clone(), r.value["timing"].clone());
+        let t = &r.record.timing;
+        if t.wall_time.is_finite() {
+            total += t.wall_time;
+        }
+        cases.insert(r.id.clone(), t);
     }
     let fingerprint = records
         .first()
@@ -364,48 +373,124 @@ pub fn write_results(dir: &Path, records: &[CaseFile]) -> Result<(), String> {
     Ok(())
 }
 
+/// A real case record for tests: the quick grid's first lattice case
+/// (`m = 4`, `a = π`, `k = 1e-3`), run with Newton, and the record read
+/// back from the bytes the runner would write.
 #[cfg(test)]
-mod tests {
-    use super::*;
+pub mod fixture {
+    use std::sync::OnceLock;
 
-    fn record(id: &str, stop: &str, wall: f64) -> CaseFile {
-        let v = json!({
-            "format": CASE_FORMAT,
-            "sweep": {"fingerprint": "fnv1a64:0", "total_cases": 3},
-            "id": id, "index": 0, "overrides": ["k=1e-3"],
-            "status": "ok", "error": null,
-            "initial_shape": {"kind": "scene-start", "shape": "sadowsky"},
-            "result": {"stop_reason": stop, "converged": stop.starts_with("converged"),
-                       "measurements": {"self_intersections": if stop == "max-iterations" { 3 } else { 0 }}},
-            "timing": {"wall_time": wall},
-        });
-        parse_case(&serde_json::to_vec(&v).unwrap()).unwrap()
+    use super::*;
+    use crate::sweep::grid::{GridChoice, Resolution, SweepOptions};
+
+    pub struct Fixture {
+        pub sweep: Sweep,
+        /// The run's full summary (with its timing and source).
+        pub summary: RunSummary,
+        /// The case file's bytes, as the runner writes them.
+        pub bytes: Vec<u8>,
     }
 
+    pub fn fixture() -> &'static Fixture {
+        static F: OnceLock<Fixture> = OnceLock::new();
+        F.get_or_init(|| {
+            let sweep = Sweep::build(
+                "mobius",
+                SweepOptions {
+                    grid: GridChoice::Quick,
+                    resolution: Resolution::Paper,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let case = &sweep.cases[0];
+            assert_eq!(case.id, "lattice_sadowsky_m4_a1pi_k1e-03");
+            let outcome = crate::run::run_scene(&case.scene, "test", false).unwrap();
+            let initial = InitialShape::SceneStart {
+                shape: StartShape::Sadowsky,
+            };
+            let record = ok_record(&sweep, case, &outcome, &initial);
+            Fixture {
+                summary: outcome.summary(),
+                bytes: latcon::io::to_json_pretty(&record).unwrap(),
+                sweep,
+            }
+        })
+    }
+
+    /// The fixture's case record, parsed from its bytes.
+    pub fn record() -> CaseRecord {
+        *parse_case(&fixture().bytes).unwrap().record
+    }
+
+    /// `record` as a parsed case file (through its bytes).
+    pub fn file(record: &CaseRecord) -> CaseFile {
+        parse_case(&serde_json::to_vec(record).unwrap()).unwrap()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixture::{file, fixture, record};
+    use super::*;
+    use crate::sweep::grid::SweepModel;
+    use latcon::minimise::StopReason;
+
+    /// Catches a record that loses or changes anything between the runner
+    /// writing it and a reader reading it back (the typed axes, the run's
+    /// numbers), or that keeps a timing in its result.
     #[test]
-    fn timing_moves_out_of_the_summary() {
-        let mut s = json!({
-            "wall_time": 1.5,
-            "energies": {"psi": 0.1},
-            "minimiser": {"wall_time": 1.0, "iterations": 2,
-                "history": [{"iteration": 0, "time": 0.0, "energy": 1.0},
-                            {"iteration": 1, "time": 0.5, "energy": 0.5}]},
-        });
-        let t = split_timing(&mut s);
-        assert_eq!(t["wall_time"], 1.5);
-        assert_eq!(t["minimiser_wall_time"], 1.0);
-        assert_eq!(t["history_time"], json!([0.0, 0.5]));
+    fn a_case_file_reads_back_to_what_was_written() {
+        let f = fixture();
+        let r = record();
+        assert_eq!(r.format, CASE_FORMAT);
+        assert_eq!(r.id, "lattice_sadowsky_m4_a1pi_k1e-03");
+        // the axes are the grid's numbers (quick grid: m = 4, a = π, k = 1e-3)
+        assert_eq!(r.axes.model, SweepModel::Lattice);
+        assert_eq!(r.axes.start, StartShape::Sadowsky);
+        assert_eq!((r.axes.m, r.axes.a_pi, r.axes.k), (4, 1, 1e-3));
+        assert_eq!(r.axes.a_requested, std::f64::consts::PI);
         assert_eq!(
-            s,
-            json!({"energies": {"psi": 0.1}, "minimiser": {"iterations": 2,
-                "history": [{"iteration": 0, "energy": 1.0}, {"iteration": 1, "energy": 0.5}]}})
+            r.sweep.fingerprint.as_deref(),
+            Some(f.sweep.fingerprint.as_str())
         );
+        let res = r.result.as_ref().unwrap();
+        // N_l = round(a √3 m / 2) = round(10.88) = 11; a = 2 N_l/(√3 m)
+        assert_eq!(res.mesh.per_row, Some(11));
+        assert_eq!(r.axes.a, res.mesh.aspect_ratio.unwrap());
+        assert!((r.axes.a - 22.0 / (3f64.sqrt() * 4.0)).abs() < 1e-15);
+        assert_eq!(res.energies.lattice, f.summary.energies.lattice);
+        assert_eq!(res.stop_reason, f.summary.stop_reason);
+        assert!(res.wall_time.is_none() && res.source.is_none());
+        let m = res.minimiser.as_ref().unwrap();
+        assert!(m.wall_time.is_none());
+        let h = m.history.as_ref().unwrap();
+        assert!(h.len() >= 2 && h.iter().all(|e| e.time.is_none()));
+        assert_eq!(r.timing.history_time.len(), h.len());
+        assert_eq!(
+            r.timing.minimiser_wall_time,
+            f.summary.minimiser.as_ref().unwrap().wall_time
+        );
+        let c = res.measurements.centreline.as_ref().unwrap();
+        assert!(c.arclength.is_empty() && c.length > 0.0 && !c.curvature.is_empty());
+        // written again, the same bytes
+        assert_eq!(latcon::io::to_json_pretty(&r).unwrap(), f.bytes);
     }
 
     #[test]
     fn results_are_sorted_counted_and_free_of_timing() {
-        let a = record("b_case", "converged-gradient", 2.0);
-        let b = record("a_case", "max-iterations", 3.0);
+        let with = |id: &str, stop: StopReason, wall: f64, crossings: usize| {
+            let mut r = record();
+            r.id = id.into();
+            r.timing.wall_time = wall;
+            let res = r.result.as_mut().unwrap();
+            res.stop_reason = Some(stop);
+            res.converged = stop.converged();
+            res.measurements.self_intersections = crossings;
+            file(&r)
+        };
+        let a = with("b_case", StopReason::ConvergedGradient, 2.0, 0);
+        let b = with("a_case", StopReason::MaxIterations, 3.0, 3);
         let bytes = results_json(&[a.clone(), b.clone()]);
         let text = String::from_utf8(bytes.clone()).unwrap();
         let r: Value = serde_json::from_slice(&bytes).unwrap();
@@ -416,33 +501,74 @@ mod tests {
             text.contains("\"cases\": [\n    {\n      \"id\": \"a_case\""),
             "{text}"
         );
+        assert_eq!(r["format"], RESULTS_FORMAT);
         assert_eq!(r["cases"][0]["id"], "a_case");
         assert_eq!(r["cases"][1]["id"], "b_case");
+        assert_eq!(r["cases"][0]["axes"]["k"], 1e-3);
         assert!(r["cases"][0].get("timing").is_none());
         assert!(r["cases"][0].get("sweep").is_none());
+        // the quick grid with the default models and starts: 12 cases
+        assert_eq!(r["counts"]["total"], 12);
         assert_eq!(r["counts"]["present"], 2);
-        assert_eq!(r["counts"]["missing"], 1);
+        assert_eq!(r["counts"]["missing"], 10);
         assert_eq!(r["counts"]["converged"], 1);
         assert_eq!(r["counts"]["self_intersecting"], 1);
         assert_eq!(r["counts"]["by_stop_reason"]["max-iterations"], 1);
         // different timings, same results; timings.json sums them
-        let a2 = record("b_case", "converged-gradient", 9.0);
+        let a2 = with("b_case", StopReason::ConvergedGradient, 9.0, 0);
         assert_eq!(results_json(&[a2.clone(), b.clone()]), bytes);
         assert_eq!(timings_json(&[a2, b])["total_case_wall_time"], 12.0);
     }
 
     #[test]
     fn malformed_case_files_are_rejected() {
-        assert!(parse_case(b"{\"format\": \"latcon-sweep-case/1\"").is_err());
-        assert!(parse_case(b"{}").unwrap_err().contains("format"));
-        let mut v = record("x", "converged-gradient", 1.0).value;
-        v["status"] = json!("ok");
-        v["result"] = Value::Null;
-        assert!(parse_case(&serde_json::to_vec(&v).unwrap()).is_err());
-        v["status"] = json!("error");
+        let bad = |v: &Value| match parse_case(&serde_json::to_vec(v).unwrap()) {
+            Err(CaseError::Bad(why)) => why,
+            other => panic!("{other:?}"),
+        };
+        assert!(matches!(
+            parse_case(b"{\"format\": \"latcon-sweep-case/2\""),
+            Err(CaseError::Bad(_))
+        ));
+        assert!(bad(&json!({})).contains("format"));
+        let v: Value = serde_json::from_slice(&fixture().bytes).unwrap();
+        let mut ok_without_result = v.clone();
+        ok_without_result["result"] = Value::Null;
+        assert!(bad(&ok_without_result).contains("without a result"));
+        let mut no_axes = v.clone();
+        no_axes.as_object_mut().unwrap().remove("axes");
+        assert!(bad(&no_axes).contains("axes"));
+        let mut error = v.clone();
+        error["status"] = json!("error");
+        error["result"] = Value::Null;
+        error["error"] = json!("boom");
         assert_eq!(
-            parse_case(&serde_json::to_vec(&v).unwrap()).unwrap().status,
+            parse_case(&serde_json::to_vec(&error).unwrap())
+                .unwrap()
+                .status,
             Status::Error
         );
+    }
+
+    /// Catches an old case file (no typed axes) read as if it were one of
+    /// this format, or skipped as merely broken.
+    #[test]
+    fn old_format_case_files_are_refused_with_what_to_do() {
+        let mut v: Value = serde_json::from_slice(&fixture().bytes).unwrap();
+        v["format"] = json!("latcon-sweep-case/1");
+        v.as_object_mut().unwrap().remove("axes");
+        let e = parse_case(&serde_json::to_vec(&v).unwrap()).unwrap_err();
+        assert_eq!(e, CaseError::OldFormat("latcon-sweep-case/1".into()));
+        let text = e.to_string();
+        assert!(
+            text.contains("older format") && text.contains("re-run"),
+            "{text}"
+        );
+        // an unknown format is no old one
+        v["format"] = json!("something-else/7");
+        assert!(matches!(
+            parse_case(&serde_json::to_vec(&v).unwrap()),
+            Err(CaseError::Bad(_))
+        ));
     }
 }

@@ -58,6 +58,7 @@ use super::grid::{Case, Sweep};
 use super::record::{self, CaseFile, InitialShape, Status};
 use super::shard::Shard;
 use super::SweepError;
+use crate::run::summary::{StartMade, StartRecord};
 use crate::run::{self, start::Start};
 
 /// How to run a sweep.
@@ -249,7 +250,7 @@ fn scan(out: &Path, sweep: &Sweep) -> Result<HashMap<String, Existing>, SweepErr
                     "{} belongs to another sweep ({}, fingerprint {}); this sweep is {} (fingerprint {}). \
                      One directory holds one sweep: use another --out, or remove {}",
                     e.path().display(),
-                    c.header()["name"].as_str().unwrap_or("?"),
+                    c.header().name,
                     c.fingerprint,
                     sweep.name,
                     sweep.fingerprint,
@@ -260,7 +261,14 @@ fn scan(out: &Path, sweep: &Sweep) -> Result<HashMap<String, Existing>, SweepErr
                 Existing::Broken(format!("it records case `{}`", c.id))
             }
             Ok(c) => Existing::Parsed(Box::new(c)),
-            Err(e) => Existing::Broken(e),
+            Err(old @ record::CaseError::OldFormat(_)) => {
+                return Err(SweepError::BadInput(format!(
+                    "{}: {old} ({})",
+                    e.path().display(),
+                    dir.display()
+                )))
+            }
+            Err(why) => Existing::Broken(why.to_string()),
         };
         found.insert(stem.to_string(), existing);
     }
@@ -481,7 +489,7 @@ fn run_case(
     let (initial_shape, start) = match initial {
         Initial::Scene => (
             InitialShape::SceneStart {
-                shape: case.scene.start.shape.as_str().to_string(),
+                shape: case.scene.start.shape,
             },
             Ok(None),
         ),
@@ -489,7 +497,10 @@ fn run_case(
             InitialShape::Continuation { from: from.clone() },
             Ok(Some(Start {
                 x,
-                info: serde_json::json!({"shape": "continuation", "from": from}),
+                info: StartRecord {
+                    from: Some(from),
+                    ..StartRecord::new(StartMade::Continuation)
+                },
             })),
         ),
         Initial::Unavailable { from, why } => (
