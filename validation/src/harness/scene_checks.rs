@@ -30,7 +30,7 @@
 use std::f64::consts::PI;
 
 use latcon::mesh::{LatticeKind, LatticeMesh};
-use latcon_fem::GaussianBoundary;
+use latcon_fem::{GaussianBoundary, ModuliSet, StretchingLaw};
 
 use crate::checks::CheckResult;
 use crate::run::model::ContinuumEnergies;
@@ -80,10 +80,11 @@ pub fn scene_checks(o: &RunOutcome) -> Vec<CheckResult> {
         }
     }
     let euler = lm.mesh.euler_characteristic() as f64;
-    let mut candidates: Vec<(&str, &ContinuumEnergies)> = o
-        .final_energies
-        .cross
-        .iter()
+    // (one per moduli set: the bending parts do not depend on the
+    // membrane law of the cross evaluation)
+    let mut candidates: Vec<(&str, &ContinuumEnergies)> = [ModuliSet::Si, ModuliSet::LatticeExact]
+        .into_iter()
+        .filter_map(|set| o.final_energies.cross_of(set, StretchingLaw::Area))
         .map(|c| (c.moduli.as_str(), c))
         .collect();
     let own = o.final_energies.continuum.as_ref();

@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+use latcon_fem::{ModuliSet, StretchingLaw};
+
 use crate::report::{Block, Datum, Section, Table};
 use crate::run::{run_scene, write_outputs, RunOutcome};
 use crate::scene;
@@ -110,8 +112,8 @@ pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
             )),
         ]);
         for (state, e) in [("start", &o.start_energies), ("final", &o.final_energies)] {
-            let si = e.cross.iter().find(|c| c.moduli == "si");
-            let ex = e.cross.iter().find(|c| c.moduli == "lattice-exact");
+            let si = e.cross_of(ModuliSet::Si, StretchingLaw::Area);
+            let ex = e.cross_of(ModuliSet::LatticeExact, StretchingLaw::Area);
             let (Some(si), Some(ex)) = (si, ex) else {
                 continue;
             };
