@@ -1,0 +1,111 @@
+//! Runs the study's sweeps (resumable) and loads their case rows:
+//! [`mobius_study`], the study's entry point.
+
+use std::path::Path;
+use std::time::Instant;
+
+use super::analyse::analyse;
+use super::*;
+
+/// Runs the Möbius study at `size` into `out` (sweeps under
+/// `out/sweeps/<size>-<sweep>/`; a rerun resumes) and builds its report
+/// sections. `show_progress` draws the sweeps' progress bars and prints a
+/// line per stage on stderr.
+///
+/// # Errors
+/// A sweep that cannot be built or written, or a case file that cannot be
+/// read back. Cases that fail or do not converge are results, not errors.
+pub fn mobius_study(
+    size: StudySize,
+    out: &Path,
+    show_progress: bool,
+) -> Result<StudyOutput, String> {
+    let t0 = Instant::now();
+    let plan = plan::plan(size);
+    let jobs = sweep_jobs();
+    let mut runs = Vec::new();
+    let mut rows: Vec<CaseRow> = Vec::new();
+    for s in &plan.sweeps {
+        let sweep = Sweep::build("mobius", s.options.clone())
+            .map_err(|e| format!("study sweep {}: {e}", s.key))?;
+        let dir = out
+            .join("sweeps")
+            .join(format!("{}-{}", size.as_str(), s.key));
+        if show_progress {
+            eprintln!(
+                "study ({}): sweep {} — {} cases → {}",
+                size.as_str(),
+                s.key,
+                sweep.cases.len(),
+                dir.display()
+            );
+        }
+        let options = RunnerOptions {
+            out: dir.clone(),
+            shard: Shard::ALL,
+            retry_failed: false,
+            quiet: !show_progress,
+            vtk: true,
+            states: true,
+            jobs,
+        };
+        let report =
+            run_sweep(&sweep, &options).map_err(|e| format!("study sweep {}: {e}", s.key))?;
+        if report.interrupted > 0 {
+            return Err(format!(
+                "interrupted in study sweep {}: {} case(s) not finished and not recorded; finished cases are kept under {}, rerun the same command to resume",
+                s.key,
+                report.interrupted,
+                dir.display()
+            ));
+        }
+        let loaded = cases::load_sweep(&sweep, &dir, &s.key)?;
+        runs.push(SweepRun {
+            key: s.key.clone(),
+            role: s.role,
+            method: s.method.clone(),
+            budget: s.budget,
+            dir: dir.display().to_string(),
+            fingerprint: sweep.fingerprint.clone(),
+            cases: sweep.cases.len(),
+            ran: report.ran,
+            skipped: report.skipped,
+            failed: report.failed + report.skipped_errors,
+            elapsed: report.elapsed,
+            case_time: loaded
+                .iter()
+                .map(|r| r.wall_time)
+                .filter(|t| t.is_finite())
+                .sum(),
+        });
+        rows.extend(loaded);
+    }
+    let sweeps_time = t0.elapsed().as_secs_f64();
+    if show_progress {
+        eprintln!(
+            "study ({}): sweeps done in {sweeps_time:.1} s; analysing",
+            size.as_str()
+        );
+    }
+    let t1 = Instant::now();
+    let mut built = analyse(&plan, &rows, &runs);
+    let analysis_time = t1.elapsed().as_secs_f64();
+    built.data.wall_time = Some(WallTime {
+        sweeps: sweeps_time,
+        analysis: analysis_time,
+        total: t0.elapsed().as_secs_f64(),
+    });
+    if let Some(s) = built.sections.first_mut() {
+        s.blocks.push(Block::KeyValues(vec![
+            ("study size".into(), size.as_str().into()),
+            ("cases".into(), rows.len().into()),
+            (
+                "cases run now".into(),
+                runs.iter().map(|r| r.ran).sum::<usize>().into(),
+            ),
+            ("wall time of the sweeps (s)".into(), sweeps_time.into()),
+            ("wall time of the analysis (s)".into(), analysis_time.into()),
+        ]));
+    }
+    Ok(built)
+}
