@@ -176,7 +176,7 @@ fn the_lattice_energy_splits_into_springs_and_angular_springs() {
     let (mesh, model, x0) = band(1e-3);
     let full = model.energy(&mesh, LatticeTerms::All);
     let springs = model.energy(&mesh, LatticeTerms::SpringsOnly);
-    let angular = model.energy(&mesh, LatticeTerms::AngularOnly);
+    let angular = model.energy(&mesh, LatticeTerms::BendingOnly);
     assert!(full.splits() && !springs.splits() && !angular.splits());
     let x: Vec<f64> = x0
         .iter()
