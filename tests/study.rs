@@ -76,7 +76,8 @@ fn quick_study_end_to_end() {
         report.problems()
     );
 
-    let d = &out.data;
+    let data = serde_json::to_value(&out.data).unwrap();
+    let d = &data;
     for key in [
         "size",
         "wall_time",
@@ -129,18 +130,19 @@ fn quick_study_end_to_end() {
 
     // a rerun resumes: nothing runs, the verdicts are the same
     let again = mobius_study(StudySize::Quick, dir.path(), false).unwrap();
-    let ran: u64 = again.data["sweeps"]
+    let again_data = serde_json::to_value(&again.data).unwrap();
+    let ran: u64 = again_data["sweeps"]
         .as_array()
         .unwrap()
         .iter()
         .map(|s| s["ran"].as_u64().unwrap())
         .sum();
     assert_eq!(ran, 0);
-    assert_eq!(again.data["claims"], out.data["claims"]);
+    assert_eq!(again_data["claims"], data["claims"]);
 }
 
 /// The study's continuum bending of a case (`shape.bending_si`,
-/// `shape.bending_exact`, recomputed from the final state on disk) against
+/// `shape.bending_exact`, the run's own cross evaluation of the final state, from its record) against
 /// an independent evaluation: the vertex curvatures of the same state
 /// (`latcon_fem::fields`, not the energy terms) with each set's moduli
 /// written from their sources, not read from `ModuliSet` — the SI's printed
@@ -155,14 +157,17 @@ fn quick_study_end_to_end() {
 /// study computed.)
 fn check_bending_moduli(dir: &std::path::Path, c: &serde_json::Value) {
     use latcon_fem::fields::vertex_curvatures;
-    use latcon_validation::study::cases::case_mesh;
     let id = c["id"].as_str().unwrap();
     let (a_pi, m) = (
         c["a_pi"].as_u64().unwrap() as u32,
         c["m"].as_u64().unwrap() as usize,
     );
     let k = c["k"].as_f64().unwrap();
-    let mesh = case_mesh(a_pi, m).unwrap();
+    // the band as the mobius scene builds it (w = 1), built here directly
+    let size =
+        latcon::mesh::StripSize::from_aspect_ratio(a_pi as f64 * std::f64::consts::PI, m, 1.0)
+            .unwrap();
+    let mesh = latcon::mesh::mobius(m, size.per_row, size.spacing).unwrap();
     let state = latcon_validation::sweep::runner::state_path(&dir.join("sweeps/quick-main"), id);
     let x = latcon_validation::sweep::runner::read_state(&state).unwrap();
     let curv = vertex_curvatures(&mesh.mesh, &x, Default::default()).unwrap();
