@@ -14,10 +14,10 @@ use latcon::energy::Energy;
 use latcon::mesh::LatticeMesh;
 use latcon_fem::{
     BendingDiscretisation, ContinuumModel, ContinuumRecord, ContinuumSpec, EnergySplit, Moduli,
-    ModuliSet,
+    ModuliSet, StretchingLaw,
 };
 use latcon_lattice::{LatticeEnergies, LatticeModel};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::scene::{ModelKind, ModuliChoice, NamedModuli, Scene};
 
@@ -34,11 +34,13 @@ pub struct SceneModel {
 
 /// Continuum energies of a configuration, nondimensional like the paper's
 /// (`Ψ = E/(k_l A)`), bending split into its `H²` and `K` parts.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ContinuumEnergies {
     /// Moduli set name (`si`, `lattice-exact`, `fitted`, `user`).
     pub moduli: String,
     pub bending: String,
+    /// The membrane law of `psi_s` (`None`: no stretching term).
+    pub stretching: Option<StretchingLaw>,
     pub split: EnergySplit,
     pub psi: f64,
     pub psi_s: f64,
@@ -48,19 +50,41 @@ pub struct ContinuumEnergies {
 }
 
 /// Energies of one configuration, for the summary.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct EnergyReport {
     /// Lattice energies of the configuration (whatever model was minimised).
     pub lattice: LatticeEnergies,
     /// The minimised continuum model's energies (continuum scenes).
     pub continuum: Option<ContinuumEnergies>,
-    /// Continuum vertex bending + area law with the `si` and
-    /// `lattice-exact` moduli on the same positions (strip kinds).
+    /// The continuum energies of the same positions, one per entry of
+    /// [`CROSS`] in its order (strip kinds; vertex bending, named membrane
+    /// laws, not the fem defaults).
     pub cross: Vec<ContinuumEnergies>,
     /// Every assembled term's weighted value.
     pub terms: Vec<latcon::energy::TermValue>,
     /// Value of the minimised energy.
     pub total: f64,
+}
+
+/// The continuum models every strip configuration is also evaluated with
+/// ([`EnergyReport::cross`]): vertex bending with the SI's printed moduli
+/// and the area law, with the `lattice-exact` moduli and the area law, and
+/// with the `lattice-exact` moduli and St Venant–Kirchhoff
+/// (`λ = μ_sh = √3k_l/4`).
+pub const CROSS: [(ModuliSet, StretchingLaw); 3] = [
+    (ModuliSet::Si, StretchingLaw::Area),
+    (ModuliSet::LatticeExact, StretchingLaw::Area),
+    (ModuliSet::LatticeExact, StretchingLaw::StVenantKirchhoff),
+];
+
+impl EnergyReport {
+    /// The [`EnergyReport::cross`] entry of moduli `set` with membrane law
+    /// `law` (one of [`CROSS`]), if it was evaluated.
+    pub fn cross_of(&self, set: ModuliSet, law: StretchingLaw) -> Option<&ContinuumEnergies> {
+        self.cross
+            .iter()
+            .find(|c| c.moduli == set.name() && c.stretching == Some(law))
+    }
 }
 
 /// The fem moduli set a scene names.
@@ -138,12 +162,14 @@ impl SceneModel {
             .map(|c| continuum_energies(c, x, scale));
         let mut cross = Vec::new();
         if mesh.grid.is_some() {
-            for set in [ModuliSet::Si, ModuliSet::LatticeExact] {
+            for (set, law) in CROSS {
                 let spec = ContinuumSpec::new(
                     set,
                     self.lattice.spring_stiffness,
                     self.lattice.bending_stiffness,
-                );
+                )
+                .with_bending(Some(BendingDiscretisation::Vertex))
+                .with_stretching(Some(law));
                 if let Ok(c) = ContinuumModel::build(mesh, &spec) {
                     cross.push(continuum_energies(&c, x, scale));
                 }
@@ -169,6 +195,7 @@ fn continuum_energies(c: &ContinuumModel, x: &[f64], scale: f64) -> ContinuumEne
             Some(BendingDiscretisation::ShapeOperator) => "shape-operator".into(),
             None => "none".into(),
         },
+        stretching: record.stretching,
         psi: split.total / scale,
         psi_s: split.stretching / scale,
         psi_b: split.bending / scale,
