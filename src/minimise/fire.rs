@@ -222,7 +222,7 @@ pub fn fire_observed(
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
     assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
-    let mut run = Run::new("fire", stop, observer).stall_when_unchanged();
+    let mut run = Run::new("fire", stop, observer);
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
     let energy = obj.value_gradient(&x, &mut g);

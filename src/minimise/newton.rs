@@ -377,7 +377,7 @@ pub fn newton_observed(
     if params.homotopy && obj.splits() {
         return super::newton_homotopy::newton_homotopy(obj, x0, stop, params, observer);
     }
-    let mut run = Run::new("newton", stop, observer);
+    let mut run = Run::new("newton", stop, observer).stall_without_progress();
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
     let Some((mut energy, mut h)) = assemble(

@@ -28,14 +28,15 @@ pub(crate) struct Run<'a> {
     pub hessian_evaluations: usize,
     /// Numeric factorisations attempted.
     pub factorisations: usize,
-    /// Consecutive accepted points that improved neither the best energy
-    /// (by more than a few ulps) nor the best gradient norm.
+    /// Consecutive accepted points without progress (the stall test:
+    /// unchanged from the previous point, or, with
+    /// [`Run::stall_without_progress`], no new best energy or gradient norm).
     stalled: usize,
     /// The lowest energy and gradient norm recorded so far.
     best_energy: f64,
     best_gradient_norm: f64,
-    /// Which points count as stalled ([`Run::stall_when_unchanged`]).
-    stall_when_unchanged: bool,
+    /// Which points count as stalled ([`Run::stall_without_progress`]).
+    stall_without_progress: bool,
     /// Under [`Mutant::StopsOneIterationEarly`] only: the last two accepted
     /// points.
     mutant_points: Option<LastTwo>,
@@ -63,13 +64,12 @@ struct Best {
 /// The previous and the latest accepted point.
 type LastTwo = (Option<Vec<f64>>, Option<Vec<f64>>);
 
-/// A run whose accepted points improve neither the best energy nor the best
-/// gradient norm for this many consecutive iterations ends with
-/// `LineSearchFailed`: no progress — the line search "succeeds" with steps
-/// too small to move the state (e.g. at a kink of the energy), or the
-/// iterates cycle between the same few states (seen: Newton at a collapsed
-/// edge, a = π, k = 1, alternating between two energies for 2000
-/// iterations).
+/// A run whose accepted points make no progress for this many consecutive
+/// iterations ends with `LineSearchFailed`: the line search "succeeds"
+/// with steps too small to move the state (e.g. at a kink of the energy),
+/// or (Newton, [`Run::stall_without_progress`]) the iterates cycle between
+/// the same few states (seen at a collapsed edge, a = π, k = 1, alternating
+/// between two energies for 2000 iterations).
 pub(crate) const STALL_LIMIT: usize = 50;
 
 /// A guarded run whose accepted energies stay above the best seen by more
@@ -96,7 +96,7 @@ impl<'a> Run<'a> {
             stalled: 0,
             best_energy: f64::INFINITY,
             best_gradient_norm: f64::INFINITY,
-            stall_when_unchanged: false,
+            stall_without_progress: false,
             mutant_points: mutant::is_active(Mutant::StopsOneIterationEarly)
                 .then_some((None, None)),
             rise: None,
@@ -117,17 +117,23 @@ impl<'a> Run<'a> {
         self
     }
 
-    /// Counts a point as stalled only when its energy and gradient norm
-    /// equal the previous point's (to 4 ulps), instead of when it improves
-    /// neither best: for FIRE, whose gradient norm oscillates while it
-    /// and its energy is not monotone while it still makes progress
-    /// (measured: a = 2π, m = 4, k = 0.1 with `gtol = 0`, the progress
-    /// rule stopped it after 856 iterations at E = 0.7270555241696208;
-    /// run on, it reaches 0.7270555241685078 by iteration 20000). Its
-    /// accepted points are not descent steps, so a 2-cycle is not how it
-    /// fails.
-    pub fn stall_when_unchanged(mut self) -> Self {
-        self.stall_when_unchanged = true;
+    /// Counts a point as stalled when it improves neither the best energy
+    /// (by more than 4 ulps) nor the best gradient norm, instead of only
+    /// when its energy and gradient norm equal the previous point's: for
+    /// Newton, whose iterates were seen to 2-cycle (a = π, k = 1: two
+    /// alternating states for 2000 iterations, which the default test,
+    /// reset at every change, never ended).
+    ///
+    /// Not for the other methods: their energy or gradient norm is not
+    /// monotone while they still make progress below the energy's
+    /// resolution. Measured with this test on: FIRE at a = 2π, m = 4,
+    /// k = 0.1, `gtol = 0` stopped after 856 iterations at
+    /// E = 0.7270555241696208 (run on: 0.7270555241685078 by iteration
+    /// 20000); on the default report's 37 paper bands L-BFGS converged on
+    /// 17 instead of 21 and CG on 8 instead of 12 (stopped at the energy's
+    /// resolution before `|∇E| ≤ 1e-8`).
+    pub fn stall_without_progress(mut self) -> Self {
+        self.stall_without_progress = true;
         self
     }
 
@@ -165,14 +171,14 @@ impl<'a> Run<'a> {
     ) -> Option<StopReason> {
         let gradient_norm = norm(gradient);
         let previous = self.history.last().map(|h| h.energy);
-        let progress = if self.stall_when_unchanged {
+        let progress = if self.stall_without_progress {
+            energy < self.best_energy - 4.0 * f64::EPSILON * energy.abs()
+                || gradient_norm < self.best_gradient_norm
+        } else {
             !self.history.last().is_some_and(|h| {
                 (h.energy - energy).abs() <= 4.0 * f64::EPSILON * energy.abs()
                     && (h.gradient_norm - gradient_norm).abs() <= 4.0 * f64::EPSILON * gradient_norm
             })
-        } else {
-            energy < self.best_energy - 4.0 * f64::EPSILON * energy.abs()
-                || gradient_norm < self.best_gradient_norm
         };
         self.stalled = if progress { 0 } else { self.stalled + 1 };
         self.best_energy = self.best_energy.min(energy);
@@ -341,7 +347,7 @@ mod tests {
             Some(StopReason::LineSearchFailed)
         );
         // a run that keeps improving (energy or gradient) is never stalled
-        let mut run = Run::new("test", &stop, &mut obs);
+        let mut run = Run::new("test", &stop, &mut obs).stall_without_progress();
         for i in 0..3 * STALL_LIMIT {
             let e = if i % 2 == 0 {
                 1.0 - 1e-3 * i as f64
@@ -354,7 +360,7 @@ mod tests {
         // a 2-cycle between the same two states (the old rule, "unchanged
         // from the previous point", reset on every step and let it run to
         // the iteration limit) is no progress
-        let mut run = Run::new("test", &stop, &mut obs);
+        let mut run = Run::new("test", &stop, &mut obs).stall_without_progress();
         let (ga, gb) = ([3.0, 4.0], [2.0, 4.0]);
         let mut stopped = None;
         for i in 0..4 * STALL_LIMIT {
@@ -372,9 +378,9 @@ mod tests {
             stopped,
             Some((STALL_LIMIT + 1, StopReason::LineSearchFailed))
         );
-        // with stall_when_unchanged (FIRE) the 2-cycle is not a stall, an
+        // by default (FIRE, CG, L-BFGS) the 2-cycle is not a stall, an
         // unchanged point is
-        let mut run = Run::new("test", &stop, &mut obs).stall_when_unchanged();
+        let mut run = Run::new("test", &stop, &mut obs);
         for i in 0..4 * STALL_LIMIT {
             let (e, g) = if i % 2 == 0 {
                 (1.5, &ga)
@@ -383,7 +389,7 @@ mod tests {
             };
             assert_eq!(run.record(i, e, g, &x), None, "iteration {i}");
         }
-        let mut run = Run::new("test", &stop, &mut obs).stall_when_unchanged();
+        let mut run = Run::new("test", &stop, &mut obs);
         for i in 0..STALL_LIMIT {
             assert_eq!(run.record(i, 1.5, &g, &x), None);
         }
@@ -393,7 +399,7 @@ mod tests {
         );
         // a driver that restarts the progress test (a new homotopy stage)
         // is not stalled by points worse than an earlier stage's best
-        let mut run = Run::new("test", &stop, &mut obs);
+        let mut run = Run::new("test", &stop, &mut obs).stall_without_progress();
         assert_eq!(run.record(0, 1.0, &[1e-3, 0.0], &x), None);
         run.restart_progress();
         for i in 1..2 * STALL_LIMIT {
