@@ -1,14 +1,14 @@
 //! latcon core: the pieces both models share.
 //!
 //! * [`mesh`] — orientation-free triangle meshes and the lattice generators
-//!   (strip, annulus, Möbius band, patches), DESIGN §3.
+//!   (strip, annulus, Möbius band, patches), docs/design.md §3.
 //! * [`embed`] — closed-form initial shapes (flat, helix, sphere, saddle,
-//!   the Sadowsky-type developable Möbius band, twisted annulus), DESIGN §4.
+//!   the Sadowsky-type developable Möbius band, twisted annulus), docs/design.md §4.
 //! * [`energy`] — the local-kernel trait and the one assembly routine for
 //!   value, gradient and sparse Hessian.
 //! * [`minimise`] — CG, FIRE, L-BFGS and Newton on any objective.
 //! * [`measure`] — centreline curvature and torsion, strains and per-vertex
-//!   densities, Kabsch alignment, self-intersection tests (DESIGN §8).
+//!   densities, Kabsch alignment, self-intersection tests (docs/design.md §8).
 //! * [`io`] — atomic file writes, VTK `.vtu` and JSON output.
 //! * [`mutant`] — deliberately wrong models that test the validation
 //!   harness (`latcon report --mutants`).

@@ -147,7 +147,7 @@ fn quick_study_end_to_end() {
 /// (`latcon_fem::fields`, not the energy terms) with each set's moduli
 /// written from their sources, not read from `ModuliSet` — the SI's printed
 /// `μ = 3√3kθ/2`, `μ̄ = −√3kθ` (SI eq. moduli01) and the true-area
-/// `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2` (DESIGN §6.1) — so `Ψ_b,H² = 2μ Σ A_i H_i²
+/// `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2` (docs/design.md §6.1) — so `Ψ_b,H² = 2μ Σ A_i H_i²
 /// / A` and `Ψ_b,K = μ̄ Σ A_i K_i / A`.
 ///
 /// Fails if the study evaluates a set with the wrong moduli (the two sets

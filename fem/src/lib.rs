@@ -1,7 +1,7 @@
 //! latcon-fem: the continuum model — discrete Canham–Helfrich bending plus
 //! membrane laws — evaluated on the lattice's own meshes.
 //!
-//! The continuum energy (DESIGN §6, the paper's SI §3)
+//! The continuum energy (docs/design.md §6, the paper's SI §3)
 //!
 //! `E = ∫ (2μH² + μ̄K) dA + ∫ W_membrane dA0`
 //!

@@ -1,4 +1,4 @@
-//! Continuum moduli and the named sets they come from (DESIGN §6.1).
+//! Continuum moduli and the named sets they come from (docs/design.md §6.1).
 //!
 //! Lives here: [`Moduli`] (the five continuum coefficients), [`ModuliSet`]
 //! (where they come from: `si`, `lattice-exact`, `fitted`, `user`) and
@@ -56,7 +56,7 @@ pub enum ModuliSet {
     /// Seung & Nelson 1988, `λ = μ_sh = √3k_l/4`.
     Si,
     /// The SI's derivation redone with the true area per lattice point,
-    /// `√3r0²/2` (DESIGN §6.1): `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2`,
+    /// `√3r0²/2` (docs/design.md §6.1): `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2`,
     /// `λ = μ_sh = √3k_l/4`, `μ_s = λ + μ_sh = √3k_l/2`.
     LatticeExact,
     /// Values fitted to lattice probes by the validation harness (absolute

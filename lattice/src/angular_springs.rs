@@ -4,7 +4,7 @@
 //! Lives here: the triplet kernel with exact gradient and Hessian, and the
 //! [`AngularSprings`] term over a triplet list.
 //!
-//! Numerics (DESIGN §5): the rest state is exactly straight, `θ = π`, where
+//! Numerics (docs/design.md §5): the rest state is exactly straight, `θ = π`, where
 //! `acos` has a singular derivative. We write `φ = π − θ = atan2(s, c)` with
 //! `s = |u × v|`, `c = −u·v` (`u = x₀ − x₁`, `v = x₂ − x₁`, `x₁` the centre)
 //! and treat `F(q, c) = ½ atan2(√q, c)²` as a function of `q = s² = |u×v|²`

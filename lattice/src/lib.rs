@@ -3,7 +3,7 @@
 //!
 //! * [`springs`] — linear springs on edges, exact gradient and Hessian;
 //! * [`angular_springs`] — angular springs on straight triplets, exact and
-//!   smooth at `θ = π` (no `acos`, DESIGN §5);
+//!   smooth at `θ = π` (no `acos`, docs/design.md §5);
 //! * [`dihedral_springs`] — Seung–Nelson dihedral bending springs on
 //!   hinges, an alternative lattice bending term;
 //! * [`bending`] — the registry of bending interactions (angular,

@@ -3,7 +3,7 @@
 //!
 //! Lives here: [`LatticeModel`] (`k_l`, `kθ`), [`LatticeTerms`] (a scene
 //! builds only the terms it names) and [`LatticeEnergies`] (`E_s`, `E_b`,
-//! `Ψ = E/(k_l A)`, `Ψ_s`, `Ψ_b`, DESIGN §2).
+//! `Ψ = E/(k_l A)`, `Ψ_s`, `Ψ_b`, docs/design.md §2).
 
 use latcon::energy::Energy;
 use latcon::mesh::lattice_mesh::LineDirection;

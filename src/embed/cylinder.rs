@@ -1,5 +1,5 @@
 //! The helix embedding: the flat lattice rotated by `φ` and wrapped on a
-//! circular cylinder of radius `r` (DESIGN §3, "embeddings of a flat patch").
+//! circular cylinder of radius `r` (docs/design.md §3, "embeddings of a flat patch").
 //!
 //! Lives here: [`Cylinder`]. Every lattice line (reference direction `α`)
 //! becomes a helix of pitch angle `α + φ` against the circumferential

@@ -1,5 +1,5 @@
 //! Embeddings (initial shapes) of a flat lattice: closed-form maps from the
-//! reference plane to ℝ³ (DESIGN §4).
+//! reference plane to ℝ³ (docs/design.md §4).
 //!
 //! Lives here: the [`Embedding`] trait (a map `X(p)` and its Jacobian
 //! `∂X/∂p`), [`embed`] (apply one to a mesh's reference coordinates),

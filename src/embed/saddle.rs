@@ -1,5 +1,5 @@
 //! The saddle embedding: the graph `z = ((x − c_x)² − (y − c_y)²)/(2R)`
-//! (DESIGN §3, "embeddings of a flat patch").
+//! (docs/design.md §3, "embeddings of a flat patch").
 //!
 //! Lives here: [`Saddle`]. Principal curvatures `±1/R` at the centre
 //! (Gaussian curvature `−1/R²` there); not an isometry.

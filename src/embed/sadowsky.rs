@@ -1,5 +1,5 @@
 //! The smoothed triangular (Sadowsky-type) developable Möbius band: the
-//! stress-free start shape of every Möbius minimisation (DESIGN §4).
+//! stress-free start shape of every Möbius minimisation (docs/design.md §4).
 //!
 //! Lives here: [`SadowskyBand`], its bend zones ([`BendZone`]), the
 //! [`Region`] query and the zone-ordering [`SadowskyMargins`]. The

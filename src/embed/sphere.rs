@@ -1,5 +1,5 @@
 //! Projection of a flat patch onto a sphere: the inverse azimuthal-equidistant
-//! map (DESIGN §3, "embeddings of a flat patch").
+//! map (docs/design.md §3, "embeddings of a flat patch").
 //!
 //! Lives here: [`Sphere`]. Not an isometry (a sphere has no flat piece):
 //! lengths along rays from the tangent point are kept, lengths across them

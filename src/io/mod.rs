@@ -3,7 +3,7 @@
 //! Lives here, one job per file:
 //! * [`atomic`] — [`write_atomic`]: a file appears complete or not at all
 //!   (temp file in the target's directory, fsync, rename), so a sweep split
-//!   into shards can write each case's result independently (DESIGN §9);
+//!   into shards can write each case's result independently (docs/design.md §9);
 //! * [`vtk`] — [`write_vtu`]: a triangle mesh with named point and cell data
 //!   as a VTK XML UnstructuredGrid, through vtkio, written atomically;
 //! * [`json`] — [`write_json_atomic`]: any `Serialize` value, pretty-printed.

@@ -1,4 +1,4 @@
-//! Measurements on a deformed sheet (DESIGN §8).
+//! Measurements on a deformed sheet (docs/design.md §8).
 //!
 //! Lives here, one job per file:
 //! * [`centreline`] — discrete curvature `κ(i)` and torsion `τ(i)` of a

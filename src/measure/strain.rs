@@ -17,7 +17,7 @@
 //!   reference area of the mesh, so a density `ρ_v = (share of v)/A_v`
 //!   integrates back to the total: `Σ_v ρ_v A_v = Σ_s value_s`.
 //! * `ε = (J − 1)/2` is the small-strain area measure of the continuum
-//!   stretching energy `∫ 2μ_s ε² dA` (DESIGN §1): `J = 1 + 2ε + O(ε²)`
+//!   stretching energy `∫ 2μ_s ε² dA` (docs/design.md §1): `J = 1 + 2ε + O(ε²)`
 //!   for a uniform dilatation by `1 + ε`.
 
 use crate::energy::Energy;

@@ -92,7 +92,7 @@ pub struct LatticeMesh {
     pub grid: Option<StripGrid>,
 }
 
-/// Row/column layout of strip-family meshes (DESIGN §3).
+/// Row/column layout of strip-family meshes (docs/design.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct StripGrid {
     /// Number of row gaps `m` (rows are `0..=m`).
@@ -142,7 +142,7 @@ impl LatticeMesh {
         self.reference.iter().map(|p| [p[0], p[1], 0.0]).collect()
     }
 
-    /// Lattice lines found topologically (DESIGN §3): in each vertex's
+    /// Lattice lines found topologically (docs/design.md §3): in each vertex's
     /// ordered link, neighbours three faces apart form a straight triplet.
     /// Used to cross-check the generator's own `triplets`.
     pub fn topological_triplets(&self) -> Vec<[usize; 3]> {

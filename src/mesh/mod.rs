@@ -2,7 +2,7 @@
 //!
 //! Lives here: [`TriMesh`] (orientation-free connectivity), [`LatticeMesh`]
 //! (a generated lattice with rest state and lattice lines) and the
-//! generators of DESIGN §3. Geometry (positions) is not stored in a mesh; it
+//! generators of docs/design.md §3. Geometry (positions) is not stored in a mesh; it
 //! is one `&[[f64; 3]]` buffer beside it.
 
 pub mod lattice_mesh;

@@ -1,6 +1,6 @@
 //! Strip-family generators: plain strip, annulus (periodic strip), Möbius band.
 //!
-//! Lives here: the offset-row lattice of DESIGN §3 and its three
+//! Lives here: the offset-row lattice of docs/design.md §3 and its three
 //! identifications. Rows `j = 0..=m` at `y_j = (j − m/2)(√3/2) r0`, `N_l`
 //! points a row at `x = (i + (j mod 2)/2) r0`. Möbius: column `N_l` of row `j`
 //! is column 0 of row `m − j` (needs even `m`).
@@ -37,7 +37,7 @@ pub enum StripError {
     BadAspectRatio(f64),
 }
 
-/// Strip parameters derived from an aspect ratio (DESIGN §3).
+/// Strip parameters derived from an aspect ratio (docs/design.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct StripSize {
     /// Row gaps `m`.

@@ -96,7 +96,7 @@ fn cylinder_lattice_exact_matches_lattice_at_second_order_and_si_is_twice() {
     // Expected values from the one-ring's closed forms (cylinder_ring.rs:
     // geometry only, no fem or lattice code) with the moduli written here
     // from their derivations, not read from ModuliSet: lattice-exact μ =
-    // 3√3kθ/4 (DESIGN §6.1: Σcos⁴ = 9/8 over the true area √3r0²/2) and the
+    // 3√3kθ/4 (docs/design.md §6.1: Σcos⁴ = 9/8 over the true area √3r0²/2) and the
     // SI's printed μ = 3√3kθ/2 (SI eq. moduli01). K = 0 on this ring, so μ̄
     // does not enter (the probes of the moduli check test it).
     let k = 1e-2;

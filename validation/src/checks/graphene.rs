@@ -333,7 +333,7 @@ pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
         CheckResult::compare(
             "graphene.k-theta",
             "kθ from the bending modulus with the measured μ",
-            "μ = 3√3kθ/4 (measured, DESIGN §6.1): kθ = 4D/(3√3)",
+            "μ = 3√3kθ/4 (measured, docs/design.md §6.1): kθ = 4D/(3√3)",
             4.0 * d / (3.0 * SQRT3),
             k_theta_measured,
             1e-6,

@@ -1,4 +1,4 @@
-//! Numerical checks of the SI's lattice → continuum claims (DESIGN §6.1, §9).
+//! Numerical checks of the SI's lattice → continuum claims (docs/design.md §6.1, §9).
 //!
 //! Lives here: the result types every check reports ([`CheckResult`],
 //! [`Verdict`], [`ToleranceKind`], [`Series`]), the scene dispatcher

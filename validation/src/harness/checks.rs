@@ -136,7 +136,7 @@ fn orders_sentence(what: &str, orders: &[f64], derived: f64) -> String {
 pub fn moduli_section(r: &checks::moduli::ModuliResults) -> Section {
     let table = Table {
         caption: "Continuum moduli measured from the lattice (probes on a periodic patch, no boundaries) \
-                  against the SI's printed values and the true-area derivation (DESIGN §6.1)."
+                  against the SI's printed values and the true-area derivation (docs/design.md §6.1)."
             .into(),
         columns: vec![
             "modulus".into(),

@@ -1,5 +1,5 @@
 //! `latcon report`: runs every check and built-in scene and writes the
-//! validation report (DESIGN §9).
+//! validation report (docs/design.md §9).
 //!
 //! Lives here: the orchestration — which checks and studies run, in which
 //! order, with a progress bar — and the assembly of their sections into one

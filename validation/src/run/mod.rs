@@ -65,7 +65,7 @@ pub struct Measurements {
     /// Largest |edge strain| `(r − r0)/r0`.
     pub max_abs_strain: f64,
     /// Hessian test of the final state (converged runs only): a stable
-    /// minimum or a saddle (DESIGN §7).
+    /// minimum or a saddle (docs/design.md §7).
     pub stability: Option<latcon::minimise::Stability>,
 }
 

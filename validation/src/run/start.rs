@@ -1,4 +1,4 @@
-//! Builds the initial shape a scene names (DESIGN §4).
+//! Builds the initial shape a scene names (docs/design.md §4).
 
 use latcon::embed::{
     self, Cylinder, Embedding, Flat, Saddle, SadowskyBand, Sphere, TwistedAnnulus, DEFAULT_RHO,

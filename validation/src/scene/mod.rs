@@ -1,4 +1,4 @@
-//! Scenes: small declarative TOML files saying what to compute (DESIGN §9).
+//! Scenes: small declarative TOML files saying what to compute (docs/design.md §9).
 //!
 //! Lives here: the scene schema ([`Scene`] and its sections), loading from a
 //! file or a built-in name, `--set key=value` overrides, and validation with

@@ -260,7 +260,7 @@ impl ModuliChoice {
     }
 }
 
-/// The named moduli sets (DESIGN §6.1).
+/// The named moduli sets (docs/design.md §6.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum NamedModuli {

@@ -335,7 +335,7 @@ fn power_of_two_rows(source: &str, path: &str, v: Option<usize>) -> Result<(), S
 }
 
 /// A `[check]` section: parameter ranges, and the mesh and model the check
-/// kind needs (a check scene models no more than it needs, DESIGN §9).
+/// kind needs (a check scene models no more than it needs, docs/design.md §9).
 fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), SceneError> {
     if scene.start != StartSpec::default() {
         return Err(inconsistent(

@@ -1,5 +1,5 @@
 //! `latcon sweep` and `latcon merge`: many independent runs of one scene
-//! over a grid of overrides (DESIGN §9, §10 "Beyond one machine").
+//! over a grid of overrides (docs/design.md §9, §10 "Beyond one machine").
 //!
 //! A sweep is a base scene plus an ordered list of **cases**; a case is a
 //! list of `--set`-style overrides with a stable, file-name-safe id. Each

@@ -59,7 +59,7 @@ pub(super) fn periodic_results(p: &HelixParams, patch: &Periodic) -> Vec<CheckRe
     results.push(CheckResult::compare(
         "helix.EL-true-area",
         "E_B = 3√3kθA/(8r²) with the sheet's area",
-        "eq. EL corrected for the area per point (DESIGN §6.1)",
+        "eq. EL corrected for the area per point (docs/design.md §6.1)",
         c2_law,
         c2_mean,
         1e-6,
@@ -82,7 +82,7 @@ pub(super) fn periodic_results(p: &HelixParams, patch: &Periodic) -> Vec<CheckRe
     results.push(CheckResult::compare(
         "helix.splay",
         "μ from the helix, true area",
-        "μ = 3√3kθ/4 (DESIGN §6.1)",
+        "μ = 3√3kθ/4 (docs/design.md §6.1)",
         p.bending.entry().continuum_limit[0] * kt,
         mu_measured,
         1e-6,

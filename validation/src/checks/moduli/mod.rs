@@ -1,5 +1,5 @@
 //! Moduli probes and fit: the continuum coefficients of the lattice,
-//! measured (DESIGN §6.1; SI "Connection between lattice and continuum
+//! measured (docs/design.md §6.1; SI "Connection between lattice and continuum
 //! models").
 //!
 //! Lattice energies of prescribed deformations of a periodic patch,
@@ -195,7 +195,7 @@ pub struct ModulusRow {
     pub measured: f64,
     /// As printed in the SI (or the source the SI cites), absolute.
     pub si: f64,
-    /// The true-area derivation (DESIGN §6.1), absolute.
+    /// The true-area derivation (docs/design.md §6.1), absolute.
     pub lattice_exact: f64,
     pub ratio_to_si: f64,
     /// Where the SI value comes from.

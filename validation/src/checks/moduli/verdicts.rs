@@ -59,7 +59,7 @@ pub(super) fn results(
         CheckResult::compare(
             "moduli.splay",
             "Splay modulus μ, true area per point",
-            "eq. moduli01 redone with √3r0²/2 per point (DESIGN §6.1): μ = 3√3kθ/4",
+            "eq. moduli01 redone with √3r0²/2 per point (docs/design.md §6.1): μ = 3√3kθ/4",
             exact.splay,
             fitted.splay,
             FIT_TOLERANCE,

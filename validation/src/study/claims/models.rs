@@ -280,7 +280,7 @@ pub fn stvk_closes_gap(rows: &[&CaseRow]) -> Claim {
         id: "mobius.stvk-closes-gap".into(),
         title: "A full membrane law (St Venant–Kirchhoff) accounts for the lattice's stretching energy".into(),
         statement: "(study question) the area law misses in-plane shear; the SI attributes the gap to shear energy. Does St Venant–Kirchhoff with the Seung–Nelson constants λ = μ_sh = √3k_l/4 close it?".into(),
-        source: "SI §3.3 Numerical results (the shear remark); DESIGN §6".into(),
+        source: "SI §3.3 Numerical results (the shear remark); docs/design.md §6".into(),
         definition: format!(
             "StVK on each lattice equilibrium: |Ψ_s^StVK/Ψ_s^lat − 1| ≤ {} % in every usable case",
             100.0 * STRETCH_AGREE
