@@ -21,7 +21,7 @@
 //! to factor) and the steps are
 //! Newton steps to relative accuracy `λ_min / μ_min` (`μ_min` the smallest
 //! nonzero Hessian eigenvalue), which gives quadratic convergence. This is
-//! the fix DESIGN §7 records: per-stencil PSD projection alone converged
+//! the fix docs/design.md §7 records: per-stencil PSD projection alone converged
 //! only linearly near the minimum (a projected Hessian is not the
 //! Hessian), the exact Hessian with an adaptive shift quadratically.
 //! Projection is still offered as a globaliser far from the minimum

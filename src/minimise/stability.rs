@@ -1,4 +1,4 @@
-//! Stability of an equilibrium (DESIGN §7): is the Hessian positive
+//! Stability of an equilibrium (docs/design.md §7): is the Hessian positive
 //! semi-definite beyond its exact zero modes?
 //!
 //! Lives here: [`stability`]. Test: the sparse Cholesky of `H + σI` with a

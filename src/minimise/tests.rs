@@ -217,7 +217,7 @@ fn gradient_norms(r: &MinimiseResult) -> Vec<f64> {
 
 #[test]
 fn newton_psd_projection_far_from_minimum_only_keeps_quadratic_rate() {
-    // DESIGN §7: projection alone converges linearly near the minimum (the
+    // docs/design.md §7: projection alone converges linearly near the minimum (the
     // projected Hessian is not the Hessian where springs are compressed);
     // projecting only far from it keeps the exact Hessian's quadratic tail.
     let (energy, x0) = spring_network(10, 7);
