@@ -14,6 +14,7 @@
 //! `other`). The iteration budget is part of the outcome and is stated
 //! with the map.
 
+use latcon::minimise::StopReason;
 use serde::{Deserialize, Serialize};
 
 use super::cases::{a_label, k_label, CaseRow};
@@ -78,8 +79,8 @@ pub fn outcome(row: &CaseRow) -> Outcome {
     if row.error.is_some() {
         return Outcome::Error;
     }
-    match row.stop.as_deref() {
-        Some("non-finite") => Outcome::NonFinite,
+    match row.stop {
+        Some(StopReason::NonFinite) => Outcome::NonFinite,
         _ if row.converged => {
             if row.stable == Some(false) {
                 Outcome::Saddle
@@ -89,8 +90,8 @@ pub fn outcome(row: &CaseRow) -> Outcome {
                 Outcome::Converged
             }
         }
-        Some("max-iterations") => Outcome::MaxIterations,
-        Some("line-search-failed") => Outcome::LineSearchFailed,
+        Some(StopReason::MaxIterations) => Outcome::MaxIterations,
+        Some(StopReason::LineSearchFailed) => Outcome::LineSearchFailed,
         _ => Outcome::Other,
     }
 }

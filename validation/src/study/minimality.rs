@@ -146,7 +146,7 @@ mod tests {
             a_pi: 2,
             a: 6.35,
             k,
-            stop: Some("converged-gradient".into()),
+            stop: Some(latcon::minimise::StopReason::ConvergedGradient),
             converged: true,
             stable: Some(true),
             ..Default::default()

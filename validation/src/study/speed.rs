@@ -364,7 +364,7 @@ pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> Spee
             n_l: r.n_l,
             k,
             converged: r.converged,
-            stop: r.stop.clone().unwrap_or_default(),
+            stop: r.stop.map(|s| s.as_str().to_string()).unwrap_or_default(),
             iterations: r.iterations,
             time: r.minimiser_time,
             psi,

@@ -29,6 +29,7 @@ pub(crate) mod tests;
 use std::path::PathBuf;
 
 use latcon::mesh::LatticeMesh;
+use latcon::minimise::StopReason;
 use serde::{Deserialize, Serialize};
 
 pub use self::load::{load_sweep, read_points};
@@ -171,7 +172,7 @@ pub struct CaseRow {
     pub k: f64,
     /// The case's error (`status: "error"`), else `None`.
     pub error: Option<String>,
-    pub stop: Option<String>,
+    pub stop: Option<StopReason>,
     pub converged: bool,
     pub iterations: usize,
     pub gradient_norm: f64,
@@ -281,7 +282,7 @@ impl CaseRow {
         row.mesh = Some(r.scene.mesh.clone());
         row.n_l = r.mesh.per_row.unwrap_or(0);
         row.area = r.mesh.reference_area;
-        row.stop = r.stop_reason.map(|s| s.as_str().to_string());
+        row.stop = r.stop_reason;
         row.converged = r.converged;
         row.iterations = r.iterations.unwrap_or(0);
         row.gradient_norm = r.minimiser.as_ref().map_or(f64::NAN, |m| m.gradient_norm);
@@ -358,7 +359,7 @@ impl CaseRow {
         if !self.converged {
             return Some(format!(
                 "did not converge ({})",
-                self.stop.as_deref().unwrap_or("no stop reason")
+                self.stop.map_or("no stop reason", StopReason::as_str)
             ));
         }
         match self.stable {

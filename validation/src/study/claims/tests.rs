@@ -17,7 +17,7 @@ fn case(a_pi: u32, k: f64, psi: f64) -> CaseRow {
         a_pi,
         a: a_pi as f64 * std::f64::consts::PI,
         k,
-        stop: Some("converged-gradient".into()),
+        stop: Some(latcon::minimise::StopReason::ConvergedGradient),
         converged: true,
         stable: Some(true),
         lattice: Some(Energies {
@@ -31,7 +31,7 @@ fn case(a_pi: u32, k: f64, psi: f64) -> CaseRow {
 
 fn not_converged(mut r: CaseRow) -> CaseRow {
     r.converged = false;
-    r.stop = Some("max-iterations".into());
+    r.stop = Some(latcon::minimise::StopReason::MaxIterations);
     r
 }
 

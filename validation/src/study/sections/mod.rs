@@ -178,7 +178,7 @@ pub(crate) fn case_table(rows: &[&CaseRow], caption: &str) -> Table {
                     },
                     match &r.error {
                         Some(e) => format!("error: {e}").into(),
-                        None => r.stop.clone().into(),
+                        None => r.stop.map(latcon::minimise::StopReason::as_str).into(),
                     },
                     r.iterations.into(),
                     r.wall_time.into(),
