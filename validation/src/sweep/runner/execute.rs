@@ -1,7 +1,16 @@
 //! Running one case (its start, the run, its record, state and `.vtu`)
 //! and one work unit (a case, or a continuation chain).
 
-use super::*;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+use super::layout::{case_path, read_state, state_path, vtk_path, write_state};
+use super::{interrupt_requested, Ctx, Initial, Plan};
+use crate::run;
+use crate::run::start::Start;
+use crate::run::summary::{StartMade, StartRecord};
+use crate::sweep::grid::Case;
+use crate::sweep::record::{self, InitialShape, Status};
 
 /// Runs one case; returns its final positions on success.
 pub(super) fn run_case(

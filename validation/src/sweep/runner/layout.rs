@@ -1,7 +1,8 @@
 //! The output directory's layout (case files, `.vtu`, state files), the
 //! state files' format, and stale temp files of dead writers.
 
-use super::*;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 pub fn cases_dir(out: &Path) -> PathBuf {
     out.join("cases")

@@ -51,31 +51,25 @@
 //! what an existing directory holds and which cases run, [`progress`] the
 //! progress display, [`execute`] running a case and a unit.
 
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
-
-use super::grid::{Case, Sweep};
-use super::record::{self, CaseFile, InitialShape, Status};
+use super::grid::Sweep;
+use super::record::{self, CaseFile, Status};
 use super::shard::Shard;
 use super::SweepError;
-use crate::run::summary::{StartMade, StartRecord};
-use crate::run::{self, start::Start};
 
 mod execute;
 mod layout;
 mod progress;
 mod resume;
 
-use execute::*;
-use layout::*;
-use progress::*;
-use resume::*;
-
+use self::execute::run_unit;
+use self::layout::remove_stale_temps;
+use self::progress::Progress;
+use self::resume::{plan_unit, scan};
 pub use layout::{case_path, cases_dir, read_state, state_path};
 
 /// How to run a sweep.

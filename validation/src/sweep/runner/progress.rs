@@ -1,7 +1,10 @@
 //! The progress display: one bar for the cases, one line per busy
 //! worker.
 
-use super::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Progress display: one bar for the cases, one line per busy worker.
 pub(super) struct Progress {

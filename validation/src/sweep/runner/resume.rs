@@ -1,7 +1,14 @@
 //! Resuming: what an existing directory holds ([`scan`]) and which cases
 //! of a unit run again ([`plan_unit`]).
 
-use super::*;
+use std::collections::HashMap;
+use std::path::Path;
+
+use super::layout::{cases_dir, state_path, vtk_path};
+use super::{Existing, Plan, RunnerOptions};
+use crate::sweep::grid::{Case, Sweep};
+use crate::sweep::record::{self, Status};
+use crate::sweep::SweepError;
 
 /// Reads every case file in `DIR/cases`, by file stem.
 pub(super) fn scan(out: &Path, sweep: &Sweep) -> Result<HashMap<String, Existing>, SweepError> {
