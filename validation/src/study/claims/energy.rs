@@ -2,7 +2,11 @@
 //! SI §2): [`psi_s_fraction`], [`psi_decreases_with_a`],
 //! [`psi_increases_with_a`] (definitions in the parent module's docs).
 
-use super::*;
+use super::{
+    combine, groups, monotone, same_k, table, usable_note, Claim, K_C, PSI_S_FRACTION_BAND,
+};
+use crate::report::{Datum, Verdict};
+use crate::study::cases::{a_label, k_label, CaseRow};
 
 /// `mobius.psi-s-fraction` (module docs). `rows`: every lattice,
 /// Sadowsky-start, Newton equilibrium at `k = 1e-6` (main and convergence

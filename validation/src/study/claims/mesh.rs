@@ -1,7 +1,10 @@
 //! The mesh-convergence claim (SI §2): [`mesh_converged`], evaluated on
 //! the convergence study (definition in the parent module's docs).
 
-use super::*;
+use super::{combine, table, Claim, CONVERGED_CURVE, CONVERGED_ENERGY, CONVERGED_SHAPE};
+use crate::report::{Datum, Table, Verdict};
+use crate::study::cases::{a_label, k_label};
+use crate::study::convergence::ConvergenceStudy;
 
 /// `mobius.mesh-converged` (module docs).
 pub fn mesh_converged(study: Option<&ConvergenceStudy>) -> Claim {

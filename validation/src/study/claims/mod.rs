@@ -75,7 +75,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::cases::{a_label, k_label, CaseRow};
+use super::cases::CaseRow;
 use super::convergence::ConvergenceStudy;
 use crate::report::{CheckRow, Datum, Table, Tolerance, Verdict};
 

@@ -3,7 +3,9 @@
 //! [`area_stretch_below_lattice`], [`stvk_closes_gap`] (definitions in the
 //! parent module's docs).
 
-use super::*;
+use super::{k_agree, table, usable_note, Claim, AGREE, STRETCH_AGREE};
+use crate::report::{Datum, Verdict};
+use crate::study::cases::{a_label, k_label, CaseRow};
 
 /// Which continuum moduli a bending comparison uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -2,7 +2,9 @@
 //! [`self_intersecting_at_pi`], [`flat_annulus_at_pi`] (definitions in the
 //! parent module's docs).
 
-use super::*;
+use super::{combine, groups, same_k, table, usable_note, Claim, FLAT, HOLE};
+use crate::report::{Datum, Verdict};
+use crate::study::cases::{a_label, k_label, CaseRow};
 
 /// `mobius.centreline-counts` (module docs). `rows` as in
 /// [`psi_s_fraction`]'s `main`.
