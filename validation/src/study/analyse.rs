@@ -2,8 +2,16 @@
 //! failures, shape pairs and performance ([`analyse`]), and the claims'
 //! stand-in equilibria ([`with_stand_ins`]).
 
+use super::cases::CaseRow;
+use super::plan::{self, Role};
+use super::{
+    claims, convergence, failures, minimality, pairs, rules, speed, Pairs, Performance, StudyData,
+    StudyOutput, SweepRun,
+};
+use crate::report::{Erratum, Verdict};
+use crate::sweep::grid::SweepModel;
+
 use super::sections::*;
-use super::*;
 
 pub(crate) fn of<'a>(rows: &'a [CaseRow], key: &str) -> Vec<&'a CaseRow> {
     rows.iter().filter(|r| r.sweep == key).collect()
@@ -222,7 +230,7 @@ fn with_stand_ins<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use cases::Energies;
+    use crate::study::cases::Energies;
 
     fn row(method: &str, k: f64, psi: f64, converged: bool) -> CaseRow {
         CaseRow {

@@ -53,9 +53,7 @@ use serde::Serialize;
 pub use plan::StudySize;
 
 use crate::report::charts::{Axis, ChartSpec, LineChart, ScatterChart, Series, SeriesStyle};
-use crate::report::{Block, ChartRef, Datum, Erratum, Section, Table, Verdict};
-use crate::sweep::grid::SweepModel;
-use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep};
+use crate::report::{Block, Datum, Section, Table};
 use cases::{a_label, k_label, CaseRow};
 use plan::Role;
 

@@ -1,11 +1,16 @@
 //! Runs the study's sweeps (resumable) and loads their case rows:
 //! [`mobius_study`], the study's entry point.
 
+use super::cases::{self, CaseRow};
+use super::plan::{self, StudySize};
+use super::{sweep_jobs, StudyOutput, SweepRun, WallTime};
+use crate::report::Block;
+use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep};
+
 use std::path::Path;
 use std::time::Instant;
 
 use super::analyse::analyse;
-use super::*;
 
 /// Runs the Möbius study at `size` into `out` (sweeps under
 /// `out/sweeps/<size>-<sweep>/`; a rerun resumes) and builds its report

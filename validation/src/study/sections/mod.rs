@@ -2,11 +2,15 @@
 //! figures here; speed against accuracy and mesh convergence in
 //! [`numerics`].
 
+use super::cases::{a_label, k_label, CaseRow};
+use super::plan::StudySize;
+use super::{claims, failures, figures, pairs, rules, sweep_jobs, Performance};
+use crate::report::charts::ChartSpec;
+use crate::report::{Block, ChartRef, Datum, Section, Table, Verdict};
+
 mod numerics;
 
 pub(crate) use numerics::{convergence_section, speed_section};
-
-use super::*;
 
 fn chart(name: &str, caption: &str, spec: ChartSpec) -> Block {
     ChartRef::block(name, caption, spec)
