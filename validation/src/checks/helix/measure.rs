@@ -160,8 +160,8 @@ pub(super) fn free_edges(p: &HelixParams, mesh: &LatticeMesh) -> FreeEdges {
             radius: r_edge,
             angle: phi,
         };
-        let u = per_direction(&mesh, &map);
-        let periodic = kt * bending_sum(&mesh, p.bending, &map) / mesh.reference_area();
+        let u = per_direction(mesh, &map);
+        let periodic = kt * bending_sum(mesh, p.bending, &map) / mesh.reference_area();
         for &m in &rows {
             let ann = annulus(m, p.per_row, r0).expect("valid annulus");
             let n = counts(&ann);

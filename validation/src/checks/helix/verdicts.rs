@@ -92,7 +92,7 @@ pub(super) fn periodic_results(p: &HelixParams, patch: &Periodic) -> Vec<CheckRe
         "helix.isotropy-leading",
         "Spread of the leading coefficient over φ ∈ [0, π/3)",
         "SI after eq. EL: E_B is independent of φ",
-        &leading,
+        leading,
         1e-6,
     );
     if enough_angles {
