@@ -3,7 +3,9 @@
 //! [`area_stretch_below_lattice`], [`stvk_closes_gap`] (definitions in the
 //! parent module's docs).
 
-use super::*;
+use super::{k_agree, table, usable_note, Claim, AGREE, STRETCH_AGREE};
+use crate::report::{Datum, Verdict};
+use crate::study::cases::{a_label, k_label, CaseRow};
 
 /// Which continuum moduli a bending comparison uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -280,7 +282,7 @@ pub fn stvk_closes_gap(rows: &[&CaseRow]) -> Claim {
         id: "mobius.stvk-closes-gap".into(),
         title: "A full membrane law (St Venant–Kirchhoff) accounts for the lattice's stretching energy".into(),
         statement: "(study question) the area law misses in-plane shear; the SI attributes the gap to shear energy. Does St Venant–Kirchhoff with the Seung–Nelson constants λ = μ_sh = √3k_l/4 close it?".into(),
-        source: "SI §3.3 Numerical results (the shear remark); DESIGN §6".into(),
+        source: "SI §3.3 Numerical results (the shear remark); docs/design.md §6".into(),
         definition: format!(
             "StVK on each lattice equilibrium: |Ψ_s^StVK/Ψ_s^lat − 1| ≤ {} % in every usable case",
             100.0 * STRETCH_AGREE

@@ -2,11 +2,15 @@
 //! figures here; speed against accuracy and mesh convergence in
 //! [`numerics`].
 
+use super::cases::{a_label, k_label, CaseRow};
+use super::plan::StudySize;
+use super::{claims, failures, figures, pairs, rules, sweep_jobs, Performance};
+use crate::report::charts::ChartSpec;
+use crate::report::{Block, ChartRef, Datum, Section, Table, Verdict};
+
 mod numerics;
 
 pub(crate) use numerics::{convergence_section, speed_section};
-
-use super::*;
 
 fn chart(name: &str, caption: &str, spec: ChartSpec) -> Block {
     ChartRef::block(name, caption, spec)
@@ -178,7 +182,7 @@ pub(crate) fn case_table(rows: &[&CaseRow], caption: &str) -> Table {
                     },
                     match &r.error {
                         Some(e) => format!("error: {e}").into(),
-                        None => r.stop.clone().into(),
+                        None => r.stop.map(latcon::minimise::StopReason::as_str).into(),
                     },
                     r.iterations.into(),
                     r.wall_time.into(),
