@@ -11,6 +11,11 @@
 //!   (what `ShiftedCholesky` does today);
 //! * `amd-vertex` — AMD on the 2958-vertex graph (the 3×3 blocks), each
 //!   vertex expanded to its 3 unknowns;
+//! * `nd-vertex` — nested dissection on the vertex graph
+//!   (`latcon::minimise::ordering`), expanded the same way.
+//!
+//! `LATCON_BENCH_M=<m>` measures the a = 4π band with m rows instead of 16
+//! (m = 64: 45 240 points; m = 128: 179 697).
 //!
 //! (faer 0.24's `SymmetricOrdering::Identity` panics in the numeric
 //! factorisation here, so the natural order is not measured.)
@@ -32,8 +37,13 @@ use latcon::mesh::{mobius, StripSize};
 use latcon_lattice::{LatticeModel, LatticeTerms};
 
 fn main() {
-    let size = StripSize::from_aspect_ratio(4.0 * std::f64::consts::PI, 16, 1.0).unwrap();
-    let mesh = mobius(16, size.per_row, size.spacing).unwrap();
+    let m: usize = std::env::var("LATCON_BENCH_M")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(16);
+    let size = StripSize::from_aspect_ratio(4.0 * std::f64::consts::PI, m, 1.0).unwrap();
+    let mesh = mobius(m, size.per_row, size.spacing).unwrap();
+    println!("a = 4π, m = {m}: {} points", mesh.reference.len());
     let band = SadowskyBand::for_mesh(&mesh, DEFAULT_RHO).unwrap();
     let x0 = flatten(&embed(&mesh, &band));
     let energy = LatticeModel::from_stretchability(1e-3).energy(&mesh, LatticeTerms::All);
@@ -99,9 +109,13 @@ fn main() {
         "{:>11} {:>12} {:>10} {:>14} {:>14}",
         "ordering", "nnz(L)", "L (MB)", "symbolic (ms)", "numeric (ms)"
     );
-    for name in ["amd-scalar", "amd-vertex"] {
+    for name in ["amd-scalar", "amd-vertex", "nd-vertex"] {
         let t0 = Instant::now();
-        let (fwd, inv): (Vec<usize>, Vec<usize>) = if name == "amd-vertex" {
+        let (fwd, inv): (Vec<usize>, Vec<usize>) = if name == "nd-vertex" {
+            let graph = latcon::minimise::ordering::vertex_graph(&h, 3);
+            let order = latcon::minimise::ordering::nested_dissection(&graph);
+            latcon::minimise::ordering::expand_blocks(&order, 3)
+        } else if name == "amd-vertex" {
             let (mut pv, mut pvi) = (vec![0usize; nv], vec![0usize; nv]);
             let nnz = vpattern.compute_nnz();
             let mut buf = MemBuffer::new(amd::order_scratch::<usize>(nv, nnz));

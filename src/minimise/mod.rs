@@ -22,6 +22,7 @@ mod newton_homotopy;
 mod newton_tr;
 pub mod objective;
 pub mod observer;
+pub mod ordering;
 pub mod report;
 mod run;
 pub mod stability;

@@ -72,9 +72,7 @@ use std::sync::Arc;
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
-};
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 use serde::{Deserialize, Serialize};
@@ -215,6 +213,8 @@ pub(crate) struct ShiftedCholesky {
     solve_work: MemBuffer,
     /// Symbolic factorisations done so far.
     pub symbolic_factorisations: usize,
+    /// The fill-reducing ordering of the symbolic factorisation.
+    pub ordering: super::ordering::Ordering,
 }
 
 /// Lower triangle (diagonal first in each column) of `h`.
@@ -244,14 +244,11 @@ impl ShiftedCholesky {
     pub fn new(h: &SymmetricCsc) -> Self {
         let (col_ptr, rows, lower) = lower_triangle(h);
         let pattern = SymbolicSparseColMat::new_checked(h.n, h.n, col_ptr, None, rows);
-        let symbolic = factorize_symbolic_cholesky(
-            pattern.as_ref(),
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            Default::default(),
-        )
-        .expect("symbolic Cholesky: out of memory or index overflow");
-        Self::with_symbolic(pattern, Arc::new(symbolic), lower, 1)
+        let (symbolic, ordering) = super::ordering::symbolic_cholesky(pattern.as_ref(), h)
+            .expect("symbolic Cholesky: out of memory or index overflow");
+        let mut this = Self::with_symbolic(pattern, Arc::new(symbolic), lower, 1);
+        this.ordering = ordering;
+        this
     }
 
     fn with_symbolic(
@@ -273,6 +270,7 @@ impl ShiftedCholesky {
             work,
             solve_work,
             symbolic_factorisations,
+            ordering: super::ordering::Ordering::AmdScalar,
         }
     }
 
@@ -295,7 +293,10 @@ impl ShiftedCholesky {
     pub fn sibling(&self, h: &SymmetricCsc) -> Self {
         let (_, _, lower) = lower_triangle(h);
         debug_assert_eq!(lower.len(), self.lower.len());
-        Self::with_symbolic(self.pattern.clone(), self.symbolic.clone(), lower, 0)
+        let mut sibling =
+            Self::with_symbolic(self.pattern.clone(), self.symbolic.clone(), lower, 0);
+        sibling.ordering = self.ordering;
+        sibling
     }
 
     /// Numeric factorisation of `H + shift·I` into the stored factor;
