@@ -34,6 +34,25 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// Formats `latcon export` writes.
+#[derive(Subcommand, Debug)]
+pub enum ExportFormat {
+    /// A LAMMPS data file (atoms, bonds, angles; harmonic styles) and input
+    /// scripts: `in.energy` (the start's bond and angle energies, `run 0`)
+    /// and `in.minimise` (CG, dumping the final positions). Lattice scenes
+    /// with angular springs only.
+    Lammps {
+        /// Built-in scene name or scene TOML file.
+        scene: String,
+        /// Override a scene key (repeatable), as for `latcon run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output directory.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Run one scene (a built-in name or a TOML file) and write its results.
@@ -121,6 +140,11 @@ pub enum Command {
         /// Print the cases (index, shard-relevant unit, id, overrides) and exit.
         #[arg(long)]
         list: bool,
+    },
+    /// Write a scene for another tool (see the README's "Interoperation").
+    Export {
+        #[command(subcommand)]
+        format: ExportFormat,
     },
     /// Merge sweep directories (e.g. the shards of one sweep) into one.
     Merge {
@@ -301,6 +325,9 @@ pub fn run_command(command: Command) -> i32 {
                 }
             }
         }
+        Command::Export {
+            format: ExportFormat::Lammps { scene, set, out },
+        } => crate::export::cmd_export_lammps(&scene, &set, &out),
         Command::Merge { dirs, out } => match sweep::merge(&dirs, &out) {
             Ok(report) => {
                 println!("{}", report.summary_text(&out));

@@ -14,6 +14,7 @@
 
 pub mod checks;
 pub mod cli;
+pub mod export;
 pub mod fitted;
 pub mod harness;
 pub mod panics;
