@@ -148,6 +148,25 @@ fn sweep_writes_every_case_file_and_results() {
                 assert!(files.contains(&format!("{id}.json")), "{id}: {files:?}");
                 assert!(out.join("vtk").join(format!("{id}.vtu")).is_file(), "{id}");
             }
+            // one ParaView collection per chain, its files in increasing k
+            // with timestep = k (fails if unsorted, missing or misnamed)
+            let pvd = std::fs::read_to_string(
+                out.join("vtk").join(format!("lattice_{start}_m4_{a}.pvd")),
+            )
+            .unwrap();
+            let listed: Vec<&str> = pvd
+                .split("file=\"")
+                .skip(1)
+                .map(|s| s.split('"').next().unwrap())
+                .collect();
+            let expected: Vec<String> = ["k1e-03", "k1e-02", "k1e-01"]
+                .iter()
+                .map(|k| format!("lattice_{start}_m4_{a}_{k}.vtu"))
+                .collect();
+            assert_eq!(listed, expected, "{pvd}");
+            for k in ["1e-3", "1e-2", "1e-1"] {
+                assert!(pvd.contains(&format!("timestep=\"{k}\"")), "{pvd}");
+            }
         }
     }
     let timings = read_json(&out.join("timings.json"));

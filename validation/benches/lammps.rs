@@ -53,29 +53,28 @@ fn main() {
     let outcome = run_scene(&scene, &source, false).unwrap();
     let latcon_time = t.elapsed().as_secs_f64();
     let r = outcome.minimiser.as_ref().unwrap();
-    let latcon_x: Vec<[f64; 3]> = outcome.x.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect();
+    let latcon_x: Vec<[f64; 3]> = outcome
+        .x
+        .chunks_exact(3)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect();
     println!(
         "a = 4π, m = {m}, k = {k}: {} atoms, {} bonds, {} angles, gtol = ftol = 1e-8",
         export.positions.len(),
         export.bonds.len(),
         export.angles.len()
     );
-    println!("{:>22} {:>11} {:>10} {:>24} {:>12}", "", "iterations", "time (s)", "energy E", "|grad E|");
     println!(
-        "{:>22} {:>11} {:>10.2} {:>24.16e} {:>12.3e}",
-        "LAMMPS CG",
-        e["iterations"],
-        lammps_time,
-        lammps_energy,
-        e["fnorm"]
+        "{:>22} {:>11} {:>10} {:>24} {:>12}",
+        "", "iterations", "time (s)", "energy E", "|grad E|"
     );
     println!(
         "{:>22} {:>11} {:>10.2} {:>24.16e} {:>12.3e}",
-        "latcon Newton",
-        r.iterations,
-        latcon_time,
-        r.energy,
-        r.gradient_norm
+        "LAMMPS CG", e["iterations"], lammps_time, lammps_energy, e["fnorm"]
+    );
+    println!(
+        "{:>22} {:>11} {:>10.2} {:>24.16e} {:>12.3e}",
+        "latcon Newton", r.iterations, latcon_time, r.energy, r.gradient_norm
     );
     let alignment = kabsch_align(&lammps_x, &latcon_x).unwrap();
     println!(

@@ -6,6 +6,7 @@
 //! ```text
 //! DIR/cases/<id>.json   one record per finished case (see `record`)
 //! DIR/vtk/<id>.vtu      final shapes (with --vtk)
+//! DIR/vtk/<chain>.pvd    ParaView collection of a chain in k (with --vtk)
 //! DIR/states/<id>.f64   final positions, little-endian f64 (with
 //!                       --continuation: the next case of the chain starts
 //!                       from them, also after a resume; with --states:
@@ -61,6 +62,7 @@ use super::record::{self, CaseFile, Status};
 use super::shard::Shard;
 use super::SweepError;
 
+mod collections;
 mod execute;
 mod layout;
 mod progress;
@@ -316,6 +318,9 @@ pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, 
         )));
     }
 
+    if options.vtk {
+        collections::write_collections(out, sweep).map_err(SweepError::Failure)?;
+    }
     if options.shard.is_all() && report.interrupted == 0 {
         let mut records = Vec::with_capacity(sweep.cases.len());
         for c in &sweep.cases {
