@@ -5,7 +5,9 @@
 //! point [`minimise`]. The algorithms live one per file: [`cg`] (PR+
 //! conjugate gradient), [`fire`](mod@fire) (FIRE 2.0),
 //! [`lbfgs`](mod@lbfgs) (L-BFGS), [`newton`](mod@newton) (shifted sparse
-//! Newton), with the line searches in [`line_search`] and the shared
+//! Newton), with the Hessian analysis of a state in [`stability`]
+//! (Cholesky test), [`modes`] (lowest eigenpairs, Morse index) and
+//! [`inertia`](mod@inertia) (Sylvester inertia of an `LDLᵀ`), with the line searches in [`line_search`] and the shared
 //! bookkeeping (history, stop tests) in `run.rs`.
 //!
 //! Every run returns a [`StopReason`] and a [`HistoryEntry`] per accepted
@@ -14,8 +16,13 @@
 
 pub mod cg;
 pub mod fire;
+pub mod inertia;
+mod lanczos;
 pub mod lbfgs;
 pub mod line_search;
+pub mod modes;
+#[cfg(test)]
+mod modes_tests;
 pub mod newton;
 mod newton_corrector;
 mod newton_homotopy;
@@ -34,8 +41,13 @@ use serde::{Deserialize, Serialize};
 
 pub use cg::{conjugate_gradient, CgParams};
 pub use fire::{fire, FireParams};
+pub use inertia::{index_by_inertia, MorseIndex, MorseMethod};
 pub use lbfgs::{lbfgs, LbfgsParams};
 pub use line_search::{ArmijoParams, LineSearchFailure, WolfeParams};
+pub use modes::{
+    lowest_modes, lowest_modes_of, Mode, ModeClass, ModeCounts, ModeThresholds, Modes, ModesError,
+    ModesOptions,
+};
 pub use newton::{
     newton, CorrectorParams, Globalisation, HomotopyParams, HomotopyStage, NewtonParams,
     PsdProjection, TrustRegionParams,

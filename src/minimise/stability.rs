@@ -11,9 +11,16 @@
 //! Gershgorin bound `g = max_i Σ_j |H_ij| ≥ |λ|` (beyond which `H + sI` is
 //! positive definite); if even that does not factorise (round-off), there
 //! is no bound to report.
+//!
+//! The Morse index (eigenvalues below `−σ`, so `stable` ⇔ index 0) is
+//! counted by the inertia of an `LDLᵀ` of `H + σI`
+//! ([`super::inertia::index_by_inertia`]); `None` when that
+//! factorisation broke down (then [`super::modes::lowest_modes`] counts
+//! it from the spectrum).
 
 use serde::{Deserialize, Serialize};
 
+use super::inertia::{gershgorin, index_by_inertia, MorseIndex};
 use super::newton::ShiftedCholesky;
 use super::objective::Objective;
 
@@ -29,6 +36,10 @@ pub struct Stability {
     /// shift up to twice the Gershgorin bound factorised (never the last
     /// shift tried: that one failed, so it bounds nothing).
     pub negative_eigenvalue_bound: Option<f64>,
+    /// Eigenvalues below `−σ` and how they were counted; absent in
+    /// records written before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub morse_index: Option<MorseIndex>,
 }
 
 /// Tests the state `x` of `objective`; `None` if it has no Hessian or the
@@ -41,17 +52,19 @@ pub fn stability(objective: &dyn Objective, x: &[f64], relative_shift: f64) -> O
     }
     let scale = h.max_abs_diagonal().max(f64::MIN_POSITIVE);
     let sigma = relative_shift * scale;
+    let morse_index = index_by_inertia(&h, sigma).ok();
     let mut chol = ShiftedCholesky::new(&h);
     if chol.factor(sigma) {
         return Some(Stability {
             stable: true,
             test_shift: sigma,
             negative_eigenvalue_bound: None,
+            morse_index,
         });
     }
     // every eigenvalue lies in [−g, g]: H + sI is positive definite for
     // s > g, so doubling past 2g without success means round-off
-    let limit = 2.0 * gershgorin_bound(&h).max(sigma);
+    let limit = 2.0 * gershgorin(&h).max(sigma);
     let mut s = 2.0 * sigma;
     let mut bound = None;
     while s <= limit {
@@ -65,18 +78,8 @@ pub fn stability(objective: &dyn Objective, x: &[f64], relative_shift: f64) -> O
         stable: false,
         test_shift: sigma,
         negative_eigenvalue_bound: bound,
+        morse_index,
     })
-}
-
-/// `max_i Σ_j |H_ij|`, an upper bound on every `|λ|` (Gershgorin).
-fn gershgorin_bound(h: &crate::energy::SymmetricCsc) -> f64 {
-    let mut rows = vec![0.0f64; h.n];
-    for c in 0..h.n {
-        for p in h.col_ptr[c]..h.col_ptr[c + 1] {
-            rows[h.row_idx[p]] += h.values[p].abs();
-        }
-    }
-    rows.into_iter().fold(0.0, f64::max)
 }
 
 #[cfg(test)]
@@ -93,6 +96,8 @@ mod tests {
         // = [[−398, 0], [0, 200]]: one eigenvalue −398
         let s = stability(&r, &[0.0, 1.0], 1e-10).unwrap();
         assert!(!s.stable);
+        assert_eq!(s.morse_index.map(|m| m.count), Some(1));
+        assert_eq!(at_min.morse_index.map(|m| m.count), Some(0));
         let bound = s.negative_eigenvalue_bound.unwrap();
         assert!((398.0..2.0 * 398.0).contains(&bound), "{bound}");
     }
