@@ -54,6 +54,12 @@ pub enum Command {
         /// same scene left in the output directory.
         #[arg(long)]
         resume: bool,
+        /// Also compute the N lowest Hessian eigenpairs of the final state
+        /// (rigid/unstable/soft/stiff, Morse index, condition estimate):
+        /// DIR/<name>.modes.json and mode_1 … mode_N in the .vtu. N is a
+        /// whole number, 1 ..= the degrees of freedom (3 × vertices).
+        #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = parse_modes)]
+        modes: Option<usize>,
     },
     /// List the built-in scenes (or, with --keys, every scene key).
     Scenes {
@@ -160,6 +166,17 @@ pub enum Command {
     },
 }
 
+/// `--modes`: a whole number ≥ 1 (the upper bound, the scene's degrees of
+/// freedom, is checked once the scene is loaded).
+fn parse_modes(s: &str) -> Result<usize, String> {
+    let allowed = "allowed: a whole number of modes, 1 ..= the degrees of freedom (3 × vertices)";
+    match s.trim().parse::<i64>() {
+        Ok(n) if n >= 1 => Ok(n as usize),
+        Ok(n) => Err(format!("--modes {n}: {allowed}")),
+        Err(_) => Err(format!("--modes {s:?} is not a whole number; {allowed}")),
+    }
+}
+
 fn parse_mutant(s: &str) -> Result<latcon::mutant::Mutant, String> {
     latcon::mutant::Mutant::from_name(s).ok_or_else(|| {
         let names: Vec<&str> = latcon::mutant::Mutant::ALL
@@ -203,7 +220,8 @@ pub fn run_command(command: Command) -> i32 {
             out,
             quiet,
             resume,
-        } => cmd_run(&scene, &set, out, quiet, resume),
+            modes,
+        } => cmd_run(&scene, &set, out, quiet, resume, modes),
         Command::Scenes { keys } => {
             if keys {
                 for k in scene::KEYS {
@@ -400,7 +418,35 @@ fn cmd_run_check(scene: &scene::Scene, source: &str, out: &std::path::Path) -> i
     }
 }
 
-fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool, resume: bool) -> i32 {
+/// `--modes n` against the scene: a minimisation scene with at least `n`
+/// degrees of freedom.
+fn check_modes(scene: &scene::Scene, source: &str, n: usize) -> Result<(), String> {
+    if scene.check.is_some() {
+        return Err(format!(
+            "--modes {n}: {source} is a check scene; --modes applies to scenes that compute a shape"
+        ));
+    }
+    let vertices = crate::run::mesh::build_mesh(&scene.mesh)
+        .map_err(|e| format!("{source}: {e}"))?
+        .lattice
+        .n_vertices();
+    let dof = 3 * vertices;
+    if n > dof {
+        return Err(format!(
+            "--modes {n}: allowed 1 ..= {dof} (the degrees of freedom of {source}: 3 × {vertices} vertices)"
+        ));
+    }
+    Ok(())
+}
+
+fn cmd_run(
+    spec: &str,
+    set: &[String],
+    out: Option<PathBuf>,
+    quiet: bool,
+    resume: bool,
+    modes: Option<usize>,
+) -> i32 {
     let (scene, source) = match scene::load(spec, set) {
         Ok(s) => s,
         Err(e) => {
@@ -416,6 +462,12 @@ fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool, resume
         );
         return 2;
     }
+    if let Some(n) = modes {
+        if let Err(e) = check_modes(&scene, &source, n) {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    }
     if scene.check.is_some() {
         return cmd_run_check(&scene, &source, &out);
     }
@@ -424,6 +476,7 @@ fn cmd_run(spec: &str, set: &[String], out: Option<PathBuf>, quiet: bool, resume
         checkpoint_dir: Some(out.clone()),
         resume,
         initial: None,
+        modes,
     };
     let outcome = match crate::run::run_scene_with(&scene, &source, &control) {
         Ok(o) => o,

@@ -12,6 +12,7 @@ pub mod fields;
 pub mod lenient;
 pub mod mesh;
 pub mod model;
+pub mod modes;
 pub mod progress;
 pub mod start;
 pub mod summary;
@@ -50,6 +51,8 @@ pub struct RunOutcome {
     /// The options the minimiser ran with (FIRE's time step is derived).
     pub minimiser_options: Option<MinimiseOptions>,
     pub measurements: Measurements,
+    /// The lowest Hessian eigenpairs of the final state (`--modes N`).
+    pub modes: Option<latcon::minimise::Modes>,
     /// Seconds for the whole run (mesh, start, minimisation, measurements).
     pub wall_time: f64,
 }
@@ -144,6 +147,10 @@ impl RunOutcome {
                 );
             }
         }
+        if let Some(m) = &self.modes {
+            s += "\n";
+            s += &modes::summary_line(m);
+        }
         if self.measurements.self_intersections > 0 {
             s += &format!(
                 "\nwarning: the final shape self-intersects ({} face pairs); the model has no self-contact",
@@ -209,6 +216,9 @@ pub struct RunControl {
     pub resume: bool,
     /// Start from these positions instead of the scene's `[start]`.
     pub initial: Option<start::Start>,
+    /// Compute the lowest `N` Hessian eigenpairs of the final state
+    /// (`--modes N`; validated by the caller to lie in `1 ..= dim`).
+    pub modes: Option<usize>,
 }
 
 /// Runs a validated scene. `show_progress` draws a progress spinner.
@@ -342,9 +352,23 @@ pub fn run_scene_with(
     }
     let final_energies = model.report(lm, &x);
     let mut measurements = measure(&built, &x);
-    if minimiser.as_ref().is_some_and(|r| r.stop.converged()) {
+    // the Hessian test: converged runs, and any run asked for its modes
+    if control.modes.is_some() || minimiser.as_ref().is_some_and(|r| r.stop.converged()) {
         measurements.stability = latcon::minimise::stability(model.energy(), &x, 1e-9);
     }
+    let modes = match control.modes {
+        Some(n) => {
+            let m = modes::compute_modes(model.energy(), &x, n)?;
+            if let Some(st) = &mut measurements.stability {
+                // the inertia count, or the spectrum's if the inertia failed
+                if st.morse_index.is_none() {
+                    st.morse_index = Some(m.morse_index);
+                }
+            }
+            Some(m)
+        }
+        None => None,
+    };
     Ok(RunOutcome {
         scene: scene.clone(),
         source: source.to_string(),
@@ -356,6 +380,7 @@ pub fn run_scene_with(
         minimiser,
         minimiser_options,
         measurements,
+        modes,
         wall_time: t0.elapsed().as_secs_f64(),
         mesh: built,
         model,
@@ -382,14 +407,18 @@ fn measure(built: &BuiltMesh, x: &[f64]) -> Measurements {
     }
 }
 
-/// Writes `<name>.vtu` (if the scene asks) and `<name>.json` into `out`,
-/// each atomically (temp file + rename).
+/// Writes `<name>.vtu` (if the scene asks; with `mode_1 … mode_N` when
+/// modes were computed), `<name>.modes.json` (when they were) and
+/// `<name>.json` into `out`, each atomically (temp file + rename).
 pub fn write_outputs(outcome: &RunOutcome, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let name = &outcome.scene.name;
     if outcome.scene.output.vtu {
         let points: Vec<[f64; 3]> = outcome.x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-        let fields = fields::point_fields(&outcome.mesh.lattice, &outcome.model, &outcome.x);
+        let mut fields = fields::point_fields(&outcome.mesh.lattice, &outcome.model, &outcome.x);
+        if let Some(m) = &outcome.modes {
+            modes::add_mode_fields(m, &mut fields);
+        }
         latcon::io::write_vtu(
             out.join(format!("{name}.vtu")),
             &points,
@@ -397,6 +426,19 @@ pub fn write_outputs(outcome: &RunOutcome, out: &Path) -> Result<(), String> {
             &fields,
         )
         .map_err(|e| e.to_string())?;
+    }
+    if let Some(m) = &outcome.modes {
+        let file = modes::ModesFile {
+            scene: name.clone(),
+            source: outcome.source.clone(),
+            model: outcome.scene.model.kind.as_str().to_string(),
+            state: "final".to_string(),
+            vtu_field_normalisation: modes::FIELD_NORMALISATION.to_string(),
+            vtu_fields: modes::field_names(m),
+            modes: m.clone(),
+        };
+        latcon::io::write_json_atomic(out.join(format!("{name}.modes.json")), &file)
+            .map_err(|e| e.to_string())?;
     }
     latcon::io::write_json_atomic(out.join(format!("{name}.json")), &outcome.summary())
         .map_err(|e| e.to_string())?;

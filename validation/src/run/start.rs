@@ -73,6 +73,16 @@ pub fn build_start(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, String
         }
     };
     let mut x = embed::flatten(&positions);
+    if spec.scale != 1.0 {
+        let n = positions.len().max(1) as f64;
+        let c = positions.iter().fold([0.0; 3], |a, p| {
+            [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]
+        });
+        for (i, v) in x.iter_mut().enumerate() {
+            *v = c[i % 3] + spec.scale * (*v - c[i % 3]);
+        }
+        info.scale = Some(spec.scale);
+    }
     if spec.perturbation > 0.0 {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(spec.seed);
         for v in &mut x {

@@ -173,6 +173,9 @@ pub struct StartRecord {
     /// Twisted annulus: radius of its centreline circle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub centreline_radius: Option<f64>,
+    /// Uniform scaling about the centroid, if not 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
     /// The seeded random perturbation, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub perturbation: Option<f64>,
@@ -197,6 +200,7 @@ impl StartRecord {
             rho: None,
             zone_entries: None,
             centreline_radius: None,
+            scale: None,
             perturbation: None,
             seed: None,
             resumed_from: None,

@@ -160,6 +160,12 @@ pub const KEYS: &[KeyInfo] = &[
         "finite (radians; cylinder)"
     ),
     key!("start.perturbation", None, Float, "finite, ≥ 0"),
+    key!(
+        "start.scale",
+        Some("scale"),
+        Float,
+        "finite, > 0 (uniform scaling about the centroid; < 1 compresses every spring)"
+    ),
     key!("start.seed", None, Int, "integer ≥ 0"),
     key!("model.kind", Some("model"), Str, "lattice | continuum"),
     key!(

@@ -102,6 +102,13 @@ pub struct StartSpec {
     /// Seed of the perturbation.
     #[serde(default)]
     pub seed: u64,
+    /// Uniform scaling of the start about its centroid (before the
+    /// perturbation): `< 1` compresses every spring of a stress-free
+    /// start by `1/scale − 1` (the saddle scene in the README). Default 1,
+    /// not written when 1 (scene records and sweep fingerprints of
+    /// unscaled scenes are unchanged).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub scale: f64,
 }
 
 impl Default for StartSpec {
@@ -114,6 +121,7 @@ impl Default for StartSpec {
             lattice_angle: 0.0,
             perturbation: 0.0,
             seed: 0,
+            scale: 1.0,
         }
     }
 }
@@ -451,6 +459,10 @@ impl CheckKind {
             CheckKind::Graphene => "graphene",
         }
     }
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 fn one() -> f64 {

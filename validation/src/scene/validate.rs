@@ -170,6 +170,7 @@ fn validate_start(scene: &Scene, source: &str) -> Result<(), SceneError> {
     let m = &scene.mesh;
     let s = &scene.start;
     non_negative(source, "start.perturbation", s.perturbation)?;
+    positive(source, "start.scale", s.scale)?;
     if !s.lattice_angle.is_finite() {
         return Err(bad(source, "start.lattice_angle", s.lattice_angle));
     }
