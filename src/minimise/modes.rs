@@ -30,10 +30,14 @@
 //! Rayleigh quotients. At an equilibrium of an invariant energy `HZ = 0`
 //! and the split is exact; away from one (a rigid rotation of a
 //! pre-stressed state changes the energy at second order,
-//! `uᵀHu = −gᵀΩ²x`) the rigid block and the complement couple, which the
-//! residuals of both then show. Convergence is tested on the deflated
-//! residual `‖P(Hv − λv)‖ ≤ residual_tolerance · s`; the reported
-//! residual is the full one.
+//! `uᵀHu = −gᵀΩ²x`) the rigid block and the complement couple, and the
+//! projected shift-inverted operator would no longer be that of `H`: the
+//! span is therefore deflated only where it is invariant, `max_i ‖H z_i‖
+//! ≤ rigid_invariance · s` (recorded as `rigid_coupling`); elsewhere
+//! Lanczos runs on the whole space and rigid modes are recognised by
+//! their overlap. Convergence is tested on the deflated residual
+//! `‖P(Hv − λv)‖ ≤ residual_tolerance · s`; the reported residual is the
+//! full one.
 //!
 //! **Classification** ([`ModeClass`], thresholds in [`ModeThresholds`]):
 //! *rigid* if `‖Zᵀv‖² ≥ rigid_overlap`; otherwise *unstable* if
@@ -99,6 +103,9 @@ pub struct ModesOptions {
     pub max_basis: usize,
     /// Lanczos vectors for the `λ_max` estimate.
     pub largest_eigenvalue_vectors: usize,
+    /// The rigid span is deflated only if it is invariant,
+    /// `max_i ‖H z_i‖ ≤ rigid_invariance · s` (module docs).
+    pub rigid_invariance: f64,
     pub thresholds: ModeThresholds,
 }
 
@@ -110,6 +117,7 @@ impl Default for ModesOptions {
             block: 4,
             max_basis: 400,
             largest_eigenvalue_vectors: 40,
+            rigid_invariance: 1e-6,
             thresholds: ModeThresholds::default(),
         }
     }
@@ -187,8 +195,12 @@ pub struct Modes {
     pub shift: f64,
     /// Lanczos basis size (= sparse solves).
     pub basis_size: usize,
-    /// Rigid motions deflated (6 for a free sheet not on a line).
+    /// Rigid motions deflated (6 for a free sheet not on a line at an
+    /// equilibrium; 0 where the rigid span is not invariant).
     pub rigid_span: usize,
+    /// `max_i ‖H z_i‖` over the rigid basis: 0 at an equilibrium of an
+    /// invariant energy.
+    pub rigid_coupling: f64,
     /// The lowest `requested` modes, ascending eigenvalue.
     pub modes: Vec<Mode>,
     pub counts: ModeCounts,
@@ -286,7 +298,17 @@ pub(crate) fn lowest_modes_variant(
             });
         }
     }
-    let deflated: &[Vec<f64>] = if variant == Variant::NoDeflation {
+    // deflate the rigid span only where it is invariant (an equilibrium)
+    let rigid_coupling = rigid
+        .iter()
+        .map(|z| {
+            let mut hz = vec![0.0; z.len()];
+            h.mul_vec(z, &mut hz);
+            norm(&hz)
+        })
+        .fold(0.0, f64::max);
+    let invariant = rigid_coupling <= options.rigid_invariance * scale;
+    let deflated: &[Vec<f64>] = if variant == Variant::NoDeflation || !invariant {
         &[]
     } else {
         rigid
@@ -318,8 +340,13 @@ pub(crate) fn lowest_modes_variant(
         &mut accept,
     );
     let converged = ritz.accepted || converged;
-    // the rigid block ZᵀHZ, diagonalised
-    let mut vectors = rigid_block_modes(h, rigid);
+    // the rigid block ZᵀHZ, diagonalised (when not deflated, the rigid
+    // motions are among the Lanczos vectors, found by their overlap)
+    let mut vectors = if invariant {
+        rigid_block_modes(h, rigid)
+    } else {
+        Vec::new()
+    };
     vectors.extend(ritz.vectors);
     let mut modes: Vec<Mode> = vectors
         .into_iter()
@@ -366,15 +393,25 @@ pub(crate) fn lowest_modes_variant(
         thresholds: t,
         residual_target: target,
         converged,
-        method: format!(
-            "shift-invert block Lanczos (block {}, full reorthogonalisation) on (H + σI)⁻¹ \
-             restricted to the complement of the {} rigid motions; rigid modes from the \
-             {}×{} block ZᵀHZ",
-            options.block.max(1),
-            deflated.len(),
-            rigid.len(),
-            rigid.len()
-        ),
+        method: if invariant {
+            format!(
+                "shift-invert block Lanczos (block {}, full reorthogonalisation) on (H + σI)⁻¹ \
+                 restricted to the complement of the {} rigid motions; rigid modes from the \
+                 {}×{} block ZᵀHZ",
+                options.block.max(1),
+                deflated.len(),
+                rigid.len(),
+                rigid.len()
+            )
+        } else {
+            format!(
+                "shift-invert block Lanczos (block {}, full reorthogonalisation) on (H + σI)⁻¹, \
+                 whole space: the rigid span is not invariant here (max ‖Hz‖ = {rigid_coupling:.3e}, \
+                 not an equilibrium), rigid modes found by their overlap",
+                options.block.max(1)
+            )
+        },
+        rigid_coupling,
         shift: sigma,
         basis_size: ritz.basis_size,
         rigid_span: deflated.len(),

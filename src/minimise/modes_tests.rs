@@ -154,6 +154,7 @@ fn compressed_spring_patch_has_index_equal_to_its_vertex_count() {
     let mesh = crate::mesh::triangle_patch(6, 1.0).unwrap();
     let v = mesh.n_vertices();
     let edges = mesh.mesh.edges().to_vec();
+    let edges_of = edges.clone();
     let rest = vec![1.0; edges.len()];
     let energy = Energy::new(v).with_term(1.0, Box::new(Springs { pairs: edges, rest }));
     for s in [0.999, 0.99] {
@@ -174,5 +175,28 @@ fn compressed_spring_patch_has_index_equal_to_its_vertex_count() {
         assert_eq!(modes.morse_index.count, v, "s = {s}");
         assert_eq!(modes.morse_index.method, MorseMethod::LdltInertia);
         assert!(modes.modes.iter().all(|m| m.eigenvalue < 0.0));
+        // not an equilibrium: the rigid span is not deflated, and the
+        // lowest eigenvalue is the out-of-plane −ε' μ_max(L)
+        assert_eq!(modes.rigid_span, 0);
+        let laplacian = nalgebra::DMatrix::from_fn(v, v, |a, b| {
+            let degree = edges_of.iter().filter(|e| e.contains(&a)).count() as f64;
+            let joined = edges_of.iter().any(|e| *e == [a, b] || *e == [b, a]);
+            if a == b {
+                degree
+            } else if joined {
+                -1.0
+            } else {
+                0.0
+            }
+        });
+        let mu_max = nalgebra::SymmetricEigen::new(laplacian).eigenvalues.max();
+        let expected = -(1.0 / s - 1.0) * mu_max;
+        let lowest = &modes.modes[0];
+        assert!(
+            (lowest.eigenvalue - expected).abs() < 1e-10,
+            "{} vs {expected}",
+            lowest.eigenvalue
+        );
+        assert!(lowest.residual < 1e-9, "{}", lowest.residual);
     }
 }
