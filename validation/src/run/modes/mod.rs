@@ -110,3 +110,6 @@ fn class_name(c: ModeClass) -> &'static str {
         ModeClass::Stiff => "stiff",
     }
 }
+
+#[cfg(test)]
+mod tests;
