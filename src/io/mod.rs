@@ -13,12 +13,14 @@
 
 pub mod atomic;
 pub mod json;
+pub mod matrix_market;
 pub mod vtk;
 
 use std::path::PathBuf;
 
 pub use atomic::write_atomic;
 pub use json::{to_json_pretty, write_json_atomic};
+pub use matrix_market::{symmetric_matrix_market, vector_matrix_market};
 pub use vtk::{vtu_bytes, write_vtu, FieldData, VtuFields};
 
 /// Errors of the output writers.
