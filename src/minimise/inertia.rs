@@ -124,7 +124,7 @@ pub fn index_by_inertia(h: &SymmetricCsc, tolerance: f64) -> Result<MorseIndex, 
     }
     // accuracy: solve (H + tol·I) y = b and check the residual
     let n = h.n;
-    let b = SplitMix(0x1e27_1a).vector(n);
+    let b = SplitMix(0x001e_271a).vector(n);
     let mut y = b.clone();
     let mut solve_work = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, par));
     LdltRef::new(&symbolic, &values).solve_in_place_with_conj(
@@ -143,7 +143,8 @@ pub fn index_by_inertia(h: &SymmetricCsc, tolerance: f64) -> Result<MorseIndex, 
         .sqrt();
     let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
     let relative = residual / (norm(&b) + gershgorin(&shifted) * norm(&y));
-    if !(relative <= 1e-8) {
+    // NaN fails too
+    if relative.is_nan() || relative > 1e-8 {
         return Err(InertiaFailure::Inaccurate { residual: relative });
     }
     Ok(MorseIndex {

@@ -35,6 +35,9 @@ pub(crate) struct RitzPairs {
     pub accepted: bool,
 }
 
+/// Called with the current Ritz values and vectors; `true` stops.
+pub(crate) type Accept<'a> = dyn FnMut(&[f64], &[Vec<f64>]) -> bool + 'a;
+
 /// The `wanted` largest eigenpairs of the symmetric operator `apply`
 /// (`apply(v, out)` writes `A v`) on the complement of `kept_out`
 /// (orthonormal), by block Lanczos (module docs).
@@ -51,7 +54,7 @@ pub(crate) fn largest_eigenpairs(
     wanted: usize,
     block: usize,
     max_basis: usize,
-    accept: &mut dyn FnMut(&[f64], &[Vec<f64>]) -> bool,
+    accept: &mut Accept,
 ) -> RitzPairs {
     let space = dim.saturating_sub(kept_out.len());
     let wanted = wanted.min(space);
