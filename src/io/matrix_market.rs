@@ -75,10 +75,17 @@ mod tests {
             .iter()
             .map(|l| {
                 let w: Vec<&str> = l.split_whitespace().collect();
-                (w[0].parse().unwrap(), w[1].parse().unwrap(), w[2].parse().unwrap())
+                (
+                    w[0].parse().unwrap(),
+                    w[1].parse().unwrap(),
+                    w[2].parse().unwrap(),
+                )
             })
             .collect();
-        assert_eq!(entries, vec![(1, 1, 2.0), (2, 1, -1.0 / 3.0), (2, 2, 1e-300)]);
+        assert_eq!(
+            entries,
+            vec![(1, 1, 2.0), (2, 1, -1.0 / 3.0), (2, 2, 1e-300)]
+        );
         let v = vector_matrix_market(&[0.1, -3.0], "");
         assert_eq!(v, "%%MatrixMarket matrix array real general\n2 1\n1.0000000000000001e-1\n-3.0000000000000000e0\n");
     }

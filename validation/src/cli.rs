@@ -79,6 +79,12 @@ pub enum Command {
         /// whole number, 1 ..= the degrees of freedom (3 × vertices).
         #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = parse_modes)]
         modes: Option<usize>,
+        /// Also write the Hessian and gradient of the final state as Matrix
+        /// Market files, DIR/<name>.hessian.mtx (symmetric, lower
+        /// triangle) and DIR/<name>.gradient.mtx; unknown 3v+d is
+        /// coordinate d of vertex v (README: "Hessian export").
+        #[arg(long)]
+        export_hessian: bool,
     },
     /// List the built-in scenes (or, with --keys, every scene key).
     Scenes {
@@ -245,7 +251,8 @@ pub fn run_command(command: Command) -> i32 {
             quiet,
             resume,
             modes,
-        } => cmd_run(&scene, &set, out, quiet, resume, modes),
+            export_hessian,
+        } => cmd_run(&scene, &set, out, quiet, resume, modes, export_hessian),
         Command::Scenes { keys } => {
             if keys {
                 for k in scene::KEYS {
@@ -473,6 +480,7 @@ fn cmd_run(
     quiet: bool,
     resume: bool,
     modes: Option<usize>,
+    export_hessian: bool,
 ) -> i32 {
     let (scene, source) = match scene::load(spec, set) {
         Ok(s) => s,
@@ -496,6 +504,12 @@ fn cmd_run(
         }
     }
     if scene.check.is_some() {
+        if export_hessian {
+            eprintln!(
+                "error: --export-hessian: {source} is a check scene; it applies to scenes that compute a shape"
+            );
+            return 2;
+        }
         return cmd_run_check(&scene, &source, &out);
     }
     let control = crate::run::RunControl {
@@ -515,6 +529,15 @@ fn cmd_run(
     if let Err(e) = crate::run::write_outputs(&outcome, &out) {
         eprintln!("error: writing results to {}: {e}", out.display());
         return 1;
+    }
+    if export_hessian {
+        match crate::run::hessian_export::write_hessian(&outcome, &out) {
+            Ok((h, g)) => println!("Hessian: {}, gradient: {}", h.display(), g.display()),
+            Err(e) => {
+                eprintln!("error: --export-hessian: {e}");
+                return 1;
+            }
+        }
     }
     println!("{}", outcome.summary_text());
     println!("wrote {}", out.display());

@@ -9,6 +9,7 @@
 
 pub mod checkpoint;
 pub mod fields;
+pub mod hessian_export;
 pub mod lenient;
 pub mod mesh;
 pub mod model;
