@@ -1,5 +1,5 @@
 //! LAMMPS export (issue 13, item 1), checked against the real LAMMPS: the
-//! exported start's bond and angle energies from `lmp -in in.energy`
+//! exported start's bond and angle energies from `lmp -in in.<name>`
 //! (`run 0`) equal latcon's stretching and bending energies to 1e-10
 //! relative, on Möbius bands (the seam included) and a stretched strip.
 //! The comparison is shown able to fail: exports with the spring constant
@@ -86,7 +86,7 @@ fn export_of(spec: &str, set: &[&str]) -> lammps::LammpsExport {
 fn lammps_energies(export: &lammps::LammpsExport) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     lammps::write(export, dir.path()).unwrap();
-    let e = run_lmp(dir.path(), lammps::ENERGY_SCRIPT, "");
+    let e = run_lmp(dir.path(), &export.energy_script_name(), "");
     (e["ebond"], e["eangle"])
 }
 
@@ -188,11 +188,8 @@ fn export_cli_writes_the_files_or_exits_2_writing_nothing() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    for f in [
-        lammps::DATA_FILE,
-        lammps::ENERGY_SCRIPT,
-        lammps::MINIMISE_SCRIPT,
-    ] {
+    // the issue's acceptance names: `cd D && lmp -in in.mobius`
+    for f in ["mobius.data", "in.mobius", "in.mobius.cg"] {
         assert!(out.join(f).is_file(), "{f} written");
     }
     let bad = dir.path().join("bad");

@@ -38,7 +38,7 @@ fn main() {
 
     let t = Instant::now();
     let o = Command::new("lmp")
-        .args(["-in", lammps::MINIMISE_SCRIPT, "-log", "none"])
+        .args(["-in", &export.minimise_script_name(), "-log", "none"])
         .current_dir(dir.path())
         .output()
         .expect("run lmp");
@@ -46,7 +46,7 @@ fn main() {
     let out = String::from_utf8_lossy(&o.stdout);
     let e = lammps::parse_energies(&out, "final").expect("LATCON final line");
     let lammps_energy = e["ebond"] + e["eangle"];
-    let dump = std::fs::read_to_string(dir.path().join(lammps::FINAL_DUMP)).unwrap();
+    let dump = std::fs::read_to_string(dir.path().join(export.dump_name())).unwrap();
     let lammps_x = lammps::read_dump(&dump, export.positions.len()).unwrap();
 
     let t = Instant::now();

@@ -38,8 +38,8 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum ExportFormat {
     /// A LAMMPS data file (atoms, bonds, angles; harmonic styles) and input
-    /// scripts: `in.energy` (the start's bond and angle energies, `run 0`)
-    /// and `in.minimise` (CG, dumping the final positions). Lattice scenes
+    /// scripts: `in.<name>` (the start's bond and angle energies, `run 0`)
+    /// and `in.<name>.cg` (CG, dumping the final positions). Lattice scenes
     /// with angular springs only.
     Lammps {
         /// Built-in scene name or scene TOML file.

@@ -62,12 +62,6 @@ pub struct LammpsExport {
     pub max_iterations: usize,
 }
 
-/// File names inside the output directory.
-pub const DATA_FILE: &str = "band.data";
-pub const ENERGY_SCRIPT: &str = "in.energy";
-pub const MINIMISE_SCRIPT: &str = "in.minimise";
-pub const FINAL_DUMP: &str = "final.dump";
-
 impl LammpsExport {
     /// From a mesh, start positions `x` (`3V`) and the lattice moduli.
     pub fn new(
@@ -94,6 +88,26 @@ impl LammpsExport {
             force_tolerance: 1e-8,
             max_iterations: 200_000,
         }
+    }
+
+    /// `<name>.data`: atoms, bonds, angles, coefficients.
+    pub fn data_name(&self) -> String {
+        format!("{}.data", self.name)
+    }
+
+    /// `in.<name>`: the start's energies (`run 0`).
+    pub fn energy_script_name(&self) -> String {
+        format!("in.{}", self.name)
+    }
+
+    /// `in.<name>.cg`: the CG minimisation.
+    pub fn minimise_script_name(&self) -> String {
+        format!("in.{}.cg", self.name)
+    }
+
+    /// `<name>.final.dump`: the CG's final positions.
+    pub fn dump_name(&self) -> String {
+        format!("{}.final.dump", self.name)
     }
 
     /// Distinct rest lengths (exact bits), in increasing order: bond type
@@ -183,11 +197,12 @@ impl LammpsExport {
              boundary s s s\n\
              bond_style harmonic\n\
              angle_style harmonic\n\
-             read_data {DATA_FILE}\n\
+             read_data {data}\n\
              comm_modify cutoff 4.0\n\
              thermo_style custom step pe ebond eangle fnorm\n\
              thermo_modify norm no format float %.17g\n",
             name = self.name,
+            data = self.data_name(),
             kl = self.spring_stiffness,
             kt = self.bending_stiffness,
         )
@@ -213,11 +228,12 @@ impl LammpsExport {
              min_style cg\n\
              minimize 0.0 {ftol:e} {maxiter} {maxeval}\n\
              print \"LATCON final ebond $(ebond:%.17g) eangle $(eangle:%.17g) fnorm $(fnorm:%.17g) iterations $(step)\"\n\
-             write_dump all custom {FINAL_DUMP} id x y z modify sort id format float %.17g\n",
+             write_dump all custom {dump} id x y z modify sort id format float %.17g\n",
             pre = self.preamble(),
             ftol = self.force_tolerance,
             maxiter = self.max_iterations,
             maxeval = 10 * self.max_iterations,
+            dump = self.dump_name(),
         )
     }
 }
@@ -225,10 +241,13 @@ impl LammpsExport {
 /// Writes the data file and both scripts into `dir` (each atomically).
 pub fn write(export: &LammpsExport, dir: &Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    latcon::io::write_atomic(dir.join(DATA_FILE), export.data_file().as_bytes())?;
-    latcon::io::write_atomic(dir.join(ENERGY_SCRIPT), export.energy_script().as_bytes())?;
+    latcon::io::write_atomic(dir.join(export.data_name()), export.data_file().as_bytes())?;
     latcon::io::write_atomic(
-        dir.join(MINIMISE_SCRIPT),
+        dir.join(export.energy_script_name()),
+        export.energy_script().as_bytes(),
+    )?;
+    latcon::io::write_atomic(
+        dir.join(export.minimise_script_name()),
         export.minimise_script().as_bytes(),
     )?;
     Ok(())

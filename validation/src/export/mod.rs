@@ -87,14 +87,14 @@ pub fn cmd_export_lammps(spec: &str, set: &[String], out: &Path) -> i32 {
     println!(
         "wrote {dir}/{{{}, {}, {}}}: {} atoms, {} bonds, {} angles\n\
          energy of the start: (cd {dir} && lmp -in {})   minimise with CG: (cd {dir} && lmp -in {})",
-        lammps::DATA_FILE,
-        lammps::ENERGY_SCRIPT,
-        lammps::MINIMISE_SCRIPT,
+        export.data_name(),
+        export.energy_script_name(),
+        export.minimise_script_name(),
         export.positions.len(),
         export.bonds.len(),
         export.angles.len(),
-        lammps::ENERGY_SCRIPT,
-        lammps::MINIMISE_SCRIPT,
+        export.energy_script_name(),
+        export.minimise_script_name(),
         dir = out.display(),
     );
     0
