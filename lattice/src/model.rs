@@ -58,6 +58,20 @@ pub enum LatticeTerms {
     BendingOnly,
 }
 
+impl LatticeTerms {
+    /// Every choice, in a fixed order.
+    pub const ALL: [LatticeTerms; 3] = [Self::All, Self::SpringsOnly, Self::BendingOnly];
+
+    /// The scene name (as in serde): `all`, `springs-only`, `bending-only`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LatticeTerms::All => "all",
+            LatticeTerms::SpringsOnly => "springs-only",
+            LatticeTerms::BendingOnly => "bending-only",
+        }
+    }
+}
+
 /// Energies of a lattice configuration, raw and nondimensional.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LatticeEnergies {

@@ -163,6 +163,9 @@ pub enum Globalisation {
 }
 
 impl Globalisation {
+    /// Every globalisation, in a fixed order.
+    pub const ALL: [Globalisation; 2] = [Self::LineSearch, Self::TrustRegion];
+
     pub fn as_str(self) -> &'static str {
         match self {
             Globalisation::LineSearch => "line-search",

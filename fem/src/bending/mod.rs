@@ -115,3 +115,16 @@ pub enum GaussianBoundary {
     /// Hessian — the continuum statement `∫K dA + ∮κ_g ds = 2πχ`.
     WithBoundaryDefect,
 }
+
+impl GaussianBoundary {
+    /// Every choice, in a fixed order.
+    pub const ALL: [GaussianBoundary; 2] = [Self::Interior, Self::WithBoundaryDefect];
+
+    /// The scene name (as in serde): `interior`, `with-boundary-defect`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GaussianBoundary::Interior => "interior",
+            GaussianBoundary::WithBoundaryDefect => "with-boundary-defect",
+        }
+    }
+}

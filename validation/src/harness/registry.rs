@@ -19,7 +19,8 @@ use serde::Serialize;
 use super::checks::{dilatation_section, graphene_section, helix_section, moduli_section};
 use crate::checks::{dilatation, graphene, helix, moduli, CheckResult, Summary};
 use crate::report::Section;
-use crate::scene::{CheckKind, MeshKind, MethodChoice, Scene};
+use crate::scene::{CheckKind, MeshKind, Scene};
+use latcon::minimise::Method;
 use latcon_lattice::LatticeTerms;
 
 /// A numerical check.
@@ -40,7 +41,8 @@ pub trait Check {
 pub struct Requirements {
     pub mesh: &'static [MeshKind],
     pub terms: &'static [LatticeTerms],
-    pub method: MethodChoice,
+    /// The minimiser it needs (`None`: it evaluates without minimising).
+    pub method: Option<Method>,
     /// The same in words, for the error message.
     pub what: &'static str,
     /// The `(min, max)` curvature range `r0/r` the check uses by default
@@ -130,7 +132,7 @@ impl ModuliCheck {
     const REQUIRES: Requirements = Requirements {
         mesh: &[MeshKind::Periodic],
         terms: &[LatticeTerms::All],
-        method: MethodChoice::None,
+        method: None,
         what: "mesh.kind = periodic, model.terms = all, minimiser.method = none",
         curvatures: || {
             let d = moduli::ModuliParams::default();
@@ -157,7 +159,7 @@ impl HelixCheck {
     const REQUIRES: Requirements = Requirements {
         mesh: &[MeshKind::Periodic],
         terms: &[LatticeTerms::BendingOnly],
-        method: MethodChoice::None,
+        method: None,
         what: "mesh.kind = periodic, model.terms = bending-only, minimiser.method = none (prescribed embeddings)",
         curvatures: || {
             let d = helix::HelixParams::default();
@@ -186,7 +188,7 @@ impl DilatationCheck {
     const REQUIRES: Requirements = Requirements {
         mesh: &[MeshKind::Triangle, MeshKind::Rhombus],
         terms: &[LatticeTerms::SpringsOnly],
-        method: MethodChoice::Newton,
+        method: Some(Method::Newton),
         what: "mesh.kind = triangle or rhombus (side = largest n), model.terms = springs-only, minimiser.method = newton (it relaxes the interior)",
         curvatures: || None,
     };
@@ -212,7 +214,7 @@ impl GrapheneCheck {
     const REQUIRES: Requirements = Requirements {
         mesh: &[MeshKind::Periodic],
         terms: &[LatticeTerms::All],
-        method: MethodChoice::None,
+        method: None,
         what: "mesh.kind = periodic, model.terms = all, minimiser.method = none",
         curvatures: || None,
     };

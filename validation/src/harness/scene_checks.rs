@@ -35,14 +35,14 @@ use latcon_fem::{GaussianBoundary, ModuliSet, StretchingLaw};
 use crate::checks::CheckResult;
 use crate::run::model::ContinuumEnergies;
 use crate::run::RunOutcome;
-use crate::scene::{MethodChoice, ModelKind, StartShape};
+use crate::scene::{ModelKind, StartShape};
 
 /// The checks of one run.
 pub fn scene_checks(o: &RunOutcome) -> Vec<CheckResult> {
     let name = &o.scene.name;
     let id = |c: &str| format!("scenes.{name}.{c}");
     let mut out = Vec::new();
-    if o.scene.minimiser.method != MethodChoice::None {
+    if o.scene.minimiser.method.is_some() {
         let mut g = vec![0.0; o.x.len()];
         o.model.energy().value_gradient(&o.x, &mut g);
         let norm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -134,7 +134,7 @@ pub fn scene_checks(o: &RunOutcome) -> Vec<CheckResult> {
             );
         }
     }
-    if let (Some(c), StartShape::Cylinder, MethodChoice::None) =
+    if let (Some(c), StartShape::Cylinder, None) =
         (own, o.scene.start.shape, o.scene.minimiser.method)
     {
         let radius = o.scene.start.radius.unwrap_or(f64::NAN);

@@ -29,7 +29,7 @@ use latcon::minimise::{
 };
 use serde::{Deserialize, Serialize};
 
-use crate::scene::{MethodChoice, Scene};
+use crate::scene::Scene;
 use mesh::{build_mesh, BuiltMesh};
 use model::{EnergyReport, SceneModel};
 pub use summary::RunSummary;
@@ -169,12 +169,8 @@ pub fn minimiser_options(
     spacing: f64,
 ) -> MinimiseOptions {
     let spec = &scene.minimiser;
-    let method = match spec.method {
-        MethodChoice::Cg => Method::ConjugateGradient,
-        MethodChoice::Fire => Method::Fire,
-        MethodChoice::Lbfgs => Method::Lbfgs,
-        MethodChoice::Newton | MethodChoice::None => Method::Newton,
-    };
+    // without a minimiser (`method = "none"`) the options are Newton's
+    let method = spec.method.unwrap_or(Method::Newton);
     let max_iterations = spec.max_iterations.unwrap_or(if method == Method::Newton {
         2000
     } else {
@@ -301,7 +297,7 @@ pub fn run_scene_with(
     }
     let model = SceneModel::new(scene, lm)?;
     let start_energies = model.report(lm, &start.x);
-    let (x, minimiser, minimiser_options) = if scene.minimiser.method == MethodChoice::None {
+    let (x, minimiser, minimiser_options) = if scene.minimiser.method.is_none() {
         (start.x.clone(), None, None)
     } else {
         let options = minimiser_options(scene, model.energy(), &start.x, lm.spacing);

@@ -371,7 +371,7 @@ impl RunSummary {
 
     /// The minimiser's method (`newton`, `lbfgs`, …), `none` without one.
     pub fn method(&self) -> &str {
-        self.scene.minimiser.method.as_str()
+        self.scene.minimiser.method_name()
     }
 }
 

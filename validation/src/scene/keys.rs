@@ -4,7 +4,11 @@
 //! allowed values — the one table the CLI, the validator's messages and the
 //! README's key list come from) and [`apply_overrides`].
 
+use super::schema::{CheckKind, MeshKind, ModelKind, StartShape};
 use super::validate::SceneError;
+use latcon::minimise::{Globalisation, Method};
+use latcon_fem::{BendingDiscretisation, GaussianBoundary, StretchingLaw};
+use latcon_lattice::{LatticeBending, LatticeTerms};
 
 /// Value type of a key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,6 +29,8 @@ pub enum Allowed {
     Names {
         names: fn() -> Vec<&'static str>,
         note: &'static str,
+        /// Also accepted, not listed (serde aliases).
+        also: &'static [&'static str],
     },
 }
 
@@ -33,7 +39,7 @@ impl Allowed {
     pub fn text(&self) -> String {
         match self {
             Allowed::Text(t) => t.to_string(),
-            Allowed::Names { names, note } => {
+            Allowed::Names { names, note, .. } => {
                 let list = names().join(" | ");
                 if note.is_empty() {
                     list
@@ -41,6 +47,17 @@ impl Allowed {
                     format!("{list} ({note})")
                 }
             }
+        }
+    }
+}
+
+impl Allowed {
+    /// Whether a string value is one of the names (always true for a rule
+    /// in words: the schema and the validator check those).
+    pub fn admits(&self, value: &str) -> bool {
+        match self {
+            Allowed::Text(_) => true,
+            Allowed::Names { names, also, .. } => names().contains(&value) || also.contains(&value),
         }
     }
 }
@@ -77,6 +94,9 @@ macro_rules! key {
 /// A key whose values are a registry's names.
 macro_rules! names_key {
     ($path:literal, $alias:expr, $names:expr, $note:literal) => {
+        names_key!($path, $alias, $names, $note, &[])
+    };
+    ($path:literal, $alias:expr, $names:expr, $note:literal, $also:expr) => {
         KeyInfo {
             path: $path,
             alias: $alias,
@@ -84,9 +104,23 @@ macro_rules! names_key {
             allowed: Allowed::Names {
                 names: $names,
                 note: $note,
+                also: $also,
             },
         }
     };
+}
+
+/// The names of a registry's `ALL`, in its order.
+fn names_of<T, const N: usize>(all: [T; N], name: impl Fn(T) -> &'static str) -> Vec<&'static str> {
+    all.into_iter().map(name).collect()
+}
+
+/// The same followed by `none` (an optional choice, `none_or` in the
+/// schema).
+fn or_none<T, const N: usize>(all: [T; N], name: impl Fn(T) -> &'static str) -> Vec<&'static str> {
+    let mut v = names_of(all, name);
+    v.push("none");
+    v
 }
 
 /// Every key a scene may set.
@@ -98,11 +132,11 @@ pub const KEYS: &[KeyInfo] = &[
         "a file-name-safe identifier ([A-Za-z0-9_-]+)"
     ),
     key!("description", None, Str, "one line of text"),
-    key!(
+    names_key!(
         "mesh.kind",
         None,
-        Str,
-        "strip | annulus | mobius | triangle | rhombus | periodic | single-triangle"
+        || names_of(MeshKind::ALL, MeshKind::as_str),
+        ""
     ),
     key!(
         "mesh.aspect_ratio",
@@ -129,11 +163,11 @@ pub const KEYS: &[KeyInfo] = &[
         Float,
         "finite, > 0; patch kinds"
     ),
-    key!(
+    names_key!(
         "start.shape",
         Some("start"),
-        Str,
-        "flat | cylinder | sphere | saddle | sadowsky | twisted-annulus"
+        || names_of(StartShape::ALL, StartShape::as_str),
+        ""
     ),
     key!(
         "start.rho",
@@ -161,7 +195,12 @@ pub const KEYS: &[KeyInfo] = &[
     ),
     key!("start.perturbation", None, Float, "finite, ≥ 0"),
     key!("start.seed", None, Int, "integer ≥ 0"),
-    key!("model.kind", Some("model"), Str, "lattice | continuum"),
+    names_key!(
+        "model.kind",
+        Some("model"),
+        || names_of(ModelKind::ALL, ModelKind::as_str),
+        ""
+    ),
     key!(
         "model.stretchability",
         Some("k"),
@@ -169,45 +208,29 @@ pub const KEYS: &[KeyInfo] = &[
         "finite, > 0 (k = kθ/(w² k_l); the paper uses 1e-6 ..= 1)"
     ),
     key!("model.spring_stiffness", Some("k_l"), Float, "finite, > 0"),
-    key!(
+    names_key!(
         "model.terms",
         Some("terms"),
-        Str,
-        "all | springs-only | bending-only (angular-only accepted; lattice model)"
+        || names_of(LatticeTerms::ALL, LatticeTerms::name),
+        "angular-only accepted; lattice model",
+        &["angular-only"]
     ),
     names_key!(
         "model.lattice_bending",
         Some("lattice_bending"),
-        || latcon_lattice::LatticeBending::ALL
-            .iter()
-            .map(|b| b.name())
-            .collect(),
+        || names_of(LatticeBending::ALL, LatticeBending::name),
         "lattice model; default angular, the paper's"
     ),
     names_key!(
         "model.bending",
         Some("bending"),
-        || {
-            let mut v: Vec<&str> = latcon_fem::BendingDiscretisation::ALL
-                .iter()
-                .map(|b| b.name())
-                .collect();
-            v.push("none");
-            v
-        },
+        || or_none(BendingDiscretisation::ALL, |b| b.name()),
         "continuum model; default vertex"
     ),
     names_key!(
         "model.stretching",
         Some("stretching"),
-        || {
-            let mut v: Vec<&str> = latcon_fem::StretchingLaw::ALL
-                .iter()
-                .map(|l| l.name())
-                .collect();
-            v.push("none");
-            v
-        },
+        || or_none(StretchingLaw::ALL, StretchingLaw::name),
         "continuum model; default stvk"
     ),
     key!(
@@ -216,17 +239,21 @@ pub const KEYS: &[KeyInfo] = &[
         Str,
         "si | lattice-exact | fitted, or in a scene file a table {splay, saddle_splay, area, lame_lambda, shear} (continuum model)"
     ),
-    key!(
+    names_key!(
         "model.gaussian_boundary",
         None,
-        Str,
-        "interior | with-boundary-defect (continuum vertex bending)"
+        || names_of(GaussianBoundary::ALL, GaussianBoundary::name),
+        "continuum vertex bending"
     ),
-    key!(
+    names_key!(
         "minimiser.method",
         Some("method"),
-        Str,
-        "none | cg | fire | lbfgs | newton"
+        || {
+            let mut v = vec!["none"];
+            v.extend(names_of(Method::ALL, Method::as_str));
+            v
+        },
+        "none evaluates the start; default newton"
     ),
     key!(
         "minimiser.gradient_tolerance",
@@ -246,11 +273,11 @@ pub const KEYS: &[KeyInfo] = &[
         Int,
         "integer ≥ 1"
     ),
-    key!(
+    names_key!(
         "minimiser.globalisation",
         Some("globalisation"),
-        Str,
-        "line-search | trust-region (Newton)"
+        || names_of(Globalisation::ALL, Globalisation::as_str),
+        "Newton"
     ),
     key!(
         "minimiser.corrector",
@@ -272,11 +299,11 @@ pub const KEYS: &[KeyInfo] = &[
     ),
     key!("output.vtu", None, Bool, "true | false"),
     key!("output.history", None, Bool, "true | false"),
-    key!(
+    names_key!(
         "check.kind",
         Some("check"),
-        Str,
-        "moduli | helix | dilatation | graphene"
+        || names_of(CheckKind::ALL, CheckKind::as_str),
+        ""
     ),
     key!(
         "check.angles",
@@ -441,7 +468,13 @@ pub fn apply_overrides(
                 toml::Value::Integer(v)
             }
             ValueKind::Bool => toml::Value::Boolean(raw.parse().map_err(|_| wrong_type())?),
-            ValueKind::Str => toml::Value::String(raw.trim_matches('"').to_string()),
+            ValueKind::Str => {
+                let text = raw.trim_matches('"');
+                if !key.allowed.admits(text) {
+                    return Err(wrong_type());
+                }
+                toml::Value::String(text.to_string())
+            }
         };
         let mut table = value.as_table_mut().expect("scene root is a table");
         let parts: Vec<&str> = key.path.split('.').collect();
@@ -453,6 +486,30 @@ pub fn apply_overrides(
                 .ok_or_else(wrong_type)?;
         }
         table.insert(parts[parts.len() - 1].to_string(), new);
+    }
+    Ok(())
+}
+
+/// Checks that every registry-valued key present in a scene table names a
+/// registered variant, so a bad value is reported with its key and the
+/// allowed names (serde's message names neither the dotted key nor
+/// `none`).
+pub fn check_names(value: &toml::Value, source: &str) -> Result<(), SceneError> {
+    for key in KEYS {
+        let mut at = Some(value);
+        for part in key.path.split('.') {
+            at = at.and_then(|v| v.get(part));
+        }
+        if let Some(text) = at.and_then(toml::Value::as_str) {
+            if !key.allowed.admits(text) {
+                return Err(SceneError::BadValue {
+                    origin: source.to_string(),
+                    key: describe(key),
+                    value: text.to_string(),
+                    allowed: key.allowed.to_string(),
+                });
+            }
+        }
     }
     Ok(())
 }
@@ -504,6 +561,108 @@ mod tests {
         // "none" switches a continuum term off
         let sc = run("mobius-continuum", &["stretching=none".to_string()]);
         assert_eq!(sc.model.stretching, None);
+    }
+
+    /// The names listed for a key are exactly the serde names of its
+    /// enum's `ALL` (plus `none` where the choice is optional), so what
+    /// `scenes --keys` lists is what a scene accepts.
+    #[test]
+    fn listed_names_are_the_serde_names_of_all() {
+        fn serde_names<T: serde::Serialize>(all: impl IntoIterator<Item = T>) -> Vec<String> {
+            all.into_iter()
+                .map(|v| {
+                    serde_json::to_value(v)
+                        .unwrap()
+                        .as_str()
+                        .unwrap()
+                        .to_string()
+                })
+                .collect()
+        }
+        let listed = |path: &str| match find_key(path).unwrap().allowed {
+            Allowed::Names { names, .. } => names(),
+            Allowed::Text(t) => panic!("{path} is a rule in words: {t}"),
+        };
+        let cases: Vec<(&str, Vec<String>)> = vec![
+            ("mesh.kind", serde_names(MeshKind::ALL)),
+            ("start.shape", serde_names(StartShape::ALL)),
+            ("model.kind", serde_names(ModelKind::ALL)),
+            ("model.terms", serde_names(LatticeTerms::ALL)),
+            ("model.lattice_bending", serde_names(LatticeBending::ALL)),
+            ("model.bending", serde_names(BendingDiscretisation::ALL)),
+            ("model.stretching", serde_names(StretchingLaw::ALL)),
+            (
+                "model.gaussian_boundary",
+                serde_names(GaussianBoundary::ALL),
+            ),
+            ("minimiser.method", serde_names(Method::ALL)),
+            ("minimiser.globalisation", serde_names(Globalisation::ALL)),
+            ("check.kind", serde_names(CheckKind::ALL)),
+        ];
+        for (path, mut expected) in cases {
+            if matches!(path, "model.bending" | "model.stretching") {
+                expected.push("none".to_string());
+            }
+            if path == "minimiser.method" {
+                expected.insert(0, "none".to_string());
+            }
+            assert_eq!(listed(path), expected, "{path}");
+        }
+    }
+
+    /// A bad registry value, from `--set` or from a file, names the key and
+    /// every allowed value (exit 2 in the CLI); `none` and the serde
+    /// aliases still parse.
+    #[test]
+    fn bad_names_are_rejected_with_key_and_allowed_values() {
+        let expect_bad = |e: SceneError, key: &str, allowed: &str| match e {
+            SceneError::BadValue {
+                key: k, allowed: a, ..
+            } => {
+                assert!(k.contains(key), "{k}");
+                assert!(a.contains(allowed), "{a}");
+            }
+            other => panic!("{other:?}"),
+        };
+        let e = crate::scene::load("mobius", &["method=bfgs".to_string()]).unwrap_err();
+        expect_bad(e, "minimiser.method", "none | cg | fire | lbfgs | newton");
+        let (text, _) = crate::scene::load_text("mobius").unwrap();
+        let text = text.replace("method = \"newton\"", "method = \"bfgs\"");
+        assert!(text.contains("bfgs"));
+        let e = crate::scene::parse(&text, "file", &[]).unwrap_err();
+        expect_bad(e, "minimiser.method", "none | cg | fire | lbfgs | newton");
+        let e =
+            crate::scene::load("mobius-continuum", &["stretching=stvl".to_string()]).unwrap_err();
+        expect_bad(e, "model.stretching", "stvk");
+        let (sc, _) = crate::scene::load("mobius", &["method=none".to_string()]).unwrap();
+        assert_eq!(sc.minimiser.method, None);
+        assert_eq!(sc.minimiser.method_name(), "none");
+        let (sc, _) = crate::scene::load("mobius", &["method=cg".to_string()]).unwrap();
+        assert_eq!(sc.minimiser.method, Some(Method::ConjugateGradient));
+        let (sc, _) = crate::scene::load("mobius", &["terms=angular-only".to_string()]).unwrap();
+        assert_eq!(sc.model.terms, LatticeTerms::BendingOnly);
+    }
+
+    /// The README's scene example lists, in its comments, the allowed
+    /// values of `KEYS`.
+    #[test]
+    fn readme_scene_comments_list_the_allowed_names() {
+        let readme = include_str!("../../../README.md");
+        for (path, line_start) in [
+            ("mesh.kind", "kind = \"mobius\""),
+            ("start.shape", "shape = \"sadowsky\""),
+            ("minimiser.method", "method = \"newton\""),
+        ] {
+            let Allowed::Names { names, .. } = find_key(path).unwrap().allowed else {
+                panic!("{path}");
+            };
+            let line = readme
+                .lines()
+                .find(|l| l.starts_with(line_start))
+                .unwrap_or_else(|| panic!("README has no line `{line_start}`"));
+            let comment = line.split_once('#').map(|(_, c)| c.trim()).unwrap_or("");
+            assert_eq!(comment, names().join(" | "), "README line `{line}`");
+        }
     }
 
     #[test]

@@ -59,6 +59,7 @@ pub fn parse(text: &str, source: &str, overrides: &[String]) -> Result<Scene, Sc
         message: e.to_string(),
     })?;
     apply_overrides(&mut value, overrides, source)?;
+    keys::check_names(&value, source)?;
     let scene: Scene = value
         .try_into()
         .map_err(|e: toml::de::Error| SceneError::Parse {

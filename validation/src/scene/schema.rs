@@ -4,7 +4,7 @@
 //! k_l = 1, gradient tolerance 1e-8); every default is written in the
 //! README's scene-key table (generated from [`super::keys::KEYS`]).
 
-use latcon::minimise::Globalisation;
+use latcon::minimise::{Globalisation, Method};
 use latcon_fem::{BendingDiscretisation, StretchingLaw};
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +63,16 @@ pub enum MeshKind {
 }
 
 impl MeshKind {
+    /// Every mesh generator, in a fixed order.
+    pub const ALL: [MeshKind; 7] = [
+        Self::Strip,
+        Self::Annulus,
+        Self::Mobius,
+        Self::Triangle,
+        Self::Rhombus,
+        Self::Periodic,
+        Self::SingleTriangle,
+    ];
     pub fn is_strip(self) -> bool {
         matches!(self, MeshKind::Strip | MeshKind::Annulus | MeshKind::Mobius)
     }
@@ -131,6 +141,15 @@ pub enum StartShape {
 }
 
 impl StartShape {
+    /// Every initial shape, in a fixed order.
+    pub const ALL: [StartShape; 6] = [
+        Self::Flat,
+        Self::Cylinder,
+        Self::Sphere,
+        Self::Saddle,
+        Self::Sadowsky,
+        Self::TwistedAnnulus,
+    ];
     pub fn as_str(self) -> &'static str {
         match self {
             StartShape::Flat => "flat",
@@ -193,6 +212,8 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
+    /// Both models.
+    pub const ALL: [ModelKind; 2] = [Self::Lattice, Self::Continuum];
     pub fn as_str(self) -> &'static str {
         match self {
             ModelKind::Lattice => "lattice",
@@ -292,8 +313,10 @@ pub struct ModuliValues {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MinimiserSpec {
-    #[serde(default = "newton")]
-    pub method: MethodChoice,
+    /// The minimiser, or none: `none` evaluates the start without
+    /// minimising (the core's names, [`Method::ALL`]).
+    #[serde(default = "newton", with = "none_or")]
+    pub method: Option<Method>,
     /// Stop when `‖∇E‖₂ ≤ gradient_tolerance` (units `k_l w`).
     #[serde(default = "gtol")]
     pub gradient_tolerance: f64,
@@ -322,7 +345,7 @@ pub struct MinimiserSpec {
 impl Default for MinimiserSpec {
     fn default() -> Self {
         Self {
-            method: MethodChoice::Newton,
+            method: newton(),
             gradient_tolerance: gtol(),
             energy_tolerance: 0.0,
             max_iterations: None,
@@ -334,26 +357,11 @@ impl Default for MinimiserSpec {
     }
 }
 
-/// `none` evaluates the start without minimising.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum MethodChoice {
-    None,
-    Cg,
-    Fire,
-    Lbfgs,
-    Newton,
-}
-
-impl MethodChoice {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            MethodChoice::None => "none",
-            MethodChoice::Cg => "cg",
-            MethodChoice::Fire => "fire",
-            MethodChoice::Lbfgs => "lbfgs",
-            MethodChoice::Newton => "newton",
-        }
+impl MinimiserSpec {
+    /// The method's name as in a scene: `none`, `cg`, `fire`, `lbfgs`,
+    /// `newton`.
+    pub fn method_name(&self) -> &'static str {
+        self.method.map_or("none", Method::as_str)
     }
 }
 
@@ -465,8 +473,8 @@ fn shift_decrease() -> f64 {
 fn gtol() -> f64 {
     1e-8
 }
-fn newton() -> MethodChoice {
-    MethodChoice::Newton
+fn newton() -> Option<Method> {
+    Some(Method::Newton)
 }
 fn all_terms() -> latcon_lattice::LatticeTerms {
     latcon_lattice::LatticeTerms::All

@@ -423,7 +423,7 @@ fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), Scen
                 req.what,
                 scene.mesh.kind.as_str(),
                 scene.model.terms,
-                scene.minimiser.method.as_str()
+                scene.minimiser.method_name()
             ),
         ));
     }

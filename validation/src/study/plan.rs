@@ -317,7 +317,7 @@ mod tests {
                 let sw = Sweep::build("mobius", s.options.clone())
                     .unwrap_or_else(|e| panic!("{} {}: {e}", size.as_str(), s.key));
                 for c in &sw.cases {
-                    assert_eq!(c.scene.minimiser.method.as_str(), s.method, "{}", c.id);
+                    assert_eq!(c.scene.minimiser.method_name(), s.method, "{}", c.id);
                     assert_eq!(c.scene.minimiser.max_iterations, s.budget, "{}", c.id);
                 }
                 if s.role == Role::Failures {
