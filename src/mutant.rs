@@ -49,9 +49,12 @@ pub enum Mutant {
     /// Minimisers return the point one iteration before the converged one,
     /// still reporting convergence and the converged point's numbers.
     StopsOneIterationEarly,
-    /// The lattice energies' split books the angular springs under a
-    /// misspelt term name, so `Ψ_b = 0` and `Ψ = Ψ_s` in every record.
-    BendingTermMisnamed,
+    /// The lattice energies' split books the bending interaction under the
+    /// stretching role, so `Ψ_b = 0` and `Ψ_s = Ψ` in every record (the
+    /// defect a term with the wrong [`crate::energy::TermRole`] would have;
+    /// a term dropped from the split by a misspelt name, this mutant's
+    /// earlier form, can no longer be written: the split goes by role).
+    BendingTermMisclassified,
     /// The study's claim evaluators see each series (along `k` or `a`) in
     /// descending order (a sorting bug in the analysis).
     StudyAxesReversed,
@@ -69,7 +72,7 @@ impl Mutant {
         Mutant::ContinuumModuli,
         Mutant::GaussianSignFlipped,
         Mutant::StopsOneIterationEarly,
-        Mutant::BendingTermMisnamed,
+        Mutant::BendingTermMisclassified,
         Mutant::StudyAxesReversed,
     ];
 
@@ -85,7 +88,7 @@ impl Mutant {
             Mutant::ContinuumModuli => "continuum-moduli-x1.05",
             Mutant::GaussianSignFlipped => "gaussian-sign-flipped",
             Mutant::StopsOneIterationEarly => "minimiser-stops-one-iteration-early",
-            Mutant::BendingTermMisnamed => "bending-term-misnamed",
+            Mutant::BendingTermMisclassified => "bending-term-misclassified",
             Mutant::StudyAxesReversed => "study-axes-reversed",
         }
     }
@@ -112,8 +115,8 @@ impl Mutant {
             Mutant::StopsOneIterationEarly => {
                 "minimisers: return the point before the converged one, reporting the converged numbers"
             }
-            Mutant::BendingTermMisnamed => {
-                "records: the Ψ split looks the angular springs up by a misspelt name (Ψ_b = 0)"
+            Mutant::BendingTermMisclassified => {
+                "records: the lattice Ψ split books the bending interaction as stretching (Ψ_b = 0, Ψ_s = Ψ)"
             }
             Mutant::StudyAxesReversed => {
                 "analysis: the claims see every series along k or a in descending order"

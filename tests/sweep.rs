@@ -155,7 +155,7 @@ fn sweep_writes_every_case_file_and_results() {
         let c = read_json(&out.join("cases").join(f));
         let id = c["id"].as_str().unwrap();
         assert_eq!(format!("{id}.json"), *f);
-        assert_eq!(c["format"], "latcon-sweep-case/2");
+        assert_eq!(c["format"], "latcon-sweep-case/3");
         assert_eq!(c["status"], "ok", "{id}");
         assert!(c["error"].is_null());
         // the overrides say what the id says, and the run used them

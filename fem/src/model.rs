@@ -13,7 +13,7 @@
 //! | `bending-K` | `∫K dA` per vertex or triangle | `μ̄` |
 //! | `stretching-<law>` | `A0 W(C)` per triangle | `1` (moduli inside) |
 
-use latcon::energy::{Energy, TermValue};
+use latcon::energy::{Energy, EnergyPart, PartSums, TermRole, TermValue};
 use latcon::mesh::lattice_mesh::triangle_area_2d;
 use latcon::mesh::LatticeMesh;
 use latcon::mutant::{self, Mutant};
@@ -93,7 +93,9 @@ pub struct ContinuumRecord {
     pub terms: Vec<TermRecord>,
 }
 
-/// Energies of a state, split as the reports need them (weighted values).
+/// Energies of a state, split as the reports need them (weighted values):
+/// `stretching + bending = total` up to rounding, whatever terms a model
+/// has ([`split`]).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnergySplit {
     /// `2μ ∫H² dA`.
@@ -240,14 +242,14 @@ impl ContinuumModel {
         let mut bending = vec![0.0; n];
         let mut total = vec![0.0; n];
         let mut out = Vec::new();
-        for (name, field) in per_term {
+        for ((name, field), term) in per_term.into_iter().zip(self.energy.terms()) {
             let dens: Vec<f64> = field
                 .iter()
                 .zip(&self.vertex_rest_area)
                 .map(|(e, a)| e / a)
                 .collect();
             for v in 0..n {
-                if name.starts_with("bending") {
+                if term.term.role().part() == EnergyPart::Bending {
                     bending[v] += dens[v];
                 }
                 total[v] += dens[v];
@@ -280,19 +282,23 @@ pub fn mutated(moduli: Moduli, mutant: Option<Mutant>) -> Moduli {
     }
 }
 
-/// Splits weighted term values by name into [`EnergySplit`].
+/// Splits weighted term values by role into [`EnergySplit`]: every term
+/// lands in `stretching` or `bending` by [`TermRole::part`] (names play no
+/// part), the bending part further into its `H²` and `K` roles.
 pub fn split(values: &[TermValue]) -> EnergySplit {
-    let get = |f: &dyn Fn(&str) -> bool| -> f64 {
-        values.iter().filter(|t| f(&t.name)).map(|t| t.value).sum()
+    let of_role = |role: TermRole| -> f64 {
+        values
+            .iter()
+            .filter(|t| t.role == role)
+            .map(|t| t.value)
+            .sum()
     };
-    let bending_h2 = get(&|n| n == BENDING_H2);
-    let bending_k = get(&|n| n == BENDING_K);
-    let stretching = get(&|n| n.starts_with("stretching-"));
+    let parts = PartSums::of(values.iter().map(|t| (t.role, t.value)));
     EnergySplit {
-        bending_h2,
-        bending_k,
-        bending: bending_h2 + bending_k,
-        stretching,
+        bending_h2: of_role(TermRole::BendingMeanCurvature),
+        bending_k: of_role(TermRole::BendingGaussian),
+        bending: parts.bending,
+        stretching: parts.stretching,
         total: values.iter().map(|t| t.value).sum(),
     }
 }

@@ -18,7 +18,7 @@
 //! Domain: the fully folded state (`u ∥ v`, same direction, `φ = π`) is a
 //! cone point of `φ²`; coincident points give a non-finite value.
 
-use latcon::energy::{Order, Term};
+use latcon::energy::{Order, StencilShare, Term, TermRole};
 
 /// Switch to the series for `∂g/∂q` below this `t = q/c²`.
 const SERIES_BELOW: f64 = 1e-2;
@@ -41,6 +41,13 @@ impl AngularSprings {
 impl Term for AngularSprings {
     fn name(&self) -> &str {
         "angular-springs"
+    }
+    fn role(&self) -> TermRole {
+        TermRole::LatticeBending
+    }
+    /// A triplet `[i−1, i, i+1]`'s energy belongs to its apex.
+    fn vertex_share(&self) -> StencilShare {
+        StencilShare::Centre(1)
     }
     fn n_stencils(&self) -> usize {
         self.triplets.len()

@@ -117,6 +117,7 @@ mod tests {
             assert!(!terms.is_empty(), "{}", e.name);
             for (_, term) in &terms {
                 assert_eq!(term.name(), e.term_name);
+                assert_eq!(term.role(), latcon::energy::TermRole::LatticeBending);
                 for s in (0..term.n_stencils()).step_by(7) {
                     let local: Vec<f64> = term
                         .stencil(s)

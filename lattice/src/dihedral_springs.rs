@@ -42,7 +42,7 @@
 //! triangulation and the test shape (Schmidt & Fraternali, *J. Mech. Phys.
 //! Solids* 60 (2012) 172), so the probes compare with this derivation.
 
-use latcon::energy::{Order, Term};
+use latcon::energy::{Order, Term, TermRole};
 use num_dual::{Dual2SVec64, DualNum, DualSVec64};
 
 /// Dihedral springs on a list of hinges `[a, b, c, d]`.
@@ -63,6 +63,9 @@ impl DihedralSprings {
 impl Term for DihedralSprings {
     fn name(&self) -> &str {
         "dihedral-springs"
+    }
+    fn role(&self) -> TermRole {
+        TermRole::LatticeBending
     }
     fn n_stencils(&self) -> usize {
         self.hinges.len()

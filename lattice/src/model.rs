@@ -5,16 +5,13 @@
 //! builds only the terms it names) and [`LatticeEnergies`] (`E_s`, `E_b`,
 //! `Ψ = E/(k_l A)`, `Ψ_s`, `Ψ_b`, docs/design.md §2).
 
-use latcon::energy::Energy;
+use latcon::energy::{Energy, PartSums, TermRole};
 use latcon::mesh::lattice_mesh::LineDirection;
 use latcon::mesh::LatticeMesh;
 use latcon::mutant::{self, Mutant};
 
 use crate::bending::LatticeBending;
 use crate::springs::Springs;
-
-/// Name of the springs term.
-pub const SPRINGS: &str = "springs";
 
 /// [`LatticeModel::angular_weight`] under an explicit `mutant`.
 pub fn angular_weight_with(
@@ -137,21 +134,20 @@ impl LatticeModel {
     }
 
     /// Stretching and bending energies of positions `x` (`3V`) on `mesh`.
+    /// Every term lands in `E_s` or `E_b` by its role ([`TermRole::part`]),
+    /// so `E_s + E_b` is the whole energy.
     pub fn energies(&self, mesh: &LatticeMesh, x: &[f64]) -> LatticeEnergies {
         let values = self.energy(mesh, LatticeTerms::All).term_values(x);
-        let sum = |name: &str| -> f64 {
-            values
-                .iter()
-                .filter(|t| t.name == name)
-                .map(|t| t.value)
-                .sum()
-        };
-        let bending = if mutant::is_active(Mutant::BendingTermMisnamed) {
-            "angular-spring"
-        } else {
-            self.bending.entry().term_name
-        };
-        self.nondimensionalise(mesh, sum(SPRINGS), sum(bending))
+        let misclassified = mutant::is_active(Mutant::BendingTermMisclassified);
+        let parts = PartSums::of(values.iter().map(|t| {
+            let role = if misclassified && t.role == TermRole::LatticeBending {
+                TermRole::Stretching
+            } else {
+                t.role
+            };
+            (role, t.value)
+        }));
+        self.nondimensionalise(mesh, parts.stretching, parts.bending)
     }
 
     /// Nondimensional energies from raw `E_s`, `E_b` on `mesh`.

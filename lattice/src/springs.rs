@@ -8,7 +8,7 @@
 //! `∂²E/∂x₁² = (1 − r₀/r)(I − n nᵀ) + n nᵀ`, and the `x₀` blocks follow by
 //! `d → −d`. Domain: `r = 0` (coincident points) gives a non-finite Hessian.
 
-use latcon::energy::{Order, Term};
+use latcon::energy::{Order, Term, TermRole};
 
 /// Linear springs on `edges` with rest lengths `rest_lengths`.
 #[derive(Debug, Clone)]
@@ -39,8 +39,8 @@ impl Springs {
 }
 
 impl Term for Springs {
-    fn is_stretching(&self) -> bool {
-        true
+    fn role(&self) -> TermRole {
+        TermRole::Stretching
     }
     fn name(&self) -> &str {
         "springs"

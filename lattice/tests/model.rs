@@ -170,3 +170,59 @@ fn psd_projection_keeps_gradient_and_makes_blocks_convex() {
         .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
     assert!(diff > 1e-6, "{diff}");
 }
+
+/// Every term of every registered bending interaction declares a role, the
+/// springs-only energy holds exactly the stretching-part terms and the
+/// bending-only energy exactly the bending-part ones, and the split adds
+/// up: `Ψ_s` is the springs-only energy, `Ψ_b` the bending-only energy,
+/// `Ψ_s + Ψ_b = Ψ` the whole energy, each evaluated without the split. A
+/// term the split lost (as a term looked up by a misspelt name once could
+/// be) fails here.
+#[test]
+fn every_term_lands_in_exactly_one_part_and_the_split_adds_up() {
+    use approx::assert_relative_eq;
+    use latcon::energy::EnergyPart;
+    use latcon_lattice::LatticeBending;
+    let mesh = mobius(4, 9, 0.4).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let x: Vec<f64> = twisted(&mesh)
+        .iter()
+        .map(|v| v + 0.02 * rng.gen_range(-1.0..1.0))
+        .collect();
+    for b in LatticeBending::ALL {
+        let model = LatticeModel::new(1.3, 0.02).with_bending(b);
+        let parts_of = |terms| -> Vec<EnergyPart> {
+            let e = model.energy(&mesh, terms);
+            e.terms().iter().map(|t| t.term.role().part()).collect()
+        };
+        assert_eq!(
+            parts_of(LatticeTerms::SpringsOnly),
+            [EnergyPart::Stretching]
+        );
+        let bending_parts = parts_of(LatticeTerms::BendingOnly);
+        assert!(!bending_parts.is_empty(), "{}", b.name());
+        assert!(bending_parts.iter().all(|p| *p == EnergyPart::Bending));
+        assert_eq!(
+            parts_of(LatticeTerms::All).len(),
+            1 + bending_parts.len(),
+            "{}",
+            b.name()
+        );
+        let scale = model.spring_stiffness * mesh.reference_area();
+        let value = |terms| model.energy(&mesh, terms).value(&x) / scale;
+        let e = model.energies(&mesh, &x);
+        assert!(e.psi_s > 0.0 && e.psi_b > 0.0, "{}: {e:?}", b.name());
+        assert_relative_eq!(
+            e.psi_s,
+            value(LatticeTerms::SpringsOnly),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            e.psi_b,
+            value(LatticeTerms::BendingOnly),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(e.psi, value(LatticeTerms::All), max_relative = 1e-12);
+        assert_relative_eq!(e.psi_s + e.psi_b, e.psi, max_relative = 1e-14);
+    }
+}

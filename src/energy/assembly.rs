@@ -18,7 +18,7 @@ use std::sync::OnceLock;
 use rayon::prelude::*;
 
 use super::sparse::SymmetricCsc;
-use super::term::{Order, Term};
+use super::term::{EnergyPart, Order, Term, TermRole};
 
 /// Stencils below this count are evaluated on one thread.
 const PARALLEL_THRESHOLD: usize = 2048;
@@ -27,6 +27,13 @@ const PARALLEL_THRESHOLD: usize = 2048;
 pub struct WeightedTerm {
     pub weight: f64,
     pub term: Box<dyn Term>,
+}
+
+impl WeightedTerm {
+    /// Whether the term belongs to the stretching part of the energy.
+    pub fn is_stretching(&self) -> bool {
+        self.term.role().part() == EnergyPart::Stretching
+    }
 }
 
 /// Options for Hessian assembly.
@@ -52,6 +59,8 @@ pub struct Energy {
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct TermValue {
     pub name: String,
+    /// What the term is; the part of the energy it belongs to follows.
+    pub role: TermRole,
     pub weight: f64,
     /// Weighted value `weight · Σ_s E_s`.
     pub value: f64,
@@ -116,16 +125,16 @@ impl Energy {
         self.value_scaled(x, 1.0)
     }
 
-    /// True if some terms are stretching ([`Term::is_stretching`]) and some
-    /// are not: the energy splits as `E = E_stretch + E_rest`.
+    /// True if some terms belong to the stretching part ([`Term::role`])
+    /// and some do not: the energy splits as `E = E_stretch + E_rest`.
     pub fn has_stretching_split(&self) -> bool {
-        self.terms.iter().any(|t| t.term.is_stretching())
-            && self.terms.iter().any(|t| !t.term.is_stretching())
+        self.terms.iter().any(|t| t.is_stretching())
+            && self.terms.iter().any(|t| !t.is_stretching())
     }
 
     /// Factor on term `t`'s weight in `E_stretch + soft_scale · E_rest`.
     fn factor(t: &WeightedTerm, soft_scale: f64) -> f64 {
-        if t.term.is_stretching() {
+        if t.is_stretching() {
             1.0
         } else {
             soft_scale
@@ -154,6 +163,7 @@ impl Energy {
             .iter()
             .map(|t| TermValue {
                 name: t.term.name().to_string(),
+                role: t.term.role(),
                 weight: t.weight,
                 value: t.weight
                     * per_stencil(t.term.as_ref(), x, Order::Value)
@@ -556,6 +566,9 @@ mod tests {
     impl Term for Pairs {
         fn name(&self) -> &str {
             "pairs"
+        }
+        fn role(&self) -> TermRole {
+            TermRole::Stretching
         }
         fn n_stencils(&self) -> usize {
             self.pairs.len()

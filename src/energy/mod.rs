@@ -14,4 +14,4 @@ pub mod testing;
 
 pub use assembly::{rigid_modes, Energy, HessianOptions, TermValue, WeightedTerm};
 pub use sparse::SymmetricCsc;
-pub use term::{Order, Term};
+pub use term::{EnergyPart, Order, PartSums, StencilShare, Term, TermRole};

@@ -193,17 +193,7 @@ pub fn vertex_face_average(mesh: &TriMesh, face_weights: &[f64], face_values: &[
         .collect()
 }
 
-/// How a stencil's value is split among its vertices.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum StencilShare {
-    /// Each of the stencil's `n` vertices gets `value / n` (springs, faces,
-    /// hinges).
-    Equal,
-    /// The vertex at this position *within the stencil* gets the whole value
-    /// (`Centre(1)` for a triplet `[i−1, i, i+1]`: the angular spring's
-    /// energy belongs to its apex).
-    Centre(usize),
-}
+pub use crate::energy::StencilShare;
 
 /// Per-vertex amounts from per-stencil values: each stencil's value split
 /// among its vertices by `share`.
@@ -427,6 +417,9 @@ mod tests {
     impl Term for SquaredEdges {
         fn name(&self) -> &str {
             "squared-edges"
+        }
+        fn role(&self) -> crate::energy::TermRole {
+            crate::energy::TermRole::Stretching
         }
         fn n_stencils(&self) -> usize {
             self.0.len()

@@ -85,7 +85,7 @@ impl Objective for Energy {
     fn zero_modes(&self, x: &[f64]) -> Vec<Vec<f64>> {
         self.rigid_modes(x)
     }
-    /// Stiff part: the stretching terms ([`crate::energy::Term::is_stretching`]).
+    /// Stiff part: the stretching terms ([`crate::energy::Term::role`]).
     fn splits(&self) -> bool {
         self.has_stretching_split()
     }

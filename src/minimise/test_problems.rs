@@ -13,7 +13,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::objective::Objective;
-use crate::energy::{Energy, HessianOptions, Order, SymmetricCsc, Term};
+use crate::energy::{Energy, HessianOptions, Order, SymmetricCsc, Term, TermRole};
 
 /// Symmetric `n × n` CSC with the band `|r − c| ≤ bandwidth` as pattern and
 /// entries `entry(r, c)` (which must be symmetric).
@@ -273,6 +273,9 @@ pub struct Springs {
 impl Term for Springs {
     fn name(&self) -> &str {
         "test-springs"
+    }
+    fn role(&self) -> TermRole {
+        TermRole::Stretching
     }
     fn n_stencils(&self) -> usize {
         self.pairs.len()

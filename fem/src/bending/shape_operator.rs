@@ -56,7 +56,7 @@
 //! free edge. This underestimates the curvature of boundary triangles (an
 //! `O(h)`-wide strip); interior triangles are unaffected.
 
-use latcon::energy::{Order, Term};
+use latcon::energy::{Order, Term, TermRole};
 use latcon::mesh::TriMesh;
 
 use nalgebra::{SMatrix, SVector};
@@ -327,10 +327,13 @@ impl ShapeOperatorGaussianTerm {
 }
 
 macro_rules! hinge_term {
-    ($ty:ty, $name:literal, $outer:expr) => {
+    ($ty:ty, $name:literal, $role:expr, $outer:expr) => {
         impl Term for $ty {
             fn name(&self) -> &str {
                 $name
+            }
+            fn role(&self) -> TermRole {
+                $role
             }
             fn n_stencils(&self) -> usize {
                 self.stencils.len()
@@ -358,8 +361,18 @@ macro_rules! hinge_term {
     };
 }
 
-hinge_term!(ShapeOperatorMeanTerm, "bending-H2", MeanPart);
-hinge_term!(ShapeOperatorGaussianTerm, "bending-K", GaussPart);
+hinge_term!(
+    ShapeOperatorMeanTerm,
+    "bending-H2",
+    TermRole::BendingMeanCurvature,
+    MeanPart
+);
+hinge_term!(
+    ShapeOperatorGaussianTerm,
+    "bending-K",
+    TermRole::BendingGaussian,
+    GaussPart
+);
 
 /// The 3×3 shape operator `S = Σ_k c_k t_k ⊗ t_k` of a face from its
 /// positions `p` and hinge angles `theta` (in the face's own orientation).

@@ -35,7 +35,7 @@
 
 use std::f64::consts::PI;
 
-use latcon::energy::{Order, Term};
+use latcon::energy::{Order, Term, TermRole};
 use latcon::mesh::TriMesh;
 
 use super::GaussianBoundary;
@@ -352,6 +352,9 @@ impl Term for VertexMeanCurvatureTerm {
     fn name(&self) -> &str {
         "bending-H2"
     }
+    fn role(&self) -> TermRole {
+        TermRole::BendingMeanCurvature
+    }
     fn n_stencils(&self) -> usize {
         self.rings.len()
     }
@@ -428,6 +431,9 @@ impl VertexGaussianCurvatureTerm {
 impl Term for VertexGaussianCurvatureTerm {
     fn name(&self) -> &str {
         "bending-K"
+    }
+    fn role(&self) -> TermRole {
+        TermRole::BendingGaussian
     }
     fn n_stencils(&self) -> usize {
         self.rings.len()

@@ -32,7 +32,7 @@ pub mod neo_hookean;
 pub mod skalak;
 pub mod stvk;
 
-use latcon::energy::{Order, Term};
+use latcon::energy::{Order, Term, TermRole};
 use latcon::mesh::TriMesh;
 
 use crate::ad::{compose, Block, Jets, Outer, Scalar};
@@ -194,8 +194,8 @@ impl<L: MembraneLaw> MembraneTerm<L> {
 }
 
 impl<L: MembraneLaw> Term for MembraneTerm<L> {
-    fn is_stretching(&self) -> bool {
-        true
+    fn role(&self) -> TermRole {
+        TermRole::Stretching
     }
     fn name(&self) -> &str {
         &self.name

@@ -208,3 +208,74 @@ fn mesh_level_geometry_agrees_with_the_kernels() {
         assert!(l[v].iter().all(|c| c.abs() < 1e-13), "{:?}", l[v]);
     }
 }
+
+/// Every term of every registered bending discretisation and membrane law
+/// declares a role, and the split goes by it: `stretching` is the energy of
+/// the model without bending, `bending` the energy of the model without
+/// stretching, `bending = H² part + K part` and `stretching + bending` the
+/// whole energy, each evaluated without the split (a term the split lost,
+/// as a term looked up by a misspelt name once could be, fails here).
+#[test]
+fn every_term_lands_in_exactly_one_part_and_the_split_adds_up() {
+    use approx::assert_relative_eq;
+    use latcon::energy::{EnergyPart, TermRole};
+    let lm = mobius(4, 12, 0.5).unwrap();
+    let w = lm.grid.unwrap().width;
+    let x = perturb(&mobius_embedding(&lm, 1.5 * w), 0.03, 7);
+    for bending in BendingDiscretisation::ALL {
+        for law in StretchingLaw::ALL {
+            let spec = ContinuumSpec::new(ModuliSet::LatticeExact, 1.0, 0.01)
+                .with_bending(Some(bending))
+                .with_stretching(Some(law));
+            let what = format!("{} + {}", bending.name(), law.name());
+            let model = ContinuumModel::build(&lm, &spec).unwrap();
+            let roles: Vec<TermRole> = model
+                .energy()
+                .terms()
+                .iter()
+                .map(|t| t.term.role())
+                .collect();
+            assert_eq!(
+                roles,
+                [
+                    TermRole::BendingMeanCurvature,
+                    TermRole::BendingGaussian,
+                    TermRole::Stretching
+                ],
+                "{what}"
+            );
+            let value_without = |s: ContinuumSpec| {
+                let m = ContinuumModel::build(&lm, &s).unwrap();
+                let parts: Vec<EnergyPart> = m
+                    .energy()
+                    .terms()
+                    .iter()
+                    .map(|t| t.term.role().part())
+                    .collect();
+                (m.energy().value(&x), parts)
+            };
+            let (stretching, s_parts) = value_without(spec.clone().with_bending(None));
+            let (bending_only, b_parts) = value_without(spec.clone().with_stretching(None));
+            assert_eq!(s_parts, [EnergyPart::Stretching], "{what}");
+            assert_eq!(b_parts, [EnergyPart::Bending; 2], "{what}");
+            let split = model.energy_split(&x);
+            assert!(
+                split.stretching > 0.0 && split.bending_h2 > 0.0,
+                "{what}: {split:?}"
+            );
+            assert_relative_eq!(split.stretching, stretching, max_relative = 1e-12);
+            assert_relative_eq!(split.bending, bending_only, max_relative = 1e-12);
+            assert_relative_eq!(
+                split.bending_h2 + split.bending_k,
+                split.bending,
+                max_relative = 1e-14
+            );
+            assert_relative_eq!(split.total, model.energy().value(&x), max_relative = 1e-12);
+            assert_relative_eq!(
+                split.stretching + split.bending,
+                split.total,
+                max_relative = 1e-14
+            );
+        }
+    }
+}

@@ -1,9 +1,10 @@
 //! Per-vertex fields written to the `.vtu` of a run.
 
+use latcon::energy::EnergyPart;
 use latcon::io::VtuFields;
 use latcon::measure::strain::{
     edge_strains, face_area_ratios, face_area_strains, reference_face_areas, term_vertex_density,
-    vertex_edge_strain, vertex_face_average, vertex_reference_areas, StencilShare,
+    vertex_edge_strain, vertex_face_average, vertex_reference_areas,
 };
 use latcon::mesh::LatticeMesh;
 
@@ -34,20 +35,15 @@ pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFie
         }
     } else {
         let energy = model.energy();
-        // terms of one kind (e.g. angular springs split by weight) add up
-        let mut fields: Vec<(String, Vec<f64>)> = Vec::new();
+        // one field per part of the energy, by each term's role: terms of
+        // one part (e.g. angular springs split by weight) add up
+        let mut fields: Vec<(&str, Vec<f64>)> = Vec::new();
         for (t, wt) in energy.terms().iter().enumerate() {
-            let (share, name) = match wt.term.name() {
-                "springs" => (StencilShare::Equal, "stretching_energy_density".to_string()),
-                "angular-springs" => (
-                    StencilShare::Centre(1),
-                    "bending_energy_density".to_string(),
-                ),
-                other => (
-                    StencilShare::Equal,
-                    format!("{}_energy_density", other.replace('-', "_")),
-                ),
+            let name = match wt.term.role().part() {
+                EnergyPart::Stretching => "stretching_energy_density",
+                EnergyPart::Bending => "bending_energy_density",
             };
+            let share = wt.term.vertex_share();
             let density = term_vertex_density(energy, t, x, share, &vertex_areas);
             match fields.iter_mut().find(|(n, _)| *n == name) {
                 Some((_, acc)) => acc.iter_mut().zip(&density).for_each(|(a, d)| *a += d),
@@ -55,7 +51,7 @@ pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFie
             }
         }
         for (name, field) in fields {
-            f.add_point_scalar(&name, field);
+            f.add_point_scalar(name, field);
         }
     }
     let strains = edge_strains(&mesh.mesh, &mesh.rest.edge_lengths, &points);

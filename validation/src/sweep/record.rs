@@ -3,7 +3,7 @@
 //! A case file `DIR/cases/<id>.json` is one [`CaseRecord`]:
 //!
 //! ```text
-//! format         "latcon-sweep-case/2"
+//! format         "latcon-sweep-case/3"
 //! sweep          the sweep header (definition, total_cases, fingerprint)
 //! id, index      case id and position in the sweep's case list
 //! axes           the case's typed axes (model, start, m, a/π, requested
@@ -22,8 +22,9 @@
 //! Case files are read back into the same types (through
 //! [`crate::run::lenient`]: non-finite numbers, written as `null`, read
 //! back as `NaN`). A file of an older format (`latcon-sweep-case/1`, whose
-//! records had no typed axes) is refused with [`CaseError::OldFormat`],
-//! never misread: re-run the sweep.
+//! records had no typed axes; `latcon-sweep-case/2`, whose energy terms had
+//! no typed role) is refused with [`CaseError::OldFormat`], never misread:
+//! re-run the sweep.
 //!
 //! Everything but `timing` is a deterministic function of the definition,
 //! so [`results_json`] (the records sorted by id, without `format`, `sweep`
@@ -44,9 +45,10 @@ use crate::run::{lenient, RunOutcome};
 use crate::scene::StartShape;
 
 /// `format` of a case file.
-pub const CASE_FORMAT: &str = "latcon-sweep-case/2";
-/// Earlier `format`s of case files, refused with [`CaseError::OldFormat`].
-pub const OLD_CASE_FORMATS: &[&str] = &["latcon-sweep-case/1"];
+pub const CASE_FORMAT: &str = "latcon-sweep-case/3";
+/// Earlier `format`s of case files, refused with [`CaseError::OldFormat`]:
+/// `/1` had no typed axes, `/2` no typed term roles.
+pub const OLD_CASE_FORMATS: &[&str] = &["latcon-sweep-case/1", "latcon-sweep-case/2"];
 /// `format` of `results.json`.
 pub const RESULTS_FORMAT: &str = "latcon-sweep-results/2";
 /// `format` of `timings.json`.
@@ -214,8 +216,8 @@ impl std::fmt::Display for CaseError {
             CaseError::OldFormat(found) => write!(
                 f,
                 "a case file of an older format ({found}; this latcon reads \"{CASE_FORMAT}\", \
-                 which records each case's typed axes); it is not read: re-run the sweep \
-                 into a new directory, or remove the old one"
+                 which records each case's typed axes and each energy term's role); it is not \
+                 read: re-run the sweep into a new directory, or remove the old one"
             ),
             CaseError::Bad(why) => f.write_str(why),
         }
@@ -527,7 +529,7 @@ mod tests {
             other => panic!("{other:?}"),
         };
         assert!(matches!(
-            parse_case(b"{\"format\": \"latcon-sweep-case/2\""),
+            parse_case(b"{\"format\": \"latcon-sweep-case/3\""),
             Err(CaseError::Bad(_))
         ));
         assert!(bad(&json!({})).contains("format"));
@@ -563,6 +565,13 @@ mod tests {
         assert!(
             text.contains("older format") && text.contains("re-run"),
             "{text}"
+        );
+        // a /2 file (typed axes, but terms without their role) is old too
+        let mut v2: Value = serde_json::from_slice(&fixture().bytes).unwrap();
+        v2["format"] = json!("latcon-sweep-case/2");
+        assert_eq!(
+            parse_case(&serde_json::to_vec(&v2).unwrap()).unwrap_err(),
+            CaseError::OldFormat("latcon-sweep-case/2".into())
         );
         // an unknown format is no old one
         v["format"] = json!("something-else/7");
