@@ -1,5 +1,6 @@
 //! latcon core: the pieces both models share.
 //!
+//! * [`geometry`] — triangle areas, flat and in space.
 //! * [`mesh`] — orientation-free triangle meshes and the lattice generators
 //!   (strip, annulus, Möbius band, patches), docs/design.md §3.
 //! * [`embed`] — closed-form initial shapes (flat, helix, sphere, saddle,
@@ -18,6 +19,7 @@
 
 pub mod embed;
 pub mod energy;
+pub mod geometry;
 pub mod io;
 pub mod measure;
 pub mod mesh;

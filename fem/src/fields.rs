@@ -1,19 +1,18 @@
 //! Per-vertex and per-face fields computed from positions: curvatures,
-//! principal curvatures and directions, area strain. (Energy densities come
-//! from the model, [`crate::ContinuumModel::vertex_energy_densities`];
-//! writing `.vtu` files is done elsewhere.)
+//! principal curvatures and directions. (Energy densities come from the
+//! model, [`crate::ContinuumModel::vertex_energy_densities`]; area strains
+//! and face-to-vertex averages, shared with the lattice, from
+//! `latcon::measure`; writing `.vtu` files is done elsewhere.)
 //!
 //! Lives here: [`vertex_curvatures`] (DDG, the quantities the vertex
 //! bending energy uses), [`face_shape_operators`] (the shape-operator
-//! discretisation's quantities), [`face_area_strains`] and
-//! [`vertex_strain_squared`], [`face_to_vertex`] (averaging).
+//! discretisation's quantities).
 //!
 //! Sign conventions: a non-orientable surface has no global normal, so mean
 //! curvature is unsigned at interior vertices (`H = |Δx|/2 ≥ 0`) and
 //! principal curvatures are given as `κ1 ≥ κ2` with `κ1 + κ2 = 2H`, i.e.
 //! relative to the local normal that makes `H ≥ 0`.
 
-use latcon::mesh::lattice_mesh::triangle_area_2d;
 use latcon::mesh::TriMesh;
 
 use crate::bending::shape_operator::{face_hinge_data, shape_operator_matrix, HingeStencils};
@@ -158,49 +157,4 @@ pub fn face_shape_operators(mesh: &TriMesh, x: &[f64]) -> FaceShapeOperators {
         out.directions.push([d1, d2]);
     }
     out
-}
-
-/// Area strain `ε_f = (J_f − 1)/2`, `J_f = A_f / A0_f`, of every face, with
-/// rest shapes `face_reference` (as in `LatticeMesh::rest`).
-pub fn face_area_strains(mesh: &TriMesh, face_reference: &[[[f64; 2]; 3]], x: &[f64]) -> Vec<f64> {
-    mesh.faces()
-        .iter()
-        .zip(face_reference)
-        .map(|(&f, r)| {
-            let q = face_sq_lengths(x, f);
-            0.5 * (triangle_area(q[0], q[1], q[2]) / triangle_area_2d(r) - 1.0)
-        })
-        .collect()
-}
-
-/// `ε²` per vertex: the rest-area-weighted mean of `ε_f²` over incident
-/// faces.
-pub fn vertex_strain_squared(
-    mesh: &TriMesh,
-    face_reference: &[[[f64; 2]; 3]],
-    x: &[f64],
-) -> Vec<f64> {
-    let eps2: Vec<f64> = face_area_strains(mesh, face_reference, x)
-        .iter()
-        .map(|e| e * e)
-        .collect();
-    let w: Vec<f64> = face_reference.iter().map(triangle_area_2d).collect();
-    face_to_vertex(mesh, &eps2, &w)
-}
-
-/// Weighted average of a per-face field onto vertices:
-/// `v_i = Σ_{f ∋ i} w_f a_f / Σ_{f ∋ i} w_f` (zero for isolated vertices).
-pub fn face_to_vertex(mesh: &TriMesh, per_face: &[f64], weights: &[f64]) -> Vec<f64> {
-    let mut num = vec![0.0; mesh.n_vertices()];
-    let mut den = vec![0.0; mesh.n_vertices()];
-    for (f, tri) in mesh.faces().iter().enumerate() {
-        for &v in tri {
-            num[v] += weights[f] * per_face[f];
-            den[v] += weights[f];
-        }
-    }
-    num.iter()
-        .zip(&den)
-        .map(|(n, d)| if *d > 0.0 { n / d } else { 0.0 })
-        .collect()
 }

@@ -14,7 +14,7 @@
 //! | `stretching-<law>` | `A0 W(C)` per triangle | `1` (moduli inside) |
 
 use latcon::energy::{Energy, EnergyPart, PartSums, TermRole, TermValue};
-use latcon::mesh::lattice_mesh::triangle_area_2d;
+use latcon::geometry::triangle_area_2d;
 use latcon::mesh::LatticeMesh;
 use latcon::mutant::{self, Mutant};
 

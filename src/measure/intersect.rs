@@ -422,16 +422,7 @@ mod tests {
     }
 
     fn mobius_embedding(mesh: &LatticeMesh) -> Vec<[f64; 3]> {
-        let l = mesh.grid.unwrap().length;
-        let r = l / (2.0 * PI);
-        mesh.reference
-            .iter()
-            .map(|&[u, v]| {
-                let a = 2.0 * PI * u / l;
-                let rr = r + v * (a / 2.0).cos();
-                [rr * a.cos(), rr * a.sin(), v * (a / 2.0).sin()]
-            })
-            .collect()
+        crate::embed::embed(mesh, &crate::embed::TwistedAnnulus::for_mesh(mesh).unwrap())
     }
 
     #[test]

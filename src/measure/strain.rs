@@ -21,7 +21,7 @@
 //!   for a uniform dilatation by `1 + ε`.
 
 use crate::energy::Energy;
-use crate::mesh::lattice_mesh::triangle_area_2d;
+use crate::geometry::{triangle_area_2d, triangle_area_3d};
 use crate::mesh::TriMesh;
 
 /// Length of every edge at positions `x`.
@@ -302,17 +302,6 @@ fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
-fn triangle_area_3d(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
-    let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-    let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-    let w = [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ];
-    0.5 * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -320,25 +309,15 @@ mod tests {
     use crate::mesh::{mobius, strip, triangle_patch, LatticeMesh};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
-    use std::f64::consts::PI;
 
     fn assert_close(a: f64, b: f64, tol: f64) {
         assert!((a - b).abs() <= tol, "{a} vs {b} (tol {tol})");
     }
 
-    /// Standard (non-isometric) Möbius embedding of a Möbius lattice's
-    /// reference coordinates; consistent with `(x + L, y) ≡ (x, −y)`.
+    /// The standard twisted annulus (non-isometric) of a Möbius lattice;
+    /// consistent with `(x + L, y) ≡ (x, −y)`.
     fn mobius_embedding(mesh: &LatticeMesh) -> Vec<[f64; 3]> {
-        let l = mesh.grid.unwrap().length;
-        let r = l / (2.0 * PI);
-        mesh.reference
-            .iter()
-            .map(|&[u, v]| {
-                let a = 2.0 * PI * u / l;
-                let rr = r + v * (a / 2.0).cos();
-                [rr * a.cos(), rr * a.sin(), v * (a / 2.0).sin()]
-            })
-            .collect()
+        crate::embed::embed(mesh, &crate::embed::TwistedAnnulus::for_mesh(mesh).unwrap())
     }
 
     #[test]

@@ -11,6 +11,7 @@
 //! order) and `triplet_reference[t]`.
 
 use super::topology::TriMesh;
+use crate::geometry::triangle_area_2d;
 use crate::mutant::{self, Mutant};
 
 /// Which generator produced a lattice mesh, with its parameters.
@@ -164,12 +165,6 @@ impl LatticeMesh {
         }
         out
     }
-}
-
-/// Unsigned area of a flat triangle.
-pub fn triangle_area_2d(t: &[[f64; 2]; 3]) -> f64 {
-    let (a, b, c) = (t[0], t[1], t[2]);
-    0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs()
 }
 
 /// Canonical form of a triplet for set comparison (ends sorted).

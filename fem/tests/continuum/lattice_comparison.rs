@@ -72,7 +72,7 @@ pub fn interior_densities(
                     area += match bending {
                         BendingDiscretisation::Vertex => vertex_area,
                         BendingDiscretisation::ShapeOperator => {
-                            latcon::mesh::lattice_mesh::triangle_area_2d(&lm.rest.face_reference[s])
+                            latcon::geometry::triangle_area_2d(&lm.rest.face_reference[s])
                         }
                     };
                 }

@@ -2,7 +2,7 @@
 
 use latcon::mesh::{mobius, triangle_patch};
 use latcon::SQRT3;
-use latcon_fem::fields::{face_area_strains, vertex_curvatures, vertex_strain_squared};
+use latcon_fem::fields::vertex_curvatures;
 use latcon_fem::stretching::stvk::LameParams;
 use latcon_fem::stretching::{second_piola_kirchhoff, StVenantKirchhoff};
 use latcon_fem::{
@@ -137,25 +137,6 @@ fn split_and_vertex_fields_add_up() {
         .map(|(d, a)| d * a)
         .sum();
     assert!((e - total).abs() < 1e-12 * total);
-}
-
-#[test]
-fn strain_fields_under_dilatation() {
-    let lm = triangle_patch(4, 1.0).unwrap();
-    let e = 0.05;
-    let x: Vec<f64> = lm
-        .flat_positions()
-        .concat()
-        .iter()
-        .map(|c| c * (1.0 + e))
-        .collect();
-    let eps = ((1.0 + e) * (1.0 + e) - 1.0) / 2.0;
-    for f in face_area_strains(&lm.mesh, &lm.rest.face_reference, &x) {
-        assert!((f - eps).abs() < 1e-14);
-    }
-    for v in vertex_strain_squared(&lm.mesh, &lm.rest.face_reference, &x) {
-        assert!((v - eps * eps).abs() < 1e-14);
-    }
 }
 
 #[test]

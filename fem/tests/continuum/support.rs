@@ -98,16 +98,12 @@ pub fn cylinder(r: f64, phi: f64) -> impl Fn(f64, f64) -> [f64; 3] {
     }
 }
 
-/// The twisted annulus `((R + v cos(u/2)) cos u, (R + v cos(u/2)) sin u,
-/// v sin(u/2))`, `u = 2πx/L`, `v = y`: a smooth embedding of the Möbius
-/// identification `(x + L, y) ≡ (x, −y)`.
+/// The twisted annulus ([`latcon::embed::TwistedAnnulus`]) of centreline
+/// radius `radius`: a smooth embedding of the Möbius identification
+/// `(x + L, y) ≡ (x, −y)`, flat positions.
 pub fn mobius_embedding(lm: &LatticeMesh, radius: f64) -> Vec<f64> {
-    let l = lm.grid.unwrap().length;
-    embed(lm, |x, y| {
-        let u = 2.0 * std::f64::consts::PI * x / l;
-        let rr = radius + y * (u / 2.0).cos();
-        [rr * u.cos(), rr * u.sin(), y * (u / 2.0).sin()]
-    })
+    let annulus = latcon::embed::TwistedAnnulus::new(lm.grid.unwrap().length, radius).unwrap();
+    latcon::embed::flatten(&latcon::embed::embed(lm, &annulus))
 }
 
 /// Adds uniform noise in `[−amp, amp]` to every coordinate.
