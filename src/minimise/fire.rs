@@ -38,7 +38,7 @@ use serde::{Deserialize, Serialize};
 use super::objective::Objective;
 use super::observer::{FnObserver, Observer};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
-use super::run::{all_finite, dot, norm, Run};
+use super::run::{all_finite, dot, norm, Run, Started};
 
 /// Parameters of [`fire`]; defaults are those of Guénolé et al. (2020)
 /// for FIRE 2.0 (as in ASE's `FIRE2`), with LAMMPS's `dmax = 0.1`.
@@ -221,15 +221,16 @@ pub fn fire_observed(
     params: &FireParams,
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
-    assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
-    let mut run = Run::new("fire", stop, observer);
-    let mut x = x0;
-    let mut g = vec![0.0; x.len()];
-    let energy = obj.value_gradient(&x, &mut g);
-    run.evaluations += 1;
-    if let Some(reason) = run.record(0, energy, &g, &x) {
-        return run.finish(x, reason);
-    }
+    let started = Run::new("fire", stop, observer).start(obj, x0);
+    let Started {
+        mut run,
+        mut x,
+        mut g,
+        energy: _,
+    } = match started {
+        Ok(s) => s,
+        Err(done) => return done,
+    };
     let mut force: Vec<f64> = g.iter().map(|v| -v).collect();
     let mut dynamics = Dynamics {
         v: vec![0.0; x.len()],

@@ -25,7 +25,7 @@ use super::line_search::{strong_wolfe, WolfeParams};
 use super::objective::Objective;
 use super::observer::{FnObserver, Observer};
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria};
-use super::run::{axpy, dot, norm, Run};
+use super::run::{axpy, dot, norm, Run, Started};
 
 /// Parameters of [`lbfgs`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -137,15 +137,18 @@ pub fn lbfgs_observed(
     params: &LbfgsParams,
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
-    assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
-    let mut run = Run::new("lbfgs", stop, observer).guard_rise(params.line_search.roundoff);
-    let mut x = x0;
-    let mut g = vec![0.0; x.len()];
-    let mut energy = obj.value_gradient(&x, &mut g);
-    run.evaluations += 1;
-    if let Some(reason) = run.record(0, energy, &g, &x) {
-        return run.finish(x, reason);
-    }
+    let started = Run::new("lbfgs", stop, observer)
+        .guard_rise(params.line_search.roundoff)
+        .start(obj, x0);
+    let Started {
+        mut run,
+        mut x,
+        mut g,
+        mut energy,
+    } = match started {
+        Ok(s) => s,
+        Err(done) => return done,
+    };
     let mut memory = Memory {
         pairs: VecDeque::with_capacity(params.memory),
         capacity: params.memory,

@@ -2,11 +2,14 @@
 //!
 //! Lives here: [`Run`], which owns the clock, the history and the observer,
 //! applies the [`StopCriteria`] at every accepted point and builds the
-//! [`MinimiseResult`]; plus the few dense vector helpers the methods use.
+//! [`MinimiseResult`], with the start the gradient methods share
+//! ([`Run::start`], [`Started`]); plus the few dense vector helpers the
+//! methods use.
 //! No algorithm lives here.
 
 use std::time::Instant;
 
+use super::objective::Objective;
 use super::observer::Observer;
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
 use crate::mutant::{self, Mutant};
@@ -81,7 +84,44 @@ pub(crate) const STALL_LIMIT: usize = 50;
 /// trial that the next step undoes alone.
 pub(crate) const RISE_WINDOW: usize = 10;
 
+/// A gradient method's run after its start: the run, the point, its
+/// gradient and energy.
+pub(crate) struct Started<'a> {
+    pub run: Run<'a>,
+    pub x: Vec<f64>,
+    pub g: Vec<f64>,
+    pub energy: f64,
+}
+
 impl<'a> Run<'a> {
+    /// The start CG, FIRE and L-BFGS share: checks `x0` against `obj`,
+    /// evaluates the energy and gradient there (one evaluation) and records
+    /// iteration 0. `Err` is the finished result when the start already
+    /// ends the run (converged, non-finite, interrupted).
+    ///
+    /// # Panics
+    /// If `x0.len() != obj.dim()`.
+    pub fn start(
+        mut self,
+        obj: &dyn Objective,
+        x0: Vec<f64>,
+    ) -> Result<Started<'a>, MinimiseResult> {
+        assert_eq!(x0.len(), obj.dim(), "x0 has the wrong length");
+        let x = x0;
+        let mut g = vec![0.0; x.len()];
+        let energy = obj.value_gradient(&x, &mut g);
+        self.evaluations += 1;
+        if let Some(reason) = self.record(0, energy, &g, &x) {
+            return Err(self.finish(x, reason));
+        }
+        Ok(Started {
+            run: self,
+            x,
+            g,
+            energy,
+        })
+    }
+
     /// Starts the clock for a run of `method` under `stop`.
     pub fn new(method: &'static str, stop: &StopCriteria, observer: &'a mut dyn Observer) -> Self {
         Self {
