@@ -83,11 +83,6 @@ impl VtuFields {
     pub fn point_fields(&self) -> &[(String, FieldData)] {
         &self.point
     }
-
-    /// Cell fields, `(name, values)`, in the order added.
-    pub fn cell_fields(&self) -> &[(String, FieldData)] {
-        &self.cell
-    }
 }
 
 /// The `.vtu` file of a triangle mesh with fields, in memory.

@@ -186,17 +186,6 @@ impl TriMesh {
         })
     }
 
-    /// Index of the edge joining `a` and `b`, if any.
-    pub fn find_edge(&self, a: usize, b: usize) -> Option<usize> {
-        let (a, b) = (a.min(b), a.max(b));
-        self.vertex_faces[a].iter().find_map(|&f| {
-            (0..3).find_map(|k| {
-                let e = self.face_edges[f][k];
-                (self.edges[e] == [a, b]).then_some(e)
-            })
-        })
-    }
-
     /// Euler characteristic `χ = V − E + F`.
     pub fn euler_characteristic(&self) -> i64 {
         self.n_vertices as i64 - self.edges.len() as i64 + self.faces.len() as i64

@@ -210,17 +210,6 @@ impl CheckResult {
         Self::bounded(id, title, claim, bound, measured, true)
     }
 
-    /// A lower bound: holds iff `measured ≥ bound`.
-    pub fn at_least(
-        id: impl Into<String>,
-        title: impl Into<String>,
-        claim: impl Into<String>,
-        bound: f64,
-        measured: f64,
-    ) -> Self {
-        Self::bounded(id, title, claim, bound, measured, false)
-    }
-
     /// Sets the note.
     pub fn with_note(mut self, note: impl Into<String>) -> Self {
         self.note = note.into();

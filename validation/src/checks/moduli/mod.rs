@@ -225,13 +225,6 @@ pub struct ModuliResults {
     pub wall_time: f64,
 }
 
-impl ModuliResults {
-    /// The fit as a named moduli set.
-    pub fn fitted_set(&self) -> ModuliSet {
-        ModuliSet::Fitted(self.fitted)
-    }
-}
-
 /// Runs the moduli check with the default (`quick = false`) or reduced
 /// sizes.
 pub fn run(quick: bool) -> ModuliResults {

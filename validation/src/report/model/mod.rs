@@ -147,11 +147,6 @@ impl Datum {
             Datum::Text(s) => s.clone(),
         }
     }
-
-    /// Whether a renderer should right-align it.
-    pub fn is_numeric(&self) -> bool {
-        matches!(self, Datum::Int(_) | Datum::Number(_))
-    }
 }
 
 impl From<f64> for Datum {
