@@ -18,7 +18,7 @@ use latcon::mesh::TriMesh;
 use crate::bending::shape_operator::{face_hinge_data, shape_operator_matrix, HingeStencils};
 use crate::bending::vertex::{ring_quantities, OneRings};
 use crate::bending::GaussianBoundary;
-use crate::geometry::{cross3, dot3, face_sq_lengths, triangle_area};
+use crate::geometry::{cross3, dot3, triangle_area};
 use crate::FemError;
 
 /// DDG curvatures per vertex (Meyer et al. 2003).
