@@ -2,7 +2,7 @@
 
 use latcon::mesh::{mobius, triangle_patch};
 use latcon::SQRT3;
-use latcon_fem::fields::{face_area_strains, vertex_curvatures, vertex_strain_squared};
+use latcon_fem::fields::vertex_curvatures;
 use latcon_fem::stretching::stvk::LameParams;
 use latcon_fem::stretching::{second_piola_kirchhoff, StVenantKirchhoff};
 use latcon_fem::{
@@ -140,25 +140,6 @@ fn split_and_vertex_fields_add_up() {
 }
 
 #[test]
-fn strain_fields_under_dilatation() {
-    let lm = triangle_patch(4, 1.0).unwrap();
-    let e = 0.05;
-    let x: Vec<f64> = lm
-        .flat_positions()
-        .concat()
-        .iter()
-        .map(|c| c * (1.0 + e))
-        .collect();
-    let eps = ((1.0 + e) * (1.0 + e) - 1.0) / 2.0;
-    for f in face_area_strains(&lm.mesh, &lm.rest.face_reference, &x) {
-        assert!((f - eps).abs() < 1e-14);
-    }
-    for v in vertex_strain_squared(&lm.mesh, &lm.rest.face_reference, &x) {
-        assert!((v - eps * eps).abs() < 1e-14);
-    }
-}
-
-#[test]
 fn stvk_stress_from_automatic_differentiation_matches_closed_form() {
     // S = λ tr(E) I + 2 μ_sh E
     let p = LameParams {
@@ -206,5 +187,76 @@ fn mesh_level_geometry_agrees_with_the_kernels() {
     let l = cotan_laplacian(&flat.mesh, &xf);
     for v in (0..flat.n_vertices()).filter(|&v| !flat.mesh.is_boundary_vertex(v)) {
         assert!(l[v].iter().all(|c| c.abs() < 1e-13), "{:?}", l[v]);
+    }
+}
+
+/// Every term of every registered bending discretisation and membrane law
+/// declares a role, and the split goes by it: `stretching` is the energy of
+/// the model without bending, `bending` the energy of the model without
+/// stretching, `bending = H² part + K part` and `stretching + bending` the
+/// whole energy, each evaluated without the split (a term the split lost,
+/// as a term looked up by a misspelt name once could be, fails here).
+#[test]
+fn every_term_lands_in_exactly_one_part_and_the_split_adds_up() {
+    use approx::assert_relative_eq;
+    use latcon::energy::{EnergyPart, TermRole};
+    let lm = mobius(4, 12, 0.5).unwrap();
+    let w = lm.grid.unwrap().width;
+    let x = perturb(&mobius_embedding(&lm, 1.5 * w), 0.03, 7);
+    for bending in BendingDiscretisation::ALL {
+        for law in StretchingLaw::ALL {
+            let spec = ContinuumSpec::new(ModuliSet::LatticeExact, 1.0, 0.01)
+                .with_bending(Some(bending))
+                .with_stretching(Some(law));
+            let what = format!("{} + {}", bending.name(), law.name());
+            let model = ContinuumModel::build(&lm, &spec).unwrap();
+            let roles: Vec<TermRole> = model
+                .energy()
+                .terms()
+                .iter()
+                .map(|t| t.term.role())
+                .collect();
+            assert_eq!(
+                roles,
+                [
+                    TermRole::BendingMeanCurvature,
+                    TermRole::BendingGaussian,
+                    TermRole::Stretching
+                ],
+                "{what}"
+            );
+            let value_without = |s: ContinuumSpec| {
+                let m = ContinuumModel::build(&lm, &s).unwrap();
+                let parts: Vec<EnergyPart> = m
+                    .energy()
+                    .terms()
+                    .iter()
+                    .map(|t| t.term.role().part())
+                    .collect();
+                (m.energy().value(&x), parts)
+            };
+            let (stretching, s_parts) = value_without(spec.clone().with_bending(None));
+            let (bending_only, b_parts) = value_without(spec.clone().with_stretching(None));
+            assert_eq!(s_parts, [EnergyPart::Stretching], "{what}");
+            assert_eq!(b_parts, [EnergyPart::Bending; 2], "{what}");
+            let split = model.energy_split(&x);
+            assert!(
+                split.stretching > 0.0 && split.bending_h2 > 0.0,
+                "{what}: {split:?}"
+            );
+            assert_relative_eq!(split.stretching, stretching, max_relative = 1e-12);
+            assert_relative_eq!(split.bending, bending_only, max_relative = 1e-12);
+            assert_relative_eq!(
+                split.bending_h2 + split.bending_k,
+                split.bending,
+                max_relative = 1e-14
+            );
+            assert_relative_eq!(split.total, model.energy().value(&x), max_relative = 1e-12);
+            assert_relative_eq!(
+                split.stretching + split.bending,
+                split.total,
+                max_relative = 1e-14
+            );
+        }
     }
 }

@@ -4,7 +4,11 @@
 //! allowed values — the one table the CLI, the validator's messages and the
 //! README's key list come from) and [`apply_overrides`].
 
+use super::schema::{CheckKind, MeshKind, ModelKind, StartShape};
 use super::validate::SceneError;
+use latcon::minimise::{Globalisation, Method};
+use latcon_fem::{BendingDiscretisation, GaussianBoundary, StretchingLaw};
+use latcon_lattice::{LatticeBending, LatticeTerms};
 
 /// Value type of a key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,6 +29,8 @@ pub enum Allowed {
     Names {
         names: fn() -> Vec<&'static str>,
         note: &'static str,
+        /// Also accepted, not listed (serde aliases).
+        also: &'static [&'static str],
     },
 }
 
@@ -33,7 +39,7 @@ impl Allowed {
     pub fn text(&self) -> String {
         match self {
             Allowed::Text(t) => t.to_string(),
-            Allowed::Names { names, note } => {
+            Allowed::Names { names, note, .. } => {
                 let list = names().join(" | ");
                 if note.is_empty() {
                     list
@@ -41,6 +47,17 @@ impl Allowed {
                     format!("{list} ({note})")
                 }
             }
+        }
+    }
+}
+
+impl Allowed {
+    /// Whether a string value is one of the names (always true for a rule
+    /// in words: the schema and the validator check those).
+    pub fn admits(&self, value: &str) -> bool {
+        match self {
+            Allowed::Text(_) => true,
+            Allowed::Names { names, also, .. } => names().contains(&value) || also.contains(&value),
         }
     }
 }
@@ -77,6 +94,9 @@ macro_rules! key {
 /// A key whose values are a registry's names.
 macro_rules! names_key {
     ($path:literal, $alias:expr, $names:expr, $note:literal) => {
+        names_key!($path, $alias, $names, $note, &[])
+    };
+    ($path:literal, $alias:expr, $names:expr, $note:literal, $also:expr) => {
         KeyInfo {
             path: $path,
             alias: $alias,
@@ -84,9 +104,23 @@ macro_rules! names_key {
             allowed: Allowed::Names {
                 names: $names,
                 note: $note,
+                also: $also,
             },
         }
     };
+}
+
+/// The names of a registry's `ALL`, in its order.
+fn names_of<T, const N: usize>(all: [T; N], name: impl Fn(T) -> &'static str) -> Vec<&'static str> {
+    all.into_iter().map(name).collect()
+}
+
+/// The same followed by `none` (an optional choice, `none_or` in the
+/// schema).
+fn or_none<T, const N: usize>(all: [T; N], name: impl Fn(T) -> &'static str) -> Vec<&'static str> {
+    let mut v = names_of(all, name);
+    v.push("none");
+    v
 }
 
 /// Every key a scene may set.
@@ -98,11 +132,11 @@ pub const KEYS: &[KeyInfo] = &[
         "a file-name-safe identifier ([A-Za-z0-9_-]+)"
     ),
     key!("description", None, Str, "one line of text"),
-    key!(
+    names_key!(
         "mesh.kind",
         None,
-        Str,
-        "strip | annulus | mobius | triangle | rhombus | periodic | single-triangle"
+        || names_of(MeshKind::ALL, MeshKind::as_str),
+        ""
     ),
     key!(
         "mesh.aspect_ratio",
@@ -129,11 +163,11 @@ pub const KEYS: &[KeyInfo] = &[
         Float,
         "finite, > 0; patch kinds"
     ),
-    key!(
+    names_key!(
         "start.shape",
         Some("start"),
-        Str,
-        "flat | cylinder | sphere | saddle | sadowsky | twisted-annulus"
+        || names_of(StartShape::ALL, StartShape::as_str),
+        ""
     ),
     key!(
         "start.rho",
@@ -167,7 +201,12 @@ pub const KEYS: &[KeyInfo] = &[
         "finite, > 0 (uniform scaling about the centroid; < 1 compresses every spring)"
     ),
     key!("start.seed", None, Int, "integer ≥ 0"),
-    key!("model.kind", Some("model"), Str, "lattice | continuum"),
+    names_key!(
+        "model.kind",
+        Some("model"),
+        || names_of(ModelKind::ALL, ModelKind::as_str),
+        ""
+    ),
     key!(
         "model.stretchability",
         Some("k"),
@@ -175,45 +214,29 @@ pub const KEYS: &[KeyInfo] = &[
         "finite, > 0 (k = kθ/(w² k_l); the paper uses 1e-6 ..= 1)"
     ),
     key!("model.spring_stiffness", Some("k_l"), Float, "finite, > 0"),
-    key!(
+    names_key!(
         "model.terms",
         Some("terms"),
-        Str,
-        "all | springs-only | bending-only (angular-only accepted; lattice model)"
+        || names_of(LatticeTerms::ALL, LatticeTerms::name),
+        "angular-only accepted; lattice model",
+        &["angular-only"]
     ),
     names_key!(
         "model.lattice_bending",
         Some("lattice_bending"),
-        || latcon_lattice::LatticeBending::ALL
-            .iter()
-            .map(|b| b.name())
-            .collect(),
+        || names_of(LatticeBending::ALL, LatticeBending::name),
         "lattice model; default angular, the paper's"
     ),
     names_key!(
         "model.bending",
         Some("bending"),
-        || {
-            let mut v: Vec<&str> = latcon_fem::BendingDiscretisation::ALL
-                .iter()
-                .map(|b| b.name())
-                .collect();
-            v.push("none");
-            v
-        },
+        || or_none(BendingDiscretisation::ALL, |b| b.name()),
         "continuum model; default vertex"
     ),
     names_key!(
         "model.stretching",
         Some("stretching"),
-        || {
-            let mut v: Vec<&str> = latcon_fem::StretchingLaw::ALL
-                .iter()
-                .map(|l| l.name())
-                .collect();
-            v.push("none");
-            v
-        },
+        || or_none(StretchingLaw::ALL, StretchingLaw::name),
         "continuum model; default stvk"
     ),
     key!(
@@ -222,17 +245,21 @@ pub const KEYS: &[KeyInfo] = &[
         Str,
         "si | lattice-exact | fitted, or in a scene file a table {splay, saddle_splay, area, lame_lambda, shear} (continuum model)"
     ),
-    key!(
+    names_key!(
         "model.gaussian_boundary",
         None,
-        Str,
-        "interior | with-boundary-defect (continuum vertex bending)"
+        || names_of(GaussianBoundary::ALL, GaussianBoundary::name),
+        "continuum vertex bending"
     ),
-    key!(
+    names_key!(
         "minimiser.method",
         Some("method"),
-        Str,
-        "none | cg | fire | lbfgs | newton"
+        || {
+            let mut v = vec!["none"];
+            v.extend(names_of(Method::ALL, Method::as_str));
+            v
+        },
+        "none evaluates the start; default newton"
     ),
     key!(
         "minimiser.gradient_tolerance",
@@ -252,11 +279,11 @@ pub const KEYS: &[KeyInfo] = &[
         Int,
         "integer ≥ 1"
     ),
-    key!(
+    names_key!(
         "minimiser.globalisation",
         Some("globalisation"),
-        Str,
-        "line-search | trust-region (Newton)"
+        || names_of(Globalisation::ALL, Globalisation::as_str),
+        "Newton"
     ),
     key!(
         "minimiser.corrector",
@@ -278,11 +305,11 @@ pub const KEYS: &[KeyInfo] = &[
     ),
     key!("output.vtu", None, Bool, "true | false"),
     key!("output.history", None, Bool, "true | false"),
-    key!(
+    names_key!(
         "check.kind",
         Some("check"),
-        Str,
-        "moduli | helix | dilatation | graphene"
+        || names_of(CheckKind::ALL, CheckKind::as_str),
+        ""
     ),
     key!(
         "check.angles",
@@ -447,7 +474,13 @@ pub fn apply_overrides(
                 toml::Value::Integer(v)
             }
             ValueKind::Bool => toml::Value::Boolean(raw.parse().map_err(|_| wrong_type())?),
-            ValueKind::Str => toml::Value::String(raw.trim_matches('"').to_string()),
+            ValueKind::Str => {
+                let text = raw.trim_matches('"');
+                if !key.allowed.admits(text) {
+                    return Err(wrong_type());
+                }
+                toml::Value::String(text.to_string())
+            }
         };
         let mut table = value.as_table_mut().expect("scene root is a table");
         let parts: Vec<&str> = key.path.split('.').collect();
@@ -463,64 +496,29 @@ pub fn apply_overrides(
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn pi_multiples() {
-        assert_eq!(parse_float("4pi"), Some(4.0 * std::f64::consts::PI));
-        assert_eq!(parse_float("pi"), Some(std::f64::consts::PI));
-        assert_eq!(parse_float("2π"), Some(2.0 * std::f64::consts::PI));
-        assert_eq!(parse_float("1e-3"), Some(1e-3));
-        assert_eq!(parse_float("abc"), None);
-    }
-
-    /// Every registered variant of every registry is listed by `latcon
-    /// scenes --keys`, selectable from a scene, and runs there. (Their
-    /// derivatives and orientation invariance are tested in their crates,
-    /// over the same `ALL`: `latcon-fem`'s `tests/continuum/derivatives.rs`
-    /// and `orientation.rs`, `latcon-lattice`'s `bending` tests.)
-    #[test]
-    fn every_registered_variant_is_listed_and_selectable() {
-        let listed = |path: &str| find_key(path).unwrap().allowed.text();
-        let run = |scene: &str, set: &[String]| {
-            let mut set = set.to_vec();
-            set.extend(["m=4".to_string(), "method=none".to_string()]);
-            let (sc, source) = crate::scene::load(scene, &set).unwrap();
-            let o = crate::run::run_scene(&sc, &source, false).unwrap();
-            assert!(o.final_energies.total.is_finite(), "{set:?}");
-            sc
-        };
-        for law in latcon_fem::StretchingLaw::ALL {
-            assert!(listed("model.stretching").contains(law.name()));
-            let sc = run("mobius-continuum", &[format!("stretching={}", law.name())]);
-            assert_eq!(sc.model.stretching, Some(law));
+/// Checks that every registry-valued key present in a scene table names a
+/// registered variant, so a bad value is reported with its key and the
+/// allowed names (serde's message names neither the dotted key nor
+/// `none`).
+pub fn check_names(value: &toml::Value, source: &str) -> Result<(), SceneError> {
+    for key in KEYS {
+        let mut at = Some(value);
+        for part in key.path.split('.') {
+            at = at.and_then(|v| v.get(part));
         }
-        for b in latcon_fem::BendingDiscretisation::ALL {
-            assert!(listed("model.bending").contains(b.name()));
-            let sc = run("mobius-continuum", &[format!("bending={}", b.name())]);
-            assert_eq!(sc.model.bending, Some(b));
-        }
-        for b in latcon_lattice::LatticeBending::ALL {
-            assert!(listed("model.lattice_bending").contains(b.name()));
-            let sc = run("mobius", &[format!("lattice_bending={}", b.name())]);
-            assert_eq!(sc.model.lattice_bending, b);
-        }
-        // "none" switches a continuum term off
-        let sc = run("mobius-continuum", &["stretching=none".to_string()]);
-        assert_eq!(sc.model.stretching, None);
-    }
-
-    #[test]
-    fn every_alias_is_unique() {
-        for (i, a) in KEYS.iter().enumerate() {
-            for b in &KEYS[i + 1..] {
-                assert_ne!(a.path, b.path);
-                if a.alias.is_some() {
-                    assert_ne!(a.alias, b.alias, "{}", a.path);
-                }
+        if let Some(text) = at.and_then(toml::Value::as_str) {
+            if !key.allowed.admits(text) {
+                return Err(SceneError::BadValue {
+                    origin: source.to_string(),
+                    key: describe(key),
+                    value: text.to_string(),
+                    allowed: key.allowed.to_string(),
+                });
             }
         }
     }
+    Ok(())
 }
+
+#[cfg(test)]
+mod tests;
