@@ -2,7 +2,9 @@
 //! pattern (both triangles) stored.
 //!
 //! Lives here: [`SymmetricCsc`], the Hessian type assembly produces and
-//! Newton factorises (converted to faer there), and a dense copy for tests.
+//! Newton factorises, and its conversions (faer, dense for tests).
+
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 
 /// Symmetric matrix in CSC with both triangles stored; row indices sorted
 /// within each column; every diagonal entry present.
@@ -24,6 +26,13 @@ impl SymmetricCsc {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
                 y[self.row_idx[p]] += self.values[p] * xc;
             }
+        }
+    }
+
+    /// Adds `shift` to every diagonal entry.
+    pub fn add_diagonal(&mut self, shift: f64) {
+        for &p in &self.diag {
+            self.values[p] += shift;
         }
     }
 
@@ -53,6 +62,27 @@ impl SymmetricCsc {
             Ok(k) => self.values[self.col_ptr[c] + k],
             Err(_) => 0.0,
         }
+    }
+
+    /// Lower triangle (including the diagonal) as a faer matrix, the input
+    /// faer's sparse Cholesky/LDLᵀ read with `Side::Lower`.
+    pub fn to_faer_lower(&self) -> SparseColMat<usize, f64> {
+        let mut col_ptr = Vec::with_capacity(self.n + 1);
+        let mut rows = Vec::new();
+        let mut vals = Vec::new();
+        col_ptr.push(0);
+        for c in 0..self.n {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let r = self.row_idx[p];
+                if r >= c {
+                    rows.push(r);
+                    vals.push(self.values[p]);
+                }
+            }
+            col_ptr.push(rows.len());
+        }
+        let symbolic = SymbolicSparseColMat::new_checked(self.n, self.n, col_ptr, None, rows);
+        SparseColMat::new(symbolic, vals)
     }
 
     /// Largest `|A − Aᵀ|` entry (should be ~0 for assembled Hessians).

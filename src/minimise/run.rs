@@ -101,6 +101,9 @@ impl<'a> Run<'a> {
     ///
     /// # Panics
     /// If `x0.len() != obj.dim()`.
+    // the `Err` is the run's finished result, returned once per run:
+    // boxing it would only add an allocation
+    #[allow(clippy::result_large_err)]
     pub fn start(
         mut self,
         obj: &dyn Objective,
