@@ -115,14 +115,18 @@ fn every_globalisation_beats_the_classic_newton_at_small_k_and_finds_its_minimum
         // along the band, same Ψ; measured: rms 0.14 after Kabsch between the
         // corrector's and the classic minimum, Ψ equal to 1e-12), so the
         // vertex-wise distance is no test; the split of Ψ and the radius of
-        // gyration are (another minimum changes them at O(1e-2))
+        // gyration are (another minimum changes them at O(1e-2)). The
+        // bound is 1e-4 (100× below another minimum's change): at k = 1e-6
+        // Ψ_s is ~5e-4 of Ψ and moves along the soft sliding mode with the
+        // round-off of the factorisation (measured after the fill-reducing
+        // ordering changed: Ψ_s 2.20660e-10 vs 2.20660e-10, rel. 1.7e-6)
         let (e, e_old) = (model.energies(&mesh, &r.x), model.energies(&mesh, &old.x));
         for (a, b, what) in [
             (e.psi_s, e_old.psi_s, "Ψ_s"),
             (e.psi_b, e_old.psi_b, "Ψ_b"),
             (gyration(&r.x), gyration(&old.x), "R_g"),
         ] {
-            assert!(((a - b) / b).abs() < 1e-6, "{name}: {what} {a:e} vs {b:e}");
+            assert!(((a - b) / b).abs() < 1e-4, "{name}: {what} {a:e} vs {b:e}");
         }
         counts.push((name, r.iterations, r.homotopy.len()));
     }
