@@ -16,6 +16,12 @@ use clap::{Parser, Subcommand};
 use crate::scene;
 use crate::sweep;
 
+/// `latcon sweep --modes N`: the allowed range (six rigid motions plus at
+/// least the lowest non-rigid mode; an upper bound that keeps the
+/// Lanczos basis small on every mesh the sweeps build).
+const SWEEP_MODES_MIN: usize = 7;
+const SWEEP_MODES_MAX: usize = 200;
+
 fn parse_shard(s: &str) -> Result<sweep::Shard, String> {
     s.parse()
 }
@@ -146,6 +152,11 @@ pub enum Command {
         /// Write DIR/states/<case-id>.f64 (final positions, little-endian f64) for every case.
         #[arg(long)]
         states: bool,
+        /// Record the N lowest Hessian modes of every case's final state
+        /// (Morse index, conditioning) in its case file (N ≥ 7: six rigid
+        /// motions and the lowest non-rigid mode; at most 200).
+        #[arg(long, value_name = "N")]
+        modes: Option<usize>,
         /// No progress bars and no per-case lines.
         #[arg(long)]
         quiet: bool,
@@ -280,6 +291,7 @@ pub fn run_command(command: Command) -> i32 {
             retry_failed,
             vtk,
             states,
+            modes,
             quiet,
             list,
         } => {
@@ -329,6 +341,12 @@ pub fn run_command(command: Command) -> i32 {
                 eprintln!("error: --jobs must be at least 1");
                 return 2;
             }
+            if let Some(n) = modes.filter(|n| !(SWEEP_MODES_MIN..=SWEEP_MODES_MAX).contains(n)) {
+                eprintln!(
+                    "error: --modes {n}: allowed {SWEEP_MODES_MIN} ..= {SWEEP_MODES_MAX} (six rigid motions and at least the lowest non-rigid mode)"
+                );
+                return 2;
+            }
             let options = sweep::RunnerOptions {
                 out: out.unwrap_or_else(|| PathBuf::from("sweeps").join(&def.name)),
                 shard,
@@ -336,6 +354,7 @@ pub fn run_command(command: Command) -> i32 {
                 quiet,
                 vtk,
                 states,
+                modes,
                 jobs: jobs
                     .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
             };
@@ -518,6 +537,7 @@ fn cmd_run(
         resume,
         initial: None,
         modes,
+        modes_lenient: false,
     };
     let outcome = match crate::run::run_scene_with(&scene, &source, &control) {
         Ok(o) => o,

@@ -14,7 +14,9 @@
 //! * [`dilatation`] — `μ̃_s(n, ε)` of triangle patches and rhombi (SI eq.
 //!   `eq:lammps_mu_s_nd`, Fig. `fig:numValBulk01`), uniform and relaxed;
 //! * [`graphene`] — the main text's graphene numbers (eqs. `klgraphene`,
-//!   `kthetagraphene`, the width bound).
+//!   `kthetagraphene`, the width bound);
+//! * [`soft_mode`] — the Möbius band's near-zero non-rigid Hessian mode:
+//!   is it material sliding, and does it vanish with resolution.
 //!
 //! Helpers: `keys` (a check scene's `[check]`/`[check.quick]` sizes),
 //! [`fit`] (clarabel QP least squares, small dense least squares),
@@ -38,6 +40,7 @@ pub mod helix;
 mod keys;
 pub mod moduli;
 pub mod probe;
+pub mod soft_mode;
 
 use serde::{Deserialize, Serialize};
 
@@ -208,6 +211,17 @@ impl CheckResult {
         measured: f64,
     ) -> Self {
         Self::bounded(id, title, claim, bound, measured, true)
+    }
+
+    /// A lower bound: holds iff `measured ≥ bound`.
+    pub fn at_least(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        claim: impl Into<String>,
+        bound: f64,
+        measured: f64,
+    ) -> Self {
+        Self::bounded(id, title, claim, bound, measured, false)
     }
 
     /// Sets the note.

@@ -89,11 +89,23 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
                     graphene::GrapheneParams::default()
                 );
             }
+            CheckKind::SoftMode => {
+                // the series its scene file's comment promises
+                let full = soft_mode::SoftModeParams::from_scene(&scene, false);
+                assert_eq!(full.rows, [4, 6, 8, 12, 16]);
+                assert_eq!(full.stretchabilities, [1e-4, 1e-3, 1e-2, 1e-1]);
+                assert_eq!(full.rows_for_stretchability, 8);
+                let quick = soft_mode::SoftModeParams::from_scene(&scene, true);
+                assert_eq!(quick.rows, [4, 6, 8]);
+                assert_eq!(quick.stretchabilities, [1e-3, 1e-2, 1e-1]);
+            }
         }
         let v = run_check_scene(&scene, true).unwrap();
         let s: Summary = serde_json::from_value(v["summary"].clone()).unwrap();
         assert_eq!(s.failures, 0, "{}: {s:?}", scene.name);
-        assert!(s.holds > 0 && s.errata > 0, "{}: {s:?}", scene.name);
+        // the SI checks report the SI's errata; the soft mode is no SI claim
+        let si_claims = check.kind != CheckKind::SoftMode;
+        assert!(s.holds > 0 && (s.errata > 0) == si_claims, "{}: {s:?}", scene.name);
         // every result survives a JSON round trip (no NaN → null)
         let rs: Vec<CheckResult> = serde_json::from_value(v["results"]["results"].clone()).unwrap();
         assert!(!rs.is_empty());
@@ -105,7 +117,8 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
             CheckKind::Moduli,
             CheckKind::Helix,
             CheckKind::Dilatation,
-            CheckKind::Graphene
+            CheckKind::Graphene,
+            CheckKind::SoftMode
         ]
     );
     // a scene without [check] is refused

@@ -21,6 +21,7 @@ pub mod prose;
 pub mod registry;
 pub mod scene_checks;
 pub mod scenes;
+pub mod soft_mode_section;
 
 use std::path::Path;
 use std::time::Instant;

@@ -4,7 +4,7 @@
 //! Lives here: [`Check`] (from a check scene to results, check rows and a
 //! report section), [`CheckEntry`] (the type-erased form the report, `latcon
 //! run <check scene>` and scene validation use), [`CheckKind::ALL`] and
-//! [`CheckKind::entry`], and the four registered checks' `impl`s (their
+//! [`CheckKind::entry`], and the registered checks' `impl`s (their
 //! computations live in `checks/`, their report sections in
 //! [`super::checks`]).
 //!
@@ -17,7 +17,8 @@
 use serde::Serialize;
 
 use super::checks::{dilatation_section, graphene_section, helix_section, moduli_section};
-use crate::checks::{dilatation, graphene, helix, moduli, CheckResult, Summary};
+use super::soft_mode_section::soft_mode_section;
+use crate::checks::{dilatation, graphene, helix, moduli, soft_mode, CheckResult, Summary};
 use crate::report::Section;
 use crate::scene::{CheckKind, MeshKind, Scene};
 use latcon::minimise::Method;
@@ -76,11 +77,12 @@ fn run_erased<C: Check>(scene: &Scene, quick: bool) -> Result<CheckRun, String> 
 
 impl CheckKind {
     /// Every registered check, in the report's order.
-    pub const ALL: [CheckKind; 4] = [
+    pub const ALL: [CheckKind; 5] = [
         CheckKind::Moduli,
         CheckKind::Helix,
         CheckKind::Dilatation,
         CheckKind::Graphene,
+        CheckKind::SoftMode,
     ];
 
     /// The registration: one line per check.
@@ -92,6 +94,7 @@ impl CheckKind {
                 entry::<DilatationCheck>("dilatation", DilatationCheck::REQUIRES)
             }
             CheckKind::Graphene => entry::<GrapheneCheck>("graphene", GrapheneCheck::REQUIRES),
+            CheckKind::SoftMode => entry::<SoftModeCheck>("soft-mode", SoftModeCheck::REQUIRES),
         }
     }
 }
@@ -231,6 +234,30 @@ impl Check for GrapheneCheck {
     }
     fn section(o: &Self::Output) -> Section {
         graphene_section(o)
+    }
+}
+
+/// The Möbius band's soft mode.
+pub struct SoftModeCheck;
+impl SoftModeCheck {
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Mobius],
+        terms: &[LatticeTerms::All],
+        method: Some(Method::Newton),
+        what: "mesh.kind = mobius, model.terms = all, minimiser.method = newton (it minimises the `mobius` scene)",
+        curvatures: || None,
+    };
+}
+impl Check for SoftModeCheck {
+    type Output = soft_mode::SoftModeResults;
+    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
+        soft_mode::run_with(&soft_mode::SoftModeParams::from_scene(scene, quick))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        soft_mode_section(o)
     }
 }
 

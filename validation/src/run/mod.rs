@@ -71,6 +71,10 @@ pub struct Measurements {
     /// Hessian test of the final state (converged runs only): a stable
     /// minimum or a saddle (docs/design.md §7).
     pub stability: Option<latcon::minimise::Stability>,
+    /// The lowest Hessian modes of the final state, digested (runs asked
+    /// for modes: `latcon run --modes`, `latcon sweep --modes`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<modes::ModesDigest>,
 }
 
 impl RunOutcome {
@@ -216,6 +220,10 @@ pub struct RunControl {
     /// Compute the lowest `N` Hessian eigenpairs of the final state
     /// (`--modes N`; validated by the caller to lie in `1 ..= dim`).
     pub modes: Option<usize>,
+    /// A failure of the eigensolver is recorded in
+    /// `measurements.modes.error` instead of failing the run (sweeps: a
+    /// stalled or non-finite case keeps its record).
+    pub modes_lenient: bool,
 }
 
 /// Runs a validated scene. `show_progress` draws a progress spinner.
@@ -354,16 +362,23 @@ pub fn run_scene_with(
         measurements.stability = latcon::minimise::stability(model.energy(), &x, 1e-9);
     }
     let modes = match control.modes {
-        Some(n) => {
-            let m = modes::compute_modes(model.energy(), &x, n)?;
-            if let Some(st) = &mut measurements.stability {
-                // the inertia count, or the spectrum's if the inertia failed
-                if st.morse_index.is_none() {
-                    st.morse_index = Some(m.morse_index);
+        Some(n) => match modes::compute_modes(model.energy(), &x, n) {
+            Ok(m) => {
+                if let Some(st) = &mut measurements.stability {
+                    // the inertia count, or the spectrum's if the inertia failed
+                    if st.morse_index.is_none() {
+                        st.morse_index = Some(m.morse_index);
+                    }
                 }
+                measurements.modes = Some(modes::ModesDigest::of(&m));
+                Some(m)
             }
-            Some(m)
-        }
+            Err(e) if control.modes_lenient => {
+                measurements.modes = Some(modes::ModesDigest::failed(n, e));
+                None
+            }
+            Err(e) => return Err(e),
+        },
         None => None,
     };
     Ok(RunOutcome {
@@ -401,6 +416,7 @@ fn measure(built: &BuiltMesh, x: &[f64]) -> Measurements {
         self_intersections: report.count,
         max_abs_strain: strains.iter().fold(0.0, |a, s| a.max(s.abs())),
         stability: None,
+        modes: None,
     }
 }
 

@@ -38,6 +38,10 @@ const BUILTIN: &[BuiltinScene] = &[
         name: "graphene",
         toml: include_str!("../../scenes/graphene.toml"),
     },
+    BuiltinScene {
+        name: "soft-mode",
+        toml: include_str!("../../scenes/soft-mode.toml"),
+    },
 ];
 
 /// All built-in scenes, in listing order.

@@ -456,6 +456,7 @@ pub enum CheckKind {
     Helix,
     Dilatation,
     Graphene,
+    SoftMode,
 }
 
 impl CheckKind {
@@ -465,6 +466,7 @@ impl CheckKind {
             CheckKind::Helix => "helix",
             CheckKind::Dilatation => "dilatation",
             CheckKind::Graphene => "graphene",
+            CheckKind::SoftMode => "soft-mode",
         }
     }
 }

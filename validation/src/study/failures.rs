@@ -109,6 +109,13 @@ pub struct Cell {
     pub gradient_norm: f64,
     pub psi: Option<f64>,
     pub self_intersections: usize,
+    /// Morse index of the final state (sweeps with `--modes`).
+    #[serde(default)]
+    pub morse_index: Option<usize>,
+    /// `λ_max/λ_min` over the stiff modes of the final state (the soft
+    /// sliding mode set aside).
+    #[serde(default)]
+    pub condition: Option<f64>,
 }
 
 /// The map over methods × `(a, k)`.
@@ -142,6 +149,8 @@ pub fn failure_map(m: usize, per_method: &[(String, Option<usize>, Vec<&CaseRow>
                 gradient_norm: r.gradient_norm,
                 psi: r.psi(),
                 self_intersections: r.self_intersections,
+                morse_index: r.modes.as_ref().and_then(|d| d.morse_index),
+                condition: r.modes.as_ref().and_then(|d| d.condition_beyond_soft),
             });
         }
         for o in Outcome::ALL {
@@ -201,7 +210,18 @@ impl FailureMap {
     }
 }
 
-/// The heatmap: rows `method, a`, columns `k`, cell text the iterations.
+/// A cell's text: iterations, and the final state's Morse index when it
+/// is not 0 (`i2`: two unstable directions; a saddle or a stalled run
+/// near one).
+fn cell_text(c: &Cell) -> String {
+    match c.morse_index {
+        Some(i) if i > 0 => format!("{} i{i}", c.iterations),
+        _ => c.iterations.to_string(),
+    }
+}
+
+/// The heatmap: rows `method, a`, columns `k`, cell text the iterations
+/// (and the Morse index where it is not 0).
 pub fn heatmap(map: &FailureMap) -> Heatmap {
     let (ks, a_values) = map.axes();
     let mut rows = Vec::new();
@@ -217,7 +237,7 @@ pub fn heatmap(map: &FailureMap) -> Heatmap {
                             .find(|c| &c.method == method && c.a_pi == a && c.k == k)
                             .map(|c| HeatCell {
                                 category: c.outcome.label().to_string(),
-                                text: Some(c.iterations.to_string()),
+                                text: Some(cell_text(c)),
                             })
                     })
                     .collect(),
@@ -231,7 +251,7 @@ pub fn heatmap(map: &FailureMap) -> Heatmap {
     let height = (120 + 26 * rows.len() as u32).max(300);
     Heatmap {
         title: format!(
-            "Outcome of every minimiser on the (k, a) grid (m = {}; cell text: iterations)",
+            "Outcome of every minimiser on the (k, a) grid (m = {}; cell text: iterations, iN: Morse index N of the final state)",
             map.m
         ),
         row_label: "minimiser, aspect ratio".into(),
@@ -265,6 +285,8 @@ pub fn table(map: &FailureMap) -> Table {
             "|∇E|",
             "Ψ",
             "self-intersecting face pairs",
+            "Morse index",
+            "λ_max/λ_stiff",
         ]
         .map(String::from)
         .to_vec(),
@@ -282,6 +304,8 @@ pub fn table(map: &FailureMap) -> Table {
                     Datum::from(c.gradient_norm),
                     Datum::from(c.psi),
                     Datum::from(c.self_intersections),
+                    Datum::from(c.morse_index),
+                    Datum::from(c.condition),
                 ]
             })
             .collect(),

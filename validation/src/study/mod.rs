@@ -33,6 +33,7 @@
 
 pub mod cases;
 pub mod claims;
+pub mod conditioning;
 pub mod convergence;
 pub mod failures;
 pub mod figures;

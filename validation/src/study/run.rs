@@ -2,7 +2,7 @@
 //! [`mobius_study`], the study's entry point.
 
 use super::cases::{self, CaseRow};
-use super::plan::{self, StudySize};
+use super::plan::{self, Role, StudySize};
 use super::{sweep_jobs, StudyOutput, SweepRun, WallTime};
 use crate::report::Block;
 use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep};
@@ -11,6 +11,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use super::analyse::analyse;
+
+/// Hessian modes recorded per case of the `main` and `failures-*` sweeps:
+/// six rigid, the soft sliding mode, and three more.
+const STUDY_MODES: usize = 10;
 
 /// Runs the Möbius study at `size` into `out` (sweeps under
 /// `out/sweeps/<size>-<sweep>/`; a rerun resumes) and builds its report
@@ -52,6 +56,9 @@ pub fn mobius_study(
             quiet: !show_progress,
             vtk: true,
             states: true,
+            // the failure maps set conditioning and the Morse index
+            // against each minimiser's outcome (Newton's map is `main`)
+            modes: matches!(s.role, Role::Failures | Role::Main).then_some(STUDY_MODES),
             jobs,
         };
         let report =

@@ -4,7 +4,8 @@
 //!
 //! Lives here: [`ModesFile`] (the typed `.modes.json`), [`compute_modes`]
 //! (the core's [`latcon::minimise::lowest_modes`] on the scene's energy),
-//! [`add_mode_fields`] (the `.vtu` fields) and [`summary_line`].
+//! [`ModesDigest`] (what the run record and a sweep's case file keep of
+//! them), [`add_mode_fields`] (the `.vtu` fields) and [`summary_line`].
 //!
 //! Field normalisation: each eigenvector (unit 2-norm, sign fixed by the
 //! core: largest component positive) is rescaled so that its largest
@@ -36,6 +37,68 @@ pub struct ModesFile {
     /// Field name in the `.vtu` of each mode, in the order of `modes.modes`.
     pub vtu_fields: Vec<String>,
     pub modes: Modes,
+}
+
+/// What a run record keeps of the modes (in `measurements.modes`): the
+/// Morse index, class counts and the conditioning, or why they could not
+/// be computed. Sweeps with `--modes N` record it for every case, so the
+/// study can set conditioning against the minimisers' failures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModesDigest {
+    /// Modes requested.
+    pub requested: usize,
+    /// Number of eigenvalues below `−tolerance` (`None` if not computed).
+    pub morse_index: Option<usize>,
+    /// `ldlt-inertia`, `spectrum-slice`, …
+    pub morse_method: Option<String>,
+    pub rigid: usize,
+    pub soft: usize,
+    pub unstable: usize,
+    /// Lowest non-rigid eigenvalue found.
+    pub lowest_non_rigid: Option<f64>,
+    /// Largest eigenvalue estimate (a Ritz value of the deflated `H`).
+    pub largest_eigenvalue: Option<f64>,
+    /// `λ_max / λ_min` over the non-rigid modes (when `λ_min > 0`).
+    pub condition: Option<f64>,
+    /// `λ_max / (lowest stiff eigenvalue)`: soft modes set aside.
+    pub condition_beyond_soft: Option<f64>,
+    /// Why no modes: the error of the eigensolver.
+    pub error: Option<String>,
+}
+
+impl ModesDigest {
+    pub fn of(modes: &Modes) -> Self {
+        let c = &modes.counts;
+        Self {
+            requested: modes.requested,
+            morse_index: Some(modes.morse_index.count),
+            morse_method: Some(modes.morse_index.method.as_str().to_string()),
+            rigid: c.rigid,
+            soft: c.soft,
+            unstable: c.unstable,
+            lowest_non_rigid: modes.condition.smallest_non_rigid,
+            largest_eigenvalue: Some(modes.condition.largest_eigenvalue),
+            condition: modes.condition.condition,
+            condition_beyond_soft: modes.condition.condition_beyond_soft,
+            error: None,
+        }
+    }
+
+    pub fn failed(requested: usize, error: String) -> Self {
+        Self {
+            requested,
+            morse_index: None,
+            morse_method: None,
+            rigid: 0,
+            soft: 0,
+            unstable: 0,
+            lowest_non_rigid: None,
+            largest_eigenvalue: None,
+            condition: None,
+            condition_beyond_soft: None,
+            error: Some(error),
+        }
+    }
 }
 
 /// The `n` lowest modes of `energy` at `x` (default options).

@@ -191,6 +191,10 @@ pub struct CaseRow {
     pub self_intersections: usize,
     /// Hessian test of a converged state: `Some(false)` is a saddle.
     pub stable: Option<bool>,
+    /// The final state's lowest Hessian modes (sweeps run with `--modes`):
+    /// Morse index and conditioning, for converged and failed runs alike.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<crate::run::modes::ModesDigest>,
     pub max_abs_strain: f64,
     /// Recomputed from the final positions (see [`ShapeData`]).
     pub shape: Option<ShapeData>,
@@ -303,6 +307,7 @@ impl CaseRow {
         });
         row.self_intersections = meas.self_intersections;
         row.stable = meas.stability.map(|s| s.stable);
+        row.modes = meas.modes.clone();
         row.max_abs_strain = meas.max_abs_strain;
         if let Some(c) = &meas.centreline {
             let cl = Centreline {

@@ -4,7 +4,7 @@
 
 use super::cases::{a_label, k_label, CaseRow};
 use super::plan::StudySize;
-use super::{claims, failures, figures, pairs, rules, sweep_jobs, Performance};
+use super::{claims, conditioning, failures, figures, pairs, rules, sweep_jobs, Performance};
 use crate::report::charts::ChartSpec;
 use crate::report::{Block, ChartRef, Datum, Section, Table, Verdict};
 
@@ -316,6 +316,28 @@ pub(crate) fn failures_section(map: &failures::FailureMap) -> Section {
         ChartSpec::Heatmap(failures::heatmap(map)),
     ));
     s.blocks.push(Block::Table(failures::table(map)));
+    let per_method = conditioning::conditioning(map);
+    if per_method.iter().any(|m| m.cells > 0) {
+        s.blocks.push(chart(
+            "mobius-conditioning",
+            "Does conditioning explain the failures? Each minimiser's iterations at (k, a) against the condition \
+             estimate κ = λ_max/λ_stiff of the equilibrium there (Newton's converged state, the soft sliding mode \
+             set aside; failures drawn at the iterations they spent).",
+            ChartSpec::Scatter(conditioning::chart(map)),
+        ));
+        s.blocks.push(Block::Paragraph(
+            conditioning::sentences(&per_method)
+                .iter()
+                .map(|l| format!("- {l}"))
+                .collect::<Vec<_>>()
+                .join("\n"),
+        ));
+    } else {
+        s.blocks.push(Block::Paragraph(
+            "No condition estimates: the sweeps were run without `--modes` (a study directory from before they were recorded); rerun into a fresh directory for the conditioning chart."
+                .into(),
+        ));
+    }
     s
 }
 

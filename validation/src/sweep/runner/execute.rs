@@ -46,7 +46,13 @@ pub(super) fn run_case(
     };
     let outcome = start.and_then(|start| {
         crate::panics::catch(|| {
-            pool.install(|| run::run_scene_from(&case.scene, &source, start, false))
+            let control = run::RunControl {
+                initial: start,
+                modes: ctx.options.modes,
+                modes_lenient: true,
+                ..Default::default()
+            };
+            pool.install(|| run::run_scene_with(&case.scene, &source, &control))
         })
     });
     // a run stopped by Ctrl-C is not a result: record nothing, so a rerun

@@ -90,6 +90,10 @@ pub struct RunnerOptions {
     /// case, not only in continuation sweeps (analyses that need the
     /// shapes, e.g. the Möbius study, read them back with [`read_state`]).
     pub states: bool,
+    /// Record the lowest `N` Hessian modes of every final state in its case
+    /// file (`measurements.modes`: Morse index, conditioning); an
+    /// eigensolver failure is recorded there, not as a case error.
+    pub modes: Option<usize>,
     /// Worker threads (cases run at once), at least 1.
     pub jobs: usize,
 }
