@@ -58,11 +58,17 @@ pub enum Mutant {
     /// The study's claim evaluators see each series (along `k` or `a`) in
     /// descending order (a sorting bug in the analysis).
     StudyAxesReversed,
+    /// Spring rest lengths modulated along the reference `x`, `× (1 + 0.01
+    /// cos(2π x_mid / 16 r0))` (`x_mid` the edge's reference midpoint): an
+    /// inhomogeneous sheet, as a per-edge parameter indexed by position
+    /// would give. It breaks the sliding symmetry of the band at every
+    /// resolution.
+    SpringRestLengthModulated,
 }
 
 impl Mutant {
     /// Every mutant, in the order reports list them.
-    pub const ALL: [Mutant; 11] = [
+    pub const ALL: [Mutant; 12] = [
         Mutant::AngularStiffness,
         Mutant::AngularStiffnessAlongX,
         Mutant::SpringRestLength,
@@ -74,6 +80,7 @@ impl Mutant {
         Mutant::StopsOneIterationEarly,
         Mutant::BendingTermMisclassified,
         Mutant::StudyAxesReversed,
+        Mutant::SpringRestLengthModulated,
     ];
 
     /// Stable name (reports, `--mutant`).
@@ -90,6 +97,7 @@ impl Mutant {
             Mutant::StopsOneIterationEarly => "minimiser-stops-one-iteration-early",
             Mutant::BendingTermMisclassified => "bending-term-misclassified",
             Mutant::StudyAxesReversed => "study-axes-reversed",
+            Mutant::SpringRestLengthModulated => "spring-rest-length-modulated-along-x",
         }
     }
 
@@ -120,6 +128,9 @@ impl Mutant {
             }
             Mutant::StudyAxesReversed => {
                 "analysis: the claims see every series along k or a in descending order"
+            }
+            Mutant::SpringRestLengthModulated => {
+                "lattice: rest lengths × (1 + 0.01 cos(2π x/16r0)) along the reference x (an inhomogeneous sheet)"
             }
         }
     }

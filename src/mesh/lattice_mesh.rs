@@ -220,6 +220,11 @@ pub fn rest_state_with(
             match mutant {
                 Some(Mutant::SpringRestLength) => 1.005 * r,
                 Some(Mutant::SpringRestLengthAlongX) if along_x => 1.005 * r,
+                Some(Mutant::SpringRestLengthModulated) => {
+                    // every edge of a lattice has length r0
+                    let x_mid = 0.5 * (a[0] + b[0]);
+                    r * (1.0 + 0.01 * (2.0 * std::f64::consts::PI * x_mid / (16.0 * r)).cos())
+                }
                 _ => r,
             }
         })

@@ -20,8 +20,9 @@ fn table(caption: &str, points: &[SoftModePoint]) -> Table {
             "residual",
             "λ_next",
             "λ_soft/λ_next",
-            "Kato–Temple bound",
+            "error bound",
             "resolved",
+            "λ_soft/λ_next or its bound",
             "|v·û| (sliding)",
             "Morse index",
             "s",
@@ -43,6 +44,7 @@ fn table(caption: &str, points: &[SoftModePoint]) -> Table {
                     q.ratio.into(),
                     q.error_bound.into(),
                     q.resolved.into(),
+                    q.ratio_bound.into(),
                     q.sliding_overlap.into(),
                     q.morse_index.into(),
                     q.seconds.into(),
@@ -52,17 +54,21 @@ fn table(caption: &str, points: &[SoftModePoint]) -> Table {
     }
 }
 
-fn log_chart(title: &str, x: &str, s: &[(&str, &[SoftModePoint], fn(&SoftModePoint) -> f64)]) -> LineChart {
+/// Resolved ratios and, as a second series, the upper bounds of the
+/// unresolved ones.
+fn log_chart(title: &str, x: &str, pts: &[SoftModePoint], fx: fn(&SoftModePoint) -> f64) -> LineChart {
     let mut c = LineChart::new(title, x, "λ_soft/λ_next");
     c.x = Axis::log(x);
     c.y = Axis::log("λ_soft/λ_next");
-    for (name, pts, fx) in s {
-        let used: Vec<&SoftModePoint> = pts.iter().filter(|q| q.resolved).collect();
-        c = c.with_series(Series::new(
-            *name,
-            used.iter().map(|q| fx(q)).collect(),
-            used.iter().map(|q| q.ratio).collect(),
-        ));
+    for (name, resolved) in [("λ_soft/λ_next (resolved)", true), ("upper bound (below round-off)", false)] {
+        let used: Vec<&SoftModePoint> = pts.iter().filter(|q| q.resolved == resolved).collect();
+        if !used.is_empty() {
+            c = c.with_series(Series::new(
+                name,
+                used.iter().map(|q| fx(q)).collect(),
+                used.iter().map(|q| q.ratio_bound).collect(),
+            ));
+        }
     }
     c
 }
@@ -86,23 +92,28 @@ fn field(r: &RenderedMode, values: &[f64], title: String, label: &str) -> FieldH
 /// What the resolution series says, from its numbers.
 fn resolution_sentence(r: &SoftModeResults) -> String {
     let pts = &r.by_resolution;
-    let resolved: Vec<&SoftModePoint> = pts.iter().filter(|q| q.resolved).collect();
-    let (Some(first), Some(last)) = (resolved.first(), resolved.last()) else {
-        return "No eigenvalue of the series is resolved above its error bound.".into();
+    let (Some(first), Some(last)) = (pts.first(), pts.last()) else {
+        return "No points.".into();
     };
-    let monotone = resolved.windows(2).all(|w| w[1].ratio < w[0].ratio);
+    let unresolved = pts.iter().filter(|q| !q.resolved).count();
+    let monotone = pts.windows(2).all(|w| w[1].ratio_bound < w[0].ratio_bound);
     format!(
-        "From N_l = {} to {} the ratio λ_soft/λ_next goes from {:.2e} to {:.2e} ({}); the fitted power law has \
-         exponent {:.2}, the fitted exponential rate is {:.3} per point of a row; the better fit is {}.",
+        "From N_l = {} to {} the ratio λ_soft/λ_next goes from {:.2e} to {}{:.2e} ({}), decay exponent {:.2}; \
+         {} of {} eigenvalues are below their error bound (round-off). Over the resolved points the fitted power \
+         law has exponent {:.2}, the exponential rate is {:.3} per point of a row; the better fit is {}.",
         first.per_row,
         last.per_row,
-        first.ratio,
-        last.ratio,
+        first.ratio_bound,
+        if last.resolved { "" } else { "at most " },
+        last.ratio_bound,
         if monotone {
             "decreasing at every step"
         } else {
             "not monotone"
         },
+        r.decay_exponent,
+        unresolved,
+        pts.len(),
         r.resolution_exponent,
         r.resolution_rate,
         r.better_fit
@@ -119,8 +130,9 @@ pub fn soft_mode_section(r: &SoftModeResults) -> Section {
          sliding along the band, X(s,t) → X(s+δ,t), an exact symmetry of the continuum sheet on the closed Möbius strip \
          that the lattice breaks because it only allows shifts by whole lattice spacings — so its eigenvalue should \
          vanish as the resolution grows. Measured on the `mobius` scene with a = {:.4}, Newton to ‖g‖ ≤ {:.0e}; \
-         λ_next is the next non-rigid eigenvalue; an eigenvalue counts as resolved when its Kato–Temple bound \
-         r²/(λ_next − λ_soft) is below λ_soft/10. Thresholds (0.9 overlap, exponent ≤ −1) were set on 2026-12-17 \
+         λ_next is the next non-rigid eigenvalue; an eigenvalue counts as resolved when it exceeds ten times its \
+         error bound max(r, r²/(λ_next − λ_soft)) (Bauer–Fike, Kato–Temple; r the residual), else only its upper \
+         bound 10r is known and is drawn. Thresholds (0.9 overlap, exponent ≤ −1) were set on 2026-12-17 \
          before the series was first run.",
         r.params.aspect_ratio, r.params.gradient_tolerance
     ))
@@ -135,23 +147,25 @@ pub fn soft_mode_section(r: &SoftModeResults) -> Section {
     )));
     s = s.with_block(ChartRef::block(
         "soft-mode-vs-resolution",
-        format!("λ_soft/λ_next against N_l (log–log, resolved points). {}", resolution_sentence(r)),
+        format!("λ_soft/λ_next against N_l (log–log; upper bounds where below round-off). {}", resolution_sentence(r)),
         ChartSpec::Line(log_chart(
             "Soft mode against resolution",
             "N_l",
-            &[("λ_soft/λ_next", &r.by_resolution, |q| q.per_row as f64)],
+            &r.by_resolution,
+            |q| q.per_row as f64,
         )),
     ));
     s = s.with_block(ChartRef::block(
         "soft-mode-vs-stretchability",
         format!(
-            "λ_soft/λ_next against k at m = {} (log–log, resolved points); fitted exponent {:.2}.",
+            "λ_soft/λ_next against k at m = {} (log–log; upper bounds where below round-off); fitted exponent over the resolved points {:.2}.",
             r.params.rows_for_stretchability, r.stretchability_exponent
         ),
         ChartSpec::Line(log_chart(
             "Soft mode against stretchability",
             "k",
-            &[("λ_soft/λ_next", &r.by_stretchability, |q| q.stretchability)],
+            &r.by_stretchability,
+            |q| q.stretchability,
         )),
     ));
     if let Some(m) = &r.rendered {

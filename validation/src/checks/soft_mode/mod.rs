@@ -26,9 +26,14 @@
 //! * against resolution (`m = 4, 6, 8, 12, 16, …` up to `max_rows`, so
 //!   `N_l ∝ m` at fixed `a`) and against `k` at fixed `m`.
 //!
-//! An eigenvalue is *resolved* when its Kato–Temple error bound `r²/(λ_next
-//! − λ_soft)` (`r` the residual) is below `λ_soft / 10`; unresolved ones
-//! are shown but not fitted.
+//! An eigenvalue is *resolved* when it exceeds ten times its error bound
+//! `max(r, r²/(λ_next − λ_soft))` (`r = ‖Hv − λv‖` the computed residual —
+//! the Bauer–Fike bound, which also carries the round-off of applying `H`
+//! — and the Kato–Temple bound); an unresolved one is known only as
+//! `|λ_soft| ≤ 10 r`, and that upper bound stands in for it. Measured: at
+//! `‖g‖ ≤ 1e-8` the soft eigenvalue reflects where Newton stopped along
+//! the nearly flat sliding coordinate (`m = 8`: 1.8e-10 at 1e-8, 3.7e-15 at
+//! 1e-11), so the check's scene converges to `1e-11`.
 //!
 //! Verdicts (thresholds in [`SLIDING_OVERLAP`] and [`DECAY_EXPONENT`],
 //! set on 2026-12-17 before this series was first run, knowing only the
@@ -37,10 +42,15 @@
 //! * `soft-mode.is-sliding`: `|v·û| ≥ 0.9` at the finest resolution (a
 //!   soft mode that were, say, a bending of the free edge, or the first
 //!   stiff mode taken by mistake, has overlap ≈ 0);
-//! * `soft-mode.vanishes-with-resolution`: the fitted exponent `p` of
-//!   `λ_soft/λ_next ∝ N_l^p` over the resolved points is `≤ −1` (a genuine
-//!   zero-energy mechanism of the lattice, or a constant ratio, gives
-//!   `p ≈ 0`); inconclusive with fewer than three resolved points.
+//! * `soft-mode.vanishes-with-resolution`: the decay exponent `p =
+//!   ln(ρ_finest/ρ_coarsest) / ln(N_l,finest/N_l,coarsest)` of `ρ =
+//!   λ_soft/λ_next` is `≤ −1`, with the finest `ρ` replaced by its upper
+//!   bound when unresolved (so `p` is then an upper bound too: the claim
+//!   can only be made harder); inconclusive when the coarsest is
+//!   unresolved. A sheet whose material varies along the band (the
+//!   `spring-rest-length-modulated-along-x` mutant) keeps a finite sliding
+//!   stiffness and gives `p ≈ 0`. Power-law and exponential fits over the
+//!   resolved points are reported beside it.
 //!
 //! Files: this one (parameters, measurement, verdicts); `tests`.
 
@@ -138,10 +148,12 @@ pub struct SoftModePoint {
     pub hessian_scale: f64,
     /// `λ_soft / λ_next`.
     pub ratio: f64,
-    /// Kato–Temple bound `r²/(λ_next − λ_soft)` on `|λ_soft − λ_true|`.
+    /// `max(r, r²/(λ_next − λ_soft))`: Bauer–Fike and Kato–Temple.
     pub error_bound: f64,
-    /// `error_bound < λ_soft / 10`.
+    /// `λ_soft > 10 · error_bound`.
     pub resolved: bool,
+    /// `ratio` if resolved, else the bound `10 r / λ_next` on `|ratio|`.
+    pub ratio_bound: f64,
     /// `|v·û|`, `û` the unit sliding field (module docs).
     pub sliding_overlap: f64,
     /// Morse index of the state.
@@ -172,6 +184,8 @@ pub struct SoftModeResults {
     pub params: SoftModeParams,
     pub by_resolution: Vec<SoftModePoint>,
     pub by_stretchability: Vec<SoftModePoint>,
+    /// Decay exponent between the coarsest and finest mesh (module docs).
+    pub decay_exponent: f64,
     /// Fitted `p` in `λ_soft/λ_next ∝ N_l^p` (resolved points).
     pub resolution_exponent: f64,
     /// Fitted `c` in `λ_soft/λ_next ∝ exp(−c N_l)` (resolved points).
@@ -214,10 +228,11 @@ pub fn run_with(p: &SoftModeParams) -> Result<SoftModeResults, String> {
         format!("power law (rms log-residual {power_residual:.2} vs exponential {exp_residual:.2})")
     };
     let (stretchability_exponent, _) = fit(&by_stretchability, |q| q.stretchability, true);
-    let results = verdicts(&by_resolution, resolution_exponent);
+    let results = verdicts(&by_resolution);
     let series = series(&by_resolution, &by_stretchability);
     Ok(SoftModeResults {
         params: p.clone(),
+        decay_exponent: decay_exponent(&by_resolution),
         by_resolution,
         by_stretchability,
         resolution_exponent,
@@ -284,11 +299,14 @@ fn point_of(
     let soft = non_rigid.next().ok_or("no non-rigid mode among the lowest")?;
     let next = non_rigid.next().ok_or("only one non-rigid mode found")?;
     let gap = next.eigenvalue - soft.eigenvalue;
-    let error_bound = if gap > 0.0 {
+    let kato_temple = if gap > 0.0 {
         soft.residual * soft.residual / gap
     } else {
         f64::INFINITY
     };
+    let error_bound = soft.residual.max(kato_temple);
+    let resolved = soft.eigenvalue > 10.0 * error_bound;
+    let ratio = soft.eigenvalue / next.eigenvalue;
     let overlap: f64 = soft.vector.iter().zip(sliding).map(|(a, b)| a * b).sum();
     Ok(SoftModePoint {
         rows,
@@ -302,9 +320,14 @@ fn point_of(
         soft_class: soft.class,
         next_eigenvalue: next.eigenvalue,
         hessian_scale: modes.hessian_scale,
-        ratio: soft.eigenvalue / next.eigenvalue,
+        ratio,
         error_bound,
-        resolved: soft.eigenvalue > 0.0 && error_bound < 0.1 * soft.eigenvalue,
+        resolved,
+        ratio_bound: if resolved {
+            ratio
+        } else {
+            10.0 * error_bound / next.eigenvalue
+        },
         sliding_overlap: overlap.abs(),
         morse_index: modes.morse_index.count,
         seconds: t0.elapsed().as_secs_f64(),
@@ -430,8 +453,19 @@ fn fit(points: &[SoftModePoint], x: impl Fn(&SoftModePoint) -> f64, power: bool)
     (slope, rms)
 }
 
+/// The decay exponent (module docs): NaN when the coarsest point is
+/// unresolved or there is a single point.
+pub fn decay_exponent(by_resolution: &[SoftModePoint]) -> f64 {
+    match (by_resolution.first(), by_resolution.last()) {
+        (Some(c), Some(f)) if c.resolved && f.per_row > c.per_row => {
+            (f.ratio_bound / c.ratio).ln() / (f.per_row as f64 / c.per_row as f64).ln()
+        }
+        _ => f64::NAN,
+    }
+}
+
 /// The two verdicts (module docs).
-pub fn verdicts(by_resolution: &[SoftModePoint], exponent: f64) -> Vec<CheckResult> {
+pub fn verdicts(by_resolution: &[SoftModePoint]) -> Vec<CheckResult> {
     let finest = by_resolution.last();
     let overlap = finest.map_or(f64::NAN, |q| q.sliding_overlap);
     let sliding = CheckResult::at_least(
@@ -444,21 +478,24 @@ pub fn verdicts(by_resolution: &[SoftModePoint], exponent: f64) -> Vec<CheckResu
         SLIDING_OVERLAP,
         overlap,
     );
-    let resolved = by_resolution.iter().filter(|q| q.resolved).count();
+    let exponent = decay_exponent(by_resolution);
+    let bounded = finest.is_some_and(|q| !q.resolved);
     let mut vanishes = CheckResult::at_most(
         "soft-mode.vanishes-with-resolution",
         "The soft mode's eigenvalue vanishes as the resolution grows",
         format!(
-            "fitted exponent p of λ_soft/λ_next ∝ N_l^p ≤ {DECAY_EXPONENT} ({resolved} resolved points of {})",
-            by_resolution.len()
+            "decay exponent p of λ_soft/λ_next between the coarsest and finest N_l ≤ {DECAY_EXPONENT}{}",
+            if bounded {
+                " (finest eigenvalue below its error bound: its upper bound used, p is an upper bound)"
+            } else {
+                ""
+            }
         ),
         DECAY_EXPONENT,
         exponent,
     );
-    if resolved < 3 {
-        vanishes = vanishes.with_note(
-            "fewer than three resolved eigenvalues (Kato–Temple bound ≥ λ/10): no fit, inconclusive",
-        );
+    if exponent.is_nan() {
+        vanishes = vanishes.with_note("the coarsest eigenvalue is not resolved: no exponent, inconclusive");
     }
     vec![sliding, vanishes]
 }

@@ -87,8 +87,9 @@ fn point(per_row: usize, ratio: f64, overlap: f64, resolved: bool) -> SoftModePo
         next_eigenvalue: 1.0,
         hessian_scale: 1.0,
         ratio,
-        error_bound: 0.0,
+        error_bound: if resolved { 0.0 } else { ratio },
         resolved,
+        ratio_bound: if resolved { ratio } else { 10.0 * ratio },
         sliding_overlap: overlap,
         morse_index: 0,
         seconds: 0.0,
@@ -98,7 +99,7 @@ fn point(per_row: usize, ratio: f64, overlap: f64, resolved: bool) -> SoftModePo
 /// The verdicts follow their thresholds: a decaying sliding mode holds;
 /// the first stiff mode taken by mistake (overlap ≈ 0) fails
 /// `is-sliding`; a constant ratio (a true mechanism of the lattice) fails
-/// `vanishes`; two resolved points are inconclusive.
+/// `vanishes`; an unresolved coarsest point is inconclusive.
 #[test]
 fn verdicts_can_fail() {
     let decaying: Vec<SoftModePoint> = [40, 60, 80, 120]
@@ -107,24 +108,34 @@ fn verdicts_can_fail() {
         .collect();
     let (p, _) = fit(&decaying, |q| q.per_row as f64, true);
     assert!((p + 3.0).abs() < 1e-12, "{p}");
-    let r = verdicts(&decaying, p);
+    assert!((decay_exponent(&decaying) + 3.0).abs() < 1e-12);
+    let r = verdicts(&decaying);
     assert!(r.iter().all(|c| c.verdict == crate::report::Verdict::Holds), "{r:?}");
 
     let mut wrong_mode = decaying.clone();
     wrong_mode.last_mut().unwrap().sliding_overlap = 0.02;
-    let r = verdicts(&wrong_mode, p);
+    let r = verdicts(&wrong_mode);
     assert_eq!(r[0].verdict, crate::report::Verdict::Fails);
 
     let constant: Vec<SoftModePoint> = [40, 60, 80].iter().map(|&n| point(n, 1e-3, 0.99, true)).collect();
-    let (p0, _) = fit(&constant, |q| q.per_row as f64, true);
-    assert_eq!(verdicts(&constant, p0)[1].verdict, crate::report::Verdict::Fails);
+    assert_eq!(verdicts(&constant)[1].verdict, crate::report::Verdict::Fails);
 
+    // the finest below round-off: its bound (10× the ratio here) is used,
+    // and a decay that the bound cannot confirm fails
+    let mut bounded = decaying.clone();
+    *bounded.last_mut().unwrap() = point(120, 40f64.powf(-3.0) * 0.5, 0.99, false);
+    let p_b = decay_exponent(&bounded);
+    let expected = (5.0 * 40f64.powf(-3.0) / 40f64.powf(-3.0)).ln() / 3f64.ln();
+    assert!((p_b - expected).abs() < 1e-12, "{p_b} vs {expected}");
+    assert_eq!(verdicts(&bounded)[1].verdict, crate::report::Verdict::Fails);
+
+    // the coarsest unresolved: no exponent, inconclusive
     let mut two = decaying.clone();
     two[0].resolved = false;
     two[1].resolved = false;
     let (p2, _) = fit(&two, |q| q.per_row as f64, true);
     assert!(p2.is_nan());
-    assert_eq!(verdicts(&two, p2)[1].verdict, crate::report::Verdict::Inconclusive);
+    assert_eq!(verdicts(&two)[1].verdict, crate::report::Verdict::Inconclusive);
 }
 
 /// The measured band (m = 4, a = 2π, k = 1e-2; the numbers:
@@ -157,7 +168,7 @@ fn the_lowest_non_rigid_mode_of_the_band_slides_and_the_next_does_not() {
     let ratio = non_rigid[0].eigenvalue / non_rigid[1].eigenvalue;
     assert!(ratio > 0.0 && ratio < 1e-4, "{ratio}");
     let (q, rendered) = measure(&p, 4, 1e-2, true).unwrap();
-    assert!(q.sliding_overlap > 0.9 && q.resolved, "{q:?}");
+    assert!(q.sliding_overlap > 0.9, "{q:?}");
     let m = rendered.unwrap();
     assert_eq!(m.corners.len(), 3 * o.mesh.lattice.mesh.n_faces());
     // largest per-vertex displacement scaled to 1
