@@ -39,9 +39,13 @@
 //! set on 2026-12-17 before this series was first run, knowing only the
 //! two values quoted above):
 //!
-//! * `soft-mode.is-sliding`: `|v·û| ≥ 0.9` at the finest resolution (a
-//!   soft mode that were, say, a bending of the free edge, or the first
-//!   stiff mode taken by mistake, has overlap ≈ 0);
+//! * `soft-mode.is-sliding` (informational, no verdict): `|v·û|` at the
+//!   finest resolution, read as sliding from 0.9 up (a soft mode that were,
+//!   say, a bending of the free edge, or the next mode taken by mistake,
+//!   has overlap ≈ 0 — the tests show it on the band). It is no counted
+//!   check because no wrong model of the suite changes which mode is
+//!   lowest: under all twelve mutants the overlap stays above 0.99, so a
+//!   pass/fail verdict could not fail;
 //! * `soft-mode.vanishes-with-resolution`: the decay exponent `p =
 //!   ln(ρ_finest/ρ_coarsest) / ln(N_l,finest/N_l,coarsest)` of `ρ =
 //!   λ_soft/λ_next` is `≤ −1`, with the finest `ρ` replaced by its upper
@@ -67,7 +71,7 @@ use super::keys::CheckKeys;
 use super::{CheckResult, Series};
 use crate::scene::Scene;
 
-/// Overlap `|v·û|` the soft mode must reach at the finest resolution.
+/// Overlap `|v·û|` from which the soft mode reads as sliding.
 pub const SLIDING_OVERLAP: f64 = 0.9;
 /// Largest fitted exponent of `λ_soft/λ_next` in `N_l` for "vanishes".
 pub const DECAY_EXPONENT: f64 = -1.0;
@@ -468,12 +472,16 @@ pub fn decay_exponent(by_resolution: &[SoftModePoint]) -> f64 {
 pub fn verdicts(by_resolution: &[SoftModePoint]) -> Vec<CheckResult> {
     let finest = by_resolution.last();
     let overlap = finest.map_or(f64::NAN, |q| q.sliding_overlap);
-    let sliding = CheckResult::at_least(
+    // a measurement, not a verdict: no wrong model of the suite's mutants
+    // changes which mode is lowest (measured: the overlap stays ≥ 0.99
+    // under all twelve, docs/mutants.md), so a pass/fail here could not
+    // fail; the unit tests show the overlap tells the modes apart
+    let sliding = CheckResult::informational(
         "soft-mode.is-sliding",
-        "The lowest non-rigid mode is material sliding along the band",
+        "Overlap of the lowest non-rigid mode with material sliding along the band",
         format!(
-            "|v·û| ≥ {SLIDING_OVERLAP} at the finest resolution, û = ∂X/∂s with rigid motions projected out \
-             (the continuum's exact sliding symmetry)"
+            "|v·û| at the finest resolution, û = ∂X/∂s with rigid motions projected out (the continuum's exact \
+             sliding symmetry); a measurement: {SLIDING_OVERLAP} or more reads as sliding"
         ),
         SLIDING_OVERLAP,
         overlap,

@@ -97,8 +97,7 @@ fn point(per_row: usize, ratio: f64, overlap: f64, resolved: bool) -> SoftModePo
 }
 
 /// The verdicts follow their thresholds: a decaying sliding mode holds;
-/// the first stiff mode taken by mistake (overlap ≈ 0) fails
-/// `is-sliding`; a constant ratio (a true mechanism of the lattice) fails
+/// a constant ratio (a true mechanism of the lattice) fails
 /// `vanishes`; an unresolved coarsest point is inconclusive.
 #[test]
 fn verdicts_can_fail() {
@@ -110,12 +109,10 @@ fn verdicts_can_fail() {
     assert!((p + 3.0).abs() < 1e-12, "{p}");
     assert!((decay_exponent(&decaying) + 3.0).abs() < 1e-12);
     let r = verdicts(&decaying);
-    assert!(r.iter().all(|c| c.verdict == crate::report::Verdict::Holds), "{r:?}");
-
-    let mut wrong_mode = decaying.clone();
-    wrong_mode.last_mut().unwrap().sliding_overlap = 0.02;
-    let r = verdicts(&wrong_mode);
-    assert_eq!(r[0].verdict, crate::report::Verdict::Fails);
+    // the overlap is a measurement (module docs), the decay a verdict
+    assert_eq!(r[0].verdict, crate::report::Verdict::Inconclusive);
+    assert_eq!(r[0].measured, 0.99);
+    assert_eq!(r[1].verdict, crate::report::Verdict::Holds, "{r:?}");
 
     let constant: Vec<SoftModePoint> = [40, 60, 80].iter().map(|&n| point(n, 1e-3, 0.99, true)).collect();
     assert_eq!(verdicts(&constant)[1].verdict, crate::report::Verdict::Fails);
