@@ -105,7 +105,11 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
         assert_eq!(s.failures, 0, "{}: {s:?}", scene.name);
         // the SI checks report the SI's errata; the soft mode is no SI claim
         let si_claims = check.kind != CheckKind::SoftMode;
-        assert!(s.holds > 0 && (s.errata > 0) == si_claims, "{}: {s:?}", scene.name);
+        assert!(
+            s.holds > 0 && (s.errata > 0) == si_claims,
+            "{}: {s:?}",
+            scene.name
+        );
         // every result survives a JSON round trip (no NaN → null)
         let rs: Vec<CheckResult> = serde_json::from_value(v["results"]["results"].clone()).unwrap();
         assert!(!rs.is_empty());

@@ -56,11 +56,19 @@ fn table(caption: &str, points: &[SoftModePoint]) -> Table {
 
 /// Resolved ratios and, as a second series, the upper bounds of the
 /// unresolved ones.
-fn log_chart(title: &str, x: &str, pts: &[SoftModePoint], fx: fn(&SoftModePoint) -> f64) -> LineChart {
+fn log_chart(
+    title: &str,
+    x: &str,
+    pts: &[SoftModePoint],
+    fx: fn(&SoftModePoint) -> f64,
+) -> LineChart {
     let mut c = LineChart::new(title, x, "λ_soft/λ_next");
     c.x = Axis::log(x);
     c.y = Axis::log("λ_soft/λ_next");
-    for (name, resolved) in [("λ_soft/λ_next (resolved)", true), ("upper bound (below round-off)", false)] {
+    for (name, resolved) in [
+        ("λ_soft/λ_next (resolved)", true),
+        ("upper bound (below round-off)", false),
+    ] {
         let used: Vec<&SoftModePoint> = pts.iter().filter(|q| q.resolved == resolved).collect();
         if !used.is_empty() {
             c = c.with_series(Series::new(
@@ -147,7 +155,10 @@ pub fn soft_mode_section(r: &SoftModeResults) -> Section {
     )));
     s = s.with_block(ChartRef::block(
         "soft-mode-vs-resolution",
-        format!("λ_soft/λ_next against N_l (log–log; upper bounds where below round-off). {}", resolution_sentence(r)),
+        format!(
+            "λ_soft/λ_next against N_l (log–log; upper bounds where below round-off). {}",
+            resolution_sentence(r)
+        ),
         ChartSpec::Line(log_chart(
             "Soft mode against resolution",
             "N_l",
@@ -173,7 +184,9 @@ pub fn soft_mode_section(r: &SoftModeResults) -> Section {
         let (lo, hi) = m
             .along
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
         s = s.with_block(ChartRef::block(
             "soft-mode-along",
             format!(

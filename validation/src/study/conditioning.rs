@@ -150,7 +150,11 @@ pub fn conditioning(map: &FailureMap) -> Vec<MethodConditioning> {
                 .filter(|c| &c.method == method)
                 .filter_map(|c| problem_condition(map, c.a_pi, c.k).map(|kappa| (c, kappa)))
                 .collect();
-            let ok: Vec<(&Cell, f64)> = with_kappa.iter().copied().filter(|(c, _)| succeeded(c)).collect();
+            let ok: Vec<(&Cell, f64)> = with_kappa
+                .iter()
+                .copied()
+                .filter(|(c, _)| succeeded(c))
+                .collect();
             let bad: Vec<f64> = with_kappa
                 .iter()
                 .filter(|(c, _)| failed(c))
@@ -247,7 +251,13 @@ pub fn chart(map: &FailureMap) -> ScatterChart {
 mod tests {
     use super::*;
 
-    fn cell(method: &str, k: f64, outcome: Outcome, iterations: usize, condition: Option<f64>) -> Cell {
+    fn cell(
+        method: &str,
+        k: f64,
+        outcome: Outcome,
+        iterations: usize,
+        condition: Option<f64>,
+    ) -> Cell {
         Cell {
             method: method.into(),
             a_pi: 2,
@@ -318,7 +328,10 @@ mod tests {
         assert_eq!(m.successes_above_failures, 1);
 
         // Newton never fails here
-        assert_eq!(conditioning(&explained)[0].explains, Explains::NothingToExplain);
+        assert_eq!(
+            conditioning(&explained)[0].explains,
+            Explains::NothingToExplain
+        );
         // without Newton's κ nothing is compared
         let mut blind = explained.clone();
         blind.cells.iter_mut().for_each(|c| c.condition = None);

@@ -118,7 +118,10 @@ impl SoftModeParams {
         let max_rows = keys.size(|c| c.max_rows, |q| q.max_rows, if quick { 8 } else { 16 });
         let all_k = vec![1e-4, 1e-3, 1e-2, 1e-1];
         SoftModeParams {
-            aspect_ratio: scene.mesh.aspect_ratio.unwrap_or(2.0 * std::f64::consts::PI),
+            aspect_ratio: scene
+                .mesh
+                .aspect_ratio
+                .unwrap_or(2.0 * std::f64::consts::PI),
             rows: row_series(max_rows),
             stretchability: scene.model.stretchability,
             rows_for_stretchability: if quick {
@@ -300,7 +303,9 @@ fn point_of(
     t0: Instant,
 ) -> Result<SoftModePoint, String> {
     let mut non_rigid = modes.modes.iter().filter(|m| m.class != ModeClass::Rigid);
-    let soft = non_rigid.next().ok_or("no non-rigid mode among the lowest")?;
+    let soft = non_rigid
+        .next()
+        .ok_or("no non-rigid mode among the lowest")?;
     let next = non_rigid.next().ok_or("only one non-rigid mode found")?;
     let gap = next.eigenvalue - soft.eigenvalue;
     let kato_temple = if gap > 0.0 {
@@ -503,13 +508,16 @@ pub fn verdicts(by_resolution: &[SoftModePoint]) -> Vec<CheckResult> {
         exponent,
     );
     if exponent.is_nan() {
-        vanishes = vanishes.with_note("the coarsest eigenvalue is not resolved: no exponent, inconclusive");
+        vanishes = vanishes
+            .with_note("the coarsest eigenvalue is not resolved: no exponent, inconclusive");
     }
     vec![sliding, vanishes]
 }
 
 fn series(by_resolution: &[SoftModePoint], by_k: &[SoftModePoint]) -> Vec<Series> {
-    let pick = |pts: &[SoftModePoint], x: &dyn Fn(&SoftModePoint) -> f64, y: &dyn Fn(&SoftModePoint) -> f64| {
+    let pick = |pts: &[SoftModePoint],
+                x: &dyn Fn(&SoftModePoint) -> f64,
+                y: &dyn Fn(&SoftModePoint) -> f64| {
         let used: Vec<&SoftModePoint> = pts.iter().filter(|q| q.resolved).collect();
         (
             used.iter().map(|q| x(q)).collect::<Vec<_>>(),

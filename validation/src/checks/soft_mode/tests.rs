@@ -22,7 +22,11 @@ fn sliding_field_of_an_affine_map_is_exact() {
     let u = sliding_field(&lm, &x);
     for v in 0..lm.n_vertices() {
         for d in 0..3 {
-            assert!((u[3 * v + d] - a[d][0]).abs() < 1e-12, "vertex {v}: {:?}", &u[3 * v..3 * v + 3]);
+            assert!(
+                (u[3 * v + d] - a[d][0]).abs() < 1e-12,
+                "vertex {v}: {:?}",
+                &u[3 * v..3 * v + 3]
+            );
         }
     }
 }
@@ -70,7 +74,10 @@ fn sliding_field_converges_on_the_twisted_annulus_across_the_seam() {
     let order = (coarse / fine).ln() / 4f64.ln();
     assert!(order > 0.9, "order {order} ({coarse} → {fine})");
     let mutant = annulus_error(240, seam_blind_field);
-    assert!(mutant > 0.5, "the seam-blind mutant is not caught: {mutant}");
+    assert!(
+        mutant > 0.5,
+        "the seam-blind mutant is not caught: {mutant}"
+    );
 }
 
 fn point(per_row: usize, ratio: f64, overlap: f64, resolved: bool) -> SoftModePoint {
@@ -114,8 +121,14 @@ fn verdicts_can_fail() {
     assert_eq!(r[0].measured, 0.99);
     assert_eq!(r[1].verdict, crate::report::Verdict::Holds, "{r:?}");
 
-    let constant: Vec<SoftModePoint> = [40, 60, 80].iter().map(|&n| point(n, 1e-3, 0.99, true)).collect();
-    assert_eq!(verdicts(&constant)[1].verdict, crate::report::Verdict::Fails);
+    let constant: Vec<SoftModePoint> = [40, 60, 80]
+        .iter()
+        .map(|&n| point(n, 1e-3, 0.99, true))
+        .collect();
+    assert_eq!(
+        verdicts(&constant)[1].verdict,
+        crate::report::Verdict::Fails
+    );
 
     // the finest below round-off: its bound (10× the ratio here) is used,
     // and a decay that the bound cannot confirm fails
@@ -132,7 +145,10 @@ fn verdicts_can_fail() {
     two[1].resolved = false;
     let (p2, _) = fit(&two, |q| q.per_row as f64, true);
     assert!(p2.is_nan());
-    assert_eq!(verdicts(&two)[1].verdict, crate::report::Verdict::Inconclusive);
+    assert_eq!(
+        verdicts(&two)[1].verdict,
+        crate::report::Verdict::Inconclusive
+    );
 }
 
 /// The measured band (m = 4, a = 2π, k = 1e-2; the numbers:
@@ -148,7 +164,11 @@ fn the_lowest_non_rigid_mode_of_the_band_slides_and_the_next_does_not() {
         stretchabilities: vec![],
         gradient_tolerance: 1e-8,
     };
-    let set = vec![format!("a={}", p.aspect_ratio), "m=4".into(), "k=1e-2".into()];
+    let set = vec![
+        format!("a={}", p.aspect_ratio),
+        "m=4".into(),
+        "k=1e-2".into(),
+    ];
     let (scene, source) = crate::scene::load("mobius", &set).unwrap();
     let control = crate::run::RunControl {
         modes: Some(MODES),
@@ -158,10 +178,22 @@ fn the_lowest_non_rigid_mode_of_the_band_slides_and_the_next_does_not() {
     let modes = o.modes.as_ref().unwrap();
     let rigid = o.model.energy().zero_modes(&o.x);
     let u = unit_sliding_field(&o.mesh.lattice, &o.x, &rigid);
-    let non_rigid: Vec<_> = modes.modes.iter().filter(|m| m.class != ModeClass::Rigid).collect();
+    let non_rigid: Vec<_> = modes
+        .modes
+        .iter()
+        .filter(|m| m.class != ModeClass::Rigid)
+        .collect();
     let overlap = |v: &[f64]| v.iter().zip(&u).map(|(a, b)| a * b).sum::<f64>().abs();
-    assert!(overlap(&non_rigid[0].vector) > 0.9, "{}", overlap(&non_rigid[0].vector));
-    assert!(overlap(&non_rigid[1].vector) < 0.5, "{}", overlap(&non_rigid[1].vector));
+    assert!(
+        overlap(&non_rigid[0].vector) > 0.9,
+        "{}",
+        overlap(&non_rigid[0].vector)
+    );
+    assert!(
+        overlap(&non_rigid[1].vector) < 0.5,
+        "{}",
+        overlap(&non_rigid[1].vector)
+    );
     let ratio = non_rigid[0].eigenvalue / non_rigid[1].eigenvalue;
     assert!(ratio > 0.0 && ratio < 1e-4, "{ratio}");
     let (q, rendered) = measure(&p, 4, 1e-2, true).unwrap();
