@@ -1,4 +1,5 @@
-//! Output writers: atomic file writes, VTK `.vtu` meshes, JSON reports.
+//! Output writers (atomic file writes, VTK `.vtu` meshes, JSON reports) and
+//! the mesh-file readers.
 //!
 //! Lives here, one job per file:
 //! * [`atomic`] — [`write_atomic`]: a file appears complete or not at all
@@ -6,7 +7,9 @@
 //!   into shards can write each case's result independently (docs/design.md §9);
 //! * [`vtk`] — [`write_vtu`]: a triangle mesh with named point and cell data
 //!   as a VTK XML UnstructuredGrid, through vtkio, written atomically;
-//! * [`json`] — [`write_json_atomic`]: any `Serialize` value, pretty-printed.
+//! * [`json`] — [`write_json_atomic`]: any `Serialize` value, pretty-printed;
+//! * [`read`] — [`read_mesh_file`]: triangle meshes from `.vtu`, `.vtk`,
+//!   `.obj` files (the scene keys `mesh.kind = file`, `start.shape = file`).
 //!
 //! Every writer serialises into memory first and then calls
 //! [`write_atomic`]; errors are [`OutputError`], naming the path.
@@ -14,6 +17,7 @@
 pub mod atomic;
 pub mod json;
 pub mod matrix_market;
+pub mod read;
 pub mod vtk;
 
 use std::path::PathBuf;
@@ -21,6 +25,7 @@ use std::path::PathBuf;
 pub use atomic::write_atomic;
 pub use json::{to_json_pretty, write_json_atomic};
 pub use matrix_market::{symmetric_matrix_market, vector_matrix_market};
+pub use read::{parse_mesh_bytes, read_mesh_file, FileFormat, MeshFile, PointField, ReadError};
 pub use vtk::{vtu_bytes, write_vtu, FieldData, VtuFields};
 
 /// Errors of the output writers.

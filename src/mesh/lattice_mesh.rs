@@ -32,6 +32,8 @@ pub enum LatticeKind {
     PeriodicPatch { side: usize },
     /// A single isolated triangle.
     SingleTriangle,
+    /// A mesh read from a file (`mesh::from_file`).
+    File { vertices: usize, faces: usize },
 }
 
 impl LatticeKind {
@@ -45,6 +47,7 @@ impl LatticeKind {
             LatticeKind::Rhombus { .. } => "rhombus",
             LatticeKind::PeriodicPatch { .. } => "periodic",
             LatticeKind::SingleTriangle => "single-triangle",
+            LatticeKind::File { .. } => "file",
         }
     }
 }
@@ -83,6 +86,10 @@ pub struct LatticeMesh {
     /// Flat reference coordinates of each vertex (the representative copy
     /// inside the fundamental domain for periodic kinds).
     pub reference: Vec<[f64; 2]>,
+    /// The reference in 3-D, when it is not flat (file meshes whose rest
+    /// shape is given as a 3-D surface; `reference` then holds its `(x, y)`
+    /// and the rest shapes are in `rest`). `None` for flat references.
+    pub reference_3d: Option<Vec<[f64; 3]>>,
     pub rest: RestState,
     /// Straight triplets `[i−1, i, i+1]` along the three lattice directions,
     /// centre vertex in the middle; across seams too.
@@ -141,6 +148,15 @@ impl LatticeMesh {
     /// Flat reference positions lifted to 3D (`z = 0`), one per vertex.
     pub fn flat_positions(&self) -> Vec<[f64; 3]> {
         self.reference.iter().map(|p| [p[0], p[1], 0.0]).collect()
+    }
+
+    /// The reference positions in 3-D: [`LatticeMesh::reference_3d`] when
+    /// the reference is not flat, else [`LatticeMesh::flat_positions`].
+    pub fn reference_positions(&self) -> Vec<[f64; 3]> {
+        match &self.reference_3d {
+            Some(r) => r.clone(),
+            None => self.flat_positions(),
+        }
     }
 
     /// Lattice lines found topologically (docs/design.md §3): in each vertex's

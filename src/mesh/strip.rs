@@ -274,6 +274,7 @@ fn offset_lattice(
         mesh,
         spacing,
         reference,
+        reference_3d: None,
         rest,
         triplets,
         triplet_direction,

@@ -1,0 +1,284 @@
+//! VTK readers through vtkio: XML UnstructuredGrid (`.vtu`) and legacy
+//! `.vtk` (`UNSTRUCTURED_GRID` or `POLYDATA`), triangles only.
+//!
+//! Lives here: [`parse_vtu`], [`parse_legacy`] and the conversion of
+//! vtkio's data model into a [`MeshFile`]: points of any numeric type as
+//! `f64`, every cell checked to be a triangle (its index and VTK type named
+//! otherwise), point data (XML `DataArray`s, legacy `SCALARS`, `VECTORS`,
+//! `NORMALS`, `TEXTURE_COORDINATES`, `FIELD` arrays) as named point fields.
+//! Legacy binary files are read big-endian, as the VTK format specifies.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use vtkio::model::{Attribute, CellType, DataSet, IOBuffer, Piece, VertexNumbers};
+use vtkio::Vtk;
+
+use super::{MeshFile, PointField, ReadError};
+
+/// Parses a `.vtu` file's bytes.
+pub fn parse_vtu(bytes: &[u8], name: &str) -> Result<MeshFile, ReadError> {
+    let vtk = guarded(name, "XML", || {
+        Vtk::parse_xml(std::io::BufReader::new(bytes))
+    })?;
+    convert(vtk, name)
+}
+
+/// Parses a legacy `.vtk` file's bytes (ascii, or big-endian binary).
+pub fn parse_legacy(bytes: &[u8], name: &str) -> Result<MeshFile, ReadError> {
+    let vtk = guarded(name, "legacy VTK", || Vtk::parse_legacy_be(bytes))?;
+    convert(vtk, name)
+}
+
+/// Runs a vtkio parser; its errors and any panic inside it become a
+/// [`ReadError`] naming the file.
+fn guarded(
+    name: &str,
+    what: &str,
+    parse: impl FnOnce() -> Result<Vtk, vtkio::Error>,
+) -> Result<Vtk, ReadError> {
+    match catch_unwind(AssertUnwindSafe(parse)) {
+        Ok(Ok(vtk)) => Ok(vtk),
+        Ok(Err(e)) => Err(ReadError::new(
+            name,
+            format!("not a readable {what} file: {e}"),
+        )),
+        Err(_) => Err(ReadError::new(
+            name,
+            format!("not a readable {what} file (the vtkio parser failed on it)"),
+        )),
+    }
+}
+
+fn convert(vtk: Vtk, name: &str) -> Result<MeshFile, ReadError> {
+    let err = |m: String| ReadError::new(name, m);
+    match vtk.data {
+        DataSet::UnstructuredGrid { pieces, .. } => {
+            let p = single_piece(pieces, name)?;
+            let points = points(p.points, name)?;
+            let triangles = match p.cells.cell_verts {
+                VertexNumbers::XML {
+                    connectivity,
+                    offsets,
+                } => xml_cells(&connectivity, &offsets, name)?,
+                VertexNumbers::Legacy {
+                    num_cells,
+                    vertices,
+                } => legacy_cells(num_cells, &vertices, name, "cell")?,
+            };
+            if p.cells.types.len() != triangles.len() {
+                return Err(err(format!(
+                    "{} cell types for {} cells",
+                    p.cells.types.len(),
+                    triangles.len()
+                )));
+            }
+            if let Some((c, t)) = p
+                .cells
+                .types
+                .iter()
+                .enumerate()
+                .find(|(_, t)| **t != CellType::Triangle)
+            {
+                return Err(err(format!(
+                    "cell {c} is a {t:?} (VTK type {}); only triangles (type 5) are read",
+                    *t as u8
+                )));
+            }
+            let point_fields = fields(p.data.point, points.len(), name)?;
+            Ok(MeshFile {
+                points,
+                triangles,
+                point_fields,
+            })
+        }
+        DataSet::PolyData { pieces, .. } => {
+            let p = single_piece(pieces, name)?;
+            let points = points(p.points, name)?;
+            for (what, cells) in [
+                ("VERTICES", &p.verts),
+                ("LINES", &p.lines),
+                ("TRIANGLE_STRIPS", &p.strips),
+            ] {
+                if cells.as_ref().is_some_and(|c| c.num_cells() > 0) {
+                    return Err(err(format!(
+                        "the POLYDATA has {what}; only triangle POLYGONS are read"
+                    )));
+                }
+            }
+            let triangles = match p.polys {
+                None => Vec::new(),
+                Some(VertexNumbers::Legacy {
+                    num_cells,
+                    vertices,
+                }) => legacy_cells(num_cells, &vertices, name, "polygon")?,
+                Some(VertexNumbers::XML {
+                    connectivity,
+                    offsets,
+                }) => xml_cells(&connectivity, &offsets, name)?,
+            };
+            let point_fields = fields(p.data.point, points.len(), name)?;
+            Ok(MeshFile {
+                points,
+                triangles,
+                point_fields,
+            })
+        }
+        _ => Err(err(
+            "not an unstructured grid or poly data; only triangle meshes are read".to_string(),
+        )),
+    }
+}
+
+fn single_piece<P>(pieces: Vec<Piece<P>>, name: &str) -> Result<P, ReadError> {
+    let n = pieces.len();
+    let mut it = pieces.into_iter();
+    match (it.next(), n) {
+        (Some(Piece::Inline(p)), 1) => Ok(*p),
+        (Some(Piece::Loaded(_)) | Some(Piece::Source(..)), 1) => Err(ReadError::new(
+            name,
+            "the piece refers to another file; only inline data is read",
+        )),
+        _ => Err(ReadError::new(
+            name,
+            format!("{n} pieces; exactly one is read"),
+        )),
+    }
+}
+
+fn points(buffer: IOBuffer, name: &str) -> Result<Vec<[f64; 3]>, ReadError> {
+    let values: Vec<f64> = buffer
+        .cast_into::<f64>()
+        .ok_or_else(|| ReadError::new(name, "points are not numbers"))?;
+    if values.len() % 3 != 0 {
+        return Err(ReadError::new(
+            name,
+            format!("{} point coordinates, not a multiple of 3", values.len()),
+        ));
+    }
+    Ok(values.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
+}
+
+fn index(v: u64) -> usize {
+    usize::try_from(v).unwrap_or(usize::MAX)
+}
+
+/// XML cells: `offsets[c]` is the end of cell `c` in `connectivity`.
+fn xml_cells(
+    connectivity: &[u64],
+    offsets: &[u64],
+    name: &str,
+) -> Result<Vec<[usize; 3]>, ReadError> {
+    let mut out = Vec::with_capacity(offsets.len());
+    let mut begin = 0usize;
+    for (c, &end) in offsets.iter().enumerate() {
+        let end = index(end);
+        if end < begin || end > connectivity.len() {
+            return Err(ReadError::new(
+                name,
+                format!(
+                    "cell {c}: offset {end} outside {begin} ..= {} (connectivity has {} entries)",
+                    connectivity.len(),
+                    connectivity.len()
+                ),
+            ));
+        }
+        let verts = &connectivity[begin..end];
+        if verts.len() != 3 {
+            return Err(ReadError::new(
+                name,
+                format!(
+                    "cell {c} has {} points; only triangles are read",
+                    verts.len()
+                ),
+            ));
+        }
+        out.push([index(verts[0]), index(verts[1]), index(verts[2])]);
+        begin = end;
+    }
+    if begin != connectivity.len() {
+        return Err(ReadError::new(
+            name,
+            format!(
+                "connectivity has {} entries, the cells use {begin}",
+                connectivity.len()
+            ),
+        ));
+    }
+    Ok(out)
+}
+
+/// Legacy cells: `n i_1 … i_n` per cell.
+fn legacy_cells(
+    num_cells: u32,
+    vertices: &[u32],
+    name: &str,
+    what: &str,
+) -> Result<Vec<[usize; 3]>, ReadError> {
+    let mut out = Vec::new();
+    let mut at = 0usize;
+    for c in 0..num_cells as usize {
+        let Some(&n) = vertices.get(at) else {
+            return Err(ReadError::new(
+                name,
+                format!("{what} {c}: the cell list ends early ({num_cells} {what}s declared)"),
+            ));
+        };
+        if n != 3 {
+            return Err(ReadError::new(
+                name,
+                format!("{what} {c} has {n} points; only triangles are read"),
+            ));
+        }
+        let Some(v) = vertices.get(at + 1..at + 4) else {
+            return Err(ReadError::new(
+                name,
+                format!("{what} {c}: the cell list ends early"),
+            ));
+        };
+        out.push([v[0] as usize, v[1] as usize, v[2] as usize]);
+        at += 4;
+    }
+    if at != vertices.len() {
+        return Err(ReadError::new(
+            name,
+            format!(
+                "the cell list has {} numbers, {num_cells} triangles use {at}",
+                vertices.len()
+            ),
+        ));
+    }
+    Ok(out)
+}
+
+fn fields(
+    attrs: Vec<Attribute>,
+    n_points: usize,
+    name: &str,
+) -> Result<Vec<PointField>, ReadError> {
+    let mut out = Vec::new();
+    let mut push = |field: String, components: usize, data: IOBuffer| -> Result<(), ReadError> {
+        let values = data
+            .cast_into::<f64>()
+            .ok_or_else(|| ReadError::new(name, format!("point field `{field}` is not numeric")))?;
+        // a field whose size does not fit is reported where it is used
+        // (`check_indices` rejects it); keep it so the message can name it
+        let _ = n_points;
+        out.push(PointField {
+            name: field,
+            components,
+            values,
+        });
+        Ok(())
+    };
+    for a in attrs {
+        match a {
+            Attribute::DataArray(d) => push(d.name, d.elem.num_comp() as usize, d.data)?,
+            Attribute::Field { data_array, .. } => {
+                for f in data_array {
+                    push(f.name, f.elem as usize, f.data)?;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
