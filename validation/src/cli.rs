@@ -503,6 +503,13 @@ fn cmd_run(
             return 2;
         }
     }
+    if scene.check.is_none() {
+        // mesh and start files are input: a bad one exits 2, nothing written
+        if let Err(e) = crate::run::check_inputs(&scene) {
+            eprintln!("error: {source}: {e}");
+            return 2;
+        }
+    }
     if scene.check.is_some() {
         if export_hessian {
             eprintln!(

@@ -20,7 +20,41 @@ pub fn parse_vtu(bytes: &[u8], name: &str) -> Result<MeshFile, ReadError> {
     let vtk = guarded(name, "XML", || {
         Vtk::parse_xml(std::io::BufReader::new(bytes))
     })?;
-    convert(vtk, name)
+    let mesh = convert(vtk, name)?;
+    // vtkio drops a point array whose size does not fit the points
+    // silently; a declared field that did not arrive is an error
+    for declared in declared_point_fields(bytes) {
+        if mesh.point_field(&declared).is_none() {
+            return Err(ReadError::new(
+                name,
+                format!(
+                    "point field `{declared}` could not be read (its size or type does not fit {} points)",
+                    mesh.points.len()
+                ),
+            ));
+        }
+    }
+    Ok(mesh)
+}
+
+/// The `Name`s of the `DataArray`s inside `<PointData>` of a `.vtu` text.
+fn declared_point_fields(bytes: &[u8]) -> Vec<String> {
+    let text = String::from_utf8_lossy(bytes);
+    let Some(start) = text.find("<PointData") else {
+        return Vec::new();
+    };
+    let rest = &text[start..];
+    let end = rest.find("</PointData>").unwrap_or(rest.len());
+    rest[..end]
+        .split("<DataArray")
+        .skip(1)
+        .filter_map(|tag| {
+            let tag = &tag[..tag.find('>').unwrap_or(tag.len())];
+            let at = tag.find("Name=\"")? + 6;
+            let len = tag[at..].find('"')?;
+            Some(tag[at..at + len].to_string())
+        })
+        .collect()
 }
 
 /// Parses a legacy `.vtk` file's bytes (ascii, or big-endian binary).

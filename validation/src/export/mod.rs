@@ -40,6 +40,7 @@ pub fn lammps_export(scene: &Scene) -> Result<lammps::LammpsExport, String> {
         );
     }
     let built = build_mesh(&scene.mesh)?;
+    crate::run::mesh::check_model(&built, scene)?;
     let start = build_start(&built.lattice, &scene.start)?;
     let model = SceneModel::new(scene, &built.lattice)?;
     let mut export = lammps::LammpsExport::new(

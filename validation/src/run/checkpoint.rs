@@ -58,21 +58,31 @@ pub fn read_checkpoint(
         return Ok(None);
     }
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let c: Checkpoint = serde_json::from_slice(&bytes)
-        .map_err(|e| format!("{}: not a latcon checkpoint: {e}", path.display()))?;
+    parse_checkpoint(&bytes, scene, dim)
+        .map(Some)
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Parses and checks a checkpoint's bytes against `scene` and `dim`
+/// coordinates (the reader behind [`read_checkpoint`], fuzzed in
+/// `tests/fuzz.rs`).
+pub fn parse_checkpoint(
+    bytes: &[u8],
+    scene: &serde_json::Value,
+    dim: usize,
+) -> Result<Checkpoint, String> {
+    let c: Checkpoint =
+        serde_json::from_slice(bytes).map_err(|e| format!("not a latcon checkpoint: {e}"))?;
     if &c.scene != scene {
-        return Err(format!(
-            "{}: the checkpoint belongs to a different scene (keys differ); remove it or run without --resume",
-            path.display()
-        ));
+        return Err(
+            "the checkpoint belongs to a different scene (keys differ); remove it or run without --resume"
+                .to_string(),
+        );
     }
     if c.x.len() != dim || !c.x.iter().all(|v| v.is_finite()) {
-        return Err(format!(
-            "{}: checkpoint positions do not fit this mesh",
-            path.display()
-        ));
+        return Err("checkpoint positions do not fit this mesh".to_string());
     }
-    Ok(Some(c))
+    Ok(c)
 }
 
 /// Writes a checkpoint atomically; a state with non-finite positions is

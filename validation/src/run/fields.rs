@@ -18,7 +18,7 @@ use super::model::SceneModel;
 pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFields {
     let points: Vec<[f64; 3]> = x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
     let mut f = VtuFields::new();
-    let reference: Vec<[f64; 3]> = mesh.reference.iter().map(|p| [p[0], p[1], 0.0]).collect();
+    let reference: Vec<[f64; 3]> = mesh.reference_positions();
     let displacement: Vec<[f64; 3]> = points
         .iter()
         .zip(&reference)

@@ -16,6 +16,7 @@ pub mod model;
 pub mod modes;
 pub mod progress;
 pub mod start;
+pub mod start_file;
 pub mod summary;
 
 use std::path::Path;
@@ -218,6 +219,17 @@ pub struct RunControl {
     pub modes: Option<usize>,
 }
 
+/// Builds a scene's mesh and start without computing anything: reads and
+/// checks the mesh and start files (`mesh.kind = file`, `start.shape =
+/// file`) and the mesh against the model. Its error is bad input (the CLI
+/// exits 2 before writing anything).
+pub fn check_inputs(scene: &Scene) -> Result<(), String> {
+    let built = build_mesh(&scene.mesh)?;
+    mesh::check_model(&built, scene)?;
+    start::build_start(&built.lattice, &scene.start)?;
+    Ok(())
+}
+
 /// Runs a validated scene. `show_progress` draws a progress spinner.
 pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<RunOutcome, String> {
     run_scene_with(
@@ -266,6 +278,7 @@ pub fn run_scene_with(
     }
     let t0 = Instant::now();
     let built = build_mesh(&scene.mesh)?;
+    mesh::check_model(&built, scene)?;
     let lm = &built.lattice;
     let mut start = match &control.initial {
         Some(s) if s.x.len() != 3 * lm.n_vertices() => {

@@ -1,9 +1,13 @@
-//! Builds the initial shape a scene names (docs/design.md §4).
+//! Builds the initial shape a scene names (docs/design.md §4), or reads it
+//! (`start.shape = file`: the points of a `.vtu`, `.vtk`, `.obj`, or the
+//! atoms of a LAMMPS `.dump`, one per mesh vertex in vertex order).
 
 use latcon::embed::{
     self, Cylinder, Embedding, Flat, Saddle, SadowskyBand, Sphere, TwistedAnnulus, DEFAULT_RHO,
 };
 use latcon::mesh::LatticeMesh;
+use std::path::Path;
+
 use rand::{Rng, SeedableRng};
 
 use super::summary::{StartMade, StartRecord};
@@ -29,7 +33,18 @@ fn centroid(mesh: &LatticeMesh) -> [f64; 2] {
 pub fn build_start(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, String> {
     let err = |e: embed::EmbedError| e.to_string();
     let mut info = StartRecord::new(StartMade::Scene(spec.shape));
+    if mesh.reference_3d.is_some() && spec.shape != StartShape::File {
+        return Err(format!(
+            "start.shape = {} embeds the flat reference, but the mesh's reference is not flat; use start.shape = file",
+            spec.shape.as_str()
+        ));
+    }
     let positions: Vec<[f64; 3]> = match spec.shape {
+        StartShape::File => {
+            let path = spec.path.as_deref().expect("validated");
+            super::start_file::read_start(Path::new(path), mesh)
+                .map_err(|e| format!("start.path: {e}"))?
+        }
         StartShape::Flat => embed::embed(mesh, &Flat),
         StartShape::Cylinder => {
             let r = spec.radius.expect("validated");

@@ -20,11 +20,23 @@ pub use validate::SceneError;
 
 /// Loads a scene by built-in name or file path, applies `overrides`
 /// (`key=value` strings) and validates it.
+///
+/// File paths in a scene *file* (`mesh.path`, `start.path`) are relative
+/// to that file's directory, so a scene and its meshes move together;
+/// paths in `--set` overrides and in built-in scenes are relative to the
+/// current directory, like every other command-line path.
 pub fn load(spec: &str, overrides: &[String]) -> Result<(Scene, String), SceneError> {
     let (text, source) = load_text(spec)?;
-    let scene = parse(&text, &source, overrides)?;
+    let base = builtin_scene(spec)
+        .is_none()
+        .then(|| std::path::Path::new(spec).parent().map(|p| p.to_path_buf()))
+        .flatten();
+    let scene = parse_in(&text, &source, overrides, base.as_deref())?;
     Ok((scene, source))
 }
+
+/// Scene keys holding file paths.
+pub const PATH_KEYS: [(&str, &str); 2] = [("mesh", "path"), ("start", "path")];
 
 /// The TOML text of a scene given by built-in name or file path, and a
 /// description of where it came from (for messages).
@@ -54,10 +66,34 @@ pub fn load_text(spec: &str) -> Result<(String, String), SceneError> {
 
 /// Parses scene text, applies overrides, deserialises and validates.
 pub fn parse(text: &str, source: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+    parse_in(text, source, overrides, None)
+}
+
+/// [`parse`], with the relative file paths of the text (not of the
+/// overrides) resolved against `base`.
+pub fn parse_in(
+    text: &str,
+    source: &str,
+    overrides: &[String],
+    base: Option<&std::path::Path>,
+) -> Result<Scene, SceneError> {
     let mut value: toml::Value = toml::from_str(text).map_err(|e| SceneError::Parse {
         origin: source.to_string(),
         message: e.to_string(),
     })?;
+    if let Some(base) = base {
+        for (section, key) in PATH_KEYS {
+            let slot = value
+                .get_mut(section)
+                .and_then(|t| t.as_table_mut())
+                .and_then(|t| t.get_mut(key));
+            if let Some(toml::Value::String(p)) = slot {
+                if std::path::Path::new(p.as_str()).is_relative() && !p.is_empty() {
+                    *p = base.join(p.as_str()).display().to_string();
+                }
+            }
+        }
+    }
     apply_overrides(&mut value, overrides, source)?;
     keys::check_names(&value, source)?;
     let scene: Scene = value
@@ -66,6 +102,14 @@ pub fn parse(text: &str, source: &str, overrides: &[String]) -> Result<Scene, Sc
             origin: source.to_string(),
             message: e.to_string(),
         })?;
+    let mut scene = scene;
+    // `start.shape = file` on a file mesh defaults to the mesh file
+    if scene.start.shape == StartShape::File
+        && scene.start.path.is_none()
+        && scene.mesh.kind == MeshKind::File
+    {
+        scene.start.path = scene.mesh.path.clone();
+    }
     validate::validate(&scene, source)?;
     Ok(scene)
 }

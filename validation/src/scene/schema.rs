@@ -48,6 +48,16 @@ pub struct MeshSpec {
     /// Lattice spacing `r0` (patch kinds; strips derive it from `w` and `m`).
     #[serde(default = "one")]
     pub spacing: f64,
+    /// The mesh file (`kind = file`): `.vtu`, `.vtk` or `.obj`; relative to
+    /// the scene file's directory (resolved when the scene is loaded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<String>,
+    /// The point field holding the reference (flat, or 3-D) coordinates
+    /// (`kind = file`); `points` names the file's point coordinates.
+    /// Default: the field `reference` if the file has it (latcon's own
+    /// `.vtu`), else the points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_field: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -60,11 +70,13 @@ pub enum MeshKind {
     Rhombus,
     Periodic,
     SingleTriangle,
+    /// Read from `mesh.path`.
+    File,
 }
 
 impl MeshKind {
     /// Every mesh generator, in a fixed order.
-    pub const ALL: [MeshKind; 7] = [
+    pub const ALL: [MeshKind; 8] = [
         Self::Strip,
         Self::Annulus,
         Self::Mobius,
@@ -72,6 +84,7 @@ impl MeshKind {
         Self::Rhombus,
         Self::Periodic,
         Self::SingleTriangle,
+        Self::File,
     ];
     pub fn is_strip(self) -> bool {
         matches!(self, MeshKind::Strip | MeshKind::Annulus | MeshKind::Mobius)
@@ -85,6 +98,7 @@ impl MeshKind {
             MeshKind::Rhombus => "rhombus",
             MeshKind::Periodic => "periodic",
             MeshKind::SingleTriangle => "single-triangle",
+            MeshKind::File => "file",
         }
     }
 }
@@ -119,6 +133,11 @@ pub struct StartSpec {
     /// unscaled scenes are unchanged).
     #[serde(default = "one", skip_serializing_if = "is_one")]
     pub scale: f64,
+    /// The start file (`shape = file`): `.vtu`, `.vtk`, `.obj` (its
+    /// points) or a LAMMPS `.dump` (`id x y z`); relative to the scene
+    /// file's directory. Default with `mesh.kind = file`: the mesh file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<String>,
 }
 
 impl Default for StartSpec {
@@ -132,6 +151,7 @@ impl Default for StartSpec {
             perturbation: 0.0,
             seed: 0,
             scale: 1.0,
+            path: None,
         }
     }
 }
@@ -146,17 +166,20 @@ pub enum StartShape {
     Saddle,
     Sadowsky,
     TwistedAnnulus,
+    /// Positions read from `start.path`.
+    File,
 }
 
 impl StartShape {
     /// Every initial shape, in a fixed order.
-    pub const ALL: [StartShape; 6] = [
+    pub const ALL: [StartShape; 7] = [
         Self::Flat,
         Self::Cylinder,
         Self::Sphere,
         Self::Saddle,
         Self::Sadowsky,
         Self::TwistedAnnulus,
+        Self::File,
     ];
     pub fn as_str(self) -> &'static str {
         match self {
@@ -166,6 +189,7 @@ impl StartShape {
             StartShape::Saddle => "saddle",
             StartShape::Sadowsky => "sadowsky",
             StartShape::TwistedAnnulus => "twisted-annulus",
+            StartShape::File => "file",
         }
     }
 }

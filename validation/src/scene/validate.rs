@@ -128,6 +128,14 @@ pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
     } else {
         match m.kind {
             MeshKind::SingleTriangle => {}
+            MeshKind::File => {
+                match &m.path {
+                    None => return Err(missing(source, "mesh.path", "for mesh.kind = file")),
+                    Some(p) if p.is_empty() => return Err(bad(source, "mesh.path", "\"\"")),
+                    Some(_) => {}
+                }
+                // strip and patch keys are ignored, as for the other kinds
+            }
             _ => {
                 let side = m
                     .side
@@ -138,6 +146,26 @@ pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
                 }
             }
         }
+    }
+
+    if m.kind != MeshKind::File {
+        for (key, set) in [
+            ("mesh.path", m.path.is_some()),
+            ("mesh.reference_field", m.reference_field.is_some()),
+        ] {
+            if set {
+                return Err(inconsistent(
+                    source,
+                    format!(
+                        "key `{key}` is used only with mesh.kind = file (mesh.kind = {})",
+                        m.kind.as_str()
+                    ),
+                ));
+            }
+        }
+    }
+    if m.reference_field.as_deref() == Some("") {
+        return Err(bad(source, "mesh.reference_field", "\"\""));
     }
 
     match &scene.check {
@@ -199,7 +227,27 @@ fn validate_start(scene: &Scene, source: &str) -> Result<(), SceneError> {
             })
         }
     };
+    if s.shape != StartShape::File && s.path.is_some() {
+        return Err(inconsistent(
+            source,
+            format!(
+                "key `start.path` is used only with start.shape = file (start.shape = {})",
+                s.shape.as_str()
+            ),
+        ));
+    }
     match s.shape {
+        StartShape::File => {
+            match &s.path {
+                None if m.kind != MeshKind::File => return Err(missing(
+                    source,
+                    "start.path",
+                    "for start.shape = file (unless mesh.kind = file, whose file is the default)",
+                )),
+                Some(p) if p.is_empty() => return Err(bad(source, "start.path", "\"\"")),
+                _ => {}
+            }
+        }
         StartShape::Sadowsky => {
             shape_needs(m.kind == MeshKind::Mobius, "mesh.kind = mobius")?;
             let a = m.aspect_ratio.unwrap_or(0.0);

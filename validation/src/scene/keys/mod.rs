@@ -163,6 +163,18 @@ pub const KEYS: &[KeyInfo] = &[
         Float,
         "finite, > 0; patch kinds"
     ),
+    key!(
+        "mesh.path",
+        None,
+        Str,
+        "a .vtu, .vtk or .obj file of triangles (mesh.kind = file; relative to the scene file's directory)"
+    ),
+    key!(
+        "mesh.reference_field",
+        None,
+        Str,
+        "a point field of the mesh file with 2 or 3 components, or `points` (mesh.kind = file; default `reference` if present, else the points)"
+    ),
     names_key!(
         "start.shape",
         Some("start"),
@@ -201,6 +213,12 @@ pub const KEYS: &[KeyInfo] = &[
         "finite, > 0 (uniform scaling about the centroid; < 1 compresses every spring)"
     ),
     key!("start.seed", None, Int, "integer ≥ 0"),
+    key!(
+        "start.path",
+        None,
+        Str,
+        "a .vtu, .vtk, .obj or LAMMPS .dump file with one point per mesh vertex (start.shape = file; relative to the scene file's directory; default with mesh.kind = file: the mesh file)"
+    ),
     names_key!(
         "model.kind",
         Some("model"),
