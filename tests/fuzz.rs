@@ -15,9 +15,12 @@
 //! reachable from input).
 //!
 //! Bounded run (part of `cargo test`, deterministic, a few seconds):
-//! 2 000 inputs in all. Long run:
-//! `LATCON_FUZZ_CASES=1000000 cargo test --release -p latcon-validation --test fuzz -- --nocapture`
-//! (the count is the total, split evenly over the six targets;
+//! 20 000 inputs in all (about a second). Long run:
+//! `LATCON_FUZZ_CASES=1000000 cargo test -p latcon-validation --test fuzz -- --nocapture`
+//! (the test profile is optimised; `--release` works too, after a release
+//! build). vtkio's legacy parser prints nom's parse errors to stdout; the
+//! lines that matter start with `fuzz`.
+//! (the count is the total, split evenly over the seven targets;
 //! `LATCON_FUZZ_SEED` changes the seed). It prints, per target, the inputs,
 //! how many were accepted and rejected, and the panics.
 
@@ -26,7 +29,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use latcon::io::{parse_mesh_bytes, FileFormat, VtuFields};
-use latcon::mesh::{mesh_from_reference, mobius, LatticeMesh};
+use latcon::mesh::{mesh_from_reference, strip, LatticeMesh};
 use latcon_validation::run::checkpoint::{parse_checkpoint, Checkpoint};
 use latcon_validation::run::start_file::parse_start;
 use latcon_validation::scene::{self, builtin_scenes, KEYS};
@@ -155,7 +158,7 @@ fn run_target(t: &Target, cases: usize, seed: u64) -> Stats {
         let r = catch_unwind(AssertUnwindSafe(|| (t.read)(&input)));
         let contained = PANICS.load(Ordering::SeqCst) - before;
         st.inputs += 1;
-        match r {
+        match &r {
             Ok(Ok(())) => st.accepted += 1,
             Ok(Err(m)) => {
                 st.rejected += 1;
@@ -194,7 +197,7 @@ fn run_target(t: &Target, cases: usize, seed: u64) -> Stats {
 }
 
 fn small_mesh() -> LatticeMesh {
-    mobius(2, 5, 1.0).unwrap()
+    strip(2, 5, 1.0).unwrap()
 }
 
 fn positions(lm: &LatticeMesh) -> Vec<[f64; 3]> {
@@ -293,13 +296,14 @@ fn readers_never_panic_on_mutated_input() {
     let total: usize = std::env::var("LATCON_FUZZ_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(2000);
+        .unwrap_or(20_000);
     let seed: u64 = std::env::var("LATCON_FUZZ_SEED")
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(0x1a7c_0013);
-    std::panic::set_hook(Box::new(|_| {
+    std::panic::set_hook(Box::new(|info| {
         PANICS.fetch_add(1, Ordering::SeqCst);
+        eprintln!("panic: {info}");
     }));
 
     let lm = small_mesh();
@@ -495,5 +499,41 @@ fn readers_never_panic_on_mutated_input() {
     assert_eq!(
         sum.contained_panics, 0,
         "the vtkio parser panicked (contained by the reader)"
+    );
+}
+
+#[test]
+fn the_harness_catches_a_reader_that_panics() {
+    // a deliberately wrong reader (indexes past the input) must be counted
+    // as an escaped panic: the fuzz test above can fail
+    let t = Target {
+        name: "panicking",
+        seeds: vec![b"abc".to_vec()],
+        words: vec![],
+        read: Box::new(|b: &[u8]| {
+            let _ = b[3];
+            Ok(())
+        }),
+    };
+    let st = catch_unwind(AssertUnwindSafe(|| run_target(&t, 200, 1)));
+    // the seed itself panics: the run stops at the seed assertion or
+    // counts the panics
+    match st {
+        Ok(st) => assert!(st.escaped_panics > 0, "{st:?}"),
+        Err(_) => {}
+    }
+    let t = Target {
+        name: "panicking-later",
+        seeds: vec![b"abcd".to_vec()],
+        words: vec![],
+        read: Box::new(|b: &[u8]| {
+            let _ = b[3];
+            Ok(())
+        }),
+    };
+    let st = run_target(&t, 200, 1);
+    assert!(
+        st.escaped_panics > 0,
+        "truncations must reach the panic: {st:?}"
     );
 }

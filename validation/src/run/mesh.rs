@@ -122,9 +122,11 @@ fn reference_of(file: &MeshFile, field: Option<&str>) -> Result<(String, Vec<[f6
             .chunks_exact(3)
             .map(|c| [c[0], c[1], c[2]])
             .collect(),
-        n => return Err(format!(
+        n => {
+            return Err(format!(
             "mesh.reference_field = {name}: the field has {n} components; a reference needs 2 or 3"
-        )),
+        ))
+        }
     };
     Ok((name.to_string(), values))
 }
