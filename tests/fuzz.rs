@@ -24,9 +24,9 @@
 //! `LATCON_FUZZ_SEED` changes the seed). It prints, per target, the inputs,
 //! how many were accepted and rejected, and the panics.
 
+use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use latcon::io::{parse_mesh_bytes, FileFormat, VtuFields};
 use latcon::mesh::{mesh_from_reference, strip, LatticeMesh};
@@ -38,7 +38,11 @@ use latcon_validation::sweep::{GridChoice, Resolution, Sweep, SweepOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-static PANICS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Panics on this thread (the hook runs on the panicking thread, so
+    /// another test's panics are not counted).
+    static PANICS: Cell<usize> = const { Cell::new(0) };
+}
 
 const NUMBERS: [&str; 18] = [
     "NaN",
@@ -154,9 +158,9 @@ fn run_target(t: &Target, cases: usize, seed: u64) -> Stats {
             let s = &t.seeds[rng.gen_range(0..t.seeds.len())];
             mutate(&mut rng, s, &t.words)
         };
-        let before = PANICS.load(Ordering::SeqCst);
+        let before = PANICS.with(Cell::get);
         let r = catch_unwind(AssertUnwindSafe(|| (t.read)(&input)));
-        let contained = PANICS.load(Ordering::SeqCst) - before;
+        let contained = PANICS.with(Cell::get) - before;
         st.inputs += 1;
         match &r {
             Ok(Ok(())) => st.accepted += 1,
@@ -302,7 +306,7 @@ fn readers_never_panic_on_mutated_input() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(0x1a7c_0013);
     std::panic::set_hook(Box::new(|info| {
-        PANICS.fetch_add(1, Ordering::SeqCst);
+        PANICS.with(|c| c.set(c.get() + 1));
         eprintln!("panic: {info}");
     }));
 
@@ -504,24 +508,9 @@ fn readers_never_panic_on_mutated_input() {
 
 #[test]
 fn the_harness_catches_a_reader_that_panics() {
-    // a deliberately wrong reader (indexes past the input) must be counted
-    // as an escaped panic: the fuzz test above can fail
-    let t = Target {
-        name: "panicking",
-        seeds: vec![b"abc".to_vec()],
-        words: vec![],
-        read: Box::new(|b: &[u8]| {
-            let _ = b[3];
-            Ok(())
-        }),
-    };
-    let st = catch_unwind(AssertUnwindSafe(|| run_target(&t, 200, 1)));
-    // the seed itself panics: the run stops at the seed assertion or
-    // counts the panics
-    match st {
-        Ok(st) => assert!(st.escaped_panics > 0, "{st:?}"),
-        Err(_) => {}
-    }
+    // a deliberately wrong reader (indexes past the input; the seed itself
+    // is fine) must be counted as an escaped panic once mutations truncate
+    // it: the fuzz test above can fail
     let t = Target {
         name: "panicking-later",
         seeds: vec![b"abcd".to_vec()],
