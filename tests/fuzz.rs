@@ -462,12 +462,13 @@ fn readers_never_panic_on_mutated_input() {
             read: Box::new(|b: &[u8]| parse_case(b).map(|_| ()).map_err(|e| e.to_string())),
         },
     ];
-    let per = (total / targets.len()).max(3);
+    // the total split evenly, the remainder to the first targets
+    let share = |i: usize| (total / targets.len() + usize::from(i < total % targets.len())).max(3);
     let t0 = std::time::Instant::now();
     let mut sum = Stats::default();
     for (i, t) in targets.iter().enumerate() {
         let t1 = std::time::Instant::now();
-        let st = run_target(t, per, seed + i as u64);
+        let st = run_target(t, share(i), seed + i as u64);
         println!(
             "fuzz {:<22} {:>8} inputs: {:>8} accepted, {:>8} rejected, {} panics ({} contained in the parser), {:.1} s",
             t.name,

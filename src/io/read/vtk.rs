@@ -17,6 +17,8 @@ use super::{MeshFile, PointField, ReadError};
 
 /// Parses a `.vtu` file's bytes.
 pub fn parse_vtu(bytes: &[u8], name: &str) -> Result<MeshFile, ReadError> {
+    counts_fit(bytes, name, true)?;
+    points_declared(bytes, name)?;
     let vtk = guarded(name, "XML", || {
         Vtk::parse_xml(std::io::BufReader::new(bytes))
     })?;
@@ -35,6 +37,120 @@ pub fn parse_vtu(bytes: &[u8], name: &str) -> Result<MeshFile, ReadError> {
         }
     }
     Ok(mesh)
+}
+
+/// The counts a file declares are at most its size in bytes (every element
+/// takes at least a byte): vtkio allocates what a header declares before
+/// reading it, and an allocation failure aborts the process (found by
+/// `tests/fuzz.rs`: `CELL_TYPES 2000805986721`). Legacy files: every
+/// integer on a line that starts with a letter, but the title (`POINTS n`, `CELLS n m`,
+/// `POINT_DATA n`, field-array lines, …); XML: `NumberOfPoints` and
+/// `NumberOfCells`.
+fn counts_fit(bytes: &[u8], name: &str, xml: bool) -> Result<(), ReadError> {
+    let text = String::from_utf8_lossy(bytes);
+    let limit = bytes.len() as u128;
+    let too_big = |line: usize, count: &str| {
+        ReadError::new(
+            name,
+            format!(
+                "{}declared count {count} exceeds what a file of {} bytes can hold",
+                if line > 0 {
+                    format!("line {line}: ")
+                } else {
+                    String::new()
+                },
+                bytes.len()
+            ),
+        )
+    };
+    if !xml {
+        // a keyword's counts may follow on the next lines (vtkio skips
+        // whitespace and newlines there, and matches keywords in any case)
+        const KEYWORDS: [&str; 13] = [
+            "POINTS",
+            "CELLS",
+            "CELL_TYPES",
+            "POLYGONS",
+            "VERTICES",
+            "LINES",
+            "TRIANGLE_STRIPS",
+            "POINT_DATA",
+            "CELL_DATA",
+            "LOOKUP_TABLE",
+            "FIELD",
+            "SCALARS",
+            "COLOR_SCALARS",
+        ];
+        // substrings, not words: vtkio also reads `6CELL_TYPES7`
+        let lower = text.to_ascii_lowercase();
+        let b = lower.as_bytes();
+        for key in KEYWORDS {
+            for (at, _) in lower.match_indices(&key.to_ascii_lowercase()) {
+                let mut i = at + key.len();
+                for _ in 0..3 {
+                    while i < b.len() && b[i].is_ascii_whitespace() {
+                        i += 1;
+                    }
+                    let start = i;
+                    while i < b.len() && b[i].is_ascii_digit() {
+                        i += 1;
+                    }
+                    if start == i {
+                        break;
+                    }
+                    let digits = &lower[start..i];
+                    if digits.parse::<u128>().map_or(true, |v| v > limit) {
+                        return Err(too_big(0, digits));
+                    }
+                }
+            }
+        }
+    }
+    for (k, line) in text.lines().enumerate() {
+        if xml {
+            for key in ["NumberOfPoints=\"", "NumberOfCells=\""] {
+                for (at, _) in line.match_indices(key) {
+                    let rest = &line[at + key.len()..];
+                    let digits: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+                    if digits
+                        .parse::<u128>()
+                        .map_or(!digits.is_empty(), |v| v > limit)
+                    {
+                        return Err(too_big(k + 1, &digits));
+                    }
+                }
+            }
+        } else if k != 1 // line 2 is the free-text title
+            && line
+                .trim_start()
+                .starts_with(|c: char| c.is_ascii_alphabetic())
+        {
+            for w in line.split_whitespace() {
+                if w.bytes().all(|b| b.is_ascii_digit())
+                    && w.parse::<u128>().map_or(true, |v| v > limit)
+                {
+                    return Err(too_big(k + 1, w));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every `<Piece>` has a `<Points>` element (vtkio 0.6.3 unwraps it, and
+/// panics without one: found by `tests/fuzz.rs`).
+fn points_declared(bytes: &[u8], name: &str) -> Result<(), ReadError> {
+    let text = String::from_utf8_lossy(bytes);
+    for (k, piece) in text.split("<Piece").skip(1).enumerate() {
+        let piece = &piece[..piece.find("</Piece").unwrap_or(piece.len())];
+        if !piece.contains("<Points") {
+            return Err(ReadError::new(
+                name,
+                format!("piece {k} has no <Points> element"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The `Name`s of the `DataArray`s inside `<PointData>` of a `.vtu` text.
@@ -59,6 +175,7 @@ fn declared_point_fields(bytes: &[u8]) -> Vec<String> {
 
 /// Parses a legacy `.vtk` file's bytes (ascii, or big-endian binary).
 pub fn parse_legacy(bytes: &[u8], name: &str) -> Result<MeshFile, ReadError> {
+    counts_fit(bytes, name, false)?;
     let vtk = guarded(name, "legacy VTK", || Vtk::parse_legacy_be(bytes))?;
     convert(vtk, name)
 }
