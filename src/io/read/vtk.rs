@@ -433,3 +433,34 @@ fn fields(
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEAD: &str = "# vtk DataFile Version 2.0\ntitle 99999999999\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 double\n0 0 0\n1 0 0\n0 1 0\nCELLS 1 4\n3 0 1 2\n";
+
+    #[test]
+    fn a_legacy_count_larger_than_the_file_is_refused_before_vtkio_allocates_it() {
+        // without `counts_fit` vtkio would try to allocate 2e12 cell types
+        // and abort the process (the title's number is not a count)
+        let ok = format!("{HEAD}CELL_TYPES 1\n5\n");
+        assert_eq!(
+            parse_legacy(ok.as_bytes(), "ok.vtk").unwrap().triangles,
+            vec![[0, 1, 2]]
+        );
+        let bad = format!("{HEAD}cell_types\n2000805986721\n5\n");
+        let e = parse_legacy(bad.as_bytes(), "bad.vtk").unwrap_err();
+        assert!(
+            e.to_string().contains("declared count 2000805986721"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn an_xml_piece_without_points_is_refused_before_vtkio_unwraps_it() {
+        let xml = r#"<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64"><UnstructuredGrid><Piece NumberOfPoints="0" NumberOfCells="0"></Piece></UnstructuredGrid></VTKFile>"#;
+        let e = parse_vtu(xml.as_bytes(), "nopoints.vtu").unwrap_err();
+        assert!(e.to_string().contains("piece 0 has no <Points>"), "{e}");
+    }
+}
