@@ -65,13 +65,16 @@ const NUMBERS: [&str; 18] = [
     "-7",
 ];
 
+/// A reader under test: Ok accepted, Err rejected with a message.
+type Reader<'a> = Box<dyn Fn(&[u8]) -> Result<(), String> + 'a>;
+
 /// One fuzz target: a name, its valid seed inputs, format keywords to
 /// insert, and the reader (Ok: accepted, Err: rejected with a message).
 struct Target<'a> {
     name: &'static str,
     seeds: Vec<Vec<u8>>,
     words: Vec<&'static str>,
-    read: Box<dyn Fn(&[u8]) -> Result<(), String> + 'a>,
+    read: Reader<'a>,
 }
 
 #[derive(Default, Debug)]
@@ -352,7 +355,7 @@ fn readers_never_panic_on_mutated_input() {
     .unwrap();
     let case = case_seed();
 
-    let targets = vec![
+    let targets = [
         Target {
             name: "scene (TOML + --set)",
             seeds: scene_seeds,

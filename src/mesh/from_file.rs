@@ -202,7 +202,7 @@ fn face_charts(
         let (e1, e2) = (sub(p1, p0), sub(p2, p0));
         let area = 0.5 * norm(cross(e1, e2));
         let longest = norm(e1).max(norm(e2)).max(dist(p2, p1));
-        if !(area > MIN_AREA_RATIO * longest * longest) {
+        if area.is_nan() || area <= MIN_AREA_RATIO * longest * longest {
             return Err(format!(
                 "triangle {f} (vertices {tri:?}) has zero reference area ({area:e}, longest edge {longest:e})"
             ));
