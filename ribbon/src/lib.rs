@@ -28,6 +28,7 @@ pub mod frame;
 pub mod kernel;
 pub mod measure;
 pub mod model;
+pub mod solve;
 pub mod start;
 pub mod surface;
 pub mod terms;
@@ -39,6 +40,7 @@ pub use model::{
     ribbon_rigid_modes, Closure, Penalties, RibbonError, RibbonModel, RibbonSpec, MAX_NODES,
     MIN_NODES,
 };
+pub use solve::{minimise_ribbon, PenaltyStage};
 pub use start::{sadowsky_start, RibbonStart};
 pub use surface::{developable_surface, RibbonSurface};
 

@@ -339,4 +339,24 @@ impl Objective for RibbonModel {
     fn zero_modes(&self, x: &[f64]) -> Vec<Vec<f64>> {
         ribbon_rigid_modes(x, self.spec.nodes)
     }
+    /// Stiff part: the penalties (role `Stretching`), so Newton's
+    /// stiffness homotopy first meets the constraints, then bends.
+    fn splits(&self) -> bool {
+        self.energy.has_stretching_split()
+    }
+    fn value_scaled(&self, x: &[f64], soft_scale: f64) -> Option<f64> {
+        Objective::value_scaled(&self.energy, x, soft_scale)
+    }
+    fn value_gradient_scaled(&self, x: &[f64], g: &mut [f64], soft_scale: f64) -> Option<f64> {
+        Objective::value_gradient_scaled(&self.energy, x, g, soft_scale)
+    }
+    fn value_gradient_hessian_scaled(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        options: HessianOptions,
+        soft_scale: f64,
+    ) -> Option<(f64, SymmetricCsc)> {
+        Objective::value_gradient_hessian_scaled(&self.energy, x, g, options, soft_scale)
+    }
 }

@@ -18,7 +18,8 @@ use serde::{Deserialize, Serialize};
 /// A start state and what it was built from.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RibbonStart {
-    /// Unknowns (`3(N + E)` values: nodes, then directors).
+    /// Unknowns (`3(N + E)` values: nodes, then directors); not recorded.
+    #[serde(skip)]
     pub x: Vec<f64>,
     /// Bend radius `r` of the band (units of length).
     pub bend_radius: f64,

@@ -452,6 +452,46 @@ fn cmd_run_check(scene: &scene::Scene, source: &str, out: &std::path::Path) -> i
     }
 }
 
+/// A ribbon scene (`model.kind = ribbon`): runs, writes `<out>/<name>.json`
+/// and `.vtu`; exit 0 converged, 3 not converged, 1 failure, 2 for the
+/// sheet-only flags.
+fn cmd_run_ribbon(
+    scene: &scene::Scene,
+    source: &str,
+    out: &std::path::Path,
+    quiet: bool,
+    modes: Option<usize>,
+    export_hessian: bool,
+) -> i32 {
+    for (given, flag) in [
+        (modes.is_some(), "--modes"),
+        (export_hessian, "--export-hessian"),
+    ] {
+        if given {
+            eprintln!("error: {flag}: {source} has model.kind = ribbon; {flag} applies to the sheet models (lattice, continuum)");
+            return 2;
+        }
+    }
+    let outcome = match crate::run::ribbon::run_ribbon(scene, source, !quiet) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {source}: {e}");
+            return 1;
+        }
+    };
+    if let Err(e) = crate::run::ribbon::write_ribbon_outputs(&outcome, out) {
+        eprintln!("error: writing results to {}: {e}", out.display());
+        return 1;
+    }
+    println!("{}", outcome.summary_text());
+    println!("wrote {}", out.display());
+    if outcome.converged() {
+        0
+    } else {
+        3
+    }
+}
+
 /// `--modes n` against the scene: a minimisation scene with at least `n`
 /// degrees of freedom.
 fn check_modes(scene: &scene::Scene, source: &str, n: usize) -> Result<(), String> {
@@ -496,6 +536,9 @@ fn cmd_run(
             out.display()
         );
         return 2;
+    }
+    if scene.model.kind == scene::ModelKind::Ribbon {
+        return cmd_run_ribbon(&scene, &source, &out, quiet, modes, export_hessian);
     }
     if let Some(n) = modes {
         if let Err(e) = check_modes(&scene, &source, n) {

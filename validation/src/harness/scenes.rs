@@ -19,6 +19,14 @@ pub fn run_builtin_scenes(out: &Path, show_progress: bool) -> Result<Vec<RunOutc
         if sc.check.is_some() {
             continue;
         }
+        if sc.model.kind == scene::ModelKind::Ribbon {
+            // no lattice mesh: its files only (the report's section on the
+            // inextensible limit is issue 14 item 4)
+            let r = crate::run::ribbon::run_ribbon(&sc, &source, show_progress)
+                .map_err(|e| format!("{}: {e}", b.name))?;
+            crate::run::ribbon::write_ribbon_outputs(&r, &out.join("scenes").join(&sc.name))?;
+            continue;
+        }
         let outcome =
             run_scene(&sc, &source, show_progress).map_err(|e| format!("{}: {e}", b.name))?;
         write_outputs(&outcome, &out.join("scenes").join(&sc.name))?;

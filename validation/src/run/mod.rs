@@ -15,6 +15,7 @@ pub mod mesh;
 pub mod model;
 pub mod modes;
 pub mod progress;
+pub mod ribbon;
 pub mod start;
 pub mod summary;
 
@@ -257,6 +258,12 @@ pub fn run_scene_with(
     source: &str,
     control: &RunControl,
 ) -> Result<RunOutcome, String> {
+    if scene.model.kind == crate::scene::ModelKind::Ribbon {
+        return Err(format!(
+            "scene `{}` has model.kind = ribbon; it is run by `run::ribbon::run_ribbon` (`latcon run`), not by the sheet models' run (sweeps, --modes, --export-hessian)",
+            scene.name
+        ));
+    }
     if let Some(check) = &scene.check {
         return Err(format!(
             "scene `{}` is a `{}` check scene; it is run by `checks::run_check_scene`, not as a minimisation",

@@ -129,6 +129,12 @@ impl SceneModel {
                 let built = ContinuumModel::build(mesh, &fem_spec).map_err(|e| e.to_string())?;
                 (None, Some(built))
             }
+            ModelKind::Ribbon => {
+                return Err(
+                    "model.kind = ribbon has no sheet energy; it runs through run::ribbon"
+                        .to_string(),
+                )
+            }
         };
         Ok(Self {
             kind: spec.kind,

@@ -19,6 +19,10 @@ const BUILTIN: &[BuiltinScene] = &[
         toml: include_str!("../../scenes/mobius-continuum.toml"),
     },
     BuiltinScene {
+        name: "mobius-ribbon",
+        toml: include_str!("../../scenes/mobius-ribbon.toml"),
+    },
+    BuiltinScene {
         name: "cylinder-continuum",
         toml: include_str!("../../scenes/cylinder-continuum.toml"),
     },

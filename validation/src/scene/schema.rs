@@ -29,6 +29,39 @@ pub struct Scene {
     /// a `[check]` section build their own configurations, so they take no
     /// `[start]`.
     pub check: Option<CheckSpec>,
+    /// The ribbon model's parameters (`model.kind = ribbon`); not written
+    /// when absent, so records of the sheet models are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ribbon: Option<RibbonSceneSpec>,
+}
+
+/// `[ribbon]`: the inextensible ribbon (`latcon-ribbon`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RibbonSceneSpec {
+    /// `sadowsky` (corrected narrow strip, default) or `wunderlich`.
+    #[serde(default)]
+    pub energy: latcon_ribbon::RibbonEnergy,
+    /// Centreline nodes `N` (default 64).
+    #[serde(default = "ribbon_nodes")]
+    pub nodes: usize,
+    /// Bending stiffness `D`; default the splay modulus `μ` of
+    /// `model.moduli` (lattice-exact: `3√3kθ/4`).
+    pub bending_stiffness: Option<f64>,
+}
+
+impl Default for RibbonSceneSpec {
+    fn default() -> Self {
+        Self {
+            energy: latcon_ribbon::RibbonEnergy::default(),
+            nodes: ribbon_nodes(),
+            bending_stiffness: None,
+        }
+    }
+}
+
+fn ribbon_nodes() -> usize {
+    64
 }
 
 /// Mesh generator and its size.
@@ -217,15 +250,19 @@ pub enum ModelKind {
     Lattice,
     /// The discrete-shell continuum model (`latcon-fem`).
     Continuum,
+    /// The inextensible developable ribbon (`latcon-ribbon`), a 1-D model
+    /// of the band's centreline (`[ribbon]`).
+    Ribbon,
 }
 
 impl ModelKind {
-    /// Both models.
-    pub const ALL: [ModelKind; 2] = [Self::Lattice, Self::Continuum];
+    /// Every model.
+    pub const ALL: [ModelKind; 3] = [Self::Lattice, Self::Continuum, Self::Ribbon];
     pub fn as_str(self) -> &'static str {
         match self {
             ModelKind::Lattice => "lattice",
             ModelKind::Continuum => "continuum",
+            ModelKind::Ribbon => "ribbon",
         }
     }
 }

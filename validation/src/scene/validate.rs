@@ -94,9 +94,13 @@ pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
             .aspect_ratio
             .ok_or_else(|| missing(source, "mesh.aspect_ratio", "for strip kinds"))?;
         positive(source, "mesh.aspect_ratio", a)?;
-        let rows = m
-            .rows
-            .ok_or_else(|| missing(source, "mesh.rows", "for strip kinds"))?;
+        let ribbon = scene.model.kind == ModelKind::Ribbon;
+        let rows = match (m.rows, ribbon) {
+            (Some(rows), _) => rows,
+            // the ribbon has no lattice: `mesh.rows` is not needed
+            (None, true) => 2,
+            (None, false) => return Err(missing(source, "mesh.rows", "for strip kinds")),
+        };
         if !(1..=512).contains(&rows) {
             return Err(bad(source, "mesh.rows", rows));
         }
@@ -148,6 +152,7 @@ pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
     let md = &scene.model;
     positive(source, "model.stretchability", md.stretchability)?;
     positive(source, "model.spring_stiffness", md.spring_stiffness)?;
+    validate_ribbon(scene, source)?;
 
     let mn = &scene.minimiser;
     non_negative(
@@ -239,6 +244,51 @@ fn validate_start(scene: &Scene, source: &str) -> Result<(), SceneError> {
         }
     }
 
+    Ok(())
+}
+
+/// `model.kind = ribbon` and `[ribbon]`: a Möbius band from the
+/// Sadowsky-type start, the node count and `D` in range; `[ribbon]` keys
+/// only with the ribbon model.
+fn validate_ribbon(scene: &Scene, source: &str) -> Result<(), SceneError> {
+    if scene.model.kind != ModelKind::Ribbon {
+        if scene.ribbon.is_some() {
+            return Err(inconsistent(
+                source,
+                format!(
+                    "the [ribbon] keys apply to model.kind = ribbon, but model.kind = {}",
+                    scene.model.kind.as_str()
+                ),
+            ));
+        }
+        return Ok(());
+    }
+    if scene.check.is_some() {
+        return Err(inconsistent(
+            source,
+            "model.kind = ribbon computes a shape; it takes no [check]".to_string(),
+        ));
+    }
+    if scene.mesh.kind != MeshKind::Mobius || scene.start.shape != StartShape::Sadowsky {
+        return Err(inconsistent(
+            source,
+            format!(
+                "model.kind = ribbon needs mesh.kind = mobius and start.shape = sadowsky (the ribbon starts from the Sadowsky-type band's centreline), got mesh.kind = {}, start.shape = {}",
+                scene.mesh.kind.as_str(),
+                scene.start.shape.as_str()
+            ),
+        ));
+    }
+    let spec = scene.ribbon.unwrap_or_default();
+    int_in(
+        source,
+        "ribbon.nodes",
+        Some(spec.nodes),
+        latcon_ribbon::MIN_NODES..=latcon_ribbon::MAX_NODES,
+    )?;
+    if let Some(d) = spec.bending_stiffness {
+        positive(source, "ribbon.bending_stiffness", d)?;
+    }
     Ok(())
 }
 

@@ -252,6 +252,24 @@ pub const KEYS: &[KeyInfo] = &[
         "continuum vertex bending"
     ),
     names_key!(
+        "ribbon.energy",
+        Some("ribbon_energy"),
+        || names_of(latcon_ribbon::RibbonEnergy::ALL, latcon_ribbon::RibbonEnergy::name),
+        "ribbon model; default sadowsky (corrected)"
+    ),
+    key!(
+        "ribbon.nodes",
+        Some("nodes"),
+        Int,
+        "integer 8 ..= 100000 (ribbon model; centreline nodes, default 64)"
+    ),
+    key!(
+        "ribbon.bending_stiffness",
+        Some("D"),
+        Float,
+        "finite, > 0 (ribbon model; default the splay modulus μ of model.moduli)"
+    ),
+    names_key!(
         "minimiser.method",
         Some("method"),
         || {
