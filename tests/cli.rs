@@ -342,3 +342,43 @@ fn an_interrupted_run_writes_a_checkpoint_and_resumes() {
     ]);
     assert_ne!(o3.status.code(), Some(0));
 }
+
+/// `latcon run mobius-ribbon` (issue 14's acceptance): converges, writes
+/// `.json` with `Ψ_b`, `κ`, `τ` and the `.vtu` surface; a node count out
+/// of range exits 2 naming the key and its range, and writes nothing.
+#[test]
+fn ribbon_scene_runs_and_rejects_a_bad_node_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ribbon");
+    let o = latcon(&[
+        "run",
+        "mobius-ribbon",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let stdout = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{stdout}\n{}", text(&o.stderr));
+    assert!(stdout.contains("stop: converged-gradient"), "{stdout}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("mobius-ribbon.json")).unwrap()).unwrap();
+    assert!(summary["energies"]["psi_b"].as_f64().unwrap() > 0.0);
+    assert!(summary["centreline"]["nodes"][0]["torsion"].is_f64());
+    assert!(out.join("mobius-ribbon.vtu").exists());
+    let bad = dir.path().join("bad");
+    let o = latcon(&[
+        "run",
+        "mobius-ribbon",
+        "--set",
+        "nodes=3",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = text(&o.stderr);
+    assert!(
+        stderr.contains("ribbon.nodes") && stderr.contains("8 ..= 100000"),
+        "{stderr}"
+    );
+    assert!(!bad.exists());
+}

@@ -120,3 +120,29 @@ fn uniform_helix_energy_per_length_is_the_corrected_density() {
         assert!((order - 2.0).abs() < 0.1, "order {order}: {errors:?}");
     }
 }
+
+/// The reconstructed surface of a helix ribbon is the cylinder the helix
+/// lies on: its rulings `d − η t` are the Darboux direction `τ t + κ b`,
+/// parallel to the axis `e_z`, and its edge points lie `w/2` along them.
+/// Catches the opposite sign `d + η t` (rulings tilted by `2 atan(τ/κ)`
+/// from the axis).
+#[test]
+fn reconstructed_surface_of_a_helix_is_its_cylinder() {
+    let (r, c) = (1.0, 0.5);
+    let n = 40;
+    let (x, length) = helix(n, r, c, 0.02);
+    let m = RibbonModel::new(spec(RibbonEnergy::Sadowsky, n, length, Closure::Open)).unwrap();
+    let surface = latcon_ribbon::developable_surface(&m, &x);
+    assert_eq!(
+        surface.points.len(),
+        (n - 2) * (latcon_ribbon::surface::ROWS + 1)
+    );
+    for g in &surface.rulings {
+        let off_axis = (g[0] * g[0] + g[1] * g[1]).sqrt();
+        assert!(off_axis < 1e-3, "ruling {g:?}");
+    }
+    for p in &surface.points {
+        let radial = (p[0] * p[0] + p[1] * p[1]).sqrt();
+        assert!((radial - r).abs() < 1e-3, "point {p:?} off the cylinder");
+    }
+}

@@ -337,3 +337,66 @@ pub fn write_ribbon_outputs(outcome: &RibbonOutcome, out: &Path) -> Result<(), S
         .map_err(|e| e.to_string())?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(set: &[&str]) -> RibbonOutcome {
+        let mut set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        set.push("nodes=16".to_string());
+        let (sc, source) = crate::scene::load("mobius-ribbon", &set).unwrap();
+        run_ribbon(&sc, &source, false).unwrap()
+    }
+
+    /// `D` defaults to the lattice-exact splay modulus `μ = 3√3kθ/4`
+    /// (`kθ = k w² k_l = 1e-3`), `Ψ_b = E_b/(k_l L w)` with `L = a w`, and
+    /// since the shape does not depend on `D`, doubling `D` doubles `Ψ_b`
+    /// exactly. Catches the SI's `μ` (twice as large), a normalisation by
+    /// `L` alone or by `L w²`, and a minimiser that sees `D`.
+    #[test]
+    fn psi_b_is_the_lattice_normalisation_with_d_equal_mu() {
+        let o = run(&[]);
+        assert!(o.converged(), "{}", o.summary_text());
+        let s = &o.summary;
+        let mu = 3.0 * latcon::SQRT3 / 4.0 * 1e-3;
+        assert!((s.model.bending_stiffness - mu).abs() < 1e-15);
+        let area = 4.0 * std::f64::consts::PI;
+        assert!(
+            (s.energies.psi_b - s.energies.bending / area).abs() < 1e-15 * s.energies.psi_b.abs()
+        );
+        let twice = run(&[&format!("D={}", 2.0 * mu)]);
+        let ratio = twice.summary.energies.psi_b / s.energies.psi_b;
+        assert!((ratio - 2.0).abs() < 1e-12, "{ratio}");
+    }
+
+    /// The range `latcon scenes --keys` shows for `ribbon.nodes` is the
+    /// crate's.
+    #[test]
+    fn listed_node_range_is_the_crates() {
+        let key = crate::scene::keys::find_key("ribbon.nodes").unwrap();
+        let range = format!(
+            "{} ..= {}",
+            latcon_ribbon::MIN_NODES,
+            latcon_ribbon::MAX_NODES
+        );
+        assert!(key.allowed.text().contains(&range));
+    }
+
+    /// The run writes `<name>.json` with `Ψ_b`, `κ`, `τ` and `<name>.vtu`.
+    #[test]
+    fn writes_json_and_vtu() {
+        let o = run(&[]);
+        let dir = tempfile::tempdir().unwrap();
+        write_ribbon_outputs(&o, dir.path()).unwrap();
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join("mobius-ribbon.json")).unwrap(),
+        )
+        .unwrap();
+        assert!(json["energies"]["psi_b"].as_f64().unwrap() > 0.0);
+        let node = &json["centreline"]["nodes"][3];
+        assert!(node["curvature"].is_f64() && node["torsion"].is_f64());
+        let vtu = std::fs::read_to_string(dir.path().join("mobius-ribbon.vtu")).unwrap();
+        assert!(vtu.contains("ruling") && vtu.contains("UnstructuredGrid"));
+    }
+}
