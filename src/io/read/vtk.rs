@@ -142,7 +142,14 @@ fn counts_fit(bytes: &[u8], name: &str, xml: bool) -> Result<(), ReadError> {
 fn points_declared(bytes: &[u8], name: &str) -> Result<(), ReadError> {
     let text = String::from_utf8_lossy(bytes);
     for (k, piece) in text.split("<Piece").skip(1).enumerate() {
-        let piece = &piece[..piece.find("</Piece").unwrap_or(piece.len())];
+        let Some(end) = piece.find("</Piece") else {
+            // a cut-off file: say so rather than name a missing element
+            return Err(ReadError::new(
+                name,
+                format!("not a readable XML file: piece {k} is not closed (truncated?)"),
+            ));
+        };
+        let piece = &piece[..end];
         if !piece.contains("<Points") {
             return Err(ReadError::new(
                 name,

@@ -1,0 +1,139 @@
+//! Tests of [`super`] (`assembly.rs`).
+
+use super::*;
+
+/// Test term: E = ½ |x_a − x_b − c|² on given pairs (quadratic, exact
+/// Hessian known), used to check the scatter.
+struct Pairs {
+    pairs: Vec<[usize; 2]>,
+}
+impl Term for Pairs {
+    fn name(&self) -> &str {
+        "pairs"
+    }
+    fn role(&self) -> TermRole {
+        TermRole::Stretching
+    }
+    fn n_stencils(&self) -> usize {
+        self.pairs.len()
+    }
+    fn stencil(&self, s: usize) -> &[usize] {
+        &self.pairs[s]
+    }
+    fn max_stencil_size(&self) -> usize {
+        2
+    }
+    fn local(&self, _s: usize, x: &[f64], order: Order, g: &mut [f64], h: &mut [f64]) -> f64 {
+        let c = [0.3, -0.2, 0.1];
+        let d: Vec<f64> = (0..3).map(|k| x[k] - x[3 + k] - c[k]).collect();
+        if order >= Order::Gradient {
+            for k in 0..3 {
+                g[k] += d[k];
+                g[3 + k] -= d[k];
+            }
+        }
+        if order == Order::Hessian {
+            for k in 0..3 {
+                h[k * 6 + k] += 1.0;
+                h[(3 + k) * 6 + 3 + k] += 1.0;
+                h[k * 6 + 3 + k] -= 1.0;
+                h[(3 + k) * 6 + k] -= 1.0;
+            }
+        }
+        0.5 * d.iter().map(|v| v * v).sum::<f64>()
+    }
+}
+
+#[test]
+fn scatter_matches_dense_assembly() {
+    let pairs = vec![[0, 1], [1, 2], [2, 0], [3, 1], [1, 3]];
+    let e = Energy::new(4).with_term(
+        2.5,
+        Box::new(Pairs {
+            pairs: pairs.clone(),
+        }),
+    );
+    let x: Vec<f64> = (0..12).map(|i| (i as f64 * 0.37).sin()).collect();
+    let mut g = vec![0.0; 12];
+    let (v, h) = e.value_gradient_hessian(&x, &mut g, HessianOptions::default());
+    let mut g2 = vec![0.0; 12];
+    let v2 = e.value_gradient(&x, &mut g2);
+    assert_eq!(v, v2);
+    assert_eq!(g, g2);
+    // dense reference
+    let mut dense = vec![vec![0.0; 12]; 12];
+    for p in &pairs {
+        for k in 0..3 {
+            let (i, j) = (3 * p[0] + k, 3 * p[1] + k);
+            dense[i][i] += 2.5;
+            dense[j][j] += 2.5;
+            dense[i][j] -= 2.5;
+            dense[j][i] -= 2.5;
+        }
+    }
+    assert_eq!(h.to_dense(), dense);
+    assert_eq!(h.asymmetry(), 0.0);
+}
+
+#[test]
+fn parallel_path_matches_a_direct_sum() {
+    // enough stencils to take the parallel path (> PARALLEL_THRESHOLD)
+    let nv = 400;
+    let pairs: Vec<[usize; 2]> = (0..5000)
+        .map(|i| [(i * 7) % nv, (i * 13 + 1 + i / nv) % nv])
+        .filter(|p| p[0] != p[1])
+        .collect();
+    assert!(pairs.len() > PARALLEL_THRESHOLD);
+    let term = Pairs {
+        pairs: pairs.clone(),
+    };
+    let x: Vec<f64> = (0..3 * nv).map(|i| (i as f64 * 0.61).sin()).collect();
+    let mut value = 0.0;
+    let mut grad = vec![0.0; 3 * nv];
+    for (s, p) in pairs.iter().enumerate() {
+        let xl: Vec<f64> = [&x[3 * p[0]..3 * p[0] + 3], &x[3 * p[1]..3 * p[1] + 3]].concat();
+        let mut g = [0.0; 6];
+        value += term.local(s, &xl, Order::Gradient, &mut g, &mut []);
+        for k in 0..3 {
+            grad[3 * p[0] + k] += g[k];
+            grad[3 * p[1] + k] += g[3 + k];
+        }
+    }
+    let e = Energy::new(nv).with_term(
+        1.0,
+        Box::new(Pairs {
+            pairs: pairs.clone(),
+        }),
+    );
+    assert!((e.value(&x) - value).abs() < 1e-12 * value);
+    let mut g = vec![0.0; 3 * nv];
+    let v = e.value_gradient(&x, &mut g);
+    assert!((v - value).abs() < 1e-12 * value);
+    for i in 0..3 * nv {
+        assert!((g[i] - grad[i]).abs() < 1e-12, "{i}");
+    }
+    let (_, h) = e.value_gradient_hessian(&x, &mut g, HessianOptions::default());
+    // diagonal of the pair Laplacian = vertex degree
+    let mut degree = vec![0.0; nv];
+    for p in &pairs {
+        degree[p[0]] += 1.0;
+        degree[p[1]] += 1.0;
+    }
+    for (v, &d) in degree.iter().enumerate() {
+        assert_eq!(h.get(3 * v + 1, 3 * v + 1), d);
+    }
+    assert_eq!(e.stencil_values(0, &x).len(), pairs.len());
+}
+
+#[test]
+fn rigid_modes_are_orthonormal() {
+    let x: Vec<f64> = (0..30).map(|i| (i as f64 * 1.3).cos()).collect();
+    let m = rigid_modes(&x);
+    assert_eq!(m.len(), 6);
+    for a in 0..6 {
+        for b in 0..6 {
+            let d: f64 = m[a].iter().zip(&m[b]).map(|(p, q)| p * q).sum();
+            assert!((d - if a == b { 1.0 } else { 0.0 }).abs() < 1e-12);
+        }
+    }
+}
