@@ -7,130 +7,22 @@
 //! and continuation chains resume from their saved states.
 //!
 //! "Same results.json" is byte equality: results.json holds no timing.
+//!
+//! Files: `sweep/common.rs` the shared helpers, `sweep/interrupt.rs` the
+//! SIGKILL and Ctrl-C resume tests; this file the rest.
+
+#[path = "sweep/common.rs"]
+mod common;
+#[path = "sweep/interrupt.rs"]
+mod interrupt;
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant, SystemTime};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-fn latcon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_latcon"))
-        .args(args)
-        .output()
-        .expect("run latcon")
-}
-
-fn text(o: &[u8]) -> String {
-    String::from_utf8_lossy(o).into_owned()
-}
-
-/// Runs `latcon sweep mobius --grid quick --quiet --out DIR EXTRA…` and
-/// returns the output, asserting the exit code.
-fn sweep(dir: &Path, extra: &[&str], code: i32) -> Output {
-    let mut args = vec![
-        "sweep",
-        "mobius",
-        "--grid",
-        "quick",
-        "--quiet",
-        "--out",
-        dir.to_str().unwrap(),
-    ];
-    args.extend_from_slice(extra);
-    let o = latcon(&args);
-    assert_eq!(
-        o.status.code(),
-        Some(code),
-        "{args:?}\nstdout: {}\nstderr: {}",
-        text(&o.stdout),
-        text(&o.stderr)
-    );
-    o
-}
-
-/// `(ran, skipped)` from the summary line.
-fn counts(o: &Output) -> (usize, usize) {
-    let s = text(&o.stdout);
-    let line = s
-        .lines()
-        .find(|l| l.starts_with("sweep "))
-        .unwrap_or_else(|| panic!("no summary line: {s}"));
-    let num_before = |word: &str| -> usize {
-        let head = &line[..line.find(word).unwrap_or_else(|| panic!("{word}: {line}"))];
-        head.split_whitespace().last().unwrap().parse().unwrap()
-    };
-    (num_before(" ran"), num_before(" skipped"))
-}
-
-/// Every file under `dir`, relative path → (mtime, bytes).
-fn snapshot(dir: &Path) -> BTreeMap<PathBuf, (SystemTime, Vec<u8>)> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let e = e.unwrap();
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let m = e.metadata().unwrap().modified().unwrap();
-                out.insert(
-                    p.strip_prefix(dir).unwrap().to_path_buf(),
-                    (m, std::fs::read(&p).unwrap()),
-                );
-            }
-        }
-    }
-    out
-}
-
-fn case_files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir.join("cases"))
-        .map(|r| {
-            r.map(|e| e.unwrap().file_name().into_string().unwrap())
-                .filter(|n| n.ends_with(".json") && !n.starts_with('.'))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
-}
-
-fn read_json(p: &Path) -> Value {
-    serde_json::from_slice(&std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
-        .unwrap()
-}
-
-fn results(dir: &Path) -> Vec<u8> {
-    std::fs::read(dir.join("results.json")).unwrap()
-}
-
-/// No temp files of the atomic writer anywhere under `dir`.
-fn assert_no_temp_files(dir: &Path) {
-    for p in snapshot(dir).keys() {
-        let name = p.file_name().unwrap().to_string_lossy();
-        assert!(
-            !name.starts_with('.') && !name.contains(".tmp."),
-            "{}",
-            p.display()
-        );
-    }
-}
-
-/// Whether any object key under `v` is a timing field.
-fn has_timing_key(v: &Value) -> bool {
-    match v {
-        Value::Object(m) => m
-            .iter()
-            .any(|(k, v)| k == "wall_time" || k == "time" || k == "timing" || has_timing_key(v)),
-        Value::Array(a) => a.iter().any(has_timing_key),
-        _ => false,
-    }
-}
-
-const QUICK_IDS: usize = 12; // 3 k × 2 a × 2 starts at m = 4
+use common::*;
 
 #[test]
 fn sweep_writes_every_case_file_and_results() {
@@ -299,110 +191,6 @@ fn shard_then_whole_sweep_runs_only_the_rest_and_matches_an_uninterrupted_run() 
     sweep(&fresh, &[], 0);
     assert_eq!(results(&resumed), results(&fresh));
     assert_eq!(case_files(&resumed), case_files(&fresh));
-}
-
-/// A configuration that takes a few seconds: one case at a time, each a
-/// fixed 20000 FIRE iterations.
-const SLOW: &[&str] = &[
-    "--jobs",
-    "1",
-    "--set",
-    "method=fire",
-    "--set",
-    "gtol=0",
-    "--set",
-    "max_iterations=20000",
-    "--set",
-    "output.history=false",
-];
-
-/// Starts the `SLOW` quick sweep into `out` in the background and returns
-/// once its first case is recorded (the sweep still running).
-fn slow_sweep_with_one_case_done(out: &Path) -> std::process::Child {
-    let mut args = vec![
-        "sweep",
-        "mobius",
-        "--grid",
-        "quick",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    args.extend_from_slice(SLOW);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_latcon"))
-        .args(&args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let t0 = Instant::now();
-    while case_files(out).is_empty() {
-        assert!(
-            t0.elapsed() < Duration::from_secs(120),
-            "no case finished in 2 minutes"
-        );
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the sweep ended before it could be stopped"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child
-}
-
-/// Reruns the stopped sweep in `out` (`done` cases recorded): it runs
-/// exactly the rest, and results.json equals an uninterrupted run's.
-fn resume_matches_an_uninterrupted_run(dir: &Path, out: &Path, done: usize) {
-    assert!(
-        (1..QUICK_IDS).contains(&done),
-        "stopped mid-way: {done} of {QUICK_IDS} recorded"
-    );
-    assert!(!out.join("results.json").exists());
-    let o = sweep(out, SLOW, 0);
-    assert_eq!(counts(&o), (QUICK_IDS - done, done));
-    assert_no_temp_files(out);
-    let fresh = dir.join("fresh");
-    sweep(&fresh, SLOW, 0);
-    assert_eq!(results(out), results(&fresh));
-    let r = read_json(&out.join("results.json"));
-    assert_eq!(r["counts"]["by_stop_reason"]["max-iterations"], QUICK_IDS);
-}
-
-#[test]
-fn killed_sweep_resumes_to_the_results_of_an_uninterrupted_run() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("killed");
-    let mut child = slow_sweep_with_one_case_done(&out);
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
-    let done = case_files(&out).len();
-    resume_matches_an_uninterrupted_run(dir.path(), &out, done);
-}
-
-#[test]
-fn ctrl_c_records_no_stopped_case_and_the_rerun_completes_it() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("interrupted");
-    let child = slow_sweep_with_one_case_done(&out);
-    // SIGINT, as Ctrl-C: the running case stops at its next accepted point
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(130), "{}", text(&o.stdout));
-    assert!(
-        text(&o.stdout).contains("interrupted"),
-        "{}",
-        text(&o.stdout)
-    );
-    // every recorded case ran to its end (none is a stopped run)
-    for id in case_files(&out) {
-        let c = read_json(&out.join("cases").join(&id));
-        assert_eq!(c["result"]["stop_reason"], "max-iterations", "{id}");
-    }
-    resume_matches_an_uninterrupted_run(dir.path(), &out, case_files(&out).len());
 }
 
 #[test]
