@@ -67,6 +67,12 @@ fn quick_study_end_to_end() {
         names.iter().any(|n| n.starts_with("mobius-field-h2-")),
         "{names:?}"
     );
+    // every band with flattened fields has its 3-D picture just before them
+    for (i, n) in names.iter().enumerate() {
+        if let Some(band) = n.strip_prefix("mobius-field-h2-") {
+            assert_eq!(names[i - 1], format!("mobius-shape-h2-{band}"), "{names:?}");
+        }
+    }
     assert!(
         report
             .problems()

@@ -152,6 +152,10 @@ mod tests {
                             expected.extend(f.points.iter().flatten());
                         }
                         ChartSpec::Heatmap(h) => assert!(!h.cells.is_empty()),
+                        ChartSpec::Shape(sh) => {
+                            expected.extend(&sh.values);
+                            expected.extend(sh.points.iter().flatten());
+                        }
                     },
                     _ => {}
                 }

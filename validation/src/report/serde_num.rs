@@ -70,6 +70,24 @@ pub mod vec_pair {
     }
 }
 
+/// A `Vec<[f64; 3]>` (3D points).
+pub mod vec_triple {
+    use super::*;
+
+    pub fn serialize<S: Serializer>(v: &[[f64; 3]], s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(v.len()))?;
+        for [a, b, c] in v {
+            seq.serialize_element(&[Num(*a), Num(*b), Num(*c)])?;
+        }
+        seq.end()
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 3]>, D::Error> {
+        Vec::<[Num; 3]>::deserialize(d)
+            .map(|v| v.into_iter().map(|[a, b, c]| [a.0, b.0, c.0]).collect())
+    }
+}
+
 /// An `f64` that serialises non-finite values as strings.
 #[derive(Debug, Clone, Copy)]
 pub struct Num(pub f64);

@@ -15,7 +15,8 @@
 //! * [`centreline_charts`] — centrelines in the band's principal-axes
 //!   frame, two projections (main Figs. centerlinesa, centerlinesk);
 //! * [`field_charts`] — `H²`, `|K|`, `ε²` on the flattened strip (main
-//!   Figs. MeanCurvatureSq, collapseCurv), via [`vertex_fields`].
+//!   Figs. MeanCurvatureSq, collapseCurv), via [`vertex_fields`], each
+//!   band's set led by its 3-D shape coloured by `H²` (`shape3d.rs`).
 //!
 //! Conventions. Centrelines start at lattice column 0, a material point
 //! that the band's soft rolling mode can put anywhere along the shape, so
@@ -42,6 +43,8 @@ use crate::report::charts::{
     Axis, ChartSpec, FieldHeatmap, LineChart, Series, SeriesStyle, ValuesAt,
 };
 use crate::report::ChartRef;
+
+mod shape3d;
 
 /// Decades of the field heatmaps' colour scale.
 pub const FIELD_DECADES: f64 = 5.0;
@@ -431,13 +434,9 @@ pub fn vertex_fields(mesh: &LatticeMesh, x: &[f64]) -> Result<Fields, String> {
     })
 }
 
-/// A field on the flattened strip (reference coordinates per face corner,
-/// so faces across the seam are drawn where they lie in the unwrapped
-/// strip).
-pub fn strip_field(mesh: &LatticeMesh, values: &[f64], title: String, label: &str) -> FieldHeatmap {
-    let mut points = Vec::with_capacity(3 * mesh.mesh.n_faces());
-    let mut vals = Vec::with_capacity(points.capacity());
-    let mut tris = Vec::with_capacity(mesh.mesh.n_faces());
+/// `(floor, max)` of a field's log colour scale: `FIELD_DECADES` decades
+/// below the largest finite value (values below are drawn at the floor).
+fn log_floor(values: &[f64]) -> (f64, f64) {
     let max = values
         .iter()
         .copied()
@@ -448,6 +447,17 @@ pub fn strip_field(mesh: &LatticeMesh, values: &[f64], title: String, label: &st
     } else {
         1e-300
     };
+    (floor, max)
+}
+
+/// A field on the flattened strip (reference coordinates per face corner,
+/// so faces across the seam are drawn where they lie in the unwrapped
+/// strip).
+pub fn strip_field(mesh: &LatticeMesh, values: &[f64], title: String, label: &str) -> FieldHeatmap {
+    let mut points = Vec::with_capacity(3 * mesh.mesh.n_faces());
+    let mut vals = Vec::with_capacity(points.capacity());
+    let mut tris = Vec::with_capacity(mesh.mesh.n_faces());
+    let (floor, max) = log_floor(values);
     for (t, face) in mesh.mesh.faces().iter().enumerate() {
         for c in 0..3 {
             points.push(mesh.rest.face_reference[t][c]);
@@ -463,7 +473,8 @@ pub fn strip_field(mesh: &LatticeMesh, values: &[f64], title: String, label: &st
     f.fit_height()
 }
 
-/// `H²`, `|K|`, `ε²` heatmaps of the rows with these `(a/π, k)`.
+/// For each row with these `(a/π, k)`: its 3-D shape coloured by `H²`,
+/// then the `H²`, `|K|`, `ε²` heatmaps on the flattened strip.
 pub fn field_charts(rows: &[&CaseRow], selection: &[(u32, f64)]) -> Vec<ChartRef> {
     use rayon::prelude::*;
     let picked: Vec<&CaseRow> = selection
@@ -487,7 +498,12 @@ pub fn field_charts(rows: &[&CaseRow], selection: &[(u32, f64)]) -> Vec<ChartRef
             let tag = format!("a = {}, k = {}", a_label(r.a_pi), k_label(r.k));
             let slug = format!("a{}pi-k{}", r.a_pi, k_label(r.k).replace(['^', '(', ')', '/'], ""));
             let crossing = if r.self_intersections > 0 { " (self-intersecting)" } else { "" };
-            [("h2", "H²", &f.h2), ("abs-k", "|K|", &f.abs_k), ("eps2", "ε²", &f.eps2)]
+            let shape = chart(
+                &format!("mobius-shape-h2-{slug}"),
+                &format!("The band in 3-D coloured by H², {tag}{crossing}, m = {}: principal-axes frame, oblique from above and from the side (orthographic, depth-sorted faces, shaded; log colour scale, {FIELD_DECADES} decades, as on the flattened strip below)", r.m),
+                ChartSpec::Shape(shape3d::band_view(&mesh, &points, &f.h2, format!("H² on the shape — {tag}"), "H²")),
+            );
+            let flat = [("h2", "H²", &f.h2), ("abs-k", "|K|", &f.abs_k), ("eps2", "ε²", &f.eps2)]
                 .into_iter()
                 .map(|(s, label, v)| {
                     chart(
@@ -495,8 +511,8 @@ pub fn field_charts(rows: &[&CaseRow], selection: &[(u32, f64)]) -> Vec<ChartRef
                         &format!("{label} on the flattened strip, {tag}{crossing}, m = {} (log colour scale, {FIELD_DECADES} decades)", r.m),
                         ChartSpec::Field(strip_field(&mesh, v, format!("{label} — {tag}"), label)),
                     )
-                })
-                .collect()
+                });
+            std::iter::once(shape).chain(flat).collect()
         })
         .collect();
     per.into_iter().flatten().collect()

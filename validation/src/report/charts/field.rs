@@ -424,7 +424,7 @@ fn colour_bar_horizontal(
 }
 
 /// Adds a hairline stroke in the fill colour to every filled polygon.
-fn seal_seams(svg: &str) -> String {
+pub(super) fn seal_seams(svg: &str) -> String {
     let mut out = String::with_capacity(svg.len() + svg.len() / 4);
     for line in svg.split_inclusive('\n') {
         let fill = line

@@ -12,7 +12,10 @@
 //!   ([`Heatmap`]);
 //! * [`field_heatmap`] — a scalar field on scattered 2D points, drawn as
 //!   coloured triangles or dots with a colour bar, linear or log colour
-//!   scale ([`FieldHeatmap`]).
+//!   scale ([`FieldHeatmap`]);
+//! * [`shape_view`] — a triangle mesh in 3-D from two (or more) viewing
+//!   directions, depth-sorted, shaded and coloured by a scalar field with
+//!   a colour bar ([`ShapeView`]).
 //!
 //! [`ChartSpec`] wraps any of them (it is what a report's chart block holds);
 //! [`write_chart`] writes an SVG file atomically.
@@ -32,6 +35,7 @@ mod field;
 mod heatmap;
 mod line;
 mod scatter;
+mod shape;
 
 use std::io;
 use std::path::{Path, PathBuf};
@@ -42,6 +46,7 @@ pub use field::field_heatmap;
 pub use heatmap::heatmap;
 pub use line::line_chart;
 pub use scatter::{pareto_front, scatter_chart};
+pub use shape::{shape_view, PanelFit, ShapeView, ViewDir};
 
 use super::format::slug;
 use super::serde_num::{f64_or_str, opt_pair, vec_f64, vec_pair};
@@ -439,6 +444,7 @@ pub enum ChartSpec {
     Scatter(ScatterChart),
     Heatmap(Heatmap),
     Field(FieldHeatmap),
+    Shape(ShapeView),
 }
 
 impl ChartSpec {
@@ -449,6 +455,7 @@ impl ChartSpec {
             ChartSpec::Scatter(c) => scatter_chart(c),
             ChartSpec::Heatmap(c) => heatmap(c),
             ChartSpec::Field(c) => field_heatmap(c),
+            ChartSpec::Shape(c) => shape_view(c),
         }
     }
 
@@ -459,6 +466,7 @@ impl ChartSpec {
             ChartSpec::Scatter(c) => c.warnings(),
             ChartSpec::Heatmap(c) => c.warnings(),
             ChartSpec::Field(c) => c.warnings(),
+            ChartSpec::Shape(c) => c.warnings(),
         }
     }
 
@@ -468,6 +476,7 @@ impl ChartSpec {
             ChartSpec::Scatter(c) => &c.title,
             ChartSpec::Heatmap(c) => &c.title,
             ChartSpec::Field(c) => &c.title,
+            ChartSpec::Shape(c) => &c.title,
         }
     }
 }

@@ -467,6 +467,7 @@ fn extreme_sizes_and_values_do_not_panic() {
                 ChartSpec::Scatter(c) => (c.width, c.height) = (w, h),
                 ChartSpec::Heatmap(c) => (c.width, c.height) = (w, h),
                 ChartSpec::Field(c) => (c.width, c.height) = (w, h),
+                ChartSpec::Shape(c) => (c.width, c.height) = (w, h),
             }
             parse_svg(&s.render());
         }

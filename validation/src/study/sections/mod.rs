@@ -343,7 +343,7 @@ pub(crate) fn failures_section(map: &failures::FailureMap) -> Section {
 
 pub(crate) fn figures_section(main_m0: &[&CaseRow], size: StudySize) -> Section {
     let mut s = Section::new("mobius-figures", "Möbius bands: figures").with_intro(
-        "Paper-like figures of the lattice equilibria (Sadowsky-type start, Newton, the main sweep's paper resolution). Curvature profiles are shifted to put the zero of κ at s/L = 1/2; centrelines are drawn in each band's principal-axes frame, scaled by L/2π; fields are on the flattened (reference) strip in material coordinates, log colour scales over five decades below each maximum.",
+        "Paper-like figures of the lattice equilibria (Sadowsky-type start, Newton, the main sweep's paper resolution). Curvature profiles are shifted to put the zero of κ at s/L = 1/2; centrelines are drawn in each band's principal-axes frame, scaled by L/2π; fields are on the flattened (reference) strip in material coordinates, log colour scales over five decades below each maximum; each band's fields follow a 3-D picture of its shape coloured by H² (two views, principal-axes frame).",
     );
     for c in figures::curvature_charts(main_m0) {
         s.blocks.push(Block::Chart(c));
