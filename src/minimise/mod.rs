@@ -17,9 +17,11 @@
 pub mod cg;
 pub mod fire;
 pub mod inertia;
+mod krylov;
 mod lanczos;
 pub mod lbfgs;
 pub mod line_search;
+mod linear_solve;
 pub mod modes;
 #[cfg(test)]
 mod modes_tests;
@@ -43,8 +45,10 @@ use serde::{Deserialize, Serialize};
 pub use cg::{conjugate_gradient, CgParams};
 pub use fire::{fire, FireParams};
 pub use inertia::{index_by_inertia, MorseIndex, MorseMethod};
+pub use krylov::KrylovParams;
 pub use lbfgs::{lbfgs, LbfgsParams};
 pub use line_search::{ArmijoParams, LineSearchFailure, WolfeParams};
+pub use linear_solve::LinearSolver;
 pub use modes::{
     lowest_modes, lowest_modes_of, Mode, ModeClass, ModeCounts, ModeThresholds, Modes, ModesError,
     ModesOptions,

@@ -78,7 +78,9 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 use serde::{Deserialize, Serialize};
 
+use super::krylov::KrylovParams;
 use super::line_search::{armijo_backtracking, ArmijoParams, ArmijoStep};
+use super::linear_solve::{LinearSolver, StepSolver, KRYLOV_ABOVE_VERTICES};
 pub use super::newton_corrector::CorrectorParams;
 pub use super::newton_homotopy::{HomotopyParams, HomotopyStage};
 pub use super::newton_tr::TrustRegionParams;
@@ -147,6 +149,12 @@ pub struct NewtonParams {
     pub homotopy: bool,
     /// Parameters of the homotopy.
     pub homotopy_params: HomotopyParams,
+    /// Direct (Cholesky) or Krylov (PCG) step solve.
+    pub linear_solver: LinearSolver,
+    /// `auto` solves by Krylov from this many vertices on.
+    pub krylov_above_vertices: usize,
+    /// Parameters of the Krylov solve.
+    pub krylov: KrylovParams,
 }
 
 /// How Newton's step is globalised.
@@ -189,6 +197,9 @@ impl Default for NewtonParams {
             trust_region: TrustRegionParams::default(),
             homotopy: true,
             homotopy_params: HomotopyParams::default(),
+            linear_solver: LinearSolver::Auto,
+            krylov_above_vertices: KRYLOV_ABOVE_VERTICES,
+            krylov: KrylovParams::default(),
         }
     }
 }
@@ -433,13 +444,13 @@ pub fn newton_observed(
 /// factorisation (with its symbolic analysis), the shift `λ`, the trust
 /// radius and the corrector's solver.
 pub(super) struct Stepper<'p> {
-    pub(super) cholesky: ShiftedCholesky,
+    pub(super) solver: StepSolver,
     pub(super) shift: f64,
     pub(super) params: &'p NewtonParams,
     /// Trust radius (per-vertex max norm); `∞` until a step fails.
     pub(super) radius: f64,
     /// The corrector's factorisation of `H_stiff + σI` (same pattern).
-    pub(super) stiff: Option<ShiftedCholesky>,
+    pub(super) stiff: Option<StepSolver>,
     /// The corrector's shift `σ`.
     pub(super) stiff_shift: f64,
     /// Corrections computed and corrected steps accepted.
@@ -450,7 +461,7 @@ pub(super) struct Stepper<'p> {
 impl<'p> Stepper<'p> {
     pub(super) fn new(h: &SymmetricCsc, params: &'p NewtonParams) -> Self {
         Self {
-            cholesky: ShiftedCholesky::new(h),
+            solver: StepSolver::new(h, params),
             shift: 0.0,
             params,
             radius: f64::INFINITY,
@@ -500,7 +511,7 @@ impl<'p> Stepper<'p> {
         let max_diag = h.max_abs_diagonal();
         let floor = params.shift_floor * if max_diag > 0.0 { max_diag } else { 1.0 };
         self.shift = self.shift.max(floor);
-        self.cholesky.load(h);
+        self.solver.load(h);
         let mut pg = g.to_vec();
         project_out(&modes, &mut pg);
         let mut failure = StopReason::LineSearchFailed;
@@ -539,13 +550,14 @@ impl<'p> Stepper<'p> {
     ) -> Option<(Vec<f64>, f64)> {
         for _ in 0..=self.params.max_shift_increases {
             run.factorisations += 1;
-            if self.cholesky.factor(self.shift) {
+            if self.solver.factor(self.shift) {
                 let mut d: Vec<f64> = pg.iter().map(|v| -v).collect();
-                self.cholesky.solve_in_place(&mut d);
-                project_out(modes, &mut d);
-                let slope = dot(pg, &d);
-                if all_finite(&d) && slope < 0.0 {
-                    return Some((d, slope));
+                if self.solver.solve(&mut d, modes, run) {
+                    project_out(modes, &mut d);
+                    let slope = dot(pg, &d);
+                    if all_finite(&d) && slope < 0.0 {
+                        return Some((d, slope));
+                    }
                 }
             }
             self.shift = if self.shift > 0.0 {

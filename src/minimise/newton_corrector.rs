@@ -45,7 +45,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::line_search::{ArmijoStep, LineSearchFailure, LineSearchResult, NON_FINITE_SHRINK};
-use super::newton::{ShiftedCholesky, Stepper};
+use super::linear_solve::StepSolver;
+use super::newton::Stepper;
 use super::objective::Objective;
 use super::run::{all_finite, dot, offset, project_out, Run};
 use crate::energy::HessianOptions;
@@ -103,14 +104,17 @@ impl Stepper<'_> {
         self.stiff_shift = self.stiff_shift.max(floor);
         match &mut self.stiff {
             Some(s) => s.load(&hy),
-            None => self.stiff = Some(self.cholesky.sibling(&hy)),
+            None => self.stiff = Some(self.solver.sibling(&hy)),
         }
-        let stiff: &mut ShiftedCholesky = self.stiff.as_mut()?;
+        let stiff: &mut StepSolver = self.stiff.as_mut()?;
         for _ in 0..=self.params.max_shift_increases {
             run.factorisations += 1;
             if stiff.factor(self.stiff_shift) {
                 let mut c: Vec<f64> = r.iter().map(|v| -v).collect();
-                stiff.solve_in_place(&mut c);
+                if !stiff.solve(&mut c, modes, run) {
+                    self.stiff_shift *= self.params.shift_increase;
+                    continue;
+                }
                 project_out(modes, &mut c);
                 self.corrections += 1;
                 // a raised shift is relaxed (halved) on later corrections

@@ -93,7 +93,7 @@ impl Stepper<'_> {
         let max_diag = h.max_abs_diagonal();
         let floor = params.shift_floor * if max_diag > 0.0 { max_diag } else { 1.0 };
         self.shift = self.shift.max(floor);
-        self.cholesky.load(h);
+        self.solver.load(h);
         let mut pg = g.to_vec();
         project_out(&modes, &mut pg);
         let noise = params.line_search.roundoff * energy.abs();
@@ -106,7 +106,9 @@ impl Stepper<'_> {
             let mut fits = 0;
             while nd > tr.fit_high * self.radius && fits < tr.max_fits {
                 let mut w = d.clone();
-                self.cholesky.solve_in_place(&mut w);
+                if !self.solver.solve(&mut w, &modes, run) {
+                    break;
+                }
                 project_out(&modes, &mut w);
                 let (dd, dw) = (dot(&d, &d), dot(&d, &w));
                 let raise = dd / dw * (nd / self.radius - 1.0);

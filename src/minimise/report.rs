@@ -116,6 +116,10 @@ pub struct MinimiseResult {
     /// included (Newton only).
     #[serde(default)]
     pub factorisations: usize,
+    /// CG iterations of Newton's Krylov step solves (0 with the direct
+    /// solve).
+    #[serde(default)]
+    pub krylov_iterations: usize,
     pub stop: StopReason,
     /// Wall time in seconds.
     pub wall_time: f64,

@@ -31,6 +31,8 @@ pub(crate) struct Run<'a> {
     pub hessian_evaluations: usize,
     /// Numeric factorisations attempted.
     pub factorisations: usize,
+    /// Krylov (CG) iterations of Newton's inexact step solves.
+    pub krylov_iterations: usize,
     /// Consecutive accepted points without progress (the stall test:
     /// unchanged from the previous point, or, with
     /// [`Run::stall_without_progress`], no new best energy or gradient norm).
@@ -136,6 +138,7 @@ impl<'a> Run<'a> {
             evaluations: 0,
             hessian_evaluations: 0,
             factorisations: 0,
+            krylov_iterations: 0,
             stalled: 0,
             best_energy: f64::INFINITY,
             best_gradient_norm: f64::INFINITY,
@@ -300,6 +303,7 @@ impl<'a> Run<'a> {
             evaluations: self.evaluations,
             hessian_evaluations: self.hessian_evaluations,
             factorisations: self.factorisations,
+            krylov_iterations: self.krylov_iterations,
             stop,
             wall_time: self.start.elapsed().as_secs_f64(),
             history: self.history,

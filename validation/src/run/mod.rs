@@ -11,6 +11,7 @@ pub mod checkpoint;
 pub mod fields;
 pub mod hessian_export;
 pub mod lenient;
+pub mod memory;
 pub mod mesh;
 pub mod model;
 pub mod modes;
@@ -203,6 +204,7 @@ pub fn minimiser_options(
     options.newton.corrector = spec.corrector;
     options.newton.homotopy = spec.homotopy;
     options.newton.shift_decrease = spec.shift_decrease;
+    options.newton.linear_solver = spec.linear_solver;
     if method == Method::Fire {
         options.fire = FireParams::scaled_to(objective, x0, 0.1 * spacing);
     }

@@ -26,6 +26,7 @@ use latcon::minimise::{HomotopyStage, MinimiseOptions, MinimiseResult, StopReaso
 use latcon_lattice::LatticeTerms;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use super::memory::PeakMemory;
 use super::model::EnergyReport;
 use super::{Measurements, RunOutcome};
 use crate::scene::{ModelKind, Scene, StartShape};
@@ -58,6 +59,10 @@ pub struct RunSummary {
     /// Seconds for the whole run (in a sweep case file: under `timing`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_time: Option<f64>,
+    /// Peak resident memory of the run's process (Linux; in a sweep case
+    /// file: under `timing`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory: Option<PeakMemory>,
 }
 
 /// Mesh counts and, for strip kinds, how the size was chosen.
@@ -229,6 +234,9 @@ pub struct MinimiserRecord {
     pub hessian_evaluations: usize,
     #[serde(default)]
     pub factorisations: usize,
+    /// CG iterations of Newton's Krylov step solves (absent: direct).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub krylov_iterations: usize,
     pub stop: StopReason,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_time: Option<f64>,
@@ -266,6 +274,7 @@ impl MinimiserRecord {
             evaluations,
             hessian_evaluations,
             factorisations,
+            krylov_iterations,
             stop,
             wall_time,
             history: rows,
@@ -279,6 +288,7 @@ impl MinimiserRecord {
             evaluations: *evaluations,
             hessian_evaluations: *hessian_evaluations,
             factorisations: *factorisations,
+            krylov_iterations: *krylov_iterations,
             stop: *stop,
             wall_time: Some(*wall_time),
             history: history.then(|| {
@@ -307,6 +317,9 @@ pub struct Timing {
     pub minimiser_wall_time: Option<f64>,
     /// Each history row's time since the minimiser started.
     pub history_time: Vec<f64>,
+    /// Peak resident memory (of the process, which a sweep's cases share).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory: Option<PeakMemory>,
 }
 
 impl RunSummary {
@@ -354,6 +367,7 @@ impl RunSummary {
             minimiser_options: o.minimiser_options,
             measurements: o.measurements.clone(),
             wall_time: Some(o.wall_time),
+            memory: PeakMemory::now(lm.n_vertices()),
         }
     }
 
@@ -362,6 +376,7 @@ impl RunSummary {
     pub fn take_timing(&mut self) -> Timing {
         let mut timing = Timing {
             wall_time: self.wall_time.take().unwrap_or(f64::NAN),
+            memory: self.memory.take(),
             ..Default::default()
         };
         if let Some(m) = &mut self.minimiser {
@@ -377,6 +392,10 @@ impl RunSummary {
     pub fn method(&self) -> &str {
         self.scene.minimiser.method_name()
     }
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 #[cfg(test)]

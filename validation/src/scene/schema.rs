@@ -4,7 +4,7 @@
 //! k_l = 1, gradient tolerance 1e-8); every default is written in the
 //! README's scene-key table (generated from [`super::keys::KEYS`]).
 
-use latcon::minimise::{Globalisation, Method};
+use latcon::minimise::{Globalisation, LinearSolver, Method};
 use latcon_fem::{BendingDiscretisation, StretchingLaw};
 use serde::{Deserialize, Serialize};
 
@@ -409,6 +409,11 @@ pub struct MinimiserSpec {
     /// 1000; 10 is the Newton of latcon ≤ the corrector's introduction).
     #[serde(default = "shift_decrease")]
     pub shift_decrease: f64,
+    /// Newton's step solve: `auto` (default: direct below 7.5·10⁵ vertices,
+    /// Krylov from there), `direct` (sparse Cholesky) or `krylov` (PCG with
+    /// IC(0), inexact, little memory).
+    #[serde(default)]
+    pub linear_solver: LinearSolver,
 }
 
 impl Default for MinimiserSpec {
@@ -422,6 +427,7 @@ impl Default for MinimiserSpec {
             corrector: true,
             homotopy: true,
             shift_decrease: shift_decrease(),
+            linear_solver: LinearSolver::default(),
         }
     }
 }

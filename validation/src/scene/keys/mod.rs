@@ -6,7 +6,7 @@
 
 use super::schema::{CheckKind, MeshKind, ModelKind, StartShape};
 use super::validate::SceneError;
-use latcon::minimise::{Globalisation, Method};
+use latcon::minimise::{Globalisation, LinearSolver, Method};
 use latcon_fem::{BendingDiscretisation, GaussianBoundary, StretchingLaw};
 use latcon_lattice::{LatticeBending, LatticeTerms};
 
@@ -338,6 +338,12 @@ pub const KEYS: &[KeyInfo] = &[
         None,
         Float,
         "finite, > 1 (Newton's shift reduction after a full step)"
+    ),
+    names_key!(
+        "minimiser.linear_solver",
+        Some("linear_solver"),
+        || names_of(LinearSolver::ALL, LinearSolver::as_str),
+        "Newton"
     ),
     key!("output.vtu", None, Bool, "true | false"),
     key!("output.history", None, Bool, "true | false"),
