@@ -67,9 +67,9 @@ pub struct TermValue {
 }
 
 struct Pattern {
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    diag: Vec<usize>,
+    col_ptr: std::sync::Arc<[usize]>,
+    row_idx: std::sync::Arc<[usize]>,
+    diag: std::sync::Arc<[usize]>,
     /// Per term, per stencil, per (a, b) local vertex pair: index in
     /// `values` of the entry (row 3·v_a, column 3·v_b).
     scatter: Vec<Vec<usize>>,
@@ -356,9 +356,9 @@ impl Energy {
             scatter_offsets.push(off);
         }
         Pattern {
-            col_ptr,
-            row_idx,
-            diag,
+            col_ptr: col_ptr.into(),
+            row_idx: row_idx.into(),
+            diag: diag.into(),
             scatter,
             scatter_offsets,
         }

@@ -4,18 +4,26 @@
 //! Lives here: [`SymmetricCsc`], the Hessian type assembly produces and
 //! Newton factorises, and its conversions (faer, dense for tests).
 
+use std::sync::Arc;
+
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 
 /// Symmetric matrix in CSC with both triangles stored; row indices sorted
 /// within each column; every diagonal entry present.
+///
+/// The pattern (`col_ptr`, `row_idx`, `diag`) is shared (`Arc`): every
+/// Hessian an energy assembles points at the energy's one pattern, so a
+/// Newton run holding several Hessians (current, next, the corrector's
+/// stiff ones) stores the row indices once (issue 10: 0.9 KB/vertex per
+/// Hessian on the lattice).
 #[derive(Debug, Clone)]
 pub struct SymmetricCsc {
     pub n: usize,
-    pub col_ptr: Vec<usize>,
-    pub row_idx: Vec<usize>,
+    pub col_ptr: Arc<[usize]>,
+    pub row_idx: Arc<[usize]>,
     pub values: Vec<f64>,
     /// Position in `values` of diagonal entry `i`.
-    pub diag: Vec<usize>,
+    pub diag: Arc<[usize]>,
 }
 
 impl SymmetricCsc {
@@ -31,7 +39,7 @@ impl SymmetricCsc {
 
     /// Adds `shift` to every diagonal entry.
     pub fn add_diagonal(&mut self, shift: f64) {
-        for &p in &self.diag {
+        for &p in self.diag.iter() {
             self.values[p] += shift;
         }
     }

@@ -61,10 +61,10 @@ mod tests {
         // [[2, -1/3], [-1/3, 1e-300]]
         let h = SymmetricCsc {
             n: 2,
-            col_ptr: vec![0, 2, 4],
-            row_idx: vec![0, 1, 0, 1],
+            col_ptr: vec![0, 2, 4].into(),
+            row_idx: vec![0, 1, 0, 1].into(),
             values: vec![2.0, -1.0 / 3.0, -1.0 / 3.0, 1e-300],
-            diag: vec![0, 3],
+            diag: vec![0, 3].into(),
         };
         let text = symmetric_matrix_market(&h, "a\nb");
         let lines: Vec<&str> = text.lines().collect();

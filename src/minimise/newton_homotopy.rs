@@ -125,7 +125,7 @@ fn first_scale(obj: &dyn Objective, x: &[f64], params: &HomotopyParams) -> Optio
     let (_, stiff) =
         obj.value_gradient_hessian_scaled(x, &mut g, HessianOptions::default(), 0.0)?;
     let (mut soft, mut hard) = (0.0f64, 0.0f64);
-    for (&df, &ds) in full.diag.iter().zip(&stiff.diag) {
+    for (&df, &ds) in full.diag.iter().zip(stiff.diag.iter()) {
         soft = soft.max((full.values[df] - stiff.values[ds]).abs());
         hard = hard.max(stiff.values[ds].abs());
     }

@@ -538,10 +538,10 @@ mod tests {
         }
         SymmetricCsc {
             n: 3 * nv,
-            col_ptr,
-            row_idx,
+            col_ptr: col_ptr.into(),
+            row_idx: row_idx.into(),
             values,
-            diag,
+            diag: diag.into(),
         }
     }
 

@@ -34,10 +34,10 @@ pub fn banded_csc(n: usize, bandwidth: usize, entry: impl Fn(usize, usize) -> f6
     }
     SymmetricCsc {
         n,
-        col_ptr,
-        row_idx,
+        col_ptr: col_ptr.into(),
+        row_idx: row_idx.into(),
         values,
-        diag,
+        diag: diag.into(),
     }
 }
 

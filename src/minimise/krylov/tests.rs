@@ -37,10 +37,10 @@ fn grid_laplacian(m: usize) -> SymmetricCsc {
     }
     SymmetricCsc {
         n,
-        col_ptr,
-        row_idx,
+        col_ptr: col_ptr.into(),
+        row_idx: row_idx.into(),
         values,
-        diag,
+        diag: diag.into(),
     }
 }
 
@@ -145,10 +145,10 @@ fn kershaw() -> SymmetricCsc {
     }
     SymmetricCsc {
         n: 4,
-        col_ptr,
-        row_idx,
+        col_ptr: col_ptr.into(),
+        row_idx: row_idx.into(),
         values,
-        diag,
+        diag: diag.into(),
     }
 }
 

@@ -122,10 +122,10 @@ impl FixedDofs<'_> {
         debug_assert!(diag.iter().all(|&d| d != usize::MAX));
         SymmetricCsc {
             n,
-            col_ptr,
-            row_idx,
+            col_ptr: col_ptr.into(),
+            row_idx: row_idx.into(),
             values,
-            diag,
+            diag: diag.into(),
         }
     }
 }
