@@ -16,7 +16,9 @@
 //! * [`graphene`] — the main text's graphene numbers (eqs. `klgraphene`,
 //!   `kthetagraphene`, the width bound);
 //! * [`soft_mode`] — the Möbius band's near-zero non-rigid Hessian mode:
-//!   is it material sliding, and does it vanish with resolution.
+//!   is it material sliding, and does it vanish with resolution;
+//! * [`inextensible`] — the lattice Möbius band against the inextensible
+//!   ribbon as `k → 0` (issue 14): ratios, fitted exponent, conclusion.
 //!
 //! Helpers: `keys` (a check scene's `[check]`/`[check.quick]` sizes),
 //! [`fit`] (clarabel QP least squares, small dense least squares),
@@ -37,6 +39,7 @@ pub mod fit;
 pub mod fixed_dofs;
 pub mod graphene;
 pub mod helix;
+pub mod inextensible;
 mod keys;
 pub mod moduli;
 pub mod probe;

@@ -99,12 +99,25 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
                 assert_eq!(quick.rows, [4, 6, 8]);
                 assert_eq!(quick.stretchabilities, [1e-3, 1e-2, 1e-1]);
             }
+            CheckKind::InextensibleLimit => {
+                // the grid its scene file's comment promises
+                let full = inextensible::LimitParams::from_scene(&scene, false);
+                assert_eq!(full.stretchabilities, [1e-3, 1e-4, 1e-5, 1e-6, 1e-7]);
+                assert_eq!((full.rows, full.fine_rows, full.nodes), (8, 12, 48));
+                assert_eq!(full.aspect_ratios.len(), 4);
+                let quick = inextensible::LimitParams::from_scene(&scene, true);
+                assert_eq!(quick.stretchabilities, [1e-3, 1e-4, 1e-5]);
+                assert_eq!((quick.rows, quick.fine_rows, quick.nodes), (4, 8, 32));
+            }
         }
         let v = run_check_scene(&scene, true).unwrap();
         let s: Summary = serde_json::from_value(v["summary"].clone()).unwrap();
         assert_eq!(s.failures, 0, "{}: {s:?}", scene.name);
         // the SI checks report the SI's errata; the soft mode is no SI claim
-        let si_claims = check.kind != CheckKind::SoftMode;
+        let si_claims = !matches!(
+            check.kind,
+            CheckKind::SoftMode | CheckKind::InextensibleLimit
+        );
         assert!(
             s.holds > 0 && (s.errata > 0) == si_claims,
             "{}: {s:?}",
@@ -122,7 +135,8 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
             CheckKind::Helix,
             CheckKind::Dilatation,
             CheckKind::Graphene,
-            CheckKind::SoftMode
+            CheckKind::SoftMode,
+            CheckKind::InextensibleLimit
         ]
     );
     // a scene without [check] is refused

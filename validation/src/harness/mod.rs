@@ -16,6 +16,7 @@
 
 pub mod checks;
 pub mod headline;
+pub mod inextensible_section;
 pub mod mutants;
 pub mod prose;
 pub mod registry;

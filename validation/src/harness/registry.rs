@@ -17,8 +17,11 @@
 use serde::Serialize;
 
 use super::checks::{dilatation_section, graphene_section, helix_section, moduli_section};
+use super::inextensible_section::inextensible_section;
 use super::soft_mode_section::soft_mode_section;
-use crate::checks::{dilatation, graphene, helix, moduli, soft_mode, CheckResult, Summary};
+use crate::checks::{
+    dilatation, graphene, helix, inextensible, moduli, soft_mode, CheckResult, Summary,
+};
 use crate::report::Section;
 use crate::scene::{CheckKind, MeshKind, Scene};
 use latcon::minimise::Method;
@@ -77,12 +80,13 @@ fn run_erased<C: Check>(scene: &Scene, quick: bool) -> Result<CheckRun, String> 
 
 impl CheckKind {
     /// Every registered check, in the report's order.
-    pub const ALL: [CheckKind; 5] = [
+    pub const ALL: [CheckKind; 6] = [
         CheckKind::Moduli,
         CheckKind::Helix,
         CheckKind::Dilatation,
         CheckKind::Graphene,
         CheckKind::SoftMode,
+        CheckKind::InextensibleLimit,
     ];
 
     /// The registration: one line per check.
@@ -95,6 +99,9 @@ impl CheckKind {
             }
             CheckKind::Graphene => entry::<GrapheneCheck>("graphene", GrapheneCheck::REQUIRES),
             CheckKind::SoftMode => entry::<SoftModeCheck>("soft-mode", SoftModeCheck::REQUIRES),
+            CheckKind::InextensibleLimit => {
+                entry::<InextensibleCheck>("inextensible-limit", InextensibleCheck::REQUIRES)
+            }
         }
     }
 }
@@ -258,6 +265,30 @@ impl Check for SoftModeCheck {
     }
     fn section(o: &Self::Output) -> Section {
         soft_mode_section(o)
+    }
+}
+
+/// The lattice against the inextensible ribbon as `k → 0`.
+pub struct InextensibleCheck;
+impl InextensibleCheck {
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Mobius],
+        terms: &[LatticeTerms::All],
+        method: Some(Method::Newton),
+        what: "mesh.kind = mobius, model.terms = all, minimiser.method = newton (it minimises the `mobius` and `mobius-ribbon` scenes)",
+        curvatures: || None,
+    };
+}
+impl Check for InextensibleCheck {
+    type Output = inextensible::LimitResults;
+    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
+        inextensible::run_with(&inextensible::LimitParams::from_scene(scene, quick))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        inextensible_section(o)
     }
 }
 

@@ -46,6 +46,10 @@ const BUILTIN: &[BuiltinScene] = &[
         name: "soft-mode",
         toml: include_str!("../../scenes/soft-mode.toml"),
     },
+    BuiltinScene {
+        name: "inextensible-limit",
+        toml: include_str!("../../scenes/inextensible-limit.toml"),
+    },
 ];
 
 /// All built-in scenes, in listing order.

@@ -518,6 +518,7 @@ pub enum CheckKind {
     Dilatation,
     Graphene,
     SoftMode,
+    InextensibleLimit,
 }
 
 impl CheckKind {
@@ -528,6 +529,7 @@ impl CheckKind {
             CheckKind::Dilatation => "dilatation",
             CheckKind::Graphene => "graphene",
             CheckKind::SoftMode => "soft-mode",
+            CheckKind::InextensibleLimit => "inextensible-limit",
         }
     }
 }

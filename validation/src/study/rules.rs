@@ -1,5 +1,6 @@
 //! The declared table of every threshold and selection rule the Möbius
-//! claims use, with when each was set.
+//! claims use (and the inextensible-limit check's, issue 14), with when
+//! each was set.
 //!
 //! Lives here: [`rules`]. The values are read from the constants the
 //! evaluators use (one source), the "set" column is the history of the
@@ -17,6 +18,7 @@ use super::claims::{
     PSI_S_FRACTION_BAND, STRETCH_AGREE,
 };
 use super::minimality::MINIMALITY_TOLERANCE;
+use crate::checks::inextensible::verdicts::CONVERGENCE_EXPONENT;
 use crate::report::{Datum, Table};
 
 /// One declared threshold or rule.
@@ -161,6 +163,13 @@ pub fn rules() -> Vec<Rule> {
             origin: "energy error of |∇E| ≤ 1e-8 at the softest modes (module docs of study::minimality)",
             set: "before the check was first run (2026-12-17)",
         },
+        Rule {
+            name: "the lattice converges to the ribbon",
+            value: format!("fitted p ≥ {CONVERGENCE_EXPONENT} in |1 − Ψ_b^lat/Ψ_b^Wunderlich| ∝ k^p (least squares in log–log, k = 1e-3 … 1e-7)"),
+            used_by: "inextensible-limit.converges-a=*",
+            origin: "the slowest boundary-layer power k^(1/4) (module docs of checks::inextensible::verdicts)",
+            set: "before the grid was first run (2026-12-17), after the a = 4π values at k = 1e-5, 1e-7 had been seen",
+        },
     ]
 }
 
@@ -200,6 +209,7 @@ mod tests {
         // the values come from the constants: change one and the table changes
         assert!(text.contains(&format!("{CONVERGED_ENERGY}")));
         assert!(text.contains(&format!("{MINIMALITY_TOLERANCE:e}")));
+        assert!(text.contains(&format!("p ≥ {CONVERGENCE_EXPONENT}")));
         // the late rules say so
         let late: Vec<_> = rules()
             .into_iter()

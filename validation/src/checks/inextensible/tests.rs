@@ -1,0 +1,204 @@
+//! Tests of the inextensible-limit verdicts that can fail, on synthetic
+//! points with known exponents (no minimisation): each names the wrong
+//! input or implementation it catches.
+
+use super::verdicts::*;
+use super::*;
+
+fn ribbon(a: f64, w_over_s: f64) -> RibbonPoint {
+    RibbonPoint {
+        aspect_ratio: a,
+        nodes: 48,
+        sadowsky: 0.48,
+        sadowsky_fine: 0.475,
+        sadowsky_limit: 0.47,
+        wunderlich: Some(0.48 * w_over_s),
+        wunderlich_limit: 0.47 * w_over_s,
+        converged: true,
+        seconds: 0.0,
+    }
+}
+
+fn point(k: f64, ratio: f64) -> LatticePoint {
+    LatticePoint {
+        rows: 8,
+        per_row: 87,
+        aspect_ratio: 12.5,
+        stretchability: k,
+        psi_b_over_k: 0.47 * ratio,
+        stretch_fraction: k,
+        converged: true,
+        iterations: 10,
+        ratio_wunderlich: ratio,
+        ratio_sadowsky: ratio * 1.03,
+        seconds: 0.0,
+    }
+}
+
+fn params() -> LimitParams {
+    LimitParams {
+        aspect_ratios: aspect_ratios(false),
+        stretchabilities: decades(1e-7),
+        rows: 8,
+        fine_rows: 12,
+        nodes: 48,
+        gradient_tolerance: 1e-8,
+    }
+}
+
+/// An `a` whose ratios are `1 − c k^p` (or `1 + c k^p`).
+fn aspect(label: &str, ratio: impl Fn(f64) -> f64, w_over_s: f64) -> AspectLimit {
+    let points = decades(1e-7)
+        .into_iter()
+        .map(|k| point(k, ratio(k)))
+        .collect();
+    AspectLimit {
+        label: label.into(),
+        nominal: 12.5,
+        ribbon: ribbon(12.5, w_over_s),
+        points,
+        missing: Vec::new(),
+        fine: None,
+        exponent_wunderlich: None,
+        exponent_sadowsky: None,
+        resolution_limited: None,
+    }
+}
+
+/// `|1 − ratio| = c k^p` exactly, from either side of 1: the fit returns
+/// `p`. Catches fitting `ln ratio` instead of `ln|1 − ratio|`, a slope
+/// in `log10` against `ln`, and a fit of `1/k`.
+#[test]
+fn the_fitted_exponent_recovers_a_known_power() {
+    let ks = decades(1e-7);
+    for (p, c, sign) in [(0.5, 3.0, 1.0), (1.0, 40.0, -1.0), (0.3, 0.8, 1.0)] {
+        let r: Vec<f64> = ks.iter().map(|k| 1.0 - sign * c * k.powf(p)).collect();
+        let fit = fitted_exponent(&ks, &r).unwrap();
+        // `1 − ratio` loses digits to cancellation: ~1e-16 / (c k^p)
+        assert!((fit - p).abs() < 1e-8, "p = {p}: fitted {fit}");
+    }
+    // fewer than three points: no exponent
+    assert!(fitted_exponent(&ks[..2], &[0.9, 0.99]).is_none());
+}
+
+/// Richardson with order 2 recovers `f0` from `f0 + c h²` exactly.
+#[test]
+fn richardson_is_exact_on_a_pure_second_order_error() {
+    let (f0, c, h) = (0.4726, 3.1, 0.25);
+    let got = richardson(f0 + c * h * h, f0 + c * h * h / 4.0, 2.0);
+    assert!((got - f0).abs() < 1e-15, "{got}");
+}
+
+/// Converging ratios hold at every `a` and the conclusion says so with
+/// the fitted numbers; the same section fed ratios that move away from 1
+/// as `k` falls (the mutant input: `|1 − ratio| ∝ k^{-0.3}`), or that stay
+/// at 0.5 (the SI's μ, twice the true-area one, as `D`), flips: the
+/// verdict fails and the sentence names that `a`. Catches a fixed
+/// conclusion string and a verdict that ignores the exponent's sign.
+#[test]
+fn the_conclusion_flips_when_the_ratios_diverge() {
+    let good = vec![
+        aspect("4π", |k| 1.0 - 30.0 * k.powf(0.7), 1.029),
+        aspect("30", |k| 1.0 + 5.0 * k.powf(0.5), 1.0095),
+    ];
+    let r = assemble(params(), good, 0.0);
+    assert!(
+        r.results.iter().all(|c| c.verdict == Verdict::Holds),
+        "{:?}",
+        r.results
+    );
+    assert!(
+        r.conclusion.contains("converges to the finite-width"),
+        "{}",
+        r.conclusion
+    );
+    assert!(r.conclusion.contains("4π (p = 0.70)"), "{}", r.conclusion);
+    assert!(
+        r.conclusion.contains("decreasing with a"),
+        "{}",
+        r.conclusion
+    );
+
+    for bad in [
+        aspect("30", |k| 1.0 - 0.01 * k.powf(-0.3), 1.0095),
+        aspect("30", |k| 0.5 - 0.2 * k.powf(0.5), 1.0095),
+    ] {
+        let mixed = vec![aspect("4π", |k| 1.0 - 30.0 * k.powf(0.7), 1.029), bad];
+        let r = assemble(params(), mixed, 0.0);
+        assert_eq!(r.results[0].verdict, Verdict::Holds);
+        assert_eq!(r.results[1].verdict, Verdict::Fails, "{:?}", r.results[1]);
+        assert!(
+            r.conclusion.contains("does not converge") && r.conclusion.contains("a = 30 (p = "),
+            "{}",
+            r.conclusion
+        );
+    }
+}
+
+/// A missing or unconverged `k` makes that `a` inconclusive (never
+/// holds), the conclusion names it undecided, and the verdict's note
+/// lists the `k`. Catches a fit that silently skips a failed case.
+#[test]
+fn missing_cases_are_flagged_not_passed() {
+    let mut a = aspect("6π", |k| 1.0 - 30.0 * k.powf(0.7), 1.02);
+    a.points.retain(|q| q.stretchability != 1e-6);
+    a.missing.push(1e-6);
+    let mut b = aspect("8π", |k| 1.0 - 30.0 * k.powf(0.7), 1.015);
+    b.points[4].converged = false;
+    b.missing.push(1e-7);
+    let r = assemble(params(), vec![a, b], 0.0);
+    for c in &r.results {
+        assert_eq!(c.verdict, Verdict::Inconclusive, "{c:?}");
+        assert!(
+            c.note.contains("missing or unconverged k = 1e-"),
+            "{}",
+            c.note
+        );
+    }
+    assert!(
+        r.conclusion.contains("undecided for a = 6π, 8π"),
+        "{}",
+        r.conclusion
+    );
+    // too few points: no exponent, inconclusive too
+    let mut c = aspect("4π", |k| 1.0 - k, 1.03);
+    c.points.truncate(2);
+    let r = assemble(params(), vec![c], 0.0);
+    assert_eq!(r.results[0].verdict, Verdict::Inconclusive);
+}
+
+/// The resolution flag: a mesh change as large as the remaining gap
+/// flags the smallest-`k` ratio; a small one does not; it goes into the
+/// conclusion with the two meshes.
+#[test]
+fn the_smallest_k_is_flagged_when_the_mesh_moves_it_as_much_as_its_gap() {
+    assert_eq!(resolution_limited(1.016, 1.004), Some(true));
+    assert_eq!(resolution_limited(1.016, 1.010), Some(false));
+    assert_eq!(resolution_limited(0.95, 0.951), Some(false));
+    assert_eq!(resolution_limited(f64::NAN, 1.0), None);
+    let mut a = aspect("4π", |k| 1.0 - 30.0 * k.powf(0.7), 1.029);
+    let coarse = a.points.last().unwrap().ratio_wunderlich;
+    let mut f = point(1e-7, coarse + 2.0 * (1.0 - coarse));
+    f.rows = 12;
+    a.fine = Some((f, ribbon(12.5, 1.029)));
+    let r = assemble(params(), vec![a], 0.0);
+    assert_eq!(r.aspects[0].resolution_limited, Some(true));
+    assert!(
+        r.conclusion
+            .contains("limited by resolution for a = 4π (m = 8 → 12"),
+        "{}",
+        r.conclusion
+    );
+}
+
+/// The `k` decades of the default scene and the quick sizes.
+#[test]
+fn the_series_are_the_issues() {
+    assert_eq!(decades(1e-7), [1e-3, 1e-4, 1e-5, 1e-6, 1e-7]);
+    assert_eq!(decades(1e-3), [1e-3]);
+    let labels: Vec<String> = aspect_ratios(false).into_iter().map(|a| a.0).collect();
+    assert_eq!(labels, ["4π", "6π", "8π", "30"]);
+    assert_eq!(aspect_ratios(true).len(), 1);
+}
+
+use crate::report::Verdict;
