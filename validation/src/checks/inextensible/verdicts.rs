@@ -12,6 +12,13 @@
 //!   (`m → m_fine`, each against the ribbon at its own realised `a`)
 //!   changes the ratio by at least its remaining distance from 1,
 //!   `|r_fine − r| ≥ |1 − r_fine|`.
+//!
+//! Can it fail? Under the `area-one-triangle-per-point` mutant (the SI's
+//! one-triangle area per point) the quick report's ratios are ≈ 1.9 at
+//! every `k` and `p = −0.11`: `converges-a=4π` fails (measured with
+//! `latcon report --quick --mutant area-one-triangle-per-point`); under
+//! `spring-rest-length+0.5%` it still holds (`p = 0.56`). The unit tests
+//! feed diverging and constant-offset ratios (`tests`).
 
 use super::{AspectLimit, LimitParams, LimitResults};
 use crate::checks::CheckResult;
