@@ -524,6 +524,7 @@ pub enum CheckKind {
     Dilatation,
     Graphene,
     SoftMode,
+    InextensibleLimit,
 }
 
 impl CheckKind {
@@ -534,6 +535,7 @@ impl CheckKind {
             CheckKind::Dilatation => "dilatation",
             CheckKind::Graphene => "graphene",
             CheckKind::SoftMode => "soft-mode",
+            CheckKind::InextensibleLimit => "inextensible-limit",
         }
     }
 }
