@@ -8,7 +8,9 @@
 //!   averages and the per-stencil → per-vertex density routine;
 //! * [`kabsch`] — optimal rigid alignment of two point sets, RMS and max
 //!   distance;
-//! * [`intersect`] — self-intersection count of a triangle mesh.
+//! * [`intersect`] — self-intersection count of a triangle mesh;
+//! * [`principal`] — principal curvature directions per vertex (bending
+//!   and ruling line fields).
 //!
 //! Positions are one `&[[f64; 3]]` buffer per shape (vertex `v` at `x[v]`),
 //! beside the connectivity. Nothing here assumes a globally oriented mesh:
@@ -18,6 +20,7 @@
 pub mod centreline;
 pub mod intersect;
 pub mod kabsch;
+pub mod principal;
 pub mod strain;
 
 pub use centreline::{

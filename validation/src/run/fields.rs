@@ -2,6 +2,7 @@
 
 use latcon::energy::EnergyPart;
 use latcon::io::VtuFields;
+use latcon::measure::principal::principal_directions;
 use latcon::measure::strain::{
     edge_strains, face_area_ratios, face_area_strains, reference_face_areas, term_vertex_density,
     vertex_edge_strain, vertex_face_average, vertex_reference_areas,
@@ -14,7 +15,10 @@ use super::model::SceneModel;
 /// reference, energy densities of every term, edge strain and its square,
 /// area strain `ε = (J − 1)/2` (face average) and `ε²`, and the DDG
 /// curvatures `H²`, `K`, `|K|`, `κ1`, `κ2` (fem's vertex discretisation,
-/// whichever model produced the shape).
+/// whichever model produced the shape), and the principal directions as
+/// line fields (`bending_direction`, largest `|κ|`; `ruling_direction`,
+/// smallest: a developable surface's rulings) with their `|κ|`
+/// (`latcon::measure::principal`, orientation-free).
 pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFields {
     let points: Vec<[f64; 3]> = x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
     let mut f = VtuFields::new();
@@ -82,5 +86,10 @@ pub fn point_fields(mesh: &LatticeMesh, model: &SceneModel, x: &[f64]) -> VtuFie
         f.add_point_scalar("kappa1", c.principal.iter().map(|p| p[0]).collect());
         f.add_point_scalar("kappa2", c.principal.iter().map(|p| p[1]).collect());
     }
+    let directions = principal_directions(&mesh.mesh, &points);
+    f.add_point_vector("bending_direction", directions.bending);
+    f.add_point_vector("ruling_direction", directions.ruling);
+    f.add_point_scalar("bending_curvature", directions.bending_curvature);
+    f.add_point_scalar("ruling_curvature", directions.ruling_curvature);
     f
 }
