@@ -25,6 +25,7 @@ pub mod measure;
 pub mod mesh;
 pub mod minimise;
 pub mod mutant;
+pub mod vec3;
 
 /// `√3`, which appears in every lattice formula.
 pub const SQRT3: f64 = 1.732_050_807_568_877_2;

@@ -19,6 +19,7 @@
 //! cone point of `φ²`; coincident points give a non-finite value.
 
 use latcon::energy::{Order, StencilShare, Term, TermRole};
+use latcon::vec3::{cross, dot, norm, scale, sub};
 
 /// Switch to the series for `∂g/∂q` below this `t = q/c²`.
 const SERIES_BELOW: f64 = 1e-2;
@@ -232,26 +233,6 @@ pub fn triplet_kernel(x: &[f64], order: Order, gradient: &mut [f64], hessian: &m
         }
     }
     value
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
-}
-fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
 }
 
 #[cfg(test)]

@@ -23,6 +23,7 @@
 use nalgebra::{Matrix5, Vector5};
 
 use crate::mesh::TriMesh;
+use crate::vec3::{cross, dot, scale, sub};
 
 /// Per-vertex principal directions and `|κ|` (module doc).
 #[derive(Debug, Clone, PartialEq)]
@@ -37,25 +38,9 @@ pub struct PrincipalDirections {
     pub ruling_curvature: Vec<f64>,
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn scaled(a: [f64; 3], s: f64) -> [f64; 3] {
-    a.map(|v| v * s)
-}
 fn normalised(a: [f64; 3]) -> Option<[f64; 3]> {
     let n = dot(a, a).sqrt();
-    (n > 0.0 && n.is_finite()).then(|| scaled(a, 1.0 / n))
+    (n > 0.0 && n.is_finite()).then(|| scale(a, 1.0 / n))
 }
 
 /// The principal directions of the shape `x` (one position per vertex of
@@ -134,18 +119,18 @@ fn at_vertex(mesh: &TriMesh, x: &[[f64; 3]], v: usize) -> Option<(f64, [f64; 3],
     }
     // least squares h = d u + e w + ½ a u² + b u w + ½ c w², scaled by the
     // mean neighbour distance so the normal equations are well balanced
-    let scale = points
+    let spread = points
         .iter()
         .map(|&p| dot(sub(x[p], x[v]), sub(x[p], x[v])).sqrt())
         .sum::<f64>()
         / points.len() as f64;
-    if scale.is_nan() || scale <= 0.0 {
+    if spread.is_nan() || spread <= 0.0 {
         return None;
     }
     let mut ata = Matrix5::<f64>::zeros();
     let mut atb = Vector5::<f64>::zeros();
     for &p in &points {
-        let q = scaled(sub(x[p], x[v]), 1.0 / scale);
+        let q = scale(sub(x[p], x[v]), 1.0 / spread);
         let (u, w, h) = (dot(q, t1), dot(q, t2), dot(q, n));
         let row = Vector5::new(u, w, 0.5 * u * u, u * w, 0.5 * w * w);
         ata += row * row.transpose();
@@ -153,7 +138,7 @@ fn at_vertex(mesh: &TriMesh, x: &[[f64; 3]], v: usize) -> Option<(f64, [f64; 3],
     }
     let coef = ata.cholesky()?.solve(&atb);
     let (d, e) = (coef[0], coef[1]);
-    let (a, b, c) = (coef[2] / scale, coef[3] / scale, coef[4] / scale);
+    let (a, b, c) = (coef[2] / spread, coef[3] / spread, coef[4] / spread);
     // Monge patch r(u, w) = u t1 + w t2 + h n at the vertex
     let ru = [t1[0] + d * n[0], t1[1] + d * n[1], t1[2] + d * n[2]];
     let rw = [t2[0] + e * n[0], t2[1] + e * n[1], t2[2] + e * n[2]];

@@ -27,6 +27,7 @@ use std::collections::BTreeSet;
 
 use super::lattice_mesh::{canonical_triplet, rest_state, LatticeKind, LatticeMesh, LineDirection};
 use super::topology::{MeshError, TriMesh};
+use crate::vec3::{cross, dist, dot, norm, sub};
 
 /// Largest deviation from `π` (radians) of the summed reference corner
 /// angles for two edges to count as opposite (a straight triplet). latcon's
@@ -164,25 +165,6 @@ pub fn mesh_from_reference(
     })
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
-}
-fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
-    norm(sub(a, b))
-}
 /// Angle in `[0, π]` between `u` and `w`.
 fn angle(u: [f64; 3], w: [f64; 3]) -> f64 {
     norm(cross(u, w)).atan2(dot(u, w))
