@@ -37,6 +37,25 @@ impl SymmetricCsc {
         }
     }
 
+    /// The lower triangle in compressed columns (diagonal first in each
+    /// column), row indices converted by `index`: `(col_ptr, rows, values)`.
+    pub fn lower_triangle<I>(&self, index: impl Fn(usize) -> I) -> (Vec<usize>, Vec<I>, Vec<f64>) {
+        let mut col_ptr = Vec::with_capacity(self.n + 1);
+        let mut rows = Vec::new();
+        let mut vals = Vec::new();
+        col_ptr.push(0);
+        for c in 0..self.n {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                if self.row_idx[p] >= c {
+                    rows.push(index(self.row_idx[p]));
+                    vals.push(self.values[p]);
+                }
+            }
+            col_ptr.push(rows.len());
+        }
+        (col_ptr, rows, vals)
+    }
+
     /// Adds `shift` to every diagonal entry.
     pub fn add_diagonal(&mut self, shift: f64) {
         for &p in self.diag.iter() {

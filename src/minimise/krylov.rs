@@ -78,24 +78,6 @@ pub(crate) struct ShiftedPcg {
     pub solves: usize,
 }
 
-/// Lower triangle of `h` in compressed columns, diagonal first.
-fn lower_triangle(h: &SymmetricCsc) -> (Vec<usize>, Vec<u32>, Vec<f64>) {
-    let mut col_ptr = Vec::with_capacity(h.n + 1);
-    let mut rows = Vec::new();
-    let mut vals = Vec::new();
-    col_ptr.push(0);
-    for c in 0..h.n {
-        for p in h.col_ptr[c]..h.col_ptr[c + 1] {
-            if h.row_idx[p] >= c {
-                rows.push(h.row_idx[p] as u32);
-                vals.push(h.values[p]);
-            }
-        }
-        col_ptr.push(rows.len());
-    }
-    (col_ptr, rows, vals)
-}
-
 impl ShiftedPcg {
     /// A solver for `h` (values loaded).
     ///
@@ -103,7 +85,7 @@ impl ShiftedPcg {
     /// If `h` has `2³²` rows or more.
     pub fn new(h: &SymmetricCsc, params: KrylovParams) -> Self {
         assert!(h.n < u32::MAX as usize, "Krylov solve: 32-bit row indices");
-        let (col_ptr, rows, lower) = lower_triangle(h);
+        let (col_ptr, rows, lower) = h.lower_triangle(|r| r as u32);
         Self {
             n: h.n,
             factor: vec![0.0; lower.len()],
@@ -121,7 +103,7 @@ impl ShiftedPcg {
 
     /// Loads the values of `h` (its pattern may differ from the last).
     pub fn load(&mut self, h: &SymmetricCsc) {
-        let (col_ptr, rows, lower) = lower_triangle(h);
+        let (col_ptr, rows, lower) = h.lower_triangle(|r| r as u32);
         if lower.len() != self.factor.len() {
             self.factor = vec![0.0; lower.len()];
         }

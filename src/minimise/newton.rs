@@ -232,24 +232,6 @@ pub(crate) struct ShiftedCholesky {
     pub ordering: super::ordering::Ordering,
 }
 
-/// Lower triangle (diagonal first in each column) of `h`.
-fn lower_triangle(h: &SymmetricCsc) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
-    let mut col_ptr = Vec::with_capacity(h.n + 1);
-    let mut rows = Vec::new();
-    let mut vals = Vec::new();
-    col_ptr.push(0);
-    for c in 0..h.n {
-        for p in h.col_ptr[c]..h.col_ptr[c + 1] {
-            if h.row_idx[p] >= c {
-                rows.push(h.row_idx[p]);
-                vals.push(h.values[p]);
-            }
-        }
-        col_ptr.push(rows.len());
-    }
-    (col_ptr, rows, vals)
-}
-
 /// The factorisations run on one thread: sweeps run cases in parallel, and
 /// on 2 shared cores faer's parallel factorisation was slower (above).
 const PAR: Par = Par::Seq;
@@ -257,7 +239,7 @@ const PAR: Par = Par::Seq;
 impl ShiftedCholesky {
     /// Symbolic analysis of `h`'s pattern (values loaded too).
     pub fn new(h: &SymmetricCsc) -> Self {
-        let (col_ptr, rows, lower) = lower_triangle(h);
+        let (col_ptr, rows, lower) = h.lower_triangle(|r| r);
         let pattern = SymbolicSparseColMat::new_checked(h.n, h.n, col_ptr, None, rows);
         let (symbolic, ordering) = super::ordering::symbolic_cholesky(pattern.as_ref(), h)
             .expect("symbolic Cholesky: out of memory or index overflow");
@@ -292,7 +274,7 @@ impl ShiftedCholesky {
     /// Loads the values of `h`; redoes the symbolic analysis only if the
     /// pattern differs from the stored one.
     pub fn load(&mut self, h: &SymmetricCsc) {
-        let (col_ptr, rows, lower) = lower_triangle(h);
+        let (col_ptr, rows, lower) = h.lower_triangle(|r| r);
         if col_ptr != self.pattern.col_ptr() || rows != self.pattern.row_idx() {
             let count = self.symbolic_factorisations;
             *self = Self::new(h);
@@ -306,7 +288,7 @@ impl ShiftedCholesky {
     /// A solver for another matrix with the same pattern, sharing this
     /// one's symbolic analysis (values of `h` loaded).
     pub fn sibling(&self, h: &SymmetricCsc) -> Self {
-        let (_, _, lower) = lower_triangle(h);
+        let (_, _, lower) = h.lower_triangle(|r| r);
         debug_assert_eq!(lower.len(), self.lower.len());
         let mut sibling =
             Self::with_symbolic(self.pattern.clone(), self.symbolic.clone(), lower, 0);
