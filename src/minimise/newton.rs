@@ -13,7 +13,11 @@
 //!
 //! * it never falls below `λ_min = shift_floor · max_i |H_ii|`;
 //! * while the factorisation fails (`H + λI` not positive definite) or `d`
-//!   is not a descent direction (`(Pg)ᵀd ≥ 0`), `λ ← shift_increase · λ`;
+//!   is not a descent direction (`(Pg)ᵀd ≥ 0`), `λ ← shift_increase · λ`
+//!   — the smallest such rung of the ladder `λ·q^j` is found by a search
+//!   that guesses the rung of the last raised shift, gallops up and
+//!   bisects down ([`smallest_rung`]): the same shift as the walk up one
+//!   rung at a time, in fewer factorisations;
 //! * after a full step (`α = 1` accepted), `λ ← max(λ / shift_decrease,
 //!   λ_min)`; after a cut step it is kept.
 //!
@@ -438,6 +442,9 @@ pub(super) struct Stepper<'p> {
     /// Corrections computed and corrected steps accepted.
     pub(super) corrections: usize,
     pub(super) corrections_accepted: usize,
+    /// The last shift that had to be raised from the ladder's first rung
+    /// (the guess of the next search, [`Stepper::direction`]).
+    pub(super) recovery_shift: f64,
 }
 
 impl<'p> Stepper<'p> {
@@ -451,6 +458,7 @@ impl<'p> Stepper<'p> {
             stiff_shift: 0.0,
             corrections: 0,
             corrections_accepted: 0,
+            recovery_shift: 0.0,
         }
     }
 
@@ -522,34 +530,117 @@ impl<'p> Stepper<'p> {
     }
 
     /// The shifted Newton direction `d = −P (H + λI)⁻¹ P g` and its slope
-    /// `(Pg)ᵀd < 0`, raising `λ` until the factorisation succeeds and `d`
-    /// descends; `None` after `max_shift_increases` raises.
+    /// `(Pg)ᵀd < 0` for the smallest shift on the ladder `λ, λ·q, λ·q², …`
+    /// (`q = shift_increase`, at most `max_shift_increases` rungs up) at
+    /// which the factorisation succeeds and `d` descends; `None` if no rung
+    /// does. The rung is found by [`smallest_rung`] from a guess (the rung
+    /// of the shift that last had to be raised): the same shift, and so the
+    /// same step, as walking up the ladder one rung at a time, in
+    /// logarithmically many factorisations (a failed factorisation of an
+    /// indefinite Hessian costs as much as a successful one; walking up
+    /// from the floor took 10 after each homotopy stage change).
     pub(super) fn direction(
         &mut self,
         pg: &[f64],
         modes: &[Vec<f64>],
         run: &mut Run<'_>,
     ) -> Option<(Vec<f64>, f64)> {
+        let q = self.params.shift_increase;
+        // the rungs, by repeated multiplication as the walk computed them
+        let mut ladder = Vec::with_capacity(self.params.max_shift_increases + 2);
+        let mut l = self.shift;
         for _ in 0..=self.params.max_shift_increases {
-            run.factorisations += 1;
-            if self.solver.factor(self.shift) {
-                let mut d: Vec<f64> = pg.iter().map(|v| -v).collect();
-                if self.solver.solve(&mut d, modes, run) {
-                    project_out(modes, &mut d);
-                    let slope = dot(pg, &d);
-                    if all_finite(&d) && slope < 0.0 {
-                        return Some((d, slope));
-                    }
-                }
-            }
-            self.shift = if self.shift > 0.0 {
-                self.shift * self.params.shift_increase
-            } else {
-                f64::EPSILON
-            };
+            ladder.push(l);
+            l = if l > 0.0 { l * q } else { f64::EPSILON };
         }
-        None
+        let top = ladder.len() - 1;
+        let guess = ladder
+            .iter()
+            .position(|&l| l >= self.recovery_shift * (1.0 - 1e-12))
+            .unwrap_or(top);
+        let mut found: Option<(usize, Vec<f64>, f64)> = None;
+        let mut held = None;
+        let rung = smallest_rung(top, guess, |j| {
+            run.factorisations += 1;
+            held = None;
+            if !self.solver.factor(ladder[j]) {
+                return false;
+            }
+            held = Some(j);
+            let mut d: Vec<f64> = pg.iter().map(|v| -v).collect();
+            if !self.solver.solve(&mut d, modes, run) {
+                return false;
+            }
+            project_out(modes, &mut d);
+            let slope = dot(pg, &d);
+            let ok = all_finite(&d) && slope < 0.0;
+            if ok {
+                found = Some((j, d, slope));
+            }
+            ok
+        });
+        let Some(j) = rung else {
+            self.shift = l;
+            return None;
+        };
+        let (fj, d, slope) = found.filter(|f| f.0 == j)?;
+        debug_assert_eq!(fj, j);
+        if held != Some(j) {
+            // the solver must hold the factor of the shift returned
+            run.factorisations += 1;
+            if !self.solver.factor(ladder[j]) {
+                return None;
+            }
+        }
+        if j > 0 {
+            self.recovery_shift = ladder[j];
+        }
+        self.shift = ladder[j];
+        Some((d, slope))
     }
+}
+
+/// The smallest rung `j ≤ top` at which `works(j)` holds, for a predicate
+/// that is monotone in `j` (false below some rung, true from it on), by
+/// probing `0`, then `guess − 1` and `guess`, then galloping up (distance
+/// doubling) or bisecting down. With a right guess that is three probes;
+/// the walk `0, 1, 2, …` needed `j + 1`. `None` if even `top` fails.
+pub(super) fn smallest_rung(
+    top: usize,
+    guess: usize,
+    mut works: impl FnMut(usize) -> bool,
+) -> Option<usize> {
+    if works(0) {
+        return Some(0);
+    }
+    let (mut lo, mut hi) = (0usize, None::<usize>);
+    let guess = guess.clamp(1, top.max(1));
+    let mut next = if guess > 1 { guess - 1 } else { 1 };
+    let mut stride = 1;
+    loop {
+        if next > top || next <= lo {
+            break;
+        }
+        if works(next) {
+            hi = Some(next);
+        } else {
+            lo = next;
+        }
+        next = match hi {
+            Some(h) if h == lo + 1 => return Some(h),
+            Some(h) => lo + (h - lo) / 2,
+            None if lo == guess - 1 && guess > 1 => guess,
+            None => {
+                let n = lo + stride;
+                stride *= 2;
+                n.min(top)
+            }
+        };
+        if hi.is_none() && lo == top {
+            return None;
+        }
+    }
+    hi
 }
 
 /// Value, gradient (into `g`) and Hessian at `x`, projected as `policy`

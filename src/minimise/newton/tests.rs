@@ -1,6 +1,8 @@
 //! Tests of [`super`] (`newton.rs`).
 
 use super::*;
+use crate::minimise::observer::FnObserver;
+use crate::minimise::run::Run;
 use crate::minimise::test_problems::{banded_csc, Quadratic};
 
 #[test]
@@ -64,4 +66,110 @@ fn quadratic_takes_one_newton_step() {
     for (a, b) in r.x.iter().zip(&obj.minimiser) {
         assert!((a - b).abs() < 1e-10, "{a} vs {b}");
     }
+}
+
+/// The walk the search replaces: rungs `0, 1, 2, …` until one works.
+fn walk(top: usize, works: impl Fn(usize) -> bool) -> Option<usize> {
+    (0..=top).find(|&j| works(j))
+}
+
+#[test]
+fn smallest_rung_finds_the_walks_rung_for_every_guess() {
+    // Against the walk (an independent implementation), for every ladder
+    // length, every threshold (none works: t = top + 1) and every guess.
+    // Mutants that fail here: returning the gallop's first success without
+    // bisecting down (a rung too high), probing only `guess` (not `guess −
+    // 1`) and trusting it, or stopping the gallop before `top`.
+    for top in 0..=14usize {
+        for t in 0..=top + 1 {
+            let works = |j: usize| j >= t;
+            for guess in 0..=top + 3 {
+                let mut probes = Vec::new();
+                let got = smallest_rung(top, guess, |j| {
+                    assert!(j <= top, "probed rung {j} above the top {top}");
+                    probes.push(j);
+                    works(j)
+                });
+                assert_eq!(
+                    got,
+                    walk(top, works),
+                    "top {top} threshold {t} guess {guess}"
+                );
+                // logarithmically many probes: 0, the guess pair, the
+                // gallop up and the bisection down
+                let bound = 3 + 2 * (usize::BITS - (top + 1).leading_zeros()) as usize;
+                assert!(
+                    probes.len() <= bound,
+                    "{probes:?} for top {top} threshold {t}"
+                );
+            }
+            // a right guess costs three probes (0, t − 1, t) whatever the
+            // ladder's length; the walk needed t + 1
+            if t >= 2 && t <= top {
+                let mut n = 0;
+                smallest_rung(top, t, |j| {
+                    n += 1;
+                    works(j)
+                });
+                assert_eq!(n, 3, "right guess {t}, top {top}");
+            }
+        }
+    }
+}
+
+#[test]
+fn direction_takes_the_walks_shift_and_remembers_it() {
+    // H = tridiag(1, −2, 1) (n = 5): eigenvalues −2 + 2 cos(jπ/6) ∈
+    // [−3.73, −0.27], so H + λI is definite exactly for λ > 3.73. From λ =
+    // 1e-3 the ladder ×10 reaches 1e-3·10⁴ = 10 at rung 4: the walk's shift,
+    // computed by the same repeated multiplication. The step solves
+    // (H + 10 I) d = −g (checked by multiplication). The first search
+    // ends on a failed probe (0, 1, 2, 4, then 3), so the solver must
+    // refactor rung 4: a second solve with it is checked too (a mutant
+    // that skips the refactor panics there, "solve without a successful
+    // factorisation", which the trust region would hit). A second search
+    // from the same start guesses rung 4 from memory: 3 factorisations (the
+    // walk: 5; a mutant that ignores the memory makes 6). The smallest-rung
+    // logic itself is tested exhaustively above.
+    let h = banded_csc(5, 1, |r, c| if r == c { -2.0 } else { 1.0 });
+    let params = NewtonParams::default();
+    let stop = StopCriteria::default();
+    let mut ignore = |_: &HistoryEntry| {};
+    let mut observer = FnObserver(&mut ignore);
+    let mut run = Run::new("newton", &stop, &mut observer);
+    let mut stepper = Stepper::new(&h, &params);
+    stepper.solver.load(&h);
+    let g: Vec<f64> = (0..5).map(|i| 1.0 + i as f64).collect();
+    stepper.shift = 1e-3;
+    let (d, slope) = stepper
+        .direction(&g, &[], &mut run)
+        .expect("a definite rung");
+    let ten = 1e-3 * 10.0 * 10.0 * 10.0 * 10.0;
+    assert_eq!(stepper.shift, ten);
+    let mut hd = vec![0.0; 5];
+    h.mul_vec(&d, &mut hd);
+    for i in 0..5 {
+        assert!((hd[i] + ten * d[i] + g[i]).abs() < 1e-12);
+    }
+    assert!(slope < 0.0);
+    assert_eq!(stepper.recovery_shift, ten);
+    let mut again = g.clone();
+    assert!(stepper.solver.solve(&mut again, &[], &mut run));
+    h.mul_vec(&again, &mut hd);
+    for i in 0..5 {
+        assert!((hd[i] + ten * again[i] - g[i]).abs() < 1e-12, "held factor");
+    }
+    let before = run.factorisations;
+    stepper.shift = 1e-3;
+    stepper
+        .direction(&g, &[], &mut run)
+        .expect("a definite rung");
+    assert_eq!(stepper.shift, ten);
+    assert_eq!(run.factorisations - before, 3, "a remembered rung: 0, 3, 4");
+    // from 1e-4 the smallest definite rung is 5 (1e-4·10⁵ ≈ 10 again)
+    stepper.shift = 1e-4;
+    stepper
+        .direction(&g, &[], &mut run)
+        .expect("a definite rung");
+    assert_eq!(stepper.shift, 1e-4 * 10.0 * 10.0 * 10.0 * 10.0 * 10.0);
 }
