@@ -60,6 +60,23 @@ fn quick_report_writes_every_file_and_its_numbers_hold() {
     assert_eq!(claims, 12, "the Möbius claims table");
     assert!(results["summary"]["errata"].as_u64().unwrap() >= 3);
 
+    // the scaling series ran as child `latcon run`s: both quick points
+    // measured, with times and their own peak memory
+    let scaling = &results["data"]["mobius_study"]["scaling"];
+    let points = scaling["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2, "{scaling}");
+    for p in points {
+        assert!(p["failure"].is_null(), "{p}");
+        assert!(p["steady"].as_f64().unwrap() > 0.0, "{p}");
+        assert!(p["first"].as_f64().unwrap() > 0.0, "{p}");
+        assert!(p["bytes_per_vertex"].as_f64().unwrap() > 0.0, "{p}");
+    }
+    assert!(scaling["steady_fit"]["exponent"]
+        .as_f64()
+        .unwrap()
+        .is_finite());
+    assert!(out.join("charts/mobius-scaling-time.svg").is_file());
+
     // the moduli, measured: μ = 3√3kθ/4 (half the SI's), μ̄ = −√3kθ/2,
     // μ_s = √3k_l/2, μ_s1 = √3k_l, λ = μ_sh = √3k_l/4
     let s3 = 3f64.sqrt();

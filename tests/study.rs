@@ -58,6 +58,8 @@ fn quick_study_end_to_end() {
     for n in [
         "mobius-failure-map",
         "mobius-speed-k1e-3",
+        "mobius-scaling-time",
+        "mobius-scaling-memory",
         "mobius-kappa",
         "mobius-energy-psi",
     ] {
@@ -93,11 +95,23 @@ fn quick_study_end_to_end() {
         "claims",
         "convergence",
         "speed",
+        "scaling",
         "failures",
         "pairs",
     ] {
         assert!(!d[key].is_null(), "data.{key} missing");
     }
+    // the scaling series needs the latcon binary (this is a test binary):
+    // its points are there, each marked as not measured
+    let scaling = d["scaling"]["points"].as_array().unwrap();
+    assert_eq!(scaling.len(), 2);
+    for p in scaling {
+        assert!(
+            p["failure"].as_str().unwrap().starts_with("not measured"),
+            "{p}"
+        );
+    }
+    assert_eq!(d["scaling"]["verdict"], "inconclusive");
     assert_eq!(d["size"], "quick");
     assert_eq!(d["sweeps"].as_array().unwrap().len(), 10);
     // 6 main + 2 twisted + 12 continuum + 3 convergence + 3×2 speed + 3×6 failures

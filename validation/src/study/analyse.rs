@@ -5,8 +5,8 @@
 use super::cases::CaseRow;
 use super::plan::{self, Role};
 use super::{
-    claims, convergence, failures, minimality, pairs, rules, speed, Pairs, Performance, StudyData,
-    StudyOutput, SweepRun,
+    claims, convergence, failures, minimality, pairs, rules, scaling, speed, Pairs, Performance,
+    StudyData, StudyOutput, SweepRun,
 };
 use crate::report::{Erratum, Verdict};
 use crate::sweep::grid::SweepModel;
@@ -18,7 +18,12 @@ pub(crate) fn of<'a>(rows: &'a [CaseRow], key: &str) -> Vec<&'a CaseRow> {
 }
 
 /// All analyses and sections from the loaded rows.
-pub(crate) fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) -> StudyOutput {
+pub(crate) fn analyse(
+    plan: &plan::Plan,
+    rows: &[CaseRow],
+    runs: &[SweepRun],
+    scaling: scaling::ScalingSeries,
+) -> StudyOutput {
     let main = of(rows, "main");
     let m0 = main.iter().map(|r| r.m).min().unwrap_or(0);
     let main_m0: Vec<&CaseRow> = main.iter().copied().filter(|r| r.m == m0).collect();
@@ -121,7 +126,7 @@ pub(crate) fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) ->
             &performance,
         ),
         failures_section(&fmap),
-        speed_section(&speed, plan),
+        speed_section(&speed, plan, &scaling),
         convergence_section(&conv),
         figures_section(&main_m0, plan.size),
     ];
@@ -149,6 +154,7 @@ pub(crate) fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) ->
         rules: rules::rules(),
         convergence: conv,
         speed: speed.clone(),
+        scaling,
         failures: fmap,
         pairs: Pairs {
             lattice_vs_continuum: model_pairs,

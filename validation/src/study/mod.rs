@@ -19,6 +19,8 @@
 //! * [`rules`] — the declared thresholds and rules, with when each was set;
 //! * [`convergence`] — observed order, Richardson extrapolation;
 //! * [`speed`] — speed against accuracy, Pareto front, recommendations;
+//! * [`scaling`] — Newton's time per iteration and peak memory against
+//!   mesh size (one `latcon run` process per point, after the sweeps);
 //! * [`failures`] — outcome categories, the failure map;
 //! * [`pairs`] — lattice vs continuum and start vs start shape distances;
 //! * [`figures`] — the paper-like charts.
@@ -41,6 +43,7 @@ pub mod minimality;
 pub mod pairs;
 pub mod plan;
 pub mod rules;
+pub mod scaling;
 pub mod speed;
 
 mod analyse;
@@ -89,6 +92,8 @@ pub struct StudyData {
     pub rules: Vec<rules::Rule>,
     pub convergence: convergence::ConvergenceStudy,
     pub speed: Vec<speed::SpeedAtK>,
+    /// Newton's cost against mesh size.
+    pub scaling: scaling::ScalingSeries,
     pub failures: failures::FailureMap,
     pub pairs: Pairs,
 }
@@ -97,6 +102,8 @@ pub struct StudyData {
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct WallTime {
     pub sweeps: f64,
+    /// The scaling series' child runs.
+    pub scaling: f64,
     pub analysis: f64,
     pub total: f64,
 }

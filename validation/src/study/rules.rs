@@ -34,6 +34,14 @@ pub struct Rule {
     pub set: &'static str,
 }
 
+/// Issue 10's target for Newton's cost: time per steady iteration
+/// `∝ V^p` with `p ≤` this (the scaling series of the speed section,
+/// [`super::scaling`]).
+pub const SCALING_EXPONENT_MAX: f64 = 1.3;
+/// The smallest band the target's fit uses: issue 10's range starts at
+/// "3·10³" vertices, its a = 4π, m = 16 band of 2 958.
+pub const SCALING_MIN_VERTICES: usize = 2958;
+
 const WITH_STUDY: &str =
     "with the study's first run (0ce3a39, 2026-12-13): not shown to predate the results";
 
@@ -170,6 +178,13 @@ pub fn rules() -> Vec<Rule> {
             origin: "the slowest boundary-layer power k^(1/4) (module docs of checks::inextensible::verdicts)",
             set: "before the grid was first run (2026-12-17), after the a = 4π values at k = 1e-5, 1e-7 had been seen",
         },
+        Rule {
+            name: "Newton's time per iteration scales well",
+            value: format!("fitted p ≤ {SCALING_EXPONENT_MAX} in t_iter ∝ V^p (least squares in log–log over the scaling series' points with V ≥ {SCALING_MIN_VERTICES}, at least {} of them)", super::scaling::VERDICT_MIN_POINTS),
+            used_by: "the speed section's scaling verdict (not a claim of the paper)",
+            origin: "issue 10's target (\"time per iteration ∝ V^≤1.3 from 3·10³ to 7·10⁵ vertices\"); the range's start is its m = 16 band",
+            set: "in issue 10, before the scaling series was first run in the report (2026-12-17), after the issue's own measurements (p = 1.44)",
+        },
     ]
 }
 
@@ -210,6 +225,7 @@ mod tests {
         assert!(text.contains(&format!("{CONVERGED_ENERGY}")));
         assert!(text.contains(&format!("{MINIMALITY_TOLERANCE:e}")));
         assert!(text.contains(&format!("p ≥ {CONVERGENCE_EXPONENT}")));
+        assert!(text.contains(&format!("p ≤ {SCALING_EXPONENT_MAX}")));
         // the late rules say so
         let late: Vec<_> = rules()
             .into_iter()

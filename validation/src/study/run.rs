@@ -3,6 +3,7 @@
 
 use super::cases::{self, CaseRow};
 use super::plan::{self, Role, StudySize};
+use super::scaling;
 use super::{sweep_jobs, StudyOutput, SweepRun, WallTime};
 use crate::report::Block;
 use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep};
@@ -93,17 +94,21 @@ pub fn mobius_study(
         rows.extend(loaded);
     }
     let sweeps_time = t0.elapsed().as_secs_f64();
+    let t_scaling = Instant::now();
+    let scaling = scaling_series(size, out, show_progress);
+    let scaling_time = t_scaling.elapsed().as_secs_f64();
     if show_progress {
         eprintln!(
-            "study ({}): sweeps done in {sweeps_time:.1} s; analysing",
+            "study ({}): sweeps done in {sweeps_time:.1} s, scaling series in {scaling_time:.1} s; analysing",
             size.as_str()
         );
     }
     let t1 = Instant::now();
-    let mut built = analyse(&plan, &rows, &runs);
+    let mut built = analyse(&plan, &rows, &runs, scaling);
     let analysis_time = t1.elapsed().as_secs_f64();
     built.data.wall_time = Some(WallTime {
         sweeps: sweeps_time,
+        scaling: scaling_time,
         analysis: analysis_time,
         total: t0.elapsed().as_secs_f64(),
     });
@@ -116,8 +121,37 @@ pub fn mobius_study(
                 runs.iter().map(|r| r.ran).sum::<usize>().into(),
             ),
             ("wall time of the sweeps (s)".into(), sweeps_time.into()),
+            (
+                "wall time of the scaling series (s)".into(),
+                scaling_time.into(),
+            ),
             ("wall time of the analysis (s)".into(), analysis_time.into()),
         ]));
     }
     Ok(built)
+}
+
+/// The scaling series of `size` (one `latcon run` child per point, into
+/// `out/scaling/<size>/m<m>/`); not measured under a mutant (a timing is
+/// not a check, and the children would run the true model) or when this
+/// process is not `latcon` (a library caller).
+fn scaling_series(size: StudySize, out: &Path, show_progress: bool) -> scaling::ScalingSeries {
+    let plan = scaling::scaling_plan(size);
+    let (exe, not_run) = match latcon::mutant::active() {
+        Some(m) => (
+            None,
+            format!("not measured under mutant {m}: a timing, not a check"),
+        ),
+        None => (
+            scaling::latcon_exe(),
+            "not measured: this process is not the latcon binary (library use); `latcon report` measures it".to_string(),
+        ),
+    };
+    scaling::measure(
+        exe.as_deref(),
+        &out.join("scaling").join(size.as_str()),
+        &plan,
+        &not_run,
+        show_progress,
+    )
 }

@@ -24,7 +24,11 @@ pub(crate) fn same_a_sentence(speed: &[speed::SpeedAtK]) -> String {
     }
 }
 
-pub(crate) fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Section {
+pub(crate) fn speed_section(
+    speed: &[speed::SpeedAtK],
+    plan: &plan::Plan,
+    scaling: &scaling::ScalingSeries,
+) -> Section {
     let mut s = Section::new("mobius-speed", "Möbius bands: speed against accuracy").with_intro(format!(
         "Lattice model at a = {}, Sadowsky-type start: every minimiser (Newton with adaptive shift, L-BFGS, FIRE, CG) on the meshes m ∈ {:?} (gradient methods with at most {} iterations), and Newton on every mesh of the convergence study. Error: |Ψ − Ψ_ref|/Ψ_ref against the Richardson limit Ψ* (N_l → ∞) of the mesh-convergence study's Newton runs (all of which are points here), or where it has none against the finest converged Newton run; the reference's own uncertainty is stated, and targets below 3× it cannot be verified. The error is discretisation plus solver error: a run's plateau in the traces is its mesh's discretisation error. Time: the minimiser's wall time, cases single-threaded and {} at a time (one per core). The Pareto front (no run both faster and more accurate) is marked.",
         a_label(plan.convergence_a),
@@ -171,7 +175,36 @@ pub(crate) fn speed_section(speed: &[speed::SpeedAtK], plan: &plan::Plan) -> Sec
             advice.iter().map(|a| format!("- {a}")).collect::<Vec<_>>().join("\n")
         )),
     );
+    scaling_blocks(&mut s, scaling);
     s
+}
+
+/// Newton's cost against mesh size: the scaling series' charts, fits,
+/// verdict and table.
+fn scaling_blocks(s: &mut Section, scaling: &scaling::ScalingSeries) {
+    s.blocks.push(Block::Paragraph(format!(
+        "Newton's cost against mesh size (issue 10): the lattice band at a = {}π, k = {:.0e}, Sadowsky-type start, m ∈ {:?}, each cut after {} Newton iterations, each run as its own `latcon run` process after the sweeps (one at a time, so its peak memory is its own and it shares the machine only with whatever else runs on it). First iteration: the minimiser's start to its first accepted point (symbolic analysis included); steady: the median of the later iterations; peak memory: the process's VmHWM over V (at small V the process's baseline of a few MB dominates). The long series (to m = 128, 1.8·10⁵ points) is `latcon report --full`.\n\n{}",
+        scaling::SCALING_A_PI,
+        scaling::SCALING_K,
+        scaling.plan.rows,
+        scaling.plan.iterations,
+        scaling.summary()
+    )));
+    s.blocks.push(chart(
+        "mobius-scaling-time",
+        &format!(
+            "Seconds per Newton iteration against V (log–log): steady and first iteration, the least-squares fit of the steady points and issue 10's target slope V^{} through the first point with V ≥ {}",
+            rules::SCALING_EXPONENT_MAX,
+            rules::SCALING_MIN_VERTICES
+        ),
+        ChartSpec::Line(scaling.time_chart()),
+    ));
+    s.blocks.push(chart(
+        "mobius-scaling-memory",
+        "Peak resident memory per vertex against V (log–log), one process per point; issue 10's target 5 KB/vertex dashed",
+        ChartSpec::Line(scaling.memory_chart()),
+    ));
+    s.blocks.push(Block::Table(scaling.table()));
 }
 
 pub(crate) fn convergence_section(conv: &convergence::ConvergenceStudy) -> Section {
