@@ -275,7 +275,7 @@ impl ScalingSeries {
             |f: &Option<Fit>| f.map_or("no fit".into(), |f| format!("p = {:.2}", f.exponent));
         c.series.push(
             Series::new(
-                format!("steady iteration (median), {}", p_of(&self.steady_fit)),
+                format!("steady, {}", p_of(&self.steady_fit)),
                 xs.clone(),
                 ys(|p| p.steady),
             )
@@ -283,7 +283,7 @@ impl ScalingSeries {
         );
         c.series.push(
             Series::new(
-                format!("first iteration, {}", p_of(&self.first_fit)),
+                format!("first, {}", p_of(&self.first_fit)),
                 xs,
                 ys(|p| p.first),
             )
@@ -292,7 +292,7 @@ impl ScalingSeries {
         if let Some(f) = self.steady_fit {
             c.series.push(
                 Series::new(
-                    format!("fit c·V^{:.2} (steady)", f.exponent),
+                    format!("fit c·V^{:.2}", f.exponent),
                     vec![f.v_min, f.v_max],
                     vec![f.at(f.v_min), f.at(f.v_max)],
                 )
@@ -308,7 +308,7 @@ impl ScalingSeries {
             let v1 = steady.last().map_or(v0, |p| p.0).max(v0 * 10.0);
             c.series.push(
                 Series::new(
-                    format!("issue 10 target: ∝ V^{SCALING_EXPONENT_MAX}"),
+                    format!("target V^{SCALING_EXPONENT_MAX}"),
                     vec![v0, v1],
                     vec![t0, t0 * (v1 / v0).powf(SCALING_EXPONENT_MAX)],
                 )
