@@ -79,79 +79,109 @@ pub enum InertiaFailure {
 /// The Morse index of `h` (eigenvalues below `−tolerance`) from the
 /// inertia of the `LDLᵀ` factorisation of `h + tolerance·I` (module docs).
 pub fn index_by_inertia(h: &SymmetricCsc, tolerance: f64) -> Result<MorseIndex, InertiaFailure> {
-    if !h.values.iter().all(|v| v.is_finite()) || !tolerance.is_finite() {
-        return Err(InertiaFailure::NonFinite);
-    }
-    let scale = h.max_abs_diagonal().max(f64::MIN_POSITIVE);
-    let mut shifted = h.clone();
-    shifted.add_diagonal(tolerance);
-    let lower = shifted.to_faer_lower();
-    let symbolic = factorize_symbolic_cholesky(
-        lower.symbolic(),
-        Side::Lower,
-        SymmetricOrdering::Amd,
-        Default::default(),
-    )
-    .expect("symbolic Cholesky: out of memory or index overflow");
-    let par = Par::Seq;
-    let mut values = vec![0.0; symbolic.len_val()];
-    let mut work =
-        MemBuffer::new(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()));
-    symbolic
-        .factorize_numeric_ldlt::<f64>(
-            &mut values,
-            lower.as_ref(),
-            Side::Lower,
-            LdltRegularization::default(),
-            par,
-            MemStack::new(&mut work),
-            Default::default(),
-        )
-        .map_err(|e| match e {
-            faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index } => {
-                InertiaFailure::ZeroPivot { index }
-            }
-        })?;
-    let pivots = pivots(&symbolic, &values);
-    let mut count = 0;
-    for &d in &pivots {
-        if !d.is_finite() || d.abs() < 1e-13 * scale {
-            return Err(InertiaFailure::TinyPivot { pivot: d });
-        }
-        if d < 0.0 {
-            count += 1;
-        }
-    }
-    // accuracy: solve (H + tol·I) y = b and check the residual
-    let n = h.n;
-    let b = SplitMix(0x001e_271a).vector(n);
-    let mut y = b.clone();
-    let mut solve_work = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, par));
-    LdltRef::new(&symbolic, &values).solve_in_place_with_conj(
-        Conj::No,
-        MatMut::from_column_major_slice_mut(&mut y, n, 1),
-        par,
-        MemStack::new(&mut solve_work),
-    );
-    let mut r = vec![0.0; n];
-    shifted.mul_vec(&y, &mut r);
-    let residual = r
-        .iter()
-        .zip(&b)
-        .map(|(a, b)| (a - b) * (a - b))
-        .sum::<f64>()
-        .sqrt();
-    let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
-    let relative = residual / (norm(&b) + gershgorin(&shifted) * norm(&y));
-    // NaN fails too
-    if relative.is_nan() || relative > 1e-8 {
-        return Err(InertiaFailure::Inaccurate { residual: relative });
-    }
+    let f = ShiftedLdlt::factor(h, tolerance)?;
     Ok(MorseIndex {
-        count,
+        count: f.negative_pivots,
         tolerance,
         method: MorseMethod::LdltInertia,
     })
+}
+
+/// A checked sparse `LDLᵀ` of `H + shift·I` (module docs): its solves and
+/// its inertia. Used by [`index_by_inertia`] and by the continuation's
+/// bordered solves, which need an indefinite factorisation.
+pub(crate) struct ShiftedLdlt {
+    symbolic: faer::sparse::linalg::cholesky::SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    /// Negative pivots: eigenvalues of `H` below `−shift`.
+    pub negative_pivots: usize,
+}
+
+impl ShiftedLdlt {
+    /// Factorises `h + shift·I`; fails on a zero, tiny or non-finite pivot
+    /// or an inaccurate solve (module docs).
+    pub fn factor(h: &SymmetricCsc, shift: f64) -> Result<Self, InertiaFailure> {
+        if !h.values.iter().all(|v| v.is_finite()) || !shift.is_finite() {
+            return Err(InertiaFailure::NonFinite);
+        }
+        let scale = h.max_abs_diagonal().max(f64::MIN_POSITIVE);
+        let mut shifted = h.clone();
+        shifted.add_diagonal(shift);
+        let lower = shifted.to_faer_lower();
+        let symbolic = factorize_symbolic_cholesky(
+            lower.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .expect("symbolic Cholesky: out of memory or index overflow");
+        let par = Par::Seq;
+        let mut values = vec![0.0; symbolic.len_val()];
+        let mut work =
+            MemBuffer::new(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()));
+        symbolic
+            .factorize_numeric_ldlt::<f64>(
+                &mut values,
+                lower.as_ref(),
+                Side::Lower,
+                LdltRegularization::default(),
+                par,
+                MemStack::new(&mut work),
+                Default::default(),
+            )
+            .map_err(|e| match e {
+                faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index } => {
+                    InertiaFailure::ZeroPivot { index }
+                }
+            })?;
+        let mut count = 0;
+        for d in pivots(&symbolic, &values) {
+            if !d.is_finite() || d.abs() < 1e-13 * scale {
+                return Err(InertiaFailure::TinyPivot { pivot: d });
+            }
+            if d < 0.0 {
+                count += 1;
+            }
+        }
+        let f = Self {
+            symbolic,
+            values,
+            negative_pivots: count,
+        };
+        // accuracy: solve (H + shift·I) y = b and check the residual
+        let n = h.n;
+        let b = SplitMix(0x001e_271a).vector(n);
+        let mut y = b.clone();
+        f.solve_in_place(&mut y);
+        let mut r = vec![0.0; n];
+        shifted.mul_vec(&y, &mut r);
+        let residual = r
+            .iter()
+            .zip(&b)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt();
+        let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let relative = residual / (norm(&b) + gershgorin(&shifted) * norm(&y));
+        // NaN fails too
+        if relative.is_nan() || relative > 1e-8 {
+            return Err(InertiaFailure::Inaccurate { residual: relative });
+        }
+        Ok(f)
+    }
+
+    /// `b ← (H + shift·I)⁻¹ b`.
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        let n = b.len();
+        let par = Par::Seq;
+        let mut solve_work = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, par));
+        LdltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(b, n, 1),
+            par,
+            MemStack::new(&mut solve_work),
+        );
+    }
 }
 
 /// The diagonal `D` of a numeric `LDLᵀ` factor (in the permuted order,

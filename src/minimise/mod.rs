@@ -6,7 +6,9 @@
 //! conjugate gradient), [`fire`](mod@fire) (FIRE 2.0),
 //! [`lbfgs`](mod@lbfgs) (L-BFGS), [`newton`](mod@newton) (shifted sparse
 //! Newton), with the Hessian analysis of a state in [`stability`]
-//! (Cholesky test), [`modes`] (lowest eigenpairs, Morse index) and
+//! (Cholesky test), [`modes`] (lowest eigenpairs, Morse index),
+//! [`continuation`] (branches of equilibria in a parameter, folds and
+//! bifurcations) and
 //! [`inertia`](mod@inertia) (Sylvester inertia of an `LDLᵀ`), with the line searches in [`line_search`] and the shared
 //! bookkeeping (history, stop tests) in `run.rs`.
 //!
@@ -15,6 +17,9 @@
 //! the gradient is `∂E/∂x` (minus the force).
 
 pub mod cg;
+pub mod continuation;
+#[cfg(test)]
+mod continuation_tests;
 pub mod fire;
 pub mod inertia;
 mod krylov;
@@ -43,6 +48,10 @@ mod tests;
 use serde::{Deserialize, Serialize};
 
 pub use cg::{conjugate_gradient, CgParams};
+pub use continuation::{
+    continue_branch, Branch, BranchEvent, BranchPoint, BranchStop, ContinuationError,
+    ContinuationOptions, EventKind, Family, SoftScaled, StepKind,
+};
 pub use fire::{fire, FireParams};
 pub use inertia::{index_by_inertia, MorseIndex, MorseMethod};
 pub use krylov::KrylovParams;
