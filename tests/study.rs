@@ -32,7 +32,10 @@ fn quick_study_end_to_end() {
             _ => None,
         })
         .expect("a claims table");
-    assert_eq!(rows.len(), 11);
+    assert_eq!(rows.len(), 12);
+    // C14 is computed from the quick bands at k = 0.1 (not a fixed string)
+    let c14 = rows.iter().find(|r| r.id == "mobius.metastable").unwrap();
+    assert!(c14.note.contains("k = 1e-1"), "{}", c14.note);
     for r in &rows {
         assert!(r.id.starts_with("mobius."), "{}", r.id);
         assert!(!r.note.is_empty(), "{}: no reason", r.id);

@@ -32,7 +32,14 @@ pub(crate) fn analyse(plan: &plan::Plan, rows: &[CaseRow], runs: &[SweepRun]) ->
     let mut k6: Vec<&CaseRow> = main_claims.clone();
     k6.extend(conv_rows.iter().copied());
     let conv = convergence::study(&conv_rows, plan.convergence_a);
-    let claims = claims::evaluate_all(&main_claims, &k6, Some(&conv));
+    let mut claims = claims::evaluate_all(&main_claims, &k6, Some(&conv));
+    // C14: every lattice equilibrium of every start and minimiser
+    let c14_rows: Vec<&CaseRow> = rows
+        .iter()
+        .filter(|r| r.model == SweepModel::Lattice)
+        .filter(|r| r.sweep == "main" || r.sweep == "twisted" || r.sweep.starts_with("failures-"))
+        .collect();
+    claims.push(claims::metastable(&c14_rows));
     let lattice_rows: Vec<&CaseRow> = rows
         .iter()
         .filter(|r| r.model == SweepModel::Lattice)

@@ -13,6 +13,7 @@
 
 use serde::Serialize;
 
+use super::claims::metastable::{K_LARGE, PSI_DISTINCT};
 use super::claims::{
     k_agree, AGREE, CONVERGED_CURVE, CONVERGED_ENERGY, CONVERGED_SHAPE, FLAT, HOLE, K_C,
     PSI_S_FRACTION_BAND, STRETCH_AGREE,
@@ -33,6 +34,9 @@ pub struct Rule {
     /// When it was set, relative to the results.
     pub set: &'static str,
 }
+
+const SET_C14: &str =
+    "in the session that added C14 (issue 12 item 5, 2026-12-17), before its numbers were seen";
 
 const WITH_STUDY: &str =
     "with the study's first run (0ce3a39, 2026-12-13): not shown to predate the results";
@@ -170,6 +174,34 @@ pub fn rules() -> Vec<Rule> {
             origin: "the slowest boundary-layer power k^(1/4) (module docs of checks::inextensible::verdicts)",
             set: "before the grid was first run (2026-12-17), after the a = 4π values at k = 1e-5, 1e-7 had been seen",
         },
+        Rule {
+            name: "k sufficiently large (C14)",
+            value: format!("k ≥ {K_LARGE}"),
+            used_by: "mobius.metastable",
+            origin: "the paper's large-k end (its collapsed bands are at k = 10⁻¹ … 1)",
+            set: SET_C14,
+        },
+        Rule {
+            name: "two equilibria are different states (C14)",
+            value: format!("|ΔΨ|/Ψ > {PSI_DISTINCT:e}"),
+            used_by: "mobius.metastable",
+            origin: "Newton's |∇E| ≤ 1e-8 fixes Ψ to ~1e-12 relative; rolled copies of one state agree to 1e-12",
+            set: SET_C14,
+        },
+        Rule {
+            name: "Morse index tolerance (C14)",
+            value: "eigenvalues below −1e-9 max|H_ii| (ModeThresholds::negative, the stability test's shift; unchanged)".into(),
+            used_by: "mobius.metastable",
+            origin: "issue 12 items 1–2 (the modes' classification)",
+            set: "with the modes (issue 12 items 1–2), before C14 existed",
+        },
+        Rule {
+            name: "collapsed (C14)",
+            value: "self-intersecting (triangle–triangle test > 0); the lattice has no self-contact".into(),
+            used_by: "mobius.metastable",
+            origin: "the study's self-intersection count",
+            set: SET_C14,
+        },
     ]
 }
 
@@ -210,6 +242,7 @@ mod tests {
         assert!(text.contains(&format!("{CONVERGED_ENERGY}")));
         assert!(text.contains(&format!("{MINIMALITY_TOLERANCE:e}")));
         assert!(text.contains(&format!("p ≥ {CONVERGENCE_EXPONENT}")));
+        assert!(text.contains(&format!("|ΔΨ|/Ψ > {PSI_DISTINCT:e}")));
         // the late rules say so
         let late: Vec<_> = rules()
             .into_iter()

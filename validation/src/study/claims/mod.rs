@@ -70,6 +70,8 @@
 //! * [`shape`] — the shapes: centreline counts, self-intersection and the
 //!   flat annulus at `a = π`;
 //! * [`mesh`] — mesh convergence (`mesh_converged`);
+//! * [`metastable`](mod@metastable) — C14, non-collapsed bands at large
+//!   `k` at best metastable (`metastable`), over every start and minimiser;
 //! * [`models`] — lattice against continuum energies on the same shapes
 //!   (`bending_agreement`, `area_stretch_below_lattice`, `stvk_closes_gap`).
 
@@ -81,6 +83,9 @@ use crate::report::{CheckRow, Datum, Table, Tolerance, Verdict};
 
 mod energy;
 mod mesh;
+pub mod metastable;
+#[cfg(test)]
+mod metastable_tests;
 mod models;
 mod shape;
 #[cfg(test)]
@@ -88,6 +93,7 @@ mod tests;
 
 pub use energy::{psi_decreases_with_a, psi_increases_with_a, psi_s_fraction};
 pub use mesh::mesh_converged;
+pub use metastable::metastable;
 pub use models::{area_stretch_below_lattice, bending_agreement, stvk_closes_gap, ModuliUsed};
 pub use shape::{centreline_counts, flat_annulus_at_pi, self_intersecting_at_pi};
 
