@@ -13,6 +13,7 @@
 
 use serde::Serialize;
 
+use super::claims::metastable::{K_LARGE, PSI_DISTINCT};
 use super::claims::{
     k_agree, AGREE, CONVERGED_CURVE, CONVERGED_ENERGY, CONVERGED_SHAPE, FLAT, HOLE, K_C,
     PSI_S_FRACTION_BAND, STRETCH_AGREE,
@@ -41,6 +42,8 @@ pub const SCALING_EXPONENT_MAX: f64 = 1.3;
 /// The smallest band the target's fit uses: issue 10's range starts at
 /// "3·10³" vertices, its a = 4π, m = 16 band of 2 958.
 pub const SCALING_MIN_VERTICES: usize = 2958;
+const SET_C14: &str =
+    "in the session that added C14 (issue 12 item 5, 2026-12-17), before its numbers were seen";
 
 const WITH_STUDY: &str =
     "with the study's first run (0ce3a39, 2026-12-13): not shown to predate the results";
@@ -185,6 +188,34 @@ pub fn rules() -> Vec<Rule> {
             origin: "issue 10's target (\"time per iteration ∝ V^≤1.3 from 3·10³ to 7·10⁵ vertices\"); the range's start is its m = 16 band",
             set: "in issue 10, before the scaling series was first run in the report (2026-12-17), after the issue's own measurements (p = 1.44)",
         },
+        Rule {
+            name: "k sufficiently large (C14)",
+            value: format!("k ≥ {K_LARGE}"),
+            used_by: "mobius.metastable",
+            origin: "the paper's large-k end (its collapsed bands are at k = 10⁻¹ … 1)",
+            set: SET_C14,
+        },
+        Rule {
+            name: "two equilibria are different states (C14)",
+            value: format!("|ΔΨ|/Ψ > {PSI_DISTINCT:e}"),
+            used_by: "mobius.metastable",
+            origin: "Newton's |∇E| ≤ 1e-8 fixes Ψ to ~1e-12 relative; rolled copies of one state agree to 1e-12",
+            set: SET_C14,
+        },
+        Rule {
+            name: "Morse index tolerance (C14)",
+            value: "eigenvalues below −1e-9 max|H_ii| (ModeThresholds::negative, the stability test's shift; unchanged)".into(),
+            used_by: "mobius.metastable",
+            origin: "issue 12 items 1–2 (the modes' classification)",
+            set: "with the modes (issue 12 items 1–2), before C14 existed",
+        },
+        Rule {
+            name: "collapsed (C14)",
+            value: "self-intersecting (triangle–triangle test > 0); the lattice has no self-contact".into(),
+            used_by: "mobius.metastable",
+            origin: "the study's self-intersection count",
+            set: SET_C14,
+        },
     ]
 }
 
@@ -226,6 +257,7 @@ mod tests {
         assert!(text.contains(&format!("{MINIMALITY_TOLERANCE:e}")));
         assert!(text.contains(&format!("p ≥ {CONVERGENCE_EXPONENT}")));
         assert!(text.contains(&format!("p ≤ {SCALING_EXPONENT_MAX}")));
+        assert!(text.contains(&format!("|ΔΨ|/Ψ > {PSI_DISTINCT:e}")));
         // the late rules say so
         let late: Vec<_> = rules()
             .into_iter()
