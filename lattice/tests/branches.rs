@@ -112,12 +112,15 @@ fn every_point_is_an_equilibrium_at_its_own_k() {
     }
 }
 
-/// Measurement for the README (not a check): the band a = π, m = 8 from
-/// its Newton equilibrium at k = 0.1 to k = 1. `cargo test --release -p
-/// latcon-lattice --test branches -- --ignored --nocapture`.
+/// The README's measurement of the band a = π, m = 8 from its Newton
+/// equilibrium at k = 0.1 to k = 1 (`cargo test --release -p
+/// latcon-lattice --test branches -- --nocapture` prints the branch), held
+/// to what any branch of equilibria must satisfy: it reaches k = 1, every
+/// point is an equilibrium of the energy built at its own k, and Ψ rises
+/// with k (envelope theorem, dE/d ln k = E_b > 0). The same ln 2 origin
+/// mutant as above fails the second.
 #[test]
-#[ignore]
-fn measure_the_short_band_at_large_k() {
+fn the_short_band_at_large_k() {
     let (k0, k1) = (0.1, 1.0);
     let (mesh, x) = equilibrium(std::f64::consts::PI, 8, k0);
     let t = std::time::Instant::now();
@@ -140,4 +143,15 @@ fn measure_the_short_band_at_large_k() {
         b.stop,
         t.elapsed().as_secs_f64()
     );
+    assert_eq!(b.stop, latcon::minimise::BranchStop::ReachedEnd);
+    let worst = worst_fresh_gradient(&mesh, &b);
+    assert!(worst <= 1e-8, "worst |∇E| at its own k: {worst:e}");
+    for w in b.points.windows(2) {
+        assert!(
+            w[1].energy > w[0].energy,
+            "{} → {}",
+            w[0].energy,
+            w[1].energy
+        );
+    }
 }
