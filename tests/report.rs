@@ -57,7 +57,10 @@ fn quick_report_writes_every_file_and_its_numbers_hold() {
         .iter()
         .filter(|r| r["section_id"] == "mobius-claims")
         .count();
-    assert_eq!(claims, 12, "the Möbius claims table");
+    assert_eq!(
+        claims, 13,
+        "the Möbius claims table, mobius.metastable (C14) included"
+    );
     assert!(results["summary"]["errata"].as_u64().unwrap() >= 3);
 
     // the scaling series ran as child `latcon run`s: both quick points
