@@ -117,8 +117,9 @@ fn every_point_is_an_equilibrium_at_its_own_k() {
 /// latcon-lattice --test branches -- --nocapture` prints the branch), held
 /// to what any branch of equilibria must satisfy: it reaches k = 1, every
 /// point is an equilibrium of the energy built at its own k, and Ψ rises
-/// with k (envelope theorem, dE/d ln k = E_b > 0). The same ln 2 origin
-/// mutant as above fails the second.
+/// with k (envelope theorem, dE/d ln k = E_b > 0). The second assertion
+/// is the one the ln 2 origin mutant fails in the test above (there it is
+/// run; here it is not repeated).
 #[test]
 fn the_short_band_at_large_k() {
     let (k0, k1) = (0.1, 1.0);
