@@ -77,18 +77,14 @@ fn worst_fresh_gradient(mesh: &LatticeMesh, b: &Branch) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Mutant: the family's parameter origin off by `ln 2` (the branch is
-/// that of `k/2`): its points are not equilibria at their own k.
-#[test]
-fn every_point_is_an_equilibrium_at_its_own_k() {
-    let (k0, k1) = (1e-2, 1e-1);
-    let (mesh, x) = equilibrium(2.0 * std::f64::consts::PI, 4, k0);
-    let b = branch(&mesh, &x, k0, k1, k0.ln()).unwrap();
+/// What any branch of equilibria in k must satisfy: it reached its end,
+/// every point is an equilibrium of the energy built at its own k
+/// (`|∇E| ≤ 1e-8`), and E rises with k (envelope theorem: dE/d ln k = E_b
+/// > 0).
+fn assert_a_branch_of_equilibria(mesh: &LatticeMesh, b: &Branch) {
     assert_eq!(b.stop, latcon::minimise::BranchStop::ReachedEnd);
-    assert!(b.points.len() >= 4, "{}", b.points.len());
-    let worst = worst_fresh_gradient(&mesh, &b);
+    let worst = worst_fresh_gradient(mesh, b);
     assert!(worst <= 1e-8, "worst |∇E| at its own k: {worst:e}");
-    // envelope theorem: dE/d ln k = E_b ≥ 0 along a branch of equilibria
     for w in b.points.windows(2) {
         assert!(
             w[1].energy > w[0].energy,
@@ -97,6 +93,17 @@ fn every_point_is_an_equilibrium_at_its_own_k() {
             w[1].energy
         );
     }
+}
+
+/// Mutant: the family's parameter origin off by `ln 2` (the branch is
+/// that of `k/2`): its points are not equilibria at their own k.
+#[test]
+fn every_point_is_an_equilibrium_at_its_own_k() {
+    let (k0, k1) = (1e-2, 1e-1);
+    let (mesh, x) = equilibrium(2.0 * std::f64::consts::PI, 4, k0);
+    let b = branch(&mesh, &x, k0, k1, k0.ln()).unwrap();
+    assert!(b.points.len() >= 4, "{}", b.points.len());
+    assert_a_branch_of_equilibria(&mesh, &b);
     // a minimum throughout (a = 2π, m = 4 does not collapse below k = 0.1)
     assert!(b.points.iter().all(|q| q.morse_index == Some(0)));
     assert!(b.events.is_empty(), "{:?}", b.events);
@@ -144,15 +151,5 @@ fn the_short_band_at_large_k() {
         b.stop,
         t.elapsed().as_secs_f64()
     );
-    assert_eq!(b.stop, latcon::minimise::BranchStop::ReachedEnd);
-    let worst = worst_fresh_gradient(&mesh, &b);
-    assert!(worst <= 1e-8, "worst |∇E| at its own k: {worst:e}");
-    for w in b.points.windows(2) {
-        assert!(
-            w[1].energy > w[0].energy,
-            "{} → {}",
-            w[0].energy,
-            w[1].energy
-        );
-    }
+    assert_a_branch_of_equilibria(&mesh, &b);
 }
