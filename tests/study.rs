@@ -18,6 +18,7 @@ fn quick_study_end_to_end() {
             "mobius-claims",
             "mobius-energies",
             "mobius-failures",
+            "mobius-branches",
             "mobius-speed",
             "mobius-convergence",
             "mobius-figures"
@@ -101,6 +102,7 @@ fn quick_study_end_to_end() {
         "scaling",
         "failures",
         "pairs",
+        "branches",
     ] {
         assert!(!d[key].is_null(), "data.{key} missing");
     }
@@ -141,6 +143,21 @@ fn quick_study_end_to_end() {
         serde_json::json!(["newton", "lbfgs", "fire", "cg"])
     );
     assert_eq!(d["failures"]["cells"].as_array().unwrap().len(), 4 * 6);
+    // the branches in k: one up branch per quick a (π, 2π), from Newton's
+    // stored state at k = 1e-3 (the largest quick k below K_LARGE = 0.1)
+    let ups: Vec<&serde_json::Value> = d["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|b| b["direction"] == "up")
+        .collect();
+    assert_eq!(ups.len(), 2, "{}", d["branches"]);
+    for b in &ups {
+        assert_eq!(b["start_k"].as_f64(), Some(1e-3), "{b}");
+        assert!(b["error"].is_null(), "{b}");
+        assert!(b["points"].as_array().unwrap().len() >= 2, "{b}");
+    }
+    assert!(names.contains(&"mobius-branches-psi"), "{names:?}");
     // states and vtk files are on disk
     let main_dir = dir.path().join("sweeps/quick-main");
     assert!(main_dir

@@ -1,12 +1,13 @@
-//! Every analysis from the loaded rows: claims, consistency, speed,
-//! failures, shape pairs and performance ([`analyse`]), and the claims'
+//! Every analysis from the loaded rows (and the branches in k, followed
+//! before): claims, consistency, speed, failures, shape pairs and
+//! performance ([`analyse`]), and the claims'
 //! stand-in equilibria ([`with_stand_ins`]).
 
 use super::cases::CaseRow;
 use super::plan::{self, Role};
 use super::{
-    claims, convergence, failures, minimality, pairs, rules, scaling, speed, Pairs, Performance,
-    StudyData, StudyOutput, SweepRun,
+    branches, claims, convergence, failures, minimality, pairs, rules, scaling, speed, Pairs,
+    Performance, StudyData, StudyOutput, SweepRun,
 };
 use crate::report::{Erratum, Verdict};
 use crate::sweep::grid::SweepModel;
@@ -23,7 +24,9 @@ pub(crate) fn analyse(
     rows: &[CaseRow],
     runs: &[SweepRun],
     scaling: scaling::ScalingSeries,
+    branches: (Vec<branches::BandBranch>, f64),
 ) -> StudyOutput {
+    let (branches, branches_time) = branches;
     let main = of(rows, "main");
     let m0 = main.iter().map(|r| r.m).min().unwrap_or(0);
     let main_m0: Vec<&CaseRow> = main.iter().copied().filter(|r| r.m == m0).collect();
@@ -44,7 +47,10 @@ pub(crate) fn analyse(
         .filter(|r| r.model == SweepModel::Lattice)
         .filter(|r| r.sweep == "main" || r.sweep == "twisted" || r.sweep.starts_with("failures-"))
         .collect();
-    claims.push(claims::metastable(&c14_rows));
+    claims.push(claims::metastable(
+        &c14_rows,
+        &branches::band_states(&branches),
+    ));
     let lattice_rows: Vec<&CaseRow> = rows
         .iter()
         .filter(|r| r.model == SweepModel::Lattice)
@@ -133,6 +139,7 @@ pub(crate) fn analyse(
             &performance,
         ),
         failures_section(&fmap),
+        branches::section::branches_section(&branches, branches_time),
         speed_section(&speed, plan, &scaling),
         convergence_section(&conv),
         figures_section(&main_m0, plan.size),
@@ -167,6 +174,7 @@ pub(crate) fn analyse(
             lattice_vs_continuum: model_pairs,
             starts: start_pairs,
         },
+        branches,
     };
     StudyOutput {
         sections,

@@ -23,7 +23,9 @@
 //!   mesh size (one `latcon run` process per point, after the sweeps);
 //! * [`failures`] — outcome categories, the failure map;
 //! * [`pairs`] — lattice vs continuum and start vs start shape distances;
-//! * [`figures`] — the paper-like charts.
+//! * [`figures`] — the paper-like charts;
+//! * [`branches`] — branches of equilibria in k from stored case states
+//!   (their states join C14).
 //!
 //! Output layout under `out`: `sweeps/<size>-<sweep>/` holds each sweep
 //! (its `cases/`, `results.json`, `timings.json`, `states/*.f64` final
@@ -33,6 +35,7 @@
 //! [`run`] runs the sweeps ([`mobius_study`]), [`analyse`] turns the rows
 //! into every analysis, [`sections`] into the report's sections.
 
+pub mod branches;
 pub mod cases;
 pub mod claims;
 pub mod conditioning;
@@ -64,8 +67,8 @@ use plan::Role;
 /// What the study hands to the report.
 #[derive(Debug, Clone)]
 pub struct StudyOutput {
-    /// In order: claims table, Möbius energies, failure map, speed vs
-    /// accuracy, mesh convergence, figures.
+    /// In order: claims table, Möbius energies, failure map, branches in
+    /// k, speed vs accuracy, mesh convergence, figures.
     pub sections: Vec<Section>,
     /// Claims the measurements contradict.
     pub errata: Vec<crate::report::Erratum>,
@@ -96,6 +99,8 @@ pub struct StudyData {
     pub scaling: scaling::ScalingSeries,
     pub failures: failures::FailureMap,
     pub pairs: Pairs,
+    /// The branches in k (issue 12 item 5).
+    pub branches: Vec<branches::BandBranch>,
 }
 
 /// The study's wall times (s).
@@ -104,6 +109,8 @@ pub struct WallTime {
     pub sweeps: f64,
     /// The scaling series' child runs.
     pub scaling: f64,
+    /// The branches in k.
+    pub branches: f64,
     pub analysis: f64,
     pub total: f64,
 }

@@ -13,6 +13,7 @@
 
 use serde::Serialize;
 
+use super::branches::BRANCH_EQUILIBRIUM;
 use super::claims::metastable::{K_LARGE, PSI_DISTINCT};
 use super::claims::{
     k_agree, AGREE, CONVERGED_CURVE, CONVERGED_ENERGY, CONVERGED_SHAPE, FLAT, HOLE, K_C,
@@ -208,6 +209,13 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.metastable",
             origin: "issue 12 items 1–2 (the modes' classification)",
             set: "with the modes (issue 12 items 1–2), before C14 existed",
+        },
+        Rule {
+            name: "a branch state is an equilibrium of its band (C14)",
+            value: format!("at the band's k (1e-9 relative) with ‖P∇E‖₂ ≤ {BRANCH_EQUILIBRIUM:e} of the lattice energy built afresh at that k (the study's gradient tolerance)"),
+            used_by: "mobius.metastable",
+            origin: "the study's Newton tolerance ‖∇E‖ ≤ 1e-8; the continuation corrects to 1e-9",
+            set: "in the session that added the branches section (issue 12 item 5, 2026-12-17), before the section was first run",
         },
         Rule {
             name: "collapsed (C14)",

@@ -3,7 +3,7 @@
 
 use super::cases::{self, CaseRow};
 use super::plan::{self, Role, StudySize};
-use super::scaling;
+use super::{branches, scaling};
 use super::{sweep_jobs, StudyOutput, SweepRun, WallTime};
 use crate::report::Block;
 use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep};
@@ -103,12 +103,23 @@ pub fn mobius_study(
             size.as_str()
         );
     }
+    let t_branches = Instant::now();
+    let branches = follow_branches(&rows);
+    let branches_time = t_branches.elapsed().as_secs_f64();
+    if show_progress {
+        eprintln!(
+            "study ({}): {} branches in k followed in {branches_time:.1} s",
+            size.as_str(),
+            branches.len()
+        );
+    }
     let t1 = Instant::now();
-    let mut built = analyse(&plan, &rows, &runs, scaling);
+    let mut built = analyse(&plan, &rows, &runs, scaling, (branches, branches_time));
     let analysis_time = t1.elapsed().as_secs_f64();
     built.data.wall_time = Some(WallTime {
         sweeps: sweeps_time,
         scaling: scaling_time,
+        branches: branches_time,
         analysis: analysis_time,
         total: t0.elapsed().as_secs_f64(),
     });
@@ -125,10 +136,27 @@ pub fn mobius_study(
                 "wall time of the scaling series (s)".into(),
                 scaling_time.into(),
             ),
+            (
+                "wall time of the branches in k (s)".into(),
+                branches_time.into(),
+            ),
             ("wall time of the analysis (s)".into(), analysis_time.into()),
         ]));
     }
     Ok(built)
+}
+
+/// The branches in k ([`branches::follow_all`]): from the `main` sweep's
+/// states at its first `m`, down branches from C14's lattice rows.
+fn follow_branches(rows: &[CaseRow]) -> Vec<branches::BandBranch> {
+    let main: Vec<&CaseRow> = rows.iter().filter(|r| r.sweep == "main").collect();
+    let m0 = main.iter().map(|r| r.m).min().unwrap_or(0);
+    let main_m0: Vec<&CaseRow> = main.iter().copied().filter(|r| r.m == m0).collect();
+    let c14: Vec<&CaseRow> = rows
+        .iter()
+        .filter(|r| r.sweep == "main" || r.sweep == "twisted" || r.sweep.starts_with("failures-"))
+        .collect();
+    branches::follow_all(&main_m0, &c14)
 }
 
 /// The scaling series of `size` (one `latcon run` child per point, into

@@ -25,6 +25,7 @@
 
 use super::{combine, groups, table, Claim};
 use crate::report::{Datum, Verdict};
+use crate::study::branches::BandState;
 use crate::study::cases::{a_label, k_label, CaseRow};
 
 /// "k sufficiently large": the paper's `k ∈ {10⁻¹, …, 1}`.
@@ -41,20 +42,21 @@ enum Index {
     Unknown,
 }
 
-struct State<'a> {
-    row: &'a CaseRow,
+struct State {
+    /// Start and method, or the continuation it comes from.
+    source: String,
     psi: f64,
     index: Index,
     collapsed: bool,
 }
 
-impl State<'_> {
+impl State {
     fn stable(&self) -> bool {
         self.index == Index::Exact(0)
     }
     fn describe(&self) -> String {
         format!(
-            "{} Ψ = {:.6e} ({}, {} start, {})",
+            "{} Ψ = {:.6e} ({}, {})",
             if self.collapsed {
                 "collapsed"
             } else {
@@ -62,8 +64,7 @@ impl State<'_> {
             },
             self.psi,
             index_label(self.index),
-            self.row.start.as_str(),
-            self.row.method
+            self.source
         )
     }
 }
@@ -76,7 +77,7 @@ fn index_label(i: Index) -> String {
     }
 }
 
-fn state(r: &CaseRow) -> Option<State<'_>> {
+fn state(r: &CaseRow) -> Option<State> {
     if r.error.is_some() || !r.converged {
         return None;
     }
@@ -88,7 +89,7 @@ fn state(r: &CaseRow) -> Option<State<'_>> {
         (None, None) => Index::Unknown,
     };
     Some(State {
-        row: r,
+        source: format!("{} start, {}", r.start.as_str(), r.method),
         psi,
         index,
         collapsed: r.self_intersections > 0,
@@ -193,10 +194,26 @@ fn finding(states: &[State]) -> BandFinding {
     }
 }
 
+/// A continuation state, if it is an equilibrium of its band
+/// ([`BandState::accepted`]).
+fn branch_state(s: &BandState) -> Option<State> {
+    if !s.accepted() || !s.psi.is_finite() {
+        return None;
+    }
+    Some(State {
+        source: s.source.clone(),
+        psi: s.psi,
+        index: s.morse_index.map_or(Index::Unknown, Index::Exact),
+        collapsed: s.self_intersections > 0,
+    })
+}
+
 /// `mobius.metastable` (module docs) over `rows`: lattice equilibria of
 /// every start and minimiser (the `main`, `twisted` and `failures-*`
-/// sweeps).
-pub fn metastable(rows: &[&CaseRow]) -> Claim {
+/// sweeps), and `branches`: the continuation's states at the bands' `k`
+/// (each joins the band of its `m`, `a` and `k` if it is an equilibrium
+/// there, [`BandState::accepted`]).
+pub fn metastable(rows: &[&CaseRow], branches: &[BandState]) -> Claim {
     let large: Vec<&CaseRow> = rows.iter().copied().filter(|r| r.k >= K_LARGE).collect();
     let mut verdicts = Vec::new();
     let mut reasons = Vec::new();
@@ -204,7 +221,13 @@ pub fn metastable(rows: &[&CaseRow]) -> Claim {
     let mut metastable = 0;
     for ((m, a, kb), g) in groups(&large, |r| (r.m, r.a_pi, r.k.to_bits())) {
         let k = f64::from_bits(kb);
-        let states: Vec<State> = g.iter().filter_map(|r| state(r)).collect();
+        let mut states: Vec<State> = g.iter().filter_map(|r| state(r)).collect();
+        states.extend(
+            branches
+                .iter()
+                .filter(|s| s.m == m && s.a_pi == a && s.k.to_bits() == kb)
+                .filter_map(branch_state),
+        );
         let f = finding(&states);
         if matches!(f, BandFinding::Metastable { .. }) {
             metastable += 1;
@@ -239,7 +262,7 @@ pub fn metastable(rows: &[&CaseRow]) -> Claim {
         statement: "for k sufficiently large, non-collapsed bands are at best metastable, since Ψ_s exhibits oscillations at k = 10^0 observed for small values of a".into(),
         source: "main text §3.2".into(),
         definition: format!(
-            "per band with k ≥ {K_LARGE}: metastable where a stable (Morse index 0, eigenvalues below −1e-9 max|H_ii|) state of lower Ψ (by > {PSI_DISTINCT:e} relative) than the lowest stable non-collapsed (not self-intersecting) equilibrium is found among the starts and minimisers"
+            "per band with k ≥ {K_LARGE}: metastable where a stable (Morse index 0, eigenvalues below −1e-9 max|H_ii|) state of lower Ψ (by > {PSI_DISTINCT:e} relative) than the lowest stable non-collapsed (not self-intersecting) equilibrium is found among the starts, minimisers and the branches in k (their states at the band's k with ‖P∇E‖ ≤ {:e} there)", crate::study::branches::BRANCH_EQUILIBRIUM
         ),
         verdict: combine(&verdicts),
         reason: if verdicts.is_empty() {
@@ -250,7 +273,7 @@ pub fn metastable(rows: &[&CaseRow]) -> Claim {
         expected: "a lower stable state on every band".into(),
         measured: format!("{metastable}/{} bands metastable", verdicts.len()).into(),
         numbers: table(
-            "Equilibria per band at large k (every start and minimiser), lowest Ψ first",
+            "Equilibria per band at large k (every start and minimiser, and the branches in k), lowest Ψ first",
             &["m", "a", "k", "states", "states found", "finding"],
             numbers,
         ),

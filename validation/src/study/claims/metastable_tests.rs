@@ -68,7 +68,7 @@ fn the_verdict_follows_the_numbers() {
         eq(8, 1e-2, 1.0, 0, 0),
     ];
     let refs: Vec<&CaseRow> = rows.iter().collect();
-    let c = metastable(&refs);
+    let c = metastable(&refs, &[]);
     assert!(
         reason_of(&c, "a = π, k = 1e0").contains("metastable"),
         "{}",
@@ -88,15 +88,15 @@ fn the_verdict_follows_the_numbers() {
     assert_eq!(c.verdict, Verdict::Fails);
     assert_eq!(c.measured, Datum::from("1/3 bands metastable"));
     // only the metastable band: holds
-    let c = metastable(&refs[..2]);
+    let c = metastable(&refs[..2], &[]);
     assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
     // only a non-collapsed saddle on the band: unstable, holds
     let saddle = [eq(1, 1.0, 1.0, 2, 0)];
-    let c = metastable(&saddle.iter().collect::<Vec<_>>());
+    let c = metastable(&saddle.iter().collect::<Vec<_>>(), &[]);
     assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
     assert!(c.reason.contains("only as saddles"), "{}", c.reason);
     // the single-state band alone: inconclusive
-    let c = metastable(&refs[5..7]);
+    let c = metastable(&refs[5..7], &[]);
     assert_eq!(c.verdict, Verdict::Inconclusive, "{}", c.reason);
 }
 
@@ -105,6 +105,6 @@ fn unconverged_runs_are_not_states() {
     let mut lost = eq(1, 1.0, 0.5, 0, 3);
     lost.converged = false;
     let rows = [eq(1, 1.0, 1.0, 0, 0), lost];
-    let c = metastable(&rows.iter().collect::<Vec<_>>());
+    let c = metastable(&rows.iter().collect::<Vec<_>>(), &[]);
     assert_eq!(c.verdict, Verdict::Inconclusive, "{}", c.reason);
 }
