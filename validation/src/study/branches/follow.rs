@@ -31,11 +31,14 @@ use crate::sweep::runner::read_state;
 /// states need no correction; 1e-9 sat at the round-off floor of the
 /// m = 8 bands, measured: a = 2π stalled at ‖P∇E‖ ≈ 9e-10, and from
 /// a = π's stored state the corrector wandered off along the soft mode),
-/// two tracked eigenvalues.
+/// two tracked eigenvalues; a branch whose step falls below 1e-3 in `ln
+/// k` ends there (the default 1e-6 let a = 2π's up branch spend 13 tiny
+/// steps, ~12 s, stuck at k = 0.278 before giving up; measured).
 pub fn options(p_end: f64) -> ContinuationOptions {
     ContinuationOptions {
         p_end,
         step: 0.5,
+        min_step: 1e-3,
         max_step: 1.0,
         gradient_tolerance: super::BRANCH_EQUILIBRIUM,
         eigenvalues: 2,
