@@ -169,7 +169,8 @@ pub fn follow_planned(plan: &PlannedBranch) -> BandBranch {
     // the energy built here is the case's: same Ψ at the stored state
     let (psi, _) = fresh(&mesh, &x, start.k);
     let recorded = start.psi().unwrap_or(f64::NAN);
-    if !((psi - recorded).abs() <= 1e-9 * recorded.abs()) {
+    let agrees = (psi - recorded).abs() <= 1e-9 * recorded.abs();
+    if !agrees {
         b.error = Some(format!(
             "the energy rebuilt at k = {} gives Ψ = {psi:e} at the stored state, the case recorded {recorded:e}",
             start.k
