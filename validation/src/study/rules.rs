@@ -19,7 +19,7 @@ use super::claims::{
     PSI_S_FRACTION_BAND, STRETCH_AGREE,
 };
 use super::minimality::MINIMALITY_TOLERANCE;
-use crate::checks::inextensible::verdicts::CONVERGENCE_EXPONENT;
+use crate::checks::inextensible::verdicts::{CONVERGENCE_EXPONENT, RULING_MASK_CURVATURE};
 use crate::report::{Datum, Table};
 
 /// One declared threshold or rule.
@@ -180,6 +180,13 @@ pub fn rules() -> Vec<Rule> {
             used_by: "inextensible-limit.converges-a=*",
             origin: "the slowest boundary-layer power k^(1/4) (module docs of checks::inextensible::verdicts)",
             set: "before the grid was first run (2026-12-17), after the a = 4π values at k = 1e-5, 1e-7 had been seen",
+        },
+        Rule {
+            name: "ruling angle defined (mask)",
+            value: format!("centreline points with |κ_ribbon| ≥ {RULING_MASK_CURVATURE} max|κ_ribbon| (the rest masked)"),
+            used_by: "the inextensible-limit section's ruling-angle table (a measurement, not a claim)",
+            origin: "near an inflection κ → 0 the ruling is ill-defined (module docs of checks::inextensible::rulings)",
+            set: "before any lattice ruling angle was computed (2026-12-17)",
         },
         Rule {
             name: "Newton's time per iteration scales well",

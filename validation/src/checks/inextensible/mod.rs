@@ -30,10 +30,21 @@
 //! (`w/L → 0`) limit, shown beside it, and `W∞/S∞` against `a` is the
 //! finite-width correction. The verdicts use Wunderlich.
 //!
+//! * the continuum sheet (`mobius-continuum`: vertex bending + StVK,
+//!   lattice-exact moduli, so its `D = μ` is the lattice's) at the smallest
+//!   `k` on `m = mesh.rows` for the first `continuum_aspects` of the `a`
+//!   (default and quick: the first, `4π`; each run is tens of seconds at
+//!   `k = 1e-7`, the section gives the measured time);
+//! * the ruling angle along the centreline of every lattice equilibrium
+//!   against the ribbons' (Wunderlich and Sadowsky at `N` nodes, the
+//!   coarse mesh's `a`), after aligning arclength ([`rulings`]; issue 14
+//!   item 3).
+//!
 //! Files: this one (parameters, runs); [`verdicts`] (the fit, the
 //! resolution flag, the verdicts and the computed conclusion, pure);
-//! `tests`.
+//! [`rulings`] (the ruling angles, the alignment, the masked rms); `tests`.
 
+pub mod rulings;
 pub mod verdicts;
 
 #[cfg(test)]
@@ -43,6 +54,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use self::rulings::{Profile, RulingComparison};
 use super::CheckResult;
 use crate::scene::Scene;
 
@@ -77,6 +89,8 @@ pub struct LimitParams {
     pub nodes: usize,
     /// Newton's gradient tolerance of the lattice runs.
     pub gradient_tolerance: f64,
+    /// The continuum sheet is run at the first this many `a`.
+    pub continuum_aspects: usize,
 }
 
 /// Decades from `1e-3` down to `k_min` (at least `1e-3` itself).
@@ -103,6 +117,7 @@ impl LimitParams {
             fine_rows: if quick { 8 } else { 12 },
             nodes: if quick { 32 } else { 48 },
             gradient_tolerance: scene.minimiser.gradient_tolerance,
+            continuum_aspects: 1,
         }
     }
 }
@@ -123,6 +138,17 @@ pub struct RibbonPoint {
     pub wunderlich_limit: f64,
     pub converged: bool,
     pub seconds: f64,
+    /// Wall time of each ribbon run: Sadowsky at `N`, `2N`, Wunderlich at
+    /// `N` (where run).
+    pub seconds_sadowsky: f64,
+    pub seconds_sadowsky_fine: f64,
+    pub seconds_wunderlich: Option<f64>,
+    /// The centreline ruling profiles of the Wunderlich and Sadowsky runs
+    /// at `N` nodes (where run; [`rulings`]).
+    #[serde(skip)]
+    pub profile_wunderlich: Option<Profile>,
+    #[serde(skip)]
+    pub profile_sadowsky: Option<Profile>,
 }
 
 /// One lattice equilibrium.
@@ -141,6 +167,10 @@ pub struct LatticePoint {
     pub ratio_wunderlich: f64,
     pub ratio_sadowsky: f64,
     pub seconds: f64,
+    /// The ruling angle against the Wunderlich / Sadowsky ribbon's
+    /// ([`rulings`]; `None` where the ribbon's profile is missing).
+    pub rulings_wunderlich: Option<RulingComparison>,
+    pub rulings_sadowsky: Option<RulingComparison>,
 }
 
 /// Everything measured at one aspect ratio.
@@ -156,6 +186,11 @@ pub struct AspectLimit {
     pub missing: Vec<f64>,
     /// The finer mesh at the smallest `k`, and the ribbon at its `a`.
     pub fine: Option<(LatticePoint, RibbonPoint)>,
+    /// The continuum sheet at the smallest `k`, `m = rows` (where run).
+    pub continuum: Option<LatticePoint>,
+    /// Order `q` of `|1 − ratio| ∝ m^−q` from `m → m_fine` at the smallest
+    /// `k` ([`verdicts::mesh_order`]).
+    pub mesh_order: Option<f64>,
     /// Fitted `p` of `|1 − ratio| ∝ k^p` against Wunderlich / Sadowsky
     /// (`None`: fewer than three usable points).
     pub exponent_wunderlich: Option<f64>,
@@ -179,8 +214,8 @@ pub struct LimitResults {
 pub fn run_with(p: &LimitParams) -> Result<LimitResults, String> {
     let t0 = Instant::now();
     let mut aspects = Vec::new();
-    for (label, a) in &p.aspect_ratios {
-        aspects.push(measure_aspect(p, label, *a)?);
+    for (i, (label, a)) in p.aspect_ratios.iter().enumerate() {
+        aspects.push(measure_aspect(p, label, *a, i < p.continuum_aspects)?);
     }
     Ok(verdicts::assemble(
         p.clone(),
@@ -189,7 +224,12 @@ pub fn run_with(p: &LimitParams) -> Result<LimitResults, String> {
     ))
 }
 
-fn measure_aspect(p: &LimitParams, label: &str, a: f64) -> Result<AspectLimit, String> {
+fn measure_aspect(
+    p: &LimitParams,
+    label: &str,
+    a: f64,
+    continuum: bool,
+) -> Result<AspectLimit, String> {
     let realised = |m: usize| {
         latcon::mesh::StripSize::from_aspect_ratio(a, m, 1.0)
             .map(|s| s.aspect_ratio)
@@ -200,7 +240,7 @@ fn measure_aspect(p: &LimitParams, label: &str, a: f64) -> Result<AspectLimit, S
     let mut points = Vec::new();
     let mut missing = Vec::new();
     for &k in &p.stretchabilities {
-        match lattice_at(p, a, p.rows, k, &ribbon) {
+        match lattice_at(p, LATTICE, a, p.rows, k, &ribbon) {
             Ok(q) if q.converged => points.push(q),
             Ok(q) => {
                 points.push(q);
@@ -212,9 +252,17 @@ fn measure_aspect(p: &LimitParams, label: &str, a: f64) -> Result<AspectLimit, S
     let k_min = p.stretchabilities.last().copied();
     let fine = match k_min {
         Some(k) if p.fine_rows != p.rows => {
-            let r = ribbon_at(realised(p.fine_rows)?, p.nodes, Some(factor))?;
-            lattice_at(p, a, p.fine_rows, k, &r).ok().map(|q| (q, r))
+            let mut r = ribbon_at(realised(p.fine_rows)?, p.nodes, Some(factor))?;
+            // the ruling profiles of the coarse mesh's a (< 0.5 % away)
+            r.profile_wunderlich = ribbon.profile_wunderlich.clone();
+            lattice_at(p, LATTICE, a, p.fine_rows, k, &r)
+                .ok()
+                .map(|q| (q, r))
         }
+        _ => None,
+    };
+    let continuum = match k_min {
+        Some(k) if continuum => lattice_at(p, CONTINUUM, a, p.rows, k, &ribbon).ok(),
         _ => None,
     };
     Ok(AspectLimit {
@@ -224,15 +272,22 @@ fn measure_aspect(p: &LimitParams, label: &str, a: f64) -> Result<AspectLimit, S
         points,
         missing,
         fine,
+        continuum,
+        mesh_order: None,
         exponent_wunderlich: None,
         exponent_sadowsky: None,
         resolution_limited: None,
     })
 }
 
-/// The built-in `mobius` scene at `(a, m, k)`, compared with `ribbon`.
+/// The built-in sheet scenes: the lattice and the continuum shell.
+const LATTICE: &str = "mobius";
+const CONTINUUM: &str = "mobius-continuum";
+
+/// The built-in sheet scene `name` at `(a, m, k)`, compared with `ribbon`.
 fn lattice_at(
     p: &LimitParams,
+    name: &str,
     a: f64,
     rows: usize,
     k: f64,
@@ -245,32 +300,45 @@ fn lattice_at(
         format!("k={k}"),
         format!("minimiser.gradient_tolerance={}", p.gradient_tolerance),
     ];
-    let (scene, source) = crate::scene::load("mobius", &set).map_err(|e| e.to_string())?;
+    let (scene, source) = crate::scene::load(name, &set).map_err(|e| e.to_string())?;
     let o = crate::run::run_scene_with(&scene, &source, &Default::default())?;
     let grid = o
         .mesh
         .lattice
         .grid
         .ok_or("the Möbius mesh has no strip grid")?;
-    let e = &o.final_energies.lattice;
-    let psi_b_over_k = e.psi_b / k;
+    let (psi_b, psi_s) = match &o.final_energies.continuum {
+        Some(c) if name == CONTINUUM => (c.psi_b, c.psi_s),
+        _ => (
+            o.final_energies.lattice.psi_b,
+            o.final_energies.lattice.psi_s,
+        ),
+    };
+    let psi_b_over_k = psi_b / k;
+    let x: Vec<[f64; 3]> = o.x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let sheet = rulings::sheet_profile(&o.mesh.lattice.mesh, &x, &grid.centreline(), true);
+    let mask = verdicts::RULING_MASK_CURVATURE;
+    let against = |r: &Option<Profile>| r.as_ref().map(|r| rulings::compare(r, &sheet, mask));
     Ok(LatticePoint {
         rows,
         per_row: grid.per_row,
         aspect_ratio: grid.aspect_ratio(),
         stretchability: k,
         psi_b_over_k,
-        stretch_fraction: e.psi_s / e.psi_b,
+        stretch_fraction: psi_s / psi_b,
         converged: o.converged(),
         iterations: o.minimiser.as_ref().map_or(0, |r| r.iterations),
         ratio_wunderlich: psi_b_over_k / ribbon.wunderlich_limit,
         ratio_sadowsky: psi_b_over_k / ribbon.sadowsky_limit,
+        rulings_wunderlich: against(&ribbon.profile_wunderlich),
+        rulings_sadowsky: against(&ribbon.profile_sadowsky),
         seconds: t0.elapsed().as_secs_f64(),
     })
 }
 
-/// `Ψ_b/k` of the built-in `mobius-ribbon` scene at `a`.
-fn ribbon_energy(a: f64, nodes: usize, energy: &str) -> Result<(f64, bool), String> {
+/// `Ψ_b/k` of the built-in `mobius-ribbon` scene at `a`, whether it
+/// converged, and its ruling profile.
+fn ribbon_energy(a: f64, nodes: usize, energy: &str) -> Result<(f64, bool, Profile), String> {
     let set = vec![
         format!("a={a}"),
         format!("nodes={nodes}"),
@@ -280,23 +348,33 @@ fn ribbon_energy(a: f64, nodes: usize, energy: &str) -> Result<(f64, bool), Stri
     ];
     let (scene, source) = crate::scene::load("mobius-ribbon", &set).map_err(|e| e.to_string())?;
     let o = crate::run::ribbon::run_ribbon(&scene, &source, false)?;
-    Ok((o.summary.energies.psi_b_over_k, o.converged()))
+    let nodes = &o.summary.centreline.nodes;
+    let n = o.model.spec().nodes;
+    let profile = rulings::ribbon_profile(
+        o.x[..3 * n].chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        &nodes.iter().map(|s| s.ruling_parameter).collect::<Vec<_>>(),
+        &nodes.iter().map(|s| s.curvature).collect::<Vec<_>>(),
+    );
+    Ok((o.summary.energies.psi_b_over_k, o.converged(), profile))
 }
 
 /// The ribbon at `a` (module docs): Wunderlich is run unless its
 /// extrapolation factor `W∞/S∞` is given.
 fn ribbon_at(a: f64, nodes: usize, factor: Option<f64>) -> Result<RibbonPoint, String> {
     let t0 = Instant::now();
-    let (s, c1) = ribbon_energy(a, nodes, "sadowsky")?;
-    let (s2, c2) = ribbon_energy(a, 2 * nodes, "sadowsky")?;
+    let (s, c1, profile_sadowsky) = ribbon_energy(a, nodes, "sadowsky")?;
+    let t1 = t0.elapsed().as_secs_f64();
+    let (s2, c2, _) = ribbon_energy(a, 2 * nodes, "sadowsky")?;
+    let t2 = t0.elapsed().as_secs_f64();
     let limit = verdicts::richardson(s, s2, 2.0);
-    let (wunderlich, c3, factor) = match factor {
-        Some(f) => (None, true, f),
+    let (wunderlich, c3, factor, profile_wunderlich) = match factor {
+        Some(f) => (None, true, f, None),
         None => {
-            let (w, c) = ribbon_energy(a, nodes, "wunderlich")?;
-            (Some(w), c, w / s)
+            let (w, c, profile) = ribbon_energy(a, nodes, "wunderlich")?;
+            (Some(w), c, w / s, Some(profile))
         }
     };
+    let t3 = t0.elapsed().as_secs_f64();
     Ok(RibbonPoint {
         aspect_ratio: a,
         nodes,
@@ -306,6 +384,11 @@ fn ribbon_at(a: f64, nodes: usize, factor: Option<f64>) -> Result<RibbonPoint, S
         wunderlich,
         wunderlich_limit: limit * factor,
         converged: c1 && c2 && c3,
-        seconds: t0.elapsed().as_secs_f64(),
+        seconds: t3,
+        seconds_sadowsky: t1,
+        seconds_sadowsky_fine: t2 - t1,
+        seconds_wunderlich: wunderlich.map(|_| t3 - t2),
+        profile_wunderlich,
+        profile_sadowsky: Some(profile_sadowsky),
     })
 }

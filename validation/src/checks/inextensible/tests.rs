@@ -16,6 +16,11 @@ fn ribbon(a: f64, w_over_s: f64) -> RibbonPoint {
         wunderlich_limit: 0.47 * w_over_s,
         converged: true,
         seconds: 0.0,
+        seconds_sadowsky: 0.0,
+        seconds_sadowsky_fine: 0.0,
+        seconds_wunderlich: None,
+        profile_wunderlich: None,
+        profile_sadowsky: None,
     }
 }
 
@@ -32,6 +37,8 @@ fn point(k: f64, ratio: f64) -> LatticePoint {
         ratio_wunderlich: ratio,
         ratio_sadowsky: ratio * 1.03,
         seconds: 0.0,
+        rulings_wunderlich: None,
+        rulings_sadowsky: None,
     }
 }
 
@@ -43,6 +50,7 @@ fn params() -> LimitParams {
         fine_rows: 12,
         nodes: 48,
         gradient_tolerance: 1e-8,
+        continuum_aspects: 1,
     }
 }
 
@@ -59,6 +67,8 @@ fn aspect(label: &str, ratio: impl Fn(f64) -> f64, w_over_s: f64) -> AspectLimit
         points,
         missing: Vec::new(),
         fine: None,
+        continuum: None,
+        mesh_order: None,
         exponent_wunderlich: None,
         exponent_sadowsky: None,
         resolution_limited: None,
@@ -202,3 +212,106 @@ fn the_series_are_the_issues() {
 }
 
 use crate::report::Verdict;
+
+/// The conversion to Starostin & van der Heijden's `U` on a closed form:
+/// an untwisted ring of length `a w` has `∫κ² ds = 4π²/(a w)`, so
+/// `Ψ_b/k = (3√3 w/8a) ∫κ² ds = 3√3π²/(2a²)` and `U = 2π` at every `a`.
+/// Catches a conversion without the rescaling to length `2π` (it would
+/// depend on `a`) or with `w` for their half-width.
+#[test]
+fn the_published_normalisation_gives_a_ring_its_closed_form() {
+    let pi = std::f64::consts::PI;
+    for a in [4.0 * pi, 30.0] {
+        let psi = 3.0 * 3f64.sqrt() * pi * pi / (2.0 * a * a);
+        let u = as_published_u(a, psi);
+        assert!((u - 2.0 * pi).abs() < 1e-12, "a = {a}: U = {u}");
+    }
+}
+
+/// Two meshes with `|1 − r| ∝ m^−2` give order 2 from either side of 1;
+/// catches `ln(r_c/r_f)` in place of `ln(|1 − r_c|/|1 − r_f|)` and a
+/// swapped mesh ratio (order −2).
+#[test]
+fn the_mesh_order_recovers_a_known_power() {
+    let r = |m: f64, sign: f64| 1.0 + sign * 0.3 / (m * m);
+    for sign in [1.0, -1.0] {
+        let q = mesh_order(r(8.0, sign), r(12.0, sign), 8, 12).unwrap();
+        assert!((q - 2.0).abs() < 1e-12, "q = {q}");
+    }
+    assert_eq!(mesh_order(1.0, 1.01, 8, 12), None);
+}
+
+/// The speed points' errors are against the fine lattice and the ribbon's
+/// costs add up the runs each value needs; without a converged fine
+/// lattice there is no point. Catches an error taken against the ribbon
+/// (the ribbon's own error would be 0).
+#[test]
+fn speed_points_are_measured_against_the_fine_lattice() {
+    let mut a = aspect("4π", |_| 1.0, 1.03);
+    let mut fine = point(1e-7, 1.0);
+    fine.rows = 12;
+    fine.psi_b_over_k = 0.5;
+    fine.seconds = 9.0;
+    let mut r = ribbon(12.5, 1.03);
+    r.seconds_sadowsky = 0.1;
+    r.seconds_sadowsky_fine = 0.3;
+    a.ribbon.seconds_wunderlich = Some(5.0);
+    a.fine = Some((fine.clone(), r.clone()));
+    let pts = speed_points(&a, 1e-7);
+    let w = pts.iter().find(|p| p.label == "Wunderlich W∞").unwrap();
+    assert!((w.error - (r.wunderlich_limit / 0.5 - 1.0).abs()).abs() < 1e-15);
+    assert!((w.seconds - 5.4).abs() < 1e-12);
+    let l = pts.iter().find(|p| p.group == "lattice").unwrap();
+    assert!((l.error - (0.47f64 / 0.5 - 1.0).abs()).abs() < 1e-12);
+    a.fine.as_mut().unwrap().0.converged = false;
+    assert!(speed_points(&a, 1e-7).is_empty());
+}
+
+fn rulings(rms: f64, worst_curvature: f64) -> rulings::RulingComparison {
+    rulings::RulingComparison {
+        alignment: rulings::Alignment {
+            shift: 0.0,
+            reversed: false,
+            centreline_rms: 0.01,
+        },
+        rms,
+        max: 2.0 * rms,
+        ribbon_rms: 1.0,
+        worst_fraction: 0.3,
+        worst_curvature,
+        compared: 80,
+        masked: 7,
+        mask: RULING_MASK_CURVATURE,
+    }
+}
+
+/// The ruling sentence follows the numbers: falling rms → "smaller … at
+/// every a", rising → "not smaller … at any a"; the worst point beside
+/// the mask is named; the closer ribbon is the one with the smaller rms.
+/// Catches a fixed sentence and a comparison the wrong way round.
+#[test]
+fn the_ruling_sentence_is_computed_from_the_comparisons() {
+    let with = |falling: bool| {
+        let mut a = aspect("4π", |_| 1.0, 1.03);
+        let n = a.points.len();
+        for (i, q) in a.points.iter_mut().enumerate() {
+            let step = if falling { n - i } else { i + 1 };
+            q.rulings_wunderlich = Some(rulings(0.01 * step as f64, 0.15));
+            q.rulings_sadowsky = Some(rulings(0.02 * step as f64, 0.5));
+        }
+        a
+    };
+    let p = params();
+    let s = ruling_conclusion(&p, &[with(true)]);
+    assert!(s.contains("smaller than at k = 1e-3 at every a"), "{s}");
+    assert!(s.contains("beside the masked"), "{s}");
+    assert!(
+        s.contains("Wunderlich ribbon's rulings are the closer"),
+        "{s}"
+    );
+    assert!(s.contains("7 of 87"), "{s}");
+    let s = ruling_conclusion(&p, &[with(false)]);
+    assert!(s.contains("not smaller than at k = 1e-3 at any a"), "{s}");
+    // no comparisons: no sentence
+    assert!(ruling_conclusion(&p, &[aspect("4π", |_| 1.0, 1.03)]).is_empty());
+}
