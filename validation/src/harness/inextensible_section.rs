@@ -191,6 +191,7 @@ fn ruling_row(label: &str, q: &LatticePoint) -> Vec<Datum> {
         deg(w, |r| r.max),
         w.map_or(Datum::from("—"), |r| Datum::from(r.worst_fraction)),
         w.map_or(Datum::from("—"), |r| Datum::from(r.worst_curvature)),
+        w.map_or(Datum::from("—"), |r| Datum::from(r.worst_from_inflection)),
         deg(w, |r| r.ribbon_rms),
         deg(s, |r| r.rms),
         w.map_or(Datum::from("—"), |r| {
@@ -225,7 +226,8 @@ fn ruling_table(r: &LimitResults) -> Table {
              direction), lattice against the ribbons at N = {} nodes on the m = {} mesh's a, after aligning the \
              centrelines (shift σ₀ of the ribbon's s/L at lattice point 0, direction, rms distance of the rigidly \
              aligned centrelines). Points where the ribbon's |κ| < {RULING_MASK_CURVATURE} max|κ| are masked. \
-             \"worst at\": the ribbon's s/L and |κ|/max|κ| at the largest difference. Degrees.",
+             \"worst at\": the ribbon's s/L and |κ|/max|κ| at the largest difference, and its distance along the loop \
+             from the ribbon's node of smallest |κ| (the inflection). Degrees.",
             r.params.nodes, r.params.rows
         ),
         columns: [
@@ -236,6 +238,7 @@ fn ruling_table(r: &LimitResults) -> Table {
             "ψ max diff (W)",
             "worst at s/L",
             "worst at |κ|/max",
+            "worst from inflection (s/L)",
             "ψ rms (ribbon W)",
             "ψ rms diff (S)",
             "masked",
@@ -299,8 +302,7 @@ fn continuum_table(r: &LimitResults) -> Option<Table> {
     (!rows.is_empty()).then(|| Table {
         caption: "The continuum shell (built-in `mobius-continuum`: vertex bending + St Venant–Kirchhoff, \
                   lattice-exact moduli, so D = μ as for the lattice; Newton) at the smallest k on the coarse mesh, \
-                  against the same ribbons; ψ as in the ruling table. Run at the first a only: its cost is the \
-                  time column."
+                  against the same ribbons; ψ as in the ruling table; its cost is the time column."
             .to_string(),
         columns: [
             "a",

@@ -33,8 +33,8 @@
 //! * the continuum sheet (`mobius-continuum`: vertex bending + StVK,
 //!   lattice-exact moduli, so its `D = μ` is the lattice's) at the smallest
 //!   `k` on `m = mesh.rows` for the first `continuum_aspects` of the `a`
-//!   (default and quick: the first, `4π`; each run is tens of seconds at
-//!   `k = 1e-7`, the section gives the measured time);
+//!   (every one; measured 3.3 s at `a = 4π`, `m = 8`, `k = 1e-7`, the
+//!   section gives each run's time);
 //! * the ruling angle along the centreline of every lattice equilibrium
 //!   against the ribbons' (Wunderlich and Sadowsky at `N` nodes, the
 //!   coarse mesh's `a`), after aligning arclength ([`rulings`]; issue 14
@@ -89,7 +89,8 @@ pub struct LimitParams {
     pub nodes: usize,
     /// Newton's gradient tolerance of the lattice runs.
     pub gradient_tolerance: f64,
-    /// The continuum sheet is run at the first this many `a`.
+    /// The continuum sheet is run at the first this many `a` (all four:
+    /// a run costs about what the lattice's does).
     pub continuum_aspects: usize,
 }
 
@@ -117,7 +118,7 @@ impl LimitParams {
             fine_rows: if quick { 8 } else { 12 },
             nodes: if quick { 32 } else { 48 },
             gradient_tolerance: scene.minimiser.gradient_tolerance,
-            continuum_aspects: 1,
+            continuum_aspects: 4,
         }
     }
 }

@@ -193,4 +193,7 @@ fn the_mask_drops_the_low_curvature_points_only() {
     assert_eq!(kept.masked, expected);
     let unmasked = compare(&ribbon, &sheet, 0.0);
     assert!(unmasked.max > 0.99, "the error shows without the mask");
+    // and it sits at the ribbon's smallest |κ| (θ = π/2, node 100)
+    assert!(unmasked.worst_from_inflection < 1e-9, "{unmasked:?}");
+    assert!(kept.worst_from_inflection > 0.0);
 }

@@ -279,6 +279,7 @@ fn rulings(rms: f64, worst_curvature: f64) -> rulings::RulingComparison {
         ribbon_rms: 1.0,
         worst_fraction: 0.3,
         worst_curvature,
+        worst_from_inflection: 0.02,
         compared: 80,
         masked: 7,
         mask: RULING_MASK_CURVATURE,
@@ -304,7 +305,13 @@ fn the_ruling_sentence_is_computed_from_the_comparisons() {
     let p = params();
     let s = ruling_conclusion(&p, &[with(true)]);
     assert!(s.contains("smaller than at k = 1e-3 at every a"), "{s}");
-    assert!(s.contains("beside the masked"), "{s}");
+    assert!(
+        s.contains("sit 0.020–0.020 L from the ribbon's inflection"),
+        "{s}"
+    );
+    assert!(s.contains("0.15 × its maximum"), "{s}");
+    // falling all the way: smallest at the smallest k, so no exception named
+    assert!(!s.contains("not smallest"), "{s}");
     assert!(
         s.contains("Wunderlich ribbon's rulings are the closer"),
         "{s}"
@@ -312,6 +319,10 @@ fn the_ruling_sentence_is_computed_from_the_comparisons() {
     assert!(s.contains("7 of 87"), "{s}");
     let s = ruling_conclusion(&p, &[with(false)]);
     assert!(s.contains("not smaller than at k = 1e-3 at any a"), "{s}");
+    assert!(
+        s.contains("not smallest at the smallest k for a = 4π (0.57° at k = 1e-3)"),
+        "{s}"
+    );
     // no comparisons: no sentence
     assert!(ruling_conclusion(&p, &[aspect("4π", |_| 1.0, 1.03)]).is_empty());
 }

@@ -322,24 +322,76 @@ pub fn ruling_conclusion(params: &LimitParams, aspects: &[AspectLimit]) -> Strin
             falls.join(", ")
         )
     };
-    let near: Vec<&str> = ends
-        .iter()
-        .filter(|(_, _, _, r)| r.worst_curvature < 2.0 * RULING_MASK_CURVATURE)
-        .map(|(a, ..)| a.label.as_str())
-        .collect();
     let masked: usize = ends.iter().map(|(.., r)| r.masked).sum();
     let total: usize = ends.iter().map(|(.., r)| r.masked + r.compared).sum();
     let mut s = format!(
         " Ruling angle (lattice against the Wunderlich ribbon, after alignment, {masked} of {total} centreline \
          points masked where |κ| < {RULING_MASK_CURVATURE} max|κ|): rms {per_a} at k = {k_min:.0e}, {trend}."
     );
-    if !near.is_empty() {
+    // the smallest rms over the k series, per a, where it is not at k_min
+    let lowest: Vec<String> = ends
+        .iter()
+        .filter_map(|(a, ..)| {
+            a.points
+                .iter()
+                .filter(|q| q.converged)
+                .filter_map(|q| Some((q.stretchability, q.rulings_wunderlich.as_ref()?.rms)))
+                .min_by(|x, y| x.1.total_cmp(&y.1))
+                .filter(|(k, _)| *k != k_min)
+                .map(|(k, r)| format!("{} ({:.2}° at k = {k:.0e})", a.label, r * deg))
+        })
+        .collect();
+    if !lowest.is_empty() {
         s += &format!(
-            " The largest difference sits beside the masked low-curvature stretch (|κ| < {} max|κ|) at a = {}.",
-            2.0 * RULING_MASK_CURVATURE,
-            near.join(", ")
+            " It is not smallest at the smallest k for a = {}.",
+            lowest.join(", ")
         );
     }
+    let refined: Vec<(&str, f64, f64)> = ends
+        .iter()
+        .filter_map(|(a, .., r)| {
+            let (f, _) = a.fine.as_ref()?;
+            Some((a.label.as_str(), r.rms, f.rulings_wunderlich.as_ref()?.rms))
+        })
+        .collect();
+    if !refined.is_empty() {
+        let lower = refined.iter().filter(|(_, c, f)| f < c).count();
+        s += &format!(
+            " Refining m = {} → {} {} it ({}).",
+            params.rows,
+            params.fine_rows,
+            if lower == refined.len() {
+                "lowers"
+            } else if lower == 0 {
+                "does not lower"
+            } else {
+                "lowers only in part"
+            },
+            refined
+                .iter()
+                .map(|(l, c, f)| format!("{l}: {:.2}° → {:.2}°", c * deg, f * deg))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let from: Vec<f64> = ends.iter().map(|(.., r)| r.worst_from_inflection).collect();
+    let (lo, hi) = from
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), d| {
+            (l.min(*d), h.max(*d))
+        });
+    s += &format!(
+        " Where it fails: the largest differences ({}) sit {lo:.3}–{hi:.3} L from the ribbon's inflection (its node \
+         of smallest |κ|), where the ribbon's |κ| is {} × its maximum.",
+        ends.iter()
+            .map(|(.., r)| format!("{:.0}°", r.max * deg))
+            .collect::<Vec<_>>()
+            .join(", "),
+        ends.iter()
+            .map(|(.., r)| format!("{:.2}", r.worst_curvature))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let pairs: Vec<(&str, f64, f64)> = aspects
         .iter()
         .filter_map(|a| {
