@@ -227,7 +227,7 @@ fn ruling_table(r: &LimitResults) -> Table {
              centrelines (shift σ₀ of the ribbon's s/L at lattice point 0, direction, rms distance of the rigidly \
              aligned centrelines). Points where the ribbon's |κ| < {RULING_MASK_CURVATURE} max|κ| are masked. \
              \"worst at\": the ribbon's s/L and |κ|/max|κ| at the largest difference, and its distance along the loop \
-             from the ribbon's node of smallest |κ| (the inflection). Degrees.",
+             from the nearest local minimum of the ribbon's |κ| (an inflection). Degrees.",
             r.params.nodes, r.params.rows
         ),
         columns: [

@@ -278,8 +278,9 @@ pub struct RulingComparison {
     pub worst_fraction: f64,
     pub worst_curvature: f64,
     /// Arclength (fraction of `L`, along the loop either way) from the
-    /// largest difference to the ribbon's node of smallest `|κ|` (its
-    /// inflection).
+    /// largest difference to the nearest local minimum of the ribbon's
+    /// `|κ|` over its nodes (its inflections; a symmetric band has them in
+    /// pairs, so the global minimum alone would be half a loop off).
     pub worst_from_inflection: f64,
     /// Points compared, points masked.
     pub compared: usize,
@@ -302,12 +303,12 @@ pub fn compare_aligned(
     mask: f64,
 ) -> RulingComparison {
     let k_max = ribbon.curvature.iter().fold(0.0, |m: f64, k| m.max(*k));
-    let inflection = ribbon
-        .curvature
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(b.1))
-        .map_or(f64::NAN, |(i, _)| ribbon.fraction[i]);
+    let nodes = ribbon.curvature.len();
+    let c = &ribbon.curvature;
+    let minima: Vec<f64> = (0..nodes)
+        .filter(|&i| c[i] <= c[(i + nodes - 1) % nodes] && c[i] <= c[(i + 1) % nodes])
+        .map(|i| ribbon.fraction[i])
+        .collect();
     let (mut sum, mut sum_ref, mut max, mut compared, mut masked) = (0.0, 0.0, 0.0f64, 0, 0);
     let (mut worst_fraction, mut worst_curvature) = (f64::NAN, f64::NAN);
     let pairs = mapped(sheet, alignment.shift, alignment.reversed).zip(&sheet.angle);
@@ -339,10 +340,13 @@ pub fn compare_aligned(
         ribbon_rms: (sum_ref / n).sqrt(),
         worst_fraction,
         worst_curvature,
-        worst_from_inflection: {
-            let d = (worst_fraction - inflection).rem_euclid(1.0);
-            d.min(1.0 - d)
-        },
+        worst_from_inflection: minima
+            .iter()
+            .map(|m| {
+                let d = (worst_fraction - m).rem_euclid(1.0);
+                d.min(1.0 - d)
+            })
+            .fold(f64::NAN, f64::min),
         compared,
         masked,
         mask,

@@ -193,7 +193,8 @@ fn the_mask_drops_the_low_curvature_points_only() {
     assert_eq!(kept.masked, expected);
     let unmasked = compare(&ribbon, &sheet, 0.0);
     assert!(unmasked.max > 0.99, "the error shows without the mask");
-    // and it sits at the ribbon's smallest |κ| (θ = π/2, node 100)
+    // and it sits at a local minimum of the ribbon's |κ| (θ = π/2, node
+    // 100; the other is at θ = 3π/2, half a loop away)
     assert!(unmasked.worst_from_inflection < 1e-9, "{unmasked:?}");
     assert!(kept.worst_from_inflection > 0.0);
 }

@@ -306,7 +306,7 @@ fn the_ruling_sentence_is_computed_from_the_comparisons() {
     let s = ruling_conclusion(&p, &[with(true)]);
     assert!(s.contains("smaller than at k = 1e-3 at every a"), "{s}");
     assert!(
-        s.contains("sit 0.020–0.020 L from the ribbon's inflection"),
+        s.contains("sit 0.020–0.020 L from the ribbon's nearest inflection"),
         "{s}"
     );
     assert!(s.contains("0.15 × its maximum"), "{s}");

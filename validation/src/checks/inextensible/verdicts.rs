@@ -381,8 +381,8 @@ pub fn ruling_conclusion(params: &LimitParams, aspects: &[AspectLimit]) -> Strin
             (l.min(*d), h.max(*d))
         });
     s += &format!(
-        " Where it fails: the largest differences ({}) sit {lo:.3}–{hi:.3} L from the ribbon's inflection (its node \
-         of smallest |κ|), where the ribbon's |κ| is {} × its maximum.",
+        " Where it fails: the largest differences ({}) sit {lo:.3}–{hi:.3} L from the ribbon's nearest inflection (a \
+         local minimum of its |κ|), where the ribbon's |κ| is {} × its maximum.",
         ends.iter()
             .map(|(.., r)| format!("{:.0}°", r.max * deg))
             .collect::<Vec<_>>()
