@@ -7,9 +7,8 @@
 
 use super::checks::check_rows;
 use crate::checks::inextensible::rulings::RulingComparison;
-use crate::checks::inextensible::verdicts::{
-    speed_points, CONVERGENCE_EXPONENT, RULING_MASK_CURVATURE,
-};
+use crate::checks::inextensible::summaries::speed_points;
+use crate::checks::inextensible::verdicts::{CONVERGENCE_EXPONENT, RULING_MASK_CURVATURE};
 use crate::checks::inextensible::{LatticePoint, LimitResults};
 use crate::report::charts::{Axis, ChartSpec, LineChart, ScatterChart, Series};
 use crate::report::{Block, ChartRef, Datum, Section, Table};

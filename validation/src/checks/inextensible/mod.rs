@@ -42,9 +42,12 @@
 //!
 //! Files: this one (parameters, runs); [`verdicts`] (the fit, the
 //! resolution flag, the verdicts and the computed conclusion, pure);
-//! [`rulings`] (the ruling angles, the alignment, the masked rms); `tests`.
+//! [`rulings`] (the ruling angles, the alignment, the masked rms);
+//! [`summaries`] (the rulings', continuum's, speed and published-energy
+//! sentences and the speed points); `tests`.
 
 pub mod rulings;
+pub mod summaries;
 pub mod verdicts;
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! points with known exponents (no minimisation): each names the wrong
 //! input or implementation it catches.
 
+use super::summaries::*;
 use super::verdicts::*;
 use super::*;
 
