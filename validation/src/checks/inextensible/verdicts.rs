@@ -1,5 +1,6 @@
 //! What the inextensible-limit numbers say: the fitted exponent, the
-//! resolution flag, the verdicts and the conclusion sentence — pure
+//! resolution flag, the verdicts and the conclusion sentence (with the
+//! sentences of [`super::summaries`] appended) — pure
 //! functions of the measured points, so they are tested on synthetic data.
 //!
 //! * **Exponent**: `p` of `|1 − ratio| ∝ k^p`, least squares of
@@ -20,6 +21,9 @@
 //! `spring-rest-length+0.5%` it still holds (`p = 0.56`). The unit tests
 //! feed diverging and constant-offset ratios (`tests`).
 
+use super::summaries::{
+    continuum_conclusion, published_conclusion, ruling_conclusion, speed_conclusion,
+};
 use super::{AspectLimit, LimitParams, LimitResults};
 use crate::checks::CheckResult;
 
@@ -32,6 +36,15 @@ use crate::checks::CheckResult;
 /// `a = 4π` values at `m = 8…32` and `k = 1e-5, 1e-7` had been seen (none
 /// of the other `a`); declared in the study's rules table.
 pub const CONVERGENCE_EXPONENT: f64 = 0.25;
+
+/// The ruling comparison's mask ([`super::rulings`]): centreline points
+/// where the ribbon's `|κ|` is below this fraction of its maximum are left
+/// out (near an inflection or switching point the ruling is ill-defined:
+/// the sheet's principal directions are ill-conditioned there and the
+/// ribbon's `η = τ/κ` is regularised). Set on 2026-12-17 before any
+/// lattice ruling angle had been computed; not a pass/fail threshold (the
+/// comparison is a measurement), declared in the study's rules table.
+pub const RULING_MASK_CURVATURE: f64 = 0.1;
 
 /// Richardson extrapolation of `f(h)`, `f(h/2)` with order `p`.
 pub fn richardson(coarse: f64, fine: f64, order: f64) -> f64 {
@@ -49,6 +62,16 @@ pub fn fitted_exponent(ks: &[f64], ratios: &[f64]) -> Option<f64> {
         .map(|(k, r)| (*k, 1.0 - r))
         .unzip();
     (x.len() >= 3).then(|| crate::checks::log_log_slope(&x, &y))
+}
+
+/// Order `q` of `|1 − r| ∝ m^−q` from the ratios `r` on two meshes:
+/// `q = ln(|1 − r_coarse|/|1 − r_fine|)/ln(m_fine/m_coarse)`; `None` if
+/// either difference is 0 or not finite. Two points: an observed order,
+/// not a fit; at `k > 0` it mixes the mesh's share with the stretching's.
+pub fn mesh_order(coarse: f64, fine: f64, m: usize, m_fine: usize) -> Option<f64> {
+    let (dc, df) = ((1.0 - coarse).abs(), (1.0 - fine).abs());
+    let ok = dc > 0.0 && df > 0.0 && dc.is_finite() && df.is_finite() && m_fine != m;
+    ok.then(|| (dc / df).ln() / (m_fine as f64 / m as f64).ln())
 }
 
 /// The resolution flag (module docs); `None` without a fine mesh.
@@ -76,9 +99,19 @@ pub fn assemble(params: LimitParams, mut aspects: Vec<AspectLimit>, seconds: f64
             }
             _ => None,
         };
+        a.mesh_order = match (coarse, &a.fine) {
+            (Some(c), Some((f, _))) if f.converged => {
+                mesh_order(c.ratio_wunderlich, f.ratio_wunderlich, c.rows, f.rows)
+            }
+            _ => None,
+        };
     }
     let results = aspects.iter().map(verdict).collect();
-    let conclusion = conclusion(&params, &aspects);
+    let mut conclusion = conclusion(&params, &aspects);
+    conclusion += &continuum_conclusion(&aspects);
+    conclusion += &speed_conclusion(&params, &aspects);
+    conclusion += &ruling_conclusion(&params, &aspects);
+    conclusion += &published_conclusion(&aspects);
     LimitResults {
         params,
         aspects,
