@@ -239,6 +239,55 @@ fn pad_range_unchecked([lo, hi]: [f64; 2], log: bool, pad: f64) -> [f64; 2] {
     }
 }
 
+/// The colour scale of a field chart: `range` if usable (finite, `lo <
+/// hi`, `lo > 0` on a log scale), else fitted to the valid values of
+/// `values` — exactly their ends (the colour bar's labels), widened only
+/// where they coincide, `[0, 1]` (`[1, 10]` on log) without any. An
+/// unusable `range` is reported in `warnings`.
+pub fn colour_scale(
+    values: &[f64],
+    log: bool,
+    range: Option<[f64; 2]>,
+    warnings: &mut Vec<String>,
+) -> AxisCoord {
+    let fitted = || {
+        let (lo, hi) = values
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite() && (!log || *v > 0.0))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let [lo, hi] = if lo > hi {
+            if log {
+                [1.0, 10.0]
+            } else {
+                [0.0, 1.0]
+            }
+        } else if lo < hi {
+            [lo, hi]
+        } else {
+            pad_range([lo, hi], log, 0.0)
+        };
+        AxisCoord { lo, hi, log }
+    };
+    match range {
+        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi && (!log || lo > 0.0) => {
+            AxisCoord { lo, hi, log }
+        }
+        Some([lo, hi]) => {
+            warnings.push(format!(
+                "colour range [{}, {}] is not usable{}; fitted to the data",
+                fmt_num(lo),
+                fmt_num(hi),
+                if log { " on a log scale" } else { "" }
+            ));
+            fitted()
+        }
+        None => fitted(),
+    }
+}
+
 /// The coordinate for a spec axis: its fixed range if usable, else fitted
 /// to `data` (values valid for the scale). An unusable fixed range (not
 /// finite, `lo ≥ hi`, `lo ≤ 0` on log) is reported in `warnings`.
@@ -340,5 +389,34 @@ mod tests {
         assert!((r[0] - 1.0).abs() < 1e-12 && (r[1] - 100.0).abs() < 1e-9);
         let r = auto_range([2.0, 2.0], false, 0.05).unwrap();
         assert!(r[0] < 2.0 && r[1] > 2.0);
+    }
+
+    /// The field and shape charts' colour scale: the data's exact ends
+    /// (a padded fit, or one through `log10` and back, moves the colour
+    /// bar's end labels off the data), widened only where they coincide,
+    /// invalid values ignored, a usable fixed range kept and an unusable
+    /// one reported.
+    #[test]
+    fn colour_scale_is_the_datas_ends_or_a_usable_range() {
+        let mut w = Vec::new();
+        let c = colour_scale(&[0.3, f64::NAN, 0.7, 0.1], false, None, &mut w);
+        assert_eq!((c.lo, c.hi, c.log), (0.1, 0.7, false));
+        let c = colour_scale(&[3e-3, -1.0, 0.0, 7.0], true, None, &mut w);
+        assert_eq!((c.lo, c.hi, c.log), (3e-3, 7.0, true));
+        let c = colour_scale(&[2.0, 2.0], false, None, &mut w);
+        assert!(c.lo < 2.0 && c.hi > 2.0);
+        let c = colour_scale(&[f64::NAN], true, None, &mut w);
+        assert_eq!((c.lo, c.hi), (1.0, 10.0));
+        assert!(w.is_empty());
+        let c = colour_scale(&[0.1, 0.7], false, Some([-1.0, 1.0]), &mut w);
+        assert_eq!((c.lo, c.hi), (-1.0, 1.0));
+        assert!(w.is_empty());
+        let c = colour_scale(&[0.1, 0.7], true, Some([0.0, 1.0]), &mut w);
+        assert_eq!((c.lo, c.hi), (0.1, 0.7));
+        assert_eq!(w.len(), 1);
+        assert!(
+            w[0].contains("[0, 1] is not usable on a log scale"),
+            "{w:?}"
+        );
     }
 }

@@ -11,7 +11,7 @@
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
-use super::axis::{build_axis, pad_range, AxisCoord};
+use super::axis::{build_axis, colour_scale, AxisCoord};
 use super::colour::{viridis, NO_VALUE};
 use super::draw::{
     fit_text, font_at, footer, footer_height, mesh, no_data, render_svg, text, text_w, title,
@@ -124,41 +124,7 @@ fn prepare(c: &FieldHeatmap) -> Prepared {
             }
         ));
     }
-    let fitted = || {
-        let (lo, hi) = used
-            .iter()
-            .copied()
-            .filter(|v| value_ok(*v))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            });
-        let [lo, hi] = if lo > hi {
-            if clog {
-                [1.0, 10.0]
-            } else {
-                [0.0, 1.0]
-            }
-        } else {
-            // The data range itself; widened only when degenerate.
-            pad_range([lo, hi], clog, 0.0)
-        };
-        AxisCoord { lo, hi, log: clog }
-    };
-    let scale = match c.value_range {
-        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi && (!clog || lo > 0.0) => {
-            AxisCoord { lo, hi, log: clog }
-        }
-        Some([lo, hi]) => {
-            warnings.push(format!(
-                "colour range [{}, {}] is not usable{}; fitted to the data",
-                fmt_num(lo),
-                fmt_num(hi),
-                if clog { " on a log scale" } else { "" }
-            ));
-            fitted()
-        }
-        None => fitted(),
-    };
+    let scale = colour_scale(&used, clog, c.value_range, &mut warnings);
     let t = |v: Option<&f64>| match v {
         Some(&v) if value_ok(v) => scale.frac(v).clamp(0.0, 1.0),
         _ => f64::NAN,

@@ -19,7 +19,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 use serde::{Deserialize, Serialize};
 
-use super::axis::{pad_range, AxisCoord};
+use super::axis::{colour_scale, AxisCoord};
 use super::colour::{viridis, NO_VALUE};
 use super::draw::{
     fit_text, font_at, footer, render_svg, text, title, Drawn, BLACKISH, GREY, LABEL_PX, TICK_PX,
@@ -224,42 +224,7 @@ fn prepare(c: &ShapeView) -> Prepared {
             }
         ));
     }
-    let fitted = || {
-        let (lo, hi) = used
-            .iter()
-            .copied()
-            .filter(|v| value_ok(*v))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            });
-        let [lo, hi] = if lo > hi {
-            if clog {
-                [1.0, 10.0]
-            } else {
-                [0.0, 1.0]
-            }
-        } else if lo < hi {
-            // exactly the data's ends: the colour bar's labels
-            [lo, hi]
-        } else {
-            pad_range([lo, hi], clog, 0.0)
-        };
-        AxisCoord { lo, hi, log: clog }
-    };
-    let scale = match c.value_range {
-        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi && (!clog || lo > 0.0) => {
-            AxisCoord { lo, hi, log: clog }
-        }
-        Some([lo, hi]) => {
-            warnings.push(format!(
-                "colour range [{}, {}] is not usable; fitted to the data",
-                fmt_num(lo),
-                fmt_num(hi)
-            ));
-            fitted()
-        }
-        None => fitted(),
-    };
+    let scale = colour_scale(used, clog, c.value_range, &mut warnings);
     let t = |v: Option<&f64>| match v {
         Some(&v) if value_ok(v) => scale.frac(v).clamp(0.0, 1.0),
         _ => f64::NAN,
