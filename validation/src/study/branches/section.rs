@@ -310,7 +310,7 @@ fn events_table(branches: &[BandBranch]) -> Table {
         }
     }
     Table {
-        caption: "Folds and bifurcations the driver reported (none: no row)".into(),
+        caption: "Folds and bifurcations the driver reported (one row per event; a branch without events has none)".into(),
         columns: [
             "a",
             "branch",
