@@ -350,6 +350,7 @@ fn readers_never_panic_on_mutated_input() {
         scene: checkpoint_scene.clone(),
         iteration: 3,
         energy: 1.25e-3,
+        method: Some("newton".to_string()),
         x: vec![0.5; 9],
     })
     .unwrap();

@@ -10,6 +10,15 @@
 //! run's results are written. `latcon run … --resume` restarts the minimiser
 //! from it (the minimiser's internal state — L-BFGS memory, FIRE velocities,
 //! Newton's shift — restarts; the point does not).
+//!
+//! The iteration budget is the run's, not the resumed part's: a checkpoint
+//! records the minimiser that wrote it, and a resumed run of the same
+//! minimiser gets `max_iterations − iteration` more iterations (none when
+//! the checkpoint is at or past the limit: the run only measures and
+//! writes the checkpoint's state), so the same command with `--resume`
+//! stops where the uninterrupted run would have. Another minimiser (its
+//! iterations are not comparable) or a checkpoint without a method (written
+//! before it was recorded) gets its full `max_iterations`.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -39,7 +48,38 @@ pub struct Checkpoint {
     pub iteration: usize,
     #[serde(with = "crate::report::serde_num::f64_or_str")]
     pub energy: f64,
+    /// The minimiser that took the state (`newton`, `lbfgs`, …; absent in
+    /// checkpoints written before it was recorded): a resumed run of the
+    /// same minimiser counts `iteration` against its budget
+    /// ([`remaining_iterations`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<String>,
     pub x: Vec<f64>,
+}
+
+/// What a run's positions mean, the key a checkpoint must match: the
+/// resolved scene as JSON without its minimiser, output and description
+/// (so a run may resume with another method or tolerance).
+pub fn checkpoint_scene(scene: &crate::scene::Scene) -> Result<serde_json::Value, String> {
+    let mut scene_json = serde_json::to_value(scene).map_err(|e| e.to_string())?;
+    if let Some(o) = scene_json.as_object_mut() {
+        for volatile in ["minimiser", "output", "description"] {
+            o.remove(volatile);
+        }
+    }
+    Ok(scene_json)
+}
+
+/// The iterations left to a run of `method` with budget `max_iterations`
+/// resumed from `checkpoint` (module docs): `max_iterations − iteration`
+/// (at least 0) if the checkpoint was written by the same method, else
+/// `max_iterations`.
+pub fn remaining_iterations(checkpoint: &Checkpoint, method: &str, max_iterations: usize) -> usize {
+    if checkpoint.method.as_deref() == Some(method) {
+        max_iterations.saturating_sub(checkpoint.iteration)
+    } else {
+        max_iterations
+    }
 }
 
 /// Path of the checkpoint of scene `name` in `out`.
@@ -103,6 +143,8 @@ pub struct RunObserver<'a> {
     pub progress: &'a mut RunProgress,
     pub checkpoint: Option<(PathBuf, serde_json::Value)>,
     pub iteration_offset: usize,
+    /// The minimiser's name, recorded in every checkpoint.
+    pub method: Option<String>,
     last: Instant,
     pub error: Option<String>,
 }
@@ -116,6 +158,7 @@ impl<'a> RunObserver<'a> {
             progress,
             checkpoint,
             iteration_offset: 0,
+            method: None,
             last: Instant::now(),
             error: None,
         }
@@ -133,6 +176,7 @@ impl Observer for RunObserver<'_> {
                 scene: scene.clone(),
                 iteration: self.iteration_offset + entry.iteration,
                 energy: entry.energy,
+                method: self.method.clone(),
                 x: x.to_vec(),
             };
             if let Err(e) = write_checkpoint(path, &c) {
@@ -155,6 +199,7 @@ mod tests {
             scene: serde_json::json!({"name": "t"}),
             iteration: 7,
             energy,
+            method: None,
             x,
         }
     }
@@ -193,5 +238,73 @@ mod tests {
             .unwrap()
             .unwrap();
         assert_eq!(c.energy, 2.0);
+    }
+
+    /// The m = 2 Möbius band run by `method` for at most `max_iterations`
+    /// (a gradient tolerance it cannot reach, so every run ends on its
+    /// budget), resumed from the checkpoint in `dir` if there is one.
+    fn band(method: &str, max_iterations: usize, dir: &Path) -> super::super::RunOutcome {
+        let set = [
+            "m=2".to_string(),
+            "a=2pi".to_string(),
+            "gtol=1e-300".to_string(),
+            format!("method={method}"),
+            format!("max_iterations={max_iterations}"),
+        ];
+        let (scene, source) = crate::scene::load("mobius", &set).unwrap();
+        let control = super::super::RunControl {
+            checkpoint_dir: Some(dir.to_path_buf()),
+            resume: true,
+            ..Default::default()
+        };
+        super::super::run_scene_with(&scene, &source, &control).unwrap()
+    }
+
+    /// Catches a resumed run that gets its whole `max_iterations` again
+    /// (the mutant: `remaining_iterations` returning `max_iterations`):
+    /// the 982 782-vertex band resumed at iteration 3 with
+    /// `max_iterations = 5` ran on past iteration 5, which was taken for
+    /// slow post-processing. A checkpoint of Newton at iteration 3 leaves
+    /// a Newton run of budget 5 two iterations, one at iteration 5 none
+    /// (the checkpoint's state is measured as it is), and an L-BFGS run or
+    /// a checkpoint without a method the full 5.
+    #[test]
+    fn a_resumed_run_counts_the_checkpoints_iterations_against_its_budget() {
+        let dir = tempfile::tempdir().unwrap();
+        let first = band("newton", 3, dir.path());
+        assert_eq!(first.minimiser.as_ref().unwrap().iterations, 3);
+        let (scene, _) = crate::scene::load("mobius", &["m=2".into(), "a=2pi".into()]).unwrap();
+        let path = checkpoint_path(dir.path(), &scene.name);
+        let write = |iteration: usize, method: Option<&str>| {
+            let c = Checkpoint {
+                scene: checkpoint_scene(&scene).unwrap(),
+                iteration,
+                energy: first.minimiser.as_ref().unwrap().energy,
+                method: method.map(String::from),
+                x: first.x.clone(),
+            };
+            write_checkpoint(&path, &c).unwrap();
+        };
+        for (iteration, method, run_by, want) in [
+            (3, Some("newton"), "newton", 2),
+            (5, Some("newton"), "newton", 0),
+            (9, Some("newton"), "newton", 0),
+            (3, Some("newton"), "lbfgs", 5),
+            (3, None, "newton", 5),
+        ] {
+            write(iteration, method);
+            let o = band(run_by, 5, dir.path());
+            let r = o.minimiser.as_ref().unwrap();
+            assert_eq!(
+                (r.iterations, r.stop),
+                (want, latcon::minimise::StopReason::MaxIterations),
+                "checkpoint at {iteration} by {method:?}, resumed by {run_by}"
+            );
+            let resumed = o.start_info.resumed_from.as_ref().expect("resumed");
+            assert_eq!(resumed.iteration, iteration);
+            if want == 0 {
+                assert_eq!(o.x, first.x, "no iteration: the checkpoint's state");
+            }
+        }
     }
 }

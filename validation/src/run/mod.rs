@@ -310,12 +310,7 @@ pub fn run_scene_with(
     };
     // what positions mean: mesh, start and model (not the minimiser's
     // settings, so a run may resume with another method or tolerance)
-    let mut scene_json = serde_json::to_value(scene).map_err(|e| e.to_string())?;
-    if let Some(o) = scene_json.as_object_mut() {
-        for volatile in ["minimiser", "output", "description"] {
-            o.remove(volatile);
-        }
-    }
+    let scene_json = checkpoint::checkpoint_scene(scene)?;
     let checkpoint = control.checkpoint_dir.as_ref().map(|d| {
         (
             checkpoint::checkpoint_path(d, &scene.name),
@@ -323,16 +318,18 @@ pub fn run_scene_with(
         )
     });
     let mut resumed_from = None;
+    let mut resumed = None;
     if control.resume {
         if let Some((path, _)) = &checkpoint {
-            if let Some(c) = checkpoint::read_checkpoint(path, &scene_json, start.x.len())? {
+            if let Some(mut c) = checkpoint::read_checkpoint(path, &scene_json, start.x.len())? {
                 start.info.resumed_from = Some(ResumedFrom {
                     checkpoint: path.display().to_string(),
                     iteration: c.iteration,
                     energy: c.energy,
                 });
                 resumed_from = Some(c.iteration);
-                start.x = c.x;
+                start.x = std::mem::take(&mut c.x);
+                resumed = Some(c);
             }
         }
     }
@@ -341,7 +338,15 @@ pub fn run_scene_with(
     let (x, minimiser, minimiser_options) = if scene.minimiser.method.is_none() {
         (start.x.clone(), None, None)
     } else {
-        let options = minimiser_options(scene, model.energy(), &start.x, lm.spacing);
+        let mut options = minimiser_options(scene, model.energy(), &start.x, lm.spacing);
+        if let Some(c) = &resumed {
+            // the budget is the whole run's (checkpoint module docs)
+            options.stop.max_iterations = checkpoint::remaining_iterations(
+                c,
+                options.method.as_str(),
+                options.stop.max_iterations,
+            );
+        }
         let mut bar = progress::RunProgress::new(
             control.show_progress,
             &scene.name,
@@ -350,6 +355,7 @@ pub fn run_scene_with(
         );
         let mut observer = checkpoint::RunObserver::new(&mut bar, checkpoint.clone());
         observer.iteration_offset = resumed_from.unwrap_or(0);
+        observer.method = Some(options.method.as_str().to_string());
         let r = minimise_observed(model.energy(), start.x.clone(), &options, &mut observer);
         if let Some(e) = observer.error.take() {
             return Err(format!("checkpoint: {e}"));
@@ -363,6 +369,7 @@ pub fn run_scene_with(
                         scene: scene_json.clone(),
                         iteration: resumed_from.unwrap_or(0) + r.iterations,
                         energy: r.energy,
+                        method: Some(options.method.as_str().to_string()),
                         x: r.x.clone(),
                     },
                 )?;
