@@ -62,7 +62,8 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
         /// Continue from the checkpoint a previous, interrupted run of the
-        /// same scene left in the output directory.
+        /// same scene left in the output directory (with the same minimiser,
+        /// the checkpoint's iterations count against max_iterations).
         #[arg(long)]
         resume: bool,
         /// Also compute the N lowest Hessian eigenpairs of the final state
