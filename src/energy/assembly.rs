@@ -197,15 +197,18 @@ impl Energy {
                 continue;
             }
             let (weight, term) = (factor * t.weight, t.term.as_ref());
-            let outs = per_stencil(term, x, Order::Gradient);
             let mut value = 0.0;
-            for s in 0..outs.len() {
-                value += outs.value(s);
-                let st = term.stencil(s);
-                let gl = outs.gradient(s, st.len());
-                for (a, &v) in st.iter().enumerate() {
-                    for d in 0..3 {
-                        g[3 * v + d] += weight * gl[3 * a + d];
+            for range in batches(term) {
+                let lo = range.start;
+                let outs = per_stencil_range(term, x, Order::Gradient, range);
+                for i in 0..outs.len() {
+                    value += outs.value(i);
+                    let st = term.stencil(lo + i);
+                    let gl = outs.gradient(i, st.len());
+                    for (a, &v) in st.iter().enumerate() {
+                        for d in 0..3 {
+                            g[3 * v + d] += weight * gl[3 * a + d];
+                        }
                     }
                 }
             }
@@ -247,44 +250,49 @@ impl Energy {
                 continue;
             }
             let (weight, term) = (factor * wt.weight, wt.term.as_ref());
-            let mut outs = per_stencil(term, x, Order::Hessian);
-            if options.project_psd {
-                let sign = weight.signum();
-                let parallel = outs.len() >= PARALLEL_THRESHOLD;
-                let mut blocks = outs.hessians_mut();
-                let project = |(s, h): (usize, &mut &mut [f64])| {
-                    let m = 3 * term.stencil(s).len();
-                    project_psd(&mut h[..m * m], m, sign);
-                };
-                if parallel {
-                    blocks.par_iter_mut().enumerate().for_each(project);
-                } else {
-                    blocks.iter_mut().enumerate().for_each(project);
-                }
-            }
             let mut value = 0.0;
-            for s in 0..outs.len() {
-                value += outs.value(s);
-                let st = term.stencil(s);
-                let n = st.len();
-                let gl = outs.gradient(s, n);
-                let hl = outs.hessian(s, n);
-                let sc = &pattern.scatter[ti][pattern.scatter_offsets[ti][s]..];
-                for (a, &v) in st.iter().enumerate() {
-                    for d in 0..3 {
-                        g[3 * v + d] += weight * gl[3 * a + d];
+            for range in batches(term) {
+                let lo = range.start;
+                let mut outs = per_stencil_range(term, x, Order::Hessian, range);
+                if options.project_psd {
+                    let sign = weight.signum();
+                    let parallel = term.n_stencils() >= PARALLEL_THRESHOLD;
+                    let mut blocks = outs.hessians_mut();
+                    let project = |(i, h): (usize, &mut &mut [f64])| {
+                        let m = 3 * term.stencil(lo + i).len();
+                        project_psd(&mut h[..m * m], m, sign);
+                    };
+                    if parallel {
+                        blocks.par_iter_mut().enumerate().for_each(project);
+                    } else {
+                        blocks.iter_mut().enumerate().for_each(project);
                     }
                 }
-                for a in 0..n {
-                    for b in 0..n {
-                        let base = sc[a * n + b];
-                        let cb = st[b];
-                        for d2 in 0..3 {
-                            // column 3·cb + d2 starts at col_ptr; rows 3·v_a + d1
-                            let col_start = pattern.col_ptr[3 * cb + d2] - pattern.col_ptr[3 * cb];
-                            for d1 in 0..3 {
-                                values[base + col_start + d1] +=
-                                    weight * hl[(3 * a + d1) * 3 * n + 3 * b + d2];
+                for i in 0..outs.len() {
+                    let s = lo + i;
+                    value += outs.value(i);
+                    let st = term.stencil(s);
+                    let n = st.len();
+                    let gl = outs.gradient(i, n);
+                    let hl = outs.hessian(i, n);
+                    let sc = &pattern.scatter[ti][pattern.scatter_offsets[ti][s]..];
+                    for (a, &v) in st.iter().enumerate() {
+                        for d in 0..3 {
+                            g[3 * v + d] += weight * gl[3 * a + d];
+                        }
+                    }
+                    for a in 0..n {
+                        for b in 0..n {
+                            let base = sc[a * n + b];
+                            let cb = st[b];
+                            for d2 in 0..3 {
+                                // column 3·cb + d2 starts at col_ptr; rows 3·v_a + d1
+                                let col_start =
+                                    pattern.col_ptr[3 * cb + d2] - pattern.col_ptr[3 * cb];
+                                for d1 in 0..3 {
+                                    values[base + col_start + d1] +=
+                                        weight * hl[(3 * a + d1) * 3 * n + 3 * b + d2];
+                                }
                             }
                         }
                     }
@@ -300,6 +308,62 @@ impl Energy {
             diag: pattern.diag.clone(),
         };
         (total, h)
+    }
+
+    /// Value and gradient (into `g`) of `E_stretch + soft_scale · E_rest`
+    /// and its Hessian applied to `v` (into `hv`), without a global matrix:
+    /// each batch of local Hessians is multiplied as it is computed, in
+    /// stencil order (the sums are those of the assembled Hessian's
+    /// product up to round-off).
+    pub fn value_gradient_hessian_vector_scaled(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        v: &[f64],
+        hv: &mut [f64],
+        soft_scale: f64,
+    ) -> f64 {
+        assert_eq!(x.len(), self.dim());
+        assert_eq!(g.len(), self.dim());
+        assert_eq!(v.len(), self.dim());
+        assert_eq!(hv.len(), self.dim());
+        g.iter_mut().for_each(|e| *e = 0.0);
+        hv.iter_mut().for_each(|e| *e = 0.0);
+        let mut total = 0.0;
+        for wt in &self.terms {
+            let factor = Self::factor(wt, soft_scale);
+            if factor == 0.0 {
+                continue;
+            }
+            let (weight, term) = (factor * wt.weight, wt.term.as_ref());
+            let mut value = 0.0;
+            for range in batches(term) {
+                let lo = range.start;
+                let outs = per_stencil_range(term, x, Order::Hessian, range);
+                for i in 0..outs.len() {
+                    value += outs.value(i);
+                    let st = term.stencil(lo + i);
+                    let n = st.len();
+                    let gl = outs.gradient(i, n);
+                    let hl = outs.hessian(i, n);
+                    for (a, &va) in st.iter().enumerate() {
+                        for d1 in 0..3 {
+                            g[3 * va + d1] += weight * gl[3 * a + d1];
+                            let row = &hl[(3 * a + d1) * 3 * n..(3 * a + d1 + 1) * 3 * n];
+                            let mut acc = 0.0;
+                            for (b, &vb) in st.iter().enumerate() {
+                                for d2 in 0..3 {
+                                    acc += row[3 * b + d2] * v[3 * vb + d2];
+                                }
+                            }
+                            hv[3 * va + d1] += weight * acc;
+                        }
+                    }
+                }
+            }
+            total += weight * value;
+        }
+        total
     }
 
     fn build_pattern(&self) -> Pattern {
@@ -446,6 +510,19 @@ struct Chunk {
 /// Stencils per parallel work item.
 const CHUNK: usize = 256;
 
+/// Stencils whose local results are held at once by the Hessian assembly
+/// (a multiple of [`CHUNK`]): the local blocks of a whole term were the
+/// largest allocation of a large assembly (the lattice's angular springs,
+/// 3 stencils of 81 entries a vertex: 1.9 KB/vertex; the continuum's
+/// one-rings, up to 441 a vertex), now at most this many stencils' worth.
+const BATCH: usize = 64 * CHUNK;
+
+/// The stencil ranges of `term` that [`BATCH`] allows at once, in order.
+fn batches(term: &dyn Term) -> impl Iterator<Item = std::ops::Range<usize>> {
+    let n = term.n_stencils();
+    (0..n.div_ceil(BATCH)).map(move |b| b * BATCH..((b + 1) * BATCH).min(n))
+}
+
 impl LocalOuts {
     pub fn len(&self) -> usize {
         self.n
@@ -481,7 +558,22 @@ impl LocalOuts {
 /// Evaluates every stencil of `term`, in parallel above a threshold; the
 /// output is in stencil order either way (and bitwise identical).
 pub(crate) fn per_stencil(term: &dyn Term, x: &[f64], order: Order) -> LocalOuts {
-    let n = term.n_stencils();
+    per_stencil_range(term, x, order, 0..term.n_stencils())
+}
+
+/// [`per_stencil`] for the stencils `range` only; the output's stencil `i`
+/// is the term's stencil `range.start + i`. Whether the chunks run in
+/// parallel depends on the term's stencil count, not on the range, so a
+/// term's results do not depend on how its stencils are batched.
+pub(crate) fn per_stencil_range(
+    term: &dyn Term,
+    x: &[f64],
+    order: Order,
+    range: std::ops::Range<usize>,
+) -> LocalOuts {
+    let total = term.n_stencils();
+    let start = range.start;
+    let n = range.end - range.start;
     let stride = 3 * term.max_stencil_size();
     let gstride = if order >= Order::Gradient { stride } else { 0 };
     let hstride = if order == Order::Hessian {
@@ -493,6 +585,7 @@ pub(crate) fn per_stencil(term: &dyn Term, x: &[f64], order: Order) -> LocalOuts
         let lo = c * CHUNK;
         let hi = (lo + CHUNK).min(n);
         let len = hi - lo;
+        let (lo, hi) = (start + lo, start + hi);
         let mut values = vec![0.0; len];
         let mut gradients = vec![0.0; len * gstride];
         let mut hessians = vec![0.0; len * hstride];
@@ -522,7 +615,7 @@ pub(crate) fn per_stencil(term: &dyn Term, x: &[f64], order: Order) -> LocalOuts
         }
     };
     let n_chunks = n.div_ceil(CHUNK);
-    let chunks: Vec<Chunk> = if n >= PARALLEL_THRESHOLD {
+    let chunks: Vec<Chunk> = if total >= PARALLEL_THRESHOLD {
         (0..n_chunks).into_par_iter().map(eval_chunk).collect()
     } else {
         (0..n_chunks).map(eval_chunk).collect()

@@ -37,6 +37,19 @@ impl SymmetricCsc {
         }
     }
 
+    /// The values of [`SymmetricCsc::lower_triangle`] only, into `out`
+    /// (cleared first): the same entries in the same order.
+    pub fn lower_values_into(&self, out: &mut Vec<f64>) {
+        out.clear();
+        for c in 0..self.n {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                if self.row_idx[p] >= c {
+                    out.push(self.values[p]);
+                }
+            }
+        }
+    }
+
     /// The lower triangle in compressed columns (diagonal first in each
     /// column), row indices converted by `index`: `(col_ptr, rows, values)`.
     pub fn lower_triangle<I>(&self, index: impl Fn(usize) -> I) -> (Vec<usize>, Vec<I>, Vec<f64>) {

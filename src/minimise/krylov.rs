@@ -31,6 +31,7 @@
 //!   rigid modes (projected PCG), so iterates stay in their complement.
 
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 use super::run::{dot, project_out};
 use crate::energy::SymmetricCsc;
@@ -60,8 +61,13 @@ impl Default for KrylovParams {
 /// PCG with an IC(0) preconditioner for `(H + λI) d = b` (module doc).
 pub(crate) struct ShiftedPcg {
     n: usize,
-    col_ptr: Vec<usize>,
-    rows: Vec<u32>,
+    /// The lower triangle's pattern, shared with siblings on the same
+    /// matrix pattern ([`ShiftedPcg::sibling`]).
+    col_ptr: Arc<[usize]>,
+    rows: Arc<[u32]>,
+    /// The full pattern it was extracted from (`SymmetricCsc::row_idx`):
+    /// a matrix on the same pattern is loaded in place.
+    source: Arc<[usize]>,
     /// Lower-triangle values of `H` (diagonal first in each column).
     lower: Vec<f64>,
     /// IC(0) factor values on the same pattern.
@@ -89,8 +95,9 @@ impl ShiftedPcg {
         Self {
             n: h.n,
             factor: vec![0.0; lower.len()],
-            col_ptr,
-            rows,
+            col_ptr: col_ptr.into(),
+            rows: rows.into(),
+            source: h.row_idx.clone(),
             lower,
             shift: 0.0,
             alpha: 0.0,
@@ -103,16 +110,41 @@ impl ShiftedPcg {
 
     /// Loads the values of `h` (its pattern may differ from the last).
     pub fn load(&mut self, h: &SymmetricCsc) {
+        if h.n == self.n && Arc::ptr_eq(&h.row_idx, &self.source) {
+            // same pattern: refill the values, allocate nothing
+            h.lower_values_into(&mut self.lower);
+            return;
+        }
         let (col_ptr, rows, lower) = h.lower_triangle(|r| r as u32);
         if lower.len() != self.factor.len() {
             self.factor = vec![0.0; lower.len()];
         }
-        (self.n, self.col_ptr, self.rows, self.lower) = (h.n, col_ptr, rows, lower);
+        (self.n, self.col_ptr, self.rows, self.lower) = (h.n, col_ptr.into(), rows.into(), lower);
+        self.source = h.row_idx.clone();
     }
 
-    /// A solver for another matrix, with this one's parameters.
+    /// A solver for another matrix, with this one's parameters (and its
+    /// pattern, shared, where `h` has the same one).
     pub fn sibling(&self, h: &SymmetricCsc) -> Self {
-        Self::new(h, self.params)
+        if h.n != self.n || !Arc::ptr_eq(&h.row_idx, &self.source) {
+            return Self::new(h, self.params);
+        }
+        let mut lower = Vec::new();
+        h.lower_values_into(&mut lower);
+        Self {
+            n: h.n,
+            factor: vec![0.0; lower.len()],
+            col_ptr: self.col_ptr.clone(),
+            rows: self.rows.clone(),
+            source: self.source.clone(),
+            lower,
+            shift: 0.0,
+            alpha: 0.0,
+            params: self.params,
+            reference: None,
+            iterations: 0,
+            solves: 0,
+        }
     }
 
     /// Prepares solves with `H + shift·I`: the IC(0) preconditioner, with

@@ -85,14 +85,15 @@ impl Stepper<'_> {
         let n = x.len();
         let options = HessianOptions::default();
         let mut gx = vec![0.0; n];
-        let (_, hx) = obj.value_gradient_hessian_scaled(x, &mut gx, options, 0.0)?;
+        // H_stiff(x) d without assembling H_stiff(x) (a Hessian's worth of
+        // memory less at the corrector, the run's peak)
+        let mut hd = vec![0.0; n];
+        obj.value_gradient_hessian_vector_scaled(x, &mut gx, d, &mut hd, 0.0)?;
         let y = offset(x, 1.0, d);
         let mut gy = vec![0.0; n];
         let (_, hy) = obj.value_gradient_hessian_scaled(&y, &mut gy, options, 0.0)?;
         run.evaluations += 2;
         run.hessian_evaluations += 2;
-        let mut hd = vec![0.0; n];
-        hx.mul_vec(d, &mut hd);
         let mut r: Vec<f64> = (0..n).map(|i| gy[i] - gx[i] - hd[i]).collect();
         project_out(modes, &mut r);
         if !all_finite(&r) || !all_finite(&hy.values) {
@@ -106,6 +107,8 @@ impl Stepper<'_> {
             Some(s) => s.load(&hy),
             None => self.stiff = Some(self.solver.sibling(&hy)),
         }
+        // the solver holds its own copy
+        drop(hy);
         let stiff: &mut StepSolver = self.stiff.as_mut()?;
         for _ in 0..=self.params.max_shift_increases {
             run.factorisations += 1;

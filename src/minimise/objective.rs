@@ -62,6 +62,24 @@ pub trait Objective: Sync {
     ) -> Option<(f64, SymmetricCsc)> {
         None
     }
+
+    /// [`Objective::value_scaled`] with its gradient (into `g`) and its
+    /// Hessian applied to `v` (into `hv`); `None` without a split. The
+    /// default assembles the Hessian; an objective that can apply it
+    /// without a global matrix (less memory) overrides this.
+    fn value_gradient_hessian_vector_scaled(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        v: &[f64],
+        hv: &mut [f64],
+        soft_scale: f64,
+    ) -> Option<f64> {
+        let (value, h) =
+            self.value_gradient_hessian_scaled(x, g, HessianOptions::default(), soft_scale)?;
+        h.mul_vec(v, hv);
+        Some(value)
+    }
 }
 
 impl Objective for Energy {
@@ -106,5 +124,17 @@ impl Objective for Energy {
     ) -> Option<(f64, SymmetricCsc)> {
         self.splits()
             .then(|| Energy::value_gradient_hessian_scaled(self, x, g, options, soft_scale))
+    }
+    /// Matrix-free ([`Energy::value_gradient_hessian_vector_scaled`]).
+    fn value_gradient_hessian_vector_scaled(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        v: &[f64],
+        hv: &mut [f64],
+        soft_scale: f64,
+    ) -> Option<f64> {
+        self.splits()
+            .then(|| Energy::value_gradient_hessian_vector_scaled(self, x, g, v, hv, soft_scale))
     }
 }

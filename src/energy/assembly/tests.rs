@@ -126,6 +126,133 @@ fn parallel_path_matches_a_direct_sum() {
 }
 
 #[test]
+fn batched_assembly_matches_a_direct_sum() {
+    // more stencils than two batches, the last batch partial: a wrong
+    // stencil offset inside a batch, or a dropped batch, changes the matrix
+    let nv = 3000;
+    let pairs: Vec<[usize; 2]> = (0..2 * BATCH + 1234)
+        .map(|i| [(i * 7) % nv, (i * 13 + 1 + i / nv) % nv])
+        .filter(|p| p[0] != p[1])
+        .collect();
+    assert!(pairs.len() > 2 * BATCH && pairs.len() % BATCH != 0);
+    let x: Vec<f64> = (0..3 * nv).map(|i| (i as f64 * 0.61).sin()).collect();
+    let e = Energy::new(nv).with_term(
+        1.5,
+        Box::new(Pairs {
+            pairs: pairs.clone(),
+        }),
+    );
+    let mut g = vec![0.0; 3 * nv];
+    let (v, h) = e.value_gradient_hessian(&x, &mut g, HessianOptions::default());
+    // direct sums: the pair Laplacian (times 1.5 in every component) and
+    // the gradient of ½|x_a − x_b − c|²
+    let c = [0.3, -0.2, 0.1];
+    let mut value = 0.0;
+    let mut grad = vec![0.0; 3 * nv];
+    let mut lap = std::collections::HashMap::new();
+    for p in &pairs {
+        for k in 0..3 {
+            let d = x[3 * p[0] + k] - x[3 * p[1] + k] - c[k];
+            value += 0.75 * d * d;
+            grad[3 * p[0] + k] += 1.5 * d;
+            grad[3 * p[1] + k] -= 1.5 * d;
+        }
+        for (a, b, w) in [
+            (p[0], p[0], 1.5),
+            (p[1], p[1], 1.5),
+            (p[0], p[1], -1.5),
+            (p[1], p[0], -1.5),
+        ] {
+            *lap.entry((a, b)).or_insert(0.0) += w;
+        }
+    }
+    assert!((v - value).abs() < 1e-12 * value);
+    let mut g2 = vec![0.0; 3 * nv];
+    let v2 = e.value_gradient(&x, &mut g2);
+    assert!((v2 - value).abs() < 1e-12 * value);
+    for i in 0..3 * nv {
+        assert!((g[i] - grad[i]).abs() < 1e-10, "{i}");
+        assert!((g2[i] - grad[i]).abs() < 1e-10, "{i}");
+    }
+    let dense_entries: usize = lap.len() * 3;
+    let mut nonzero = 0;
+    for (&(a, b), &w) in &lap {
+        for k in 0..3 {
+            assert!((h.get(3 * a + k, 3 * b + k) - w).abs() < 1e-12, "({a},{b})");
+            nonzero += 1;
+        }
+    }
+    assert_eq!(nonzero, dense_entries);
+    // and nothing else: the entries' total equals the reference's
+    let sum_h: f64 = h.values.iter().map(|v| v.abs()).sum();
+    let sum_ref: f64 = lap.values().map(|v| v.abs()).sum::<f64>() * 3.0;
+    assert!((sum_h - sum_ref).abs() < 1e-9, "{sum_h} vs {sum_ref}");
+}
+
+/// [`Pairs`] as a bending (soft) term, for the split `E_stretch + s E_rest`.
+struct SoftPairs(Pairs);
+impl Term for SoftPairs {
+    fn name(&self) -> &str {
+        "soft-pairs"
+    }
+    fn role(&self) -> TermRole {
+        TermRole::LatticeBending
+    }
+    fn n_stencils(&self) -> usize {
+        self.0.n_stencils()
+    }
+    fn stencil(&self, s: usize) -> &[usize] {
+        self.0.stencil(s)
+    }
+    fn max_stencil_size(&self) -> usize {
+        2
+    }
+    fn local(&self, s: usize, x: &[f64], order: Order, g: &mut [f64], h: &mut [f64]) -> f64 {
+        self.0.local(s, x, order, g, h)
+    }
+}
+
+#[test]
+fn matrix_free_hessian_product_matches_the_assembled_one() {
+    // two weighted terms, one stiff and one soft, the stiff one over more
+    // stencils than two batches: a lost weight, soft scale or stencil
+    // offset inside a batch changes the product
+    let nv = 3000;
+    let stiff: Vec<[usize; 2]> = (0..2 * BATCH + 1234)
+        .map(|i| [(i * 7) % nv, (i * 13 + 1 + i / nv) % nv])
+        .filter(|p| p[0] != p[1])
+        .collect();
+    let soft: Vec<[usize; 2]> = (0..5000)
+        .map(|i| [i % nv, (i * 31 + 5) % nv])
+        .filter(|p| p[0] != p[1])
+        .collect();
+    let e = Energy::new(nv)
+        .with_term(1.5, Box::new(Pairs { pairs: stiff }))
+        .with_term(0.7, Box::new(SoftPairs(Pairs { pairs: soft })));
+    let x: Vec<f64> = (0..3 * nv).map(|i| (i as f64 * 0.61).sin()).collect();
+    let v: Vec<f64> = (0..3 * nv).map(|i| (i as f64 * 1.37).cos()).collect();
+    for scale in [0.0, 0.3, 1.0] {
+        let mut g = vec![0.0; 3 * nv];
+        let (value, h) =
+            e.value_gradient_hessian_scaled(&x, &mut g, HessianOptions::default(), scale);
+        let mut want = vec![0.0; 3 * nv];
+        h.mul_vec(&v, &mut want);
+        let (mut g2, mut hv) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+        let value2 = e.value_gradient_hessian_vector_scaled(&x, &mut g2, &v, &mut hv, scale);
+        assert!((value2 - value).abs() <= 1e-12 * value.abs(), "{scale}");
+        for i in 0..3 * nv {
+            assert!((g2[i] - g[i]).abs() <= 1e-10, "gradient {i} at {scale}");
+            assert!(
+                (hv[i] - want[i]).abs() <= 1e-10 * (1.0 + want[i].abs()),
+                "product {i} at {scale}: {} vs {}",
+                hv[i],
+                want[i]
+            );
+        }
+    }
+}
+
+#[test]
 fn rigid_modes_are_orthonormal() {
     let x: Vec<f64> = (0..30).map(|i| (i as f64 * 1.3).cos()).collect();
     let m = rigid_modes(&x);

@@ -258,3 +258,36 @@ fn auto_chooses_by_vertex_count() {
     assert!(LinearSolver::Krylov.is_krylov_for(3, &params));
     assert!(!LinearSolver::Direct.is_krylov_for(3 * 10_000, &params));
 }
+
+#[test]
+fn a_matrix_on_the_same_pattern_is_loaded_in_place_and_solved_as_a_fresh_one() {
+    // the in-place load (shared pattern) and a sibling must solve with the
+    // new values: a load that kept the old ones, or a sibling that copied
+    // them from the source solver, gives the old matrix's solution
+    let a = grid_laplacian(20);
+    // another SPD matrix on the same pattern: 2A + I
+    let mut b_mat = a.clone();
+    b_mat.values.iter_mut().for_each(|v| *v *= 2.0);
+    for &d in b_mat.diag.iter() {
+        b_mat.values[d] += 1.0;
+    }
+    let n = a.n;
+    assert!(Arc::ptr_eq(&a.row_idx, &b_mat.row_idx));
+    let rhs: Vec<f64> = (0..n).map(|i| ((i * 13) % 11) as f64 - 5.0).collect();
+    let solve = |pcg: &mut ShiftedPcg| {
+        assert!(pcg.factor(0.0));
+        let mut x = rhs.clone();
+        assert!(pcg.solve_in_place(&mut x, &[]));
+        x
+    };
+    let mut fresh = ShiftedPcg::new(&b_mat, exact(1e-12));
+    let want = solve(&mut fresh);
+    assert!(residual(&b_mat, 0.0, &want, &rhs) < 1e-9);
+    let mut loaded = ShiftedPcg::new(&a, exact(1e-12));
+    loaded.load(&b_mat);
+    assert_eq!(solve(&mut loaded), want);
+    let source = ShiftedPcg::new(&a, exact(1e-12));
+    let mut sibling = source.sibling(&b_mat);
+    assert!(Arc::ptr_eq(&sibling.rows, &source.rows));
+    assert_eq!(solve(&mut sibling), want);
+}
