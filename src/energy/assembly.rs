@@ -384,7 +384,7 @@ impl Energy {
             n.dedup();
         }
         let mut col_ptr = Vec::with_capacity(3 * nv + 1);
-        let mut row_idx = Vec::new();
+        let mut row_idx = Vec::with_capacity(nbrs.iter().map(|n| 9 * n.len()).sum());
         col_ptr.push(0);
         for col_vertex in nbrs.iter() {
             for _d2 in 0..3 {
@@ -404,7 +404,10 @@ impl Energy {
         let mut scatter = Vec::new();
         let mut scatter_offsets = Vec::new();
         for t in &self.terms {
-            let mut sc = Vec::new();
+            let len: usize = (0..t.term.n_stencils())
+                .map(|s| t.term.stencil(s).len().pow(2))
+                .sum();
+            let mut sc = Vec::with_capacity(len);
             let mut off = Vec::with_capacity(t.term.n_stencils());
             for s in 0..t.term.n_stencils() {
                 off.push(sc.len());

@@ -41,6 +41,7 @@ impl SymmetricCsc {
     /// (cleared first): the same entries in the same order.
     pub fn lower_values_into(&self, out: &mut Vec<f64>) {
         out.clear();
+        out.reserve_exact(self.lower_len());
         for c in 0..self.n {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
                 if self.row_idx[p] >= c {
@@ -50,12 +51,27 @@ impl SymmetricCsc {
         }
     }
 
+    /// Entries on or below the diagonal.
+    fn lower_len(&self) -> usize {
+        (0..self.n)
+            .map(|c| {
+                self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]]
+                    .iter()
+                    .filter(|&&r| r >= c)
+                    .count()
+            })
+            .sum()
+    }
+
     /// The lower triangle in compressed columns (diagonal first in each
     /// column), row indices converted by `index`: `(col_ptr, rows, values)`.
     pub fn lower_triangle<I>(&self, index: impl Fn(usize) -> I) -> (Vec<usize>, Vec<I>, Vec<f64>) {
+        // exact capacities: at 10⁶ vertices a doubling Vec's slack is a
+        // Hessian's worth of memory
+        let len = self.lower_len();
         let mut col_ptr = Vec::with_capacity(self.n + 1);
-        let mut rows = Vec::new();
-        let mut vals = Vec::new();
+        let mut rows = Vec::with_capacity(len);
+        let mut vals = Vec::with_capacity(len);
         col_ptr.push(0);
         for c in 0..self.n {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
