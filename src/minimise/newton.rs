@@ -406,7 +406,7 @@ pub fn newton_observed(
     let mut stepper = Stepper::new(&h, params);
     let mut iteration = 0;
     loop {
-        let accepted = match stepper.step(obj, &x, energy, &g, &h, &mut run) {
+        let accepted = match stepper.step(obj, &x, energy, &g, h, &mut run) {
             Ok(step) => step,
             Err(reason) => return run.finish(x, reason),
         };
@@ -463,19 +463,21 @@ impl<'p> Stepper<'p> {
     }
 
     /// One globalised step, as [`NewtonParams::globalisation`] and
-    /// [`NewtonParams::corrector`] say.
+    /// [`NewtonParams::corrector`] say. It takes the Hessian: the line
+    /// search frees it once the solver holds it (at 10⁶ vertices a Hessian
+    /// is ~0.9 KB/vertex, and the corrector's step is the run's peak).
     pub(super) fn step(
         &mut self,
         obj: &dyn Objective,
         x: &[f64],
         energy: f64,
         g: &[f64],
-        h: &SymmetricCsc,
+        h: SymmetricCsc,
         run: &mut Run<'_>,
     ) -> Result<ArmijoStep, StopReason> {
         match self.params.globalisation {
             Globalisation::LineSearch => self.step_line_search(obj, x, energy, g, h, run),
-            Globalisation::TrustRegion => self.step_trust_region(obj, x, energy, g, h, run),
+            Globalisation::TrustRegion => self.step_trust_region(obj, x, energy, g, &h, run),
         }
     }
 
@@ -492,7 +494,7 @@ impl<'p> Stepper<'p> {
         x: &[f64],
         energy: f64,
         g: &[f64],
-        h: &SymmetricCsc,
+        h: SymmetricCsc,
         run: &mut Run<'_>,
     ) -> Result<ArmijoStep, StopReason> {
         let params = self.params;
@@ -501,7 +503,8 @@ impl<'p> Stepper<'p> {
         let max_diag = h.max_abs_diagonal();
         let floor = params.shift_floor * if max_diag > 0.0 { max_diag } else { 1.0 };
         self.shift = self.shift.max(floor);
-        self.solver.load(h);
+        self.solver.load(&h);
+        drop(h);
         let mut pg = g.to_vec();
         project_out(&modes, &mut pg);
         let mut failure = StopReason::LineSearchFailed;

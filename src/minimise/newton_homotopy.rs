@@ -214,7 +214,7 @@ pub(super) fn newton_homotopy(
             if !last && (norm(&gs) <= target || stage_iterations >= hp.max_stage_iterations) {
                 break;
             }
-            let accepted = match st.step(&sobj, &x, es, &gs, &h, &mut run) {
+            let accepted = match st.step(&sobj, &x, es, &gs, h, &mut run) {
                 Ok(step) => step,
                 Err(reason) => {
                     stages.push(HomotopyStage {
