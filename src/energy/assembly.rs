@@ -310,62 +310,6 @@ impl Energy {
         (total, h)
     }
 
-    /// Value and gradient (into `g`) of `E_stretch + soft_scale · E_rest`
-    /// and its Hessian applied to `v` (into `hv`), without a global matrix:
-    /// each batch of local Hessians is multiplied as it is computed, in
-    /// stencil order (the sums are those of the assembled Hessian's
-    /// product up to round-off).
-    pub fn value_gradient_hessian_vector_scaled(
-        &self,
-        x: &[f64],
-        g: &mut [f64],
-        v: &[f64],
-        hv: &mut [f64],
-        soft_scale: f64,
-    ) -> f64 {
-        assert_eq!(x.len(), self.dim());
-        assert_eq!(g.len(), self.dim());
-        assert_eq!(v.len(), self.dim());
-        assert_eq!(hv.len(), self.dim());
-        g.iter_mut().for_each(|e| *e = 0.0);
-        hv.iter_mut().for_each(|e| *e = 0.0);
-        let mut total = 0.0;
-        for wt in &self.terms {
-            let factor = Self::factor(wt, soft_scale);
-            if factor == 0.0 {
-                continue;
-            }
-            let (weight, term) = (factor * wt.weight, wt.term.as_ref());
-            let mut value = 0.0;
-            for range in batches(term) {
-                let lo = range.start;
-                let outs = per_stencil_range(term, x, Order::Hessian, range);
-                for i in 0..outs.len() {
-                    value += outs.value(i);
-                    let st = term.stencil(lo + i);
-                    let n = st.len();
-                    let gl = outs.gradient(i, n);
-                    let hl = outs.hessian(i, n);
-                    for (a, &va) in st.iter().enumerate() {
-                        for d1 in 0..3 {
-                            g[3 * va + d1] += weight * gl[3 * a + d1];
-                            let row = &hl[(3 * a + d1) * 3 * n..(3 * a + d1 + 1) * 3 * n];
-                            let mut acc = 0.0;
-                            for (b, &vb) in st.iter().enumerate() {
-                                for d2 in 0..3 {
-                                    acc += row[3 * b + d2] * v[3 * vb + d2];
-                                }
-                            }
-                            hv[3 * va + d1] += weight * acc;
-                        }
-                    }
-                }
-            }
-            total += weight * value;
-        }
-        total
-    }
-
     fn build_pattern(&self) -> Pattern {
         let nv = self.n_vertices;
         let mut nbrs: Vec<Vec<usize>> = (0..nv).map(|v| vec![v]).collect();

@@ -85,8 +85,9 @@ impl Stepper<'_> {
         let n = x.len();
         let options = HessianOptions::default();
         let mut gx = vec![0.0; n];
-        // H_stiff(x) d without assembling H_stiff(x) (a Hessian's worth of
-        // memory less at the corrector, the run's peak)
+        // H_stiff(x) d, its matrix freed before H_stiff(y) is assembled
+        // (one stiff Hessian alive at a time: the corrector is the run's
+        // memory peak)
         let mut hd = vec![0.0; n];
         obj.value_gradient_hessian_vector_scaled(x, &mut gx, d, &mut hd, 0.0)?;
         let y = offset(x, 1.0, d);

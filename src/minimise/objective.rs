@@ -65,8 +65,11 @@ pub trait Objective: Sync {
 
     /// [`Objective::value_scaled`] with its gradient (into `g`) and its
     /// Hessian applied to `v` (into `hv`); `None` without a split. The
-    /// default assembles the Hessian; an objective that can apply it
-    /// without a global matrix (less memory) overrides this.
+    /// default assembles the Hessian and frees it before returning (so
+    /// Newton's corrector never holds two stiff Hessians at once). A
+    /// matrix-free product was measured to change the corrector's
+    /// round-off enough to stop a continuation test (`lattice/tests/
+    /// branches.rs`) short of its end, so the assembled product is kept.
     fn value_gradient_hessian_vector_scaled(
         &self,
         x: &[f64],
@@ -124,17 +127,5 @@ impl Objective for Energy {
     ) -> Option<(f64, SymmetricCsc)> {
         self.splits()
             .then(|| Energy::value_gradient_hessian_scaled(self, x, g, options, soft_scale))
-    }
-    /// Matrix-free ([`Energy::value_gradient_hessian_vector_scaled`]).
-    fn value_gradient_hessian_vector_scaled(
-        &self,
-        x: &[f64],
-        g: &mut [f64],
-        v: &[f64],
-        hv: &mut [f64],
-        soft_scale: f64,
-    ) -> Option<f64> {
-        self.splits()
-            .then(|| Energy::value_gradient_hessian_vector_scaled(self, x, g, v, hv, soft_scale))
     }
 }

@@ -189,69 +189,6 @@ fn batched_assembly_matches_a_direct_sum() {
     assert!((sum_h - sum_ref).abs() < 1e-9, "{sum_h} vs {sum_ref}");
 }
 
-/// [`Pairs`] as a bending (soft) term, for the split `E_stretch + s E_rest`.
-struct SoftPairs(Pairs);
-impl Term for SoftPairs {
-    fn name(&self) -> &str {
-        "soft-pairs"
-    }
-    fn role(&self) -> TermRole {
-        TermRole::LatticeBending
-    }
-    fn n_stencils(&self) -> usize {
-        self.0.n_stencils()
-    }
-    fn stencil(&self, s: usize) -> &[usize] {
-        self.0.stencil(s)
-    }
-    fn max_stencil_size(&self) -> usize {
-        2
-    }
-    fn local(&self, s: usize, x: &[f64], order: Order, g: &mut [f64], h: &mut [f64]) -> f64 {
-        self.0.local(s, x, order, g, h)
-    }
-}
-
-#[test]
-fn matrix_free_hessian_product_matches_the_assembled_one() {
-    // two weighted terms, one stiff and one soft, the stiff one over more
-    // stencils than two batches: a lost weight, soft scale or stencil
-    // offset inside a batch changes the product
-    let nv = 3000;
-    let stiff: Vec<[usize; 2]> = (0..2 * BATCH + 1234)
-        .map(|i| [(i * 7) % nv, (i * 13 + 1 + i / nv) % nv])
-        .filter(|p| p[0] != p[1])
-        .collect();
-    let soft: Vec<[usize; 2]> = (0..5000)
-        .map(|i| [i % nv, (i * 31 + 5) % nv])
-        .filter(|p| p[0] != p[1])
-        .collect();
-    let e = Energy::new(nv)
-        .with_term(1.5, Box::new(Pairs { pairs: stiff }))
-        .with_term(0.7, Box::new(SoftPairs(Pairs { pairs: soft })));
-    let x: Vec<f64> = (0..3 * nv).map(|i| (i as f64 * 0.61).sin()).collect();
-    let v: Vec<f64> = (0..3 * nv).map(|i| (i as f64 * 1.37).cos()).collect();
-    for scale in [0.0, 0.3, 1.0] {
-        let mut g = vec![0.0; 3 * nv];
-        let (value, h) =
-            e.value_gradient_hessian_scaled(&x, &mut g, HessianOptions::default(), scale);
-        let mut want = vec![0.0; 3 * nv];
-        h.mul_vec(&v, &mut want);
-        let (mut g2, mut hv) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
-        let value2 = e.value_gradient_hessian_vector_scaled(&x, &mut g2, &v, &mut hv, scale);
-        assert!((value2 - value).abs() <= 1e-12 * value.abs(), "{scale}");
-        for i in 0..3 * nv {
-            assert!((g2[i] - g[i]).abs() <= 1e-10, "gradient {i} at {scale}");
-            assert!(
-                (hv[i] - want[i]).abs() <= 1e-10 * (1.0 + want[i].abs()),
-                "product {i} at {scale}: {} vs {}",
-                hv[i],
-                want[i]
-            );
-        }
-    }
-}
-
 #[test]
 fn rigid_modes_are_orthonormal() {
     let x: Vec<f64> = (0..30).map(|i| (i as f64 * 1.3).cos()).collect();
