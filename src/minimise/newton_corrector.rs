@@ -87,9 +87,13 @@ impl Stepper<'_> {
         let mut gx = vec![0.0; n];
         // H_stiff(x) d, its matrix freed before H_stiff(y) is assembled
         // (one stiff Hessian alive at a time: the corrector is the run's
-        // memory peak)
+        // memory peak). A matrix-free product was measured to change the
+        // round-off enough to stop the continuation test of
+        // lattice/tests/branches.rs short of its end; the assembled one stays.
         let mut hd = vec![0.0; n];
-        obj.value_gradient_hessian_vector_scaled(x, &mut gx, d, &mut hd, 0.0)?;
+        let (_, hx) = obj.value_gradient_hessian_scaled(x, &mut gx, options, 0.0)?;
+        hx.mul_vec(d, &mut hd);
+        drop(hx);
         let y = offset(x, 1.0, d);
         let mut gy = vec![0.0; n];
         let (_, hy) = obj.value_gradient_hessian_scaled(&y, &mut gy, options, 0.0)?;

@@ -116,17 +116,6 @@ impl Objective for SoftScaled<'_> {
         self.inner
             .value_gradient_hessian_scaled(x, g, options, s * self.scale)
     }
-    fn value_gradient_hessian_vector_scaled(
-        &self,
-        x: &[f64],
-        g: &mut [f64],
-        v: &[f64],
-        hv: &mut [f64],
-        s: f64,
-    ) -> Option<f64> {
-        self.inner
-            .value_gradient_hessian_vector_scaled(x, g, v, hv, s * self.scale)
-    }
 }
 
 /// The first scale `s₀` (module doc), `1` if the start is stiff enough.

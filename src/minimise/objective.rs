@@ -62,27 +62,6 @@ pub trait Objective: Sync {
     ) -> Option<(f64, SymmetricCsc)> {
         None
     }
-
-    /// [`Objective::value_scaled`] with its gradient (into `g`) and its
-    /// Hessian applied to `v` (into `hv`); `None` without a split. The
-    /// default assembles the Hessian and frees it before returning (so
-    /// Newton's corrector never holds two stiff Hessians at once). A
-    /// matrix-free product was measured to change the corrector's
-    /// round-off enough to stop a continuation test (`lattice/tests/
-    /// branches.rs`) short of its end, so the assembled product is kept.
-    fn value_gradient_hessian_vector_scaled(
-        &self,
-        x: &[f64],
-        g: &mut [f64],
-        v: &[f64],
-        hv: &mut [f64],
-        soft_scale: f64,
-    ) -> Option<f64> {
-        let (value, h) =
-            self.value_gradient_hessian_scaled(x, g, HessianOptions::default(), soft_scale)?;
-        h.mul_vec(v, hv);
-        Some(value)
-    }
 }
 
 impl Objective for Energy {
