@@ -57,7 +57,7 @@ fn main() {
     let (mut col_ptr, mut rows, mut vals) = (vec![0usize], Vec::new(), Vec::new());
     for c in 0..n {
         for p in h.col_ptr[c]..h.col_ptr[c + 1] {
-            let r = h.row_idx[p];
+            let r = h.row(p);
             if r >= c {
                 rows.push(r);
                 vals.push(h.values[p] + if r == c { shift } else { 0.0 });
@@ -73,7 +73,7 @@ fn main() {
         let c = 3 * cv;
         let mut rs: Vec<usize> = h.row_idx[h.col_ptr[c]..h.col_ptr[c + 1]]
             .iter()
-            .map(|r| r / 3)
+            .map(|&r| r as usize / 3)
             .filter(|&rv| rv >= cv)
             .collect();
         rs.dedup();

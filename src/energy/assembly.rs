@@ -68,13 +68,14 @@ pub struct TermValue {
 
 struct Pattern {
     col_ptr: std::sync::Arc<[usize]>,
-    row_idx: std::sync::Arc<[usize]>,
+    row_idx: std::sync::Arc<[u32]>,
     diag: std::sync::Arc<[usize]>,
     /// Per term, per stencil, per (a, b) local vertex pair: index in
-    /// `values` of the entry (row 3·v_a, column 3·v_b).
-    scatter: Vec<Vec<usize>>,
+    /// `values` of the entry (row 3·v_a, column 3·v_b). 32-bit, as the
+    /// row indices (issue 10 item 3: 0.16 KB/vertex on the lattice).
+    scatter: Vec<Vec<u32>>,
     /// Per term, offsets into `scatter[t]` for each stencil.
-    scatter_offsets: Vec<Vec<usize>>,
+    scatter_offsets: Vec<Vec<u32>>,
 }
 
 impl Energy {
@@ -275,7 +276,7 @@ impl Energy {
                     let n = st.len();
                     let gl = outs.gradient(i, n);
                     let hl = outs.hessian(i, n);
-                    let sc = &pattern.scatter[ti][pattern.scatter_offsets[ti][s]..];
+                    let sc = &pattern.scatter[ti][pattern.scatter_offsets[ti][s] as usize..];
                     for (a, &v) in st.iter().enumerate() {
                         for d in 0..3 {
                             g[3 * v + d] += weight * gl[3 * a + d];
@@ -283,7 +284,7 @@ impl Energy {
                     }
                     for a in 0..n {
                         for b in 0..n {
-                            let base = sc[a * n + b];
+                            let base = sc[a * n + b] as usize;
                             let cb = st[b];
                             for d2 in 0..3 {
                                 // column 3·cb + d2 starts at col_ptr; rows 3·v_a + d1
@@ -345,6 +346,8 @@ impl Energy {
             let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
             *item = col_ptr[c] + rows.binary_search(&c).unwrap();
         }
+        // 32-bit indices (the struct's doc): checked, a caller's bug past 2³²
+        let index = |i: usize| u32::try_from(i).expect("sparse pattern: index beyond 32 bits");
         let mut scatter = Vec::new();
         let mut scatter_offsets = Vec::new();
         for t in &self.terms {
@@ -354,12 +357,12 @@ impl Energy {
             let mut sc = Vec::with_capacity(len);
             let mut off = Vec::with_capacity(t.term.n_stencils());
             for s in 0..t.term.n_stencils() {
-                off.push(sc.len());
+                off.push(index(sc.len()));
                 let st = t.term.stencil(s);
                 for &va in st {
                     for &vb in st {
                         let rank = nbrs[vb].binary_search(&va).unwrap();
-                        sc.push(col_ptr[3 * vb] + 3 * rank);
+                        sc.push(index(col_ptr[3 * vb] + 3 * rank));
                     }
                 }
             }
@@ -368,7 +371,7 @@ impl Energy {
         }
         Pattern {
             col_ptr: col_ptr.into(),
-            row_idx: row_idx.into(),
+            row_idx: SymmetricCsc::row_indices(row_idx),
             diag: diag.into(),
             scatter,
             scatter_offsets,

@@ -11,6 +11,10 @@ use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 /// Symmetric matrix in CSC with both triangles stored; row indices sorted
 /// within each column; every diagonal entry present.
 ///
+/// Row indices are 32-bit ([`SymmetricCsc::row_indices`]): half the
+/// pattern's memory (issue 10 item 3: 0.46 KB/vertex on the lattice), for
+/// fewer than 2³² rows (the CLI's largest mesh has 6·10⁶).
+///
 /// The pattern (`col_ptr`, `row_idx`, `diag`) is shared (`Arc`): every
 /// Hessian an energy assembles points at the energy's one pattern, so a
 /// Newton run holding several Hessians (current, next, the corrector's
@@ -20,19 +24,36 @@ use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 pub struct SymmetricCsc {
     pub n: usize,
     pub col_ptr: Arc<[usize]>,
-    pub row_idx: Arc<[usize]>,
+    pub row_idx: Arc<[u32]>,
     pub values: Vec<f64>,
     /// Position in `values` of diagonal entry `i`.
     pub diag: Arc<[usize]>,
 }
 
 impl SymmetricCsc {
+    /// Row indices for a pattern, from `usize`s.
+    ///
+    /// # Panics
+    /// If an index is `2³²` or more (a matrix no mesh the suite accepts
+    /// produces: a caller's bug, not an input's).
+    pub fn row_indices(rows: impl IntoIterator<Item = usize>) -> Arc<[u32]> {
+        rows.into_iter()
+            .map(|r| u32::try_from(r).expect("sparse pattern: row index beyond 32 bits"))
+            .collect()
+    }
+
+    /// Row of stored entry `p`.
+    #[inline]
+    pub fn row(&self, p: usize) -> usize {
+        self.row_idx[p] as usize
+    }
+
     /// `y = A x`.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
         for (c, &xc) in x.iter().enumerate().take(self.n) {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
-                y[self.row_idx[p]] += self.values[p] * xc;
+                y[self.row(p)] += self.values[p] * xc;
             }
         }
     }
@@ -44,7 +65,7 @@ impl SymmetricCsc {
         out.reserve_exact(self.lower_len());
         for c in 0..self.n {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
-                if self.row_idx[p] >= c {
+                if self.row(p) >= c {
                     out.push(self.values[p]);
                 }
             }
@@ -57,7 +78,7 @@ impl SymmetricCsc {
             .map(|c| {
                 self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]]
                     .iter()
-                    .filter(|&&r| r >= c)
+                    .filter(|&&r| r as usize >= c)
                     .count()
             })
             .sum()
@@ -75,8 +96,8 @@ impl SymmetricCsc {
         col_ptr.push(0);
         for c in 0..self.n {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
-                if self.row_idx[p] >= c {
-                    rows.push(index(self.row_idx[p]));
+                if self.row(p) >= c {
+                    rows.push(index(self.row(p)));
                     vals.push(self.values[p]);
                 }
             }
@@ -105,7 +126,7 @@ impl SymmetricCsc {
         let mut d = vec![vec![0.0; self.n]; self.n];
         for (c, window) in self.col_ptr.windows(2).enumerate() {
             for p in window[0]..window[1] {
-                d[self.row_idx[p]][c] += self.values[p];
+                d[self.row(p)][c] += self.values[p];
             }
         }
         d
@@ -114,6 +135,9 @@ impl SymmetricCsc {
     /// Entry `(r, c)` (zero outside the pattern).
     pub fn get(&self, r: usize, c: usize) -> f64 {
         let rows = &self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]];
+        let Ok(r) = u32::try_from(r) else {
+            return 0.0;
+        };
         match rows.binary_search(&r) {
             Ok(k) => self.values[self.col_ptr[c] + k],
             Err(_) => 0.0,
@@ -129,7 +153,7 @@ impl SymmetricCsc {
         col_ptr.push(0);
         for c in 0..self.n {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
-                let r = self.row_idx[p];
+                let r = self.row(p);
                 if r >= c {
                     rows.push(r);
                     vals.push(self.values[p]);
@@ -146,10 +170,39 @@ impl SymmetricCsc {
         let mut worst: f64 = 0.0;
         for c in 0..self.n {
             for p in self.col_ptr[c]..self.col_ptr[c + 1] {
-                let r = self.row_idx[p];
+                let r = self.row(p);
                 worst = worst.max((self.values[p] - self.get(c, r)).abs());
             }
         }
         worst
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn row_indices_refuse_what_32_bits_cannot_hold() {
+        // a truncating conversion (`r as u32`) would turn row 2³² into
+        // row 0 and assemble into the wrong entry silently
+        let fits = SymmetricCsc::row_indices([0, 7, u32::MAX as usize]);
+        assert_eq!(&fits[..], &[0, 7, u32::MAX]);
+        let beyond = std::panic::catch_unwind(|| SymmetricCsc::row_indices([1usize << 32]));
+        assert!(beyond.is_err());
+    }
+
+    #[test]
+    fn get_beyond_32_bits_is_outside_the_pattern() {
+        // row 2³² + 1 truncated would read row 1's entry (value 5)
+        let h = SymmetricCsc {
+            n: 2,
+            col_ptr: vec![0, 2, 4].into(),
+            row_idx: SymmetricCsc::row_indices([0, 1, 0, 1]),
+            values: vec![1.0, 5.0, 5.0, 2.0],
+            diag: vec![0, 3].into(),
+        };
+        assert_eq!(h.get(1, 0), 5.0);
+        assert_eq!(h.get((1usize << 32) + 1, 0), 0.0);
     }
 }

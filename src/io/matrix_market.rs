@@ -22,7 +22,7 @@ pub fn symmetric_matrix_market(h: &SymmetricCsc, comment: &str) -> String {
     let mut entries = Vec::new();
     for c in 0..h.n {
         for p in h.col_ptr[c]..h.col_ptr[c + 1] {
-            let r = h.row_idx[p];
+            let r = h.row(p);
             if r >= c {
                 entries.push((r, c, h.values[p]));
             }

@@ -217,7 +217,7 @@ pub(crate) fn gershgorin(h: &SymmetricCsc) -> f64 {
     let mut rows = vec![0.0f64; h.n];
     for c in 0..h.n {
         for p in h.col_ptr[c]..h.col_ptr[c + 1] {
-            rows[h.row_idx[p]] += h.values[p].abs();
+            rows[h.row(p)] += h.values[p].abs();
         }
     }
     rows.into_iter().fold(0.0, f64::max)

@@ -67,10 +67,13 @@ pub(crate) struct ShiftedPcg {
     rows: Arc<[u32]>,
     /// The full pattern it was extracted from (`SymmetricCsc::row_idx`):
     /// a matrix on the same pattern is loaded in place.
-    source: Arc<[usize]>,
+    source: Arc<[u32]>,
     /// Lower-triangle values of `H` (diagonal first in each column).
     lower: Vec<f64>,
-    /// IC(0) factor values on the same pattern.
+    /// IC(0) factor values on the same pattern; empty until the first
+    /// [`ShiftedPcg::factor`] and after [`ShiftedPcg::release_factor`]
+    /// (allocated where it is needed: a fresh solver's Hessian is still
+    /// alive when it is built, and the corrector is the run's peak).
     factor: Vec<f64>,
     shift: f64,
     /// Manteuffel shift `α` of the last factorisation (0: none needed).
@@ -94,7 +97,7 @@ impl ShiftedPcg {
         let (col_ptr, rows, lower) = h.lower_triangle(|r| r as u32);
         Self {
             n: h.n,
-            factor: vec![0.0; lower.len()],
+            factor: Vec::new(),
             col_ptr: col_ptr.into(),
             rows: rows.into(),
             source: h.row_idx.clone(),
@@ -111,14 +114,13 @@ impl ShiftedPcg {
     /// Loads the values of `h` (its pattern may differ from the last).
     pub fn load(&mut self, h: &SymmetricCsc) {
         if h.n == self.n && Arc::ptr_eq(&h.row_idx, &self.source) {
-            // same pattern: refill the values, allocate nothing
+            // same pattern: refill the values (allocating only after a
+            // release)
             h.lower_values_into(&mut self.lower);
             return;
         }
         let (col_ptr, rows, lower) = h.lower_triangle(|r| r as u32);
-        if lower.len() != self.factor.len() {
-            self.factor = vec![0.0; lower.len()];
-        }
+        self.factor = Vec::new();
         (self.n, self.col_ptr, self.rows, self.lower) = (h.n, col_ptr.into(), rows.into(), lower);
         self.source = h.row_idx.clone();
     }
@@ -133,7 +135,7 @@ impl ShiftedPcg {
         h.lower_values_into(&mut lower);
         Self {
             n: h.n,
-            factor: vec![0.0; lower.len()],
+            factor: Vec::new(),
             col_ptr: self.col_ptr.clone(),
             rows: self.rows.clone(),
             source: self.source.clone(),
@@ -172,11 +174,37 @@ impl ShiftedPcg {
         }
     }
 
+    /// Frees the preconditioner (the factor's values, half the solver's
+    /// memory) until the next [`ShiftedPcg::factor`]: Newton's step is
+    /// computed once the corrector runs, and a rejected step raises the
+    /// shift and refactors anyway (issue 10 item 3: 0.47 KB/vertex off
+    /// the corrector's peak).
+    pub fn release_factor(&mut self) {
+        self.factor = Vec::new();
+    }
+
+    /// Frees the matrix's values too, until the next
+    /// [`ShiftedPcg::load`]: the corrector's solver between corrections
+    /// (its pattern, shift history and forcing reference stay).
+    pub fn release(&mut self) {
+        self.release_factor();
+        self.lower = Vec::new();
+    }
+
+    /// Bytes of values held now: `(matrix, factor)`, each 0 when released.
+    #[cfg(test)]
+    pub fn held_bytes(&self) -> (usize, usize) {
+        let bytes = |v: &Vec<f64>| v.capacity() * std::mem::size_of::<f64>();
+        (bytes(&self.lower), bytes(&self.factor))
+    }
+
     /// IC(0) of `A = H + shift·I + α diag(H + shift·I)` into `factor`;
     /// `false` on a non-positive (or NaN) pivot.
     fn incomplete_cholesky(&mut self, alpha: f64) -> bool {
         let (cp, rows, f) = (&self.col_ptr, &self.rows, &mut self.factor);
-        f.copy_from_slice(&self.lower);
+        // exact capacity on the first factorisation after a release
+        f.clear();
+        f.extend_from_slice(&self.lower);
         for j in 0..self.n {
             f[cp[j]] = (f[cp[j]] + self.shift) * (1.0 + alpha);
         }
@@ -252,7 +280,15 @@ impl ShiftedPcg {
     /// Solves `(H + shift·I) d = b` inexactly (module doc), `b` replaced by
     /// `d`, with iterates kept off `modes`. `false` if a direction of
     /// non-positive curvature was met or a value is not finite.
+    ///
+    /// # Panics
+    /// If no factor is held ([`ShiftedPcg::factor`] not called since the
+    /// last load or release): a caller's bug, never an input's.
     pub fn solve_in_place(&mut self, b: &mut [f64], modes: &[Vec<f64>]) -> bool {
+        assert!(
+            self.factor.len() == self.lower.len() && self.lower.len() >= self.n,
+            "Krylov solve without a preconditioner (released, or not factored since the load)"
+        );
         self.solves += 1;
         let b_norm = dot(b, b).sqrt();
         if b_norm == 0.0 {

@@ -95,6 +95,37 @@ impl StepSolver {
         }
     }
 
+    /// Frees what the last [`StepSolver::factor`] built, once its solves
+    /// are done (the next `factor` rebuilds it from the loaded matrix,
+    /// bit for bit): the Krylov preconditioner. The direct factor is kept:
+    /// its storage is the numeric workspace every factorisation reuses.
+    pub fn release_factor(&mut self) {
+        if let StepSolver::Krylov(s) = self {
+            s.release_factor();
+        }
+    }
+
+    /// Frees the loaded matrix as well (Krylov: its lower triangle),
+    /// until the next [`StepSolver::load`]: the corrector's solver between
+    /// corrections. A no-op on the direct solver (its values live in the
+    /// factorisation's workspace).
+    pub fn release(&mut self) {
+        if let StepSolver::Krylov(s) = self {
+            s.release();
+        }
+    }
+
+    /// Bytes of values the Krylov solver holds now, `(matrix, factor)`;
+    /// `None` for the direct one (its memory is its factor's, in the run's
+    /// peak).
+    #[cfg(test)]
+    pub fn krylov_held_bytes(&self) -> Option<(usize, usize)> {
+        match self {
+            StepSolver::Krylov(s) => Some(s.held_bytes()),
+            StepSolver::Direct(_) => None,
+        }
+    }
+
     /// Solves `(H + shift·I) d = b` in place (exactly, or inexactly with
     /// iterates off `modes`), counting Krylov iterations in `run`; `false`
     /// if the Krylov solve met non-positive curvature.

@@ -512,6 +512,11 @@ impl<'p> Stepper<'p> {
             let (d, slope) = self
                 .direction(&pg, &modes, run)
                 .ok_or(StopReason::LineSearchFailed)?;
+            // the line search solves nothing more with this shift: a
+            // retry refactors at a raised one, an accepted step loads the
+            // next Hessian (the Krylov preconditioner off the corrector's
+            // and the next assembly's peak)
+            self.solver.release_factor();
             let ls = if corrector {
                 self.arc_search(obj, x, energy, slope, &d, &modes, run)
             } else {

@@ -115,6 +115,7 @@ impl Stepper<'_> {
         // the solver holds its own copy
         drop(hy);
         let stiff: &mut StepSolver = self.stiff.as_mut()?;
+        let mut correction = None;
         for _ in 0..=self.params.max_shift_increases {
             run.factorisations += 1;
             if stiff.factor(self.stiff_shift) {
@@ -127,11 +128,14 @@ impl Stepper<'_> {
                 self.corrections += 1;
                 // a raised shift is relaxed (halved) on later corrections
                 self.stiff_shift = (self.stiff_shift / 2.0).max(floor);
-                return all_finite(&c).then_some(c);
+                correction = all_finite(&c).then_some(c);
+                break;
             }
             self.stiff_shift *= self.params.shift_increase;
         }
-        None
+        // dead until the next correction loads H_stiff again
+        stiff.release();
+        correction
     }
 
     /// The arc search of the module doc from `x` (energy `value`, slope

@@ -154,7 +154,7 @@ pub fn vertex_graph(h: &SymmetricCsc, block: usize) -> Graph {
     for v in 0..nv {
         for c in block * v..block * (v + 1) {
             for &r in &h.row_idx[h.col_ptr[c]..h.col_ptr[c + 1]] {
-                let w = r / block;
+                let w = r as usize / block;
                 if w != v && mark[w] != v {
                     mark[w] = v;
                     adjacency.push(w);
@@ -539,7 +539,7 @@ mod tests {
         SymmetricCsc {
             n: 3 * nv,
             col_ptr: col_ptr.into(),
-            row_idx: row_idx.into(),
+            row_idx: SymmetricCsc::row_indices(row_idx),
             values,
             diag: diag.into(),
         }

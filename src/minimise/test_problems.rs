@@ -35,7 +35,7 @@ pub fn banded_csc(n: usize, bandwidth: usize, entry: impl Fn(usize, usize) -> f6
     SymmetricCsc {
         n,
         col_ptr: col_ptr.into(),
-        row_idx: row_idx.into(),
+        row_idx: SymmetricCsc::row_indices(row_idx),
         values,
         diag: diag.into(),
     }

@@ -79,10 +79,10 @@ fn energies_are_invariant_under_flipping_faces_of_a_mobius_band() {
                 let mut dh: f64 = 0.0;
                 for c in 0..n {
                     for p in ha.col_ptr[c]..ha.col_ptr[c + 1] {
-                        dh = dh.max((ha.values[p] - hb.get(ha.row_idx[p], c)).abs());
+                        dh = dh.max((ha.values[p] - hb.get(ha.row(p), c)).abs());
                     }
                     for p in hb.col_ptr[c]..hb.col_ptr[c + 1] {
-                        dh = dh.max((hb.values[p] - ha.get(hb.row_idx[p], c)).abs());
+                        dh = dh.max((hb.values[p] - ha.get(hb.row(p), c)).abs());
                     }
                 }
                 assert!(

@@ -38,7 +38,7 @@ fn grid_laplacian(m: usize) -> SymmetricCsc {
     SymmetricCsc {
         n,
         col_ptr: col_ptr.into(),
-        row_idx: row_idx.into(),
+        row_idx: SymmetricCsc::row_indices(row_idx),
         values,
         diag: diag.into(),
     }
@@ -146,7 +146,7 @@ fn kershaw() -> SymmetricCsc {
     SymmetricCsc {
         n: 4,
         col_ptr: col_ptr.into(),
-        row_idx: row_idx.into(),
+        row_idx: SymmetricCsc::row_indices(row_idx),
         values,
         diag: diag.into(),
     }
@@ -290,4 +290,58 @@ fn a_matrix_on_the_same_pattern_is_loaded_in_place_and_solved_as_a_fresh_one() {
     let mut sibling = source.sibling(&b_mat);
     assert!(Arc::ptr_eq(&sibling.rows, &source.rows));
     assert_eq!(solve(&mut sibling), want);
+}
+
+#[test]
+fn a_released_solver_is_rebuilt_bit_for_bit() {
+    // release_factor / release free memory only: the next factor (after a
+    // load, for `release`) must solve exactly as before, bit for bit (a
+    // factor rebuilt from stale or zeroed values, or a lost Manteuffel
+    // shift or forcing reference, changes the iterates); the held bytes
+    // must be 0 after each release (a no-op release keeps them).
+    let a = kershaw();
+    let rhs: Vec<f64> = (0..a.n).map(|i| ((i * 7) % 5) as f64 - 2.0).collect();
+    let solve = |pcg: &mut ShiftedPcg| {
+        assert!(pcg.factor(0.0));
+        let mut x = rhs.clone();
+        assert!(pcg.solve_in_place(&mut x, &[]));
+        x
+    };
+    let mut pcg = ShiftedPcg::new(&a, exact(1e-8));
+    assert_eq!(pcg.held_bytes().1, 0, "no factor before the first factor()");
+    let want = solve(&mut pcg);
+    let alpha = pcg.alpha;
+    assert!(alpha > 0.0, "the test matrix needs a Manteuffel shift");
+    let lower_bytes = pcg.held_bytes().0;
+    assert_eq!(pcg.held_bytes().1, lower_bytes);
+    pcg.release_factor();
+    assert_eq!(pcg.held_bytes(), (lower_bytes, 0));
+    assert_eq!(solve(&mut pcg).to_bits_vec(), want.to_bits_vec());
+    pcg.release();
+    assert_eq!(pcg.held_bytes(), (0, 0));
+    pcg.load(&a);
+    assert_eq!(pcg.held_bytes(), (lower_bytes, 0));
+    assert_eq!(solve(&mut pcg).to_bits_vec(), want.to_bits_vec());
+}
+
+#[test]
+#[should_panic(expected = "without a preconditioner")]
+fn a_solve_after_a_release_is_refused() {
+    // a caller that solves with a released factor would read freed
+    // (empty) values: refused loudly
+    let a = grid_laplacian(4);
+    let mut pcg = ShiftedPcg::new(&a, exact(1e-8));
+    assert!(pcg.factor(0.0));
+    pcg.release_factor();
+    let mut b = vec![1.0; a.n];
+    pcg.solve_in_place(&mut b, &[]);
+}
+
+trait ToBits {
+    fn to_bits_vec(&self) -> Vec<u64>;
+}
+impl ToBits for Vec<f64> {
+    fn to_bits_vec(&self) -> Vec<u64> {
+        self.iter().map(|v| v.to_bits()).collect()
+    }
 }

@@ -3,7 +3,7 @@
 use super::*;
 use crate::minimise::observer::FnObserver;
 use crate::minimise::run::Run;
-use crate::minimise::test_problems::{banded_csc, Quadratic};
+use crate::minimise::test_problems::{banded_csc, Quadratic, Springs};
 
 #[test]
 fn shifted_cholesky_solves_and_keeps_its_symbolic_factorisation() {
@@ -172,4 +172,120 @@ fn direction_takes_the_walks_shift_and_remembers_it() {
         .direction(&g, &[], &mut run)
         .expect("a definite rung");
     assert_eq!(stepper.shift, 1e-4 * 10.0 * 10.0 * 10.0 * 10.0 * 10.0);
+}
+
+/// A [`Springs`] term counted as bending: the soft part of a split energy.
+struct SoftSprings(Springs);
+
+impl crate::energy::Term for SoftSprings {
+    fn name(&self) -> &str {
+        "test-soft-springs"
+    }
+    fn role(&self) -> crate::energy::TermRole {
+        crate::energy::TermRole::LatticeBending
+    }
+    fn n_stencils(&self) -> usize {
+        self.0.n_stencils()
+    }
+    fn stencil(&self, s: usize) -> &[usize] {
+        self.0.stencil(s)
+    }
+    fn max_stencil_size(&self) -> usize {
+        2
+    }
+    fn local(
+        &self,
+        s: usize,
+        x: &[f64],
+        order: crate::energy::Order,
+        g: &mut [f64],
+        h: &mut [f64],
+    ) -> f64 {
+        self.0.local(s, x, order, g, h)
+    }
+}
+
+#[test]
+fn krylov_factors_are_freed_once_their_solves_are_done() {
+    // issue 10 item 3: the main solver's IC(0) factor is dead once the
+    // line search has its direction, the corrector's matrix and factor
+    // once the correction is computed; they are freed (the corrector is
+    // the run's memory peak). Checked after every step of a split spring
+    // network (stiff springs between chain neighbours, soft ones, 10⁻³,
+    // across the chain, rest lengths off by ±20 %) that needs the
+    // corrector: a mutant that keeps either (no release) fails here.
+    use crate::energy::{Energy, Term};
+    let n = 12;
+    let pos = |i: usize| {
+        let t = i as f64;
+        [t.cos() * (1.0 + 0.1 * t), t.sin(), 0.3 * t]
+    };
+    let dist = |a: usize, b: usize| {
+        let (p, q) = (pos(a), pos(b));
+        (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt()
+    };
+    let (mut stiff, mut soft) = (Vec::new(), Vec::new());
+    for a in 0..n {
+        for b in a + 1..n {
+            let rest = dist(a, b) * (1.0 + 0.2 * (((a * 7 + b * 3) % 5) as f64 - 2.0) / 2.0);
+            if b - a <= 2 {
+                stiff.push(([a, b], rest));
+            } else {
+                soft.push(([a, b], rest));
+            }
+        }
+    }
+    let springs = |s: &[([usize; 2], f64)]| Springs {
+        pairs: s.iter().map(|p| p.0).collect(),
+        rest: s.iter().map(|p| p.1).collect(),
+    };
+    let energy = Energy::new(n)
+        .with_term(1.0, Box::new(springs(&stiff)) as Box<dyn Term>)
+        .with_term(1e-3, Box::new(SoftSprings(springs(&soft))));
+    assert!(energy.has_stretching_split());
+    let mut x: Vec<f64> = (0..n).flat_map(pos).collect();
+    for (i, v) in x.iter_mut().enumerate() {
+        *v += 0.3 * ((i * 37 % 11) as f64 / 11.0 - 0.5);
+    }
+    let params = NewtonParams {
+        linear_solver: LinearSolver::Krylov,
+        homotopy: false,
+        ..NewtonParams::default()
+    };
+    let stop = StopCriteria::default();
+    let mut ignore = |_: &HistoryEntry| {};
+    let mut observer = FnObserver(&mut ignore);
+    let mut run = Run::new("newton", &stop, &mut observer);
+    let mut g = vec![0.0; x.len()];
+    let (mut e, mut h) =
+        assemble(&energy, &x, &mut g, params.psd_projection, 1.0, &mut run).unwrap();
+    let mut stepper = Stepper::new(&h, &params);
+    let mut steps = 0;
+    while norm(&g) > 1e-9 && steps < 60 {
+        let Ok(step) = stepper.step(&energy, &x, e, &g, h, &mut run) else {
+            break;
+        };
+        steps += 1;
+        let (lower, factor) = stepper.solver.krylov_held_bytes().expect("Krylov");
+        assert!(lower > 0, "the main matrix stays loaded");
+        assert_eq!(factor, 0, "main factor kept after step {steps}");
+        if let Some(s) = &stepper.stiff {
+            assert_eq!(
+                s.krylov_held_bytes(),
+                Some((0, 0)),
+                "corrector kept after step {steps}"
+            );
+        }
+        x = step.x;
+        (e, h) = assemble(&energy, &x, &mut g, params.psd_projection, 1.0, &mut run).unwrap();
+    }
+    assert!(
+        stepper.corrections > 0,
+        "the network must exercise the corrector"
+    );
+    assert!(
+        norm(&g) <= 1e-6,
+        "converged: |g| = {:e} after {steps}",
+        norm(&g)
+    );
 }

@@ -109,7 +109,7 @@ impl FixedDofs<'_> {
         col_ptr.push(0);
         for (k, &c) in self.free.iter().enumerate() {
             for p in h.col_ptr[c]..h.col_ptr[c + 1] {
-                if let Some(r) = self.reduced[h.row_idx[p]] {
+                if let Some(r) = self.reduced[h.row(p)] {
                     if r == k {
                         diag[k] = row_idx.len();
                     }
@@ -123,7 +123,7 @@ impl FixedDofs<'_> {
         SymmetricCsc {
             n,
             col_ptr: col_ptr.into(),
-            row_idx: row_idx.into(),
+            row_idx: SymmetricCsc::row_indices(row_idx),
             values,
             diag: diag.into(),
         }
