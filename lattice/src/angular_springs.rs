@@ -91,7 +91,11 @@ pub fn entry() -> crate::bending::BendingEntry {
         }
         groups
             .into_iter()
-            .map(|(w, g)| (w, Box::new(AngularSprings::new(g)) as Box<dyn Term>))
+            .map(|(w, mut g)| {
+                // kept for the run: no doubling slack (issue 10 item 3)
+                g.shrink_to_fit();
+                (w, Box::new(AngularSprings::new(g)) as Box<dyn Term>)
+            })
             .collect()
     }
     fn probe_stencils(mesh: &latcon::mesh::LatticeMesh) -> Vec<ProbeStencil> {

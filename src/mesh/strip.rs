@@ -261,6 +261,13 @@ fn offset_lattice(
         }
     }
 
+    // grown by doubling: up to twice their size, kept for the whole run
+    // (issue 10 item 3: 0.25 KB/vertex of slack at 4.5·10⁴ points)
+    faces.shrink_to_fit();
+    face_reference.shrink_to_fit();
+    triplet_reference.shrink_to_fit();
+    triplets.shrink_to_fit();
+    triplet_direction.shrink_to_fit();
     let mesh = TriMesh::new(n_vertices, faces).expect("strip generator produced an invalid mesh");
     let rest = rest_state(&mesh, face_reference, triplet_reference);
     let kind = match ident {

@@ -48,9 +48,48 @@ pub struct TriMesh {
     edges: Vec<[usize; 2]>,
     face_edges: Vec<[usize; 3]>,
     face_edge_along: Vec<[bool; 3]>,
-    edge_faces: Vec<Vec<usize>>,
-    vertex_faces: Vec<Vec<usize>>,
-    vertex_neighbours: Vec<Vec<usize>>,
+    edge_faces: Adjacency,
+    vertex_faces: Adjacency,
+    vertex_neighbours: Adjacency,
+}
+
+/// Lists of indices for `0..n`, in compressed rows: one allocation for
+/// all lists (a `Vec<Vec<usize>>` costs a header and a heap block per
+/// list: 0.4 KB/vertex for the three adjacencies of a lattice mesh, now
+/// 0.18; issue 10 item 3).
+#[derive(Debug, Clone)]
+struct Adjacency {
+    offsets: Vec<usize>,
+    items: Vec<usize>,
+}
+
+impl Adjacency {
+    /// `n` lists; `pairs` yields `(list, item)` in the order the items
+    /// appear within each list.
+    fn from_pairs(n: usize, pairs: impl Iterator<Item = (usize, usize)> + Clone) -> Self {
+        let mut offsets = vec![0usize; n + 1];
+        for (l, _) in pairs.clone() {
+            offsets[l + 1] += 1;
+        }
+        for i in 0..n {
+            offsets[i + 1] += offsets[i];
+        }
+        let mut fill = offsets.clone();
+        let mut items = vec![0usize; offsets[n]];
+        for (l, item) in pairs {
+            items[fill[l]] = item;
+            fill[l] += 1;
+        }
+        Self { offsets, items }
+    }
+
+    fn get(&self, i: usize) -> &[usize] {
+        &self.items[self.offsets[i]..self.offsets[i + 1]]
+    }
+
+    fn get_mut(&mut self, i: usize) -> &mut [usize] {
+        &mut self.items[self.offsets[i]..self.offsets[i + 1]]
+    }
 }
 
 impl TriMesh {
@@ -86,6 +125,8 @@ impl TriMesh {
 
         let mut edge_index: HashMap<[usize; 2], usize> = HashMap::with_capacity(faces.len() * 2);
         let mut edges = Vec::new();
+        // built as nested lists (the manifold check needs their lengths as
+        // it goes), stored compressed below
         let mut edge_faces: Vec<Vec<usize>> = Vec::new();
         let mut face_edges = Vec::with_capacity(faces.len());
         let mut face_edge_along = Vec::with_capacity(faces.len());
@@ -112,20 +153,28 @@ impl TriMesh {
             face_edge_along.push(along);
         }
 
-        let mut vertex_faces = vec![Vec::new(); n_vertices];
-        for (f, tri) in faces.iter().enumerate() {
-            for &v in tri {
-                vertex_faces[v].push(f);
-            }
+        let edge_faces = Adjacency::from_pairs(
+            edges.len(),
+            edge_faces
+                .iter()
+                .enumerate()
+                .flat_map(|(e, fs)| fs.iter().map(move |&f| (e, f))),
+        );
+        let vertex_faces = Adjacency::from_pairs(
+            n_vertices,
+            faces
+                .iter()
+                .enumerate()
+                .flat_map(|(f, tri)| tri.iter().map(move |&v| (v, f))),
+        );
+        let mut vertex_neighbours = Adjacency::from_pairs(
+            n_vertices,
+            edges.iter().flat_map(|&[a, b]| [(a, b), (b, a)]),
+        );
+        for v in 0..n_vertices {
+            vertex_neighbours.get_mut(v).sort_unstable();
         }
-        let mut vertex_neighbours = vec![Vec::new(); n_vertices];
-        for &[a, b] in &edges {
-            vertex_neighbours[a].push(b);
-            vertex_neighbours[b].push(a);
-        }
-        for n in &mut vertex_neighbours {
-            n.sort_unstable();
-        }
+        edges.shrink_to_fit();
 
         Ok(Self {
             n_vertices,
@@ -162,23 +211,23 @@ impl TriMesh {
     }
     /// The one or two faces containing edge `e`.
     pub fn edge_faces(&self, e: usize) -> &[usize] {
-        &self.edge_faces[e]
+        self.edge_faces.get(e)
     }
     /// Faces incident to vertex `v` (unordered).
     pub fn vertex_faces(&self, v: usize) -> &[usize] {
-        &self.vertex_faces[v]
+        self.vertex_faces.get(v)
     }
     /// Vertices sharing an edge with `v`, sorted by index.
     pub fn vertex_neighbours(&self, v: usize) -> &[usize] {
-        &self.vertex_neighbours[v]
+        self.vertex_neighbours.get(v)
     }
     /// True when edge `e` lies on the boundary (one incident face).
     pub fn is_boundary_edge(&self, e: usize) -> bool {
-        self.edge_faces[e].len() == 1
+        self.edge_faces.get(e).len() == 1
     }
     /// True when vertex `v` lies on a boundary edge.
     pub fn is_boundary_vertex(&self, v: usize) -> bool {
-        self.vertex_faces[v].iter().any(|&f| {
+        self.vertex_faces.get(v).iter().any(|&f| {
             let k = self.faces[f].iter().position(|&w| w == v).unwrap();
             // the two edges of f incident to v are those opposite the other corners
             self.is_boundary_edge(self.face_edges[f][(k + 1) % 3])
@@ -259,7 +308,7 @@ impl TriMesh {
             while let Some(f) = stack.pop() {
                 for k in 0..3 {
                     let e = self.face_edges[f][k];
-                    for &g in &self.edge_faces[e] {
+                    for &g in self.edge_faces.get(e) {
                         if g == f {
                             continue;
                         }
@@ -289,7 +338,7 @@ impl TriMesh {
     pub fn vertex_link(&self, v: usize) -> (Vec<usize>, bool) {
         // link edges: for each face (v, a, b) the pair (a, b)
         let mut adj: HashMap<usize, Vec<usize>> = HashMap::new();
-        for &f in &self.vertex_faces[v] {
+        for &f in self.vertex_faces.get(v) {
             let tri = self.faces[f];
             let k = tri.iter().position(|&w| w == v).unwrap();
             let a = tri[(k + 1) % 3];
@@ -335,7 +384,8 @@ impl TriMesh {
     /// For each edge, the vertices opposite it in its faces (one or two).
     /// Together with the edge this is the "hinge" stencil of discrete shells.
     pub fn edge_opposite_vertices(&self, e: usize) -> Vec<usize> {
-        self.edge_faces[e]
+        self.edge_faces
+            .get(e)
             .iter()
             .map(|&f| {
                 let k = self.face_edges[f].iter().position(|&x| x == e).unwrap();
@@ -348,6 +398,42 @@ impl TriMesh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn compressed_adjacency_lists_what_nested_lists_would() {
+        // an independent, naive construction (a list per edge or vertex,
+        // filled in face order) on a Möbius band, where edges are met
+        // in both directions: the compressed lists must hold the same
+        // items in the same order (an offset off by one, or items filled
+        // out of order, fails here)
+        let band = crate::mesh::strip::mobius(4, 9, 1.0).unwrap();
+        let m = &band.mesh;
+        let key = |a: usize, b: usize| [a.min(b), a.max(b)];
+        let mut edge_faces = vec![Vec::new(); m.n_edges()];
+        let mut vertex_faces = vec![Vec::new(); m.n_vertices()];
+        let mut neighbours = vec![Vec::new(); m.n_vertices()];
+        for (f, tri) in m.faces().iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                let e = m.edges().iter().position(|&x| x == key(a, b)).unwrap();
+                edge_faces[e].push(f);
+                vertex_faces[tri[k]].push(f);
+            }
+        }
+        for &[a, b] in m.edges() {
+            neighbours[a].push(b);
+            neighbours[b].push(a);
+        }
+        for (e, want) in edge_faces.iter_mut().enumerate() {
+            want.sort_unstable();
+            assert_eq!(m.edge_faces(e), &want[..], "edge {e}");
+        }
+        for v in 0..m.n_vertices() {
+            assert_eq!(m.vertex_faces(v), &vertex_faces[v][..], "vertex {v}");
+            neighbours[v].sort_unstable();
+            assert_eq!(m.vertex_neighbours(v), &neighbours[v][..], "vertex {v}");
+        }
+    }
 
     #[test]
     fn rejects_bad_faces() {
