@@ -148,13 +148,7 @@ impl Energy {
         self.terms
             .iter()
             .filter(|t| Self::factor(t, soft_scale) != 0.0)
-            .map(|t| {
-                Self::factor(t, soft_scale)
-                    * t.weight
-                    * per_stencil(t.term.as_ref(), x, Order::Value)
-                        .values()
-                        .sum::<f64>()
-            })
+            .map(|t| Self::factor(t, soft_scale) * t.weight * term_value(t.term.as_ref(), x))
             .sum()
     }
 
@@ -198,21 +192,11 @@ impl Energy {
                 continue;
             }
             let (weight, term) = (factor * t.weight, t.term.as_ref());
-            let mut value = 0.0;
-            for range in batches(term) {
-                let lo = range.start;
-                let outs = per_stencil_range(term, x, Order::Gradient, range);
-                for i in 0..outs.len() {
-                    value += outs.value(i);
-                    let st = term.stencil(lo + i);
-                    let gl = outs.gradient(i, st.len());
-                    for (a, &v) in st.iter().enumerate() {
-                        for d in 0..3 {
-                            g[3 * v + d] += weight * gl[3 * a + d];
-                        }
-                    }
-                }
-            }
+            let value = if runs_sequentially(term) {
+                value_gradient_sequential(term, x, weight, g)
+            } else {
+                value_gradient_batched(term, x, weight, g)
+            };
             total += weight * value;
         }
         total
@@ -503,6 +487,83 @@ impl LocalOuts {
             .flat_map(|c| c.hessians.chunks_mut(h.max(1)))
             .collect()
     }
+}
+
+/// Whether `term` is evaluated on this thread alone: below
+/// [`PARALLEL_THRESHOLD`] stencils, or in a one-thread pool (a sweep's
+/// cases). Value and gradient then skip the per-chunk buffers
+/// ([`value_gradient_sequential`]).
+fn runs_sequentially(term: &dyn Term) -> bool {
+    term.n_stencils() < PARALLEL_THRESHOLD || rayon::current_num_threads() == 1
+}
+
+/// `Σ_s E_s` of `term` (unweighted), summed in stencil order.
+pub(crate) fn term_value(term: &dyn Term, x: &[f64]) -> f64 {
+    if !runs_sequentially(term) {
+        return per_stencil(term, x, Order::Value).values().sum::<f64>();
+    }
+    let stride = 3 * term.max_stencil_size();
+    let mut xv = vec![0.0; stride];
+    (0..term.n_stencils())
+        .map(|s| {
+            let m = gather(term.stencil(s), x, &mut xv);
+            term.local(s, &xv[..m], Order::Value, &mut [], &mut [])
+        })
+        .sum::<f64>()
+}
+
+/// Copies the positions of `stencil`'s vertices into `xv`; returns how
+/// many coordinates (3 per vertex).
+fn gather(stencil: &[usize], x: &[f64], xv: &mut [f64]) -> usize {
+    for (a, &v) in stencil.iter().enumerate() {
+        xv[3 * a..3 * a + 3].copy_from_slice(&x[3 * v..3 * v + 3]);
+    }
+    3 * stencil.len()
+}
+
+/// Unweighted value of `term`, its gradient times `weight` added into `g`:
+/// each stencil's gradient scattered as soon as its kernel returns (no
+/// buffers; the failure map's gradient methods spend ~30 % of their time
+/// in the batched path's bookkeeping). The same floating-point operations
+/// in the same order as [`value_gradient_batched`]: bitwise the same
+/// result (tested).
+fn value_gradient_sequential(term: &dyn Term, x: &[f64], weight: f64, g: &mut [f64]) -> f64 {
+    let stride = 3 * term.max_stencil_size();
+    let (mut xv, mut gl) = (vec![0.0; stride], vec![0.0; stride]);
+    let mut value = 0.0;
+    for s in 0..term.n_stencils() {
+        let st = term.stencil(s);
+        let m = gather(st, x, &mut xv);
+        gl[..m].iter_mut().for_each(|v| *v = 0.0);
+        value += term.local(s, &xv[..m], Order::Gradient, &mut gl[..m], &mut []);
+        for (a, &v) in st.iter().enumerate() {
+            for d in 0..3 {
+                g[3 * v + d] += weight * gl[3 * a + d];
+            }
+        }
+    }
+    value
+}
+
+/// [`value_gradient_sequential`] with the kernels run in parallel chunks
+/// (batches of [`BATCH`] stencils), scattered in stencil order.
+fn value_gradient_batched(term: &dyn Term, x: &[f64], weight: f64, g: &mut [f64]) -> f64 {
+    let mut value = 0.0;
+    for range in batches(term) {
+        let lo = range.start;
+        let outs = per_stencil_range(term, x, Order::Gradient, range);
+        for i in 0..outs.len() {
+            value += outs.value(i);
+            let st = term.stencil(lo + i);
+            let gl = outs.gradient(i, st.len());
+            for (a, &v) in st.iter().enumerate() {
+                for d in 0..3 {
+                    g[3 * v + d] += weight * gl[3 * a + d];
+                }
+            }
+        }
+    }
+    value
 }
 
 /// Evaluates every stencil of `term`, in parallel above a threshold; the

@@ -201,3 +201,46 @@ fn rigid_modes_are_orthonormal() {
         }
     }
 }
+
+#[test]
+fn sequential_and_batched_gradients_agree_bit_for_bit() {
+    // the buffer-free sequential path (small terms, one-thread pools)
+    // must add the same numbers in the same order as the batched parallel
+    // one: a sweep's case (one thread) and a single run (two) give
+    // bitwise the same minimiser trajectory. A sequential path that
+    // forgets the weight, misses a stencil, or does not clear its
+    // per-stencil gradient before a kernel that accumulates fails here.
+    let nv = 3000;
+    let pairs: Vec<[usize; 2]> = (0..BATCH + 777)
+        .map(|i| [(i * 7) % nv, (i * 13 + 1 + i / nv) % nv])
+        .filter(|p| p[0] != p[1])
+        .collect();
+    assert!(pairs.len() > BATCH);
+    let term = Pairs { pairs };
+    let x: Vec<f64> = (0..3 * nv).map(|i| (i as f64 * 0.61).sin()).collect();
+    let bits = |g: &[f64]| g.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    let (mut gs, mut gb) = (vec![0.25; 3 * nv], vec![0.25; 3 * nv]);
+    let vs = value_gradient_sequential(&term, &x, 1.5, &mut gs);
+    let vb = value_gradient_batched(&term, &x, 1.5, &mut gb);
+    assert_eq!(vs.to_bits(), vb.to_bits());
+    assert_eq!(bits(&gs), bits(&gb));
+    let energy = Energy::new(nv).with_term(1.5, Box::new(term));
+    let in_pool = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut g = vec![0.0; 3 * nv];
+            let v = energy.value_gradient(&x, &mut g);
+            let t = term_value(energy.terms()[0].term.as_ref(), &x);
+            (
+                energy.value(&x).to_bits(),
+                v.to_bits(),
+                t.to_bits(),
+                bits(&g),
+            )
+        })
+    };
+    assert_eq!(in_pool(1), in_pool(2));
+}
