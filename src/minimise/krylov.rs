@@ -10,7 +10,9 @@
 //!   the factor's values are kept, plus four vectors: about 1.3 KB per
 //!   vertex on the lattice's 13-block Hessian, against 10.8 KB/vertex for
 //!   the nested-dissection Cholesky factor at 1.8·10⁵ vertices (README,
-//!   Newton section).
+//!   Newton section). The factor is allocated at the first
+//!   factorisation and freed by `release_factor` once Newton's solves
+//!   with it are done (the corrector's solver frees its matrix as well).
 //! * **Breakdown.** IC(0) of a positive definite matrix that is not an
 //!   M-matrix can meet a non-positive pivot; the factor is then recomputed
 //!   for `H + λI + α diag(H + λI)` (Manteuffel's shift), `α` raised ×4
