@@ -7,7 +7,12 @@ use std::process::Command;
 fn quick_report_writes_every_file_and_its_numbers_hold() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("report");
-    let o = Command::new(env!("CARGO_BIN_EXE_latcon"))
+    // a renamed copy of the binary (an installed `latcon-0.2`, say): the
+    // scaling series below must still run (it once required the file to
+    // be called `latcon`, and a renamed report silently had no series)
+    let exe = dir.path().join("latcon-renamed");
+    std::fs::copy(env!("CARGO_BIN_EXE_latcon"), &exe).unwrap();
+    let o = Command::new(&exe)
         .args([
             "report",
             "--quick",

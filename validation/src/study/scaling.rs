@@ -414,11 +414,15 @@ impl ScalingSeries {
 }
 
 /// The `latcon` executable for the child runs: this process when it is
-/// `latcon` (the report), else `None` (a library caller, e.g. a test
-/// binary, which must not be re-run with `run` arguments).
+/// the command-line program ([`crate::cli::IS_LATCON_CLI`], set by its
+/// `main`, so a renamed or versioned copy of the binary measures too),
+/// else `None` (a library caller, e.g. a test binary, which must not be
+/// re-run with `run` arguments).
 pub fn latcon_exe() -> Option<PathBuf> {
-    let exe = std::env::current_exe().ok()?;
-    (exe.file_stem().and_then(|s| s.to_str()) == Some("latcon")).then_some(exe)
+    if !crate::cli::IS_LATCON_CLI.load(std::sync::atomic::Ordering::SeqCst) {
+        return None;
+    }
+    std::env::current_exe().ok()
 }
 
 /// Runs one point as `exe run mobius …` into `dir` and reads its
