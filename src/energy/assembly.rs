@@ -261,11 +261,7 @@ impl Energy {
                     let gl = outs.gradient(i, n);
                     let hl = outs.hessian(i, n);
                     let sc = &pattern.scatter[ti][pattern.scatter_offsets[ti][s] as usize..];
-                    for (a, &v) in st.iter().enumerate() {
-                        for d in 0..3 {
-                            g[3 * v + d] += weight * gl[3 * a + d];
-                        }
-                    }
+                    add_gradient(g, st, gl, weight);
                     for a in 0..n {
                         for b in 0..n {
                             let base = sc[a * n + b] as usize;
@@ -521,10 +517,20 @@ fn gather(stencil: &[usize], x: &[f64], xv: &mut [f64]) -> usize {
     3 * stencil.len()
 }
 
+/// `g[stencil] += weight · gl`: one stencil's local gradient scattered.
+#[inline]
+fn add_gradient(g: &mut [f64], stencil: &[usize], gl: &[f64], weight: f64) {
+    for (a, &v) in stencil.iter().enumerate() {
+        for d in 0..3 {
+            g[3 * v + d] += weight * gl[3 * a + d];
+        }
+    }
+}
+
 /// Unweighted value of `term`, its gradient times `weight` added into `g`:
 /// each stencil's gradient scattered as soon as its kernel returns (no
-/// buffers; the failure map's gradient methods spend ~30 % of their time
-/// in the batched path's bookkeeping). The same floating-point operations
+/// chunk buffers: one-thread CG 5–10 % faster at 1 500 vertices, ~25 % at
+/// 3 000; README, Choices, *Assembly*). The same floating-point operations
 /// in the same order as [`value_gradient_batched`]: bitwise the same
 /// result (tested).
 fn value_gradient_sequential(term: &dyn Term, x: &[f64], weight: f64, g: &mut [f64]) -> f64 {
@@ -536,11 +542,7 @@ fn value_gradient_sequential(term: &dyn Term, x: &[f64], weight: f64, g: &mut [f
         let m = gather(st, x, &mut xv);
         gl[..m].iter_mut().for_each(|v| *v = 0.0);
         value += term.local(s, &xv[..m], Order::Gradient, &mut gl[..m], &mut []);
-        for (a, &v) in st.iter().enumerate() {
-            for d in 0..3 {
-                g[3 * v + d] += weight * gl[3 * a + d];
-            }
-        }
+        add_gradient(g, st, &gl[..m], weight);
     }
     value
 }
@@ -555,12 +557,7 @@ fn value_gradient_batched(term: &dyn Term, x: &[f64], weight: f64, g: &mut [f64]
         for i in 0..outs.len() {
             value += outs.value(i);
             let st = term.stencil(lo + i);
-            let gl = outs.gradient(i, st.len());
-            for (a, &v) in st.iter().enumerate() {
-                for d in 0..3 {
-                    g[3 * v + d] += weight * gl[3 * a + d];
-                }
-            }
+            add_gradient(g, st, outs.gradient(i, st.len()), weight);
         }
     }
     value
