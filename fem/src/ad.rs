@@ -107,12 +107,13 @@ pub fn compose<const M: usize, O: Outer<M>>(
             let g = e.v1.0.map(|m| m.transpose()).unwrap_or_else(SVector::zeros);
             let gg = e.v2.0.unwrap_or_else(SMatrix::zeros);
             let weights: [f64; M] = std::array::from_fn(|a| g[a]);
+            // the blocks' weighted Hessians go straight into the (zeroed) output
             let mut j = Jets::new(Mode::Hessian(weights), n);
-            j.hess = vec![0.0; n * n];
+            j.hess = &mut hessian[..n * n];
             blocks(&mut j);
-            add_scaled(hessian, 1.0, &j.hess);
+            let grad = j.grad;
             for a in 0..M {
-                add_scaled(gradient, g[a], &j.grad[a * n..(a + 1) * n]);
+                add_scaled(gradient, g[a], &grad[a * n..(a + 1) * n]);
             }
             // Σ_ab g_ab J_a J_bᵀ = Σ_a J_a W_aᵀ with W_a = Σ_b g_ab J_b
             let mut w = vec![0.0; n];
@@ -123,13 +124,13 @@ pub fn compose<const M: usize, O: Outer<M>>(
                     let gab = gg[(a, b)];
                     if gab != 0.0 {
                         any = true;
-                        add_scaled(&mut w, gab, &j.grad[b * n..(b + 1) * n]);
+                        add_scaled(&mut w, gab, &grad[b * n..(b + 1) * n]);
                     }
                 }
                 if !any {
                     continue;
                 }
-                let ja = &j.grad[a * n..(a + 1) * n];
+                let ja = &grad[a * n..(a + 1) * n];
                 for i in 0..n {
                     if ja[i] != 0.0 {
                         add_scaled(&mut hessian[i * n..(i + 1) * n], ja[i], &w);
@@ -167,17 +168,18 @@ enum Mode<const M: usize> {
 
 /// Accumulator of `M` intermediate quantities over a stencil's `n` local
 /// degrees of freedom, filled by [`Jets::add`] inside [`compose`].
-pub struct Jets<const M: usize> {
+pub struct Jets<'h, const M: usize> {
     mode: Mode<M>,
     n: usize,
     value: [f64; M],
     /// `grad[a n + i] = ∂y_a/∂x_i` (gradient and Hessian modes).
     grad: Vec<f64>,
-    /// `Σ_a w_a ∂²y_a/∂x_i∂x_j` at `[i n + j]` (Hessian mode).
-    hess: Vec<f64>,
+    /// `Σ_a w_a ∂²y_a/∂x_i∂x_j` at `[i n + j]` (Hessian mode; the
+    /// caller's zeroed output).
+    hess: &'h mut [f64],
 }
 
-impl<const M: usize> Jets<M> {
+impl<const M: usize> Jets<'_, M> {
     fn new(mode: Mode<M>, n: usize) -> Self {
         let grad = match mode {
             Mode::Value => Vec::new(),
@@ -188,7 +190,7 @@ impl<const M: usize> Jets<M> {
             n,
             value: [0.0; M],
             grad,
-            hess: Vec::new(),
+            hess: &mut [],
         }
     }
 
@@ -243,14 +245,14 @@ impl<const M: usize> Jets<M> {
                     }
                 }
                 if any {
-                    scatter_hessian(h.as_slice(), R, verts, n, &mut self.hess);
+                    scatter_hessian(h.as_slice(), R, verts, n, self.hess);
                 }
             }
         }
     }
 }
 
-impl<const M: usize> Jets<M> {
+impl<const M: usize> Jets<'_, M> {
     /// Like [`Jets::add`] for a block whose derivatives are given
     /// explicitly: `f(rel, weights)` returns the `P` values, their Jacobian
     /// (`P × R`, in the relative coordinates) and, when `weights` is given
@@ -282,7 +284,7 @@ impl<const M: usize> Jets<M> {
             scatter_gradient(&g, verts, &mut self.grad[a * n..(a + 1) * n]);
         }
         if let Some(h) = h {
-            scatter_hessian(h.as_slice(), R, verts, n, &mut self.hess);
+            scatter_hessian(h.as_slice(), R, verts, n, self.hess);
         }
     }
 }

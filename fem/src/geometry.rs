@@ -60,20 +60,28 @@ pub fn angle_opposite<D: Scalar>(qa: D, qb: D, qc: D) -> D {
 /// The three cases agree at right angles, so the area is continuous; its
 /// derivative jumps there (the case is chosen on the real part).
 pub fn mixed_area_corner<D: Scalar>(q_ia: D, q_ib: D, q_ab: D) -> D {
+    corner_cotangents(q_ia, q_ib, q_ab)[2]
+}
+
+/// `[cot∠b, cot∠a, mixed area at i]` of triangle `(i, a, b)` from `q_ia`,
+/// `q_ib`, `q_ab`: [`cot_opposite`] of the two angles facing the edges at
+/// `i` and [`mixed_area_corner`], with the area evaluated once (the
+/// cotangent Laplacian's per-face data).
+pub fn corner_cotangents<D: Scalar>(q_ia: D, q_ib: D, q_ab: D) -> [D; 3] {
+    let area = triangle_area(q_ia, q_ib, q_ab);
+    let inv_4a = (area * 4.0).recip();
+    // angle at b is opposite edge ia; angle at a is opposite edge ib
+    let cot_b = (q_ib + q_ab - q_ia) * inv_4a;
+    let cot_a = (q_ia + q_ab - q_ib) * inv_4a;
     let (a, b, c) = (q_ia.re(), q_ib.re(), q_ab.re());
-    let obtuse_i = a + b < c;
-    let obtuse_a = a + c < b;
-    let obtuse_b = b + c < a;
-    if obtuse_i {
-        triangle_area(q_ia, q_ib, q_ab) * 0.5
-    } else if obtuse_a || obtuse_b {
-        triangle_area(q_ia, q_ib, q_ab) * 0.25
+    let mixed = if a + b < c {
+        area * 0.5
+    } else if a + c < b || b + c < a {
+        area * 0.25
     } else {
-        // angle at b is opposite edge ia; angle at a is opposite edge ib
-        let cot_b = cot_opposite(q_ib, q_ab, q_ia);
-        let cot_a = cot_opposite(q_ia, q_ab, q_ib);
         (q_ia * cot_b + q_ib * cot_a) * 0.125
-    }
+    };
+    [cot_b, cot_a, mixed]
 }
 
 #[inline]
@@ -229,6 +237,22 @@ mod tests {
         assert!((mixed_area_corner(a, b, c) - 3.0).abs() < 1e-14);
         // right angle at a (corner i has legs q_ia = 16 ... )
         assert!((mixed_area_corner(16.0f64, 25.0, 9.0) - 1.5).abs() < 1e-14);
+    }
+
+    /// `i = (0, 0)`, `a = (2, 0)`, `b = (0.5, 1.5)`: cot∠b = 1/2, cot∠a = 1
+    /// (from the corners' dot and cross products), all acute, so the mixed
+    /// area is the Voronoi area `(4 · ½ + 2.5 · 1)/8`. Then the 3-4-5
+    /// triangle with its right angle at `a`. Fails with the two cotangents
+    /// swapped or their area evaluated at another corner's order.
+    #[test]
+    fn corner_cotangents_closed_forms() {
+        let [cot_b, cot_a, mixed] = corner_cotangents(4.0f64, 2.5, 4.5);
+        assert!((cot_b - 0.5).abs() < 1e-15, "{cot_b}");
+        assert!((cot_a - 1.0).abs() < 1e-15, "{cot_a}");
+        assert!((mixed - 0.5625).abs() < 1e-15, "{mixed}");
+        let [cot_b, cot_a, mixed] = corner_cotangents(16.0f64, 25.0, 9.0);
+        assert!((cot_b - 0.75).abs() < 1e-15 && cot_a.abs() < 1e-15);
+        assert!((mixed - 1.5).abs() < 1e-14);
     }
 
     #[test]

@@ -116,6 +116,7 @@ pub mod ad;
 pub mod bending;
 pub mod fields;
 pub mod geometry;
+pub mod gram;
 pub mod model;
 pub mod moduli;
 pub mod stretching;

@@ -40,10 +40,10 @@ use latcon::mesh::TriMesh;
 
 use super::GaussianBoundary;
 use nalgebra::SMatrix;
-use num_dual::{Dual2SVec64, DualSVec64};
 
 use crate::ad::{compose, values, Block, ExplicitBlock, Jets, Outer, Scalar};
-use crate::geometry::{angle_opposite, cot_opposite, cross3, dot3, mixed_area_corner};
+use crate::geometry::{angle_opposite, corner_cotangents, cross3, dot3};
+use crate::gram::{gram_block, GramFunction, GramJet};
 use crate::FemError;
 
 /// The vertex discretisation as a registered entry
@@ -153,10 +153,9 @@ fn ring_face<D: Scalar>(r: &[D; 6]) -> ([D; 3], D, [D; 3]) {
     let v = [r[3], r[4], r[5]];
     let w = [v[0] - u[0], v[1] - u[1], v[2] - u[2]];
     let (qu, qv, qw) = (dot3(&u, &u), dot3(&v, &v), dot3(&w, &w));
-    let cot_b = cot_opposite(qv, qw, qu);
-    let cot_a = cot_opposite(qu, qw, qv);
+    let [cot_b, cot_a, mixed] = corner_cotangents(qu, qv, qw);
     let l = std::array::from_fn(|c| cot_b * u[c] + cot_a * v[c]);
-    (l, mixed_area_corner(qu, qv, qw), cross3(&u, &v))
+    (l, mixed, cross3(&u, &v))
 }
 
 impl Block<6, 4> for RingFace<false> {
@@ -175,14 +174,12 @@ impl Block<6, 7> for RingFace<true> {
 
 /// The cotangents `(cot∠b, cot∠a)` and the mixed area at `i` of face
 /// `(i, a, b)` from the invariants `(u·u, v·v, u·v)`.
-fn ring_face_scalars<D: Scalar>(p: &[D; 3]) -> [D; 3] {
-    let (qu, qv) = (p[0], p[1]);
-    let qw = qu + qv - p[2] * 2.0;
-    [
-        cot_opposite(qv, qw, qu),
-        cot_opposite(qu, qw, qv),
-        mixed_area_corner(qu, qv, qw),
-    ]
+struct RingFaceScalars;
+impl GramFunction<3> for RingFaceScalars {
+    fn eval<D: Scalar>(&self, p: &[D; 3]) -> [D; 3] {
+        let (qu, qv) = (p[0], p[1]);
+        corner_cotangents(qu, qv, qu + qv - p[2] * 2.0)
+    }
 }
 
 /// [`RingFace`] with explicit derivatives: `L_f = α u + β v`, `A_f = γ`,
@@ -192,44 +189,10 @@ fn ring_face_scalars<D: Scalar>(p: &[D; 3]) -> [D; 3] {
 fn ring_face_explicit<const P: usize>(r: &[f64; 6], w: Option<&[f64; P]>) -> ExplicitBlock<6, P> {
     let u = [r[0], r[1], r[2]];
     let v = [r[3], r[4], r[5]];
-    let inv = [dot3(&u, &u), dot3(&v, &v), dot3(&u, &v)];
-    // ∇P: rows (u·u, v·v, u·v) over (u, v)
-    let mut jp = SMatrix::<f64, 3, 6>::zeros();
-    for d in 0..3 {
-        jp[(0, d)] = 2.0 * u[d];
-        jp[(1, 3 + d)] = 2.0 * v[d];
-        jp[(2, d)] = v[d];
-        jp[(2, 3 + d)] = u[d];
-    }
-    let (f, fp, fpp): ([f64; 3], SMatrix<f64, 3, 3>, [SMatrix<f64, 3, 3>; 3]) = if w.is_some() {
-        let d: [Dual2SVec64<3>; 3] =
-            std::array::from_fn(|i| Dual2SVec64::from_re(inv[i]).derivative(i));
-        let o = ring_face_scalars(&d);
-        let mut fp = SMatrix::<f64, 3, 3>::zeros();
-        for (k, ok) in o.iter().enumerate() {
-            if let Some(g) = ok.v1.0 {
-                fp.set_row(k, &g);
-            }
-        }
-        (
-            std::array::from_fn(|k| o[k].re),
-            fp,
-            std::array::from_fn(|k| o[k].v2.0.unwrap_or_else(SMatrix::zeros)),
-        )
-    } else {
-        let d: [DualSVec64<3>; 3] =
-            std::array::from_fn(|i| DualSVec64::from_re(inv[i]).derivative(i));
-        let o = ring_face_scalars(&d);
-        let mut fp = SMatrix::<f64, 3, 3>::zeros();
-        for (k, ok) in o.iter().enumerate() {
-            if let Some(g) = ok.eps.0 {
-                fp.set_row(k, &g.transpose());
-            }
-        }
-        (std::array::from_fn(|k| o[k].re), fp, [SMatrix::zeros(); 3])
-    };
+    let jet = GramJet::new(&RingFaceScalars, r, w.is_some());
+    let f = jet.values;
     // ∇α, ∇β, ∇γ over (u, v)
-    let grads = fp * jp;
+    let grads = jet.jacobian();
     let n = cross3(&u, &v);
     let mut values = [0.0; P];
     let mut jac = SMatrix::<f64, P, 6>::zeros();
@@ -269,21 +232,7 @@ fn ring_face_explicit<const P: usize>(r: &[f64; 6], w: Option<&[f64; P]>) -> Exp
     // Σ_c w_c ∇²L_c + w_A ∇²γ + Σ_c w_N,c ∇²N_c
     let wl = [w[0], w[1], w[2]];
     let k = [dot3(&wl, &u), dot3(&wl, &v), w[3]];
-    let mut spp = SMatrix::<f64, 3, 3>::zeros();
-    let mut sp = [0.0; 3];
-    for m in 0..3 {
-        spp += fpp[m] * k[m];
-        for i in 0..3 {
-            sp[i] += k[m] * fp[(m, i)];
-        }
-    }
-    let mut h = jp.transpose() * spp * jp;
-    for d in 0..3 {
-        h[(d, d)] += 2.0 * sp[0];
-        h[(3 + d, 3 + d)] += 2.0 * sp[1];
-        h[(d, 3 + d)] += sp[2];
-        h[(3 + d, d)] += sp[2];
-    }
+    let mut h = jet.weighted_hessian(&k);
     // E ∇αᵀ + ∇α Eᵀ with E = (w_L, 0); F ∇βᵀ + ∇β Fᵀ with F = (0, w_L)
     for c in 0..3 {
         for m in 0..6 {
@@ -382,15 +331,19 @@ impl Term for VertexMeanCurvatureTerm {
     }
 }
 
-/// The corner angle at the centre of face `(i, a, b)`.
+/// The corner angle at the centre of face `(i, a, b)`, from the
+/// invariants `(u·u, v·v, u·v)`.
 struct CentreAngle;
-impl Block<6, 1> for CentreAngle {
-    fn eval<D: Scalar>(&self, r: &[D; 6]) -> [D; 1] {
-        let u = [r[0], r[1], r[2]];
-        let v = [r[3], r[4], r[5]];
-        let w = [v[0] - u[0], v[1] - u[1], v[2] - u[2]];
-        [angle_opposite(dot3(&u, &u), dot3(&v, &v), dot3(&w, &w))]
+impl GramFunction<1> for CentreAngle {
+    fn eval<D: Scalar>(&self, p: &[D; 3]) -> [D; 1] {
+        let (qu, qv) = (p[0], p[1]);
+        [angle_opposite(qu, qv, qu + qv - p[2] * 2.0)]
     }
+}
+
+/// [`CentreAngle`] as an explicit block.
+fn centre_angle(r: &[f64; 6], w: Option<&[f64; 1]>) -> ExplicitBlock<6, 1> {
+    gram_block(&CentreAngle, r, w)
 }
 
 /// `full − Σθ`.
@@ -453,7 +406,7 @@ impl Term for VertexGaussianCurvatureTerm {
         };
         compose(&Defect(full), order, n, g, h, |j: &mut Jets<1>| {
             for f in self.rings.faces(s) {
-                j.add(&CentreAngle, &f, x, [0]);
+                j.add_explicit(centre_angle, &f, x, [0]);
             }
         })
     }
@@ -474,7 +427,7 @@ pub(crate) fn ring_quantities(rings: &OneRings, s: usize, x: &[f64]) -> RingQuan
     });
     let angle_sum = values::<1>(st.len(), |j| {
         for f in rings.faces(s) {
-            j.add(&CentreAngle, &f, &local, [0]);
+            j.add_explicit(centre_angle, &f, &local, [0]);
         }
     })[0];
     RingQuantities {
@@ -512,6 +465,52 @@ impl RingQuantities {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use num_dual::Dual2SVec64;
+
+    /// The corner angle written on the six coordinates (squared edge
+    /// lengths formed from them, as before the Gram form).
+    struct CentreAngleDirect;
+    impl Block<6, 1> for CentreAngleDirect {
+        fn eval<D: Scalar>(&self, r: &[D; 6]) -> [D; 1] {
+            let u = [r[0], r[1], r[2]];
+            let v = [r[3], r[4], r[5]];
+            let w = [v[0] - u[0], v[1] - u[1], v[2] - u[2]];
+            [angle_opposite(dot3(&u, &u), dot3(&v, &v), dot3(&w, &w))]
+        }
+    }
+
+    /// The corner angle through the Gram invariants equals `num-dual` in
+    /// 6 variables, at acute, right, obtuse and nearly straight (179.4°)
+    /// corners.
+    /// Fails with the third squared length formed as `u·u + v·v − u·v`.
+    #[test]
+    fn centre_angle_through_the_gram_invariants_equals_direct_differentiation() {
+        for r in [
+            [1.0, 0.1, -0.2, 0.4, 1.0, 0.3],
+            [1.0, 0.0, 0.0, 0.0, 0.7, 0.0],
+            [1.0, 0.2, 0.1, -0.9, 0.3, 0.2],
+            [1.0, 0.0, 0.0, -1.0, 0.3, 0.1],
+            [1.0, 0.0, 0.0, -1.0, 1e-2, 0.0],
+        ] {
+            let (v, jac, h) = centre_angle(&r, Some(&[0.8]));
+            let d: [Dual2SVec64<6>; 6] =
+                std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
+            let [o] = CentreAngleDirect.eval(&d);
+            assert!((v[0] - o.re).abs() < 1e-14, "{} vs {}", v[0], o.re);
+            let g = o.v1.0.unwrap();
+            let hd: SMatrix<f64, 6, 6> = o.v2.0.unwrap() * 0.8;
+            let scale = hd.amax().max(1.0);
+            for k in 0..6 {
+                assert!((jac[(0, k)] - g[k]).abs() < 1e-12 * scale, "{k}");
+            }
+            let err = (h.unwrap() - hd).amax();
+            assert!(
+                err < 1e-11 * scale,
+                "{err:e} at scale {scale:e}: {} vs {hd}",
+                h.unwrap()
+            );
+        }
+    }
 
     /// The hand-composed ring-face derivatives equal `num-dual` in 6
     /// variables on the plain formulas (values, Jacobian, weighted

@@ -35,7 +35,8 @@ pub mod stvk;
 use latcon::energy::{Order, Term, TermRole};
 use latcon::mesh::TriMesh;
 
-use crate::ad::{compose, Block, Jets, Outer, Scalar};
+use crate::ad::{compose, Jets, Outer, Scalar};
+use crate::gram::{gram_block, GramFunction};
 use crate::moduli::Moduli;
 use crate::FemError;
 
@@ -124,20 +125,16 @@ impl RestFrame {
     }
 }
 
-/// `A0 · W(C)` of one face on `(x1 − x0, x2 − x0)`.
+/// `A0 · W(C)` of one face on `(u, v) = (x1 − x0, x2 − x0)`, a function of
+/// their Gram invariants `(u·u, v·v, u·v)` ([`crate::gram`]).
 struct FaceEnergy<'a, L: MembraneLaw> {
     frame: &'a RestFrame,
     params: &'a L::Params,
 }
 
-impl<L: MembraneLaw> Block<6, 1> for FaceEnergy<'_, L> {
-    fn eval<D: Scalar>(&self, r: &[D; 6]) -> [D; 1] {
-        let g = [
-            r[0] * r[0] + r[1] * r[1] + r[2] * r[2],
-            r[0] * r[3] + r[1] * r[4] + r[2] * r[5],
-            r[3] * r[3] + r[4] * r[4] + r[5] * r[5],
-        ];
-        let c = self.frame.cauchy_green(g);
+impl<L: MembraneLaw> GramFunction<1> for FaceEnergy<'_, L> {
+    fn eval<D: Scalar>(&self, p: &[D; 3]) -> [D; 1] {
+        let c = self.frame.cauchy_green([p[0], p[2], p[1]]);
         [L::energy_density(self.params, &c) * self.frame.area]
     }
 }
@@ -215,7 +212,7 @@ impl<L: MembraneLaw> Term for MembraneTerm<L> {
             params: &self.params,
         };
         compose(&Identity, order, 3, g, h, |j: &mut Jets<1>| {
-            j.add(&block, &[0, 1, 2], x, [0])
+            j.add_explicit(|r, w| gram_block(&block, r, w), &[0, 1, 2], x, [0])
         })
     }
 }
@@ -330,4 +327,75 @@ impl<'de> serde::Deserialize<'de> for StretchingLaw {
 /// `J = √det C` and `ln J = ½ ln det C` helpers for laws.
 pub fn det_c<D: Scalar>(c: &[D; 3]) -> D {
     c[0] * c[2] - c[1] * c[1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ad::Block;
+    use nalgebra::SMatrix;
+    use num_dual::Dual2SVec64;
+
+    /// The face energy written on the six edge-vector coordinates (the
+    /// Gram matrix formed from them), differentiated by `num-dual` directly.
+    struct Direct<'a, L: MembraneLaw>(FaceEnergy<'a, L>);
+    impl<L: MembraneLaw> Block<6, 1> for Direct<'_, L> {
+        fn eval<D: Scalar>(&self, r: &[D; 6]) -> [D; 1] {
+            let g = [
+                r[0] * r[0] + r[1] * r[1] + r[2] * r[2],
+                r[0] * r[3] + r[1] * r[4] + r[2] * r[5],
+                r[3] * r[3] + r[4] * r[4] + r[5] * r[5],
+            ];
+            let c = self.0.frame.cauchy_green(g);
+            [L::energy_density(self.0.params, &c) * self.0.frame.area]
+        }
+    }
+
+    fn check_law<L: MembraneLaw>() {
+        let moduli = crate::ModuliSet::LatticeExact.moduli(1.0, 1e-3);
+        let params = L::params(&moduli);
+        // a sheared, non-symmetric rest triangle, so that C12 and C22 differ
+        let frame = RestFrame::new(0, &[[0.0, 0.0], [1.0, 0.1], [0.3, 0.8]]).unwrap();
+        let face = FaceEnergy::<L> {
+            frame: &frame,
+            params: &params,
+        };
+        for r in [
+            [1.1, 0.1, -0.2, 0.4, 0.9, 0.3],
+            [0.8, -0.3, 0.2, 0.5, 0.6, -0.4],
+        ] {
+            let (v, jac, h) = gram_block(&face, &r, Some(&[1.0]));
+            let d: [Dual2SVec64<6>; 6] =
+                std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
+            let [o] = Direct(FaceEnergy::<L> {
+                frame: &frame,
+                params: &params,
+            })
+            .eval(&d);
+            let scale = o.re.abs().max(1e-3);
+            assert!((v[0] - o.re).abs() < 1e-14 * scale, "{}: value", L::NAME);
+            let g = o.v1.0.unwrap();
+            for c in 0..6 {
+                assert!(
+                    (jac[(0, c)] - g[c]).abs() < 1e-12,
+                    "{}: gradient {c}",
+                    L::NAME
+                );
+            }
+            let hd: SMatrix<f64, 6, 6> = o.v2.0.unwrap();
+            assert!((h.unwrap() - hd).amax() < 1e-11, "{}: Hessian", L::NAME);
+        }
+    }
+
+    /// Every law's face energy through the Gram invariants equals the
+    /// same energy differentiated in the six coordinates. Fails with the
+    /// invariants passed to `cauchy_green` in their own order
+    /// (`[u·u, v·v, u·v]` for `[G11, G12, G22]`).
+    #[test]
+    fn face_energy_through_the_gram_invariants_equals_direct_differentiation() {
+        check_law::<AreaLaw>();
+        check_law::<StVenantKirchhoff>();
+        check_law::<NeoHookean>();
+        check_law::<Skalak>();
+    }
 }
