@@ -245,7 +245,7 @@ impl<const M: usize> Jets<'_, M> {
                     }
                 }
                 if any {
-                    scatter_hessian(h.as_slice(), R, verts, n, self.hess);
+                    scatter_hessian::<R>(h.as_slice(), verts, n, self.hess);
                 }
             }
         }
@@ -284,7 +284,7 @@ impl<const M: usize> Jets<'_, M> {
             scatter_gradient(&g, verts, &mut self.grad[a * n..(a + 1) * n]);
         }
         if let Some(h) = h {
-            scatter_hessian(h.as_slice(), R, verts, n, self.hess);
+            scatter_hessian::<R>(h.as_slice(), verts, n, self.hess);
         }
     }
 }
@@ -312,16 +312,19 @@ fn scatter_gradient(g: &[f64], verts: &[usize], out: &mut [f64]) {
     }
 }
 
-/// Adds the Hessian `h` (`r × r` in the relative coordinates, symmetric,
+/// Adds the Hessian `h` (`R × R` in the relative coordinates, symmetric,
 /// column major) of a block on `verts` into the stencil Hessian `out`
 /// (`n × n`, row major). With `rel = x_a − x_0`, the base vertex's rows
 /// and columns are minus the sums over the other vertices:
 /// `H[0d, ·] = −Σ_a h[(a, d), ·]`, `H[0d₁, 0d₂] = Σ_ab h[(a, d₁), (b, d₂)]`.
-fn scatter_hessian(h: &[f64], r: usize, verts: &[usize], n: usize, out: &mut [f64]) {
-    let k = verts.len();
+fn scatter_hessian<const R: usize>(h: &[f64], verts: &[usize], n: usize, out: &mut [f64]) {
+    let k = R / 3 + 1;
+    debug_assert_eq!(verts.len(), k);
+    let r = R;
+    let h = &h[..R * R];
     let v0 = 3 * verts[0];
     // column sums over the non-base vertices: cs[d][c] = Σ_a h[(a, d), c]
-    let mut cs = [[0.0f64; 27]; 3];
+    let mut cs = [[0.0f64; R]; 3];
     for c in 0..r {
         for a in 0..k - 1 {
             for (d, row) in cs.iter_mut().enumerate() {
