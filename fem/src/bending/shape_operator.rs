@@ -62,8 +62,9 @@ use latcon::mesh::TriMesh;
 use nalgebra::{SMatrix, SVector};
 use num_dual::{Dual2SVec64, DualSVec64};
 
-use crate::ad::{atan2, compose, values, Block, Jets, Outer, Scalar};
+use crate::ad::{atan2, compose, values, Jets, Outer, Scalar};
 use crate::geometry::{cross3, dot3, triangle_area};
+use crate::gram::{gram_block, GramFunction};
 
 /// The shape-operator discretisation as a registered entry
 /// ([`super::BendingDiscretisation::entry`]); it has no boundary option.
@@ -239,14 +240,13 @@ pub(crate) fn hinge_angle_derivatives(
     (t.re, jac.transpose() * f, Some(h))
 }
 
-/// Squared edge lengths `[q0, q1, q2]` of the triangle on `(p1 − p0, p2 − p0)`.
+/// Squared edge lengths `[q0, q1, q2]` of the triangle on `(u, v) = (p1 − p0,
+/// p2 − p0)`, linear in its Gram invariants: `q0 = |v − u|² = u·u + v·v −
+/// 2u·v`, `q1 = v·v`, `q2 = u·u` ([`crate::gram`]).
 struct FaceSqLengths;
-impl Block<6, 3> for FaceSqLengths {
-    fn eval<D: Scalar>(&self, r: &[D; 6]) -> [D; 3] {
-        let u = [r[0], r[1], r[2]];
-        let v = [r[3], r[4], r[5]];
-        let w = [v[0] - u[0], v[1] - u[1], v[2] - u[2]];
-        [dot3(&w, &w), dot3(&v, &v), dot3(&u, &u)]
+impl GramFunction<3> for FaceSqLengths {
+    fn eval<D: Scalar>(&self, p: &[D; 3]) -> [D; 3] {
+        [p[0] + p[1] - p[2] * 2.0, p[1], p[0]]
     }
 }
 
@@ -282,7 +282,12 @@ fn hinge_blocks(st: &HingeStencils, s: usize, x: &[f64], j: &mut Jets<6>) {
             j.add_explicit(f, &[(k + 1) % 3, (k + 2) % 3, k, o], x, [k]);
         }
     }
-    j.add(&FaceSqLengths, &[0, 1, 2], x, [3, 4, 5]);
+    j.add_explicit(
+        |r, w| gram_block(&FaceSqLengths, r, w),
+        &[0, 1, 2],
+        x,
+        [3, 4, 5],
+    );
 }
 
 /// Per-face shape-operator data `(θ, q)` from global positions (fields).
