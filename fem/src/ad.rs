@@ -254,24 +254,29 @@ impl<const M: usize> Jets<'_, M> {
 
 impl<const M: usize> Jets<'_, M> {
     /// Like [`Jets::add`] for a block whose derivatives are given
-    /// explicitly: `f(rel, weights)` returns the `P` values, their Jacobian
-    /// (`P × R`, in the relative coordinates) and, when `weights` is given
-    /// (Hessian mode: the outer derivatives of the outputs' targets), the
-    /// weighted Hessian `Σ_p w_p ∇²y_p` (`R × R`).
+    /// explicitly: `f(rel, want)` returns the `P` values, their Jacobian
+    /// (`P × R`, in the relative coordinates; ignored for [`Want::Value`])
+    /// and, for [`Want::Hessian`] (the outer derivatives of the outputs'
+    /// targets as weights), the weighted Hessian `Σ_p w_p ∇²y_p` (`R × R`).
     pub fn add_explicit<const R: usize, const P: usize>(
         &mut self,
-        f: impl Fn(&[f64; R], Option<&[f64; P]>) -> ExplicitBlock<R, P>,
+        f: impl Fn(&[f64; R], Want<'_, P>) -> ExplicitBlock<R, P>,
         verts: &[usize],
         x: &[f64],
         target: [usize; P],
     ) {
         let rel = relative::<R>(verts, x);
         let n = self.n;
-        let weights = match self.mode {
-            Mode::Hessian(w) => Some(std::array::from_fn(|p| w[target[p]])),
-            _ => None,
+        let weights: [f64; P] = match self.mode {
+            Mode::Hessian(w) => std::array::from_fn(|p| w[target[p]]),
+            _ => [0.0; P],
         };
-        let (v, jac, h) = f(&rel, weights.as_ref());
+        let want = match self.mode {
+            Mode::Value => Want::Value,
+            Mode::Gradient => Want::Jacobian,
+            Mode::Hessian(_) => Want::Hessian(&weights),
+        };
+        let (v, jac, h) = f(&rel, want);
         for p in 0..P {
             self.value[target[p]] += v[p];
         }
@@ -285,6 +290,27 @@ impl<const M: usize> Jets<'_, M> {
         }
         if let Some(h) = h {
             scatter_hessian::<R>(h.as_slice(), verts, n, self.hess);
+        }
+    }
+}
+
+/// What [`Jets::add_explicit`] asks of an explicit block.
+#[derive(Debug, Clone, Copy)]
+pub enum Want<'a, const P: usize> {
+    /// The values only (a Jacobian returned is ignored: zeros will do).
+    Value,
+    /// Values and Jacobian.
+    Jacobian,
+    /// Values, Jacobian and `Σ_p w_p ∇²y_p` for these weights.
+    Hessian(&'a [f64; P]),
+}
+
+impl<'a, const P: usize> Want<'a, P> {
+    /// The Hessian's weights, if a Hessian is wanted.
+    pub fn weights(self) -> Option<&'a [f64; P]> {
+        match self {
+            Want::Hessian(w) => Some(w),
+            _ => None,
         }
     }
 }

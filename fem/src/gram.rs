@@ -4,8 +4,8 @@
 //! Lives here: [`GramFunction`] (a function of `P = (u·u, v·v, u·v)`,
 //! generic over the scalar type), [`GramJet`] (its values and first and
 //! second derivatives in `P` by `num-dual` in 3 variables, with `∇P` over
-//! the edge vectors) and [`gram_block`] (the explicit block
-//! [`crate::ad::Jets::add_explicit`] takes).
+//! the edge vectors), [`gram_block`] (the explicit block
+//! [`crate::ad::Jets::add_explicit`] takes) and [`gram_values`].
 //!
 //! Every intrinsic quantity of a face seen from a corner — its angles,
 //! cotangents, area, mixed area, right Cauchy–Green tensor — is a function
@@ -25,7 +25,7 @@
 use nalgebra::SMatrix;
 use num_dual::{Dual2SVec64, DualSVec64};
 
-use crate::ad::{ExplicitBlock, Scalar};
+use crate::ad::{ExplicitBlock, Scalar, Want};
 use crate::geometry::dot3;
 
 /// A function of the Gram invariants `p = [u·u, v·v, u·v]` of a corner's
@@ -120,16 +120,27 @@ impl<const P: usize> GramJet<P> {
     }
 }
 
-/// `f` at the corner `r = (u, v)` as an explicit block: values, Jacobian
-/// and, with weights, the weighted Hessian.
+/// `f` at the corner `r = (u, v)` as an explicit block: values, and the
+/// Jacobian and weighted Hessian as `want` asks (values alone on `f64`).
 pub fn gram_block<F: GramFunction<P>, const P: usize>(
     f: &F,
     r: &[f64; 6],
-    w: Option<&[f64; P]>,
+    want: Want<'_, P>,
 ) -> ExplicitBlock<6, P> {
+    if let Want::Value = want {
+        return (gram_values(f, r), SMatrix::zeros(), None);
+    }
+    let w = want.weights();
     let jet = GramJet::new(f, r, w.is_some());
     let h = w.map(|w| jet.weighted_hessian(w));
     (jet.values, jet.jacobian(), h)
+}
+
+/// The values of `f` at the corner `r = (u, v)`, no derivatives.
+pub fn gram_values<F: GramFunction<P>, const P: usize>(f: &F, r: &[f64; 6]) -> [f64; P] {
+    let u = [r[0], r[1], r[2]];
+    let v = [r[3], r[4], r[5]];
+    f.eval(&[dot3(&u, &u), dot3(&v, &v), dot3(&u, &v)])
 }
 
 #[cfg(test)]
@@ -167,7 +178,7 @@ mod tests {
             [1.0, 0.1, -0.2, 0.4, 1.0, 0.3],
             [0.3, -0.8, 0.5, 1.2, 0.2, -0.4],
         ] {
-            let (v, jac, h) = gram_block(&Mixed, &r, Some(&w));
+            let (v, jac, h) = gram_block(&Mixed, &r, Want::Hessian(&w));
             let d: [Dual2SVec64<6>; 6] =
                 std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
             let o = MixedDirect.eval(&d);
@@ -181,10 +192,13 @@ mod tests {
                 hd += o[k].v2.0.unwrap() * w[k];
             }
             assert!((h.unwrap() - hd).amax() < 1e-12, "{} vs {hd}", h.unwrap());
-            let (v1, jac1, none) = gram_block(&Mixed, &r, None);
+            let (v1, jac1, none) = gram_block(&Mixed, &r, Want::Jacobian);
             assert!(none.is_none());
             assert_eq!(v1, v);
             assert!((jac1 - jac).amax() < 1e-15);
+            let (v0, _, none) = gram_block(&Mixed, &r, Want::Value);
+            assert!(none.is_none());
+            assert!((v0[0] - v[0]).abs() < 1e-15 && (v0[1] - v[1]).abs() < 1e-14);
         }
     }
 }

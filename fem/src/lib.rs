@@ -28,6 +28,9 @@
 //!   cotangents, mixed Voronoi areas) from edge lengths.
 //! * [`ad`] — the per-stencil automatic differentiation (`num-dual`) every
 //!   kernel's gradient and Hessian come from.
+//! * [`gram`] — per-corner functions of the Gram invariants `(u·u, v·v,
+//!   u·v)` (angles, cotangents, areas, `C`), differentiated in those three
+//!   and composed by hand: what the corner-based kernels use.
 //!
 //! Nothing here assumes a globally oriented mesh: each stencil orients
 //! itself, and every energy is even in that orientation (tested by

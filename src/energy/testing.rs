@@ -27,6 +27,13 @@ pub struct FdReport {
     /// Max-norms of the analytic gradient and Hessian.
     pub gradient_norm: f64,
     pub hessian_norm: f64,
+    /// The value (with the Hessian) and the largest difference between
+    /// the values returned for the orders value, gradient and Hessian: a
+    /// line search compares energies from different orders, so they must
+    /// agree to round-off (not bitwise: `num-dual` divides by multiplying
+    /// with the reciprocal, plain `f64` code divides).
+    pub value: f64,
+    pub value_spread: f64,
 }
 
 const STEPS: [f64; 6] = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7];
@@ -47,8 +54,13 @@ pub fn check_stencil(term: &dyn Term, s: usize, x: &[f64], scale: f64, floor: f6
         let v = term.local(s, y, order, &mut g, &mut h);
         (v, g, h)
     };
-    let (_, g, h) = eval(x, Order::Hessian);
-    let (_, g_only, _) = eval(x, Order::Gradient);
+    let (v_hessian, g, h) = eval(x, Order::Hessian);
+    let (v_gradient, g_only, _) = eval(x, Order::Gradient);
+    let (v_value, _, _) = eval(x, Order::Value);
+    let value = v_hessian;
+    let value_spread = (v_hessian - v_gradient)
+        .abs()
+        .max((v_hessian - v_value).abs());
     let gradient_norm = max_abs(&g);
     let hessian_norm = max_abs(&h);
     // the gradient must not depend on whether the Hessian was requested
@@ -92,6 +104,8 @@ pub fn check_stencil(term: &dyn Term, s: usize, x: &[f64], scale: f64, floor: f6
         hessian_asymmetry: asym,
         gradient_norm,
         hessian_norm,
+        value,
+        value_spread,
     }
 }
 
@@ -101,7 +115,10 @@ pub fn check_stencil(term: &dyn Term, s: usize, x: &[f64], scale: f64, floor: f6
 pub fn check_energy(energy: &Energy, x: &[f64], scale: f64, floor: f64) -> FdReport {
     let m = x.len();
     let mut g = vec![0.0; m];
-    let (_, h) = energy.value_gradient_hessian(x, &mut g, HessianOptions::default());
+    let (value, h) = energy.value_gradient_hessian(x, &mut g, HessianOptions::default());
+    let value_spread = (value - energy.value(x))
+        .abs()
+        .max((value - energy.value_gradient(x, &mut vec![0.0; m])).abs());
     let dense = h.to_dense();
     let gradient_norm = max_abs(&g);
     let hessian_norm = dense.iter().map(|r| max_abs(r)).fold(0.0, f64::max);
@@ -134,5 +151,7 @@ pub fn check_energy(energy: &Energy, x: &[f64], scale: f64, floor: f64) -> FdRep
         hessian_asymmetry: h.asymmetry(),
         gradient_norm,
         hessian_norm,
+        value,
+        value_spread,
     }
 }

@@ -62,7 +62,7 @@ use latcon::mesh::TriMesh;
 use nalgebra::{SMatrix, SVector};
 use num_dual::{Dual2SVec64, DualSVec64};
 
-use crate::ad::{atan2, compose, values, Jets, Outer, Scalar};
+use crate::ad::{atan2, compose, values, Jets, Outer, Scalar, Want};
 use crate::geometry::{cross3, dot3, triangle_area};
 use crate::gram::{gram_block, GramFunction};
 
@@ -275,7 +275,8 @@ impl Outer<6> for GaussPart {
 fn hinge_blocks(st: &HingeStencils, s: usize, x: &[f64], j: &mut Jets<6>) {
     for (k, o) in st.hinge(s).iter().enumerate() {
         if let Some(o) = *o {
-            let f = |r: &[f64; 9], w: Option<&[f64; 1]>| {
+            let f = |r: &[f64; 9], want: Want<'_, 1>| {
+                let w = want.weights();
                 let (v, g, h) = hinge_angle_derivatives(r, w.is_some());
                 ([v], g.transpose(), h.map(|h| h * w.map_or(0.0, |w| w[0])))
             };

@@ -41,9 +41,9 @@ use latcon::mesh::TriMesh;
 use super::GaussianBoundary;
 use nalgebra::SMatrix;
 
-use crate::ad::{compose, values, Block, ExplicitBlock, Jets, Outer, Scalar};
+use crate::ad::{compose, values, Block, ExplicitBlock, Jets, Outer, Scalar, Want};
 use crate::geometry::{angle_opposite, corner_cotangents, cross3, dot3};
-use crate::gram::{gram_block, GramFunction, GramJet};
+use crate::gram::{gram_block, gram_values, GramFunction, GramJet};
 use crate::FemError;
 
 /// The vertex discretisation as a registered entry
@@ -186,9 +186,23 @@ impl GramFunction<3> for RingFaceScalars {
 /// `N_f = u × v`, where `α, β, γ` are functions of the invariants
 /// `P = (u·u, v·v, u·v)` differentiated by `num-dual` in 3 variables and
 /// composed by hand with `∇P` (constant `∇²P`). `P = 4` drops `N_f`.
-fn ring_face_explicit<const P: usize>(r: &[f64; 6], w: Option<&[f64; P]>) -> ExplicitBlock<6, P> {
+fn ring_face_explicit<const P: usize>(r: &[f64; 6], want: Want<'_, P>) -> ExplicitBlock<6, P> {
     let u = [r[0], r[1], r[2]];
     let v = [r[3], r[4], r[5]];
+    if let Want::Value = want {
+        let f = gram_values(&RingFaceScalars, r);
+        let n = cross3(&u, &v);
+        let mut values = [0.0; P];
+        for c in 0..3 {
+            values[c] = f[0] * u[c] + f[1] * v[c];
+        }
+        values[3] = f[2];
+        if P == 7 {
+            values[4..7].copy_from_slice(&n);
+        }
+        return (values, SMatrix::zeros(), None);
+    }
+    let w = want.weights();
     let jet = GramJet::new(&RingFaceScalars, r, w.is_some());
     let f = jet.values;
     // ∇α, ∇β, ∇γ over (u, v)
@@ -342,8 +356,8 @@ impl GramFunction<1> for CentreAngle {
 }
 
 /// [`CentreAngle`] as an explicit block.
-fn centre_angle(r: &[f64; 6], w: Option<&[f64; 1]>) -> ExplicitBlock<6, 1> {
-    gram_block(&CentreAngle, r, w)
+fn centre_angle(r: &[f64; 6], want: Want<'_, 1>) -> ExplicitBlock<6, 1> {
+    gram_block(&CentreAngle, r, want)
 }
 
 /// `full − Σθ`.
@@ -492,7 +506,7 @@ mod tests {
             [1.0, 0.0, 0.0, -1.0, 0.3, 0.1],
             [1.0, 0.0, 0.0, -1.0, 1e-2, 0.0],
         ] {
-            let (v, jac, h) = centre_angle(&r, Some(&[0.8]));
+            let (v, jac, h) = centre_angle(&r, Want::Hessian(&[0.8]));
             let d: [Dual2SVec64<6>; 6] =
                 std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
             let [o] = CentreAngleDirect.eval(&d);
@@ -528,7 +542,7 @@ mod tests {
             let d: [Dual2SVec64<6>; 6] =
                 std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
             let o = RingFace::<true>.eval(&d);
-            let (v, jac, h) = ring_face_explicit::<7>(&r, Some(&w));
+            let (v, jac, h) = ring_face_explicit::<7>(&r, Want::Hessian(&w));
             let mut hd = SMatrix::<f64, 6, 6>::zeros();
             for p in 0..7 {
                 assert!((v[p] - o[p].re).abs() < 1e-14);
@@ -539,7 +553,7 @@ mod tests {
                 hd += o[p].v2.0.unwrap_or_else(SMatrix::zeros) * w[p];
             }
             assert!((h.unwrap() - hd).amax() < 1e-12, "{} vs {hd}", h.unwrap());
-            let (v4, jac4, none) = ring_face_explicit::<4>(&r, None);
+            let (v4, jac4, none) = ring_face_explicit::<4>(&r, Want::Jacobian);
             assert!(none.is_none());
             for p in 0..4 {
                 assert!((v4[p] - v[p]).abs() < 1e-15);

@@ -364,7 +364,7 @@ mod tests {
             [1.1, 0.1, -0.2, 0.4, 0.9, 0.3],
             [0.8, -0.3, 0.2, 0.5, 0.6, -0.4],
         ] {
-            let (v, jac, h) = gram_block(&face, &r, Some(&[1.0]));
+            let (v, jac, h) = gram_block(&face, &r, crate::ad::Want::Hessian(&[1.0]));
             let d: [Dual2SVec64<6>; 6] =
                 std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
             let [o] = Direct(FaceEnergy::<L> {

@@ -66,6 +66,15 @@ fn check_term(term: &dyn Term, x: &[f64], scale: f64, floor: f64) -> (f64, f64) 
     let hmax = reports.iter().map(|r| r.hessian_norm).fold(0.0, f64::max);
     let mut worst = (0.0f64, 0.0f64);
     for (s, r) in reports.iter().enumerate() {
+        // value only, with gradient, with Hessian: the same value to
+        // round-off (a wrong value-only path is an O(1) difference)
+        assert!(
+            r.value_spread <= 1e-13 * r.value.abs() + 1e-30,
+            "{} stencil {s}: the value depends on the order asked: {:e} of {:e}",
+            term.name(),
+            r.value_spread,
+            r.value
+        );
         assert!(
             r.hessian_asymmetry <= 1e-12 * hmax,
             "{} stencil {s}: asymmetric Hessian {:e}",
