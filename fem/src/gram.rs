@@ -18,8 +18,9 @@
 //! `s = Σ_k w_k F_P,k`,
 //!
 //! and `num-dual` works on 3 variables (13 numbers per second-order dual)
-//! instead of the face's 6 (43 numbers): measured about four times faster
-//! on the vertex bending terms. Tests compare every kernel built on it with
+//! instead of the face's 6 (43 numbers): the Hessian assembly measured
+//! 2.4× faster for the vertex bending terms and 3.4× for a membrane law
+//! (README, Newton section). Tests compare every kernel built on it with
 //! `num-dual` in the 6 variables directly.
 
 use nalgebra::SMatrix;

@@ -189,9 +189,9 @@ impl GramFunction<3> for RingFaceScalars {
 fn ring_face_explicit<const P: usize>(r: &[f64; 6], want: Want<'_, P>) -> ExplicitBlock<6, P> {
     let u = [r[0], r[1], r[2]];
     let v = [r[3], r[4], r[5]];
-    if let Want::Value = want {
-        let f = gram_values(&RingFaceScalars, r);
-        let n = cross3(&u, &v);
+    let n = cross3(&u, &v);
+    // (L_f, A_f[, N_f]) from f = (α, β, γ)
+    let outputs = |f: &[f64; 3]| -> [f64; P] {
         let mut values = [0.0; P];
         for c in 0..3 {
             values[c] = f[0] * u[c] + f[1] * v[c];
@@ -200,15 +200,21 @@ fn ring_face_explicit<const P: usize>(r: &[f64; 6], want: Want<'_, P>) -> Explic
         if P == 7 {
             values[4..7].copy_from_slice(&n);
         }
-        return (values, SMatrix::zeros(), None);
+        values
+    };
+    if let Want::Value = want {
+        return (
+            outputs(&gram_values(&RingFaceScalars, r)),
+            SMatrix::zeros(),
+            None,
+        );
     }
     let w = want.weights();
     let jet = GramJet::new(&RingFaceScalars, r, w.is_some());
     let f = jet.values;
+    let values = outputs(&f);
     // ∇α, ∇β, ∇γ over (u, v)
     let grads = jet.jacobian();
-    let n = cross3(&u, &v);
-    let mut values = [0.0; P];
     let mut jac = SMatrix::<f64, P, 6>::zeros();
     let eps = |i: usize, j: usize, k: usize| -> f64 {
         match (i, j, k) {
@@ -218,20 +224,17 @@ fn ring_face_explicit<const P: usize>(r: &[f64; 6], want: Want<'_, P>) -> Explic
         }
     };
     for c in 0..3 {
-        values[c] = f[0] * u[c] + f[1] * v[c];
         for k in 0..6 {
             jac[(c, k)] = u[c] * grads[(0, k)] + v[c] * grads[(1, k)];
         }
         jac[(c, c)] += f[0];
         jac[(c, 3 + c)] += f[1];
     }
-    values[3] = f[2];
     for k in 0..6 {
         jac[(3, k)] = grads[(2, k)];
     }
     if P == 7 {
         for c in 0..3 {
-            values[4 + c] = n[c];
             for j in 0..3 {
                 for k in 0..3 {
                     jac[(4 + c, j)] += eps(c, j, k) * v[k];
