@@ -119,10 +119,11 @@ fn bench(c: &mut Criterion) {
                     r.wall_time,
                     r.homotopy.len()
                 );
-                // where the classic Newton converges, every variant must,
-                // to its Ψ (the continuum StVK band at k = 0.1 fails with
-                // every variant: the law, README)
-                if classic.as_ref().is_none_or(|c| c.stop.converged()) {
+                // where the classic Newton (the reference, first) converges,
+                // every variant must, to its Ψ (the continuum StVK band at
+                // k = 0.1 fails with every variant, the classic included:
+                // the law, README)
+                if classic.as_ref().is_some_and(|c| c.stop.converged()) {
                     assert!(r.stop.converged(), "{model} k = {k} {name}: {}", r.stop);
                     assert!(rel < 1e-10, "{model} k = {k} {name}: Ψ differs by {rel:e}");
                 }
