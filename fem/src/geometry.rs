@@ -242,8 +242,8 @@ mod tests {
     /// `i = (0, 0)`, `a = (2, 0)`, `b = (0.5, 1.5)`: cot∠b = 1/2, cot∠a = 1
     /// (from the corners' dot and cross products), all acute, so the mixed
     /// area is the Voronoi area `(4 · ½ + 2.5 · 1)/8`. Then the 3-4-5
-    /// triangle with its right angle at `a`. Fails with the two cotangents
-    /// swapped or their area evaluated at another corner's order.
+    /// triangle with its right angle at `a`. Fails with the two cotangents'
+    /// numerators swapped.
     #[test]
     fn corner_cotangents_closed_forms() {
         let [cot_b, cot_a, mixed] = corner_cotangents(4.0f64, 2.5, 4.5);

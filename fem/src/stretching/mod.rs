@@ -338,8 +338,8 @@ mod tests {
 
     /// The face energy written on the six edge-vector coordinates (the
     /// Gram matrix formed from them), differentiated by `num-dual` directly.
-    struct Direct<'a, L: MembraneLaw>(FaceEnergy<'a, L>);
-    impl<L: MembraneLaw> Block<6, 1> for Direct<'_, L> {
+    struct Direct<'f, 'a, L: MembraneLaw>(&'f FaceEnergy<'a, L>);
+    impl<L: MembraneLaw> Block<6, 1> for Direct<'_, '_, L> {
         fn eval<D: Scalar>(&self, r: &[D; 6]) -> [D; 1] {
             let g = [
                 r[0] * r[0] + r[1] * r[1] + r[2] * r[2],
@@ -367,11 +367,7 @@ mod tests {
             let (v, jac, h) = gram_block(&face, &r, crate::ad::Want::Hessian(&[1.0]));
             let d: [Dual2SVec64<6>; 6] =
                 std::array::from_fn(|i| Dual2SVec64::from_re(r[i]).derivative(i));
-            let [o] = Direct(FaceEnergy::<L> {
-                frame: &frame,
-                params: &params,
-            })
-            .eval(&d);
+            let [o] = Direct(&face).eval(&d);
             let scale = o.re.abs().max(1e-3);
             assert!((v[0] - o.re).abs() < 1e-14 * scale, "{}: value", L::NAME);
             let g = o.v1.0.unwrap();
