@@ -3,9 +3,14 @@
 //! points, 8874 unknowns, lattice model, k = 1e-3, Sadowsky-type start).
 //!
 //! Run: `cargo bench -p latcon-lattice --bench ordering` (seconds; no
-//! criterion: it prints a table). Per ordering: nnz(L), the memory of L,
-//! the time of the ordering + symbolic analysis, and the median of 7
-//! numeric factorisations (sequential, workspace allocated once):
+//! criterion: it prints a table). Per ordering: nnz(L) (column counts of
+//! the factor as faer computes it, relaxed supernodes' explicit zeros
+//! included), the values faer stores (`len_val`, the upper parts of
+//! supernodes' diagonal blocks included) and their memory, the
+//! factorisation's flops `Σ c_j²` (`latcon::minimise::factor_counts`), the
+//! time of the ordering + symbolic analysis, the median of 7 numeric
+//! factorisations (sequential, workspace allocated once) and the flop
+//! rate:
 //!
 //! * `amd-scalar` — faer's default, AMD on the 8874×8874 scalar pattern
 //!   (what `ShiftedCholesky` does today);
@@ -34,6 +39,7 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 use latcon::embed::{embed, flatten, SadowskyBand, DEFAULT_RHO};
 use latcon::mesh::{mobius, StripSize};
+use latcon::minimise::factor_counts;
 use latcon_lattice::{LatticeModel, LatticeTerms};
 
 fn main() {
@@ -106,8 +112,15 @@ fn main() {
         .collect();
     let mut reference: Option<Vec<f64>> = None;
     println!(
-        "{:>11} {:>12} {:>10} {:>14} {:>14}",
-        "ordering", "nnz(L)", "L (MB)", "symbolic (ms)", "numeric (ms)"
+        "{:>11} {:>12} {:>12} {:>10} {:>10} {:>14} {:>14} {:>9}",
+        "ordering",
+        "nnz(L)",
+        "stored",
+        "L (MB)",
+        "GFlop",
+        "symbolic (ms)",
+        "numeric (ms)",
+        "GFlop/s"
     );
     for name in ["amd-scalar", "amd-vertex", "nd-vertex"] {
         let t0 = Instant::now();
@@ -187,12 +200,16 @@ fn main() {
                 assert!(err <= 1e-8 * scale, "{name}: solution differs by {err:e}");
             }
         }
+        let counts = factor_counts(&symbolic);
         println!(
-            "{name:>11} {:>12} {:>10.1} {:>14.1} {:>14.1}",
-            symbolic.len_val(),
-            symbolic.len_val() as f64 * 8.0 / 1e6,
+            "{name:>11} {:>12} {:>12} {:>10.1} {:>10.3} {:>14.1} {:>14.1} {:>9.2}",
+            counts.nonzeros,
+            counts.stored_values,
+            counts.stored_values as f64 * 8.0 / 1e6,
+            counts.flops as f64 / 1e9,
             1e3 * t_symbolic,
-            1e3 * times[3]
+            1e3 * times[3],
+            counts.flops as f64 / 1e9 / times[3]
         );
     }
 }

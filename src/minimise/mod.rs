@@ -20,6 +20,7 @@ pub mod cg;
 pub mod continuation;
 #[cfg(test)]
 mod continuation_tests;
+pub mod factor_counts;
 pub mod fire;
 pub mod inertia;
 mod krylov;
@@ -52,6 +53,7 @@ pub use continuation::{
     continue_branch, Branch, BranchEvent, BranchPoint, BranchStop, ContinuationError,
     ContinuationOptions, EventKind, Family, SoftScaled, StepKind,
 };
+pub use factor_counts::{factor_counts, FactorCounts};
 pub use fire::{fire, FireParams};
 pub use inertia::{index_by_inertia, MorseIndex, MorseMethod};
 pub use krylov::KrylovParams;

@@ -6,9 +6,9 @@
 //!
 //! Each iteration solves `(H + λI) d = −P g` with the exact sparse Hessian
 //! `H` (faer's supernodal/simplicial `LLᵀ`; the symbolic analysis, with
-//! the smaller-fill of AMD and nested dissection from `ordering.rs`, is
-//! done once, since the pattern is fixed, and redone only if the pattern
-//! changes), then backtracks along `d` (Armijo,
+//! whichever of AMD and nested dissection (`ordering.rs`) factors in
+//! fewer flops, is done once, since the pattern is fixed, and redone only
+//! if the pattern changes), then backtracks along `d` (Armijo,
 //! [`armijo_backtracking`], starting at `α = 1`). The shift `λ` adapts:
 //!
 //! * it never falls below `λ_min = shift_floor · max_i |H_ii|`;

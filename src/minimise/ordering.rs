@@ -21,7 +21,7 @@
 //!
 //! The ordering is only a permutation: it changes the fill and the
 //! round-off of the factor, never what is solved. `ShiftedCholesky` picks,
-//! per pattern, whichever of this and AMD gives the smaller factor; the
+//! per pattern, whichever of this and AMD factors in fewer flops; the
 //! measurements are in the README (Newton section) and the benchmark
 //! `cargo bench -p latcon-lattice --bench ordering`.
 
@@ -36,6 +36,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::Side;
 
+use super::factor_counts::factor_counts;
 use crate::energy::SymmetricCsc;
 
 /// Which fill-reducing ordering a symbolic factorisation used.
@@ -50,10 +51,14 @@ pub enum Ordering {
 }
 
 /// The symbolic Cholesky of the lower-triangle `pattern` of `h`, with the
-/// ordering that gives the smaller factor: AMD and nested dissection on
-/// the vertex graph when `h` has 3×3 blocks (AMD is tried first and kept
-/// on a tie), AMD on the scalar pattern otherwise. `None` if faer fails
-/// (out of memory, index overflow).
+/// ordering whose numeric factorisation takes fewer flops
+/// ([`factor_counts`]; a Newton run factors many times per analysis): AMD
+/// and nested dissection on the vertex graph when `h` has 3×3 blocks (AMD
+/// is tried first and kept on a tie), AMD on the scalar pattern otherwise.
+/// `None` if faer fails (out of memory, index overflow). (Until
+/// 2026-12-22 the smaller factor storage was kept; on the a = 4π, m = 16
+/// band that kept AMD, whose factorisation takes 17 % more flops than
+/// nested dissection's for 6 % less storage.)
 pub fn symbolic_cholesky(
     pattern: SymbolicSparseColMatRef<'_, usize>,
     h: &SymmetricCsc,
@@ -65,7 +70,7 @@ pub fn symbolic_cholesky(
         return analyse(SymmetricOrdering::Amd).map(|s| (s, Ordering::AmdScalar));
     }
     let graph = vertex_graph(h, 3);
-    let mut best: Option<(SymbolicCholesky<usize>, Ordering)> = None;
+    let mut best: Option<(SymbolicCholesky<usize>, Ordering, u64)> = None;
     for (order, kind) in [
         (amd_order(&graph), Ordering::AmdVertex),
         (Some(nested_dissection(&graph)), Ordering::NestedDissection),
@@ -74,15 +79,14 @@ pub fn symbolic_cholesky(
         let (forward, inverse) = expand_blocks(&order, 3);
         let perm = PermRef::new_checked(&forward, &inverse, h.n);
         if let Some(symbolic) = analyse(SymmetricOrdering::Custom(perm)) {
-            if best
-                .as_ref()
-                .is_none_or(|b| symbolic.len_val() < b.0.len_val())
-            {
-                best = Some((symbolic, kind));
+            let flops = factor_counts(&symbolic).flops;
+            if best.as_ref().is_none_or(|b| flops < b.2) {
+                best = Some((symbolic, kind, flops));
             }
         }
     }
-    best.or_else(|| analyse(SymmetricOrdering::Amd).map(|s| (s, Ordering::AmdScalar)))
+    best.map(|(s, kind, _)| (s, kind))
+        .or_else(|| analyse(SymmetricOrdering::Amd).map(|s| (s, Ordering::AmdScalar)))
 }
 
 /// faer's AMD on `graph` (as the lower triangle with diagonal); `None` if
@@ -545,33 +549,53 @@ mod tests {
         }
     }
 
-    /// On a long closed strip (a ring 400 × 12, the shape of a band) the
-    /// chosen ordering is the smaller of AMD and nested dissection, and
-    /// the factor solves the system (residual checked by multiplication).
-    /// Fails if the choice keeps the larger factor or an ordering corrupts
-    /// the solve.
+    /// On closed strips (rings 400 × 12 and 36 × 20, the shape of a band)
+    /// the chosen ordering is the one of AMD and nested dissection whose
+    /// factorisation takes fewer flops, and the factor solves the system
+    /// (residual checked by multiplication). On the 36 × 20 ring the two
+    /// criteria disagree (nested dissection stores less, AMD computes
+    /// less), so choosing by storage fails here (shown), as does an
+    /// ordering that corrupts the solve.
     #[test]
-    fn the_smaller_factor_is_chosen_and_solves() {
-        let g = grid(400, 12, true);
-        let h = block_laplacian(&g);
-        let mut chol = crate::minimise::newton::ShiftedCholesky::new(&h);
-        let sizes: Vec<usize> = [amd_order(&g).unwrap(), nested_dissection(&g)]
-            .iter()
-            .map(|order| {
-                let (f, i) = expand_blocks(order, 3);
-                let lower = h.to_faer_lower();
-                factorize_symbolic_cholesky(
-                    lower.symbolic(),
-                    Side::Lower,
-                    SymmetricOrdering::Custom(PermRef::new_checked(&f, &i, h.n)),
-                    Default::default(),
-                )
-                .unwrap()
-                .len_val()
-            })
-            .collect();
-        let (chosen, _) = symbolic_cholesky(h.to_faer_lower().symbolic(), &h).unwrap();
-        assert_eq!(chosen.len_val(), sizes[0].min(sizes[1]), "{sizes:?}");
+    fn the_cheaper_factor_is_chosen_and_solves() {
+        for (nx, ny, criteria_disagree) in [(400, 12, false), (36, 20, true)] {
+            let g = grid(nx, ny, true);
+            let h = block_laplacian(&g);
+            let mut chol = crate::minimise::newton::ShiftedCholesky::new(&h);
+            // the graph symbolic_cholesky orders (its neighbour order, and
+            // so the breadth-first separators, differ from `g`'s)
+            let vg = vertex_graph(&h, 3);
+            let counts: Vec<_> = [amd_order(&vg).unwrap(), nested_dissection(&vg)]
+                .iter()
+                .map(|order| {
+                    let (f, i) = expand_blocks(order, 3);
+                    let lower = h.to_faer_lower();
+                    factor_counts(
+                        &factorize_symbolic_cholesky(
+                            lower.symbolic(),
+                            Side::Lower,
+                            SymmetricOrdering::Custom(PermRef::new_checked(&f, &i, h.n)),
+                            Default::default(),
+                        )
+                        .unwrap(),
+                    )
+                })
+                .collect();
+            let storage_picks_amd = counts[0].stored_values <= counts[1].stored_values;
+            let flops_pick_amd = counts[0].flops <= counts[1].flops;
+            assert_eq!(
+                storage_picks_amd != flops_pick_amd,
+                criteria_disagree,
+                "{counts:?}"
+            );
+            let (chosen, _) = symbolic_cholesky(h.to_faer_lower().symbolic(), &h).unwrap();
+            let chosen = factor_counts(&chosen).flops;
+            assert_eq!(chosen, counts[0].flops.min(counts[1].flops), "{counts:?}");
+            check_solve(&h, &mut chol);
+        }
+    }
+
+    fn check_solve(h: &SymmetricCsc, chol: &mut crate::minimise::newton::ShiftedCholesky) {
         assert!(chol.factor(0.0));
         let b: Vec<f64> = (0..h.n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
         let mut x = b.clone();
