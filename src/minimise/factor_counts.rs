@@ -68,6 +68,35 @@ pub fn factor_counts(symbolic: &SymbolicCholesky<usize>) -> FactorCounts {
     }
 }
 
+/// `(Σ c_j, Σ c_j²)` of the factor of a graph's matrix by symbolic
+/// elimination, vertex `v` eliminated at `position[v]` (quadratic: small
+/// graphs in tests), independent of faer's structures.
+#[cfg(test)]
+pub(crate) fn counts_by_elimination(
+    n: usize,
+    edges: impl IntoIterator<Item = (usize, usize)>,
+    position: &[usize],
+) -> (u64, u64) {
+    let mut higher: Vec<std::collections::BTreeSet<usize>> = vec![Default::default(); n];
+    for (a, b) in edges {
+        let (pa, pb) = (position[a], position[b]);
+        if pa != pb {
+            higher[pa.min(pb)].insert(pa.max(pb));
+        }
+    }
+    let (mut nonzeros, mut flops) = (0u64, 0u64);
+    for i in 0..n {
+        let rest: Vec<usize> = higher[i].iter().copied().collect();
+        let c = 1 + rest.len() as u64;
+        nonzeros += c;
+        flops += c * c;
+        if let Some((&first, others)) = rest.split_first() {
+            higher[first].extend(others.iter().copied());
+        }
+    }
+    (nonzeros, flops)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -160,27 +189,6 @@ mod tests {
         }
     }
 
-    /// `Σ c_j` and `Σ c_j²` by symbolic elimination in the factor's own
-    /// order (quadratic: small graphs), independent of faer's structures.
-    fn eliminate(n: usize, edges: &[(usize, usize)], position: &[usize]) -> (u64, u64) {
-        let mut higher: Vec<std::collections::BTreeSet<usize>> = vec![Default::default(); n];
-        for &(a, b) in edges {
-            let (pa, pb) = (position[a], position[b]);
-            higher[pa.min(pb)].insert(pa.max(pb));
-        }
-        let (mut nonzeros, mut flops) = (0u64, 0u64);
-        for i in 0..n {
-            let rest: Vec<usize> = higher[i].iter().copied().collect();
-            let c = 1 + rest.len() as u64;
-            nonzeros += c;
-            flops += c * c;
-            if let Some((&first, others)) = rest.split_first() {
-                higher[first].extend(others.iter().copied());
-            }
-        }
-        (nonzeros, flops)
-    }
-
     #[test]
     fn a_grid_with_fill_agrees_with_symbolic_elimination_in_both_layouts() {
         // 9 × 7 grid with diagonals (a triangulated sheet's vertex graph)
@@ -208,7 +216,7 @@ mod tests {
                 let symbolic = analyse(&pattern, SymmetricOrdering::Amd, threshold, relaxed);
                 // faer's permutation: new index of old vertex v
                 let (_, inverse) = symbolic.perm().expect("AMD permutes").arrays();
-                let (nonzeros, flops) = eliminate(n, &edges, inverse);
+                let (nonzeros, flops) = counts_by_elimination(n, edges.iter().copied(), inverse);
                 let got = factor_counts(&symbolic);
                 assert!(nonzeros > (n + edges.len()) as u64, "no fill: not a test");
                 if relaxed && threshold == SupernodalThreshold::FORCE_SUPERNODAL {

@@ -444,25 +444,8 @@ mod tests {
         for (i, &v) in order.iter().enumerate() {
             position[v] = i;
         }
-        let mut rows: Vec<std::collections::BTreeSet<usize>> = (0..n)
-            .map(|i| {
-                graph
-                    .neighbours(order[i])
-                    .iter()
-                    .map(|&w| position[w])
-                    .filter(|&p| p > i)
-                    .collect()
-            })
-            .collect();
-        let mut total = n;
-        for i in 0..n {
-            let higher: Vec<usize> = rows[i].iter().copied().collect();
-            total += higher.len();
-            if let Some((&first, rest)) = higher.split_first() {
-                rows[first].extend(rest.iter().copied());
-            }
-        }
-        total
+        let edges = (0..n).flat_map(|v| graph.neighbours(v).iter().map(move |&w| (v, w)));
+        crate::minimise::factor_counts::counts_by_elimination(n, edges, &position).0 as usize
     }
 
     #[test]
