@@ -9,8 +9,9 @@
 //! `Σ c_j²`: column `j` costs a square root, `c_j − 1` divisions and the
 //! `(c_j − 1)c_j / 2` multiply–subtract pairs of its update, in all
 //! `1 + (c_j − 1) + (c_j − 1)c_j = c_j²` (for a dense `n × n` matrix
-//! `n(n+1)(2n+1)/6 ≈ n³/3`, the textbook count). faer stores a supernode's columns as one
-//! dense block, upper part of its diagonal block included, so its
+//! `n(n+1)(2n+1)/6 ≈ n³/3`, the textbook count). faer stores a
+//! supernode's columns as one dense block, upper part of its diagonal
+//! block included, so its
 //! `len_val()` (the storage, reported as `stored_values`) exceeds `nnz(L)`
 //! on a supernodal factor; column `j` of a supernode with columns
 //! `[begin, end)` and `p` rows below it has `c_j = end − j + p`. faer
