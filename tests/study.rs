@@ -4,7 +4,7 @@
 //! rerun into the same directory resumes (runs nothing) and gives the same
 //! verdicts.
 
-use latcon_validation::report::{Block, Report, Verdict};
+use latcon_report::{Block, Report, Verdict};
 use latcon_validation::study::{mobius_study, StudySize};
 
 #[test]

@@ -9,7 +9,7 @@
 # is blocked (every host resolves to nothing), so anything that needs the
 # network shows up as missing. Needs Chromium (Debian: apt-get install -y
 # chromium). Tooling only: `cargo test` does not run it. Sample input:
-#   cargo run -p latcon-validation --example sample_report -- /tmp/sample
+#   cargo run -p latcon-report --example sample_report -- /tmp/sample
 set -euo pipefail
 
 dir=${1:?usage: render-report.sh DIR [OUT.png] [WIDTH,HEIGHT]}

@@ -8,7 +8,6 @@
 //!   `latcon merge`;
 //! * [`study`] — the Möbius study: the paper's claims, mesh convergence,
 //!   speed against accuracy, failure maps, paper-like figures;
-//! * [`report`] — `latcon report`;
 //! * [`cli`] — the command line;
 //! * [`panics`] — panics inside a check or case reported as errors.
 
@@ -18,7 +17,6 @@ pub mod export;
 pub mod fitted;
 pub mod harness;
 pub mod panics;
-pub mod report;
 pub mod run;
 pub mod scene;
 pub mod study;

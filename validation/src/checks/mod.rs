@@ -62,7 +62,7 @@ pub enum ToleranceKind {
 /// What a comparison says about the claim: the report kit's one verdict
 /// type (holds / fails / inconclusive — the last when no pass/fail
 /// statement is possible: a qualitative claim, or a non-finite measurement).
-pub use crate::report::Verdict;
+pub use latcon_report::Verdict;
 
 /// One compared number: what was claimed, what was measured, the verdict.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -6,8 +6,8 @@
 
 use super::prose;
 use crate::checks::{self, CheckResult, Series as CheckSeries, ToleranceKind};
-use crate::report::charts::{Axis, ChartSpec, LineChart, Series, SeriesStyle};
-use crate::report::{
+use latcon_report::charts::{Axis, ChartSpec, LineChart, Series, SeriesStyle};
+use latcon_report::{
     Block, ChartRef, CheckRow, Datum, Erratum, Section, Table, Tolerance, Verdict,
 };
 

@@ -5,9 +5,9 @@
 //! Lives here: [`headline`]. Every sentence is computed (see
 //! [`super::prose`]): a flipped verdict flips its sentence.
 
-use crate::report::model::section_anchor;
-use crate::report::{Block, CheckRow, Datum, Report, Section, Verdict};
 use crate::study::speed::SpeedAtK;
+use latcon_report::model::section_anchor;
+use latcon_report::{Block, CheckRow, Datum, Report, Section, Verdict};
 
 fn link(section: &str, text: &str) -> String {
     format!("[{text}](#{})", section_anchor(section))
@@ -231,7 +231,7 @@ pub fn headline(report: &Report, speed: &[SpeedAtK]) -> Section {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::Tolerance;
+    use latcon_report::Tolerance;
 
     fn claim(id: &str, verdict: Verdict, measured: f64) -> CheckRow {
         CheckRow {

@@ -10,8 +10,8 @@ use crate::checks::inextensible::rulings::RulingComparison;
 use crate::checks::inextensible::summaries::speed_points;
 use crate::checks::inextensible::verdicts::{CONVERGENCE_EXPONENT, RULING_MASK_CURVATURE};
 use crate::checks::inextensible::{LatticePoint, LimitResults};
-use crate::report::charts::{Axis, ChartSpec, LineChart, ScatterChart, Series};
-use crate::report::{Block, ChartRef, Datum, Section, Table};
+use latcon_report::charts::{Axis, ChartSpec, LineChart, ScatterChart, Series};
+use latcon_report::{Block, ChartRef, Datum, Section, Table};
 
 fn opt(x: Option<f64>) -> Datum {
     x.map_or(Datum::from("—"), Datum::from)

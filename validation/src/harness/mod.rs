@@ -30,11 +30,11 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use crate::report::{write_report_with, Report};
 use crate::scene;
 use crate::scene::CheckKind;
 use crate::study::{mobius_study, StudySize};
 use latcon::mutant::Mutant;
+use latcon_report::{write_report_with, Report};
 
 /// How big a report to make, and under which model.
 #[derive(Debug, Clone, Copy, Default)]
@@ -110,7 +110,7 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
                 "\n- Under {} deliberately wrong models: {} ([Can these checks fail?](#{})).",
                 t.mutants.len(),
                 t.summary_line(),
-                crate::report::model::section_anchor("mutants")
+                latcon_report::model::section_anchor("mutants")
             );
         }
         built.report.sections.push(mutants::section(t));
@@ -155,7 +155,7 @@ fn write_built(
     mode: &str,
     wall_time: f64,
     mutant: Option<Mutant>,
-) -> Result<crate::report::ReportFiles, String> {
+) -> Result<latcon_report::ReportFiles, String> {
     let mut extra = serde_json::Map::new();
     extra.insert("data".into(), serde_json::Value::Object(built.data.clone()));
     extra.insert("mode".into(), json!(mode));

@@ -28,7 +28,7 @@ use latcon::mutant::{self, Mutant};
 use serde::Serialize;
 
 use super::{build_report, write_built, ReportOptions};
-use crate::report::{Block, Datum, Report, Section, Table, Verdict};
+use latcon_report::{Block, Datum, Report, Section, Table, Verdict};
 
 /// A statement the report makes that no model can fail: shown in its own
 /// table with what it restates, never counted among the checks.

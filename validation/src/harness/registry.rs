@@ -22,10 +22,10 @@ use super::soft_mode_section::soft_mode_section;
 use crate::checks::{
     dilatation, graphene, helix, inextensible, moduli, soft_mode, CheckResult, Summary,
 };
-use crate::report::Section;
 use crate::scene::{CheckKind, MeshKind, Scene};
 use latcon::minimise::Method;
 use latcon_lattice::LatticeTerms;
+use latcon_report::Section;
 
 /// A numerical check.
 pub trait Check {

@@ -6,9 +6,9 @@ use std::path::Path;
 
 use latcon_fem::{ModuliSet, StretchingLaw};
 
-use crate::report::{Block, Datum, Section, Table};
 use crate::run::{run_scene, write_outputs, RunOutcome};
 use crate::scene;
+use latcon_report::{Block, Datum, Section, Table};
 
 /// Runs every built-in scene that is not a check scene into
 /// `out/scenes/<name>/`; returns the outcomes.

@@ -4,8 +4,8 @@
 
 use super::checks::check_rows;
 use crate::checks::soft_mode::{RenderedMode, SoftModePoint, SoftModeResults};
-use crate::report::charts::{Axis, ChartSpec, FieldHeatmap, LineChart, Series, ValuesAt};
-use crate::report::{Block, ChartRef, Datum, Section, Table};
+use latcon_report::charts::{Axis, ChartSpec, FieldHeatmap, LineChart, Series, ValuesAt};
+use latcon_report::{Block, ChartRef, Datum, Section, Table};
 
 fn table(caption: &str, points: &[SoftModePoint]) -> Table {
     Table {

@@ -46,7 +46,7 @@ pub const CHECKPOINT_EVERY: Duration = Duration::from_secs(10);
 pub struct Checkpoint {
     pub scene: serde_json::Value,
     pub iteration: usize,
-    #[serde(with = "crate::report::serde_num::f64_or_str")]
+    #[serde(with = "latcon_report::serde_num::f64_or_str")]
     pub energy: f64,
     /// The minimiser that took the state (`newton`, `lbfgs`, …; absent in
     /// checkpoints written before it was recorded): a resumed run of the

@@ -218,7 +218,7 @@ impl StartRecord {
 pub struct ResumedFrom {
     pub checkpoint: String,
     pub iteration: usize,
-    #[serde(with = "crate::report::serde_num::f64_or_str")]
+    #[serde(with = "latcon_report::serde_num::f64_or_str")]
     pub energy: f64,
 }
 
@@ -311,7 +311,7 @@ impl MinimiserRecord {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Timing {
     /// Seconds for the whole case.
-    #[serde(with = "crate::report::serde_num::f64_or_str")]
+    #[serde(with = "latcon_report::serde_num::f64_or_str")]
     pub wall_time: f64,
     /// Seconds in the minimiser (`None`: no minimisation, or an error).
     pub minimiser_wall_time: Option<f64>,

@@ -9,8 +9,8 @@ use super::{
     branches, claims, convergence, failures, minimality, pairs, rules, scaling, speed, Pairs,
     Performance, StudyData, StudyOutput, SweepRun,
 };
-use crate::report::{Erratum, Verdict};
 use crate::sweep::grid::SweepModel;
+use latcon_report::{Erratum, Verdict};
 
 use super::sections::*;
 

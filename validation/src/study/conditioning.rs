@@ -25,7 +25,7 @@
 use serde::Serialize;
 
 use super::failures::{Cell, FailureMap, Outcome};
-use crate::report::charts::ScatterChart;
+use latcon_report::charts::ScatterChart;
 
 /// What the numbers say for one method (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -18,8 +18,8 @@ use latcon::minimise::StopReason;
 use serde::{Deserialize, Serialize};
 
 use super::cases::{a_label, k_label, CaseRow};
-use crate::report::charts::{Category, HeatCell, Heatmap};
-use crate::report::{Datum, Table};
+use latcon_report::charts::{Category, HeatCell, Heatmap};
+use latcon_report::{Datum, Table};
 
 /// The outcome of one run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -39,10 +39,10 @@ use latcon::mesh::LatticeMesh;
 use latcon_fem::GaussianBoundary;
 
 use super::cases::{a_label, k_label, read_points, to_principal_frame, CaseRow};
-use crate::report::charts::{
+use latcon_report::charts::{
     Axis, ChartSpec, FieldHeatmap, LineChart, Series, SeriesStyle, ValuesAt,
 };
-use crate::report::ChartRef;
+use latcon_report::ChartRef;
 
 mod shape3d;
 
@@ -468,7 +468,7 @@ pub fn strip_field(mesh: &LatticeMesh, values: &[f64], title: String, label: &st
     }
     let mut f = FieldHeatmap::new(title, "x (reference, units of w)", "y", label, points, vals)
         .with_triangles(tris, ValuesAt::Points);
-    f.color_scale = crate::report::charts::Scale::Log;
+    f.color_scale = latcon_report::charts::Scale::Log;
     f.value_range = (max > 0.0).then_some([floor, max]);
     f.fit_height()
 }

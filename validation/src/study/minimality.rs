@@ -20,8 +20,8 @@
 
 use super::cases::{a_label, k_label, CaseRow};
 use super::claims::Claim;
-use crate::report::{Datum, Table, Verdict};
 use crate::sweep::grid::SweepModel;
+use latcon_report::{Datum, Table, Verdict};
 
 /// Relative margin by which another shape must beat an equilibrium.
 pub const MINIMALITY_TOLERANCE: f64 = 1e-6;

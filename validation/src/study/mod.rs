@@ -59,9 +59,9 @@ use serde::Serialize;
 
 pub use plan::StudySize;
 
-use crate::report::charts::{Axis, ChartSpec, LineChart, ScatterChart, Series, SeriesStyle};
-use crate::report::{Block, Datum, Section, Table};
 use cases::{a_label, k_label, CaseRow};
+use latcon_report::charts::{Axis, ChartSpec, LineChart, ScatterChart, Series, SeriesStyle};
+use latcon_report::{Block, Datum, Section, Table};
 use plan::Role;
 
 /// What the study hands to the report.
@@ -71,7 +71,7 @@ pub struct StudyOutput {
     /// k, speed vs accuracy, mesh convergence, figures.
     pub sections: Vec<Section>,
     /// Claims the measurements contradict.
-    pub errata: Vec<crate::report::Erratum>,
+    pub errata: Vec<latcon_report::Erratum>,
     /// Speed against accuracy at each `k` (also in `data`), for the
     /// report's headline.
     pub speed: Vec<speed::SpeedAtK>,

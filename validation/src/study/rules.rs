@@ -21,7 +21,7 @@ use super::claims::{
 };
 use super::minimality::MINIMALITY_TOLERANCE;
 use crate::checks::inextensible::verdicts::{CONVERGENCE_EXPONENT, RULING_MASK_CURVATURE};
-use crate::report::{Datum, Table};
+use latcon_report::{Datum, Table};
 
 /// One declared threshold or rule.
 #[derive(Debug, Clone, Serialize)]

@@ -5,8 +5,8 @@ use super::cases::{self, CaseRow};
 use super::plan::{self, Role, StudySize};
 use super::{branches, scaling};
 use super::{sweep_jobs, StudyOutput, SweepRun, WallTime};
-use crate::report::Block;
 use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep};
+use latcon_report::Block;
 
 use std::path::Path;
 use std::time::Instant;

@@ -33,9 +33,9 @@ use serde::{Deserialize, Serialize};
 
 use super::plan::StudySize;
 use super::rules::{SCALING_EXPONENT_MAX, SCALING_MIN_VERTICES};
-use crate::report::charts::{Axis, LineChart, Series, SeriesStyle};
-use crate::report::{Datum, Table, Verdict};
 use crate::run::summary::RunSummary;
+use latcon_report::charts::{Axis, LineChart, Series, SeriesStyle};
+use latcon_report::{Datum, Table, Verdict};
 
 /// `a/π` of the scaling series.
 pub const SCALING_A_PI: u32 = 4;
@@ -536,7 +536,7 @@ pub fn measure(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::charts::line_chart;
+    use latcon_report::charts::line_chart;
 
     fn point(m: usize, v: usize, steady: f64, first: f64) -> ScalingPoint {
         ScalingPoint {

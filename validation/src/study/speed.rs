@@ -33,7 +33,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::cases::CaseRow;
-use crate::report::charts::pareto_front;
+use latcon_report::charts::pareto_front;
 
 /// Targets of the recommendation table (relative accuracy of `Ψ` against
 /// the reference).

@@ -212,7 +212,7 @@ fn the_series_are_the_issues() {
     assert_eq!(aspect_ratios(true).len(), 1);
 }
 
-use crate::report::Verdict;
+use latcon_report::Verdict;
 
 /// The conversion to Starostin & van der Heijden's `U` on a closed form:
 /// an untwisted ring of length `a w` has `∫κ² ds = 4π²/(a w)`, so

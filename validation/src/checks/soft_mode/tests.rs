@@ -117,9 +117,9 @@ fn verdicts_can_fail() {
     assert!((decay_exponent(&decaying) + 3.0).abs() < 1e-12);
     let r = verdicts(&decaying);
     // the overlap is a measurement (module docs), the decay a verdict
-    assert_eq!(r[0].verdict, crate::report::Verdict::Inconclusive);
+    assert_eq!(r[0].verdict, latcon_report::Verdict::Inconclusive);
     assert_eq!(r[0].measured, 0.99);
-    assert_eq!(r[1].verdict, crate::report::Verdict::Holds, "{r:?}");
+    assert_eq!(r[1].verdict, latcon_report::Verdict::Holds, "{r:?}");
 
     let constant: Vec<SoftModePoint> = [40, 60, 80]
         .iter()
@@ -127,7 +127,7 @@ fn verdicts_can_fail() {
         .collect();
     assert_eq!(
         verdicts(&constant)[1].verdict,
-        crate::report::Verdict::Fails
+        latcon_report::Verdict::Fails
     );
 
     // the finest below round-off: its bound (10× the ratio here) is used,
@@ -137,7 +137,7 @@ fn verdicts_can_fail() {
     let p_b = decay_exponent(&bounded);
     let expected = (5.0 * 40f64.powf(-3.0) / 40f64.powf(-3.0)).ln() / 3f64.ln();
     assert!((p_b - expected).abs() < 1e-12, "{p_b} vs {expected}");
-    assert_eq!(verdicts(&bounded)[1].verdict, crate::report::Verdict::Fails);
+    assert_eq!(verdicts(&bounded)[1].verdict, latcon_report::Verdict::Fails);
 
     // the coarsest unresolved: no exponent, inconclusive
     let mut two = decaying.clone();
@@ -147,7 +147,7 @@ fn verdicts_can_fail() {
     assert!(p2.is_nan());
     assert_eq!(
         verdicts(&two)[1].verdict,
-        crate::report::Verdict::Inconclusive
+        latcon_report::Verdict::Inconclusive
     );
 }
 

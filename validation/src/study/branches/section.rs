@@ -13,9 +13,9 @@
 use latcon::minimise::EventKind;
 
 use super::{BandBranch, BandState, Direction};
-use crate::report::charts::{Axis, ChartSpec, LineChart, Series};
-use crate::report::{Block, ChartRef, Datum, Section, Table};
 use crate::study::cases::{a_label, k_label};
+use latcon_report::charts::{Axis, ChartSpec, LineChart, Series};
+use latcon_report::{Block, ChartRef, Datum, Section, Table};
 
 /// What one branch shows (module docs).
 #[derive(Debug, Clone, PartialEq, Default)]

@@ -8,9 +8,9 @@ use latcon::minimise::{EventKind, StepKind};
 
 use super::section::{findings, sentence};
 use super::*;
-use crate::report::Verdict;
 use crate::study::cases::Energies;
 use crate::study::claims::metastable;
+use latcon_report::Verdict;
 
 fn point(k: f64, index: usize, self_intersections: usize) -> BranchPointRecord {
     BranchPointRecord {

@@ -5,8 +5,8 @@
 use super::{
     combine, groups, monotone, same_k, table, usable_note, Claim, K_C, PSI_S_FRACTION_BAND,
 };
-use crate::report::{Datum, Verdict};
 use crate::study::cases::{a_label, k_label, CaseRow};
+use latcon_report::{Datum, Verdict};
 
 /// `mobius.psi-s-fraction` (module docs). `rows`: every lattice,
 /// Sadowsky-start, Newton equilibrium at `k = 1e-6` (main and convergence

@@ -2,9 +2,9 @@
 //! the convergence study (definition in the parent module's docs).
 
 use super::{combine, table, Claim, CONVERGED_CURVE, CONVERGED_ENERGY, CONVERGED_SHAPE};
-use crate::report::{Datum, Table, Verdict};
 use crate::study::cases::{a_label, k_label};
 use crate::study::convergence::ConvergenceStudy;
+use latcon_report::{Datum, Table, Verdict};
 
 /// `mobius.mesh-converged` (module docs).
 pub fn mesh_converged(study: Option<&ConvergenceStudy>) -> Claim {

@@ -24,9 +24,9 @@
 //! Over the bands: [`combine`] (fails if any band fails).
 
 use super::{combine, groups, table, Claim};
-use crate::report::{Datum, Verdict};
 use crate::study::branches::BandState;
 use crate::study::cases::{a_label, k_label, CaseRow};
+use latcon_report::{Datum, Verdict};
 
 /// "k sufficiently large": the paper's `k ∈ {10⁻¹, …, 1}`.
 pub const K_LARGE: f64 = 0.1;

@@ -79,7 +79,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cases::CaseRow;
 use super::convergence::ConvergenceStudy;
-use crate::report::{CheckRow, Datum, Table, Tolerance, Verdict};
+use latcon_report::{CheckRow, Datum, Table, Tolerance, Verdict};
 
 mod energy;
 mod mesh;

@@ -4,8 +4,8 @@
 //! parent module's docs).
 
 use super::{k_agree, table, usable_note, Claim, AGREE, STRETCH_AGREE};
-use crate::report::{Datum, Verdict};
 use crate::study::cases::{a_label, k_label, CaseRow};
+use latcon_report::{Datum, Verdict};
 
 /// Which continuum moduli a bending comparison uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

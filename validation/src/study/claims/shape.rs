@@ -3,8 +3,8 @@
 //! parent module's docs).
 
 use super::{combine, groups, same_k, table, usable_note, Claim, FLAT, HOLE};
-use crate::report::{Datum, Verdict};
 use crate::study::cases::{a_label, k_label, CaseRow};
+use latcon_report::{Datum, Verdict};
 
 /// `mobius.centreline-counts` (module docs). `rows` as in
 /// [`psi_s_fraction`]'s `main`.

@@ -3,13 +3,13 @@
 //! normal along z), seen oblique from above and from the side, coloured by
 //! a per-vertex field on the same log colour scale as its flattened-strip
 //! heatmap (five decades below the maximum). The drawing is
-//! [`crate::report::charts::shape_view`].
+//! [`latcon_report::charts::shape_view`].
 
 use latcon::mesh::LatticeMesh;
 
 use super::super::cases::to_principal_frame;
 use super::log_floor;
-use crate::report::charts::{Scale, ShapeView};
+use latcon_report::charts::{Scale, ShapeView};
 
 /// `values` (one per vertex) on the shape `points` of `mesh`.
 pub fn band_view(

@@ -5,8 +5,8 @@
 use super::cases::{a_label, k_label, CaseRow};
 use super::plan::StudySize;
 use super::{claims, conditioning, failures, figures, pairs, rules, sweep_jobs, Performance};
-use crate::report::charts::ChartSpec;
-use crate::report::{Block, ChartRef, Datum, Section, Table, Verdict};
+use latcon_report::charts::ChartSpec;
+use latcon_report::{Block, ChartRef, Datum, Section, Table, Verdict};
 
 mod numerics;
 

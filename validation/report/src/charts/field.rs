@@ -18,7 +18,7 @@ use super::draw::{
     xy_chart, Area, Drawn, BLACKISH, GREY, LABEL_PX, TICK_PX, TITLE_H,
 };
 use super::{plural, FieldHeatmap, Scale, ValuesAt};
-use crate::report::format::fmt_num;
+use crate::format::fmt_num;
 
 /// Width of the colour bar band on the right (vertical bar).
 const BAR_BAND_W: u32 = 120;

@@ -1,9 +1,9 @@
 //! HTML tests: balanced tags, escaping, summary first, offline, embedding.
 
 use super::*;
-use crate::report::model::{Section, Verdict};
-use crate::report::sample::sample_report;
-use crate::report::testutil::check_html;
+use crate::model::{Section, Verdict};
+use crate::sample::sample_report;
+use crate::testutil::check_html;
 
 #[test]
 fn page_is_balanced_and_offline() {
@@ -90,7 +90,7 @@ fn empty_report_renders() {
             title: "t".into(),
             expected: 1.0.into(),
             measured: 1.0.into(),
-            tolerance: crate::report::model::Tolerance::Absolute(0.0),
+            tolerance: crate::model::Tolerance::Absolute(0.0),
             pass: true,
             verdict: Verdict::Holds,
             note: String::new(),
@@ -152,7 +152,7 @@ fn lead_sections_come_before_the_summary() {
         .find(&format!("<section id=\"sec-{}\"", r.sections[1].id))
         .unwrap();
     assert!(lead < summary && summary < rest);
-    let md = crate::report::markdown::render_markdown(&r);
+    let md = crate::markdown::render_markdown(&r);
     let (a, b) = (
         md.find("## What this report found").unwrap(),
         md.find("## Summary").unwrap(),

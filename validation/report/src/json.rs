@@ -89,9 +89,9 @@ pub fn read_report(v: &Value) -> Result<Report, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::charts::ChartSpec;
-    use crate::report::model::{Block, Datum};
-    use crate::report::sample::sample_report;
+    use crate::charts::ChartSpec;
+    use crate::model::{Block, Datum};
+    use crate::sample::sample_report;
 
     /// Every number in a JSON value (numbers, and the non-finite strings).
     fn numbers(v: &Value, out: &mut Vec<f64>) {

@@ -16,7 +16,7 @@ use super::draw::{
     title, xy_chart, LegendEntry, GREY, NOTE_PX, SHAPES, TITLE_H,
 };
 use super::{plural, LineChart, Scale, SeriesStyle};
-use crate::report::format::fmt_num;
+use crate::format::fmt_num;
 
 /// What of a line chart gets drawn.
 struct Prepared {

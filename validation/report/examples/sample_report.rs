@@ -2,13 +2,13 @@
 //! data — to a directory (default `sample-report/`):
 //!
 //! ```text
-//! cargo run -p latcon-validation --example sample_report -- /tmp/sample
+//! cargo run -p latcon-report --example sample_report -- /tmp/sample
 //! validation/scripts/render-report.sh /tmp/sample     # PNG screenshot
 //! ```
 
 use std::path::PathBuf;
 
-use latcon_validation::report::{sample::sample_report, write_report};
+use latcon_report::{sample::sample_report, write_report};
 
 fn main() {
     let dir = PathBuf::from(

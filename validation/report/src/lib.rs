@@ -19,7 +19,7 @@ pub mod json;
 pub mod markdown;
 pub mod model;
 pub mod sample;
-pub(crate) mod serde_num;
+pub mod serde_num;
 #[cfg(test)]
 mod testutil;
 pub mod write;

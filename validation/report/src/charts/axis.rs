@@ -13,7 +13,7 @@ use std::ops::Range;
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 
 use super::{Axis, Scale};
-use crate::report::format::{fmt_num, fmt_num_sig};
+use crate::format::{fmt_num, fmt_num_sig};
 
 /// One axis: `[lo, hi]` with `lo < hi` (and `lo > 0` for log).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -105,7 +105,7 @@ fn datum_json_is_untagged_and_keeps_non_finite() {
 
 #[test]
 fn problems_list_duplicates_and_chart_files_are_unique() {
-    use crate::report::charts::{ChartSpec, LineChart};
+    use crate::charts::{ChartSpec, LineChart};
     let chart = |name: &str| {
         Block::Chart(ChartRef {
             name: name.into(),

@@ -12,7 +12,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::AxisCoord;
-use crate::report::format::escape_html;
+use crate::format::escape_html;
 
 /// The root drawing area of one chart.
 pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;

@@ -3,8 +3,8 @@
 //! well-formed SVG on a real surface, and bad data flagged.
 
 use super::*;
-use crate::report::sample::strip_mesh;
-use crate::report::testutil::parse_svg;
+use crate::sample::strip_mesh;
+use crate::testutil::parse_svg;
 
 /// `(fill, points)` of every `<polygon>` in document order.
 fn polygons(svg: &str) -> Vec<(String, String)> {

@@ -275,7 +275,7 @@ fn prose(m: &mut String, s: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::sample::sample_report;
+    use crate::sample::sample_report;
 
     /// Number of cells in a GFM table line (unescaped `|` minus one).
     fn cells(line: &str) -> usize {

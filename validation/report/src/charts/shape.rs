@@ -27,8 +27,8 @@ use super::draw::{
 };
 use super::field::seal_seams;
 use super::{plural, Scale, ValuesAt};
-use crate::report::format::fmt_num;
-use crate::report::serde_num::{opt_pair, vec_f64, vec_triple};
+use crate::format::fmt_num;
+use crate::serde_num::{opt_pair, vec_f64, vec_triple};
 
 /// A viewing direction: the viewer sits at azimuth `azimuth_deg` about +z
 /// (measured from +x towards +y) and `elevation_deg` above the xy plane,

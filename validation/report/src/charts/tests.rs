@@ -2,8 +2,8 @@
 //! is dropped and flagged, the Pareto front and heatmap legend are exact.
 
 use super::*;
-use crate::report::sample::strip_mesh;
-use crate::report::testutil::parse_svg;
+use crate::sample::strip_mesh;
+use crate::testutil::parse_svg;
 
 fn line_spec() -> LineChart {
     LineChart::new("Convergence <test>", "lattice size n", "relative error")
@@ -391,7 +391,7 @@ fn chart_specs_round_trip_and_write_atomically() {
 
 #[test]
 fn sample_charts_are_all_valid_xml() {
-    let r = crate::report::sample::sample_report();
+    let r = crate::sample::sample_report();
     let mut kinds = std::collections::HashSet::new();
     for c in r.charts() {
         kinds.insert(std::mem::discriminant(&c.spec));

@@ -94,7 +94,7 @@ pub fn write_report_with(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::sample::sample_report;
+    use crate::sample::sample_report;
 
     #[test]
     fn writes_all_files() {
