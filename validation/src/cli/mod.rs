@@ -31,14 +31,8 @@ use crate::sweep;
 const SWEEP_MODES_MIN: usize = 7;
 const SWEEP_MODES_MAX: usize = 200;
 
-/// Set by [`main`]: this process is the `latcon` command-line program
-/// (whatever its file is called), not a library caller such as a test
-/// binary. The report's scaling series re-runs this executable.
-pub static IS_LATCON_CLI: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-
 /// Entry point used by `main.rs`; returns the process exit code.
 pub fn main() -> i32 {
-    IS_LATCON_CLI.store(true, std::sync::atomic::Ordering::SeqCst);
     // Ctrl-C: the first asks running minimisers to stop at their next
     // accepted point (results and a checkpoint are written); the second exits.
     let _ = ctrlc::set_handler(|| {
@@ -213,6 +207,9 @@ pub fn run_command(command: Command) -> i32 {
                 quiet,
                 mutant,
                 mutants,
+                // the scaling series re-runs this very program, whatever
+                // its file is called
+                latcon_exe: std::env::current_exe().ok(),
             };
             match crate::harness::run_report(&out, &options) {
                 Ok(summary) => {

@@ -37,7 +37,7 @@ use latcon::mutant::Mutant;
 use latcon_report::{write_report_with, Report};
 
 /// How big a report to make, and under which model.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct ReportOptions {
     /// Reduced sizes: finishes in about a minute.
     pub quick: bool,
@@ -51,6 +51,10 @@ pub struct ReportOptions {
     /// Also rerun every check under each mutant into `out/mutants/<name>/`
     /// and add the section "Can these checks fail?" ([`mutants`]).
     pub mutants: bool,
+    /// The `latcon` executable the study's scaling series runs as child
+    /// processes (`latcon run …`); `None` (a library caller such as a
+    /// test): the series is reported as not measured.
+    pub latcon_exe: Option<std::path::PathBuf>,
 }
 
 impl ReportOptions {
@@ -226,7 +230,8 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
 
     step(n_checks + 1);
     // the study's sweeps draw their own progress bars: hide ours meanwhile
-    let study = bar.suspend(|| mobius_study(size, out, !options.quiet))?;
+    let study =
+        bar.suspend(|| mobius_study(size, out, !options.quiet, options.latcon_exe.as_deref()))?;
     report.errata.extend(study.errata);
     report.sections.extend(study.sections);
     data.insert(

@@ -196,7 +196,7 @@ pub fn run_mutants(out: &Path, options: &ReportOptions) -> Result<Vec<MutantRun>
             mutant: Some(m),
             mutants: false,
             quiet: true,
-            ..*options
+            ..options.clone()
         };
         let built = mutant::scoped(Some(m), || build_report(&dir, &one))
             .map_err(|e| format!("under mutant {m}: {e}"))?;

@@ -20,7 +20,8 @@ const STUDY_MODES: usize = 10;
 /// Runs the Möbius study at `size` into `out` (sweeps under
 /// `out/sweeps/<size>-<sweep>/`; a rerun resumes) and builds its report
 /// sections. `show_progress` draws the sweeps' progress bars and prints a
-/// line per stage on stderr.
+/// line per stage on stderr. `latcon_exe` is the `latcon` program the
+/// scaling series runs as child processes (`None`: not measured).
 ///
 /// # Errors
 /// A sweep that cannot be built or written, or a case file that cannot be
@@ -29,6 +30,7 @@ pub fn mobius_study(
     size: StudySize,
     out: &Path,
     show_progress: bool,
+    latcon_exe: Option<&Path>,
 ) -> Result<StudyOutput, String> {
     let t0 = Instant::now();
     let plan = plan::plan(size);
@@ -95,7 +97,7 @@ pub fn mobius_study(
     }
     let sweeps_time = t0.elapsed().as_secs_f64();
     let t_scaling = Instant::now();
-    let scaling = scaling_series(size, out, show_progress);
+    let scaling = scaling_series(size, out, show_progress, latcon_exe);
     let scaling_time = t_scaling.elapsed().as_secs_f64();
     if show_progress {
         eprintln!(
@@ -161,9 +163,14 @@ fn follow_branches(rows: &[CaseRow]) -> Vec<branches::BandBranch> {
 
 /// The scaling series of `size` (one `latcon run` child per point, into
 /// `out/scaling/<size>/m<m>/`); not measured under a mutant (a timing is
-/// not a check, and the children would run the true model) or when this
-/// process is not `latcon` (a library caller).
-fn scaling_series(size: StudySize, out: &Path, show_progress: bool) -> scaling::ScalingSeries {
+/// not a check, and the children would run the true model) or without
+/// the `latcon` executable (a library caller).
+fn scaling_series(
+    size: StudySize,
+    out: &Path,
+    show_progress: bool,
+    latcon_exe: Option<&Path>,
+) -> scaling::ScalingSeries {
     let plan = scaling::scaling_plan(size);
     let (exe, not_run) = match latcon::mutant::active() {
         Some(m) => (
@@ -171,12 +178,13 @@ fn scaling_series(size: StudySize, out: &Path, show_progress: bool) -> scaling::
             format!("not measured under mutant {m}: a timing, not a check"),
         ),
         None => (
-            scaling::latcon_exe(),
-            "not measured: this process is not the latcon binary (library use); `latcon report` measures it".to_string(),
+            latcon_exe,
+            "not measured: no latcon executable given (library use); `latcon report` measures it"
+                .to_string(),
         ),
     };
     scaling::measure(
-        exe.as_deref(),
+        exe,
         &out.join("scaling").join(size.as_str()),
         &plan,
         &not_run,

@@ -26,7 +26,7 @@
 //! A point that failed or was not measured stays in the series with its
 //! reason: the table says so and the chart's footer counts it as omitted.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use serde::{Deserialize, Serialize};
@@ -411,18 +411,6 @@ impl ScalingSeries {
             }
         )
     }
-}
-
-/// The `latcon` executable for the child runs: this process when it is
-/// the command-line program ([`crate::cli::IS_LATCON_CLI`], set by its
-/// `main`, so a renamed or versioned copy of the binary measures too),
-/// else `None` (a library caller, e.g. a test binary, which must not be
-/// re-run with `run` arguments).
-pub fn latcon_exe() -> Option<PathBuf> {
-    if !crate::cli::IS_LATCON_CLI.load(std::sync::atomic::Ordering::SeqCst) {
-        return None;
-    }
-    std::env::current_exe().ok()
 }
 
 /// Runs one point as `exe run mobius …` into `dir` and reads its
