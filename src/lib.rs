@@ -11,11 +11,12 @@
 //! * [`measure`] — centreline curvature and torsion, strains and per-vertex
 //!   densities, Kabsch alignment, self-intersection tests (docs/design.md §8).
 //! * [`io`] — atomic file writes, VTK `.vtu` and JSON output.
-//! * [`mutant`] — deliberately wrong models that test the validation
-//!   harness (`latcon report --mutants`).
 //!
 //! Dependencies point down: the model crates (`latcon-lattice`,
-//! `latcon-fem`) build on this one, `latcon-validation` on all three.
+//! `latcon-fem`, `latcon-ribbon`) build on this one, the validation layer
+//! on all of them. The core holds no global state: what a caller perturbs
+//! (rest lengths, triplet stiffness, the reference area of a mesh; the
+//! point a minimiser hands back, through its observer) is passed in.
 
 pub mod embed;
 pub mod energy;
@@ -24,7 +25,6 @@ pub mod io;
 pub mod measure;
 pub mod mesh;
 pub mod minimise;
-pub mod mutant;
 pub mod vec3;
 
 /// `√3`, which appears in every lattice formula.

@@ -1,6 +1,6 @@
 //! Can the report's checks fail? `latcon report --quick --mutants` reruns
 //! the whole quick report under every deliberately wrong model
-//! (`latcon::mutant`) and this test asserts what that must show:
+//! (`latcon_validation::mutant`) and this test asserts what that must show:
 //!
 //! * every check of the summary has an entry under `data.mutants`, with
 //!   its verdict under the true model (`none`) and under each mutant;
@@ -11,7 +11,9 @@
 //! * the claims section states the Ψ/k identity and the rules table, and
 //!   `mobius.psi-decreases-with-k` is not a claim.
 //!
-//! It runs the binary in its own process: mutants are process-wide.
+//! It runs the binary, as a user would. (A mutant is a value passed to
+//! where models are built, `latcon_validation::mutant`: nothing of it
+//! outlives the run it was given to.)
 
 use std::collections::BTreeSet;
 use std::process::Command;
@@ -38,7 +40,7 @@ fn every_counted_check_fails_under_some_mutant() {
         .iter()
         .map(|m| m["name"].as_str().unwrap().to_string())
         .collect();
-    assert_eq!(mutants.len(), latcon::mutant::Mutant::ALL.len());
+    assert_eq!(mutants.len(), latcon_validation::mutant::Mutant::ALL.len());
 
     let ids: Vec<String> = results["summary"]["rows"]
         .as_array()
@@ -99,34 +101,4 @@ fn every_counted_check_fails_under_some_mutant() {
     );
     assert!(md.contains("after the results were seen"), "no rules table");
     assert!(md.contains("Can these checks fail?"));
-}
-
-#[test]
-fn a_mutant_is_scoped_and_restored() {
-    use latcon::mutant::{active, scoped, Mutant};
-    // (the only in-process use of `scoped` in the test suite: this binary
-    // holds nothing else that could observe it)
-    assert_eq!(active(), None);
-    let seen = scoped(Some(Mutant::AngularStiffness), active);
-    assert_eq!(seen, Some(Mutant::AngularStiffness));
-    assert_eq!(active(), None);
-    let r =
-        std::panic::catch_unwind(|| scoped(Some(Mutant::GaussianSignFlipped), || panic!("inside")));
-    assert!(r.is_err());
-    assert_eq!(
-        active(),
-        None,
-        "a panic inside the scope restores the true model"
-    );
-    // the explicit forms see the mutant they are given
-    let lm = latcon::mesh::periodic_patch(3, 1.0).unwrap();
-    let rest = latcon::mesh::lattice_mesh::rest_state_with(
-        &lm.mesh,
-        lm.rest.face_reference.clone(),
-        lm.rest.triplet_reference.clone(),
-        Some(Mutant::SpringRestLength),
-    );
-    for (a, b) in rest.edge_lengths.iter().zip(&lm.rest.edge_lengths) {
-        assert!((a / b - 1.005).abs() < 1e-14);
-    }
 }

@@ -5,12 +5,12 @@
 //! verdicts.
 
 use latcon_report::{Block, Report, Verdict};
-use latcon_validation::study::{mobius_study, StudySize};
+use latcon_validation::study::{mobius_study, StudyOptions, StudySize};
 
 #[test]
 fn quick_study_end_to_end() {
     let dir = tempfile::tempdir().unwrap();
-    let out = mobius_study(StudySize::Quick, dir.path(), false, None).unwrap();
+    let out = mobius_study(dir.path(), &StudyOptions::quiet(StudySize::Quick)).unwrap();
     let ids: Vec<&str> = out.sections.iter().map(|s| s.id.as_str()).collect();
     assert_eq!(
         ids,
@@ -169,7 +169,7 @@ fn quick_study_end_to_end() {
     assert!(main_dir.join("results.json").exists());
 
     // a rerun resumes: nothing runs, the verdicts are the same
-    let again = mobius_study(StudySize::Quick, dir.path(), false, None).unwrap();
+    let again = mobius_study(dir.path(), &StudyOptions::quiet(StudySize::Quick)).unwrap();
     let again_data = serde_json::to_value(&again.data).unwrap();
     let ran: u64 = again_data["sweeps"]
         .as_array()

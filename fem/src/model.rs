@@ -16,7 +16,6 @@
 use latcon::energy::{Energy, EnergyPart, PartSums, TermRole, TermValue};
 use latcon::geometry::triangle_area_2d;
 use latcon::mesh::LatticeMesh;
-use latcon::mutant::{self, Mutant};
 
 use crate::bending::{BendingDiscretisation, GaussianBoundary};
 use crate::moduli::{Moduli, ModuliRecord, ModuliSet};
@@ -133,19 +132,28 @@ impl ContinuumModel {
     /// Builds the terms `spec` asks for on `lattice` (its connectivity and
     /// its per-face rest shapes `rest.face_reference`).
     pub fn build(lattice: &LatticeMesh, spec: &ContinuumSpec) -> Result<Self, FemError> {
+        Self::build_with_weights(lattice, spec, spec.moduli.moduli(spec.k_l, spec.k_theta))
+    }
+
+    /// [`ContinuumModel::build`] with the terms weighted by `moduli`
+    /// instead of the values of `spec`'s set; the record's moduli still
+    /// declare `spec`'s set and values (its term list shows the weights
+    /// used). For a caller that builds a model
+    /// differing from its declaration on purpose — the validation layer's
+    /// deliberately wrong models, which a check must catch by measuring
+    /// the energy, not by reading the record.
+    pub fn build_with_weights(
+        lattice: &LatticeMesh,
+        spec: &ContinuumSpec,
+        moduli: Moduli,
+    ) -> Result<Self, FemError> {
         let mesh = &lattice.mesh;
-        let moduli = mutated(spec.moduli.moduli(spec.k_l, spec.k_theta), mutant::active());
-        let gaussian_weight = if mutant::is_active(Mutant::GaussianSignFlipped) {
-            -moduli.saddle_splay
-        } else {
-            moduli.saddle_splay
-        };
         let mut energy = Energy::new(mesh.n_vertices());
         let mut attribution = Vec::new();
         if let Some(b) = spec.bending {
             let terms = b.build(mesh, spec.gaussian_boundary)?;
             energy.add_term(2.0 * moduli.splay, terms.mean);
-            energy.add_term(gaussian_weight, terms.gaussian);
+            energy.add_term(moduli.saddle_splay, terms.gaussian);
             let a = if terms.per_vertex {
                 Attribution::Centre
             } else {
@@ -264,21 +272,6 @@ impl ContinuumModel {
     /// Barycentric rest area of every vertex.
     pub fn vertex_rest_areas(&self) -> &[f64] {
         &self.vertex_rest_area
-    }
-}
-
-/// The moduli a model is built with: `moduli`, unless a continuum mutant is
-/// in effect ([`latcon::mutant`]).
-pub fn mutated(moduli: Moduli, mutant: Option<Mutant>) -> Moduli {
-    match mutant {
-        Some(Mutant::ContinuumModuli) => Moduli {
-            splay: 1.05 * moduli.splay,
-            saddle_splay: 1.05 * moduli.saddle_splay,
-            area: 1.05 * moduli.area,
-            lame_lambda: 1.05 * moduli.lame_lambda,
-            shear: 1.05 * moduli.shear,
-        },
-        _ => moduli,
     }
 }
 

@@ -78,12 +78,9 @@ impl Term for AngularSprings {
 /// point): `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2`.
 pub fn entry() -> crate::bending::BendingEntry {
     use crate::bending::{BendingEntry, ProbeStencil};
-    use crate::model::angular_weight_with;
     fn terms(mesh: &latcon::mesh::LatticeMesh) -> Vec<(f64, Box<dyn Term>)> {
-        let mutant = latcon::mutant::active();
         let mut groups: Vec<(f64, Vec<[usize; 3]>)> = Vec::new();
-        for (t, &d) in mesh.triplets.iter().zip(&mesh.triplet_direction) {
-            let w = angular_weight_with(1.0, d, mutant);
+        for (t, &w) in mesh.triplets.iter().zip(&mesh.rest.triplet_stiffness) {
             match groups.iter_mut().find(|(gw, _)| *gw == w) {
                 Some((_, g)) => g.push(*t),
                 None => groups.push((w, vec![*t])),
@@ -99,14 +96,13 @@ pub fn entry() -> crate::bending::BendingEntry {
             .collect()
     }
     fn probe_stencils(mesh: &latcon::mesh::LatticeMesh) -> Vec<ProbeStencil> {
-        let mutant = latcon::mutant::active();
         mesh.rest
             .triplet_reference
             .iter()
-            .zip(&mesh.triplet_direction)
-            .map(|(t, &d)| ProbeStencil {
+            .zip(&mesh.rest.triplet_stiffness)
+            .map(|(t, &weight)| ProbeStencil {
                 reference: t.to_vec(),
-                weight: angular_weight_with(1.0, d, mutant),
+                weight,
             })
             .collect()
     }

@@ -12,7 +12,8 @@
 //! the derivative/orientation tests follow from [`LatticeBending::ALL`].
 //!
 //! Weights: every interaction's term is weighted by the lattice's bending
-//! stiffness `kθ` (times a per-stencil factor, 1 except under a mutant), so
+//! stiffness `kθ` (times a per-stencil factor: the angular springs take
+//! the mesh's `rest.triplet_stiffness`, 1 on the paper's lattice), so
 //! `k = kθ/(w²k_l)` keeps its meaning as the bending-to-stretching ratio;
 //! the continuum moduli per `kθ` differ between interactions.
 

@@ -5,28 +5,11 @@
 //! builds only the terms it names) and [`LatticeEnergies`] (`E_s`, `E_b`,
 //! `Ψ = E/(k_l A)`, `Ψ_s`, `Ψ_b`, docs/design.md §2).
 
-use latcon::energy::{Energy, PartSums, TermRole};
-use latcon::mesh::lattice_mesh::LineDirection;
+use latcon::energy::{Energy, PartSums};
 use latcon::mesh::LatticeMesh;
-use latcon::mutant::{self, Mutant};
 
 use crate::bending::LatticeBending;
 use crate::springs::Springs;
-
-/// [`LatticeModel::angular_weight`] under an explicit `mutant`.
-pub fn angular_weight_with(
-    bending_stiffness: f64,
-    direction: LineDirection,
-    mutant: Option<Mutant>,
-) -> f64 {
-    match mutant {
-        Some(Mutant::AngularStiffness) => 1.01 * bending_stiffness,
-        Some(Mutant::AngularStiffnessAlongX) if direction == LineDirection::D0 => {
-            1.01 * bending_stiffness
-        }
-        _ => bending_stiffness,
-    }
-}
 
 /// Lattice moduli: linear spring stiffness `k_l` and bending `kθ`, and the
 /// bending interaction they weight.
@@ -138,15 +121,7 @@ impl LatticeModel {
     /// so `E_s + E_b` is the whole energy.
     pub fn energies(&self, mesh: &LatticeMesh, x: &[f64]) -> LatticeEnergies {
         let values = self.energy(mesh, LatticeTerms::All).term_values(x);
-        let misclassified = mutant::is_active(Mutant::BendingTermMisclassified);
-        let parts = PartSums::of(values.iter().map(|t| {
-            let role = if misclassified && t.role == TermRole::LatticeBending {
-                TermRole::Stretching
-            } else {
-                t.role
-            };
-            (role, t.value)
-        }));
+        let parts = PartSums::of(values.iter().map(|t| (t.role, t.value)));
         self.nondimensionalise(mesh, parts.stretching, parts.bending)
     }
 

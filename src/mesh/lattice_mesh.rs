@@ -5,6 +5,12 @@
 //! `strip.rs` and `patch.rs`; this file only holds the result type and the
 //! checks every generator's output satisfies.
 //!
+//! The per-stencil data of [`RestState`] — rest lengths, the triplets'
+//! relative stiffness, the reference area — are plain values a caller may
+//! edit after generation (an inhomogeneous or defective lattice; the
+//! validation layer's deliberately wrong models perturb them there):
+//! nothing here reads global state.
+//!
 //! Reference data is stored per stencil in *unwrapped* flat coordinates, so a
 //! stencil that crosses a periodic or Möbius seam still sees its true rest
 //! shape: `edge_reference[e]`, `face_reference[f]` (in the face's own vertex
@@ -12,7 +18,6 @@
 
 use super::topology::TriMesh;
 use crate::geometry::triangle_area_2d;
-use crate::mutant::{self, Mutant};
 
 /// Which generator produced a lattice mesh, with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -63,7 +68,8 @@ pub enum LineDirection {
     D120,
 }
 
-/// Rest (reference) state of every stencil, in unwrapped flat coordinates.
+/// Rest (reference) state of every stencil, in unwrapped flat coordinates,
+/// and the per-stencil material data.
 #[derive(Debug, Clone)]
 pub struct RestState {
     /// Rest length of each edge (`r0` on an undeformed lattice).
@@ -74,6 +80,12 @@ pub struct RestState {
     pub edge_reference: Vec<[[f64; 2]; 2]>,
     /// Flat reference positions of each triplet's three points.
     pub triplet_reference: Vec<[[f64; 2]; 3]>,
+    /// Relative stiffness of each triplet's angular spring (it multiplies
+    /// `kθ`): 1 on the paper's homogeneous lattice.
+    pub triplet_stiffness: Vec<f64>,
+    /// The area energies are normalised by (`Ψ = E/(k_l A)`): the sum of
+    /// the reference face areas as generated.
+    pub reference_area: f64,
 }
 
 /// A triangular-lattice mesh with everything both models need.
@@ -134,15 +146,19 @@ impl LatticeMesh {
         self.mesh.n_vertices()
     }
 
-    /// Reference (flat) area of the mesh: sum of reference face areas
-    /// (halved under [`Mutant::AreaOneTrianglePerPoint`]).
+    /// Reference (flat) area of the mesh, [`RestState::reference_area`]:
+    /// the sum of the reference face areas as generated.
     pub fn reference_area(&self) -> f64 {
-        let area: f64 = self.rest.face_reference.iter().map(triangle_area_2d).sum();
-        if mutant::is_active(Mutant::AreaOneTrianglePerPoint) {
-            0.5 * area
-        } else {
-            area
-        }
+        self.rest.reference_area
+    }
+
+    /// Removes triplet `t` (its angular spring) with its reference,
+    /// direction and stiffness; the other triplets keep their order.
+    pub fn remove_triplet(&mut self, t: usize) {
+        self.triplets.remove(t);
+        self.triplet_direction.remove(t);
+        self.rest.triplet_reference.remove(t);
+        self.rest.triplet_stiffness.remove(t);
     }
 
     /// Flat reference positions lifted to 3D (`z = 0`), one per vertex.
@@ -196,22 +212,13 @@ pub fn canonical_triplet(t: [usize; 3]) -> [usize; 3] {
 /// edge references and rest lengths follow `mesh`'s edge numbering (for
 /// generators, and for tests that rebuild a mesh with reordered faces).
 ///
-/// Rest lengths are the reference edge lengths, unless a spring mutant is
-/// in effect ([`crate::mutant`]).
+/// Rest lengths are the reference edge lengths, every triplet's stiffness
+/// is 1, and the reference area is the sum of the face areas: the paper's
+/// homogeneous, stress-free lattice.
 pub fn rest_state(
     mesh: &TriMesh,
     face_reference: Vec<[[f64; 2]; 3]>,
     triplet_reference: Vec<[[f64; 2]; 3]>,
-) -> RestState {
-    rest_state_with(mesh, face_reference, triplet_reference, mutant::active())
-}
-
-/// [`rest_state`] under an explicit `mutant` (`None`: the true model).
-pub fn rest_state_with(
-    mesh: &TriMesh,
-    face_reference: Vec<[[f64; 2]; 3]>,
-    triplet_reference: Vec<[[f64; 2]; 3]>,
-    mutant: Option<Mutant>,
 ) -> RestState {
     let mut edge_reference = vec![[[f64::NAN; 2]; 2]; mesh.n_edges()];
     for (f, tri) in mesh.faces().iter().enumerate() {
@@ -227,28 +234,20 @@ pub fn rest_state_with(
             edge_reference[e] = [pa, pb];
         }
     }
-    let edge_lengths = edge_reference
-        .iter()
-        .map(|[a, b]| {
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let r = (dx * dx + dy * dy).sqrt();
-            let along_x = dy.abs() <= 1e-9 * dx.abs();
-            match mutant {
-                Some(Mutant::SpringRestLength) => 1.005 * r,
-                Some(Mutant::SpringRestLengthAlongX) if along_x => 1.005 * r,
-                Some(Mutant::SpringRestLengthModulated) => {
-                    // every edge of a lattice has length r0
-                    let x_mid = 0.5 * (a[0] + b[0]);
-                    r * (1.0 + 0.01 * (2.0 * std::f64::consts::PI * x_mid / (16.0 * r)).cos())
-                }
-                _ => r,
-            }
-        })
-        .collect();
+    let edge_lengths = edge_reference.iter().map(edge_length).collect();
+    let reference_area = face_reference.iter().map(triangle_area_2d).sum();
     RestState {
         edge_lengths,
         face_reference,
         edge_reference,
+        triplet_stiffness: vec![1.0; triplet_reference.len()],
         triplet_reference,
+        reference_area,
     }
+}
+
+/// Length of a reference edge `[a, b]`.
+pub fn edge_length([a, b]: &[[f64; 2]; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    (dx * dx + dy * dy).sqrt()
 }

@@ -12,7 +12,6 @@
 
 use super::lattice_mesh::{rest_state, LatticeKind, LatticeMesh, LineDirection, StripGrid};
 use super::topology::TriMesh;
-use crate::mutant::{self, Mutant};
 
 /// How the two short ends of the strip are identified.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -247,12 +246,6 @@ fn offset_lattice(
                 let (Some(ia), Some(ib)) = (lay.canon(a.0, a.1), lay.canon(b.0, b.1)) else {
                     continue;
                 };
-                if ident == StripIdentification::Mobius
-                    && (i, j, dir) == (0, 0, LineDirection::D0)
-                    && mutant::is_active(Mutant::MobiusSeamTripletDropped)
-                {
-                    continue;
-                }
                 let ic = lay.canon(i, j).unwrap();
                 triplets.push([ia, ic, ib]);
                 triplet_reference.push([lay.pos(a.0, a.1), lay.pos(i, j), lay.pos(b.0, b.1)]);

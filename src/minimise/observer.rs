@@ -1,10 +1,11 @@
 //! What a minimiser tells the outside world while it runs.
 //!
-//! Lives here: [`Observer`] — told of every accepted point, and asked
-//! whether to stop. Progress bars, checkpoints and Ctrl-C handling are
-//! observers; any `FnMut(&HistoryEntry)` closure is one.
+//! Lives here: [`Observer`] — told of every accepted point, asked whether
+//! to stop, and shown the point a run hands back. Progress bars,
+//! checkpoints and Ctrl-C handling are observers; any `FnMut(&HistoryEntry)`
+//! closure is one.
 
-use super::report::HistoryEntry;
+use super::report::{HistoryEntry, StopReason};
 
 /// Receives a run's accepted points.
 pub trait Observer {
@@ -17,6 +18,16 @@ pub trait Observer {
     /// `StopReason::Interrupted` at that point.
     fn interrupted(&mut self) -> bool {
         false
+    }
+    /// Called once as the run ends with `stop` at its last accepted point
+    /// `x`: the point the run hands back, `x` itself unless the observer
+    /// substitutes another. The minimisers' own observers never do; it is
+    /// the hook through which a caller perturbs a minimiser from outside
+    /// (the validation layer's mutant "stops one iteration early" hands
+    /// back the point before the converged one), so no minimiser holds
+    /// test state.
+    fn returned_point(&mut self, _stop: StopReason, x: Vec<f64>) -> Vec<f64> {
+        x
     }
 }
 
@@ -70,6 +81,30 @@ mod tests {
                 &r.x,
                 "{method}: last state is the result"
             );
+        }
+    }
+
+    struct Substitute(Vec<f64>);
+    impl Observer for Substitute {
+        fn returned_point(&mut self, _stop: StopReason, _x: Vec<f64>) -> Vec<f64> {
+            self.0.clone()
+        }
+    }
+
+    /// The hook a caller perturbs a minimiser through: whatever the
+    /// observer hands back is the result's point (a run that ignored it
+    /// would return its own last point, `[1, 1]` here).
+    #[test]
+    fn an_observer_chooses_the_point_a_run_hands_back() {
+        for method in Method::ALL {
+            let obj = Rosenbrock::new(2);
+            let options = MinimiseOptions {
+                method,
+                ..Default::default()
+            };
+            let mut obs = Substitute(vec![7.0, -3.0]);
+            let r = minimise_observed(&obj, vec![-1.2, 1.0], &options, &mut obs);
+            assert_eq!(r.x, vec![7.0, -3.0], "{method}");
         }
     }
 }

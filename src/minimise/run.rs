@@ -12,7 +12,6 @@ use std::time::Instant;
 use super::objective::Objective;
 use super::observer::Observer;
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
-use crate::mutant::{self, Mutant};
 
 /// The record of one run in progress.
 ///
@@ -42,9 +41,6 @@ pub(crate) struct Run<'a> {
     best_gradient_norm: f64,
     /// Which points count as stalled ([`Run::stall_without_progress`]).
     stall_without_progress: bool,
-    /// Under [`Mutant::StopsOneIterationEarly`] only: the last two accepted
-    /// points.
-    mutant_points: Option<LastTwo>,
     /// The uphill-drift guard ([`Run::guard_rise`]), if on.
     rise: Option<RiseGuard>,
 }
@@ -65,9 +61,6 @@ struct Best {
     gradient_norm: f64,
     x: Vec<f64>,
 }
-
-/// The previous and the latest accepted point.
-type LastTwo = (Option<Vec<f64>>, Option<Vec<f64>>);
 
 /// A run whose accepted points make no progress for this many consecutive
 /// iterations ends with `LineSearchFailed`: the line search "succeeds"
@@ -143,8 +136,6 @@ impl<'a> Run<'a> {
             best_energy: f64::INFINITY,
             best_gradient_norm: f64::INFINITY,
             stall_without_progress: false,
-            mutant_points: mutant::is_active(Mutant::StopsOneIterationEarly)
-                .then_some((None, None)),
             rise: None,
         }
     }
@@ -229,10 +220,6 @@ impl<'a> Run<'a> {
         self.stalled = if progress { 0 } else { self.stalled + 1 };
         self.best_energy = self.best_energy.min(energy);
         self.best_gradient_norm = self.best_gradient_norm.min(gradient_norm);
-        if let Some((previous, latest)) = &mut self.mutant_points {
-            *previous = latest.take();
-            *latest = Some(x.to_vec());
-        }
         let entry = HistoryEntry {
             iteration,
             time: self.start.elapsed().as_secs_f64(),
@@ -276,12 +263,8 @@ impl<'a> Run<'a> {
 
     /// Ends the run at `x` (the last recorded point) with reason `stop`;
     /// for [`StopReason::EnergyRising`] at the best recorded point instead.
-    pub fn finish(mut self, x: Vec<f64>, stop: StopReason) -> MinimiseResult {
-        // the mutant: hand back the point before the converged one
-        let x = match self.mutant_points.take() {
-            Some((Some(previous), _)) if stop.converged() => previous,
-            _ => x,
-        };
+    pub fn finish(self, x: Vec<f64>, stop: StopReason) -> MinimiseResult {
+        let x = self.observer.returned_point(stop, x);
         let last = self.history.last().copied().unwrap_or(HistoryEntry {
             iteration: 0,
             time: 0.0,

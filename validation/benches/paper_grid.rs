@@ -41,6 +41,7 @@ fn grid(m: usize, overrides: &[&str]) -> Sweep {
             continuation: false,
             base_overrides: overrides.iter().map(|s| s.to_string()).collect(),
             custom: None,
+            mutant: None,
         },
     )
     .expect("the paper grid builds")

@@ -16,6 +16,7 @@ pub mod cli;
 pub mod export;
 pub mod fitted;
 pub mod harness;
+pub mod mutant;
 pub mod panics;
 pub mod run;
 pub mod scene;

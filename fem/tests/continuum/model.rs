@@ -260,3 +260,32 @@ fn every_term_lands_in_exactly_one_part_and_the_split_adds_up() {
         }
     }
 }
+
+/// `build_with_weights`: each term carries the weight given (the split's
+/// parts scale with their own modulus), the record's moduli keep the
+/// declaration (its term list shows the weights used). A build that
+/// ignored the weights, or a moduli record that followed them, fails here.
+#[test]
+fn weights_given_weight_the_terms_and_the_record_keeps_the_declaration() {
+    let lm = mobius(6, 20, 0.5).unwrap();
+    let w = lm.grid.unwrap().width;
+    let x = perturb(&mobius_embedding(&lm, 1.5 * w), 0.03, 31);
+    let spec = ContinuumSpec::new(ModuliSet::LatticeExact, 1.0, 0.01);
+    let declared = ModuliSet::LatticeExact.moduli(1.0, 0.01);
+    let plain = ContinuumModel::build(&lm, &spec).unwrap();
+    let weights = latcon_fem::Moduli {
+        splay: 2.0 * declared.splay,
+        saddle_splay: -declared.saddle_splay,
+        area: 3.0 * declared.area,
+        lame_lambda: 3.0 * declared.lame_lambda,
+        shear: 3.0 * declared.shear,
+    };
+    let weighted = ContinuumModel::build_with_weights(&lm, &spec, weights).unwrap();
+    let (a, b) = (plain.energy_split(&x), weighted.energy_split(&x));
+    assert!((b.bending_h2 - 2.0 * a.bending_h2).abs() < 1e-12 * a.bending_h2);
+    assert!((b.bending_k + a.bending_k).abs() < 1e-12 * a.bending_k.abs());
+    // the membrane laws are linear in (λ, μ_sh)
+    assert!((b.stretching - 3.0 * a.stretching).abs() < 1e-12 * a.stretching);
+    assert_eq!(weighted.record().moduli, plain.record().moduli);
+    assert_eq!(weighted.record().moduli.moduli, declared);
+}

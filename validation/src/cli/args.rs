@@ -185,7 +185,7 @@ pub enum Command {
         /// Build the whole report under one deliberately wrong model (a
         /// mutant, see docs/mutants.md), to see what the checks say about it.
         #[arg(long, value_name = "NAME", value_parser = parse_mutant, conflicts_with = "mutants")]
-        mutant: Option<latcon::mutant::Mutant>,
+        mutant: Option<crate::mutant::Mutant>,
         /// Also rerun the report under every mutant (into DIR/mutants/<name>/)
         /// and add the section "Can these checks fail?" (data.mutants in
         /// results.json).
@@ -205,9 +205,9 @@ fn parse_modes(s: &str) -> Result<usize, String> {
     }
 }
 
-fn parse_mutant(s: &str) -> Result<latcon::mutant::Mutant, String> {
-    latcon::mutant::Mutant::from_name(s).ok_or_else(|| {
-        let names: Vec<&str> = latcon::mutant::Mutant::ALL
+fn parse_mutant(s: &str) -> Result<crate::mutant::Mutant, String> {
+    crate::mutant::Mutant::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = crate::mutant::Mutant::ALL
             .iter()
             .map(|m| m.name())
             .collect();

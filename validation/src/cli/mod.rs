@@ -106,6 +106,7 @@ pub fn run_command(command: Command) -> i32 {
                 continuation,
                 base_overrides: set,
                 custom: None,
+                mutant: None,
             };
             let def = match sweep::Sweep::build(&scene, options) {
                 Ok(s) => s,

@@ -74,7 +74,7 @@ fn cmd_run_ribbon(
             return 2;
         }
     }
-    let outcome = match crate::run::ribbon::run_ribbon(scene, source, !quiet) {
+    let outcome = match crate::run::ribbon::run_ribbon(scene, source, !quiet, None) {
         Ok(o) => o,
         Err(e) => {
             eprintln!("error: {source}: {e}");
@@ -102,7 +102,7 @@ fn check_modes(scene: &scene::Scene, source: &str, n: usize) -> Result<(), Strin
             "--modes {n}: {source} is a check scene; --modes applies to scenes that compute a shape"
         ));
     }
-    let vertices = crate::run::mesh::build_mesh(&scene.mesh)
+    let vertices = crate::run::mesh::build_mesh(&scene.mesh, None)
         .map_err(|e| format!("{source}: {e}"))?
         .lattice
         .n_vertices();
@@ -171,6 +171,7 @@ pub(super) fn cmd_run(
         initial: None,
         modes,
         modes_lenient: false,
+        mutant: None,
     };
     let outcome = match crate::run::run_scene_with(&scene, &source, &control) {
         Ok(o) => o,

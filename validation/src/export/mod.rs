@@ -39,10 +39,10 @@ pub fn lammps_export(scene: &Scene) -> Result<lammps::LammpsExport, String> {
             "model.terms: LAMMPS export needs `all` (springs and angular springs)".to_string(),
         );
     }
-    let built = build_mesh(&scene.mesh)?;
+    let built = build_mesh(&scene.mesh, None)?;
     crate::run::mesh::check_model(&built, scene)?;
     let start = build_start(&built.lattice, &scene.start)?;
-    let model = SceneModel::new(scene, &built.lattice)?;
+    let model = SceneModel::new(scene, &built.lattice, None)?;
     let mut export = lammps::LammpsExport::new(
         &scene.name,
         &built.lattice,

@@ -30,10 +30,10 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
+use crate::mutant::Mutant;
 use crate::scene;
 use crate::scene::CheckKind;
-use crate::study::{mobius_study, StudySize};
-use latcon::mutant::Mutant;
+use crate::study::{mobius_study, StudyOptions, StudySize};
 use latcon_report::{write_report_with, Report};
 
 /// How big a report to make, and under which model.
@@ -46,7 +46,7 @@ pub struct ReportOptions {
     /// No progress bar.
     pub quiet: bool,
     /// Build the whole report under this deliberately wrong model
-    /// ([`latcon::mutant`]); `None`: the true model.
+    /// ([`crate::mutant`]); `None`: the true model.
     pub mutant: Option<Mutant>,
     /// Also rerun every check under each mutant into `out/mutants/<name>/`
     /// and add the section "Can these checks fail?" ([`mutants`]).
@@ -99,7 +99,7 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
     } else {
         Vec::new()
     };
-    let mut built = latcon::mutant::scoped(options.mutant, || build_report(out, options))?;
+    let mut built = build_report(out, options)?;
     let table = options
         .mutants
         .then(|| mutants::MutantTable::build(&built.report, &runs));
@@ -195,7 +195,8 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
         bar.set_position(i as u64);
         bar.set_message(steps[i]);
     };
-    let mutant_note = latcon::mutant::active()
+    let mutant = options.mutant;
+    let mutant_note = mutant
         .map(|m| format!(", MUTANT {m}: a deliberately wrong model"))
         .unwrap_or_default();
     let mut report = Report::new(
@@ -211,7 +212,7 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     for (i, kind) in CheckKind::ALL.into_iter().enumerate() {
         step(i);
         let name = kind.entry().name;
-        let (run, _) = registry::run_check_scene(&load(name)?, quick)
+        let (run, _) = registry::run_check_scene(&load(name)?, quick, mutant)
             .map_err(|e| format!("check {name}: {e}"))?;
         report.errata.extend(checks::errata(&run.results));
         report.sections.push(run.section);
@@ -220,7 +221,7 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     let n_checks = CheckKind::ALL.len();
 
     step(n_checks);
-    let outcomes = scenes::run_builtin_scenes(out, false)?;
+    let outcomes = scenes::run_builtin_scenes(out, false, mutant)?;
     report.sections.push(scenes::scenes_section(&outcomes));
     data.insert(
         "scenes".into(),
@@ -230,8 +231,13 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
 
     step(n_checks + 1);
     // the study's sweeps draw their own progress bars: hide ours meanwhile
-    let study =
-        bar.suspend(|| mobius_study(size, out, !options.quiet, options.latcon_exe.as_deref()))?;
+    let study_options = StudyOptions {
+        size,
+        show_progress: !options.quiet,
+        latcon_exe: options.latcon_exe.as_deref(),
+        mutant,
+    };
+    let study = bar.suspend(|| mobius_study(out, &study_options))?;
     report.errata.extend(study.errata);
     report.sections.extend(study.sections);
     data.insert(

@@ -1,5 +1,5 @@
 //! "Can these checks fail?": the report rerun under every deliberately wrong
-//! model ([`latcon::mutant`]) and the table of which check catches which.
+//! model ([`crate::mutant`]) and the table of which check catches which.
 //!
 //! Lives here: [`run_mutants`] (one report per mutant, each written into
 //! `out/mutants/<name>/`), [`MutantTable`] (per check id: the verdict under
@@ -24,7 +24,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use latcon::mutant::{self, Mutant};
+use crate::mutant::Mutant;
 use serde::Serialize;
 
 use super::{build_report, write_built, ReportOptions};
@@ -198,8 +198,7 @@ pub fn run_mutants(out: &Path, options: &ReportOptions) -> Result<Vec<MutantRun>
             quiet: true,
             ..options.clone()
         };
-        let built = mutant::scoped(Some(m), || build_report(&dir, &one))
-            .map_err(|e| format!("under mutant {m}: {e}"))?;
+        let built = build_report(&dir, &one).map_err(|e| format!("under mutant {m}: {e}"))?;
         write_built(
             &dir,
             &built,

@@ -22,6 +22,7 @@ use super::soft_mode_section::soft_mode_section;
 use crate::checks::{
     dilatation, graphene, helix, inextensible, moduli, soft_mode, CheckResult, Summary,
 };
+use crate::mutant::Mutant;
 use crate::scene::{CheckKind, MeshKind, Scene};
 use latcon::minimise::Method;
 use latcon_lattice::LatticeTerms;
@@ -32,8 +33,9 @@ pub trait Check {
     /// Everything it computed (serialised under `data.<name>` in the
     /// report's `results.json` and by `latcon run`).
     type Output: Serialize;
-    /// Runs it with the sizes of `scene` (`quick`: its `[check.quick]`).
-    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String>;
+    /// Runs it with the sizes of `scene` (`quick`: its `[check.quick]`)
+    /// on the model `mutant` makes wrong (`None`: the true model).
+    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String>;
     /// Its compared numbers.
     fn results(output: &Self::Output) -> &[CheckResult];
     /// Its report section.
@@ -65,12 +67,16 @@ pub struct CheckRun {
 /// A registered check.
 pub struct CheckEntry {
     pub name: &'static str,
-    pub run: fn(&Scene, bool) -> Result<CheckRun, String>,
+    pub run: fn(&Scene, bool, Option<Mutant>) -> Result<CheckRun, String>,
     pub requires: Requirements,
 }
 
-fn run_erased<C: Check>(scene: &Scene, quick: bool) -> Result<CheckRun, String> {
-    let out = C::run(scene, quick)?;
+fn run_erased<C: Check>(
+    scene: &Scene,
+    quick: bool,
+    mutant: Option<Mutant>,
+) -> Result<CheckRun, String> {
+    let out = C::run(scene, quick, mutant)?;
     Ok(CheckRun {
         results: C::results(&out).to_vec(),
         section: C::section(&out),
@@ -119,13 +125,14 @@ fn entry<C: Check>(name: &'static str, requires: Requirements) -> CheckEntry {
 pub fn run_check_scene(
     scene: &Scene,
     quick: bool,
+    mutant: Option<Mutant>,
 ) -> Result<(CheckRun, serde_json::Value), String> {
     let check = scene
         .check
         .as_ref()
         .ok_or_else(|| format!("scene `{}` has no [check] section", scene.name))?;
     let entry = check.kind.entry();
-    let run = crate::panics::catch(|| (entry.run)(scene, quick))?;
+    let run = crate::panics::catch(|| (entry.run)(scene, quick, mutant))?;
     let json = serde_json::json!({
         "scene": scene.name,
         "kind": entry.name,
@@ -152,8 +159,11 @@ impl ModuliCheck {
 }
 impl Check for ModuliCheck {
     type Output = moduli::ModuliResults;
-    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
-        moduli::try_run_with(&moduli::ModuliParams::from_scene(scene, quick))
+    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+        moduli::try_run_with(&moduli::ModuliParams {
+            mutant,
+            ..moduli::ModuliParams::from_scene(scene, quick)
+        })
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
         &o.results
@@ -179,10 +189,11 @@ impl HelixCheck {
 }
 impl Check for HelixCheck {
     type Output = helix::HelixResults;
-    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
-        Ok(helix::run_with(&helix::HelixParams::from_scene(
-            scene, quick,
-        )))
+    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+        Ok(helix::run_with(&helix::HelixParams {
+            mutant,
+            ..helix::HelixParams::from_scene(scene, quick)
+        }))
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
         &o.results
@@ -205,10 +216,11 @@ impl DilatationCheck {
 }
 impl Check for DilatationCheck {
     type Output = dilatation::DilatationResults;
-    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
-        Ok(dilatation::run_with(
-            &dilatation::DilatationParams::from_scene(scene, quick),
-        ))
+    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+        Ok(dilatation::run_with(&dilatation::DilatationParams {
+            mutant,
+            ..dilatation::DilatationParams::from_scene(scene, quick)
+        }))
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
         &o.results
@@ -231,10 +243,12 @@ impl GrapheneCheck {
 }
 impl Check for GrapheneCheck {
     type Output = graphene::GrapheneResults;
-    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
-        Ok(graphene::run_with(&graphene::GrapheneParams::from_scene(
-            scene, quick,
-        )))
+    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+        let p = graphene::GrapheneParams::from_scene(scene, quick);
+        Ok(graphene::run_with(&graphene::GrapheneParams {
+            moduli: moduli::ModuliParams { mutant, ..p.moduli },
+            ..p
+        }))
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
         &o.results
@@ -257,8 +271,11 @@ impl SoftModeCheck {
 }
 impl Check for SoftModeCheck {
     type Output = soft_mode::SoftModeResults;
-    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
-        soft_mode::run_with(&soft_mode::SoftModeParams::from_scene(scene, quick))
+    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+        soft_mode::run_with(&soft_mode::SoftModeParams {
+            mutant,
+            ..soft_mode::SoftModeParams::from_scene(scene, quick)
+        })
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
         &o.results
@@ -281,8 +298,11 @@ impl InextensibleCheck {
 }
 impl Check for InextensibleCheck {
     type Output = inextensible::LimitResults;
-    fn run(scene: &Scene, quick: bool) -> Result<Self::Output, String> {
-        inextensible::run_with(&inextensible::LimitParams::from_scene(scene, quick))
+    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+        inextensible::run_with(&inextensible::LimitParams {
+            mutant,
+            ..inextensible::LimitParams::from_scene(scene, quick)
+        })
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
         &o.results

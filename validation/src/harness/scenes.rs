@@ -6,13 +6,18 @@ use std::path::Path;
 
 use latcon_fem::{ModuliSet, StretchingLaw};
 
-use crate::run::{run_scene, write_outputs, RunOutcome};
+use crate::mutant::Mutant;
+use crate::run::{run_scene_with, write_outputs, RunControl, RunOutcome};
 use crate::scene;
 use latcon_report::{Block, Datum, Section, Table};
 
 /// Runs every built-in scene that is not a check scene into
 /// `out/scenes/<name>/`; returns the outcomes.
-pub fn run_builtin_scenes(out: &Path, show_progress: bool) -> Result<Vec<RunOutcome>, String> {
+pub fn run_builtin_scenes(
+    out: &Path,
+    show_progress: bool,
+    mutant: Option<Mutant>,
+) -> Result<Vec<RunOutcome>, String> {
     let mut outcomes = Vec::new();
     for b in scene::builtin_scenes() {
         let (sc, source) = scene::load(b.name, &[]).map_err(|e| e.to_string())?;
@@ -22,13 +27,18 @@ pub fn run_builtin_scenes(out: &Path, show_progress: bool) -> Result<Vec<RunOutc
         if sc.model.kind == scene::ModelKind::Ribbon {
             // no lattice mesh: its files only (the report's section on the
             // inextensible limit is issue 14 item 4)
-            let r = crate::run::ribbon::run_ribbon(&sc, &source, show_progress)
+            let r = crate::run::ribbon::run_ribbon(&sc, &source, show_progress, mutant)
                 .map_err(|e| format!("{}: {e}", b.name))?;
             crate::run::ribbon::write_ribbon_outputs(&r, &out.join("scenes").join(&sc.name))?;
             continue;
         }
+        let control = RunControl {
+            show_progress,
+            mutant,
+            ..Default::default()
+        };
         let outcome =
-            run_scene(&sc, &source, show_progress).map_err(|e| format!("{}: {e}", b.name))?;
+            run_scene_with(&sc, &source, &control).map_err(|e| format!("{}: {e}", b.name))?;
         write_outputs(&outcome, &out.join("scenes").join(&sc.name))?;
         outcomes.push(outcome);
     }

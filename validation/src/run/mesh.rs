@@ -7,6 +7,7 @@ use std::path::Path;
 use latcon::io::{read_mesh_file, MeshFile};
 use latcon::mesh::{self, mesh_from_reference, LatticeMesh, StripSize};
 
+use crate::mutant::{perturb_mesh, Mutant};
 use crate::scene::{MeshKind, MeshSpec, ModelKind, Scene};
 
 /// The mesh plus, for strip kinds, how its size was chosen, and for file
@@ -29,8 +30,15 @@ pub struct FileMeshInfo {
     pub triplet_problem: Option<String>,
 }
 
-/// Generates the lattice mesh of a validated [`MeshSpec`], or reads it.
-pub fn build_mesh(spec: &MeshSpec) -> Result<BuiltMesh, String> {
+/// Generates the lattice mesh of a validated [`MeshSpec`], or reads it,
+/// with `mutant`'s defect of the mesh, if any ([`crate::mutant`]).
+pub fn build_mesh(spec: &MeshSpec, mutant: Option<Mutant>) -> Result<BuiltMesh, String> {
+    let mut built = build_true_mesh(spec)?;
+    perturb_mesh(mutant, &mut built.lattice);
+    Ok(built)
+}
+
+fn build_true_mesh(spec: &MeshSpec) -> Result<BuiltMesh, String> {
     if spec.kind == MeshKind::File {
         return read_file_mesh(spec);
     }

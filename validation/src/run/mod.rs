@@ -34,6 +34,7 @@ use latcon::minimise::{
 };
 use serde::{Deserialize, Serialize};
 
+use crate::mutant::{MinimiserObserver, Mutant};
 use crate::scene::Scene;
 use mesh::{build_mesh, BuiltMesh};
 use model::{EnergyReport, SceneModel};
@@ -228,6 +229,9 @@ pub struct RunControl {
     /// `measurements.modes.error` instead of failing the run (sweeps: a
     /// stalled or non-finite case keeps its record).
     pub modes_lenient: bool,
+    /// Build the mesh, the model and the minimiser under this deliberately
+    /// wrong model ([`crate::mutant`]); `None`: the true model.
+    pub mutant: Option<Mutant>,
 }
 
 /// Builds a scene's mesh and start without computing anything: reads and
@@ -235,7 +239,7 @@ pub struct RunControl {
 /// file`) and the mesh against the model. Its error is bad input (the CLI
 /// exits 2 before writing anything).
 pub fn check_inputs(scene: &Scene) -> Result<(), String> {
-    let built = build_mesh(&scene.mesh)?;
+    let built = build_mesh(&scene.mesh, None)?;
     mesh::check_model(&built, scene)?;
     start::build_start(&built.lattice, &scene.start)?;
     Ok(())
@@ -294,7 +298,7 @@ pub fn run_scene_with(
         ));
     }
     let t0 = Instant::now();
-    let built = build_mesh(&scene.mesh)?;
+    let built = build_mesh(&scene.mesh, control.mutant)?;
     mesh::check_model(&built, scene)?;
     let lm = &built.lattice;
     let mut start = match &control.initial {
@@ -333,7 +337,7 @@ pub fn run_scene_with(
             }
         }
     }
-    let model = SceneModel::new(scene, lm)?;
+    let model = SceneModel::new(scene, lm, control.mutant)?;
     let start_energies = model.report(lm, &start.x);
     let (x, minimiser, minimiser_options) = if scene.minimiser.method.is_none() {
         (start.x.clone(), None, None)
@@ -356,7 +360,12 @@ pub fn run_scene_with(
         let mut observer = checkpoint::RunObserver::new(&mut bar, checkpoint.clone());
         observer.iteration_offset = resumed_from.unwrap_or(0);
         observer.method = Some(options.method.as_str().to_string());
-        let r = minimise_observed(model.energy(), start.x.clone(), &options, &mut observer);
+        let r = minimise_observed(
+            model.energy(),
+            start.x.clone(),
+            &options,
+            &mut MinimiserObserver::new(control.mutant, &mut observer),
+        );
         if let Some(e) = observer.error.take() {
             return Err(format!("checkpoint: {e}"));
         }

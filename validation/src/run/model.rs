@@ -19,6 +19,7 @@ use latcon_fem::{
 use latcon_lattice::{LatticeEnergies, LatticeModel};
 use serde::{Deserialize, Serialize};
 
+use crate::mutant::{continuum_weights, lattice_split, Mutant};
 use crate::scene::{ModelKind, ModuliChoice, NamedModuli, Scene};
 
 /// The model of a scene, ready to evaluate.
@@ -30,6 +31,8 @@ pub struct SceneModel {
     pub continuum: Option<ContinuumModel>,
     /// The lattice energy, when `model.kind = lattice`.
     lattice_energy: Option<Energy>,
+    /// The deliberately wrong model it was built under ([`crate::mutant`]).
+    mutant: Option<Mutant>,
 }
 
 /// Continuum energies of a configuration, nondimensional like the paper's
@@ -105,8 +108,22 @@ pub fn moduli_set(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<Modul
     })
 }
 
+/// The continuum model of `spec` on `mesh`, its terms weighted as `mutant`
+/// makes them (the declared moduli when `None`).
+fn build_continuum(
+    mesh: &LatticeMesh,
+    spec: &ContinuumSpec,
+    mutant: Option<Mutant>,
+) -> Result<ContinuumModel, String> {
+    let declared = spec.moduli.moduli(spec.k_l, spec.k_theta);
+    ContinuumModel::build_with_weights(mesh, spec, continuum_weights(mutant, declared))
+        .map_err(|e| e.to_string())
+}
+
 impl SceneModel {
-    pub fn new(scene: &Scene, mesh: &LatticeMesh) -> Result<Self, String> {
+    /// The model `scene` names on `mesh`, built under `mutant` (`None`: the
+    /// true model).
+    pub fn new(scene: &Scene, mesh: &LatticeMesh, mutant: Option<Mutant>) -> Result<Self, String> {
         let spec = &scene.model;
         // k = kθ/(w² k_l)  ⇒  kθ = k w² k_l
         let width = mesh.grid.map(|g| g.width).unwrap_or(scene.mesh.width);
@@ -126,8 +143,7 @@ impl SceneModel {
                 .with_bending(spec.bending)
                 .with_stretching(spec.stretching)
                 .with_gaussian_boundary(spec.gaussian_boundary);
-                let built = ContinuumModel::build(mesh, &fem_spec).map_err(|e| e.to_string())?;
-                (None, Some(built))
+                (None, Some(build_continuum(mesh, &fem_spec, mutant)?))
             }
             ModelKind::Ribbon => {
                 return Err(
@@ -141,6 +157,7 @@ impl SceneModel {
             lattice,
             continuum,
             lattice_energy,
+            mutant,
         })
     }
 
@@ -176,13 +193,18 @@ impl SceneModel {
                 )
                 .with_bending(Some(BendingDiscretisation::Vertex))
                 .with_stretching(Some(law));
-                if let Ok(c) = ContinuumModel::build(mesh, &spec) {
+                if let Ok(c) = build_continuum(mesh, &spec, self.mutant) {
                     cross.push(continuum_energies(&c, x, scale));
                 }
             }
         }
         EnergyReport {
-            lattice: self.lattice.energies(mesh, x),
+            lattice: lattice_split(
+                self.mutant,
+                &self.lattice,
+                mesh,
+                self.lattice.energies(mesh, x),
+            ),
             continuum,
             cross,
             total: terms.iter().map(|t| t.value).sum(),

@@ -148,6 +148,7 @@ pub fn run_ribbon(
     scene: &Scene,
     source: &str,
     show_progress: bool,
+    mutant: Option<crate::mutant::Mutant>,
 ) -> Result<RibbonOutcome, String> {
     let t0 = Instant::now();
     let ribbon = scene.ribbon.unwrap_or_default();
@@ -185,6 +186,7 @@ pub fn run_ribbon(
                 options.stop.gradient_tolerance,
             );
             let mut observer = super::checkpoint::RunObserver::new(&mut bar, None);
+            let mut observer = crate::mutant::MinimiserObserver::new(mutant, &mut observer);
             let (r, stages) = minimise_ribbon(&model, start.x.clone(), &options, &mut observer);
             bar.finish(&r);
             let record = RibbonMinimiser {
@@ -346,7 +348,7 @@ mod tests {
         let mut set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
         set.push("nodes=16".to_string());
         let (sc, source) = crate::scene::load("mobius-ribbon", &set).unwrap();
-        run_ribbon(&sc, &source, false).unwrap()
+        run_ribbon(&sc, &source, false, None).unwrap()
     }
 
     /// `D` defaults to the lattice-exact splay modulus `μ = 3√3kθ/4`

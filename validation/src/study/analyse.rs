@@ -9,6 +9,7 @@ use super::{
     branches, claims, convergence, failures, minimality, pairs, rules, scaling, speed, Pairs,
     Performance, StudyData, StudyOutput, SweepRun,
 };
+use crate::mutant::Mutant;
 use crate::sweep::grid::SweepModel;
 use latcon_report::{Erratum, Verdict};
 
@@ -25,6 +26,7 @@ pub(crate) fn analyse(
     runs: &[SweepRun],
     scaling: scaling::ScalingSeries,
     branches: (Vec<branches::BandBranch>, f64),
+    mutant: Option<Mutant>,
 ) -> StudyOutput {
     let (branches, branches_time) = branches;
     let main = of(rows, "main");
@@ -40,7 +42,7 @@ pub(crate) fn analyse(
     let mut k6: Vec<&CaseRow> = main_claims.clone();
     k6.extend(conv_rows.iter().copied());
     let conv = convergence::study(&conv_rows, plan.convergence_a);
-    let mut claims = claims::evaluate_all(&main_claims, &k6, Some(&conv));
+    let mut claims = claims::evaluate_all(&main_claims, &k6, Some(&conv), mutant);
     // C14: every lattice equilibrium of every start and minimiser
     let c14_rows: Vec<&CaseRow> = rows
         .iter()

@@ -53,7 +53,7 @@ mod analyse;
 mod run;
 mod sections;
 
-pub use run::mobius_study;
+pub use run::{mobius_study, StudyOptions};
 
 use serde::Serialize;
 

@@ -117,6 +117,7 @@ fn options(
         continuation: false,
         base_overrides: base,
         custom,
+        mutant: None,
     }
 }
 

@@ -5,7 +5,8 @@ use super::cases::{self, CaseRow};
 use super::plan::{self, Role, StudySize};
 use super::{branches, scaling};
 use super::{sweep_jobs, StudyOutput, SweepRun, WallTime};
-use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep};
+use crate::mutant::Mutant;
+use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep, SweepOptions};
 use latcon_report::Block;
 
 use std::path::Path;
@@ -17,29 +18,60 @@ use super::analyse::analyse;
 /// six rigid, the soft sliding mode, and three more.
 const STUDY_MODES: usize = 10;
 
-/// Runs the Möbius study at `size` into `out` (sweeps under
+/// How the study runs.
+#[derive(Debug, Clone, Copy)]
+pub struct StudyOptions<'a> {
+    pub size: StudySize,
+    /// Draw the sweeps' progress bars and print a line per stage on stderr.
+    pub show_progress: bool,
+    /// The `latcon` program the scaling series runs as child processes
+    /// (`None`: not measured).
+    pub latcon_exe: Option<&'a Path>,
+    /// The deliberately wrong model every case and claim is built under
+    /// (`None`: the true model).
+    pub mutant: Option<Mutant>,
+}
+
+impl StudyOptions<'_> {
+    /// `size` under the true model, quietly, without the scaling series.
+    pub fn quiet(size: StudySize) -> Self {
+        StudyOptions {
+            size,
+            show_progress: false,
+            latcon_exe: None,
+            mutant: None,
+        }
+    }
+}
+
+/// Runs the Möbius study into `out` (sweeps under
 /// `out/sweeps/<size>-<sweep>/`; a rerun resumes) and builds its report
-/// sections. `show_progress` draws the sweeps' progress bars and prints a
-/// line per stage on stderr. `latcon_exe` is the `latcon` program the
-/// scaling series runs as child processes (`None`: not measured).
+/// sections.
 ///
 /// # Errors
 /// A sweep that cannot be built or written, or a case file that cannot be
 /// read back. Cases that fail or do not converge are results, not errors.
-pub fn mobius_study(
-    size: StudySize,
-    out: &Path,
-    show_progress: bool,
-    latcon_exe: Option<&Path>,
-) -> Result<StudyOutput, String> {
+pub fn mobius_study(out: &Path, options: &StudyOptions) -> Result<StudyOutput, String> {
+    let StudyOptions {
+        size,
+        show_progress,
+        latcon_exe,
+        mutant,
+    } = *options;
     let t0 = Instant::now();
     let plan = plan::plan(size);
     let jobs = sweep_jobs();
     let mut runs = Vec::new();
     let mut rows: Vec<CaseRow> = Vec::new();
     for s in &plan.sweeps {
-        let sweep = Sweep::build("mobius", s.options.clone())
-            .map_err(|e| format!("study sweep {}: {e}", s.key))?;
+        let sweep = Sweep::build(
+            "mobius",
+            SweepOptions {
+                mutant,
+                ..s.options.clone()
+            },
+        )
+        .map_err(|e| format!("study sweep {}: {e}", s.key))?;
         let dir = out
             .join("sweeps")
             .join(format!("{}-{}", size.as_str(), s.key));
@@ -97,7 +129,7 @@ pub fn mobius_study(
     }
     let sweeps_time = t0.elapsed().as_secs_f64();
     let t_scaling = Instant::now();
-    let scaling = scaling_series(size, out, show_progress, latcon_exe);
+    let scaling = scaling_series(size, out, show_progress, latcon_exe, mutant);
     let scaling_time = t_scaling.elapsed().as_secs_f64();
     if show_progress {
         eprintln!(
@@ -116,7 +148,14 @@ pub fn mobius_study(
         );
     }
     let t1 = Instant::now();
-    let mut built = analyse(&plan, &rows, &runs, scaling, (branches, branches_time));
+    let mut built = analyse(
+        &plan,
+        &rows,
+        &runs,
+        scaling,
+        (branches, branches_time),
+        mutant,
+    );
     let analysis_time = t1.elapsed().as_secs_f64();
     built.data.wall_time = Some(WallTime {
         sweeps: sweeps_time,
@@ -170,9 +209,10 @@ fn scaling_series(
     out: &Path,
     show_progress: bool,
     latcon_exe: Option<&Path>,
+    mutant: Option<Mutant>,
 ) -> scaling::ScalingSeries {
     let plan = scaling::scaling_plan(size);
-    let (exe, not_run) = match latcon::mutant::active() {
+    let (exe, not_run) = match mutant {
         Some(m) => (
             None,
             format!("not measured under mutant {m}: a timing, not a check"),

@@ -77,6 +77,10 @@ pub struct DilatationParams {
     pub k_l: f64,
     /// Which patch shape the scene names first (both are run).
     pub primary: String,
+    /// The deliberately wrong model the check measures ([`crate::mutant`];
+    /// `None`: the true model). Not a scene key.
+    #[serde(skip)]
+    pub mutant: Option<crate::mutant::Mutant>,
 }
 
 impl Default for DilatationParams {
@@ -89,6 +93,7 @@ impl Default for DilatationParams {
             spacing: 1.0,
             k_l: 1.0,
             primary: "triangle".into(),
+            mutant: None,
         }
     }
 }
@@ -130,6 +135,7 @@ impl DilatationParams {
             } else {
                 "triangle".into()
             },
+            mutant: None,
         }
     }
 
@@ -214,12 +220,14 @@ pub fn run(quick: bool) -> DilatationResults {
     })
 }
 
-fn patch(shape: &str, n: usize, r0: f64) -> LatticeMesh {
-    match shape {
+fn patch(p: &DilatationParams, shape: &str, n: usize) -> LatticeMesh {
+    let r0 = p.spacing;
+    let mesh = match shape {
         "triangle" => triangle_patch(n, r0),
         _ => rhombus(n, r0),
     }
-    .expect("valid patch")
+    .expect("valid patch");
+    crate::mutant::perturbed(p.mutant, mesh)
 }
 
 /// `μ̃_s` closed form with `ε = (r − r0)/r0`.
@@ -248,7 +256,7 @@ pub fn run_with(p: &DilatationParams) -> DilatationResults {
     let mut uniform = Vec::new();
     for shape in shapes {
         for n in p.sizes(p.max_side) {
-            let mesh = patch(shape, n, r0);
+            let mesh = patch(p, shape, n);
             let energy = model.energy(&mesh, LatticeTerms::SpringsOnly);
             let area = mesh.reference_area();
             for &e in &strains {
@@ -275,7 +283,7 @@ pub fn run_with(p: &DilatationParams) -> DilatationResults {
     let relaxed_strains = [p.max_strain, -p.max_strain, 0.1 * p.max_strain];
     for shape in shapes {
         for n in p.sizes(p.relaxed_max_side) {
-            let mesh = patch(shape, n, r0);
+            let mesh = patch(p, shape, n);
             let interior: Vec<usize> = (0..mesh.n_vertices())
                 .filter(|&v| !mesh.mesh.is_boundary_vertex(v))
                 .collect();
@@ -289,7 +297,7 @@ pub fn run_with(p: &DilatationParams) -> DilatationResults {
     }
 
     // out of plane: the same problem with z free, n = 8 triangle
-    let mesh = patch("triangle", 8, r0);
+    let mesh = patch(p, "triangle", 8);
     let interior: Vec<usize> = (0..mesh.n_vertices())
         .filter(|&v| !mesh.mesh.is_boundary_vertex(v))
         .collect();
@@ -314,7 +322,10 @@ pub fn run_with(p: &DilatationParams) -> DilatationResults {
     }
 
     // SI eq. ESred_03 on a periodic patch
-    let per = periodic_patch(4, r0).expect("valid periodic patch");
+    let per = crate::mutant::perturbed(
+        p.mutant,
+        periodic_patch(4, r0).expect("valid periodic patch"),
+    );
     let n_uc = per.mesh.n_faces() as f64;
     let small: Vec<f64> = [1e-3, 2e-3, 5e-3, 1e-2]
         .iter()

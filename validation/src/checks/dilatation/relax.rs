@@ -3,13 +3,16 @@
 //! perturbation.
 
 use latcon::mesh::LatticeMesh;
-use latcon::minimise::{minimise, Method, MinimiseOptions, Objective, StopCriteria};
+use latcon::minimise::{
+    minimise_observed, FnObserver, Method, MinimiseOptions, Objective, StopCriteria,
+};
 use latcon_lattice::{LatticeModel, LatticeTerms};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{dilated, DilatationParams, RelaxedCase};
 use crate::checks::fixed_dofs::FixedDofs;
+use crate::mutant::MinimiserObserver;
 
 #[allow(clippy::too_many_arguments)]
 pub(super) fn relax(
@@ -54,7 +57,12 @@ pub(super) fn relax(
         },
         ..MinimiseOptions::default()
     };
-    let r = minimise(&obj, x0, &options, &mut |_| {});
+    let r = minimise_observed(
+        &obj,
+        x0,
+        &options,
+        &mut MinimiserObserver::new(p.mutant, &mut FnObserver(&mut |_| {})),
+    );
     let e_uniform = obj.value(&x_uniform);
     RelaxedCase {
         shape: shape.into(),

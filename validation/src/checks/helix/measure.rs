@@ -8,6 +8,8 @@ use std::f64::consts::PI;
 use latcon::embed::{embed, flatten, Cylinder};
 use latcon::mesh::{annulus, periodic_patch, strip, LatticeMesh, LineDirection};
 use latcon::SQRT3;
+
+use crate::mutant::perturbed;
 use latcon_lattice::{LatticeBending, LatticeModel, LatticeTerms};
 
 use super::{EdgeCase, FreeEdges, HelixParams, Periodic};
@@ -49,7 +51,10 @@ pub(super) fn counts(mesh: &LatticeMesh) -> [usize; 3] {
 /// against the leading-order law.
 pub(super) fn periodic_patch_energies(p: &HelixParams) -> Periodic {
     let r0 = p.spacing;
-    let mesh = periodic_patch(p.side, r0).expect("valid periodic patch");
+    let mesh = perturbed(
+        p.mutant,
+        periodic_patch(p.side, r0).expect("valid periodic patch"),
+    );
     let n_points = mesh.n_vertices() as f64;
     let angles: Vec<f64> = (0..p.angles)
         .map(|i| i as f64 * PI / (3.0 * p.angles as f64))
@@ -163,7 +168,7 @@ pub(super) fn free_edges(p: &HelixParams, mesh: &LatticeMesh) -> FreeEdges {
         let u = per_direction(mesh, &map);
         let periodic = kt * bending_sum(mesh, p.bending, &map) / mesh.reference_area();
         for &m in &rows {
-            let ann = annulus(m, p.per_row, r0).expect("valid annulus");
+            let ann = perturbed(p.mutant, annulus(m, p.per_row, r0).expect("valid annulus"));
             let n = counts(&ann);
             let density = kt * bending_sum(&ann, p.bending, &map) / ann.reference_area();
             let closed: f64 =
@@ -178,7 +183,7 @@ pub(super) fn free_edges(p: &HelixParams, mesh: &LatticeMesh) -> FreeEdges {
                 deviation: density / periodic - 1.0,
                 closed_form_deviation: closed / periodic - 1.0,
             });
-            let st = strip(m, p.per_row, r0).expect("valid strip");
+            let st = perturbed(p.mutant, strip(m, p.per_row, r0).expect("valid strip"));
             let n = counts(&st);
             let cyl = Cylinder::new(r_edge, phi).expect("valid cylinder");
             let x = flatten(&embed(&st, &cyl));

@@ -81,6 +81,10 @@ pub struct HelixParams {
     /// The lattice's bending interaction (default: the angular springs; the
     /// SI's rows and the free edges' per-triplet closed form are theirs).
     pub bending: LatticeBending,
+    /// The deliberately wrong model the check measures ([`crate::mutant`];
+    /// `None`: the true model). Not a scene key.
+    #[serde(skip)]
+    pub mutant: Option<crate::mutant::Mutant>,
 }
 
 impl Default for HelixParams {
@@ -96,6 +100,7 @@ impl Default for HelixParams {
             max_rows: 16,
             per_row: 512,
             bending: LatticeBending::Angular,
+            mutant: None,
         }
     }
 }
@@ -133,6 +138,7 @@ impl HelixParams {
             max_rows: k.size(|c| c.max_rows, |q| q.max_rows, base.max_rows),
             per_row: k.size(|c| c.per_row, |q| q.per_row, base.per_row),
             bending: scene.model.lattice_bending,
+            mutant: None,
         }
     }
 }

@@ -95,6 +95,10 @@ pub struct LimitParams {
     /// The continuum sheet is run at the first this many `a` (all four:
     /// a run costs about what the lattice's does).
     pub continuum_aspects: usize,
+    /// The deliberately wrong model the check measures ([`crate::mutant`];
+    /// `None`: the true model). Not a scene key.
+    #[serde(skip)]
+    pub mutant: Option<crate::mutant::Mutant>,
 }
 
 /// Decades from `1e-3` down to `k_min` (at least `1e-3` itself).
@@ -122,6 +126,7 @@ impl LimitParams {
             nodes: if quick { 32 } else { 48 },
             gradient_tolerance: scene.minimiser.gradient_tolerance,
             continuum_aspects: 4,
+            mutant: None,
         }
     }
 }
@@ -239,7 +244,7 @@ fn measure_aspect(
             .map(|s| s.aspect_ratio)
             .map_err(|e| e.to_string())
     };
-    let ribbon = ribbon_at(realised(p.rows)?, p.nodes, None)?;
+    let ribbon = ribbon_at(p, realised(p.rows)?, p.nodes, None)?;
     let factor = ribbon.wunderlich_limit / ribbon.sadowsky_limit;
     let mut points = Vec::new();
     let mut missing = Vec::new();
@@ -256,7 +261,7 @@ fn measure_aspect(
     let k_min = p.stretchabilities.last().copied();
     let fine = match k_min {
         Some(k) if p.fine_rows != p.rows => {
-            let mut r = ribbon_at(realised(p.fine_rows)?, p.nodes, Some(factor))?;
+            let mut r = ribbon_at(p, realised(p.fine_rows)?, p.nodes, Some(factor))?;
             // the ruling profiles of the coarse mesh's a (< 0.5 % away)
             r.profile_wunderlich = ribbon.profile_wunderlich.clone();
             lattice_at(p, LATTICE, a, p.fine_rows, k, &r)
@@ -305,7 +310,11 @@ fn lattice_at(
         format!("minimiser.gradient_tolerance={}", p.gradient_tolerance),
     ];
     let (scene, source) = crate::scene::load(name, &set).map_err(|e| e.to_string())?;
-    let o = crate::run::run_scene_with(&scene, &source, &Default::default())?;
+    let control = crate::run::RunControl {
+        mutant: p.mutant,
+        ..Default::default()
+    };
+    let o = crate::run::run_scene_with(&scene, &source, &control)?;
     let grid = o
         .mesh
         .lattice
@@ -342,7 +351,12 @@ fn lattice_at(
 
 /// `Ψ_b/k` of the built-in `mobius-ribbon` scene at `a`, whether it
 /// converged, and its ruling profile.
-fn ribbon_energy(a: f64, nodes: usize, energy: &str) -> Result<(f64, bool, Profile), String> {
+fn ribbon_energy(
+    p: &LimitParams,
+    a: f64,
+    nodes: usize,
+    energy: &str,
+) -> Result<(f64, bool, Profile), String> {
     let set = vec![
         format!("a={a}"),
         format!("nodes={nodes}"),
@@ -351,7 +365,7 @@ fn ribbon_energy(a: f64, nodes: usize, energy: &str) -> Result<(f64, bool, Profi
         "minimiser.gradient_tolerance=1e-4".to_string(),
     ];
     let (scene, source) = crate::scene::load("mobius-ribbon", &set).map_err(|e| e.to_string())?;
-    let o = crate::run::ribbon::run_ribbon(&scene, &source, false)?;
+    let o = crate::run::ribbon::run_ribbon(&scene, &source, false, p.mutant)?;
     let nodes = &o.summary.centreline.nodes;
     let n = o.model.spec().nodes;
     let profile = rulings::ribbon_profile(
@@ -364,17 +378,22 @@ fn ribbon_energy(a: f64, nodes: usize, energy: &str) -> Result<(f64, bool, Profi
 
 /// The ribbon at `a` (module docs): Wunderlich is run unless its
 /// extrapolation factor `W∞/S∞` is given.
-fn ribbon_at(a: f64, nodes: usize, factor: Option<f64>) -> Result<RibbonPoint, String> {
+fn ribbon_at(
+    p: &LimitParams,
+    a: f64,
+    nodes: usize,
+    factor: Option<f64>,
+) -> Result<RibbonPoint, String> {
     let t0 = Instant::now();
-    let (s, c1, profile_sadowsky) = ribbon_energy(a, nodes, "sadowsky")?;
+    let (s, c1, profile_sadowsky) = ribbon_energy(p, a, nodes, "sadowsky")?;
     let t1 = t0.elapsed().as_secs_f64();
-    let (s2, c2, _) = ribbon_energy(a, 2 * nodes, "sadowsky")?;
+    let (s2, c2, _) = ribbon_energy(p, a, 2 * nodes, "sadowsky")?;
     let t2 = t0.elapsed().as_secs_f64();
     let limit = verdicts::richardson(s, s2, 2.0);
     let (wunderlich, c3, factor, profile_wunderlich) = match factor {
         Some(f) => (None, true, f, None),
         None => {
-            let (w, c, profile) = ribbon_energy(a, nodes, "wunderlich")?;
+            let (w, c, profile) = ribbon_energy(p, a, nodes, "wunderlich")?;
             (Some(w), c, w / s, Some(profile))
         }
     };

@@ -52,6 +52,7 @@ fn params() -> LimitParams {
         nodes: 48,
         gradient_tolerance: 1e-8,
         continuum_aspects: 1,
+        mutant: None,
     }
 }
 

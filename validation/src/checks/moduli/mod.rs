@@ -96,6 +96,10 @@ pub struct ModuliParams {
     /// The lattice's bending interaction (default: the paper's angular
     /// springs; scene key `model.lattice_bending`).
     pub bending: LatticeBending,
+    /// The deliberately wrong model the check measures ([`crate::mutant`];
+    /// `None`: the true model). Not a scene key.
+    #[serde(skip)]
+    pub mutant: Option<crate::mutant::Mutant>,
 }
 
 impl Default for ModuliParams {
@@ -112,6 +116,7 @@ impl Default for ModuliParams {
             strains: 4,
             max_strain: 1e-2,
             bending: LatticeBending::Angular,
+            mutant: None,
         }
     }
 }
@@ -149,6 +154,7 @@ impl ModuliParams {
             strains: k.size(|c| c.strains, |q| q.strains, base.strains),
             max_strain: k.value(|c| c.max_strain, base.max_strain),
             bending: scene.model.lattice_bending,
+            mutant: None,
         }
     }
 

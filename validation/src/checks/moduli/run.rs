@@ -5,6 +5,8 @@ use std::time::Instant;
 
 use latcon::mesh::{periodic_patch, single_triangle};
 use latcon::SQRT3;
+
+use crate::mutant::perturbed;
 use latcon_fem::{Moduli, ModuliSet};
 use latcon_lattice::LatticeBending;
 
@@ -19,7 +21,10 @@ use crate::checks::{geometric, Series};
 /// error naming the fit.
 pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
     let t0 = Instant::now();
-    let mesh = periodic_patch(p.side, p.spacing).expect("valid periodic patch");
+    let mesh = perturbed(
+        p.mutant,
+        periodic_patch(p.side, p.spacing).expect("valid periodic patch"),
+    );
     let curv = geometric(p.min_curvature, p.max_curvature, p.radii);
     let angles = p.lattice_angles();
 
@@ -133,7 +138,10 @@ pub fn try_run_with(p: &ModuliParams) -> Result<ModuliResults, String> {
     // isolated triangle, SI eq. k_l_mu_s_1: density 2μ_s1 e²; its row
     // [4, 4] makes the lattice-exact prediction 4(λ + μ_sh) = 2√3 (twice
     // the periodic lattice's, no spring is shared)
-    let tri = single_triangle(p.spacing).expect("valid triangle");
+    let tri = perturbed(
+        p.mutant,
+        single_triangle(p.spacing).expect("valid triangle"),
+    );
     let triangle_probe = membrane_probe(
         &tri,
         "triangle-dilatation",

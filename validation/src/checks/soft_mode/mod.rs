@@ -94,6 +94,10 @@ pub struct SoftModeParams {
     pub stretchabilities: Vec<f64>,
     /// Newton's gradient tolerance (`minimiser.gradient_tolerance`).
     pub gradient_tolerance: f64,
+    /// The deliberately wrong model the check measures ([`crate::mutant`];
+    /// `None`: the true model). Not a scene key.
+    #[serde(skip)]
+    pub mutant: Option<crate::mutant::Mutant>,
 }
 
 /// `4, 6, 8, 12, 16, 24, …` up to `max_rows`.
@@ -131,6 +135,7 @@ impl SoftModeParams {
             },
             stretchabilities: if quick { all_k[1..].to_vec() } else { all_k },
             gradient_tolerance: scene.minimiser.gradient_tolerance,
+            mutant: None,
         }
     }
 }
@@ -270,6 +275,7 @@ fn measure(
     let (scene, source) = crate::scene::load("mobius", &set).map_err(|e| e.to_string())?;
     let control = crate::run::RunControl {
         modes: Some(MODES),
+        mutant: p.mutant,
         ..Default::default()
     };
     let o = crate::run::run_scene_with(&scene, &source, &control)?;

@@ -163,6 +163,7 @@ fn the_lowest_non_rigid_mode_of_the_band_slides_and_the_next_does_not() {
         rows_for_stretchability: 4,
         stretchabilities: vec![],
         gradient_tolerance: 1e-8,
+        mutant: None,
     };
     let set = vec![
         format!("a={}", p.aspect_ratio),

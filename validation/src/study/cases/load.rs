@@ -20,6 +20,7 @@ pub fn load_sweep(sweep: &Sweep, dir: &Path, key: &str) -> Result<Vec<CaseRow>, 
             let file =
                 record::read_case(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
             let mut row = CaseRow::from_record(key, &file.record);
+            row.mutant = sweep.options.mutant;
             let state = runner::state_path(dir, &case.id);
             if let (Some(result), true) = (&file.record.result, state.exists()) {
                 let x = runner::read_state(&state)?;

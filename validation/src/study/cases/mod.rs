@@ -209,6 +209,10 @@ pub struct CaseRow {
     /// case failed before recording a result).
     #[serde(skip)]
     pub mesh: Option<MeshSpec>,
+    /// The deliberately wrong model the case ran under (its sweep's),
+    /// which [`CaseRow::lattice_mesh`] rebuilds the mesh under.
+    #[serde(skip)]
+    pub mutant: Option<crate::mutant::Mutant>,
 }
 
 /// `a/π` as a label: `π`, `4π`.
@@ -338,13 +342,13 @@ impl CaseRow {
     }
 
     /// The case's mesh, built from its recorded scene by the run's own
-    /// builder.
+    /// builder, under the mutant the case ran under.
     pub fn lattice_mesh(&self) -> Result<LatticeMesh, String> {
         let spec = self
             .mesh
             .as_ref()
             .ok_or_else(|| format!("{}: no recorded mesh", self.id))?;
-        Ok(crate::run::mesh::build_mesh(spec)?.lattice)
+        Ok(crate::run::mesh::build_mesh(spec, self.mutant)?.lattice)
     }
 
     /// A result the claims may rest on: finished without error, converged,

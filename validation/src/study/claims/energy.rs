@@ -5,6 +5,7 @@
 use super::{
     combine, groups, monotone, same_k, table, usable_note, Claim, K_C, PSI_S_FRACTION_BAND,
 };
+use crate::mutant::Mutant;
 use crate::study::cases::{a_label, k_label, CaseRow};
 use latcon_report::{Datum, Verdict};
 
@@ -148,7 +149,7 @@ pub fn psi_s_fraction(rows: &[&CaseRow], limit: Option<(u32, f64)>) -> Claim {
 
 /// `mobius.psi-decreases-with-a` (module docs). `rows` as in
 /// [`psi_s_fraction`]'s `main`.
-pub fn psi_decreases_with_a(rows: &[&CaseRow]) -> Claim {
+pub fn psi_decreases_with_a(rows: &[&CaseRow], mutant: Option<Mutant>) -> Claim {
     let below: Vec<&CaseRow> = rows.iter().copied().filter(|r| r.k < K_C).collect();
     let mut verdicts = Vec::new();
     let mut reasons = Vec::new();
@@ -164,7 +165,7 @@ pub fn psi_decreases_with_a(rows: &[&CaseRow]) -> Claim {
         if g.len() < 2 {
             continue;
         }
-        let (v, viol, missing) = monotone(&seq, true);
+        let (v, viol, missing) = monotone(&seq, true, mutant);
         match v {
             Verdict::Holds => held += 1,
             Verdict::Fails => reasons.push(format!(

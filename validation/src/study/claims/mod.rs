@@ -79,6 +79,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cases::CaseRow;
 use super::convergence::ConvergenceStudy;
+use crate::mutant::Mutant;
 use latcon_report::{CheckRow, Datum, Table, Tolerance, Verdict};
 
 mod energy;
@@ -215,12 +216,17 @@ fn usable_note(r: &CaseRow) -> Datum {
 }
 
 /// Verdict of "`value` strictly monotone (decreasing if `decreasing`)
-/// along `seq`" where `seq` holds `(label, value, usable)` in axis order.
+/// along `seq`" where `seq` holds `(label, value, usable)` in axis order
+/// (read in reverse under [`Mutant::StudyAxesReversed`]).
 /// Returns the verdict and the violations (label pairs).
-fn monotone(seq: &[(String, f64, bool)], decreasing: bool) -> (Verdict, Vec<String>, usize) {
+fn monotone(
+    seq: &[(String, f64, bool)],
+    decreasing: bool,
+    mutant: Option<Mutant>,
+) -> (Verdict, Vec<String>, usize) {
     let mut good: Vec<&(String, f64, bool)> =
         seq.iter().filter(|s| s.2 && s.1.is_finite()).collect();
-    if latcon::mutant::is_active(latcon::mutant::Mutant::StudyAxesReversed) {
+    if crate::mutant::reverses_study_axes(mutant) {
         good.reverse();
     }
     let violations: Vec<String> = good
@@ -247,11 +253,13 @@ fn monotone(seq: &[(String, f64, bool)], decreasing: bool) -> (Verdict, Vec<Stri
 
 /// Every claim, in the report's order. `main`: lattice, Sadowsky-type
 /// start, Newton equilibria of the main sweep; `k6`: every such equilibrium
-/// at `k = 1e-6` (main and convergence sweeps).
+/// at `k = 1e-6` (main and convergence sweeps). `mutant`: the
+/// deliberately wrong model the study runs under (`None`: the true one).
 pub fn evaluate_all(
     main: &[&CaseRow],
     k6: &[&CaseRow],
     convergence: Option<&ConvergenceStudy>,
+    mutant: Option<Mutant>,
 ) -> Vec<Claim> {
     let limit = convergence.and_then(|c| {
         c.at(1e-6)
@@ -261,7 +269,7 @@ pub fn evaluate_all(
     });
     vec![
         psi_s_fraction(k6, limit),
-        psi_decreases_with_a(main),
+        psi_decreases_with_a(main, mutant),
         psi_increases_with_a(main),
         centreline_counts(main),
         mesh_converged(convergence),

@@ -107,7 +107,7 @@ fn psi_against_a_below_and_above_kc() {
         let base = r.k.powf(0.9);
         r.lattice.as_mut().unwrap().psi = base * (1.0 + 0.05 * (r.a_pi as f64 - 1.0));
     }
-    let c = psi_decreases_with_a(&refs(&rows));
+    let c = psi_decreases_with_a(&refs(&rows), None);
     assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
     assert_eq!(c.measured, Datum::from("2/2 series hold"), "k = 1e-6, 1e-4");
     let c = psi_increases_with_a(&refs(&rows));
@@ -148,13 +148,16 @@ fn psi_against_a_below_and_above_kc() {
         .unwrap();
     rows[j] = not_converged(rows[j].clone());
     assert_eq!(
-        psi_decreases_with_a(&refs(&rows)).verdict,
+        psi_decreases_with_a(&refs(&rows), None).verdict,
         Verdict::Inconclusive
     );
     // Ψ rising with a below k_c fails
     let mut rows4 = grid(0.9);
     rows4[0].lattice.as_mut().unwrap().psi = 1e-9;
-    assert_eq!(psi_decreases_with_a(&refs(&rows4)).verdict, Verdict::Fails);
+    assert_eq!(
+        psi_decreases_with_a(&refs(&rows4), None).verdict,
+        Verdict::Fails
+    );
 }
 
 fn paper(kp: usize, kz: usize, tp: usize, tz: usize, sw: usize) -> PaperCounts {
@@ -428,7 +431,7 @@ fn combine_and_rows() {
     assert_eq!(combine(&[Inconclusive, Fails]), Fails);
     assert_eq!(combine(&[]), Inconclusive);
     let rows = grid(0.9);
-    let all = evaluate_all(&refs(&rows), &refs(&rows), None);
+    let all = evaluate_all(&refs(&rows), &refs(&rows), None, None);
     assert_eq!(all.len(), 11);
     let mut ids: Vec<&str> = all.iter().map(|c| c.id.as_str()).collect();
     ids.sort();

@@ -245,7 +245,7 @@ impl Sweep {
             latcon_version: env!("CARGO_PKG_VERSION").to_string(),
             pairs: custom.then(|| o.pairs()),
             // a deliberately wrong model's cases never mix with true ones
-            mutant: latcon::mutant::active().map(|m| m.name().to_string()),
+            mutant: o.mutant.map(|m| m.name().to_string()),
             fingerprint: None,
         }
     }

@@ -3,6 +3,7 @@
 
 use super::build::dedup;
 use super::{GridChoice, ModelChoice, Resolution, StartChoice, MODELS, STARTS};
+use crate::mutant::Mutant;
 
 /// Everything that defines a sweep besides its base scene.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,6 +21,9 @@ pub struct SweepOptions {
     /// `resolution` (the Möbius study's own sweeps: mesh convergence,
     /// speed, failure maps). The command line always uses `None`.
     pub custom: Option<CustomAxes>,
+    /// The deliberately wrong model every case is built under (`latcon
+    /// report --mutants`); the command line always uses `None`.
+    pub mutant: Option<Mutant>,
 }
 
 /// Axes given as lists, for sweeps the named grids do not cover.
@@ -77,6 +81,7 @@ impl Default for SweepOptions {
             continuation: false,
             base_overrides: Vec::new(),
             custom: None,
+            mutant: None,
         }
     }
 }

@@ -128,7 +128,7 @@ fn typed_axes_are_what_each_case_runs() {
         if let Some(m) = moduli {
             assert_eq!(sc.model.moduli, scene::ModuliChoice::Named(m), "{}", c.id);
         }
-        let built = crate::run::mesh::build_mesh(&sc.mesh).unwrap();
+        let built = crate::run::mesh::build_mesh(&sc.mesh, None).unwrap();
         let size = built.strip.unwrap();
         assert_eq!(x.a.to_bits(), size.aspect_ratio.to_bits(), "{}", c.id);
         assert_eq!(c.vertices, built.lattice.n_vertices(), "{}", c.id);

@@ -50,6 +50,7 @@ pub(super) fn run_case(
                 initial: start,
                 modes: ctx.options.modes,
                 modes_lenient: true,
+                mutant: ctx.sweep.options.mutant,
                 ..Default::default()
             };
             pool.install(|| run::run_scene_with(&case.scene, &source, &control))

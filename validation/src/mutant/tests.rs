@@ -1,0 +1,236 @@
+//! Each perturbation against its definition, on freshly generated meshes
+//! (the expected values are the mutant's written definition, not this
+//! file's output), and `None` leaving everything as generated.
+
+use super::*;
+use latcon::mesh::{mobius, periodic_patch, strip};
+use latcon::minimise::{minimise_observed, Method, MinimiseOptions};
+
+#[test]
+fn names_round_trip_and_are_unique() {
+    let mut names: Vec<&str> = Mutant::ALL.iter().map(|m| m.name()).collect();
+    for m in Mutant::ALL {
+        assert_eq!(Mutant::from_name(m.name()), Some(m));
+    }
+    names.sort();
+    names.dedup();
+    assert_eq!(names.len(), Mutant::ALL.len());
+    assert_eq!(Mutant::from_name("no-such-mutant"), None);
+}
+
+fn rest_lengths(mutant: Option<Mutant>) -> (LatticeMesh, Vec<f64>) {
+    let generated = periodic_patch(4, 0.7).unwrap();
+    let mesh = perturbed(mutant, generated.clone());
+    (generated, mesh.rest.edge_lengths)
+}
+
+#[test]
+fn spring_mutants_set_the_rest_lengths_they_define() {
+    let (g, all) = rest_lengths(Some(Mutant::SpringRestLength));
+    for (a, b) in all.iter().zip(&g.rest.edge_lengths) {
+        assert!((a / b - 1.005).abs() < 1e-14, "{a} {b}");
+    }
+    let (g, along) = rest_lengths(Some(Mutant::SpringRestLengthAlongX));
+    let mut changed = 0;
+    for ((a, b), [p, q]) in along
+        .iter()
+        .zip(&g.rest.edge_lengths)
+        .zip(&g.rest.edge_reference)
+    {
+        let horizontal = (q[1] - p[1]).abs() < 1e-12;
+        let want = if horizontal { 1.005 * b } else { *b };
+        changed += usize::from(horizontal);
+        assert!((a - want).abs() < 1e-14 * want);
+    }
+    // a periodic patch of side 4: 3 directions × 16 edges, a third along x
+    assert_eq!(changed, g.rest.edge_lengths.len() / 3);
+    let (g, modulated) = rest_lengths(Some(Mutant::SpringRestLengthModulated));
+    for ((a, b), [p, q]) in modulated
+        .iter()
+        .zip(&g.rest.edge_lengths)
+        .zip(&g.rest.edge_reference)
+    {
+        let x_mid = 0.5 * (p[0] + q[0]);
+        let want = 0.7 * (1.0 + 0.01 * (2.0 * std::f64::consts::PI * x_mid / (16.0 * 0.7)).cos());
+        assert!((a - want).abs() < 1e-12, "{a} {want} (generated {b})");
+    }
+}
+
+#[test]
+fn angular_mutants_stiffen_the_triplets_they_name() {
+    let g = periodic_patch(3, 1.0).unwrap();
+    let all = perturbed(Some(Mutant::AngularStiffness), g.clone());
+    assert!(all.rest.triplet_stiffness.iter().all(|&s| s == 1.01));
+    let along = perturbed(Some(Mutant::AngularStiffnessAlongX), g.clone());
+    for (s, d) in along
+        .rest
+        .triplet_stiffness
+        .iter()
+        .zip(&g.triplet_direction)
+    {
+        assert_eq!(*s, if *d == LineDirection::D0 { 1.01 } else { 1.0 });
+    }
+    // the lattice energy of a bent patch scales with it: kθ × 1.01
+    let model = LatticeModel::new(1.0, 0.3);
+    let x: Vec<f64> = g
+        .reference
+        .iter()
+        .flat_map(|p| [p[0], p[1], 0.1 * p[0] * p[0]])
+        .collect();
+    let e = |m: &LatticeMesh| {
+        model
+            .energy(m, latcon_lattice::LatticeTerms::BendingOnly)
+            .value(&x)
+    };
+    assert!((e(&all) / e(&g) - 1.01).abs() < 1e-12);
+}
+
+#[test]
+fn the_seam_triplet_of_a_mobius_band_is_dropped_and_only_there() {
+    let g = mobius(4, 11, 1.0).unwrap();
+    let m = perturbed(Some(Mutant::MobiusSeamTripletDropped), g.clone());
+    assert_eq!(m.triplets.len(), g.triplets.len() - 1);
+    let dropped: Vec<usize> = (0..g.triplets.len())
+        .filter(|&t| !m.triplets.contains(&g.triplets[t]))
+        .collect();
+    assert_eq!(dropped.len(), 1);
+    let t = dropped[0];
+    // centred at column 0, row 0, along x: it reaches across the seam
+    // (its left end unwraps to x < 0)
+    assert_eq!(g.triplets[t][1], g.grid.unwrap().vertex(0, 0));
+    assert_eq!(g.triplet_direction[t], LineDirection::D0);
+    assert!(g.rest.triplet_reference[t][0][0] < g.rest.triplet_reference[t][1][0]);
+    assert!(g.rest.triplet_reference[t][1][0] <= 0.5);
+    // the parallel arrays stay aligned
+    assert_eq!(m.rest.triplet_reference.len(), m.triplets.len());
+    assert_eq!(m.rest.triplet_stiffness.len(), m.triplets.len());
+    assert_eq!(m.triplet_direction.len(), m.triplets.len());
+    // a strip has no seam: nothing is dropped
+    let s = strip(4, 11, 1.0).unwrap();
+    let ps = perturbed(Some(Mutant::MobiusSeamTripletDropped), s.clone());
+    assert_eq!(ps.triplets, s.triplets);
+}
+
+#[test]
+fn the_area_mutant_halves_the_reference_area() {
+    let g = periodic_patch(3, 1.0).unwrap();
+    let m = perturbed(Some(Mutant::AreaOneTrianglePerPoint), g.clone());
+    // one triangle (√3/4) per lattice point instead of two
+    let points = g.n_vertices() as f64;
+    assert!((m.reference_area() - points * 3f64.sqrt() / 4.0).abs() < 1e-12);
+    assert!((g.reference_area() - points * 3f64.sqrt() / 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn continuum_weights_are_the_declared_moduli_but_under_the_continuum_mutants() {
+    let declared = Moduli {
+        splay: 1.0,
+        saddle_splay: -0.5,
+        area: 2.0,
+        lame_lambda: 0.7,
+        shear: 0.3,
+    };
+    let up = continuum_weights(Some(Mutant::ContinuumModuli), declared);
+    for (a, b) in [
+        (up.splay, 1.0),
+        (up.saddle_splay, -0.5),
+        (up.area, 2.0),
+        (up.lame_lambda, 0.7),
+        (up.shear, 0.3),
+    ] {
+        assert!((a / b - 1.05).abs() < 1e-15);
+    }
+    let flipped = continuum_weights(Some(Mutant::GaussianSignFlipped), declared);
+    assert_eq!(
+        flipped,
+        Moduli {
+            saddle_splay: 0.5,
+            ..declared
+        }
+    );
+    for m in Mutant::ALL {
+        if !matches!(m, Mutant::ContinuumModuli | Mutant::GaussianSignFlipped) {
+            assert_eq!(continuum_weights(Some(m), declared), declared, "{m}");
+        }
+    }
+}
+
+#[test]
+fn the_misclassified_split_books_bending_as_stretching() {
+    let mesh = strip(2, 6, 1.0).unwrap();
+    let model = LatticeModel::new(1.0, 0.2);
+    let x: Vec<f64> = mesh
+        .reference
+        .iter()
+        .flat_map(|p| [1.01 * p[0], p[1], 0.05 * p[0] * p[0]])
+        .collect();
+    let true_split = model.energies(&mesh, &x);
+    assert!(true_split.bending > 0.0 && true_split.stretching > 0.0);
+    let wrong = lattice_split(
+        Some(Mutant::BendingTermMisclassified),
+        &model,
+        &mesh,
+        true_split,
+    );
+    assert_eq!(wrong.psi_b, 0.0);
+    assert_eq!(wrong.psi_s, true_split.psi);
+    assert_eq!(lattice_split(None, &model, &mesh, true_split), true_split);
+}
+
+/// A small springs-only patch relaxed from a non-uniform stretch; the
+/// states every run records are seen by `seen`.
+fn run_patch(mutant: Option<Mutant>, method: Method) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let mesh = latcon::mesh::triangle_patch(3, 1.0).unwrap();
+    let energy =
+        LatticeModel::new(1.0, 0.0).energy(&mesh, latcon_lattice::LatticeTerms::SpringsOnly);
+    let x0: Vec<f64> = mesh
+        .reference
+        .iter()
+        .flat_map(|p| [p[0] * (1.0 + 0.02 * p[1]), p[1], 0.0])
+        .collect();
+    struct Seen(Vec<Vec<f64>>);
+    impl Observer for Seen {
+        fn state(&mut self, _: &HistoryEntry, x: &[f64]) {
+            self.0.push(x.to_vec());
+        }
+    }
+    let mut seen = Seen(Vec::new());
+    let options = MinimiseOptions {
+        method,
+        ..Default::default()
+    };
+    let r = minimise_observed(
+        &energy,
+        x0,
+        &options,
+        &mut MinimiserObserver::new(mutant, &mut seen),
+    );
+    assert!(r.stop.converged(), "{method}: {:?}", r.stop);
+    (r.x, seen.0)
+}
+
+#[test]
+fn the_early_stopping_mutant_hands_back_the_point_before_the_converged_one() {
+    for method in Method::ALL {
+        let (x, seen) = run_patch(None, method);
+        assert_eq!(&x, seen.last().unwrap(), "{method}");
+        let (x, seen) = run_patch(Some(Mutant::StopsOneIterationEarly), method);
+        assert!(seen.len() >= 2, "{method}");
+        assert_eq!(&x, &seen[seen.len() - 2], "{method}");
+        // any other mutant leaves the minimiser alone
+        let (x, seen) = run_patch(Some(Mutant::AngularStiffness), method);
+        assert_eq!(&x, seen.last().unwrap(), "{method}");
+    }
+}
+
+#[test]
+fn no_mutant_changes_nothing() {
+    let g = mobius(4, 11, 1.0).unwrap();
+    let m = perturbed(None, g.clone());
+    assert_eq!(m.rest.edge_lengths, g.rest.edge_lengths);
+    assert_eq!(m.rest.triplet_stiffness, g.rest.triplet_stiffness);
+    assert_eq!(m.triplets, g.triplets);
+    assert_eq!(m.reference_area(), g.reference_area());
+    assert!(!reverses_study_axes(None));
+    assert!(reverses_study_axes(Some(Mutant::StudyAxesReversed)));
+}
