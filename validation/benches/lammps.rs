@@ -47,7 +47,7 @@ fn main() {
     let e = lammps::parse_energies(&out, "final").expect("LATCON final line");
     let lammps_energy = e["ebond"] + e["eangle"];
     let dump = std::fs::read_to_string(dir.path().join(export.dump_name())).unwrap();
-    let lammps_x = lammps::read_dump(&dump, export.positions.len()).unwrap();
+    let lammps_x = latcon::io::read_dump(&dump, export.positions.len()).unwrap();
 
     let t = Instant::now();
     let outcome = run_scene(&scene, &source, false).unwrap();

@@ -14,6 +14,7 @@
 //! parser becomes a [`ReadError`]; the fuzz test `tests/fuzz.rs` counts
 //! them separately).
 
+pub mod dump;
 pub mod obj;
 pub mod vtk;
 

@@ -43,6 +43,10 @@ pub mod inextensible;
 mod keys;
 pub mod moduli;
 pub mod probe;
+pub mod prose;
+pub mod registry;
+pub mod scene_checks;
+pub mod sections;
 pub mod soft_mode;
 
 use serde::{Deserialize, Serialize};
@@ -325,7 +329,7 @@ impl Summary {
 /// sweep runner does for its cases: `latcon run` then exits 1 with the
 /// message instead of aborting with 101.
 pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
-    crate::harness::registry::run_check_scene(scene, quick, None).map(|(_, json)| json)
+    registry::run_check_scene(scene, quick, None).map(|(_, json)| json)
 }
 
 /// Fewest lattice angles an isotropy check compares (moduli: cylinders,

@@ -6,8 +6,9 @@
 //! Lives here: [`LammpsExport`] (built from a scene: the mesh, the start
 //! positions, `k_l`, `kθ`), its writers [`LammpsExport::data_file`],
 //! [`LammpsExport::energy_script`], [`LammpsExport::minimise_script`],
-//! [`write`] (the directory, atomically), [`read_dump`] and
-//! [`parse_energies`] (the `LATCON` lines the scripts print).
+//! [`write`] (the directory, atomically) and [`parse_energies`] (the
+//! `LATCON` lines the scripts print); the dump reader is the core's
+//! `latcon::io::read_dump`.
 //!
 //! **Units and styles.** `units lj` (dimensionless, as latcon's scenes:
 //! `w = 1`, `k_l = 1`), `atom_style angle`, no pair interaction. latcon's
@@ -272,69 +273,16 @@ pub fn parse_energies(output: &str, tag: &str) -> Option<BTreeMap<String, f64>> 
     Some(out)
 }
 
-/// Positions from a LAMMPS `custom` dump with columns `id x y z` (the
-/// last snapshot), ordered by id; `n` atoms expected.
-pub fn read_dump(text: &str, n: usize) -> Result<Vec<[f64; 3]>, String> {
-    let start = text
-        .rfind("ITEM: ATOMS")
-        .ok_or("no `ITEM: ATOMS` section")?;
-    let mut lines = text[start..].lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split_whitespace().collect();
-    let col = |name: &str| {
-        header[2..]
-            .iter()
-            .position(|h| *h == name)
-            .ok_or(format!("the dump has no `{name}` column"))
-    };
-    let (ci, cx, cy, cz) = (col("id")?, col("x")?, col("y")?, col("z")?);
-    let mut positions = vec![[f64::NAN; 3]; n];
-    let mut seen = 0;
-    for (k, line) in lines
-        .enumerate()
-        .take_while(|(_, l)| !l.starts_with("ITEM:"))
-    {
-        let w: Vec<&str> = line.split_whitespace().collect();
-        let field = |c: usize| -> Result<f64, String> {
-            w.get(c).and_then(|s| s.parse().ok()).ok_or(format!(
-                "atom line {}: bad or missing column {}",
-                k + 1,
-                c + 1
-            ))
-        };
-        let id = field(ci)? as usize;
-        if id == 0 || id > n {
-            return Err(format!("atom line {}: id {id} outside 1..={n}", k + 1));
-        }
-        positions[id - 1] = [field(cx)?, field(cy)?, field(cz)?];
-        seen += 1;
-    }
-    if seen != n || positions.iter().any(|p| p.iter().any(|v| !v.is_finite())) {
-        return Err(format!(
-            "the dump has {seen} atoms with positions, the mesh {n}"
-        ));
-    }
-    Ok(positions)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn energies_and_dumps_parse() {
+    fn energies_parse() {
         let out = "x\nLATCON final ebond 1.5 eangle 2.5e-3 fnorm 1e-9 iterations 42\n";
         let e = parse_energies(out, "final").unwrap();
         assert_eq!(e["ebond"], 1.5);
         assert_eq!(e["iterations"], 42.0);
         assert!(parse_energies(out, "start").is_none());
-        let dump = "ITEM: TIMESTEP\n0\nITEM: ATOMS id x y z\n2 1 2 3\n1 4 5 6\n";
-        assert_eq!(
-            read_dump(dump, 2).unwrap(),
-            vec![[4.0, 5.0, 6.0], [1.0, 2.0, 3.0]]
-        );
-        // a missing atom, an id out of range and a bad number are errors
-        assert!(read_dump(dump, 3).is_err());
-        assert!(read_dump("ITEM: ATOMS id x y z\n3 1 2 3\n", 2).is_err());
-        assert!(read_dump("ITEM: ATOMS id x y z\n1 1 nan 3\n", 1).is_err());
     }
 }

@@ -3,7 +3,7 @@
 //! to its section, and the charts that carry the story.
 //!
 //! Lives here: [`headline`]. Every sentence is computed (see
-//! [`super::prose`]): a flipped verdict flips its sentence.
+//! [`crate::checks::prose`]): a flipped verdict flips its sentence.
 
 use crate::study::speed::SpeedAtK;
 use latcon_report::model::section_anchor;

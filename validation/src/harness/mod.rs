@@ -14,15 +14,9 @@
 //! whole grid (hours; resumable: the study's sweeps live under
 //! `out/sweeps/` and a rerun into the same `out` skips finished cases).
 
-pub mod checks;
 pub mod headline;
-pub mod inextensible_section;
 pub mod mutants;
-pub mod prose;
-pub mod registry;
-pub mod scene_checks;
 pub mod scenes;
-pub mod soft_mode_section;
 
 use std::path::Path;
 use std::time::Instant;
@@ -212,9 +206,11 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
     for (i, kind) in CheckKind::ALL.into_iter().enumerate() {
         step(i);
         let name = kind.entry().name;
-        let (run, _) = registry::run_check_scene(&load(name)?, quick, mutant)
+        let (run, _) = crate::checks::registry::run_check_scene(&load(name)?, quick, mutant)
             .map_err(|e| format!("check {name}: {e}"))?;
-        report.errata.extend(checks::errata(&run.results));
+        report
+            .errata
+            .extend(crate::checks::sections::errata(&run.results));
         report.sections.push(run.section);
         data.insert(name.into(), run.data);
     }

@@ -155,11 +155,13 @@ pub fn scenes_section(outcomes: &[RunOutcome]) -> Section {
     }
     let checks: Vec<crate::checks::CheckResult> = outcomes
         .iter()
-        .flat_map(super::scene_checks::scene_checks)
+        .flat_map(crate::checks::scene_checks::scene_checks)
         .collect();
     Section::new("scenes", "Built-in scenes and both models on each shape")
         .with_intro(cross_sentence(&si_ratios, &exact_ratios))
-        .with_block(Block::CheckTable(super::checks::check_rows(&checks)))
+        .with_block(Block::CheckTable(crate::checks::sections::check_rows(
+            &checks,
+        )))
         .with_block(Block::Table(runs))
         .with_block(Block::Table(cross))
 }
@@ -172,13 +174,13 @@ fn cross_sentence(si: &[f64], exact: &[f64]) -> String {
          the other model. Over the {} shapes, {}; {}. A ratio near 2 for the SI's moduli with the true-area \
          moduli near 1 is the factor 2 of the SI's Riemann sum (one triangle per lattice point instead of two).",
         si.len(),
-        super::prose::ratio_sentence(
+        crate::checks::prose::ratio_sentence(
             "the continuum bending energy with the SI's printed moduli over the lattice's",
             si,
             2.0,
             0.1
         ),
-        super::prose::ratio_sentence("with the true-area (lattice-exact) moduli", exact, 1.0, 0.1),
+        crate::checks::prose::ratio_sentence("with the true-area (lattice-exact) moduli", exact, 1.0, 0.1),
     )
 }
 

@@ -35,8 +35,7 @@ pub fn parse_start(bytes: &[u8], path: &Path, mesh: &LatticeMesh) -> Result<Vec<
     let (points, triangles) = if is_dump {
         let text = std::str::from_utf8(bytes)
             .map_err(|e| format!("file `{name}`: not UTF-8 text (byte {})", e.valid_up_to()))?;
-        let p =
-            crate::export::lammps::read_dump(text, n).map_err(|e| format!("file `{name}`: {e}"))?;
+        let p = latcon::io::read_dump(text, n).map_err(|e| format!("file `{name}`: {e}"))?;
         (p, Vec::new())
     } else {
         let format = FileFormat::of_path(path).ok_or_else(|| {

@@ -400,9 +400,17 @@ fn is_zero(n: &usize) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use crate::sweep::record::fixture::fixture;
-
     use super::*;
+
+    /// A real run's summary: the `mobius` scene at m = 4, a = π, k = 1e-3
+    /// (a sweep case's size).
+    fn summary() -> RunSummary {
+        let set = ["m=4".to_string(), "a=pi".into(), "k=1e-3".into()];
+        let (scene, source) = crate::scene::load("mobius", &set).unwrap();
+        crate::run::run_scene(&scene, &source, false)
+            .unwrap()
+            .summary()
+    }
 
     /// Catches a record that does not read back (a non-finite number
     /// written as `null` into an `f64`), or reads back changed: the
@@ -410,7 +418,7 @@ mod tests {
     /// NaNs, and serialises to the same bytes.
     #[test]
     fn a_run_summary_round_trips_with_a_nan() {
-        let mut s = fixture().summary.clone();
+        let mut s = summary();
         assert!(s.wall_time.is_some() && s.source.is_some());
         s.measurements.max_abs_strain = f64::NAN;
         s.energies.cross[0].psi_b_k = f64::NAN;

@@ -35,6 +35,8 @@
 //! `tr I = 2`, so `ε = (J − 1)/2` and the coefficient is `3/16`, not `1/12`
 //! (a factor 9/4); measured on a periodic patch.
 
+mod section;
+pub use section::dilatation_section;
 mod relax;
 #[cfg(test)]
 mod tests;

@@ -41,6 +41,8 @@
 //! measurements (the periodic patch over `φ` and `r0/r`, the free edges);
 //! `verdicts` the results and chart series; `tests`.
 
+mod section;
+pub use section::helix_section;
 mod measure;
 #[cfg(test)]
 mod tests;

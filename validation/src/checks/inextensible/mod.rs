@@ -46,6 +46,8 @@
 //! [`summaries`] (the rulings', continuum's, speed and published-energy
 //! sentences and the speed points); `tests`.
 
+mod section;
+pub use section::inextensible_section;
 pub mod rulings;
 pub mod summaries;
 pub mod verdicts;

@@ -36,6 +36,8 @@
 //! `r0 cos2ψ/R`: `(√3/2)kθ/R²`): `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2` — half the
 //! SI's printed values, which assign one triangle `√3r0²/4` to each point.
 
+mod section;
+pub use section::moduli_section;
 mod probes;
 mod run;
 mod verdicts;

@@ -58,8 +58,11 @@
 //!
 //! Files: this one (parameters, measurement, verdicts); `tests`.
 
+mod section;
 #[cfg(test)]
 mod tests;
+
+pub use section::soft_mode_section;
 
 use std::time::Instant;
 

@@ -10,7 +10,7 @@ pub(crate) fn same_a_sentence(speed: &[speed::SpeedAtK]) -> String {
         .filter_map(|s| s.reference.as_ref().map(|r| r.a))
         .collect();
     let excluded: usize = speed.iter().map(|s| s.excluded_other_a).sum();
-    match crate::harness::prose::range(&a) {
+    match crate::checks::prose::range(&a) {
         None => " No reference: no error can be computed.".into(),
         Some((lo, hi)) => format!(
             " Every mesh compared has the reference's realised aspect ratio a = {lo:.6}{} (m chosen with N_l/m fixed), so the error mixes no change of a with the resolution{}.",

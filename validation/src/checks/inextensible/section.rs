@@ -5,11 +5,11 @@
 //! centreline (lattice against ribbon, after alignment), and the
 //! conclusion computed in [`crate::checks::inextensible::verdicts`].
 
-use super::checks::check_rows;
 use crate::checks::inextensible::rulings::RulingComparison;
 use crate::checks::inextensible::summaries::speed_points;
 use crate::checks::inextensible::verdicts::{CONVERGENCE_EXPONENT, RULING_MASK_CURVATURE};
 use crate::checks::inextensible::{LatticePoint, LimitResults};
+use crate::checks::sections::check_rows;
 use latcon_report::charts::{Axis, ChartSpec, LineChart, ScatterChart, Series};
 use latcon_report::{Block, ChartRef, Datum, Section, Table};
 

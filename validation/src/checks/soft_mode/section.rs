@@ -2,7 +2,7 @@
 //! eigenvalue ratio against `N_l` and `k`, and the mode drawn on the
 //! flattened strip. Every sentence is computed from the numbers shown.
 
-use super::checks::check_rows;
+use crate::checks::sections::check_rows;
 use crate::checks::soft_mode::{RenderedMode, SoftModePoint, SoftModeResults};
 use latcon_report::charts::{Axis, ChartSpec, FieldHeatmap, LineChart, Series, ValuesAt};
 use latcon_report::{Block, ChartRef, Datum, Section, Table};

@@ -31,6 +31,9 @@
 //! `μ_a ≥ 130 N/m`, the graphene lattice constant `0.246 nm` (for the unit
 //! cell count) and the target `k = 10⁻²`.
 
+mod section;
+pub use section::graphene_section;
+
 use std::time::Instant;
 
 use latcon::SQRT3;

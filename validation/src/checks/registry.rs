@@ -16,9 +16,12 @@
 
 use serde::Serialize;
 
-use super::checks::{dilatation_section, graphene_section, helix_section, moduli_section};
-use super::inextensible_section::inextensible_section;
-use super::soft_mode_section::soft_mode_section;
+use super::dilatation::dilatation_section;
+use super::graphene::graphene_section;
+use super::helix::helix_section;
+use super::inextensible::inextensible_section;
+use super::moduli::moduli_section;
+use super::soft_mode::soft_mode_section;
 use crate::checks::{
     dilatation, graphene, helix, inextensible, moduli, soft_mode, CheckResult, Summary,
 };
