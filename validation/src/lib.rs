@@ -14,7 +14,6 @@
 pub mod checks;
 pub mod cli;
 pub mod export;
-pub mod fitted;
 pub mod harness;
 pub mod mutant;
 pub mod panics;

@@ -35,14 +35,13 @@
 //! suite failure) and the corrected expectation, which passes.
 
 pub mod dilatation;
-pub mod fit;
+pub use latcon_moduli::{fit, probe};
 pub mod fixed_dofs;
 pub mod graphene;
 pub mod helix;
 pub mod inextensible;
 mod keys;
 pub mod moduli;
-pub mod probe;
 pub mod prose;
 pub mod registry;
 pub mod scene_checks;
@@ -372,15 +371,7 @@ pub(crate) fn isotropy(
     }
 }
 
-/// `n` values from `lo` to `hi` spaced evenly in `log`.
-pub(crate) fn geometric(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    if n == 1 {
-        return vec![lo];
-    }
-    (0..n)
-        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
-        .collect()
-}
+pub(crate) use latcon_moduli::geometric;
 
 /// Slope of the least-squares line through `(ln x, ln y)`: the observed
 /// order of `y ~ C xᵖ`.

@@ -163,10 +163,7 @@ impl ModuliCheck {
 impl Check for ModuliCheck {
     type Output = moduli::ModuliResults;
     fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
-        moduli::try_run_with(&moduli::ModuliParams {
-            mutant,
-            ..moduli::ModuliParams::from_scene(scene, quick)
-        })
+        moduli::try_run_with(&moduli::params(scene, quick), mutant)
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
         &o.results
@@ -247,11 +244,10 @@ impl GrapheneCheck {
 impl Check for GrapheneCheck {
     type Output = graphene::GrapheneResults;
     fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
-        let p = graphene::GrapheneParams::from_scene(scene, quick);
-        Ok(graphene::run_with(&graphene::GrapheneParams {
-            moduli: moduli::ModuliParams { mutant, ..p.moduli },
-            ..p
-        }))
+        Ok(graphene::run_with(
+            &graphene::GrapheneParams::from_scene(scene, quick),
+            mutant,
+        ))
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
         &o.results

@@ -55,13 +55,10 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
         match check.kind {
             CheckKind::Moduli => {
                 assert_eq!(
-                    moduli::ModuliParams::from_scene(&scene, false),
+                    moduli::params(&scene, false),
                     moduli::ModuliParams::default()
                 );
-                assert_eq!(
-                    moduli::ModuliParams::from_scene(&scene, true),
-                    moduli::ModuliParams::quick()
-                );
+                assert_eq!(moduli::params(&scene, true), moduli::ModuliParams::quick());
             }
             CheckKind::Helix => {
                 assert_eq!(

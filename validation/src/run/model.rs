@@ -95,9 +95,12 @@ pub fn moduli_set(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<Modul
     Ok(match choice {
         ModuliChoice::Named(NamedModuli::Si) => ModuliSet::Si,
         ModuliChoice::Named(NamedModuli::LatticeExact) => ModuliSet::LatticeExact,
-        ModuliChoice::Named(NamedModuli::Fitted) => ModuliSet::Fitted(
-            crate::fitted::fitted_moduli(lattice.spring_stiffness, lattice.bending_stiffness)?,
-        ),
+        ModuliChoice::Named(NamedModuli::Fitted) => {
+            ModuliSet::Fitted(latcon_moduli::fitted::fitted_moduli(
+                lattice.spring_stiffness,
+                lattice.bending_stiffness,
+            )?)
+        }
         ModuliChoice::Values(v) => ModuliSet::User(Moduli {
             splay: v.splay,
             saddle_splay: v.saddle_splay,

@@ -42,6 +42,7 @@ use serde::Serialize;
 use super::keys::CheckKeys;
 use super::moduli::{self, ModuliParams};
 use super::{CheckResult, ToleranceKind};
+use crate::mutant::Mutant;
 use crate::scene::Scene;
 
 /// 2D Young's modulus of graphene (N/m), typical literature value.
@@ -157,11 +158,14 @@ pub struct GrapheneResults {
 /// Runs the graphene check (`quick` changes nothing: it is arithmetic plus
 /// a quick moduli measurement).
 pub fn run(quick: bool) -> GrapheneResults {
-    run_with(&if quick {
-        GrapheneParams::quick()
-    } else {
-        GrapheneParams::default()
-    })
+    run_with(
+        &if quick {
+            GrapheneParams::quick()
+        } else {
+            GrapheneParams::default()
+        },
+        None,
+    )
 }
 
 /// Smallest width with `kθ/(w²k_l) ≤ k`.
@@ -169,15 +173,19 @@ fn width_bound(k_theta: f64, k_l: f64, k: f64) -> f64 {
     (k_theta / (k * k_l)).sqrt()
 }
 
-/// Runs the graphene check with explicit parameters.
-pub fn run_with(p: &GrapheneParams) -> GrapheneResults {
+/// Runs the graphene check with explicit parameters, its moduli measured
+/// on the lattice `mutant` makes wrong (`None`: the true lattice).
+pub fn run_with(p: &GrapheneParams, mutant: Option<Mutant>) -> GrapheneResults {
     use ToleranceKind::Relative;
     let t0 = Instant::now();
-    let m = moduli::run_with(&ModuliParams {
-        k_l: 1.0,
-        k_theta: 1.0,
-        ..p.moduli.clone()
-    });
+    let m = moduli::run_with(
+        &ModuliParams {
+            k_l: 1.0,
+            k_theta: 1.0,
+            ..p.moduli.clone()
+        },
+        mutant,
+    );
     let f = m.fitted;
     let (mu_kt, mus_kl, lam_kl, sh_kl) = (f.splay, f.area, f.lame_lambda, f.shear);
     let (y, nu, d, k) = (
@@ -410,20 +418,26 @@ mod tests {
     fn the_verdict_column_follows_the_inputs() {
         // Y = 200 N/m: Y/2(1+ν) = 85.5 < 130, the bound fails, and the
         // table says so (it said "holds" when the verdict was a fixed string)
-        let r = run_with(&GrapheneParams {
-            young_modulus: 200.0,
-            ..GrapheneParams::default()
-        });
+        let r = run_with(
+            &GrapheneParams {
+                young_modulus: 200.0,
+                ..GrapheneParams::default()
+            },
+            None,
+        );
         assert!(
             r.table[0].verdict.contains("< 130: the bound fails"),
             "{}",
             r.table[0].verdict
         );
         // a misprinted k_l would not follow from the formula
-        let r = run_with(&GrapheneParams {
-            area_modulus_bound: 100.0,
-            ..GrapheneParams::default()
-        });
+        let r = run_with(
+            &GrapheneParams {
+                area_modulus_bound: 100.0,
+                ..GrapheneParams::default()
+            },
+            None,
+        );
         assert!(
             r.table[1].verdict.contains("does not follow"),
             "{}",

@@ -8,6 +8,8 @@ use latcon::SQRT3;
 
 use super::*;
 use crate::checks::probe::{bending_sum, LocalMap};
+use latcon_fem::ModuliSet;
+use latcon_lattice::LatticeBending;
 
 #[test]
 fn cylinder_probe_reproduces_the_true_area_closed_form() {
@@ -115,10 +117,13 @@ fn too_few_angles_leave_the_isotropy_checks_inconclusive() {
         "moduli.uniaxial-isotropy",
     ];
     for angles in [1, crate::checks::MIN_ANGLES - 1] {
-        let r = run_with(&ModuliParams {
-            angles,
-            ..ModuliParams::quick()
-        });
+        let r = run_with(
+            &ModuliParams {
+                angles,
+                ..ModuliParams::quick()
+            },
+            None,
+        );
         for id in ids {
             let c = r.results.iter().find(|c| c.id == id).unwrap();
             assert_eq!(
@@ -128,10 +133,13 @@ fn too_few_angles_leave_the_isotropy_checks_inconclusive() {
             );
         }
     }
-    let r = run_with(&ModuliParams {
-        angles: crate::checks::MIN_ANGLES,
-        ..ModuliParams::quick()
-    });
+    let r = run_with(
+        &ModuliParams {
+            angles: crate::checks::MIN_ANGLES,
+            ..ModuliParams::quick()
+        },
+        None,
+    );
     for id in ids {
         assert!(r.results.iter().find(|c| c.id == id).unwrap().pass, "{id}");
     }
@@ -145,7 +153,7 @@ fn the_fewest_strains_scene_validation_allows_still_fit() {
         strains: MIN_STRAINS,
         ..ModuliParams::quick()
     };
-    let r = run_with(&p);
+    let r = run_with(&p, None);
     assert!(2 * MIN_STRAINS >= MEMBRANE_POWERS.len());
     assert!(r.membrane_fit.coefficients.iter().all(|c| c.is_finite()));
     assert!((r.fitted.shear / (SQRT3 / 4.0) - 1.0).abs() < 1e-6);
@@ -159,7 +167,7 @@ fn moduli_scale_with_the_lattice_constants() {
         spacing: 0.25,
         ..ModuliParams::quick()
     };
-    let r = run_with(&p);
+    let r = run_with(&p, None);
     let want = ModuliSet::LatticeExact.moduli(3.0, 0.02);
     assert!((r.fitted.splay / want.splay - 1.0).abs() < 1e-7);
     assert!((r.fitted.saddle_splay / want.saddle_splay - 1.0).abs() < 1e-7);

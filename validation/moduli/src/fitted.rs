@@ -1,34 +1,37 @@
 //! The `fitted` moduli set: continuum moduli fitted to lattice probes.
 //!
-//! Lives here: [`fitted_moduli`], which runs the moduli probes and the
-//! constrained fit of `checks::moduli` once per process (default probe set,
-//! unit lattice constants) and scales the fitted coefficients to the
-//! requested `k_l`, `kθ`: bending moduli are proportional to `kθ`, membrane
-//! moduli to `k_l`.
+//! Lives here: [`fitted_moduli`], which measures the moduli once per
+//! process ([`crate::measure`]: the default probe set, unit lattice
+//! constants, the lattice as generated) and scales the fitted coefficients
+//! to the requested `k_l`, `kθ`: bending moduli are proportional to `kθ`,
+//! membrane moduli to `k_l`.
 
 use std::sync::OnceLock;
 
 use latcon_fem::Moduli;
 
-use crate::checks::moduli::{run_with, ModuliParams};
+use crate::{measure, ModuliParams};
 
-/// Fitted moduli per unit `kθ` (bending) and per unit `k_l` (membrane).
-fn unit_fit() -> &'static Moduli {
-    static FIT: OnceLock<Moduli> = OnceLock::new();
+/// Fitted moduli per unit `kθ` (bending) and per unit `k_l` (membrane), or
+/// why the fit failed.
+fn unit_fit() -> &'static Result<Moduli, String> {
+    static FIT: OnceLock<Result<Moduli, String>> = OnceLock::new();
     FIT.get_or_init(|| {
         let params = ModuliParams {
             k_l: 1.0,
             k_theta: 1.0,
             ..ModuliParams::default()
         };
-        run_with(&params).fitted
+        measure(&params, &|_| {}).map(|m| m.fitted)
     })
 }
 
 /// The `fitted` set for lattice constants `k_l` (springs) and `k_theta`
 /// (angular springs).
 pub fn fitted_moduli(k_l: f64, k_theta: f64) -> Result<Moduli, String> {
-    let u = unit_fit();
+    let u = unit_fit()
+        .as_ref()
+        .map_err(|e| format!("the moduli fit: {e}"))?;
     let m = Moduli {
         splay: u.splay * k_theta,
         saddle_splay: u.saddle_splay * k_theta,

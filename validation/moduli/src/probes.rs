@@ -5,25 +5,24 @@ use latcon::mesh::LatticeMesh;
 use latcon_fem::ModuliSet;
 use latcon_lattice::LatticeBending;
 
-use super::{expected_moduli, ModuliParams, Probe, BENDING_POWERS, MEMBRANE_POWERS};
-use crate::checks::fit::leading_coefficients;
-use crate::checks::geometric;
-use crate::checks::probe::{bending_sum, spring_sum, LocalMap};
+use crate::fit::leading_coefficients;
+use crate::probe::{bending_sum, spring_sum, LocalMap};
+use crate::{expected_moduli, geometric, ModuliParams, Probe, BENDING_POWERS, MEMBRANE_POWERS};
 
 /// Bending energy density of `map` on `mesh` (for the angular springs
 /// `kθ Σ ½(θ−π)² / A_ref`), in units `kθ/r0²` (so that its leading
 /// coefficient in `r0/R` is dimensionless).
-pub(super) fn bending_density(mesh: &LatticeMesh, bending: LatticeBending, map: &LocalMap) -> f64 {
+pub(crate) fn bending_density(mesh: &LatticeMesh, bending: LatticeBending, map: &LocalMap) -> f64 {
     bending_sum(mesh, bending, map) * mesh.spacing * mesh.spacing / mesh.reference_area()
 }
 
 /// Spring energy density `Σ ½(r−r0)² / A_ref` in units `k_l`.
-pub(super) fn spring_density(mesh: &LatticeMesh, map: &LocalMap) -> f64 {
+pub(crate) fn spring_density(mesh: &LatticeMesh, map: &LocalMap) -> f64 {
     spring_sum(mesh, map) / mesh.reference_area()
 }
 
 /// `R(φ)ᵀ G R(φ)` for a 2×2 `G`.
-pub(super) fn rotated(g: [[f64; 2]; 2], phi: f64) -> [[f64; 2]; 2] {
+pub(crate) fn rotated(g: [[f64; 2]; 2], phi: f64) -> [[f64; 2]; 2] {
     let (s, c) = phi.sin_cos();
     let r = [[c, -s], [s, c]];
     let mut gr = [[0.0; 2]; 2];
@@ -41,7 +40,7 @@ pub(super) fn rotated(g: [[f64; 2]; 2], phi: f64) -> [[f64; 2]; 2] {
     out
 }
 
-pub(super) fn bending_probe(
+pub(crate) fn bending_probe(
     mesh: &LatticeMesh,
     bending: LatticeBending,
     kind: &str,
@@ -70,7 +69,7 @@ pub(super) fn bending_probe(
     }
 }
 
-pub(super) fn membrane_probe(
+pub(crate) fn membrane_probe(
     mesh: &LatticeMesh,
     kind: &str,
     angle: f64,
@@ -98,7 +97,7 @@ pub(super) fn membrane_probe(
 }
 
 /// Strain magnitudes `max/10 ..= max`, each with both signs.
-pub(super) fn signed_strains(p: &ModuliParams) -> Vec<f64> {
+pub fn signed_strains(p: &ModuliParams) -> Vec<f64> {
     let mags = geometric(p.max_strain / 10.0, p.max_strain, p.strains);
     mags.iter().flat_map(|&e| [-e, e]).collect()
 }

@@ -307,7 +307,7 @@ mod tests {
         // δ (the bound is not vacuous): the alternating noise ±δ·y is the
         // worst case for an interpolating fit
         for (lo, hi) in [(0.09, 0.1), (0.0999, 0.1), (0.02, 0.1)] {
-            let x = crate::checks::geometric(lo, hi, 3);
+            let x = crate::geometric(lo, hi, 3);
             let delta = 1e-10;
             let y: Vec<f64> = x
                 .iter()
@@ -349,7 +349,7 @@ mod tests {
     #[test]
     fn leading_coefficient_of_a_polynomial_with_badly_scaled_columns() {
         // y = 2x² − 5x⁴ + 40x⁶ on x ∈ [0.02, 0.1]: columns span 8 decades
-        let x = crate::checks::geometric(0.02, 0.1, 6);
+        let x = crate::geometric(0.02, 0.1, 6);
         let y: Vec<f64> = x
             .iter()
             .map(|v| 2.0 * v * v - 5.0 * v.powi(4) + 40.0 * v.powi(6))
