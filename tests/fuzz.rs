@@ -30,6 +30,7 @@ use std::path::Path;
 
 use latcon::io::{parse_mesh_bytes, FileFormat, VtuFields};
 use latcon::mesh::{mesh_from_reference, strip, LatticeMesh};
+use latcon_validation::checks::scene::{builtin_check_scenes, parse_check_scene, CHECK_KEYS};
 use latcon_validation::run::checkpoint::{parse_checkpoint, Checkpoint};
 use latcon_validation::run::start_file::parse_start;
 use latcon_validation::scene::{self, builtin_scenes, KEYS};
@@ -318,13 +319,14 @@ fn readers_never_panic_on_mutated_input() {
     let tris = lm.mesh.faces().to_vec();
     let mut scene_seeds: Vec<Vec<u8>> = builtin_scenes()
         .iter()
+        .chain(builtin_check_scenes())
         .map(|b| b.toml.as_bytes().to_vec())
         .collect();
     scene_seeds.push(
         b"name = \"f\"\n[mesh]\nkind = \"file\"\npath = \"m.vtu\"\nreference_field = \"reference\"\n[start]\nshape = \"file\"\n[model]\nkind = \"continuum\"\nstretchability = 1e-3\n[minimiser]\nmethod = \"none\"\n"
             .to_vec(),
     );
-    let key_words: Vec<&'static str> = KEYS.iter().map(|k| k.path).collect();
+    let key_words: Vec<&'static str> = KEYS.iter().chain(CHECK_KEYS).map(|k| k.path).collect();
     let mut scene_words = vec![
         "[mesh]",
         "[start]",
@@ -370,9 +372,17 @@ fn readers_never_panic_on_mutated_input() {
                     }
                     _ => (text.to_string(), vec![]),
                 };
-                scene::parse(&body, "fuzz", &over)
-                    .map(|_| ())
-                    .map_err(|e| e.to_string())
+                // a `[check]` section makes it a check scene (as `latcon
+                // run` reads files)
+                if body.contains("[check") {
+                    parse_check_scene(&body, "fuzz", &over, None)
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
+                } else {
+                    scene::parse(&body, "fuzz", &over)
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
+                }
             }),
         },
         Target {

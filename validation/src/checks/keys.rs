@@ -3,21 +3,22 @@
 //! side (`mesh.side`, or `[check.quick].side` in quick mode). Every check's
 //! `from_scene` reads its parameters through [`CheckKeys`].
 
-use crate::scene::{CheckSpec, QuickCheckSpec, Scene};
+use super::scene::CheckScene;
+use super::spec::{CheckSpec, QuickCheckSpec};
 
 /// A check scene read in full or quick mode.
 pub(crate) struct CheckKeys<'a> {
-    scene: &'a Scene,
+    scene: &'a CheckScene,
     quick: bool,
 }
 
 impl<'a> CheckKeys<'a> {
-    pub(crate) fn new(scene: &'a Scene, quick: bool) -> Self {
+    pub(crate) fn new(scene: &'a CheckScene, quick: bool) -> Self {
         CheckKeys { scene, quick }
     }
 
     fn check(&self) -> Option<&'a CheckSpec> {
-        self.scene.check.as_ref()
+        Some(&self.scene.check)
     }
 
     /// A size with a quick variant: quick mode takes `[check.quick]`, then
@@ -48,7 +49,7 @@ impl<'a> CheckKeys<'a> {
         if self.quick {
             self.check().and_then(|c| c.quick.side).unwrap_or(default)
         } else {
-            self.scene.mesh.side.unwrap_or(default)
+            self.scene.scene.mesh.side.unwrap_or(default)
         }
     }
 }

@@ -44,13 +44,16 @@ mod keys;
 pub mod moduli;
 pub mod prose;
 pub mod registry;
+pub mod scene;
 pub mod scene_checks;
 pub mod sections;
 pub mod soft_mode;
+pub mod spec;
+pub(crate) mod validate;
 
 use serde::{Deserialize, Serialize};
 
-use crate::scene::Scene;
+use self::scene::CheckScene;
 
 /// How a tolerance is applied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -327,7 +330,7 @@ impl Summary {
 /// A panic inside a check is returned as an error (`panic: …`), as the
 /// sweep runner does for its cases: `latcon run` then exits 1 with the
 /// message instead of aborting with 101.
-pub fn run_check_scene(scene: &Scene, quick: bool) -> Result<serde_json::Value, String> {
+pub fn run_check_scene(scene: &CheckScene, quick: bool) -> Result<serde_json::Value, String> {
     registry::run_check_scene(scene, quick, None).map(|(_, json)| json)
 }
 

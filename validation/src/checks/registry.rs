@@ -21,12 +21,14 @@ use super::graphene::graphene_section;
 use super::helix::helix_section;
 use super::inextensible::inextensible_section;
 use super::moduli::moduli_section;
+use super::scene::CheckScene;
 use super::soft_mode::soft_mode_section;
+use super::spec::CheckKind;
 use crate::checks::{
     dilatation, graphene, helix, inextensible, moduli, soft_mode, CheckResult, Summary,
 };
 use crate::mutant::Mutant;
-use crate::scene::{CheckKind, MeshKind, Scene};
+use crate::scene::MeshKind;
 use latcon::minimise::Method;
 use latcon_lattice::LatticeTerms;
 use latcon_report::Section;
@@ -38,7 +40,8 @@ pub trait Check {
     type Output: Serialize;
     /// Runs it with the sizes of `scene` (`quick`: its `[check.quick]`)
     /// on the model `mutant` makes wrong (`None`: the true model).
-    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String>;
+    fn run(scene: &CheckScene, quick: bool, mutant: Option<Mutant>)
+        -> Result<Self::Output, String>;
     /// Its compared numbers.
     fn results(output: &Self::Output) -> &[CheckResult];
     /// Its report section.
@@ -70,12 +73,12 @@ pub struct CheckRun {
 /// A registered check.
 pub struct CheckEntry {
     pub name: &'static str,
-    pub run: fn(&Scene, bool, Option<Mutant>) -> Result<CheckRun, String>,
+    pub run: fn(&CheckScene, bool, Option<Mutant>) -> Result<CheckRun, String>,
     pub requires: Requirements,
 }
 
 fn run_erased<C: Check>(
-    scene: &Scene,
+    scene: &CheckScene,
     quick: bool,
     mutant: Option<Mutant>,
 ) -> Result<CheckRun, String> {
@@ -126,18 +129,14 @@ fn entry<C: Check>(name: &'static str, requires: Requirements) -> CheckEntry {
 /// Runs the check a scene names and returns its results as JSON (the
 /// check's output plus `summary`); a panic inside is an error.
 pub fn run_check_scene(
-    scene: &Scene,
+    scene: &CheckScene,
     quick: bool,
     mutant: Option<Mutant>,
 ) -> Result<(CheckRun, serde_json::Value), String> {
-    let check = scene
-        .check
-        .as_ref()
-        .ok_or_else(|| format!("scene `{}` has no [check] section", scene.name))?;
-    let entry = check.kind.entry();
+    let entry = scene.check.kind.entry();
     let run = crate::panics::catch(|| (entry.run)(scene, quick, mutant))?;
     let json = serde_json::json!({
-        "scene": scene.name,
+        "scene": scene.scene.name,
         "kind": entry.name,
         "quick": quick,
         "summary": Summary::of(&run.results),
@@ -162,7 +161,11 @@ impl ModuliCheck {
 }
 impl Check for ModuliCheck {
     type Output = moduli::ModuliResults;
-    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+    fn run(
+        scene: &CheckScene,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
         moduli::try_run_with(&moduli::params(scene, quick), mutant)
     }
     fn results(o: &Self::Output) -> &[CheckResult] {
@@ -189,7 +192,11 @@ impl HelixCheck {
 }
 impl Check for HelixCheck {
     type Output = helix::HelixResults;
-    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+    fn run(
+        scene: &CheckScene,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
         Ok(helix::run_with(&helix::HelixParams {
             mutant,
             ..helix::HelixParams::from_scene(scene, quick)
@@ -216,7 +223,11 @@ impl DilatationCheck {
 }
 impl Check for DilatationCheck {
     type Output = dilatation::DilatationResults;
-    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+    fn run(
+        scene: &CheckScene,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
         Ok(dilatation::run_with(&dilatation::DilatationParams {
             mutant,
             ..dilatation::DilatationParams::from_scene(scene, quick)
@@ -243,7 +254,11 @@ impl GrapheneCheck {
 }
 impl Check for GrapheneCheck {
     type Output = graphene::GrapheneResults;
-    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+    fn run(
+        scene: &CheckScene,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
         Ok(graphene::run_with(
             &graphene::GrapheneParams::from_scene(scene, quick),
             mutant,
@@ -270,7 +285,11 @@ impl SoftModeCheck {
 }
 impl Check for SoftModeCheck {
     type Output = soft_mode::SoftModeResults;
-    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+    fn run(
+        scene: &CheckScene,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
         soft_mode::run_with(&soft_mode::SoftModeParams {
             mutant,
             ..soft_mode::SoftModeParams::from_scene(scene, quick)
@@ -297,7 +316,11 @@ impl InextensibleCheck {
 }
 impl Check for InextensibleCheck {
     type Output = inextensible::LimitResults;
-    fn run(scene: &Scene, quick: bool, mutant: Option<Mutant>) -> Result<Self::Output, String> {
+    fn run(
+        scene: &CheckScene,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
         inextensible::run_with(&inextensible::LimitParams {
             mutant,
             ..inextensible::LimitParams::from_scene(scene, quick)
@@ -320,8 +343,9 @@ mod tests {
         for kind in CheckKind::ALL {
             let e = kind.entry();
             assert_eq!(e.name, kind.as_str());
-            let (scene, _) = crate::scene::load(e.name, &[]).unwrap();
-            assert_eq!(scene.check.as_ref().map(|c| c.kind), Some(kind));
+            let (c, _) = crate::checks::scene::load_check_scene(e.name, &[]).unwrap();
+            assert_eq!(c.check.kind, kind);
+            let scene = &c.scene;
             assert!(e.requires.mesh.contains(&scene.mesh.kind), "{}", e.name);
             assert!(e.requires.terms.contains(&scene.model.terms), "{}", e.name);
             assert_eq!(e.requires.method, scene.minimiser.method, "{}", e.name);

@@ -2,8 +2,11 @@
 //! the defaults, a panic inside a check, check-scene validation, the
 //! observed order of a power law.
 
+use super::scene::{
+    builtin_check_scene, builtin_check_scenes, load_check_scene, parse_check_scene, CHECK_KEYS,
+};
+use super::spec::CheckKind;
 use super::*;
-use crate::scene::CheckKind;
 
 #[test]
 fn compare_sets_verdicts() {
@@ -47,9 +50,9 @@ fn compare_sets_verdicts() {
 #[test]
 fn builtin_check_scenes_run_and_match_the_defaults() {
     let mut kinds = Vec::new();
-    for b in crate::scene::builtin_scenes() {
-        let (scene, _) = crate::scene::load(b.name, &[]).unwrap();
-        let Some(check) = &scene.check else { continue };
+    for b in builtin_check_scenes() {
+        let (scene, _) = load_check_scene(b.name, &[]).unwrap();
+        let check = &scene.check;
         kinds.push(check.kind);
         // the scene files state the checks' default parameters
         match check.kind {
@@ -109,7 +112,7 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
         }
         let v = run_check_scene(&scene, true).unwrap();
         let s: Summary = serde_json::from_value(v["summary"].clone()).unwrap();
-        assert_eq!(s.failures, 0, "{}: {s:?}", scene.name);
+        assert_eq!(s.failures, 0, "{}: {s:?}", scene.scene.name);
         // the SI checks report the SI's errata; the soft mode is no SI claim
         let si_claims = !matches!(
             check.kind,
@@ -118,7 +121,7 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
         assert!(
             s.holds > 0 && (s.errata > 0) == si_claims,
             "{}: {s:?}",
-            scene.name
+            scene.scene.name
         );
         // every result survives a JSON round trip (no NaN → null)
         let rs: Vec<CheckResult> = serde_json::from_value(v["results"]["results"].clone()).unwrap();
@@ -136,9 +139,8 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
             CheckKind::InextensibleLimit
         ]
     );
-    // a scene without [check] is refused
-    let (mobius, _) = crate::scene::load("mobius", &[]).unwrap();
-    assert!(run_check_scene(&mobius, true).is_err());
+    // a scene without [check] is no check scene
+    assert!(load_check_scene("mobius", &[]).is_err());
 }
 
 #[test]
@@ -148,18 +150,18 @@ fn a_panic_inside_a_check_is_an_error() {
     // behind the validator's back: the check panics, and
     // run_check_scene reports it instead of unwinding into `latcon run`
     // (exit 101 before)
-    let (mut scene, _) = crate::scene::load("moduli", &[]).unwrap();
-    scene.check.as_mut().unwrap().quick.strains = Some(2);
+    let (mut scene, _) = load_check_scene("moduli", &[]).unwrap();
+    scene.check.quick.strains = Some(2);
     let e = run_check_scene(&scene, true).unwrap_err();
     assert!(e.starts_with("panic: ") && e.contains("unknowns"), "{e}");
 }
 
 #[test]
 fn check_scene_validation() {
-    let base = crate::scene::builtin_scene("helix").unwrap().toml;
+    let base = builtin_check_scene("helix").unwrap().toml;
     let bad = |set: &[&str]| {
         let o: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-        crate::scene::parse(base, "test", &o)
+        parse_check_scene(base, "test", &o, None)
             .unwrap_err()
             .to_string()
     };
@@ -174,19 +176,22 @@ fn check_scene_validation() {
     // fewer strain magnitudes than the membrane fit has unknowns
     // (moduli::MIN_STRAINS, from MEMBRANE_POWERS) is rejected, the
     // minimum itself accepted; the key table states the same minimum
-    let m = crate::scene::builtin_scene("moduli").unwrap().toml;
+    let m = builtin_check_scene("moduli").unwrap().toml;
     let below = format!("strains={}", moduli::MIN_STRAINS - 1);
-    let e = crate::scene::parse(m, "test", &[below]).unwrap_err();
+    let e = parse_check_scene(m, "test", &[below], None).unwrap_err();
     assert!(e.to_string().contains("check.strains"), "{e}");
     let at = format!("strains={}", moduli::MIN_STRAINS);
-    assert!(crate::scene::parse(m, "test", &[at]).is_ok());
+    assert!(parse_check_scene(m, "test", &[at], None).is_ok());
     for (path, min) in [
         ("check.strains", moduli::MIN_STRAINS),
         ("check.quick.strains", moduli::MIN_STRAINS),
         ("check.angles", MIN_ANGLES),
         ("check.quick.angles", MIN_ANGLES),
     ] {
-        let allowed = crate::scene::keys::find_key(path).unwrap().allowed.text();
+        let allowed = crate::scene::keys::find_key_in(CHECK_KEYS, path)
+            .unwrap()
+            .allowed
+            .text();
         let want = format!("integer {min} ..=");
         assert!(allowed.starts_with(&want), "{path}: {allowed}");
     }
@@ -195,17 +200,17 @@ fn check_scene_validation() {
     for set in ["angles=1", "angles=2", "check.quick.angles=2"] {
         assert!(bad(&[set]).contains("angles"), "{set}");
     }
-    assert!(crate::scene::parse(base, "test", &["angles=3".into()]).is_ok());
+    assert!(parse_check_scene(base, "test", &["angles=3".into()], None).is_ok());
     // curvature ranges the bending fit cannot extrapolate from (the
     // moduli QP failed on them, or μ came out 50 % off): equal bounds,
     // a range narrower than the derived minimum ratio, a lower bound
     // below the fit's underflow floor, and a bound that crosses the
     // check's default other bound
-    let ratio = crate::scene::validate::min_curvature_ratio();
+    let ratio = super::validate::min_curvature_ratio();
     let floor = probe::smallest_curvature();
     for scene in ["moduli", "helix"] {
-        let toml = crate::scene::builtin_scene(scene).unwrap().toml;
-        let parse = |set: &[String]| crate::scene::parse(toml, "test", set);
+        let toml = builtin_check_scene(scene).unwrap().toml;
+        let parse = |set: &[String]| parse_check_scene(toml, "test", set, None);
         let narrow = format!("check.max_curvature={}", 0.1 * ratio * (1.0 - 1e-9));
         let wide = format!("check.max_curvature={}", 0.1 * ratio * (1.0 + 1e-9));
         for set in [
@@ -244,20 +249,21 @@ fn check_scene_validation() {
         }
     }
     // the key table states the derived limits
-    let allowed = crate::scene::keys::find_key("check.min_curvature")
+    let allowed = crate::scene::keys::find_key_in(CHECK_KEYS, "check.min_curvature")
         .unwrap()
         .allowed
         .text();
     assert!(allowed.contains(&format!("{floor:.1e}")), "{allowed}");
     assert!(allowed.contains(&format!("{ratio:.5}")), "{allowed}");
-    let g = crate::scene::builtin_scene("graphene").unwrap().toml;
-    let e = crate::scene::parse(g, "test", &["check.poisson_ratio=1.5".into()]).unwrap_err();
+    let g = builtin_check_scene("graphene").unwrap().toml;
+    let e = parse_check_scene(g, "test", &["check.poisson_ratio=1.5".into()], None).unwrap_err();
     assert!(e.to_string().contains("check.poisson_ratio"));
     // overrides reach the parameters
-    let s = crate::scene::parse(
+    let s = parse_check_scene(
         base,
         "test",
         &["angles=7".into(), "check.quick.angles=5".into()],
+        None,
     )
     .unwrap();
     assert_eq!(helix::HelixParams::from_scene(&s, false).angles, 7);

@@ -68,13 +68,14 @@ pub fn run_command(command: Command) -> i32 {
             export_hessian,
         } => run::cmd_run(&scene, &set, out, quiet, resume, modes, export_hessian),
         Command::Scenes { keys } => {
+            use crate::checks::scene::{builtin_check_scenes, CHECK_KEYS};
             if keys {
-                for k in scene::KEYS {
+                for k in scene::KEYS.iter().chain(CHECK_KEYS) {
                     let alias = k.alias.map(|a| format!(" ({a})")).unwrap_or_default();
                     println!("{}{alias}: {}", k.path, k.allowed);
                 }
             } else {
-                for b in scene::builtin_scenes() {
+                for b in scene::builtin_scenes().iter().chain(builtin_check_scenes()) {
                     println!("{:<24} {}", b.name, b.description());
                 }
             }

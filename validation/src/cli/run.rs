@@ -5,19 +5,22 @@
 
 use std::path::PathBuf;
 
+use crate::checks::scene::{load_any, CheckScene, Loaded};
+use crate::checks::Summary;
 use crate::scene;
+use latcon_report::Verdict;
 
-/// A check scene (moduli, helix, dilatation, graphene): computes its checks
-/// and writes `<out>/<name>.json`.
-fn cmd_run_check(scene: &scene::Scene, source: &str, out: &std::path::Path) -> i32 {
-    let value = match crate::checks::run_check_scene(scene, false) {
+/// A check scene: computes its checks and writes `<out>/<name>.json`.
+fn cmd_run_check(c: &CheckScene, source: &str, out: &std::path::Path) -> i32 {
+    let (run, value) = match crate::checks::registry::run_check_scene(c, false, None) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("error: {source}: {e}");
             return 1;
         }
     };
-    let path = out.join(format!("{}.json", scene.name));
+    let name = &c.scene.name;
+    let path = out.join(format!("{name}.json"));
     if let Err(e) = std::fs::create_dir_all(out)
         .map_err(|e| e.to_string())
         .and_then(|_| latcon::io::write_json_atomic(&path, &value).map_err(|e| e.to_string()))
@@ -25,32 +28,40 @@ fn cmd_run_check(scene: &scene::Scene, source: &str, out: &std::path::Path) -> i
         eprintln!("error: writing {}: {e}", path.display());
         return 1;
     }
-    let s = &value["summary"];
+    let s = Summary::of(&run.results);
     println!(
-        "check scene {} ({source}): {} hold, {} fail, {} inconclusive, {} errata (SI values the measurement contradicts)",
-        scene.name, s["holds"], s["failures"], s["inconclusive"], s["errata"]
+        "check scene {name} ({source}): {} hold, {} fail, {} inconclusive, {} errata (SI values the measurement contradicts)",
+        s.holds, s.failures, s.inconclusive, s.errata
     );
-    if let Some(results) = value["results"]["results"].as_array() {
-        for r in results {
-            let mark = match (r["is_erratum"].as_bool(), r["verdict"].as_str()) {
-                (Some(true), _) => "ERRATUM",
-                (_, Some("inconclusive")) => "inconclusive",
-                _ if r["pass"].as_bool() == Some(true) => "pass",
-                _ => "FAIL",
-            };
-            println!(
-                "  [{mark:>12}] {}: expected {}, measured {}",
-                r["title"].as_str().unwrap_or(""),
-                r["expected"],
-                r["measured"]
-            );
-        }
+    for r in &run.results {
+        let mark = match r.verdict {
+            _ if r.is_erratum => "ERRATUM",
+            Verdict::Inconclusive => "inconclusive",
+            Verdict::Holds => "pass",
+            Verdict::Fails => "FAIL",
+        };
+        println!(
+            "  [{mark:>12}] {}: expected {}, measured {}",
+            r.title,
+            json_number(r.expected),
+            json_number(r.measured)
+        );
     }
     println!("wrote {}", path.display());
-    if s["failures"].as_u64().unwrap_or(0) > 0 {
+    if s.failures > 0 {
         1
     } else {
         0
+    }
+}
+
+/// A number as its JSON record shows it (`NaN` and `±inf` as strings, the
+/// records' convention).
+fn json_number(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        serde_json::json!(v)
+    } else {
+        serde_json::json!(v.to_string())
     }
 }
 
@@ -97,11 +108,6 @@ fn cmd_run_ribbon(
 /// `--modes n` against the scene: a minimisation scene with at least `n`
 /// degrees of freedom.
 fn check_modes(scene: &scene::Scene, source: &str, n: usize) -> Result<(), String> {
-    if scene.check.is_some() {
-        return Err(format!(
-            "--modes {n}: {source} is a check scene; --modes applies to scenes that compute a shape"
-        ));
-    }
     let vertices = crate::run::mesh::build_mesh(&scene.mesh, None)
         .map_err(|e| format!("{source}: {e}"))?
         .lattice
@@ -124,14 +130,18 @@ pub(super) fn cmd_run(
     modes: Option<usize>,
     export_hessian: bool,
 ) -> i32 {
-    let (scene, source) = match scene::load(spec, set) {
+    let (loaded, source) = match load_any(spec, set) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
             return 2;
         }
     };
-    let out = out.unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
+    let name = match &loaded {
+        Loaded::Scene(s) => &s.name,
+        Loaded::Check(c) => &c.scene.name,
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from("runs").join(name));
     if out.exists() && !out.is_dir() {
         eprintln!(
             "error: --out {}: exists and is not a directory",
@@ -139,6 +149,23 @@ pub(super) fn cmd_run(
         );
         return 2;
     }
+    let scene = match loaded {
+        Loaded::Scene(s) => s,
+        Loaded::Check(c) => {
+            let flag = match (modes, export_hessian) {
+                (Some(n), _) => Some(format!("--modes {n}")),
+                (None, true) => Some("--export-hessian".to_string()),
+                (None, false) => None,
+            };
+            if let Some(flag) = flag {
+                eprintln!(
+                    "error: {flag}: {source} is a check scene; it applies to scenes that compute a shape"
+                );
+                return 2;
+            }
+            return cmd_run_check(&c, &source, &out);
+        }
+    };
     if scene.model.kind == scene::ModelKind::Ribbon {
         return cmd_run_ribbon(&scene, &source, &out, quiet, modes, export_hessian);
     }
@@ -148,21 +175,10 @@ pub(super) fn cmd_run(
             return 2;
         }
     }
-    if scene.check.is_none() {
-        // mesh and start files are input: a bad one exits 2, nothing written
-        if let Err(e) = crate::run::check_inputs(&scene) {
-            eprintln!("error: {source}: {e}");
-            return 2;
-        }
-    }
-    if scene.check.is_some() {
-        if export_hessian {
-            eprintln!(
-                "error: --export-hessian: {source} is a check scene; it applies to scenes that compute a shape"
-            );
-            return 2;
-        }
-        return cmd_run_check(&scene, &source, &out);
+    // mesh and start files are input: a bad one exits 2, nothing written
+    if let Err(e) = crate::run::check_inputs(&scene) {
+        eprintln!("error: {source}: {e}");
+        return 2;
     }
     let control = crate::run::RunControl {
         show_progress: !quiet,

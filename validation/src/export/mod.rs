@@ -9,19 +9,14 @@ pub mod lammps;
 
 use std::path::Path;
 
+use crate::checks::scene::Loaded;
 use crate::run::{mesh::build_mesh, model::SceneModel, start::build_start};
-use crate::scene::{self, ModelKind, Scene};
+use crate::scene::{ModelKind, Scene};
 
 /// The LAMMPS form of a lattice `scene` (its start shape, its moduli, its
 /// gradient tolerance as LAMMPS's force tolerance); an error naming the
 /// key for anything else.
 pub fn lammps_export(scene: &Scene) -> Result<lammps::LammpsExport, String> {
-    if scene.check.is_some() {
-        return Err(format!(
-            "scene `{}` is a check scene; only minimisation scenes are exported",
-            scene.name
-        ));
-    }
     if scene.model.kind != ModelKind::Lattice {
         return Err(
             "model.kind: LAMMPS export needs `lattice` (bonds and angles); the continuum model has no LAMMPS form"
@@ -60,8 +55,15 @@ pub fn lammps_export(scene: &Scene) -> Result<lammps::LammpsExport, String> {
 /// `latcon export lammps SCENE [--set …] --out DIR`; returns the exit code
 /// (2: bad scene or directory, nothing written; 1: a write failed).
 pub fn cmd_export_lammps(spec: &str, set: &[String], out: &Path) -> i32 {
-    let (scene, source) = match scene::load(spec, set) {
-        Ok(s) => s,
+    let (scene, source) = match crate::checks::scene::load_any(spec, set) {
+        Ok((Loaded::Scene(s), source)) => (s, source),
+        Ok((Loaded::Check(c), source)) => {
+            eprintln!(
+                "error: {source}: scene `{}` is a check scene; only minimisation scenes are exported",
+                c.scene.name
+            );
+            return 2;
+        }
         Err(e) => {
             eprintln!("error: {e}");
             return 2;

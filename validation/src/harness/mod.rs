@@ -24,9 +24,8 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
+use crate::checks::spec::CheckKind;
 use crate::mutant::Mutant;
-use crate::scene;
-use crate::scene::CheckKind;
 use crate::study::{mobius_study, StudyOptions, StudySize};
 use latcon_report::{write_report_with, Report};
 
@@ -63,8 +62,8 @@ impl ReportOptions {
     }
 }
 
-fn load(name: &str) -> Result<scene::Scene, String> {
-    scene::load(name, &[])
+fn load(name: &str) -> Result<crate::checks::scene::CheckScene, String> {
+    crate::checks::scene::load_check_scene(name, &[])
         .map(|(s, _)| s)
         .map_err(|e| e.to_string())
 }

@@ -21,9 +21,6 @@ pub fn run_builtin_scenes(
     let mut outcomes = Vec::new();
     for b in scene::builtin_scenes() {
         let (sc, source) = scene::load(b.name, &[]).map_err(|e| e.to_string())?;
-        if sc.check.is_some() {
-            continue;
-        }
         if sc.model.kind == scene::ModelKind::Ribbon {
             // no lattice mesh: its files only (the report's section on the
             // inextensible limit is issue 14 item 4)

@@ -290,13 +290,6 @@ pub fn run_scene_with(
             scene.name
         ));
     }
-    if let Some(check) = &scene.check {
-        return Err(format!(
-            "scene `{}` is a `{}` check scene; it is run by `checks::run_check_scene`, not as a minimisation",
-            scene.name,
-            check.kind.as_str()
-        ));
-    }
     let t0 = Instant::now();
     let built = build_mesh(&scene.mesh, control.mutant)?;
     mesh::check_model(&built, scene)?;

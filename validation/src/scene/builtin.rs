@@ -1,4 +1,5 @@
-//! Built-in scenes, embedded in the binary from `validation/scenes/*.toml`.
+//! Built-in scenes, embedded in the binary from `validation/scenes/*.toml`
+//! (the check scenes are the checks layer's: `checks::builtin`).
 //!
 //! May be touched: add a scene file and one line to [`BUILTIN`].
 
@@ -25,30 +26,6 @@ const BUILTIN: &[BuiltinScene] = &[
     BuiltinScene {
         name: "cylinder-continuum",
         toml: include_str!("../../scenes/cylinder-continuum.toml"),
-    },
-    BuiltinScene {
-        name: "moduli",
-        toml: include_str!("../../scenes/moduli.toml"),
-    },
-    BuiltinScene {
-        name: "helix",
-        toml: include_str!("../../scenes/helix.toml"),
-    },
-    BuiltinScene {
-        name: "dilatation",
-        toml: include_str!("../../scenes/dilatation.toml"),
-    },
-    BuiltinScene {
-        name: "graphene",
-        toml: include_str!("../../scenes/graphene.toml"),
-    },
-    BuiltinScene {
-        name: "soft-mode",
-        toml: include_str!("../../scenes/soft-mode.toml"),
-    },
-    BuiltinScene {
-        name: "inextensible-limit",
-        toml: include_str!("../../scenes/inextensible-limit.toml"),
     },
 ];
 

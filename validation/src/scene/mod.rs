@@ -19,7 +19,8 @@ pub use schema::*;
 pub use validate::SceneError;
 
 /// Loads a scene by built-in name or file path, applies `overrides`
-/// (`key=value` strings) and validates it.
+/// (`key=value` strings) and validates it. (Check scenes, which hold a
+/// `[check]` section, are loaded by the checks layer.)
 ///
 /// File paths in a scene *file* (`mesh.path`, `start.path`) are relative
 /// to that file's directory, so a scene and its meshes move together;
@@ -77,6 +78,19 @@ pub fn parse_in(
     overrides: &[String],
     base: Option<&std::path::Path>,
 ) -> Result<Scene, SceneError> {
+    let mut value = parse_value(text, source, base)?;
+    apply_overrides(&mut value, overrides, source)?;
+    from_value(value, source)
+}
+
+/// Scene text as a TOML value, its relative file paths resolved against
+/// `base` (the first step of [`parse_in`], for a document that holds a
+/// scene among other sections).
+pub fn parse_value(
+    text: &str,
+    source: &str,
+    base: Option<&std::path::Path>,
+) -> Result<toml::Value, SceneError> {
     let mut value: toml::Value = toml::from_str(text).map_err(|e| SceneError::Parse {
         origin: source.to_string(),
         message: e.to_string(),
@@ -94,7 +108,27 @@ pub fn parse_in(
             }
         }
     }
-    apply_overrides(&mut value, overrides, source)?;
+    Ok(value)
+}
+
+/// A scene from its TOML value (overrides applied): registry names
+/// checked, deserialised, file defaults filled in, validated.
+pub fn from_value(value: toml::Value, source: &str) -> Result<Scene, SceneError> {
+    let scene = deserialise(value, source)?;
+    validate::validate(&scene, source)?;
+    Ok(scene)
+}
+
+/// [`from_value`] for a scene whose configurations its user builds itself
+/// (a check scene's): every section validated but `[start]`, which it
+/// does not use.
+pub fn from_value_without_start(value: toml::Value, source: &str) -> Result<Scene, SceneError> {
+    let scene = deserialise(value, source)?;
+    validate::validate_without_start(&scene, source)?;
+    Ok(scene)
+}
+
+fn deserialise(value: toml::Value, source: &str) -> Result<Scene, SceneError> {
     keys::check_names(&value, source)?;
     let scene: Scene = value
         .try_into()
@@ -110,6 +144,5 @@ pub fn parse_in(
     {
         scene.start.path = scene.mesh.path.clone();
     }
-    validate::validate(&scene, source)?;
     Ok(scene)
 }

@@ -3,7 +3,6 @@
 
 use super::keys::{describe, find_key};
 use super::schema::*;
-use crate::checks::{fit, moduli, probe, MIN_ANGLES};
 
 /// Everything that can be wrong with a scene. `source` names the file (or
 /// built-in) and, for overrides, the `--set` that caused it.
@@ -39,13 +38,7 @@ pub enum SceneError {
 }
 
 fn bad(source: &str, path: &str, value: impl std::fmt::Display) -> SceneError {
-    let key = find_key(path).expect("validated key is in KEYS");
-    SceneError::BadValue {
-        origin: source.to_string(),
-        key: describe(key),
-        value: value.to_string(),
-        allowed: key.allowed.to_string(),
-    }
+    super::keys::out_of_range(super::KEYS, source, path, value)
 }
 
 fn positive(source: &str, path: &str, v: f64) -> Result<(), SceneError> {
@@ -78,6 +71,16 @@ fn missing(source: &str, path: &str, why: &str) -> SceneError {
 
 /// Checks ranges and combinations.
 pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
+    validate_sections(scene, source, true)
+}
+
+/// [`validate`] but for `[start]` (a scene whose configurations its user
+/// builds itself).
+pub fn validate_without_start(scene: &Scene, source: &str) -> Result<(), SceneError> {
+    validate_sections(scene, source, false)
+}
+
+fn validate_sections(scene: &Scene, source: &str, with_start: bool) -> Result<(), SceneError> {
     if scene.name.is_empty()
         || !scene
             .name
@@ -172,9 +175,8 @@ pub fn validate(scene: &Scene, source: &str) -> Result<(), SceneError> {
         return Err(bad(source, "mesh.reference_field", "\"\""));
     }
 
-    match &scene.check {
-        Some(check) => validate_check(scene, check, source)?,
-        None => validate_start(scene, source)?,
+    if with_start {
+        validate_start(scene, source)?;
     }
 
     let md = &scene.model;
@@ -311,12 +313,6 @@ fn validate_ribbon(scene: &Scene, source: &str) -> Result<(), SceneError> {
         }
         return Ok(());
     }
-    if scene.check.is_some() {
-        return Err(inconsistent(
-            source,
-            "model.kind = ribbon computes a shape; it takes no [check]".to_string(),
-        ));
-    }
     if scene.mesh.kind != MeshKind::Mobius || scene.start.shape != StartShape::Sadowsky {
         return Err(inconsistent(
             source,
@@ -357,174 +353,4 @@ fn int_in(
         Some(v) if !range.contains(&v) => Err(bad(source, path, v)),
         _ => Ok(()),
     }
-}
-
-/// Fewest strain magnitudes: the moduli check's membrane fit needs
-/// `2 · strains ≥` its unknown count ([`moduli::MIN_STRAINS`]).
-const MIN_STRAINS: usize = moduli::MIN_STRAINS;
-
-/// Fewest radii: the bending fits (moduli and helix) have
-/// [`moduli::MIN_BENDING_RADII`] unknowns; one more sample than unknowns
-/// leaves the fit a residual (its misfit is reported).
-const MIN_RADII: usize = moduli::MIN_BENDING_RADII + 1;
-
-/// The curvature range `[lo, hi]` (`r0/r`) a moduli or helix check will
-/// use (its defaults where the scene sets none), if it uses one.
-fn effective_curvatures(c: &CheckSpec) -> Option<(f64, f64)> {
-    let (lo, hi) = (c.kind.entry().requires.curvatures)()?;
-    Some((c.min_curvature.unwrap_or(lo), c.max_curvature.unwrap_or(hi)))
-}
-
-/// The curvature range the bending fits can extrapolate from: the
-/// leading coefficient is fit by `c₂x² + c₄x⁴ + c₆x⁶` over `x ∈ [lo, hi]`
-/// and read at `x → 0` (moduli and helix, tolerance
-/// [`moduli::FIT_TOLERANCE`] = 1e-6 in both). `lo` must be resolved by the
-/// probes ([`probe::smallest_curvature`]) and the range wide enough that
-/// the samples' round-off ([`fit::SAMPLE_NOISE`]), amplified by the
-/// extrapolation ([`fit::extrapolation_gain`]), stays below the tolerance:
-/// `hi/lo ≥` [`min_curvature_ratio`]. Narrower ranges made the fit
-/// meaningless (the QP then failed, or `μ` came out wrong by 50 %).
-fn curvature_range(c: &CheckSpec, source: &str) -> Result<(), SceneError> {
-    let Some((lo, hi)) = effective_curvatures(c) else {
-        return Ok(());
-    };
-    let floor = probe::smallest_curvature();
-    if lo < floor {
-        return Err(bad(
-            source,
-            "check.min_curvature",
-            format!(
-                "{lo:e} (below {floor:.1e}, where round-off swamps the probes' turning angles)"
-            ),
-        ));
-    }
-    if lo >= hi {
-        return Err(bad(
-            source,
-            "check.min_curvature",
-            format!("{lo:e} (not below max_curvature = {hi:e})"),
-        ));
-    }
-    let ratio = min_curvature_ratio();
-    if hi / lo < ratio {
-        return Err(bad(
-            source,
-            "check.min_curvature",
-            format!(
-                "{lo:e} (max_curvature = {hi:e}: the range is too narrow to extrapolate the fit to r0/r → 0; need max/min ≥ {ratio:.6})"
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// The smallest `max_curvature/min_curvature` with the bending fit's
-/// extrapolation gain times [`fit::SAMPLE_NOISE`] at most
-/// [`moduli::FIT_TOLERANCE`].
-pub fn min_curvature_ratio() -> f64 {
-    let degree = moduli::BENDING_POWERS.len() as u32 - 1;
-    fit::min_range_ratio(moduli::FIT_TOLERANCE / fit::SAMPLE_NOISE, degree)
-}
-
-fn power_of_two_rows(source: &str, path: &str, v: Option<usize>) -> Result<(), SceneError> {
-    match v {
-        Some(v) if !((8..=256).contains(&v) && v.is_power_of_two()) => Err(bad(source, path, v)),
-        _ => Ok(()),
-    }
-}
-
-/// A `[check]` section: parameter ranges, and the mesh and model the check
-/// kind needs (a check scene models no more than it needs, docs/design.md §9).
-fn validate_check(scene: &Scene, c: &CheckSpec, source: &str) -> Result<(), SceneError> {
-    if scene.start != StartSpec::default() {
-        return Err(inconsistent(
-            source,
-            "a check scene builds its own configurations; remove the [start] section".into(),
-        ));
-    }
-    int_in(source, "check.angles", c.angles, MIN_ANGLES..=360)?;
-    int_in(source, "check.radii", c.radii, MIN_RADII..=64)?;
-    int_in(source, "check.strains", c.strains, MIN_STRAINS..=64)?;
-    power_of_two_rows(source, "check.max_rows", c.max_rows)?;
-    int_in(source, "check.per_row", c.per_row, 8..=4096)?;
-    int_in(
-        source,
-        "check.relaxed_max_side",
-        c.relaxed_max_side,
-        3..=2048,
-    )?;
-    let q = &c.quick;
-    let min_side = if scene.mesh.kind == MeshKind::Periodic {
-        3
-    } else {
-        1
-    };
-    int_in(source, "check.quick.side", q.side, min_side..=2048)?;
-    int_in(source, "check.quick.angles", q.angles, MIN_ANGLES..=360)?;
-    int_in(source, "check.quick.radii", q.radii, MIN_RADII..=64)?;
-    int_in(source, "check.quick.strains", q.strains, MIN_STRAINS..=64)?;
-    power_of_two_rows(source, "check.quick.max_rows", q.max_rows)?;
-    int_in(source, "check.quick.per_row", q.per_row, 8..=4096)?;
-    int_in(
-        source,
-        "check.quick.relaxed_max_side",
-        q.relaxed_max_side,
-        3..=2048,
-    )?;
-    let lo = c.min_curvature.unwrap_or(f64::MIN_POSITIVE);
-    let hi = c.max_curvature.unwrap_or(0.5);
-    if let Some(v) = c.min_curvature {
-        positive(source, "check.min_curvature", v)?;
-    }
-    if let Some(v) = c.max_curvature {
-        if !(v.is_finite() && v > 0.0 && v <= 0.5) {
-            return Err(bad(source, "check.max_curvature", v));
-        }
-    }
-    if lo >= hi {
-        return Err(bad(
-            source,
-            "check.min_curvature",
-            format!("{lo} (not below max_curvature = {hi})"),
-        ));
-    }
-    curvature_range(c, source)?;
-    if let Some(v) = c.max_strain {
-        if !(v.is_finite() && v > 0.0 && v <= 0.5) {
-            return Err(bad(source, "check.max_strain", v));
-        }
-    }
-    for (path, v) in [
-        ("check.young_modulus", c.young_modulus),
-        ("check.bending_modulus", c.bending_modulus),
-        ("check.area_modulus_bound", c.area_modulus_bound),
-    ] {
-        if let Some(v) = v {
-            positive(source, path, v)?;
-        }
-    }
-    if let Some(nu) = c.poisson_ratio {
-        if !(nu > -1.0 && nu < 1.0) {
-            return Err(bad(source, "check.poisson_ratio", nu));
-        }
-    }
-    // the registered check's own requirements (harness::registry)
-    let req = c.kind.entry().requires;
-    if !req.mesh.contains(&scene.mesh.kind)
-        || !req.terms.contains(&scene.model.terms)
-        || scene.minimiser.method != req.method
-    {
-        return Err(inconsistent(
-            source,
-            format!(
-                "check.kind = {} needs {} (got mesh.kind = {}, model.terms = {:?}, minimiser.method = {})",
-                c.kind.as_str(),
-                req.what,
-                scene.mesh.kind.as_str(),
-                scene.model.terms,
-                scene.minimiser.method_name()
-            ),
-        ));
-    }
-    Ok(())
 }

@@ -54,8 +54,9 @@ use self::verdicts::results;
 use super::fit::{leading_coefficients, least_squares};
 use super::keys::CheckKeys;
 use super::probe::{spring_sum, LocalMap};
+use super::scene::CheckScene;
 use super::{CheckResult, Series, ToleranceKind};
-use crate::scene::{MeshKind, Scene};
+use crate::scene::MeshKind;
 
 /// The SI-like size ladder.
 pub const SIZES: [usize; 14] = [1, 2, 3, 4, 6, 8, 11, 14, 20, 28, 40, 56, 80, 112];
@@ -114,13 +115,14 @@ impl DilatationParams {
 
     /// From a check scene: `mesh.side` is the largest `n`, `mesh.spacing`,
     /// `model.spring_stiffness`, `minimiser.gradient_tolerance`, `[check]`.
-    pub fn from_scene(scene: &Scene, quick: bool) -> Self {
+    pub fn from_scene(c: &CheckScene, quick: bool) -> Self {
+        let scene = &c.scene;
         let base = if quick {
             Self::quick()
         } else {
             Self::default()
         };
-        let k = CheckKeys::new(scene, quick);
+        let k = CheckKeys::new(c, quick);
         Self {
             max_side: k.side(base.max_side),
             max_strain: k.value(|c| c.max_strain, base.max_strain),

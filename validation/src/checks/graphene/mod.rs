@@ -41,9 +41,9 @@ use serde::Serialize;
 
 use super::keys::CheckKeys;
 use super::moduli::{self, ModuliParams};
+use super::scene::CheckScene;
 use super::{CheckResult, ToleranceKind};
 use crate::mutant::Mutant;
-use crate::scene::Scene;
 
 /// 2D Young's modulus of graphene (N/m), typical literature value.
 pub const YOUNG_MODULUS: f64 = 340.0;
@@ -108,9 +108,10 @@ impl GrapheneParams {
 
     /// From a check scene: `model.stretchability` is the target `k`; the
     /// `[check]` keys override the inputs.
-    pub fn from_scene(scene: &Scene, _quick: bool) -> Self {
+    pub fn from_scene(c: &CheckScene, _quick: bool) -> Self {
+        let scene = &c.scene;
         let d = Self::default();
-        let k = CheckKeys::new(scene, false);
+        let k = CheckKeys::new(c, false);
         Self {
             young_modulus: k.value(|c| c.young_modulus, d.young_modulus),
             poisson_ratio: k.value(|c| c.poisson_ratio, d.poisson_ratio),

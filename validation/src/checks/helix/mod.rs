@@ -56,8 +56,8 @@ use serde::Serialize;
 use self::measure::{free_edges, periodic_patch_energies};
 use self::verdicts::{edge_results, periodic_results, restrict_to_interaction, series};
 use super::keys::CheckKeys;
+use super::scene::CheckScene;
 use super::{CheckResult, Series};
-use crate::scene::Scene;
 
 /// Parameters of the helix check.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -122,13 +122,14 @@ impl HelixParams {
 
     /// From a check scene (`mesh.side`, `mesh.spacing`,
     /// `model.stretchability · model.spring_stiffness` as `kθ`, `[check]`).
-    pub fn from_scene(scene: &Scene, quick: bool) -> Self {
+    pub fn from_scene(c: &CheckScene, quick: bool) -> Self {
+        let scene = &c.scene;
         let base = if quick {
             Self::quick()
         } else {
             Self::default()
         };
-        let k = CheckKeys::new(scene, quick);
+        let k = CheckKeys::new(c, quick);
         Self {
             side: k.side(base.side),
             spacing: scene.mesh.spacing,

@@ -60,8 +60,8 @@ use std::time::Instant;
 use serde::Serialize;
 
 use self::rulings::{Profile, RulingComparison};
+use super::scene::CheckScene;
 use super::CheckResult;
-use crate::scene::Scene;
 
 /// Nominal aspect ratios: `(label, a)`.
 pub fn aspect_ratios(quick: bool) -> Vec<(String, f64)> {
@@ -110,7 +110,8 @@ pub fn decades(k_min: f64) -> Vec<f64> {
 }
 
 impl LimitParams {
-    pub fn from_scene(scene: &Scene, quick: bool) -> Self {
+    pub fn from_scene(c: &CheckScene, quick: bool) -> Self {
+        let scene = &c.scene;
         let k_min = if quick {
             1e-5
         } else {

@@ -29,20 +29,21 @@ pub use section::moduli_section;
 
 use super::fit::ConstrainedFit;
 use super::keys::CheckKeys;
+use super::scene::CheckScene;
 use super::{CheckResult, Series};
 use crate::mutant::Mutant;
-use crate::scene::Scene;
 
 /// From a check scene: `mesh.side`, `mesh.spacing`,
 /// `model.spring_stiffness` (`k_l`), `model.stretchability` (`kθ =
 /// k·k_l` in units `w = 1`) and the `[check]` keys.
-pub fn params(scene: &Scene, quick: bool) -> ModuliParams {
+pub fn params(c: &CheckScene, quick: bool) -> ModuliParams {
+    let scene = &c.scene;
     let base = if quick {
         ModuliParams::quick()
     } else {
         ModuliParams::default()
     };
-    let k = CheckKeys::new(scene, quick);
+    let k = CheckKeys::new(c, quick);
     ModuliParams {
         side: k.side(base.side),
         spacing: scene.mesh.spacing,

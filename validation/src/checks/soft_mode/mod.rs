@@ -71,8 +71,8 @@ use latcon::minimise::{ModeClass, Modes, Objective};
 use serde::Serialize;
 
 use super::keys::CheckKeys;
+use super::scene::CheckScene;
 use super::{CheckResult, Series};
-use crate::scene::Scene;
 
 /// Overlap `|v·û|` from which the soft mode reads as sliding.
 pub const SLIDING_OVERLAP: f64 = 0.9;
@@ -120,8 +120,9 @@ fn row_series(max_rows: usize) -> Vec<usize> {
 }
 
 impl SoftModeParams {
-    pub fn from_scene(scene: &Scene, quick: bool) -> Self {
-        let keys = CheckKeys::new(scene, quick);
+    pub fn from_scene(c: &CheckScene, quick: bool) -> Self {
+        let scene = &c.scene;
+        let keys = CheckKeys::new(c, quick);
         let max_rows = keys.size(|c| c.max_rows, |q| q.max_rows, if quick { 8 } else { 16 });
         let all_k = vec![1e-4, 1e-3, 1e-2, 1e-1];
         SoftModeParams {

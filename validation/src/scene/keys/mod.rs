@@ -4,7 +4,7 @@
 //! allowed values — the one table the CLI, the validator's messages and the
 //! README's key list come from) and [`apply_overrides`].
 
-use super::schema::{CheckKind, MeshKind, ModelKind, StartShape};
+use super::schema::{MeshKind, ModelKind, StartShape};
 use super::validate::SceneError;
 use latcon::minimise::{Globalisation, LinearSolver, Method};
 use latcon_fem::{BendingDiscretisation, GaussianBoundary, StretchingLaw};
@@ -80,28 +80,30 @@ pub struct KeyInfo {
     pub allowed: Allowed,
 }
 
+#[macro_export]
 macro_rules! key {
     ($path:literal, $alias:expr, $kind:ident, $allowed:literal) => {
-        KeyInfo {
+        $crate::scene::keys::KeyInfo {
             path: $path,
             alias: $alias,
-            kind: ValueKind::$kind,
-            allowed: Allowed::Text($allowed),
+            kind: $crate::scene::keys::ValueKind::$kind,
+            allowed: $crate::scene::keys::Allowed::Text($allowed),
         }
     };
 }
 
 /// A key whose values are a registry's names.
+#[macro_export]
 macro_rules! names_key {
     ($path:literal, $alias:expr, $names:expr, $note:literal) => {
         names_key!($path, $alias, $names, $note, &[])
     };
     ($path:literal, $alias:expr, $names:expr, $note:literal, $also:expr) => {
-        KeyInfo {
+        $crate::scene::keys::KeyInfo {
             path: $path,
             alias: $alias,
-            kind: ValueKind::Str,
-            allowed: Allowed::Names {
+            kind: $crate::scene::keys::ValueKind::Str,
+            allowed: $crate::scene::keys::Allowed::Names {
                 names: $names,
                 note: $note,
                 also: $also,
@@ -111,7 +113,10 @@ macro_rules! names_key {
 }
 
 /// The names of a registry's `ALL`, in its order.
-fn names_of<T, const N: usize>(all: [T; N], name: impl Fn(T) -> &'static str) -> Vec<&'static str> {
+pub fn names_of<T, const N: usize>(
+    all: [T; N],
+    name: impl Fn(T) -> &'static str,
+) -> Vec<&'static str> {
     all.into_iter().map(name).collect()
 }
 
@@ -347,103 +352,36 @@ pub const KEYS: &[KeyInfo] = &[
     ),
     key!("output.vtu", None, Bool, "true | false"),
     key!("output.history", None, Bool, "true | false"),
-    names_key!(
-        "check.kind",
-        Some("check"),
-        || names_of(CheckKind::ALL, CheckKind::as_str),
-        ""
-    ),
-    key!(
-        "check.angles",
-        Some("angles"),
-        Int,
-        "integer 3 ..= 360 (lattice angles φ; an isotropy spread needs at least 3)"
-    ),
-    key!(
-        "check.radii",
-        Some("radii"),
-        Int,
-        "integer 4 ..= 64 (radii per probe)"
-    ),
-    key!(
-        "check.min_curvature",
-        None,
-        Float,
-        "9.9e-10 ≤ min_curvature, max_curvature/min_curvature ≥ 1.00045 (r0/r; the bending fit extrapolates to r0/r → 0)"
-    ),
-    key!(
-        "check.max_curvature",
-        None,
-        Float,
-        "min_curvature < max_curvature ≤ 0.5 (r0/r)"
-    ),
-    key!(
-        "check.strains",
-        Some("strains"),
-        Int,
-        "integer 3 ..= 64 (strain magnitudes, each ±; the membrane fit has 5 unknowns)"
-    ),
-    key!("check.max_strain", None, Float, "0 < max_strain ≤ 0.5"),
-    key!(
-        "check.max_rows",
-        None,
-        Int,
-        "power of two 8 ..= 256 (helix strips m = 2, 4, …)"
-    ),
-    key!(
-        "check.per_row",
-        None,
-        Int,
-        "integer 8 ..= 4096 (helix strips N_l)"
-    ),
-    key!(
-        "check.relaxed_max_side",
-        None,
-        Int,
-        "integer 3 ..= 2048 (dilatation, relaxed variant)"
-    ),
-    key!(
-        "check.young_modulus",
-        None,
-        Float,
-        "finite, > 0 (N/m; graphene)"
-    ),
-    key!("check.poisson_ratio", None, Float, "-1 < ν < 1 (graphene)"),
-    key!(
-        "check.bending_modulus",
-        None,
-        Float,
-        "finite, > 0 (N m; graphene)"
-    ),
-    key!(
-        "check.area_modulus_bound",
-        None,
-        Float,
-        "finite, > 0 (N/m; graphene)"
-    ),
-    key!(
-        "check.quick.side",
-        None,
-        Int,
-        "integer 1 ..= 2048 (≥ 3 for periodic)"
-    ),
-    key!("check.quick.angles", None, Int, "integer 3 ..= 360"),
-    key!("check.quick.radii", None, Int, "integer 4 ..= 64"),
-    key!("check.quick.strains", None, Int, "integer 3 ..= 64"),
-    key!("check.quick.max_rows", None, Int, "power of two 8 ..= 256"),
-    key!("check.quick.per_row", None, Int, "integer 8 ..= 4096"),
-    key!(
-        "check.quick.relaxed_max_side",
-        None,
-        Int,
-        "integer 3 ..= 2048"
-    ),
 ];
 
-/// Finds a key by dotted path or alias.
+/// Finds a scene key by dotted path or alias.
 pub fn find_key(name: &str) -> Option<&'static KeyInfo> {
-    KEYS.iter()
+    find_key_in(KEYS, name)
+}
+
+/// Finds a key of `keys` by dotted path or alias.
+pub fn find_key_in<'k>(keys: &'k [KeyInfo], name: &str) -> Option<&'k KeyInfo> {
+    keys.iter()
         .find(|k| k.path == name || k.alias == Some(name))
+}
+
+/// The error for key `path` of `keys` set to `value`, out of its range.
+///
+/// # Panics
+/// If `path` is not in `keys` (a validator naming a key it does not own).
+pub fn out_of_range(
+    keys: &[KeyInfo],
+    source: &str,
+    path: &str,
+    value: impl std::fmt::Display,
+) -> SceneError {
+    let key = find_key_in(keys, path).expect("validated key is in its table");
+    SceneError::BadValue {
+        origin: source.to_string(),
+        key: describe(key),
+        value: value.to_string(),
+        allowed: key.allowed.to_string(),
+    }
 }
 
 /// Display name of a key: `model.stretchability (k)`.
@@ -480,6 +418,17 @@ pub fn apply_overrides(
     overrides: &[String],
     source: &str,
 ) -> Result<(), SceneError> {
+    apply_overrides_in(KEYS, value, overrides, source)
+}
+
+/// [`apply_overrides`] with the keys of `keys` (a table of another
+/// document kind, such as a check scene's).
+pub fn apply_overrides_in(
+    keys: &[KeyInfo],
+    value: &mut toml::Value,
+    overrides: &[String],
+    source: &str,
+) -> Result<(), SceneError> {
     for spec in overrides {
         let Some((name, raw)) = spec.split_once('=') else {
             return Err(SceneError::BadOverride {
@@ -489,11 +438,11 @@ pub fn apply_overrides(
             });
         };
         let (name, raw) = (name.trim(), raw.trim());
-        let Some(key) = find_key(name) else {
+        let Some(key) = find_key_in(keys, name) else {
             return Err(SceneError::UnknownKey {
                 origin: format!("--set {spec} ({source})"),
                 key: name.to_string(),
-                known: KEYS
+                known: keys
                     .iter()
                     .map(|k| match k.alias {
                         Some(a) => format!("{a} ({})", k.path),
@@ -543,7 +492,16 @@ pub fn apply_overrides(
 /// allowed names (serde's message names neither the dotted key nor
 /// `none`).
 pub fn check_names(value: &toml::Value, source: &str) -> Result<(), SceneError> {
-    for key in KEYS {
+    check_names_in(KEYS, value, source)
+}
+
+/// [`check_names`] with the keys of `keys`.
+pub fn check_names_in(
+    keys: &[KeyInfo],
+    value: &toml::Value,
+    source: &str,
+) -> Result<(), SceneError> {
+    for key in keys {
         let mut at = Some(value);
         for part in key.path.split('.') {
             at = at.and_then(|v| v.get(part));

@@ -83,7 +83,6 @@ fn listed_names_are_the_serde_names_of_all() {
         ("minimiser.method", serde_names(Method::ALL)),
         ("minimiser.globalisation", serde_names(Globalisation::ALL)),
         ("minimiser.linear_solver", serde_names(LinearSolver::ALL)),
-        ("check.kind", serde_names(CheckKind::ALL)),
     ];
     for (path, mut expected) in cases {
         if matches!(path, "model.bending" | "model.stretching") {
