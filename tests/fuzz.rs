@@ -16,7 +16,7 @@
 //!
 //! Bounded run (part of `cargo test`, deterministic, a few seconds):
 //! 20 000 inputs in all (about a second). Long run:
-//! `LATCON_FUZZ_CASES=1000000 cargo test -p latcon-validation --test fuzz -- --nocapture`
+//! `LATCON_FUZZ_CASES=1000000 cargo test -p latcon-cli --test fuzz -- --nocapture`
 //! (the test profile is optimised; `--release` works too, after a release
 //! build). vtkio's legacy parser prints nom's parse errors to stdout; the
 //! lines that matter start with `fuzz`.
@@ -30,12 +30,12 @@ use std::path::Path;
 
 use latcon::io::{parse_mesh_bytes, FileFormat, VtuFields};
 use latcon::mesh::{mesh_from_reference, strip, LatticeMesh};
-use latcon_validation::checks::scene::{builtin_check_scenes, parse_check_scene, CHECK_KEYS};
-use latcon_validation::run::checkpoint::{parse_checkpoint, Checkpoint};
-use latcon_validation::run::start_file::parse_start;
-use latcon_validation::scene::{self, builtin_scenes, KEYS};
-use latcon_validation::sweep::record::{ok_record, parse_case, InitialShape};
-use latcon_validation::sweep::{GridChoice, Resolution, Sweep, SweepOptions};
+use latcon_checks::scene::{builtin_check_scenes, parse_check_scene, CHECK_KEYS};
+use latcon_scene::run::checkpoint::{parse_checkpoint, Checkpoint};
+use latcon_scene::run::start_file::parse_start;
+use latcon_scene::{self as scene, builtin_scenes, KEYS};
+use latcon_study::sweep::record::{ok_record, parse_case, InitialShape};
+use latcon_study::sweep::{GridChoice, Resolution, Sweep, SweepOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -291,9 +291,9 @@ fn case_seed() -> Vec<u8> {
     )
     .unwrap();
     let case = &sweep.cases[0];
-    let outcome = latcon_validation::run::run_scene(&case.scene, "fuzz", false).unwrap();
+    let outcome = latcon_scene::run::run_scene(&case.scene, "fuzz", false).unwrap();
     let initial = InitialShape::SceneStart {
-        shape: latcon_validation::scene::StartShape::Sadowsky,
+        shape: latcon_scene::StartShape::Sadowsky,
     };
     let record = ok_record(&sweep, case, &outcome, &initial);
     latcon::io::to_json_pretty(&record).unwrap()

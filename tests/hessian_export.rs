@@ -9,8 +9,8 @@
 
 use std::process::Command;
 
-use latcon_validation::run::run_scene;
-use latcon_validation::scene;
+use latcon_scene as scene;
+use latcon_scene::run::run_scene;
 
 #[test]
 fn exported_hessian_and_gradient_read_back_equal() {

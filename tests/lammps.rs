@@ -13,8 +13,8 @@
 use std::path::Path;
 use std::process::Command;
 
-use latcon_validation::export::{lammps, lammps_export};
-use latcon_validation::scene;
+use latcon_cli::export::{lammps, lammps_export};
+use latcon_scene as scene;
 
 fn lmp_available() -> bool {
     Command::new("lmp")

@@ -1,6 +1,6 @@
 //! Can the report's checks fail? `latcon report --quick --mutants` reruns
 //! the whole quick report under every deliberately wrong model
-//! (`latcon_validation::mutant`) and this test asserts what that must show:
+//! (`latcon_scene::mutant`) and this test asserts what that must show:
 //!
 //! * every check of the summary has an entry under `data.mutants`, with
 //!   its verdict under the true model (`none`) and under each mutant;
@@ -12,7 +12,7 @@
 //!   `mobius.psi-decreases-with-k` is not a claim.
 //!
 //! It runs the binary, as a user would. (A mutant is a value passed to
-//! where models are built, `latcon_validation::mutant`: nothing of it
+//! where models are built, `latcon_scene::mutant`: nothing of it
 //! outlives the run it was given to.)
 
 use std::collections::BTreeSet;
@@ -40,7 +40,7 @@ fn every_counted_check_fails_under_some_mutant() {
         .iter()
         .map(|m| m["name"].as_str().unwrap().to_string())
         .collect();
-    assert_eq!(mutants.len(), latcon_validation::mutant::Mutant::ALL.len());
+    assert_eq!(mutants.len(), latcon_scene::mutant::Mutant::ALL.len());
 
     let ids: Vec<String> = results["summary"]["rows"]
         .as_array()

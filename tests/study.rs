@@ -5,7 +5,7 @@
 //! verdicts.
 
 use latcon_report::{Block, Report, Verdict};
-use latcon_validation::study::{mobius_study, StudyOptions, StudySize};
+use latcon_study::{mobius_study, StudyOptions, StudySize};
 
 #[test]
 fn quick_study_end_to_end() {
@@ -208,8 +208,8 @@ fn check_bending_moduli(dir: &std::path::Path, c: &serde_json::Value) {
         latcon::mesh::StripSize::from_aspect_ratio(a_pi as f64 * std::f64::consts::PI, m, 1.0)
             .unwrap();
     let mesh = latcon::mesh::mobius(m, size.per_row, size.spacing).unwrap();
-    let state = latcon_validation::sweep::runner::state_path(&dir.join("sweeps/quick-main"), id);
-    let x = latcon_validation::sweep::runner::read_state(&state).unwrap();
+    let state = latcon_study::sweep::runner::state_path(&dir.join("sweeps/quick-main"), id);
+    let x = latcon_study::sweep::runner::read_state(&state).unwrap();
     let curv = vertex_curvatures(&mesh.mesh, &x, Default::default()).unwrap();
     let int_h2: f64 = curv
         .area

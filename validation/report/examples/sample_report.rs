@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo run -p latcon-report --example sample_report -- /tmp/sample
-//! validation/scripts/render-report.sh /tmp/sample     # PNG screenshot
+//! validation/report/scripts/render-report.sh /tmp/sample     # PNG screenshot
 //! ```
 
 use std::path::PathBuf;

@@ -1,0 +1,130 @@
+//! The moduli check: the lattice's continuum moduli, measured by
+//! `latcon-moduli` (probes of homogeneous deformations of a periodic patch
+//! and the constrained fit; its crate docs derive what each probe
+//! measures), against the SI's printed values and the true-area
+//! derivation (docs/design.md §6.1; SI "Connection between lattice and
+//! continuum models").
+//!
+//! Expected from the true area per lattice point `√3r0²/2`: `μ = 3√3kθ/4`,
+//! `μ̄ = −√3kθ/2`, `λ = μ_sh = √3k_l/4` — half the SI's printed bending
+//! values, which assign one triangle `√3r0²/4` to each point.
+//!
+//! Files: this one (the results, the parameters from a check scene), `run`
+//! (table, verdicts and series from the measurement), `verdicts`,
+//! `section`, `tests`.
+
+mod run;
+mod section;
+mod verdicts;
+
+use latcon_fem::Moduli;
+use serde::Serialize;
+
+pub use self::run::try_run_with;
+pub use latcon_moduli::{
+    expected_moduli, ModuliParams, Probe, BENDING_POWERS, MEMBRANE_POWERS, MIN_BENDING_RADII,
+    MIN_STRAINS,
+};
+pub use section::moduli_section;
+
+use super::fit::ConstrainedFit;
+use super::keys::CheckKeys;
+use super::scene::CheckScene;
+use super::{CheckResult, Series};
+use latcon_scene::mutant::Mutant;
+
+/// From a check scene: `mesh.side`, `mesh.spacing`,
+/// `model.spring_stiffness` (`k_l`), `model.stretchability` (`kθ =
+/// k·k_l` in units `w = 1`) and the `[check]` keys.
+pub fn params(c: &CheckScene, quick: bool) -> ModuliParams {
+    let scene = &c.scene;
+    let base = if quick {
+        ModuliParams::quick()
+    } else {
+        ModuliParams::default()
+    };
+    let k = CheckKeys::new(c, quick);
+    ModuliParams {
+        side: k.side(base.side),
+        spacing: scene.mesh.spacing,
+        k_l: scene.model.spring_stiffness,
+        k_theta: scene.model.stretchability * scene.model.spring_stiffness,
+        angles: k.size(|c| c.angles, |q| q.angles, base.angles),
+        radii: k.size(|c| c.radii, |q| q.radii, base.radii),
+        min_curvature: k.value(|c| c.min_curvature, base.min_curvature),
+        max_curvature: k.value(|c| c.max_curvature, base.max_curvature),
+        strains: k.size(|c| c.strains, |q| q.strains, base.strains),
+        max_strain: k.value(|c| c.max_strain, base.max_strain),
+        bending: scene.model.lattice_bending,
+    }
+}
+
+/// One modulus in the comparison table.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModulusRow {
+    pub symbol: String,
+    pub name: String,
+    /// Measured value (absolute units).
+    pub measured: f64,
+    /// As printed in the SI (or the source the SI cites), absolute.
+    pub si: f64,
+    /// The true-area derivation (docs/design.md §6.1), absolute.
+    pub lattice_exact: f64,
+    pub ratio_to_si: f64,
+    /// Where the SI value comes from.
+    pub si_source: String,
+    /// Relative residual of the fit the value comes from (0 for direct
+    /// leading coefficients).
+    pub fit_residual: f64,
+}
+
+/// Everything the moduli check measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModuliResults {
+    pub params: ModuliParams,
+    pub bending_probes: Vec<Probe>,
+    pub membrane_probes: Vec<Probe>,
+    pub triangle_probe: Probe,
+    /// `(μ, μ̄)/kθ`.
+    pub bending_fit: ConstrainedFit,
+    /// `(λ, μ_sh)/k_l`.
+    pub membrane_fit: ConstrainedFit,
+    pub table: Vec<ModulusRow>,
+    /// The `fitted` moduli set (absolute, for `params.k_l`, `k_theta`).
+    pub fitted: Moduli,
+    pub results: Vec<CheckResult>,
+    pub series: Vec<Series>,
+    /// Seconds.
+    pub wall_time: f64,
+}
+
+/// Runs the moduli check with the default (`quick = false`) or reduced
+/// sizes.
+pub fn run(quick: bool) -> ModuliResults {
+    run_with(
+        &if quick {
+            ModuliParams::quick()
+        } else {
+            ModuliParams::default()
+        },
+        None,
+    )
+}
+
+/// Runs the moduli check with explicit parameters.
+///
+/// # Panics
+/// If a fit's QP fails, which it does not for the parameters scene
+/// validation accepts (a curvature range too narrow to extrapolate from is
+/// refused there); [`try_run_with`] returns the error instead.
+pub fn run_with(p: &ModuliParams, mutant: Option<Mutant>) -> ModuliResults {
+    try_run_with(p, mutant).unwrap_or_else(|e| panic!("moduli check: {e}"))
+}
+
+/// Tolerance on a fitted modulus: the polynomial extrapolation to zero
+/// amplitude leaves errors of the order of the first omitted term (`~x⁸`
+/// relative to `x²` at `x ≤ 0.1`, i.e. ≲ 1e-7), far below any claim.
+pub(crate) const FIT_TOLERANCE: f64 = 1e-6;
+
+#[cfg(test)]
+mod tests;

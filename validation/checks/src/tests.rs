@@ -1,0 +1,279 @@
+//! Check tests: verdicts of a comparison, the built-in check scenes against
+//! the defaults, a panic inside a check, check-scene validation, the
+//! observed order of a power law.
+
+use super::scene::{
+    builtin_check_scene, builtin_check_scenes, load_check_scene, parse_check_scene, CHECK_KEYS,
+};
+use super::spec::CheckKind;
+use super::*;
+
+#[test]
+fn compare_sets_verdicts() {
+    let r = CheckResult::compare(
+        "a",
+        "t",
+        "c",
+        2.0,
+        2.0 + 1e-9,
+        1e-8,
+        ToleranceKind::Relative,
+    );
+    assert!(r.pass && r.verdict == Verdict::Holds && !r.is_erratum);
+    let r = CheckResult::compare("a", "t", "c", 2.0, 2.1, 1e-8, ToleranceKind::Relative);
+    assert!(!r.pass && r.verdict == Verdict::Fails && r.is_failure());
+    let r = CheckResult::compare("a", "t", "c", 0.0, 1e-9, 1e-8, ToleranceKind::Absolute);
+    assert!(r.pass);
+    let r = CheckResult::compare("a", "t", "c", 1.0, f64::NAN, 1e-8, ToleranceKind::Absolute);
+    assert_eq!(r.verdict, Verdict::Inconclusive);
+    // an SI value the measurement contradicts is an erratum, not a failure
+    let r = CheckResult::si_value("a", "t", "c", 2.0, 1.0, 1e-6, ToleranceKind::Relative);
+    assert!(r.is_erratum && !r.is_failure() && (r.ratio() - 0.5).abs() < 1e-15);
+    let r = CheckResult::si_value("a", "t", "c", 2.0, 2.0, 1e-6, ToleranceKind::Relative);
+    assert!(!r.is_erratum && r.pass);
+    let s = Summary::of(&[
+        CheckResult::si_value("a", "t", "c", 2.0, 1.0, 1e-6, ToleranceKind::Relative),
+        CheckResult::compare("b", "t", "c", 1.0, 1.0, 1e-6, ToleranceKind::Relative),
+        CheckResult::informational("c", "t", "c", 0.0, 3.0),
+    ]);
+    assert_eq!(
+        s,
+        Summary {
+            holds: 1,
+            failures: 0,
+            errata: 1,
+            inconclusive: 1
+        }
+    );
+}
+
+#[test]
+fn builtin_check_scenes_run_and_match_the_defaults() {
+    let mut kinds = Vec::new();
+    for b in builtin_check_scenes() {
+        let (scene, _) = load_check_scene(b.name, &[]).unwrap();
+        let check = &scene.check;
+        kinds.push(check.kind);
+        // the scene files state the checks' default parameters
+        match check.kind {
+            CheckKind::Moduli => {
+                assert_eq!(
+                    moduli::params(&scene, false),
+                    moduli::ModuliParams::default()
+                );
+                assert_eq!(moduli::params(&scene, true), moduli::ModuliParams::quick());
+            }
+            CheckKind::Helix => {
+                assert_eq!(
+                    helix::HelixParams::from_scene(&scene, false),
+                    helix::HelixParams::default()
+                );
+                assert_eq!(
+                    helix::HelixParams::from_scene(&scene, true),
+                    helix::HelixParams::quick()
+                );
+            }
+            CheckKind::Dilatation => {
+                assert_eq!(
+                    dilatation::DilatationParams::from_scene(&scene, false),
+                    dilatation::DilatationParams::default()
+                );
+                assert_eq!(
+                    dilatation::DilatationParams::from_scene(&scene, true),
+                    dilatation::DilatationParams::quick()
+                );
+            }
+            CheckKind::Graphene => {
+                assert_eq!(
+                    graphene::GrapheneParams::from_scene(&scene, false),
+                    graphene::GrapheneParams::default()
+                );
+            }
+            CheckKind::SoftMode => {
+                // the series its scene file's comment promises
+                let full = soft_mode::SoftModeParams::from_scene(&scene, false);
+                assert_eq!(full.rows, [4, 6, 8, 12, 16]);
+                assert_eq!(full.stretchabilities, [1e-4, 1e-3, 1e-2, 1e-1]);
+                assert_eq!(full.rows_for_stretchability, 8);
+                let quick = soft_mode::SoftModeParams::from_scene(&scene, true);
+                assert_eq!(quick.rows, [4, 6, 8]);
+                assert_eq!(quick.stretchabilities, [1e-3, 1e-2, 1e-1]);
+            }
+            CheckKind::InextensibleLimit => {
+                // the grid its scene file's comment promises
+                let full = inextensible::LimitParams::from_scene(&scene, false);
+                assert_eq!(full.stretchabilities, [1e-3, 1e-4, 1e-5, 1e-6, 1e-7]);
+                assert_eq!((full.rows, full.fine_rows, full.nodes), (8, 12, 48));
+                assert_eq!(full.aspect_ratios.len(), 4);
+                let quick = inextensible::LimitParams::from_scene(&scene, true);
+                assert_eq!(quick.stretchabilities, [1e-3, 1e-4, 1e-5]);
+                assert_eq!((quick.rows, quick.fine_rows, quick.nodes), (4, 8, 32));
+            }
+        }
+        let v = run_check_scene(&scene, true).unwrap();
+        let s: Summary = serde_json::from_value(v["summary"].clone()).unwrap();
+        assert_eq!(s.failures, 0, "{}: {s:?}", scene.scene.name);
+        // the SI checks report the SI's errata; the soft mode is no SI claim
+        let si_claims = !matches!(
+            check.kind,
+            CheckKind::SoftMode | CheckKind::InextensibleLimit
+        );
+        assert!(
+            s.holds > 0 && (s.errata > 0) == si_claims,
+            "{}: {s:?}",
+            scene.scene.name
+        );
+        // every result survives a JSON round trip (no NaN → null)
+        let rs: Vec<CheckResult> = serde_json::from_value(v["results"]["results"].clone()).unwrap();
+        assert!(!rs.is_empty());
+        assert_eq!(Summary::of(&rs), s);
+    }
+    assert_eq!(
+        kinds,
+        [
+            CheckKind::Moduli,
+            CheckKind::Helix,
+            CheckKind::Dilatation,
+            CheckKind::Graphene,
+            CheckKind::SoftMode,
+            CheckKind::InextensibleLimit
+        ]
+    );
+    // a scene without [check] is no check scene
+    assert!(load_check_scene("mobius", &[]).is_err());
+}
+
+#[test]
+fn a_panic_inside_a_check_is_an_error() {
+    // parameters scene validation refuses (2 strain magnitudes: an
+    // underdetermined membrane fit, which asserts in its QR), set
+    // behind the validator's back: the check panics, and
+    // run_check_scene reports it instead of unwinding into `latcon run`
+    // (exit 101 before)
+    let (mut scene, _) = load_check_scene("moduli", &[]).unwrap();
+    scene.check.quick.strains = Some(2);
+    let e = run_check_scene(&scene, true).unwrap_err();
+    assert!(e.starts_with("panic: ") && e.contains("unknowns"), "{e}");
+}
+
+#[test]
+fn check_scene_validation() {
+    let base = builtin_check_scene("helix").unwrap().toml;
+    let bad = |set: &[&str]| {
+        let o: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        parse_check_scene(base, "test", &o, None)
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(bad(&["angles=0"]).contains("check.angles"));
+    assert!(bad(&["radii=2"]).contains("check.radii"));
+    assert!(bad(&["check.max_rows=12"]).contains("check.max_rows"));
+    assert!(bad(&["check.min_curvature=0.2", "check.max_curvature=0.1"]).contains("min_curvature"));
+    assert!(bad(&["method=newton"]).contains("minimiser.method = none"));
+    assert!(bad(&["terms=all"]).contains("bending-only"));
+    assert!(bad(&["start=cylinder"]).contains("[start]"));
+    assert!(bad(&["check=dilatation"]).contains("triangle or rhombus"));
+    // fewer strain magnitudes than the membrane fit has unknowns
+    // (moduli::MIN_STRAINS, from MEMBRANE_POWERS) is rejected, the
+    // minimum itself accepted; the key table states the same minimum
+    let m = builtin_check_scene("moduli").unwrap().toml;
+    let below = format!("strains={}", moduli::MIN_STRAINS - 1);
+    let e = parse_check_scene(m, "test", &[below], None).unwrap_err();
+    assert!(e.to_string().contains("check.strains"), "{e}");
+    let at = format!("strains={}", moduli::MIN_STRAINS);
+    assert!(parse_check_scene(m, "test", &[at], None).is_ok());
+    for (path, min) in [
+        ("check.strains", moduli::MIN_STRAINS),
+        ("check.quick.strains", moduli::MIN_STRAINS),
+        ("check.angles", MIN_ANGLES),
+        ("check.quick.angles", MIN_ANGLES),
+    ] {
+        let allowed = latcon_scene::keys::find_key_in(CHECK_KEYS, path)
+            .unwrap()
+            .allowed
+            .text();
+        let want = format!("integer {min} ..=");
+        assert!(allowed.starts_with(&want), "{path}: {allowed}");
+    }
+    // isotropy needs a spread: fewer angles than MIN_ANGLES are refused
+    // (one angle used to pass every isotropy check with nothing compared)
+    for set in ["angles=1", "angles=2", "check.quick.angles=2"] {
+        assert!(bad(&[set]).contains("angles"), "{set}");
+    }
+    assert!(parse_check_scene(base, "test", &["angles=3".into()], None).is_ok());
+    // curvature ranges the bending fit cannot extrapolate from (the
+    // moduli QP failed on them, or μ came out 50 % off): equal bounds,
+    // a range narrower than the derived minimum ratio, a lower bound
+    // below the fit's underflow floor, and a bound that crosses the
+    // check's default other bound
+    let ratio = super::validate::min_curvature_ratio();
+    let floor = probe::smallest_curvature();
+    for scene in ["moduli", "helix"] {
+        let toml = builtin_check_scene(scene).unwrap().toml;
+        let parse = |set: &[String]| parse_check_scene(toml, "test", set, None);
+        let narrow = format!("check.max_curvature={}", 0.1 * ratio * (1.0 - 1e-9));
+        let wide = format!("check.max_curvature={}", 0.1 * ratio * (1.0 + 1e-9));
+        for set in [
+            vec![
+                "check.min_curvature=0.1".into(),
+                "check.max_curvature=0.1".into(),
+            ],
+            vec![
+                "check.min_curvature=0.1".into(),
+                "check.max_curvature=0.1000000001".into(),
+            ],
+            vec!["check.min_curvature=0.1".into(), narrow],
+            vec![
+                "check.min_curvature=1e-300".into(),
+                "check.max_curvature=2e-300".into(),
+            ],
+            vec![
+                format!("check.min_curvature={}", floor * 0.99),
+                "check.max_curvature=0.1".into(),
+            ],
+            vec!["check.min_curvature=0.2".into()],
+        ] {
+            let e = parse(&set).unwrap_err().to_string();
+            assert!(e.contains("min_curvature"), "{scene} {set:?}: {e}");
+        }
+        // at the limits the checks run (and do not panic in the fit)
+        for set in [
+            vec!["check.min_curvature=0.1".into(), wide],
+            vec![
+                format!("check.min_curvature={}", floor * 1.01),
+                format!("check.max_curvature={}", floor * 10.0),
+            ],
+        ] {
+            let s = parse(&set).unwrap_or_else(|e| panic!("{scene} {set:?}: {e}"));
+            run_check_scene(&s, true).unwrap_or_else(|e| panic!("{scene} {set:?}: {e}"));
+        }
+    }
+    // the key table states the derived limits
+    let allowed = latcon_scene::keys::find_key_in(CHECK_KEYS, "check.min_curvature")
+        .unwrap()
+        .allowed
+        .text();
+    assert!(allowed.contains(&format!("{floor:.1e}")), "{allowed}");
+    assert!(allowed.contains(&format!("{ratio:.5}")), "{allowed}");
+    let g = builtin_check_scene("graphene").unwrap().toml;
+    let e = parse_check_scene(g, "test", &["check.poisson_ratio=1.5".into()], None).unwrap_err();
+    assert!(e.to_string().contains("check.poisson_ratio"));
+    // overrides reach the parameters
+    let s = parse_check_scene(
+        base,
+        "test",
+        &["angles=7".into(), "check.quick.angles=5".into()],
+        None,
+    )
+    .unwrap();
+    assert_eq!(helix::HelixParams::from_scene(&s, false).angles, 7);
+    assert_eq!(helix::HelixParams::from_scene(&s, true).angles, 5);
+}
+
+#[test]
+fn observed_order_of_a_power_law() {
+    let x = geometric(0.01, 0.1, 5);
+    assert!((x[4] - 0.1).abs() < 1e-15 && (x[0] - 0.01).abs() < 1e-17);
+    let y: Vec<f64> = x.iter().map(|v| 3.0 * v * v).collect();
+    assert!((log_log_slope(&x, &y) - 2.0).abs() < 1e-12);
+}

@@ -1,3 +1,0 @@
-fn main() {
-    std::process::exit(latcon_validation::cli::main());
-}
