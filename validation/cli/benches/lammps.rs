@@ -22,16 +22,20 @@ fn main() {
         println!("SKIPPED: `lmp` (LAMMPS) is not on PATH; apt-get install lammps");
         return;
     }
-    let m = std::env::var("LATCON_BENCH_M").unwrap_or_else(|_| "16".into());
-    let k = std::env::var("LATCON_BENCH_K").unwrap_or_else(|_| "1e-3".into());
-    let set: Vec<String> = [
-        "a=4pi".to_string(),
-        format!("m={m}"),
-        format!("k={k}"),
-        "gtol=1e-8".to_string(),
-    ]
-    .to_vec();
-    let (scene, source) = scene::load("mobius", &set).unwrap();
+    let env = |name: &str, default: &str| std::env::var(name).unwrap_or_else(|_| default.into());
+    let m: usize = env("LATCON_BENCH_M", "16")
+        .parse()
+        .expect("LATCON_BENCH_M: an integer");
+    let k: f64 = env("LATCON_BENCH_K", "1e-3")
+        .parse()
+        .expect("LATCON_BENCH_K: a number");
+    let (base, source) = scene::load("mobius", &[]).unwrap();
+    let scene = base
+        .with_strip(4.0 * std::f64::consts::PI, m)
+        .with_stretchability(k)
+        .with_gradient_tolerance(1e-8)
+        .validated(&source)
+        .unwrap();
     let export = lammps_export(&scene).unwrap();
     let dir = tempfile::tempdir().unwrap();
     lammps::write(&export, dir.path()).unwrap();

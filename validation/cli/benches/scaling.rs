@@ -16,6 +16,8 @@
 
 use std::path::Path;
 
+use latcon::minimise::LinearSolver;
+
 use latcon_study::scaling::{fit_power_law, measure_point, ScalingPlan};
 
 fn main() {
@@ -31,12 +33,13 @@ fn main() {
     let exe = Path::new(env!("CARGO_BIN_EXE_latcon"));
     println!("a = 4π, k = 1e-3, lattice, {iterations} Newton iterations per case");
     println!("solver  m     points   first(s)  steady(s)  CG its   KB/vertex");
-    for solver in ["direct", "krylov"] {
+    for solver in [LinearSolver::Direct, LinearSolver::Krylov] {
         let plan = ScalingPlan {
             rows: ms.clone(),
             iterations,
-            linear_solver: solver.into(),
+            linear_solver: solver,
         };
+        let solver = solver.as_str();
         let mut series = Vec::new();
         for &m in &ms {
             let dir = tempfile::tempdir().expect("a temporary directory");

@@ -211,7 +211,13 @@ pub fn sample_report() -> Report {
         .map(|s| s.to_string())
         .collect();
     let cols: Vec<String> = (0..6)
-        .map(|j| format!("k=1e-{}, a={}", 3 + j % 3, if j < 3 { "2π" } else { "4π" }))
+        .map(|j| {
+            format!(
+                "k = 1e-{}, a = {}",
+                3 + j % 3,
+                if j < 3 { "2π" } else { "4π" }
+            )
+        })
         .collect();
     let cells = (0..rows.len())
         .map(|i| {

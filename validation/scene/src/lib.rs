@@ -44,6 +44,51 @@ pub fn load(spec: &str, overrides: &[String]) -> Result<(Scene, String), SceneEr
     Ok((scene, source))
 }
 
+impl Scene {
+    /// The scene validated as a loaded one is, for a scene built as a
+    /// value (`Scene { model: …, ..base }`): an error names `source` and
+    /// the key.
+    pub fn validated(self, source: &str) -> Result<Scene, SceneError> {
+        validate::validate(&self, source)?;
+        Ok(self)
+    }
+
+    /// The strip mesh of aspect ratio `aspect_ratio` with `rows` row gaps,
+    /// the rest of the mesh section kept.
+    pub fn with_strip(self, aspect_ratio: f64, rows: usize) -> Scene {
+        Scene {
+            mesh: MeshSpec {
+                aspect_ratio: Some(aspect_ratio),
+                rows: Some(rows),
+                ..self.mesh
+            },
+            ..self
+        }
+    }
+
+    /// The same model at stretchability `k`.
+    pub fn with_stretchability(self, k: f64) -> Scene {
+        Scene {
+            model: ModelSpec {
+                stretchability: k,
+                ..self.model
+            },
+            ..self
+        }
+    }
+
+    /// The same minimiser stopping at `‖∇E‖₂ ≤ gradient_tolerance`.
+    pub fn with_gradient_tolerance(self, gradient_tolerance: f64) -> Scene {
+        Scene {
+            minimiser: MinimiserSpec {
+                gradient_tolerance,
+                ..self.minimiser
+            },
+            ..self
+        }
+    }
+}
+
 /// Scene keys holding file paths.
 pub const PATH_KEYS: [(&str, &str); 2] = [("mesh", "path"), ("start", "path")];
 

@@ -29,6 +29,7 @@
 use std::path::Path;
 use std::process::Command;
 
+use latcon::minimise::LinearSolver;
 use serde::{Deserialize, Serialize};
 
 use super::plan::StudySize;
@@ -52,7 +53,7 @@ pub struct ScalingPlan {
     /// Newton iterations per point.
     pub iterations: usize,
     /// `minimiser.linear_solver`.
-    pub linear_solver: String,
+    pub linear_solver: LinearSolver,
 }
 
 /// The series at each size: quick `m = 4, 8`; default `m = 4, 8, 16, 24,
@@ -66,7 +67,7 @@ pub fn scaling_plan(size: StudySize) -> ScalingPlan {
     ScalingPlan {
         rows,
         iterations,
-        linear_solver: "auto".into(),
+        linear_solver: LinearSolver::Auto,
     }
 }
 
@@ -345,7 +346,7 @@ impl ScalingSeries {
         Table {
             caption: format!(
                 "Scaling series: a = {}π, k = {:.0e}, lattice, Sadowsky-type start, {} Newton iterations per point, linear_solver = {}, one `latcon run` process per point",
-                SCALING_A_PI, SCALING_K, self.plan.iterations, self.plan.linear_solver
+                SCALING_A_PI, SCALING_K, self.plan.iterations, self.plan.linear_solver.as_str()
             ),
             columns: [
                 "m",
@@ -422,20 +423,31 @@ pub fn measure_point(exe: &Path, dir: &Path, m: usize, plan: &ScalingPlan) -> Sc
     }
 }
 
+/// The scene of the point at `m`: the built-in `mobius` band at `a = 4π`,
+/// `k = 1e-3`, cut after the plan's iterations (`gtol = 1e-12`, which none
+/// reaches first), with its history and no `.vtu`.
+pub fn point_scene(m: usize, plan: &ScalingPlan) -> Result<latcon_scene::Scene, String> {
+    let (base, source) = latcon_scene::load("mobius", &[]).map_err(|e| e.to_string())?;
+    let mut scene = base
+        .with_strip(SCALING_A_PI as f64 * std::f64::consts::PI, m)
+        .with_stretchability(SCALING_K)
+        .with_gradient_tolerance(1e-12);
+    scene.minimiser.max_iterations = Some(plan.iterations);
+    scene.minimiser.linear_solver = plan.linear_solver;
+    scene.output.history = true;
+    scene.output.vtu = false;
+    scene.validated(&source).map_err(|e| e.to_string())
+}
+
 fn run_point(exe: &Path, dir: &Path, m: usize, plan: &ScalingPlan) -> Result<ScalingPoint, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    // the child runs the scene as a file: what it computes is this value
+    let file = dir.join("scene.toml");
+    let text = toml::to_string(&point_scene(m, plan)?).map_err(|e| e.to_string())?;
+    latcon::io::write_atomic(&file, text.as_bytes()).map_err(|e| e.to_string())?;
     let out = Command::new(exe)
-        .args(["run", "mobius", "--quiet"])
-        .args([
-            "--set",
-            &format!("a={SCALING_A_PI}pi"),
-            "--set",
-            &format!("m={m}"),
-        ])
-        .args(["--set", &format!("k={SCALING_K:e}"), "--set", "gtol=1e-12"])
-        .args(["--set", &format!("max_iterations={}", plan.iterations)])
-        .args(["--set", &format!("linear_solver={}", plan.linear_solver)])
-        .args(["--set", "output.history=true", "--set", "output.vtu=false"])
+        .args(["run", "--quiet"])
+        .arg(&file)
         .arg("--out")
         .arg(dir)
         .output()
@@ -698,5 +710,28 @@ mod tests {
         assert_eq!(iteration_times(&[0.0]), (None, None));
         assert_eq!(iteration_times(&[0.0, 1.0]).1, None);
         assert_eq!(planned_vertices(16), Some(2958));
+    }
+
+    /// What the child runs is the point's scene: its TOML file parses back
+    /// (through the loader a user's file takes) to the same value, with the
+    /// series' size, stretchability, budget and solver. A field lost in the
+    /// file (a serialisation skipping it) or set on the wrong key fails.
+    #[test]
+    fn the_point_scene_file_is_the_point_scene() {
+        let plan = ScalingPlan {
+            rows: vec![8],
+            iterations: 3,
+            linear_solver: LinearSolver::Krylov,
+        };
+        let scene = point_scene(8, &plan).unwrap();
+        let text = toml::to_string(&scene).unwrap();
+        let back = latcon_scene::parse(&text, "file", &[]).unwrap();
+        assert_eq!(back, scene);
+        assert_eq!(back.mesh.rows, Some(8));
+        assert_eq!(back.mesh.aspect_ratio, Some(4.0 * std::f64::consts::PI));
+        assert_eq!(back.model.stretchability, 1e-3);
+        assert_eq!(back.minimiser.max_iterations, Some(3));
+        assert_eq!(back.minimiser.linear_solver, LinearSolver::Krylov);
+        assert!(back.output.history && !back.output.vtu);
     }
 }

@@ -62,6 +62,8 @@ use serde::Serialize;
 use self::rulings::{Profile, RulingComparison};
 use super::scene::CheckScene;
 use super::CheckResult;
+use latcon_ribbon::RibbonEnergy;
+use latcon_scene::{MeshSpec, RibbonSceneSpec, Scene};
 
 /// Nominal aspect ratios: `(label, a)`.
 pub fn aspect_ratios(quick: bool) -> Vec<(String, f64)> {
@@ -306,13 +308,13 @@ fn lattice_at(
     ribbon: &RibbonPoint,
 ) -> Result<LatticePoint, String> {
     let t0 = Instant::now();
-    let set = vec![
-        format!("a={a}"),
-        format!("m={rows}"),
-        format!("k={k}"),
-        format!("minimiser.gradient_tolerance={}", p.gradient_tolerance),
-    ];
-    let (scene, source) = latcon_scene::load(name, &set).map_err(|e| e.to_string())?;
+    let (base, source) = latcon_scene::load(name, &[]).map_err(|e| e.to_string())?;
+    let scene = base
+        .with_strip(a, rows)
+        .with_stretchability(k)
+        .with_gradient_tolerance(p.gradient_tolerance)
+        .validated(&source)
+        .map_err(|e| e.to_string())?;
     let control = latcon_scene::run::RunControl {
         mutant: p.mutant,
         ..Default::default()
@@ -358,16 +360,25 @@ fn ribbon_energy(
     p: &LimitParams,
     a: f64,
     nodes: usize,
-    energy: &str,
+    energy: RibbonEnergy,
 ) -> Result<(f64, bool, Profile), String> {
-    let set = vec![
-        format!("a={a}"),
-        format!("nodes={nodes}"),
-        format!("ribbon_energy={energy}"),
-        // the penalties' round-off floor (README): energy converged to 12 digits
-        "minimiser.gradient_tolerance=1e-4".to_string(),
-    ];
-    let (scene, source) = latcon_scene::load("mobius-ribbon", &set).map_err(|e| e.to_string())?;
+    let (base, source) = latcon_scene::load("mobius-ribbon", &[]).map_err(|e| e.to_string())?;
+    let scene = Scene {
+        mesh: MeshSpec {
+            aspect_ratio: Some(a),
+            ..base.mesh.clone()
+        },
+        ribbon: Some(RibbonSceneSpec {
+            energy,
+            nodes,
+            ..base.ribbon.unwrap_or_default()
+        }),
+        ..base
+    }
+    // the penalties' round-off floor (README): energy converged to 12 digits
+    .with_gradient_tolerance(1e-4)
+    .validated(&source)
+    .map_err(|e| e.to_string())?;
     let o = latcon_scene::run::ribbon::run_ribbon(&scene, &source, false, p.mutant)?;
     let nodes = &o.summary.centreline.nodes;
     let n = o.model.spec().nodes;
@@ -388,15 +399,15 @@ fn ribbon_at(
     factor: Option<f64>,
 ) -> Result<RibbonPoint, String> {
     let t0 = Instant::now();
-    let (s, c1, profile_sadowsky) = ribbon_energy(p, a, nodes, "sadowsky")?;
+    let (s, c1, profile_sadowsky) = ribbon_energy(p, a, nodes, RibbonEnergy::Sadowsky)?;
     let t1 = t0.elapsed().as_secs_f64();
-    let (s2, c2, _) = ribbon_energy(p, a, 2 * nodes, "sadowsky")?;
+    let (s2, c2, _) = ribbon_energy(p, a, 2 * nodes, RibbonEnergy::Sadowsky)?;
     let t2 = t0.elapsed().as_secs_f64();
     let limit = verdicts::richardson(s, s2, 2.0);
     let (wunderlich, c3, factor, profile_wunderlich) = match factor {
         Some(f) => (None, true, f, None),
         None => {
-            let (w, c, profile) = ribbon_energy(p, a, nodes, "wunderlich")?;
+            let (w, c, profile) = ribbon_energy(p, a, nodes, RibbonEnergy::Wunderlich)?;
             (Some(w), c, w / s, Some(profile))
         }
     };

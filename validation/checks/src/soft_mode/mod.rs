@@ -270,13 +270,13 @@ fn measure(
     render: bool,
 ) -> Result<(SoftModePoint, Option<RenderedMode>), String> {
     let t0 = Instant::now();
-    let set = vec![
-        format!("a={}", p.aspect_ratio),
-        format!("m={rows}"),
-        format!("k={k}"),
-        format!("minimiser.gradient_tolerance={}", p.gradient_tolerance),
-    ];
-    let (scene, source) = latcon_scene::load("mobius", &set).map_err(|e| e.to_string())?;
+    let (base, source) = latcon_scene::load("mobius", &[]).map_err(|e| e.to_string())?;
+    let scene = base
+        .with_strip(p.aspect_ratio, rows)
+        .with_stretchability(k)
+        .with_gradient_tolerance(p.gradient_tolerance)
+        .validated(&source)
+        .map_err(|e| e.to_string())?;
     let control = latcon_scene::run::RunControl {
         modes: Some(MODES),
         mutant: p.mutant,

@@ -165,12 +165,12 @@ fn the_lowest_non_rigid_mode_of_the_band_slides_and_the_next_does_not() {
         gradient_tolerance: 1e-8,
         mutant: None,
     };
-    let set = vec![
-        format!("a={}", p.aspect_ratio),
-        "m=4".into(),
-        "k=1e-2".into(),
-    ];
-    let (scene, source) = latcon_scene::load("mobius", &set).unwrap();
+    let (base, source) = latcon_scene::load("mobius", &[]).unwrap();
+    let scene = base
+        .with_strip(p.aspect_ratio, 4)
+        .with_stretchability(1e-2)
+        .validated(&source)
+        .unwrap();
     let control = latcon_scene::run::RunControl {
         modes: Some(MODES),
         ..Default::default()

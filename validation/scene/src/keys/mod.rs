@@ -384,6 +384,18 @@ pub fn out_of_range(
     }
 }
 
+/// The `--set` argument that sets scene key `path` to `value`, by its
+/// alias where it has one (`set_argument("model.stretchability", 1e-3)` is
+/// `k=0.001`): how a record states a value set as a typed field, so the
+/// case can be reproduced from the command line.
+///
+/// # Panics
+/// If `path` is not a scene key.
+pub fn set_argument(path: &str, value: impl std::fmt::Display) -> String {
+    let key = find_key(path).expect("a scene key");
+    format!("{}={value}", key.alias.unwrap_or(key.path))
+}
+
 /// Display name of a key: `model.stretchability (k)`.
 pub fn describe(key: &KeyInfo) -> String {
     match key.alias {

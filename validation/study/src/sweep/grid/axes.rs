@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use latcon_scene::StartShape;
+use latcon_fem::StretchingLaw;
+use latcon_scene::{ModelKind, ModelSpec, ModuliChoice, NamedModuli, StartShape};
 
 /// Which `(k, a)` pairs a sweep covers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -114,6 +115,24 @@ pub enum SweepModel {
 }
 
 impl SweepModel {
+    /// Makes `model` this model (what its axis value's overrides say).
+    pub fn apply(self, model: &mut ModelSpec) {
+        let continuum = |moduli| ModelSpec {
+            kind: ModelKind::Continuum,
+            moduli: ModuliChoice::Named(moduli),
+            stretching: Some(StretchingLaw::StVenantKirchhoff),
+            ..model.clone()
+        };
+        *model = match self {
+            SweepModel::Lattice => ModelSpec {
+                kind: ModelKind::Lattice,
+                ..model.clone()
+            },
+            SweepModel::ContinuumLatticeExact => continuum(NamedModuli::LatticeExact),
+            SweepModel::ContinuumSi => continuum(NamedModuli::Si),
+        };
+    }
+
     /// Name on the command line, in case ids and in records.
     pub fn as_str(self) -> &'static str {
         match self {

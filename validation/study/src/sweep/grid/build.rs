@@ -5,9 +5,10 @@ use std::collections::BTreeSet;
 
 use serde_json::json;
 
-use super::{Case, CaseAxes, ModelHeader, Sweep, SweepHeader, SweepOptions};
+use super::{Case, CaseAxes, ModelHeader, Sweep, SweepHeader, SweepModel, SweepOptions};
 use crate::sweep::SweepError;
 use latcon_scene as scene;
+use latcon_scene::StartShape;
 
 /// Slug of `a/π`: `a4pi`.
 pub fn a_slug(multiple_of_pi: u32) -> String {
@@ -36,6 +37,28 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
+/// The scene keys of a case's numeric axes: `m`, `a`, `k`.
+const CASE_AXIS_KEYS: [&str; 3] = ["mesh.rows", "mesh.aspect_ratio", "model.stretchability"];
+
+/// The scene of one case: `base` with the model and start axis values
+/// applied and the strip `(a = a_pi·π, m)` at stretchability `k`,
+/// validated (as a typed value; its overrides only describe it).
+fn case_scene(
+    base: &scene::Scene,
+    model: SweepModel,
+    start: StartShape,
+    (m, a_pi, k): (usize, u32, f64),
+    source: &str,
+) -> Result<scene::Scene, scene::SceneError> {
+    let mut s = base
+        .clone()
+        .with_strip(a_pi as f64 * std::f64::consts::PI, m)
+        .with_stretchability(k);
+    model.apply(&mut s.model);
+    s.start.shape = start;
+    s.validated(source)
+}
+
 /// Scene key paths a case sets; the sweep's own `--set` may not set them.
 fn case_key_paths(options: &SweepOptions) -> BTreeSet<&'static str> {
     let mut paths = BTreeSet::new();
@@ -45,9 +68,8 @@ fn case_key_paths(options: &SweepOptions) -> BTreeSet<&'static str> {
         .map(|v| v.overrides)
         .chain(options.starts.iter().map(|v| v.overrides))
         .flat_map(|o| o.iter().copied())
-        .chain(["m=", "a=", "k="]);
-    for o in all {
-        let name = o.split_once('=').map_or(o, |(n, _)| n);
+        .map(|o| o.split_once('=').map_or(o, |(n, _)| n));
+    for name in all.chain(CASE_AXIS_KEYS) {
         if let Some(key) = scene::keys::find_key(name) {
             paths.insert(key.path);
         }
@@ -126,12 +148,15 @@ impl Sweep {
                     a_values.dedup();
                     for a in a_values {
                         for &(k, _) in pairs.iter().filter(|p| p.1 == a) {
+                            // the case as `--set` arguments (recorded and
+                            // fingerprinted; the scene is built as a value)
                             let mut overrides: Vec<String> =
                                 model.overrides.iter().map(|s| s.to_string()).collect();
                             overrides.extend(start.overrides.iter().map(|s| s.to_string()));
-                            overrides.push(format!("m={m}"));
-                            overrides.push(format!("a={a}pi"));
-                            overrides.push(format!("k={k:e}"));
+                            let [rows, aspect, stretch] = CASE_AXIS_KEYS;
+                            overrides.push(scene::keys::set_argument(rows, m));
+                            overrides.push(scene::keys::set_argument(aspect, format!("{a}pi")));
+                            overrides.push(scene::keys::set_argument(stretch, format!("{k:e}")));
                             let id = format!(
                                 "{}_{}_m{m}_{}_{}",
                                 model.name(),
@@ -144,15 +169,15 @@ impl Sweep {
                                     "internal error: two cases of the sweep have the id {id}"
                                 )));
                             }
-                            let mut all = options.base_overrides.clone();
-                            all.extend(overrides.iter().cloned());
-                            let scene = scene::parse(&text, &source, &all).map_err(|e| {
-                                bad(format!(
-                                    "case {id} (model {}, overrides {}): {e}",
-                                    model.name(),
-                                    overrides.join(" ")
-                                ))
-                            })?;
+                            let scene =
+                                case_scene(&base, model.value, start.value, (m, a, k), &source)
+                                    .map_err(|e| {
+                                        bad(format!(
+                                            "case {id} (model {}, overrides {}): {e}",
+                                            model.name(),
+                                            overrides.join(" ")
+                                        ))
+                                    })?;
                             let a_requested = scene.mesh.aspect_ratio.ok_or_else(|| {
                                 bad(format!("case {id}: the scene's mesh has no aspect ratio"))
                             })?;

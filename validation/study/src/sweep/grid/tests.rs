@@ -294,3 +294,30 @@ fn bad_definitions_are_bad_input() {
     assert_eq!(Sweep::build("mobius", o).unwrap_err().exit_code(), 2);
     assert!(parse_start("flat").unwrap_err().contains("twisted-annulus"));
 }
+
+/// Every case's scene, built as a typed value, equals the scene its
+/// recorded overrides give through the `--set` path a user would take
+/// (base scene text + the sweep's `--set` + the case's overrides): a model
+/// or start axis whose typed form drifted from its overrides, or an axis
+/// value set on the wrong field, fails here.
+#[test]
+fn typed_case_scenes_equal_their_recorded_overrides() {
+    let sweep = Sweep::build(
+        "mobius",
+        SweepOptions {
+            models: MODELS.to_vec(),
+            starts: STARTS.to_vec(),
+            base_overrides: vec!["gtol=1e-9".into()],
+            ..options(GridChoice::Quick, Resolution::Paper)
+        },
+    )
+    .unwrap();
+    let (text, source) = scene::load_text("mobius").unwrap();
+    assert!(sweep.cases.len() >= 2 * MODELS.len() * STARTS.len());
+    for case in &sweep.cases {
+        let mut all = sweep.options.base_overrides.clone();
+        all.extend(case.overrides.iter().cloned());
+        let by_set = scene::parse(&text, &source, &all).unwrap();
+        assert_eq!(case.scene, by_set, "{}", case.id);
+    }
+}
