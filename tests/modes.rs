@@ -1,5 +1,5 @@
 //! End-to-end tests of `latcon run SCENE --modes N`: the acceptance run,
-//! the README's saddle scene, and bad `--modes` values.
+//! the manual's saddle scene, and bad `--modes` values.
 
 use std::process::{Command, Output};
 
@@ -62,9 +62,9 @@ fn mobius_with_12_modes() {
     }
 }
 
-/// The README's saddle scene: a flat strip of springs only, every spring
+/// The manual's saddle scene: a flat strip of springs only, every spring
 /// compressed by 1/0.99 − 1. Expected Morse index = the vertex count
-/// (derived in the README: V − 1 out-of-plane modes of −ε'L plus the
+/// (derived in the docs/: V − 1 out-of-plane modes of −ε'L plus the
 /// in-plane rotation). Catches: an index counted after deflating the
 /// rigid span (V − 3), the wrong sign of the spring's geometric stiffness
 /// (index 1), a shift of the wrong sign (no factorisation: exit 1).

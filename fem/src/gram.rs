@@ -20,7 +20,7 @@
 //! and `num-dual` works on 3 variables (13 numbers per second-order dual)
 //! instead of the face's 6 (43 numbers): the Hessian assembly measured
 //! 2.4× faster for the vertex bending terms and 3.4× for a membrane law
-//! (README, Newton section). Tests compare every kernel built on it with
+//! (docs/, Newton section). Tests compare every kernel built on it with
 //! `num-dual` in the 6 variables directly.
 
 use nalgebra::SMatrix;

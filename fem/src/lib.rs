@@ -17,7 +17,7 @@
 //!   `μ̄`), so the two parts are reported separately.
 //! * [`stretching`] — pluggable isotropic membrane laws on the 2×2
 //!   deformation of each triangle: the SI's area law, St Venant–Kirchhoff,
-//!   neo-Hookean.
+//!   neo-Hookean, Skalak.
 //! * [`moduli`] — the moduli sets `si`, `lattice-exact`, `fitted`, `user`,
 //!   and the record of which was used.
 //! * [`model`] — [`ContinuumSpec`] → [`ContinuumModel`] (the energy plus its

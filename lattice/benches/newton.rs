@@ -122,7 +122,7 @@ fn bench(c: &mut Criterion) {
                 // where the classic Newton (the reference, first) converges,
                 // every variant must, to its Ψ (the continuum StVK band at
                 // k = 0.1 fails with every variant, the classic included:
-                // the law, README)
+                // the law, docs/)
                 if classic.as_ref().is_some_and(|c| c.stop.converged()) {
                     assert!(r.stop.converged(), "{model} k = {k} {name}: {}", r.stop);
                     assert!(rel < 1e-10, "{model} k = {k} {name}: Ψ differs by {rel:e}");

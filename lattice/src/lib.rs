@@ -10,7 +10,8 @@
 //!   dihedral);
 //! * [`model`] — the model on a mesh: terms, moduli, `Ψ, Ψ_s, Ψ_b`.
 //!
-//! Both kernels are [`latcon::energy::Term`]s, assembled by the core's one
+//! Every kernel (springs, angular springs, dihedral springs) is a
+//! [`latcon::energy::Term`], assembled by the core's one
 //! shared routine.
 
 pub mod angular_springs;

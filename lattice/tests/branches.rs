@@ -119,7 +119,7 @@ fn every_point_is_an_equilibrium_at_its_own_k() {
     }
 }
 
-/// The README's measurement of the band a = π, m = 8 from its Newton
+/// The manual's measurement of the band a = π, m = 8 from its Newton
 /// equilibrium at k = 0.1 to k = 1 (`cargo test --release -p
 /// latcon-lattice --test branches -- --nocapture` prints the branch), held
 /// to what any branch of equilibria must satisfy: it reaches k = 1, every

@@ -1,6 +1,6 @@
 //! The ribbon's energy densities per unit length, as functions of the
 //! centreline's normal curvature `κ`, geodesic torsion `τ` and ruling
-//! parameter `η` (docs/design.md §11, README "The inextensible ribbon").
+//! parameter `η` (docs/design.md §11, the manual (docs/) "The inextensible ribbon").
 //!
 //! Lives here: the corrected Sadowsky density [`corrected_sadowsky`]
 //! (Freddi, Hornung, Mora & Paroni 2016), the classical one

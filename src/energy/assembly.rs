@@ -530,7 +530,7 @@ fn add_gradient(g: &mut [f64], stencil: &[usize], gl: &[f64], weight: f64) {
 /// Unweighted value of `term`, its gradient times `weight` added into `g`:
 /// each stencil's gradient scattered as soon as its kernel returns (no
 /// chunk buffers: one-thread CG 5–10 % faster at 1 500 vertices, ~25 % at
-/// 3 000; README, Choices, *Assembly*). The same floating-point operations
+/// 3 000; the manual (docs/), Choices, *Assembly*). The same floating-point operations
 /// in the same order as [`value_gradient_batched`]: bitwise the same
 /// result (tested).
 fn value_gradient_sequential(term: &dyn Term, x: &[f64], weight: f64, g: &mut [f64]) -> f64 {

@@ -79,7 +79,7 @@ pub fn conjugate_gradient_observed(
     params: &CgParams,
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
-    let started = Run::new("cg", stop, observer)
+    let started = Run::new(super::Method::ConjugateGradient, stop, observer)
         .guard_rise(params.line_search.roundoff)
         .start(obj, x0);
     let Started {

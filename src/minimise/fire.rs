@@ -221,7 +221,7 @@ pub fn fire_observed(
     params: &FireParams,
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
-    let started = Run::new("fire", stop, observer).start(obj, x0);
+    let started = Run::new(super::Method::Fire, stop, observer).start(obj, x0);
     let Started {
         mut run,
         mut x,

@@ -9,7 +9,7 @@
 //! * **Memory.** Only the lower triangle of `H` (32-bit row indices) and
 //!   the factor's values are kept, plus four vectors: about 1.3 KB per
 //!   vertex on the lattice's 13-block Hessian, against 10.8 KB/vertex for
-//!   the nested-dissection Cholesky factor at 1.8·10⁵ vertices (README,
+//!   the nested-dissection Cholesky factor at 1.8·10⁵ vertices (docs/,
 //!   Newton section). The factor is allocated at the first
 //!   factorisation and freed by `release_factor` once Newton's solves
 //!   with it are done (the corrector's solver frees its matrix as well).

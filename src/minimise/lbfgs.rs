@@ -137,7 +137,7 @@ pub fn lbfgs_observed(
     params: &LbfgsParams,
     observer: &mut dyn Observer,
 ) -> MinimiseResult {
-    let started = Run::new("lbfgs", stop, observer)
+    let started = Run::new(super::Method::Lbfgs, stop, observer)
         .guard_rise(params.line_search.roundoff)
         .start(obj, x0);
     let Started {

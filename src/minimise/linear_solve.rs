@@ -7,7 +7,7 @@
 //! factor's fill, 10.8 KB/vertex at 1.8·10⁵ vertices) or the IC(0)-
 //! preconditioned conjugate gradients of `krylov.rs` (inexact; ~1.3
 //! KB/vertex). `auto` takes the Krylov solve from
-//! [`NewtonParams::krylov_above_vertices`] vertices on (README, Newton
+//! [`NewtonParams::krylov_above_vertices`] vertices on (docs/, Newton
 //! section, for the measurement that set it).
 
 use serde::{Deserialize, Serialize};
@@ -145,6 +145,6 @@ impl StepSolver {
     }
 }
 
-/// Default of [`NewtonParams::krylov_above_vertices`] (README, Newton
+/// Default of [`NewtonParams::krylov_above_vertices`] (docs/, Newton
 /// section: where the direct factor stops fitting).
 pub const KRYLOV_ABOVE_VERTICES: usize = 750_000;

@@ -62,7 +62,7 @@
 //!
 //! The shift falls by `shift_decrease = 1000` after a full step (it was
 //! 10: after a homotopy stage change or an indefinite start the shift then
-//! took up to 8 iterations to return to `λ_min`). The README's Newton
+//! took up to 8 iterations to return to `λ_min`). The manual's Newton
 //! section records the measurements that chose these defaults. Objectives
 //! without the split get the plain shifted Newton with either
 //! globalisation.
@@ -379,7 +379,7 @@ pub fn newton_observed(
     if params.homotopy && obj.splits() {
         return super::newton_homotopy::newton_homotopy(obj, x0, stop, params, observer);
     }
-    let mut run = Run::new("newton", stop, observer).stall_without_progress();
+    let mut run = Run::new(super::Method::Newton, stop, observer).stall_without_progress();
     let mut x = x0;
     let mut g = vec![0.0; x.len()];
     let Some((mut energy, mut h)) = assemble(

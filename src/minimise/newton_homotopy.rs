@@ -151,7 +151,7 @@ pub(super) fn newton_homotopy(
         homotopy: false,
         ..*params
     };
-    let mut run = Run::new("newton", stop, observer).stall_without_progress();
+    let mut run = Run::new(super::Method::Newton, stop, observer).stall_without_progress();
     let mut x = x0;
     let n = x.len();
     let mut g = vec![0.0; n];

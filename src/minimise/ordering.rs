@@ -22,7 +22,7 @@
 //! The ordering is only a permutation: it changes the fill and the
 //! round-off of the factor, never what is solved. `ShiftedCholesky` picks,
 //! per pattern, whichever of this and AMD factors in fewer flops; the
-//! measurements are in the README (Newton section) and the benchmark
+//! measurements are in the the manual (docs/) (Newton section) and the benchmark
 //! `cargo bench -p latcon-lattice --bench ordering`.
 
 use std::collections::VecDeque;

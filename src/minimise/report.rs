@@ -102,7 +102,7 @@ impl Default for StopCriteria {
 /// `iterations` counts them all).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MinimiseResult {
-    pub method: String,
+    pub method: super::Method,
     #[serde(skip)]
     pub x: Vec<f64>,
     pub energy: f64,

@@ -12,6 +12,7 @@ use std::time::Instant;
 use super::objective::Objective;
 use super::observer::Observer;
 use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
+use super::Method;
 
 /// The record of one run in progress.
 ///
@@ -19,7 +20,7 @@ use super::report::{HistoryEntry, MinimiseResult, StopCriteria, StopReason};
 /// initial point as iteration 0, and stops when it returns a reason; it adds
 /// its evaluation counts to the public counters.
 pub(crate) struct Run<'a> {
-    method: &'static str,
+    method: Method,
     stop: StopCriteria,
     start: Instant,
     history: Vec<HistoryEntry>,
@@ -121,7 +122,7 @@ impl<'a> Run<'a> {
     }
 
     /// Starts the clock for a run of `method` under `stop`.
-    pub fn new(method: &'static str, stop: &StopCriteria, observer: &'a mut dyn Observer) -> Self {
+    pub fn new(method: Method, stop: &StopCriteria, observer: &'a mut dyn Observer) -> Self {
         Self {
             method,
             stop: *stop,
@@ -278,7 +279,7 @@ impl<'a> Run<'a> {
             _ => (x, last.energy, last.gradient_norm),
         };
         MinimiseResult {
-            method: self.method.to_string(),
+            method: self.method,
             x,
             energy,
             gradient_norm,
@@ -365,7 +366,7 @@ mod tests {
         let stop = StopCriteria::default();
         let mut observer = |_: &HistoryEntry| {};
         let mut obs = crate::minimise::FnObserver(&mut observer);
-        let mut run = Run::new("test", &stop, &mut obs);
+        let mut run = Run::new(Method::Newton, &stop, &mut obs);
         let g = [3.0, 4.0];
         let x = [0.0, 0.0];
         assert_eq!(run.record(0, 1.5, &g, &x), None);
@@ -377,7 +378,7 @@ mod tests {
             Some(StopReason::LineSearchFailed)
         );
         // a run that keeps improving (energy or gradient) is never stalled
-        let mut run = Run::new("test", &stop, &mut obs).stall_without_progress();
+        let mut run = Run::new(Method::Newton, &stop, &mut obs).stall_without_progress();
         for i in 0..3 * STALL_LIMIT {
             let e = if i % 2 == 0 {
                 1.0 - 1e-3 * i as f64
@@ -390,7 +391,7 @@ mod tests {
         // a 2-cycle between the same two states (the old rule, "unchanged
         // from the previous point", reset on every step and let it run to
         // the iteration limit) is no progress
-        let mut run = Run::new("test", &stop, &mut obs).stall_without_progress();
+        let mut run = Run::new(Method::Newton, &stop, &mut obs).stall_without_progress();
         let (ga, gb) = ([3.0, 4.0], [2.0, 4.0]);
         let mut stopped = None;
         for i in 0..4 * STALL_LIMIT {
@@ -410,7 +411,7 @@ mod tests {
         );
         // by default (FIRE, CG, L-BFGS) the 2-cycle is not a stall, an
         // unchanged point is
-        let mut run = Run::new("test", &stop, &mut obs);
+        let mut run = Run::new(Method::Newton, &stop, &mut obs);
         for i in 0..4 * STALL_LIMIT {
             let (e, g) = if i % 2 == 0 {
                 (1.5, &ga)
@@ -419,7 +420,7 @@ mod tests {
             };
             assert_eq!(run.record(i, e, g, &x), None, "iteration {i}");
         }
-        let mut run = Run::new("test", &stop, &mut obs);
+        let mut run = Run::new(Method::Newton, &stop, &mut obs);
         for i in 0..STALL_LIMIT {
             assert_eq!(run.record(i, 1.5, &g, &x), None);
         }
@@ -429,7 +430,7 @@ mod tests {
         );
         // a driver that restarts the progress test (a new homotopy stage)
         // is not stalled by points worse than an earlier stage's best
-        let mut run = Run::new("test", &stop, &mut obs).stall_without_progress();
+        let mut run = Run::new(Method::Newton, &stop, &mut obs).stall_without_progress();
         assert_eq!(run.record(0, 1.0, &[1e-3, 0.0], &x), None);
         run.restart_progress();
         for i in 1..2 * STALL_LIMIT {
@@ -451,7 +452,7 @@ mod tests {
         };
         let mut observer = |_: &HistoryEntry| {};
         let mut obs = crate::minimise::FnObserver(&mut observer);
-        let mut run = Run::new("test", &stop, &mut obs).guard_rise(1e-12);
+        let mut run = Run::new(Method::Newton, &stop, &mut obs).guard_rise(1e-12);
         let g = [1.0];
         let energy = |i: usize| {
             if i <= 5 {
@@ -489,18 +490,18 @@ mod tests {
         let mut observer = |_: &HistoryEntry| {};
         let mut obs = crate::minimise::FnObserver(&mut observer);
         let g = |i: usize| [1.0 / (1.0 + i as f64)];
-        let mut run = Run::new("test", &stop, &mut obs).guard_rise(1e-12);
+        let mut run = Run::new(Method::Newton, &stop, &mut obs).guard_rise(1e-12);
         for i in 0..1000 {
             let noise = 4e-13 * ((i * 7919) % 13) as f64 / 6.0 - 4e-13;
             assert_eq!(run.record(i, 1.0 + noise, &g(i), &[0.0]), None, "{i}");
         }
-        let mut run = Run::new("test", &stop, &mut obs).guard_rise(1e-12);
+        let mut run = Run::new(Method::Newton, &stop, &mut obs).guard_rise(1e-12);
         for i in 0..1000 {
             let bump = if i % 20 < RISE_WINDOW - 1 { 5e-12 } else { 0.0 };
             let e = 1.0 - 1e-15 * i as f64 + if i == 0 { 0.0 } else { bump };
             assert_eq!(run.record(i, e, &g(i), &[0.0]), None, "{i}");
         }
-        let mut run = Run::new("test", &stop, &mut obs);
+        let mut run = Run::new(Method::Newton, &stop, &mut obs);
         for i in 0..1000 {
             assert_eq!(
                 run.record(i, 1.0 + 1e-9 * i as f64, &g(i), &[0.0]),

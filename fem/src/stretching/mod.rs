@@ -281,7 +281,7 @@ impl StretchingLaw {
         }
     }
 
-    /// Scene name of the law (`area`, `stvk`, `neo-hookean`).
+    /// Scene name of the law (`area`, `stvk`, `neo-hookean`, `skalak`).
     pub fn name(self) -> &'static str {
         self.entry().name
     }

@@ -4,6 +4,7 @@ use super::*;
 use crate::minimise::observer::FnObserver;
 use crate::minimise::run::Run;
 use crate::minimise::test_problems::{banded_csc, Quadratic, Springs};
+use crate::minimise::Method;
 
 #[test]
 fn shifted_cholesky_solves_and_keeps_its_symbolic_factorisation() {
@@ -136,7 +137,7 @@ fn direction_takes_the_walks_shift_and_remembers_it() {
     let stop = StopCriteria::default();
     let mut ignore = |_: &HistoryEntry| {};
     let mut observer = FnObserver(&mut ignore);
-    let mut run = Run::new("newton", &stop, &mut observer);
+    let mut run = Run::new(Method::Newton, &stop, &mut observer);
     let mut stepper = Stepper::new(&h, &params);
     stepper.solver.load(&h);
     let g: Vec<f64> = (0..5).map(|i| 1.0 + i as f64).collect();
@@ -255,7 +256,7 @@ fn krylov_factors_are_freed_once_their_solves_are_done() {
     let stop = StopCriteria::default();
     let mut ignore = |_: &HistoryEntry| {};
     let mut observer = FnObserver(&mut ignore);
-    let mut run = Run::new("newton", &stop, &mut observer);
+    let mut run = Run::new(Method::Newton, &stop, &mut observer);
     let mut g = vec![0.0; x.len()];
     let (mut e, mut h) =
         assemble(&energy, &x, &mut g, params.psd_projection, 1.0, &mut run).unwrap();

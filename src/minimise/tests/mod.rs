@@ -42,7 +42,7 @@ fn run_with(
         bits(&r.history),
         "{method}: observer saw the history"
     );
-    assert_eq!(r.method, method.as_str());
+    assert_eq!(r.method, method);
     r
 }
 
@@ -86,7 +86,7 @@ fn check_history(r: &MinimiseResult) {
     for (k, w) in r.history.windows(2).enumerate() {
         assert_eq!(w[1].iteration, k + 1);
         assert!(w[1].time >= w[0].time);
-        if r.method != "fire" {
+        if r.method != Method::Fire {
             let allowance = 1e-12 * w[0].energy.abs();
             assert!(
                 w[1].energy <= w[0].energy + allowance,

@@ -2,7 +2,7 @@
 //!
 //! Defaults are the values a computational-mechanics user expects (w = 1,
 //! k_l = 1, gradient tolerance 1e-8); every default is written in the
-//! README's scene-key table (generated from [`super::keys::KEYS`]).
+//! the manual (docs/)'s scene-key table (generated from [`super::keys::KEYS`]).
 
 use latcon::minimise::{Globalisation, LinearSolver, Method};
 use latcon_fem::{BendingDiscretisation, StretchingLaw};
@@ -157,7 +157,7 @@ pub struct StartSpec {
     pub seed: u64,
     /// Uniform scaling of the start about its centroid (before the
     /// perturbation): `< 1` compresses every spring of a stress-free
-    /// start by `1/scale − 1` (the saddle scene in the README). Default 1,
+    /// start by `1/scale − 1` (the saddle scene in the docs/). Default 1,
     /// not written when 1 (scene records and sweep fingerprints of
     /// unscaled scenes are unchanged).
     #[serde(default = "one", skip_serializing_if = "is_one")]
@@ -249,7 +249,7 @@ pub struct ModelSpec {
     /// Continuum membrane law, or none (continuum model only; the
     /// registry's names, [`StretchingLaw::ALL`]). The default is St
     /// Venant–Kirchhoff: the SI's area law penalises only area change, so a
-    /// sheet minimised with it alone has zero-energy shear modes (README,
+    /// sheet minimised with it alone has zero-energy shear modes (docs/,
     /// "Choices").
     #[serde(default = "stvk_stretching", with = "none_or")]
     pub stretching: Option<StretchingLaw>,

@@ -238,7 +238,7 @@ fn with_stand_ins<'a>(
                         r.label(),
                         r.m,
                         r.unusable_reason().unwrap_or_default(),
-                        b.method,
+                        b.method_name(),
                         b.psi().unwrap_or(f64::NAN)
                     ));
                     b
@@ -265,7 +265,7 @@ mod tests {
             id: format!("lattice_sadowsky_m8_a1pi_k{k:e}"),
             model: crate::sweep::grid::SweepModel::Lattice,
             start: latcon_scene::StartShape::Sadowsky,
-            method: method.into(),
+            method: Some(method.parse().unwrap()),
             m: 8,
             a_pi: 1,
             k,
@@ -297,14 +297,14 @@ mod tests {
         let main_refs: Vec<&CaseRow> = main.iter().collect();
         let other_refs: Vec<&CaseRow> = others.iter().collect();
         let (rows, notes) = with_stand_ins(&main_refs, &other_refs);
-        assert_eq!(rows[0].method, "lbfgs");
+        assert_eq!(rows[0].method_name(), "lbfgs");
         assert_eq!(rows[0].psi(), Some(2.7));
-        assert_eq!(rows[1].method, "newton");
+        assert_eq!(rows[1].method_name(), "newton");
         assert_eq!(notes.len(), 1);
         assert!(notes[0].contains("lbfgs stands in"), "{}", notes[0]);
         // nothing counts: the Newton row stays (and keeps the claim undecided)
         let (rows, notes) = with_stand_ins(&main_refs[..1], &other_refs[2..3]);
-        assert_eq!(rows[0].method, "newton");
+        assert_eq!(rows[0].method_name(), "newton");
         assert!(notes.is_empty());
     }
 }

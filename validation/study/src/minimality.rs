@@ -67,7 +67,7 @@ pub fn minimality_across_k(used: &[&CaseRow], candidates: &[&CaseRow]) -> Claim 
                 r.label(),
                 c.id,
                 c.start.as_str(),
-                c.method,
+                c.method_name(),
                 k_label(c.k),
                 -margin
             ));
@@ -79,7 +79,7 @@ pub fn minimality_across_k(used: &[&CaseRow], candidates: &[&CaseRow]) -> Claim 
             Datum::from(own),
             Datum::from(best.map(|(_, p)| p)),
             Datum::from(
-                best.map(|(c, _)| format!("{} ({}, {})", c.id, c.start.as_str(), c.method)),
+                best.map(|(c, _)| format!("{} ({}, {})", c.id, c.start.as_str(), c.method_name())),
             ),
             Datum::from(margin),
         ]);
@@ -140,7 +140,7 @@ mod tests {
             id: id.into(),
             model: crate::sweep::grid::SweepModel::Lattice,
             start: latcon_scene::StartShape::Sadowsky,
-            method: "newton".into(),
+            method: Some(latcon::minimise::Method::Newton),
             m: 8,
             n_l: 44,
             a_pi: 2,

@@ -6,7 +6,7 @@
 //! whole bands), and the pair tables [`model_pairs`], [`start_pairs`].
 //!
 //! Why relabelling: a Möbius band has a near-zero mode in which material
-//! rolls through the band (README, "A soft mode"): two minimisers may stop
+//! rolls through the band (docs/, "A soft mode"): two minimisers may stop
 //! at the same *shape* with the material shifted along it. The lattice is
 //! invariant under the glide `(i, j) → (i + s, j)` (through the seam
 //! `(N_l + i, j) ≡ (i, m − j)`) and the reflection `x → −x` of the strip,

@@ -44,7 +44,7 @@ pub const SCALING_EXPONENT_MAX: f64 = 1.3;
 /// "3·10³" vertices, its a = 4π, m = 16 band of 2 958.
 pub const SCALING_MIN_VERTICES: usize = 2958;
 const SET_C14: &str =
-    "in the session that added C14 (issue 12 item 5, 2026-12-17), before its numbers were seen";
+    "in the session that added C14 (2bede43, 2026-12-17), before its numbers were seen";
 
 const WITH_STUDY: &str =
     "with the study's first run (0ce3a39, 2026-12-13): not shown to predate the results";
@@ -193,8 +193,8 @@ pub fn rules() -> Vec<Rule> {
             name: "Newton's time per iteration scales well",
             value: format!("fitted p ≤ {SCALING_EXPONENT_MAX} in t_iter ∝ V^p (least squares in log–log over the scaling series' points with V ≥ {SCALING_MIN_VERTICES}, at least {} of them)", super::scaling::VERDICT_MIN_POINTS),
             used_by: "the speed section's scaling verdict (not a claim of the paper)",
-            origin: "issue 10's target (\"time per iteration ∝ V^≤1.3 from 3·10³ to 7·10⁵ vertices\"); the range's start is its m = 16 band",
-            set: "in issue 10, before the scaling series was first run in the report (2026-12-17), after the issue's own measurements (p = 1.44)",
+            origin: "the speed round's target (\"time per iteration ∝ V^≤1.3 from 3·10³ to 7·10⁵ vertices\", stated before the series existed); the range's start is its m = 16 band",
+            set: "with the scaling series (9281061, 2026-12-17), before it was first run in the report, after the speed round's own measurements (p = 1.44)",
         },
         Rule {
             name: "k sufficiently large (C14)",
@@ -214,15 +214,15 @@ pub fn rules() -> Vec<Rule> {
             name: "Morse index tolerance (C14)",
             value: "eigenvalues below −1e-9 max|H_ii| (ModeThresholds::negative, the stability test's shift; unchanged)".into(),
             used_by: "mobius.metastable",
-            origin: "issue 12 items 1–2 (the modes' classification)",
-            set: "with the modes (issue 12 items 1–2), before C14 existed",
+            origin: "the modes' classification (0dafb43)",
+            set: "with the modes (0dafb43, 2026-12-17), before C14 existed",
         },
         Rule {
             name: "a branch state is an equilibrium of its band (C14)",
             value: format!("at the band's k (1e-9 relative) with ‖P∇E‖₂ ≤ {BRANCH_EQUILIBRIUM:e} of the lattice energy built afresh at that k (the study's gradient tolerance)"),
             used_by: "mobius.metastable",
             origin: "the study's Newton tolerance ‖∇E‖ ≤ 1e-8; the continuation corrects to 1e-9",
-            set: "in the session that added the branches section (issue 12 item 5, 2026-12-17), before the section was first run",
+            set: "in the session that added the branches section (5373759, 2026-12-17), before the section was first run",
         },
         Rule {
             name: "collapsed (C14)",

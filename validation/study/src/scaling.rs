@@ -327,7 +327,7 @@ impl ScalingSeries {
             "vertices V",
             "peak resident memory per vertex (KB)",
         )
-        .with_ref_line(5.0, "issue 10 target: 5 KB/vertex");
+        .with_ref_line(5.0, "target: 5 KB/vertex");
         c.x = Axis::log("vertices V");
         c.y = Axis::log("peak resident memory per vertex (KB)");
         c.series.push(Series::new(
@@ -396,7 +396,7 @@ impl ScalingSeries {
         };
         let missing = self.missing();
         format!(
-            "Fitted exponents (least squares of ln t against ln V over the plotted points): steady iteration {}; first iteration {}; steady iteration for V ≥ {SCALING_MIN_VERTICES}: {}. Issue 10's target, time per iteration ∝ V^≤{SCALING_EXPONENT_MAX} (set in the issue before this measurement, for V = 3·10³ … 7·10⁵): **{}** — {}.{}",
+            "Fitted exponents (least squares of ln t against ln V over the plotted points): steady iteration {}; first iteration {}; steady iteration for V ≥ {SCALING_MIN_VERTICES}: {}. The target, time per iteration ∝ V^≤{SCALING_EXPONENT_MAX} (stated before this measurement, for V = 3·10³ … 7·10⁵): **{}** — {}.{}",
             fit(&self.steady_fit),
             fit(&self.first_fit),
             fit(&self.target_fit),

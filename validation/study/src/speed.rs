@@ -359,7 +359,7 @@ pub fn speed_at(k: f64, rows: &[&CaseRow], reference: Option<Reference>) -> Spee
         };
         runs.push(SpeedRun {
             id: r.id.clone(),
-            method: r.method.clone(),
+            method: r.method_name().to_string(),
             m: r.m,
             n_l: r.n_l,
             k,
@@ -408,7 +408,7 @@ mod tests {
             sweep: "speed-newton".into(),
             id: id.into(),
             model: crate::sweep::grid::SweepModel::Lattice,
-            method: "newton".into(),
+            method: Some(latcon::minimise::Method::Newton),
             m,
             n_l,
             a: 2.0 * n_l as f64 / (3f64.sqrt() * m as f64),

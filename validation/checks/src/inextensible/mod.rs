@@ -14,7 +14,7 @@
 //!   so `Ψ_b/k` does not depend on `k`) **at the realised `a` of each
 //!   lattice mesh** (the lattice is never stretched to hit `a`, and `Ψ_b/k`
 //!   changes with `a` about as fast as with the mesh): corrected Sadowsky
-//!   at `N` and `2N` nodes, extrapolated with the measured order 2 (README,
+//!   at `N` and `2N` nodes, extrapolated with the measured order 2 (docs/,
 //!   "The inextensible ribbon"), and Wunderlich (finite width) at `N`
 //!   nodes on the coarse mesh's `a`, extrapolated by the Sadowsky factor:
 //!   `W∞ = W_N · S∞/S_N` (measured at `a = 4π`: `W/S` is `1.02977` at 48
@@ -375,7 +375,7 @@ fn ribbon_energy(
         }),
         ..base
     }
-    // the penalties' round-off floor (README): energy converged to 12 digits
+    // the penalties' round-off floor (docs/): energy converged to 12 digits
     .with_gradient_tolerance(1e-4)
     .validated(&source)
     .map_err(|e| e.to_string())?;

@@ -375,7 +375,7 @@ pub fn inextensible_section(r: &LimitResults) -> Section {
         .last()
         .copied()
         .unwrap_or(f64::NAN);
-    let s = Section::new("inextensible-limit", "The inextensible limit (issue 14)")
+    let s = Section::new("inextensible-limit", "The inextensible limit")
         .with_intro(format!(
             "Does the lattice Möbius band converge to the inextensible developable ribbon as k → 0? The lattice's \
              Ψ_b/k against the ribbon's with D = μ = 3√3kθ/4 (the true-area splay modulus; with the SI's printed μ, \

@@ -131,7 +131,7 @@ fn resolution_sentence(r: &SoftModeResults) -> String {
 pub fn soft_mode_section(r: &SoftModeResults) -> Section {
     let mut s = Section::new(
         "soft-mode",
-        "The Möbius band's soft mode (issue 12): material sliding?",
+        "The Möbius band's soft mode: material sliding?",
     )
     .with_intro(format!(
         "At its minimum the lattice Möbius band has one near-zero non-rigid Hessian mode. Hypothesis: it is material \

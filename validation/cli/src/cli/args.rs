@@ -75,7 +75,7 @@ pub enum Command {
         /// Also write the Hessian and gradient of the final state as Matrix
         /// Market files, DIR/<name>.hessian.mtx (symmetric, lower
         /// triangle) and DIR/<name>.gradient.mtx; unknown 3v+d is
-        /// coordinate d of vertex v (README: "Hessian export").
+        /// coordinate d of vertex v (docs/: "Hessian export").
         #[arg(long)]
         export_hessian: bool,
     },
@@ -86,7 +86,7 @@ pub enum Command {
         keys: bool,
     },
     /// Run a scene over a grid of (k, a, m, model, start) cases, in
-    /// parallel; finished cases are skipped on a rerun. See the README's
+    /// parallel; finished cases are skipped on a rerun. See the manual's
     /// "Sweeps" section.
     #[command(
         long_about = "Runs a scene over a grid of cases (k, a, resolution m, model, start), in parallel, \
@@ -151,7 +151,7 @@ pub enum Command {
         #[arg(long)]
         list: bool,
     },
-    /// Write a scene for another tool (see the README's "Interoperation").
+    /// Write a scene for another tool (see the manual's "Interoperation").
     Export {
         #[command(subcommand)]
         format: ExportFormat,

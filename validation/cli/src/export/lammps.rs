@@ -22,7 +22,7 @@
 //! no periodic images). Energies are totals: `thermo_modify norm no`
 //! (`units lj` normalises by the atom count by default).
 //!
-//! **Two caveats, documented in the README.** (1) `angle_style cosine`,
+//! **Two caveats, documented in the the manual (docs/).** (1) `angle_style cosine`,
 //! `E = K(1 + cos θ)`, is often used for straight chains; with `φ = π − θ`
 //! it is `K(1 − cos φ) = K(φ²/2 − φ⁴/24 + …)`, so with `K = kθ` it agrees
 //! with the harmonic form at second order and differs at O(φ⁴): softer for

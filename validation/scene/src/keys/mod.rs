@@ -2,7 +2,7 @@
 //!
 //! Lives here: [`KEYS`] (every settable key: dotted path, alias, type,
 //! allowed values — the one table the CLI, the validator's messages and the
-//! README's key list come from) and [`apply_overrides`].
+//! the manual (docs/)'s key list come from) and [`apply_overrides`].
 
 use super::schema::{MeshKind, ModelKind, StartShape};
 use super::validate::SceneError;

@@ -1,5 +1,5 @@
 //! Tests of the scene-key table: registry names, bad values, the
-//! README's scene comments, aliases.
+//! the manual (docs/)'s scene comments, aliases.
 
 use super::*;
 
@@ -127,11 +127,11 @@ fn bad_names_are_rejected_with_key_and_allowed_values() {
     assert_eq!(sc.model.terms, LatticeTerms::BendingOnly);
 }
 
-/// The README's scene example lists, in its comments, the allowed
-/// values of `KEYS`.
+/// The manual's scene example (docs/running.md) lists, in its comments,
+/// the allowed values of `KEYS`.
 #[test]
-fn readme_scene_comments_list_the_allowed_names() {
-    let readme = include_str!("../../../../README.md");
+fn the_manual_scene_comments_list_the_allowed_names() {
+    let readme = include_str!("../../../../docs/running.md");
     for (path, line_start) in [
         ("mesh.kind", "kind = \"mobius\""),
         ("start.shape", "shape = \"sadowsky\""),
@@ -143,9 +143,13 @@ fn readme_scene_comments_list_the_allowed_names() {
         let line = readme
             .lines()
             .find(|l| l.starts_with(line_start))
-            .unwrap_or_else(|| panic!("README has no line `{line_start}`"));
+            .unwrap_or_else(|| panic!("docs/running.md has no line `{line_start}`"));
         let comment = line.split_once('#').map(|(_, c)| c.trim()).unwrap_or("");
-        assert_eq!(comment, names().join(" | "), "README line `{line}`");
+        assert_eq!(
+            comment,
+            names().join(" | "),
+            "docs/running.md line `{line}`"
+        );
     }
 }
 

@@ -221,11 +221,7 @@ fn continuum_energies(c: &ContinuumModel, x: &[f64], scale: f64) -> ContinuumEne
     let record = c.record();
     ContinuumEnergies {
         moduli: record.moduli.set.clone(),
-        bending: match record.bending {
-            Some(BendingDiscretisation::Vertex) => "vertex".into(),
-            Some(BendingDiscretisation::ShapeOperator) => "shape-operator".into(),
-            None => "none".into(),
-        },
+        bending: record.bending.map_or("none", |b| b.name()).into(),
         stretching: record.stretching,
         psi: split.total / scale,
         psi_s: split.stretching / scale,

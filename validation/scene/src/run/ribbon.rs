@@ -13,7 +13,7 @@
 //! `∝ D`), so the minimiser works on the model with `D = 1`
 //! (`minimiser.gradient_tolerance` is in units of `D`) and every energy is
 //! reported times the scene's `D`. Normalisation as the lattice's:
-//! `Ψ_b = E_b/(k_l A)`, `A = L w` (README, "The inextensible ribbon").
+//! `Ψ_b = E_b/(k_l A)`, `A = L w` (docs/, "The inextensible ribbon").
 
 use std::path::Path;
 use std::time::Instant;
@@ -47,7 +47,7 @@ pub struct RibbonEnergies {
 /// The minimiser's record without the state.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RibbonMinimiser {
-    pub method: String,
+    pub method: latcon::minimise::Method,
     pub stop: StopReason,
     pub iterations: usize,
     pub evaluations: usize,
@@ -190,7 +190,7 @@ pub fn run_ribbon(
             let (r, stages) = minimise_ribbon(&model, start.x.clone(), &options, &mut observer);
             bar.finish(&r);
             let record = RibbonMinimiser {
-                method: r.method.clone(),
+                method: r.method,
                 stop: r.stop,
                 iterations: r.iterations,
                 evaluations: r.evaluations,

@@ -16,7 +16,7 @@
 //! built by destructuring every field, so a field added to
 //! `MinimiseResult` does not compile here until it is recorded.
 //!
-//! The JSON keys are those the README documents for `latcon run`
+//! The JSON keys are those the the manual (docs/) documents for `latcon run`
 //! (`scene`, `mesh`, `model`, `start`, `energies_start`, `energies`,
 //! `converged`, `stop_reason`, `iterations`, `minimiser`,
 //! `minimiser_options`, `measurements`, `wall_time`, `source`,
@@ -226,7 +226,7 @@ pub struct ResumedFrom {
 /// case file moves them to its `timing`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MinimiserRecord {
-    pub method: String,
+    pub method: latcon::minimise::Method,
     pub energy: f64,
     pub gradient_norm: f64,
     pub iterations: usize,
@@ -281,7 +281,7 @@ impl MinimiserRecord {
             homotopy,
         } = r;
         Self {
-            method: method.clone(),
+            method: *method,
             energy: *energy,
             gradient_norm: *gradient_norm,
             iterations: *iterations,
@@ -388,9 +388,9 @@ impl RunSummary {
         timing
     }
 
-    /// The minimiser's method (`newton`, `lbfgs`, …), `none` without one.
-    pub fn method(&self) -> &str {
-        self.scene.minimiser.method_name()
+    /// The minimiser's method; `None` for a scene that minimises nothing.
+    pub fn method(&self) -> Option<latcon::minimise::Method> {
+        self.scene.minimiser.method
     }
 }
 

@@ -131,7 +131,7 @@ pub fn follow_planned(plan: &PlannedBranch) -> BandBranch {
         n_l: start.n_l,
         direction: plan.direction,
         start_id: start.id.clone(),
-        start_method: start.method.clone(),
+        start_method: start.method_name().to_string(),
         start_k: start.k,
         targets: plan.targets.clone(),
         points: Vec::new(),
@@ -145,7 +145,7 @@ pub fn follow_planned(plan: &PlannedBranch) -> BandBranch {
     let source = format!(
         "continuation {} from {} at k = {}",
         plan.direction.as_str(),
-        start.method,
+        start.method_name(),
         k_label(start.k)
     );
     let mesh = match start.lattice_mesh() {

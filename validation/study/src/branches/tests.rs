@@ -204,7 +204,7 @@ fn a_state_at_the_wrong_k_is_not_accepted() {
 fn row(psi: f64, self_intersections: usize) -> CaseRow {
     CaseRow {
         sweep: "main".into(),
-        method: "newton".into(),
+        method: Some(latcon::minimise::Method::Newton),
         m: 8,
         a_pi: 1,
         k: 1.0,

@@ -29,7 +29,7 @@ pub(crate) mod tests;
 use std::path::PathBuf;
 
 use latcon::mesh::LatticeMesh;
-use latcon::minimise::StopReason;
+use latcon::minimise::{Method, StopReason};
 use serde::{Deserialize, Serialize};
 
 pub use self::load::{load_sweep, read_points};
@@ -158,8 +158,9 @@ pub struct CaseRow {
     pub model: SweepModel,
     /// `sadowsky`, `twisted-annulus`.
     pub start: StartShape,
-    /// `newton`, `lbfgs`, `cg`, `fire`.
-    pub method: String,
+    /// The minimiser (`None`: the case failed before recording a result,
+    /// or minimised nothing).
+    pub method: Option<Method>,
     /// Row gaps.
     pub m: usize,
     /// Points per row `N_l` (0 if the case failed before meshing).
@@ -286,7 +287,7 @@ impl CaseRow {
             );
             return row;
         };
-        row.method = r.method().to_string();
+        row.method = r.method();
         row.mesh = Some(r.scene.mesh.clone());
         row.n_l = r.mesh.per_row.unwrap_or(0);
         row.area = r.mesh.reference_area;
@@ -339,6 +340,12 @@ impl CaseRow {
                 .collect();
         }
         row
+    }
+
+    /// The minimiser's scene name (`newton`, `lbfgs`, `cg`, `fire`), empty
+    /// without one.
+    pub fn method_name(&self) -> &'static str {
+        self.method.map_or("", |m| m.as_str())
     }
 
     /// The case's mesh, built from its recorded scene by the run's own

@@ -44,7 +44,7 @@ fn parses_a_case_record() {
     rec.overrides = vec!["m=16".into(), "a=8pi".into(), "k=1".into()];
     let row = CaseRow::from_record("main", &rec);
     assert_eq!(
-        (row.model, row.start, row.method.as_str()),
+        (row.model, row.start, row.method_name()),
         (SweepModel::Lattice, StartShape::Sadowsky, "newton")
     );
     // the quick grid's first case: m = 4, a = π, k = 1e-3, N_l = 11

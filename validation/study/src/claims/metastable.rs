@@ -89,7 +89,7 @@ fn state(r: &CaseRow) -> Option<State> {
         (None, None) => Index::Unknown,
     };
     Some(State {
-        source: format!("{} start, {}", r.start.as_str(), r.method),
+        source: format!("{} start, {}", r.start.as_str(), r.method_name()),
         psi,
         index,
         collapsed: r.self_intersections > 0,

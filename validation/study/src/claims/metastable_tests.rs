@@ -13,7 +13,7 @@ use latcon_scene::run::modes::ModesDigest;
 fn eq(a_pi: u32, k: f64, psi: f64, index: usize, self_intersections: usize) -> CaseRow {
     CaseRow {
         sweep: "main".into(),
-        method: "newton".into(),
+        method: Some(latcon::minimise::Method::Newton),
         m: 8,
         a_pi,
         k,

@@ -79,6 +79,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cases::CaseRow;
 use super::convergence::ConvergenceStudy;
+use latcon::minimise::Method;
 use latcon_report::{CheckRow, Datum, Table, Tolerance, Verdict};
 use latcon_scene::mutant::Mutant;
 
@@ -203,10 +204,9 @@ fn groups<'a, K: Ord + Clone>(
 }
 
 fn usable_note(r: &CaseRow) -> Datum {
-    let by = if r.method.is_empty() || r.method == "newton" {
-        String::new()
-    } else {
-        format!(" ({} stands in)", r.method)
+    let by = match r.method {
+        None | Some(Method::Newton) => String::new(),
+        Some(m) => format!(" ({} stands in)", m.as_str()),
     };
     match r.unusable_reason() {
         None if r.self_intersections > 0 => format!("usable (self-intersecting){by}").into(),

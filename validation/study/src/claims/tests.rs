@@ -11,7 +11,7 @@ fn case(a_pi: u32, k: f64, psi: f64) -> CaseRow {
         id: format!("lattice_sadowsky_m8_a{a_pi}pi_k{k:e}"),
         model: crate::sweep::grid::SweepModel::Lattice,
         start: latcon_scene::StartShape::Sadowsky,
-        method: "newton".into(),
+        method: Some(latcon::minimise::Method::Newton),
         m: 8,
         n_l: (a_pi as f64 * std::f64::consts::PI * 3f64.sqrt() * 4.0).round() as usize,
         a_pi,

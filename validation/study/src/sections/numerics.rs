@@ -183,7 +183,7 @@ pub(crate) fn speed_section(
 /// verdict and table.
 fn scaling_blocks(s: &mut Section, scaling: &scaling::ScalingSeries) {
     s.blocks.push(Block::Paragraph(format!(
-        "Newton's cost against mesh size (issue 10): the lattice band at a = {}π, k = {:.0e}, Sadowsky-type start, m ∈ {:?}, each cut after {} Newton iterations, each run as its own `latcon run` process after the sweeps (one at a time, so its peak memory is its own and it shares the machine only with whatever else runs on it). First iteration: the minimiser's start to its first accepted point (symbolic analysis included); steady: the median of the later iterations; peak memory: the process's VmHWM over V (at small V the process's baseline of a few MB dominates). The long series (to m = 128, 1.8·10⁵ points) is `latcon report --full`.\n\n{}",
+        "Newton's cost against mesh size: the lattice band at a = {}π, k = {:.0e}, Sadowsky-type start, m ∈ {:?}, each cut after {} Newton iterations, each run as its own `latcon run` process after the sweeps (one at a time, so its peak memory is its own and it shares the machine only with whatever else runs on it). First iteration: the minimiser's start to its first accepted point (symbolic analysis included); steady: the median of the later iterations; peak memory: the process's VmHWM over V (at small V the process's baseline of a few MB dominates). The long series (to m = 128, 1.8·10⁵ points) is `latcon report --full`.\n\n{}",
         scaling::SCALING_A_PI,
         scaling::SCALING_K,
         scaling.plan.rows,
@@ -193,7 +193,7 @@ fn scaling_blocks(s: &mut Section, scaling: &scaling::ScalingSeries) {
     s.blocks.push(chart(
         "mobius-scaling-time",
         &format!(
-            "Seconds per Newton iteration against V (log–log): steady and first iteration, the least-squares fit of the steady points and issue 10's target slope V^{} through the first point with V ≥ {}",
+            "Seconds per Newton iteration against V (log–log): steady and first iteration, the least-squares fit of the steady points and the target slope V^{} (stated before the series was measured) through the first point with V ≥ {}",
             rules::SCALING_EXPONENT_MAX,
             rules::SCALING_MIN_VERTICES
         ),
@@ -201,7 +201,7 @@ fn scaling_blocks(s: &mut Section, scaling: &scaling::ScalingSeries) {
     ));
     s.blocks.push(chart(
         "mobius-scaling-memory",
-        "Peak resident memory per vertex against V (log–log), one process per point; issue 10's target 5 KB/vertex dashed",
+        "Peak resident memory per vertex against V (log–log), one process per point; the target 5 KB/vertex dashed",
         ChartSpec::Line(scaling.memory_chart()),
     ));
     s.blocks.push(Block::Table(scaling.table()));

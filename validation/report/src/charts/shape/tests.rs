@@ -232,7 +232,7 @@ fn screenshot(browser: &std::path::Path, dir: &std::path::Path, name: &str, svg:
 #[test]
 fn a_headless_browser_draws_the_band() {
     let Some(browser) = chromium() else {
-        eprintln!("skipped: no chromium on PATH (the README's manual screenshot check)");
+        eprintln!("skipped: no chromium on PATH (the manual's manual screenshot check)");
         return;
     };
     let dir = tempfile::tempdir().unwrap();
