@@ -105,13 +105,8 @@ fn cmd_run_ribbon(
     }
 }
 
-/// `--modes n` against the scene: a minimisation scene with at least `n`
-/// degrees of freedom.
-fn check_modes(scene: &scene::Scene, source: &str, n: usize) -> Result<(), String> {
-    let vertices = latcon_scene::run::mesh::build_mesh(&scene.mesh, None)
-        .map_err(|e| format!("{source}: {e}"))?
-        .lattice
-        .n_vertices();
+/// `--modes n` against the scene's mesh: at least `n` degrees of freedom.
+fn check_modes(vertices: usize, source: &str, n: usize) -> Result<(), String> {
     let dof = 3 * vertices;
     if n > dof {
         return Err(format!(
@@ -169,16 +164,20 @@ pub(super) fn cmd_run(
     if scene.model.kind == scene::ModelKind::Ribbon {
         return cmd_run_ribbon(&scene, &source, &out, quiet, modes, export_hessian);
     }
+    // the mesh and start (their files are input: a bad one exits 2,
+    // nothing written), built once for the checks and the run
+    let prepared = match latcon_scene::run::prepare(&scene, None, true) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {source}: {e}");
+            return 2;
+        }
+    };
     if let Some(n) = modes {
-        if let Err(e) = check_modes(&scene, &source, n) {
+        if let Err(e) = check_modes(prepared.mesh.lattice.n_vertices(), &source, n) {
             eprintln!("error: {e}");
             return 2;
         }
-    }
-    // mesh and start files are input: a bad one exits 2, nothing written
-    if let Err(e) = latcon_scene::run::check_inputs(&scene) {
-        eprintln!("error: {source}: {e}");
-        return 2;
     }
     let control = latcon_scene::run::RunControl {
         show_progress: !quiet,
@@ -189,7 +188,7 @@ pub(super) fn cmd_run(
         modes_lenient: false,
         mutant: None,
     };
-    let outcome = match latcon_scene::run::run_scene_with(&scene, &source, &control) {
+    let outcome = match latcon_scene::run::run_prepared(&scene, &source, prepared, &control) {
         Ok(o) => o,
         Err(e) => {
             eprintln!("error: {source}: {e}");

@@ -234,15 +234,40 @@ pub struct RunControl {
     pub mutant: Option<Mutant>,
 }
 
-/// Builds a scene's mesh and start without computing anything: reads and
-/// checks the mesh and start files (`mesh.kind = file`, `start.shape =
-/// file`) and the mesh against the model. Its error is bad input (the CLI
-/// exits 2 before writing anything).
-pub fn check_inputs(scene: &Scene) -> Result<(), String> {
-    let built = build_mesh(&scene.mesh, None)?;
-    mesh::check_model(&built, scene)?;
-    start::build_start(&built.lattice, &scene.start)?;
-    Ok(())
+/// A scene's mesh and start, built and checked once: what a run needs
+/// before its model.
+pub struct Prepared {
+    pub mesh: BuiltMesh,
+    /// The scene's `[start]` (`None`: not built, the run starts from given
+    /// positions).
+    pub start: Option<start::Start>,
+    /// Seconds it took (counted in the run's wall time).
+    pub seconds: f64,
+}
+
+/// Builds a scene's mesh (under `mutant`) and, with `with_start`, its
+/// start, without computing anything else: reads and checks the mesh and
+/// start files (`mesh.kind = file`, `start.shape = file`) and the mesh
+/// against the model. Its error is bad input (the CLI exits 2 before
+/// writing anything).
+pub fn prepare(
+    scene: &Scene,
+    mutant: Option<Mutant>,
+    with_start: bool,
+) -> Result<Prepared, String> {
+    let t0 = Instant::now();
+    let mesh = build_mesh(&scene.mesh, mutant)?;
+    mesh::check_model(&mesh, scene)?;
+    let start = if with_start {
+        Some(start::build_start(&mesh.lattice, &scene.start)?)
+    } else {
+        None
+    };
+    Ok(Prepared {
+        mesh,
+        start,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
 }
 
 /// Runs a validated scene. `show_progress` draws a progress spinner.
@@ -284,6 +309,18 @@ pub fn run_scene_with(
     source: &str,
     control: &RunControl,
 ) -> Result<RunOutcome, String> {
+    let prepared = prepare(scene, control.mutant, control.initial.is_none())?;
+    run_prepared(scene, source, prepared, control)
+}
+
+/// [`run_scene_with`] on the mesh and start already built by [`prepare`]
+/// (with `control.mutant`).
+pub fn run_prepared(
+    scene: &Scene,
+    source: &str,
+    prepared: Prepared,
+    control: &RunControl,
+) -> Result<RunOutcome, String> {
     if scene.model.kind == crate::ModelKind::Ribbon {
         return Err(format!(
             "scene `{}` has model.kind = ribbon; it is run by `run::ribbon::run_ribbon` (`latcon run`), not by the sheet models' run (sweeps, --modes, --export-hessian)",
@@ -291,8 +328,11 @@ pub fn run_scene_with(
         ));
     }
     let t0 = Instant::now();
-    let built = build_mesh(&scene.mesh, control.mutant)?;
-    mesh::check_model(&built, scene)?;
+    let Prepared {
+        mesh: built,
+        start: scene_start,
+        seconds: prepared_seconds,
+    } = prepared;
     let lm = &built.lattice;
     let mut start = match &control.initial {
         Some(s) if s.x.len() != 3 * lm.n_vertices() => {
@@ -303,7 +343,10 @@ pub fn run_scene_with(
             ))
         }
         Some(s) => s.clone(),
-        None => start::build_start(lm, &scene.start)?,
+        None => match scene_start {
+            Some(s) => s,
+            None => start::build_start(lm, &scene.start)?,
+        },
     };
     // what positions mean: mesh, start and model (not the minimiser's
     // settings, so a run may resume with another method or tolerance)
@@ -424,7 +467,7 @@ pub fn run_scene_with(
         minimiser_options,
         measurements,
         modes,
-        wall_time: t0.elapsed().as_secs_f64(),
+        wall_time: prepared_seconds + t0.elapsed().as_secs_f64(),
         mesh: built,
         model,
     })
