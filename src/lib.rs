@@ -18,6 +18,7 @@
 //! (rest lengths, triplet stiffness, the reference area of a mesh; the
 //! point a minimiser hands back, through its observer) is passed in.
 
+pub mod dual;
 pub mod embed;
 pub mod energy;
 pub mod geometry;

@@ -30,25 +30,11 @@
 
 use latcon::energy::Order;
 use nalgebra::{SMatrix, SVector};
-use num_dual::{Dual2SVec64, DualNum, DualSVec64, DualStruct};
+use num_dual::{Dual2SVec64, DualSVec64};
 
-/// The scalar types kernels are generic over: `f64` and `num-dual`'s
-/// first- and second-order vector duals.
-pub trait Scalar: DualNum<Primitive = f64> + DualStruct<Real = f64> + Copy {}
-impl<T: DualNum<Primitive = f64> + DualStruct<Real = f64> + Copy> Scalar for T {}
-
-/// `atan2(y, x)` with derivatives of every order, valid wherever
-/// `(x, y) ≠ (0, 0)`.
-///
-/// `num-dual`'s own `atan2` differentiates `atan(y/x)` and is not finite at
-/// `x = 0`. Here the point is first rotated by its own angle `θ₀`:
-/// `atan2(y, x) = θ₀ + atan((x₀ y − y₀ x) / (x₀ x + y₀ y))`, whose argument is
-/// zero at the evaluation point and whose denominator is `x₀² + y₀² > 0`.
-pub fn atan2<D: Scalar>(y: D, x: D) -> D {
-    let (y0, x0) = (y.re(), x.re());
-    let t0 = y0.atan2(x0);
-    D::from(t0) + ((y * x0 - x * y0) / (x * x0 + y * y0)).atan()
-}
+/// The dual-number scalars and the smooth `atan2` are the core's, shared
+/// with the ribbon.
+pub use latcon::dual::{atan2, Scalar};
 
 /// A smooth, translation-invariant function of `k` vertex positions with
 /// `P` outputs, written on the `R = 3(k − 1)` relative coordinates
@@ -455,27 +441,6 @@ mod tests {
                 let fdh = (gp[j] - gm[j]) / (2.0 * step);
                 assert!((fdh - h[j * 9 + i]).abs() < 1e-7, "hessian {j},{i}");
             }
-        }
-    }
-
-    #[test]
-    fn atan2_is_smooth_through_the_axes() {
-        // derivative of atan2(y, x) is (x dy − y dx)/(x² + y²), also at x = 0
-        for &(y, x) in &[
-            (1.0, 0.0),
-            (0.0, 1.0),
-            (0.0, -1.0),
-            (-1.0, 0.0),
-            (0.3, -0.7),
-        ] {
-            let dy = DualSVec64::<2>::from_re(y).derivative(0);
-            let dx = DualSVec64::<2>::from_re(x).derivative(1);
-            let t = atan2(dy, dx);
-            let r2 = x * x + y * y;
-            let g = t.eps.0.unwrap();
-            assert_eq!(t.re, f64::atan2(y, x));
-            assert!((g[0] - x / r2).abs() < 1e-15);
-            assert!((g[1] + y / r2).abs() < 1e-15);
         }
     }
 }

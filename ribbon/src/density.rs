@@ -11,7 +11,7 @@
 //! Energies: `E_S = (D w/2) ∫ Q̄(κ, τ) ds` and
 //! `E_W = (D w/2) ∫ Q̄(κ, τ) F(w η'/2) ds`, `F(x) = atanh(x)/x`.
 
-use crate::dual::Scalar;
+use latcon::dual::Scalar;
 
 /// The corrected (well-posed) Sadowsky density
 /// `Q̄(κ, τ) = (κ² + τ²)²/κ²` where `|κ| ≥ |τ|`, `4τ²` where `|τ| > |κ|`.

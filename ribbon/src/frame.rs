@@ -24,7 +24,7 @@
 //! binormal up to sign, and `κ, τ` its Frenet curvature and torsion up to
 //! sign (the twist of the frame is `τ`: `d̂' = τ n − κ_g t`).
 
-use crate::dual::{add, atan2, cross, dot, normalise, point, scale, sub, Scalar, V3};
+use latcon::dual::{add, atan2, cross, dot, normalise, point, scale, sub, Scalar, V3};
 
 /// The strains of the frame at one node.
 #[derive(Debug, Clone, Copy)]

@@ -13,7 +13,7 @@
 use latcon::energy::Order;
 use num_dual::{Dual2SVec64, DualSVec64};
 
-use crate::dual::Scalar;
+use latcon::dual::Scalar;
 
 /// A scalar function of `N` local coordinates (`N = 3 ×` stencil points).
 pub trait Kernel<const N: usize> {

@@ -23,7 +23,6 @@
 //! developable surface). Depends on the core `latcon` only.
 
 pub mod density;
-pub mod dual;
 pub mod frame;
 pub mod kernel;
 pub mod measure;
@@ -36,10 +35,7 @@ pub mod terms;
 use serde::{Deserialize, Serialize};
 
 pub use measure::{centreline_strains, switching_points, NodeStrains, SwitchingPoints};
-pub use model::{
-    ribbon_rigid_modes, Closure, Penalties, RibbonError, RibbonModel, RibbonSpec, MAX_NODES,
-    MIN_NODES,
-};
+pub use model::{Closure, Penalties, RibbonError, RibbonModel, RibbonSpec, MAX_NODES, MIN_NODES};
 pub use solve::{minimise_ribbon, PenaltyStage};
 pub use start::{sadowsky_start, RibbonStart};
 pub use surface::{developable_surface, RibbonSurface};

@@ -2,14 +2,14 @@
 //!
 //! Lives here: [`RibbonSpec`] (energy, node count, length, width, bending
 //! stiffness `D`, closure, penalty stiffnesses), [`Closure`],
-//! [`RibbonModel`] (the core [`Energy`] over nodes and directors, and the
-//! [`Objective`] minimisers see, with the ribbon's own rigid modes) and
+//! [`RibbonModel`] (the core [`Energy`] over nodes and directors — the
+//! objective minimisers see, its rigid modes turning the directors without
+//! translating them) and
 //! [`RibbonError`]. Unknowns (`x[3p + c]`): node `i` is point `i`
 //! (`0 ≤ i < N`), the director of edge `j` (from node `j` to `j + 1`) is
 //! point `N + j`.
 
-use latcon::energy::{Energy, HessianOptions, SymmetricCsc};
-use latcon::minimise::Objective;
+use latcon::energy::Energy;
 use serde::{Deserialize, Serialize};
 
 use crate::terms::{BendingTerm, EdgeTerm, GeodesicTerm, Stencil};
@@ -228,7 +228,8 @@ impl RibbonModel {
             length_coefficient: spec.penalties.length * scale / (w * w),
             gauge_coefficient: spec.penalties.gauge * scale * l / (w * w),
         };
-        let mut energy = Energy::new(spec.nodes + spec.edges());
+        // the directors turn with a rigid rotation but do not translate
+        let mut energy = Energy::new(spec.nodes + spec.edges()).with_directors(spec.nodes);
         energy.add_term(scale, Box::new(bending));
         energy.add_term(spec.penalties.geodesic * scale, Box::new(geodesic));
         energy.add_term(1.0, Box::new(edges));
@@ -262,101 +263,5 @@ impl RibbonModel {
     /// (docs/design.md §2), so `Ψ_b = E_b/(k_l L w)`.
     pub fn normalise(&self, energy: f64, spring_stiffness: f64) -> f64 {
         energy / (spring_stiffness * self.spec.length * self.spec.width)
-    }
-}
-
-/// Orthonormal rigid motions of a ribbon state: translations move the
-/// nodes only; rotations `ω × (x − c)` the nodes about their centroid and
-/// `ω × d` the directors (which are vectors, not points).
-pub fn ribbon_rigid_modes(x: &[f64], nodes: usize) -> Vec<Vec<f64>> {
-    let n = x.len() / 3;
-    let mut c = [0.0; 3];
-    for v in 0..nodes {
-        for (k, ck) in c.iter_mut().enumerate() {
-            *ck += x[3 * v + k] / nodes as f64;
-        }
-    }
-    let mut modes = Vec::new();
-    for k in 0..3 {
-        let mut m = vec![0.0; 3 * n];
-        for v in 0..nodes {
-            m[3 * v + k] = 1.0;
-        }
-        modes.push(m);
-    }
-    for axis in 0..3 {
-        let mut m = vec![0.0; 3 * n];
-        for v in 0..n {
-            let base = if v < nodes { c } else { [0.0; 3] };
-            let p = [
-                x[3 * v] - base[0],
-                x[3 * v + 1] - base[1],
-                x[3 * v + 2] - base[2],
-            ];
-            let mut e = [0.0; 3];
-            e[axis] = 1.0;
-            m[3 * v] = e[1] * p[2] - e[2] * p[1];
-            m[3 * v + 1] = e[2] * p[0] - e[0] * p[2];
-            m[3 * v + 2] = e[0] * p[1] - e[1] * p[0];
-        }
-        modes.push(m);
-    }
-    let mut basis: Vec<Vec<f64>> = Vec::new();
-    for mut m in modes {
-        for _ in 0..2 {
-            for b in &basis {
-                let dot: f64 = m.iter().zip(b).map(|(a, b)| a * b).sum();
-                m.iter_mut().zip(b).for_each(|(a, b)| *a -= dot * b);
-            }
-        }
-        let norm = m.iter().map(|a| a * a).sum::<f64>().sqrt();
-        if norm > 1e-10 * (n as f64).sqrt() {
-            m.iter_mut().for_each(|a| *a /= norm);
-            basis.push(m);
-        }
-    }
-    basis
-}
-
-impl Objective for RibbonModel {
-    fn dim(&self) -> usize {
-        self.energy.dim()
-    }
-    fn value(&self, x: &[f64]) -> f64 {
-        self.energy.value(x)
-    }
-    fn value_gradient(&self, x: &[f64], g: &mut [f64]) -> f64 {
-        self.energy.value_gradient(x, g)
-    }
-    fn value_gradient_hessian(
-        &self,
-        x: &[f64],
-        g: &mut [f64],
-        options: HessianOptions,
-    ) -> Option<(f64, SymmetricCsc)> {
-        Some(self.energy.value_gradient_hessian(x, g, options))
-    }
-    fn zero_modes(&self, x: &[f64]) -> Vec<Vec<f64>> {
-        ribbon_rigid_modes(x, self.spec.nodes)
-    }
-    /// Stiff part: the penalties (role `Stretching`), so Newton's
-    /// stiffness homotopy first meets the constraints, then bends.
-    fn splits(&self) -> bool {
-        self.energy.has_stretching_split()
-    }
-    fn value_scaled(&self, x: &[f64], soft_scale: f64) -> Option<f64> {
-        Objective::value_scaled(&self.energy, x, soft_scale)
-    }
-    fn value_gradient_scaled(&self, x: &[f64], g: &mut [f64], soft_scale: f64) -> Option<f64> {
-        Objective::value_gradient_scaled(&self.energy, x, g, soft_scale)
-    }
-    fn value_gradient_hessian_scaled(
-        &self,
-        x: &[f64],
-        g: &mut [f64],
-        options: HessianOptions,
-        soft_scale: f64,
-    ) -> Option<(f64, SymmetricCsc)> {
-        Objective::value_gradient_hessian_scaled(&self.energy, x, g, options, soft_scale)
     }
 }

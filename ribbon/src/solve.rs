@@ -82,7 +82,7 @@ pub fn minimise_ribbon(
         };
         let mut stage_options = options;
         stage_options.stop.gradient_tolerance = (1e-3 * g0).max(options.stop.gradient_tolerance);
-        let r = minimise_observed(&stage_model, x, &stage_options, observer);
+        let r = minimise_observed(stage_model.energy(), x, &stage_options, observer);
         iterations += r.iterations;
         evaluations += r.evaluations;
         stages.push(PenaltyStage {
@@ -97,7 +97,7 @@ pub fn minimise_ribbon(
             break;
         }
     }
-    let mut r = minimise_observed(model, x, &options, observer);
+    let mut r = minimise_observed(model.energy(), x, &options, observer);
     stages.push(PenaltyStage {
         energy: model.spec().energy,
         scale: 1.0,

@@ -12,10 +12,10 @@
 //! is stitched with row `k` of the last node joined to row `K − k` of
 //! node 0 (the director flips there).
 
-use crate::dual::{add, dot, normalise, scale, sub};
 use crate::frame::orthonormal_director;
 use crate::measure::centreline_strains;
 use crate::model::{Closure, RibbonModel};
+use latcon::dual::{add, dot, normalise, scale, sub};
 
 /// Rows of points across the width (`K + 1` per node).
 pub const ROWS: usize = 4;

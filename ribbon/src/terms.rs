@@ -11,10 +11,10 @@
 use latcon::energy::{Order, StencilShare, Term, TermRole};
 
 use crate::density::{corrected_sadowsky, ruling_parameter, width_factor};
-use crate::dual::{dot, normalise, point, sub, Scalar};
 use crate::frame::vertex_strains;
 use crate::kernel::{evaluate, Kernel};
 use crate::RibbonEnergy;
+use latcon::dual::{dot, normalise, point, sub, Scalar};
 
 /// One stencil: global point indices and the sign each point enters with
 /// (`−1` for a director reached across the Möbius seam).

@@ -51,6 +51,9 @@ pub struct HessianOptions {
 /// Degrees of freedom are `x[3v + d]`.
 pub struct Energy {
     n_vertices: usize,
+    /// The first `points` vertices are points; the rest are directors
+    /// (vectors: a rigid motion rotates but does not translate them).
+    points: usize,
     terms: Vec<WeightedTerm>,
     pattern: OnceLock<Pattern>,
 }
@@ -83,9 +86,23 @@ impl Energy {
     pub fn new(n_vertices: usize) -> Self {
         Self {
             n_vertices,
+            points: n_vertices,
             terms: Vec::new(),
             pattern: OnceLock::new(),
         }
+    }
+
+    /// The same energy with vertices `points..` directors rather than
+    /// points (a ribbon's edge directors): its rigid modes rotate them
+    /// without translating them ([`rigid_modes_of`]).
+    pub fn with_directors(mut self, points: usize) -> Self {
+        assert!(
+            points <= self.n_vertices,
+            "{points} points of {}",
+            self.n_vertices
+        );
+        self.points = points;
+        self
     }
 
     /// Adds `weight · term`. Panics if a stencil names a vertex out of range.
@@ -363,23 +380,31 @@ impl Energy {
     /// built from lengths and angles is invariant under them, so these are
     /// exact zero modes of its Hessian.
     pub fn rigid_modes(&self, x: &[f64]) -> Vec<Vec<f64>> {
-        rigid_modes(x)
+        rigid_modes_of(x, self.points)
     }
 }
 
 /// Orthonormal rigid-motion modes of the point set `x` (`3n` values).
 pub fn rigid_modes(x: &[f64]) -> Vec<Vec<f64>> {
+    rigid_modes_of(x, x.len() / 3)
+}
+
+/// Orthonormal rigid-motion modes of `x` (`3n` values) whose first
+/// `points` 3-vectors are points and the rest directors: translations move
+/// the points only; rotations `ω × (p − c)` turn the points about their
+/// centroid `c` and `ω × d` the directors.
+pub fn rigid_modes_of(x: &[f64], points: usize) -> Vec<Vec<f64>> {
     let n = x.len() / 3;
     let mut c = [0.0; 3];
-    for v in 0..n {
+    for v in 0..points {
         for d in 0..3 {
-            c[d] += x[3 * v + d] / n as f64;
+            c[d] += x[3 * v + d] / points as f64;
         }
     }
     let mut modes: Vec<Vec<f64>> = Vec::new();
     for d in 0..3 {
         let mut m = vec![0.0; 3 * n];
-        for v in 0..n {
+        for v in 0..points {
             m[3 * v + d] = 1.0;
         }
         modes.push(m);
@@ -387,7 +412,12 @@ pub fn rigid_modes(x: &[f64]) -> Vec<Vec<f64>> {
     for axis in 0..3 {
         let mut m = vec![0.0; 3 * n];
         for v in 0..n {
-            let p = [x[3 * v] - c[0], x[3 * v + 1] - c[1], x[3 * v + 2] - c[2]];
+            let base = if v < points { c } else { [0.0; 3] };
+            let p = [
+                x[3 * v] - base[0],
+                x[3 * v + 1] - base[1],
+                x[3 * v + 2] - base[2],
+            ];
             let mut e = [0.0; 3];
             e[axis] = 1.0;
             let r = [

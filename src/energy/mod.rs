@@ -12,6 +12,6 @@ pub mod term;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
 
-pub use assembly::{rigid_modes, Energy, HessianOptions, TermValue, WeightedTerm};
+pub use assembly::{rigid_modes, rigid_modes_of, Energy, HessianOptions, TermValue, WeightedTerm};
 pub use sparse::SymmetricCsc;
 pub use term::{EnergyPart, Order, PartSums, StencilShare, Term, TermRole};

@@ -202,6 +202,84 @@ fn rigid_modes_are_orthonormal() {
     }
 }
 
+/// Points and directors (a ribbon's nodes and edge vectors): every mode
+/// is tangent to a rigid motion of the whole — translations leave the
+/// directors alone, rotations turn the points about their centroid and the
+/// directors about the origin — checked against the motion applied to
+/// `x` by finite differences. A builder that translated the directors, or
+/// rotated them about the points' centroid, fails here.
+#[test]
+fn rigid_modes_turn_directors_without_translating_them() {
+    let points = 6;
+    let x: Vec<f64> = (0..30)
+        .map(|i| (i as f64 * 1.3).cos() + 0.1 * i as f64)
+        .collect();
+    let modes = rigid_modes_of(&x, points);
+    assert_eq!(modes.len(), 6);
+    let n = x.len() / 3;
+    let c: Vec<f64> = (0..3)
+        .map(|d| (0..points).map(|v| x[3 * v + d]).sum::<f64>() / points as f64)
+        .collect();
+    // the rigid motions' tangents, each applied to x
+    let mut motions: Vec<Vec<f64>> = Vec::new();
+    for d in 0..3 {
+        motions.push(
+            (0..3 * n)
+                .map(|i| {
+                    if i / 3 < points && i % 3 == d {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        );
+    }
+    for axis in 0..3 {
+        let h: f64 = 1e-6;
+        let (s, co) = h.sin_cos();
+        let mut moved = x.clone();
+        for v in 0..n {
+            let base = if v < points {
+                [c[0], c[1], c[2]]
+            } else {
+                [0.0; 3]
+            };
+            let p = [
+                x[3 * v] - base[0],
+                x[3 * v + 1] - base[1],
+                x[3 * v + 2] - base[2],
+            ];
+            let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+            let mut q = p;
+            q[i] = co * p[i] - s * p[j];
+            q[j] = s * p[i] + co * p[j];
+            for d in 0..3 {
+                moved[3 * v + d] = q[d] + base[d];
+            }
+        }
+        motions.push(moved.iter().zip(&x).map(|(a, b)| (a - b) / h).collect());
+    }
+    // each mode lies in the span of the motions and each motion in theirs
+    let project = |v: &[f64], basis: &[Vec<f64>]| -> f64 {
+        let mut r = v.to_vec();
+        for b in basis {
+            let d: f64 = r.iter().zip(b).map(|(p, q)| p * q).sum();
+            r.iter_mut().zip(b).for_each(|(p, q)| *p -= d * q);
+        }
+        r.iter().map(|p| p * p).sum::<f64>().sqrt() / v.iter().map(|p| p * p).sum::<f64>().sqrt()
+    };
+    for m in &motions {
+        assert!(
+            project(m, &modes) < 1e-6,
+            "a rigid motion outside the modes"
+        );
+    }
+    // and the all-points modes are not these (the directors differ)
+    let all_points = rigid_modes(&x);
+    assert!(motions.iter().any(|m| project(m, &all_points) > 1e-3));
+}
+
 #[test]
 fn sequential_and_batched_gradients_agree_bit_for_bit() {
     // the buffer-free sequential path (small terms, one-thread pools)

@@ -178,7 +178,8 @@ pub fn run_ribbon(
     let (x, minimiser, options) = match scene.minimiser.method {
         None => (start.x.clone(), None, None),
         Some(_) => {
-            let options = super::minimiser_options(scene, &model, &start.x, spec.edge_length());
+            let options =
+                super::minimiser_options(scene, model.energy(), &start.x, spec.edge_length());
             let mut bar = super::progress::RunProgress::new(
                 show_progress,
                 &scene.name,

@@ -1,11 +1,12 @@
-//! Scalars the ribbon's stencil kernels are generic over, and 3-vector
-//! helpers on them.
+//! Scalars the model crates' stencil kernels are generic over, and 3-vector
+//! helpers on them: one definition for the continuum shell (`latcon-fem`)
+//! and the ribbon (`latcon-ribbon`).
 //!
 //! Lives here: the [`Scalar`] bound (`f64` and `num-dual`'s first- and
 //! second-order vector duals), a branch-free [`atan2`] valid for duals, and
 //! small `[D; 3]` vector operations. A kernel is written once on these and
 //! evaluated on plain `f64` (value), first-order duals (gradient) or
-//! second-order duals (Hessian) by `crate::terms`.
+//! second-order duals (Hessian).
 
 use num_dual::{DualNum, DualStruct};
 
@@ -77,6 +78,10 @@ mod tests {
         for (y, x) in [
             (0.3, 1.0),
             (1.0, 0.0),
+            (0.0, 1.0),
+            (0.0, -1.0),
+            (-1.0, 0.0),
+            (0.3, -0.7),
             (0.5, -2.0),
             (-1.0, -0.1),
             (-2.0, 0.7),
