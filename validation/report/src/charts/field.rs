@@ -9,16 +9,12 @@
 //! anti-aliasing leaves no visible seams.
 
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axis::{build_axis, colour_scale, AxisCoord};
 use super::colour::{viridis, NO_VALUE};
-use super::draw::{
-    fit_text, font_at, footer, footer_height, mesh, no_data, render_svg, text, text_w, title,
-    xy_chart, Area, Drawn, BLACKISH, GREY, LABEL_PX, TICK_PX, TITLE_H,
-};
+use super::colour_bar::{self, Ticks};
+use super::draw::{footer, footer_height, mesh, no_data, render_svg, title, xy_chart, TITLE_H};
 use super::{plural, FieldHeatmap, Scale, ValuesAt};
-use crate::format::fmt_num;
 
 /// Width of the colour bar band on the right (vertical bar).
 const BAR_BAND_W: u32 = 120;
@@ -274,119 +270,19 @@ pub fn field_heatmap(c: &FieldHeatmap) -> String {
         if lay.horizontal {
             let (_, h) = root.dim_in_pixel();
             let y0 = h as i32 - (fh + BAR_BAND_H) as i32 + 6;
-            colour_bar_horizontal(root, &p.scale, &c.value_label, (xr.start, xr.end), y0)
+            colour_bar::horizontal(root, &p.scale, &c.value_label, (xr.start, xr.end), y0)
         } else {
-            colour_bar_vertical(
+            colour_bar::vertical(
                 root,
                 &p.scale,
                 &c.value_label,
+                Ticks::Axis,
                 w as i32 - BAR_BAND_W as i32,
                 (yr.start, yr.end),
             )
         }
     });
     seal_seams(&svg)
-}
-
-/// Colour-bar tick values: the axis' major ticks (or its ends).
-fn bar_ticks(scale: &AxisCoord, max: usize) -> Vec<(f64, String)> {
-    let mut ticks = scale.major_ticks(max);
-    if ticks.len() < 2 {
-        ticks = vec![scale.lo, scale.hi];
-    }
-    ticks
-        .into_iter()
-        .filter(|v| (-1e-9..=1.0 + 1e-9).contains(&scale.frac(*v)))
-        .map(|v| {
-            let label = if scale.log {
-                scale.tick_label(v)
-            } else {
-                fmt_num(v)
-            };
-            (v, label)
-        })
-        .collect()
-}
-
-const BAR_STEPS: i32 = 64;
-
-/// A vertical bar in the band starting at `x_band`, spanning `top..bottom`.
-fn colour_bar_vertical(
-    root: &Area<'_>,
-    scale: &AxisCoord,
-    label: &str,
-    x_band: i32,
-    (top, bottom): (i32, i32),
-) -> Drawn {
-    let (w, _) = root.dim_in_pixel();
-    let (bx0, bx1) = (x_band + 16, x_band + 34);
-    for k in 0..BAR_STEPS {
-        let ya = bottom - (bottom - top) * k / BAR_STEPS;
-        let yb = bottom - (bottom - top) * (k + 1) / BAR_STEPS;
-        let t = (k as f64 + 0.5) / BAR_STEPS as f64;
-        root.draw(&Rectangle::new([(bx0, yb), (bx1, ya)], viridis(t).filled()))
-            .map_err(|e| e.to_string())?;
-    }
-    root.draw(&Rectangle::new(
-        [(bx0, top), (bx1, bottom)],
-        GREY.stroke_width(1),
-    ))
-    .map_err(|e| e.to_string())?;
-    let st = font_at(TICK_PX, BLACKISH, HPos::Left, VPos::Center);
-    let max = ((bottom - top) / 28).clamp(2, 8) as usize;
-    for (v, tick) in bar_ticks(scale, max) {
-        let y = bottom - ((bottom - top) as f64 * scale.frac(v)).round() as i32;
-        root.draw(&PathElement::new(
-            vec![(bx1, y), (bx1 + 4, y)],
-            BLACKISH.stroke_width(1),
-        ))
-        .map_err(|e| e.to_string())?;
-        text(root, &tick, (bx1 + 7, y), &st)?;
-    }
-    let st =
-        font_at(LABEL_PX, BLACKISH, HPos::Center, VPos::Center).transform(FontTransform::Rotate270);
-    let label = fit_text(label, LABEL_PX, (bottom - top) as f64);
-    text(root, &label, (w as i32 - 12, (top + bottom) / 2), &st)
-}
-
-/// A horizontal bar under the plot, `left..right`, top edge at `y0`; the
-/// label sits right of the bar.
-fn colour_bar_horizontal(
-    root: &Area<'_>,
-    scale: &AxisCoord,
-    label: &str,
-    (left, right): (i32, i32),
-    y0: i32,
-) -> Drawn {
-    let label_w = text_w(label, LABEL_PX).min(220.0).ceil() as i32 + 14;
-    let (bx0, bx1) = (left, (right - label_w).max(left + 40));
-    let (by0, by1) = (y0, y0 + 16);
-    for k in 0..BAR_STEPS {
-        let xa = bx0 + (bx1 - bx0) * k / BAR_STEPS;
-        let xb = bx0 + (bx1 - bx0) * (k + 1) / BAR_STEPS;
-        let t = (k as f64 + 0.5) / BAR_STEPS as f64;
-        root.draw(&Rectangle::new([(xa, by0), (xb, by1)], viridis(t).filled()))
-            .map_err(|e| e.to_string())?;
-    }
-    root.draw(&Rectangle::new(
-        [(bx0, by0), (bx1, by1)],
-        GREY.stroke_width(1),
-    ))
-    .map_err(|e| e.to_string())?;
-    let st = font_at(TICK_PX, BLACKISH, HPos::Center, VPos::Top);
-    let max = ((bx1 - bx0) / 80).clamp(2, 10) as usize;
-    for (v, tick) in bar_ticks(scale, max) {
-        let x = bx0 + ((bx1 - bx0) as f64 * scale.frac(v)).round() as i32;
-        root.draw(&PathElement::new(
-            vec![(x, by1), (x, by1 + 4)],
-            BLACKISH.stroke_width(1),
-        ))
-        .map_err(|e| e.to_string())?;
-        text(root, &tick, (x, by1 + 6), &st)?;
-    }
-    let st = font_at(LABEL_PX, BLACKISH, HPos::Left, VPos::Center);
-    let label = fit_text(label, LABEL_PX, (label_w - 12) as f64);
-    text(root, &label, (bx1 + 10, (by0 + by1) / 2), &st)
 }
 
 /// Adds a hairline stroke in the fill colour to every filled polygon.

@@ -30,6 +30,7 @@
 
 mod axis;
 mod colour;
+mod colour_bar;
 mod draw;
 mod field;
 mod heatmap;

@@ -21,13 +21,10 @@ use serde::{Deserialize, Serialize};
 
 use super::axis::{colour_scale, AxisCoord};
 use super::colour::{viridis, NO_VALUE};
-use super::draw::{
-    fit_text, font_at, footer, render_svg, text, title, Drawn, BLACKISH, GREY, LABEL_PX, TICK_PX,
-    TITLE_H,
-};
+use super::colour_bar::{self, Ticks};
+use super::draw::{fit_text, font_at, footer, render_svg, text, title, GREY, LABEL_PX, TITLE_H};
 use super::field::seal_seams;
 use super::{plural, Scale, ValuesAt};
-use crate::format::fmt_num;
 use crate::serde_num::{opt_pair, vec_f64, vec_triple};
 
 /// A viewing direction: the viewer sits at azimuth `azimuth_deg` about +z
@@ -425,55 +422,17 @@ pub fn shape_view(c: &ShapeView) -> String {
                 &st,
             )?;
         }
-        colour_bar(
+        let (top, bottom) = (top as i32 + 10, bottom as i32 - 10);
+        colour_bar::vertical(
             root,
             &p.scale,
             &c.value_label,
+            Ticks::Ends,
             w as i32 - BAR_BAND_W as i32,
-            (top as i32 + 10, bottom as i32 - 10),
+            (top, bottom.max(top + 20)),
         )
     });
     seal_seams(&svg)
-}
-
-const BAR_STEPS: i32 = 64;
-
-/// A vertical bar with the range's ends as its labels (max on top).
-fn colour_bar(
-    root: &super::draw::Area<'_>,
-    scale: &AxisCoord,
-    label: &str,
-    x_band: i32,
-    (top, bottom): (i32, i32),
-) -> Drawn {
-    let (w, _) = root.dim_in_pixel();
-    let (bx0, bx1) = (x_band + 16, x_band + 34);
-    let bottom = bottom.max(top + 20);
-    for k in 0..BAR_STEPS {
-        let ya = bottom - (bottom - top) * k / BAR_STEPS;
-        let yb = bottom - (bottom - top) * (k + 1) / BAR_STEPS;
-        let t = (k as f64 + 0.5) / BAR_STEPS as f64;
-        root.draw(&Rectangle::new([(bx0, yb), (bx1, ya)], viridis(t).filled()))
-            .map_err(|e| e.to_string())?;
-    }
-    root.draw(&Rectangle::new(
-        [(bx0, top), (bx1, bottom)],
-        GREY.stroke_width(1),
-    ))
-    .map_err(|e| e.to_string())?;
-    let st = font_at(TICK_PX, BLACKISH, HPos::Left, VPos::Center);
-    for (v, y) in [(scale.hi, top), (scale.lo, bottom)] {
-        root.draw(&PathElement::new(
-            vec![(bx1, y), (bx1 + 4, y)],
-            BLACKISH.stroke_width(1),
-        ))
-        .map_err(|e| e.to_string())?;
-        text(root, &fmt_num(v), (bx1 + 7, y), &st)?;
-    }
-    let st =
-        font_at(LABEL_PX, BLACKISH, HPos::Center, VPos::Center).transform(FontTransform::Rotate270);
-    let label = fit_text(label, LABEL_PX, (bottom - top) as f64);
-    text(root, &label, (w as i32 - 12, (top + bottom) / 2), &st)
 }
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 //! well-formed SVG on a real surface, and bad data flagged.
 
 use super::*;
+use crate::format::fmt_num;
 use crate::sample::strip_mesh;
 use crate::testutil::parse_svg;
 
