@@ -16,6 +16,7 @@ use latcon::SQRT3;
 /// Units: `splay`, `saddle_splay` are energies (like `kθ`); `area`,
 /// `lame_lambda`, `shear` are energies per area (like `k_l`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Moduli {
     /// Splay (bending) modulus `μ > 0`.
     pub splay: f64,

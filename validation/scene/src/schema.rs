@@ -5,7 +5,7 @@
 //! the manual (docs/)'s scene-key table (generated from [`super::keys::KEYS`]).
 
 use latcon::minimise::{Globalisation, LinearSolver, Method};
-use latcon_fem::{BendingDiscretisation, StretchingLaw};
+use latcon_fem::{BendingDiscretisation, Moduli, StretchingLaw};
 use serde::{Deserialize, Serialize};
 
 /// A whole scene.
@@ -326,7 +326,8 @@ fn stvk_stretching() -> Option<StretchingLaw> {
 #[serde(untagged)]
 pub enum ModuliChoice {
     Named(NamedModuli),
-    Values(ModuliValues),
+    /// Explicit values (absolute): the continuum model's own `Moduli`.
+    Values(Moduli),
 }
 
 impl Default for ModuliChoice {
@@ -356,22 +357,6 @@ pub enum NamedModuli {
     LatticeExact,
     /// Fitted to lattice probes by the validation harness.
     Fitted,
-}
-
-/// Explicit continuum moduli (absolute values).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ModuliValues {
-    /// Splay modulus `μ`.
-    pub splay: f64,
-    /// Saddle-splay modulus `μ̄`.
-    pub saddle_splay: f64,
-    /// Area modulus `μ_s` (area law).
-    pub area: f64,
-    /// Lamé `λ` (membrane laws).
-    pub lame_lambda: f64,
-    /// Shear modulus `μ_sh` (membrane laws).
-    pub shear: f64,
 }
 
 /// Minimiser choice and stopping criteria.

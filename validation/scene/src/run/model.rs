@@ -13,8 +13,8 @@
 use latcon::energy::Energy;
 use latcon::mesh::LatticeMesh;
 use latcon_fem::{
-    BendingDiscretisation, ContinuumModel, ContinuumRecord, ContinuumSpec, EnergySplit, Moduli,
-    ModuliSet, StretchingLaw,
+    BendingDiscretisation, ContinuumModel, ContinuumRecord, ContinuumSpec, EnergySplit, ModuliSet,
+    StretchingLaw,
 };
 use latcon_lattice::{LatticeEnergies, LatticeModel};
 use serde::{Deserialize, Serialize};
@@ -101,13 +101,7 @@ pub fn moduli_set(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<Modul
                 lattice.bending_stiffness,
             )?)
         }
-        ModuliChoice::Values(v) => ModuliSet::User(Moduli {
-            splay: v.splay,
-            saddle_splay: v.saddle_splay,
-            area: v.area,
-            lame_lambda: v.lame_lambda,
-            shear: v.shear,
-        }),
+        ModuliChoice::Values(v) => ModuliSet::User(*v),
     })
 }
 
