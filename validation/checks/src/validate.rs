@@ -8,6 +8,7 @@ use super::scene::CHECK_KEYS;
 use super::spec::CheckSpec;
 use super::{fit, moduli, probe, MIN_ANGLES};
 use latcon_scene::keys::out_of_range;
+use latcon_scene::validate::{inconsistent, int_in_table};
 use latcon_scene::{MeshKind, ModelKind, Scene, SceneError};
 
 fn bad(source: &str, path: &str, value: impl std::fmt::Display) -> SceneError {
@@ -22,23 +23,13 @@ fn positive(source: &str, path: &str, v: f64) -> Result<(), SceneError> {
     }
 }
 
-fn inconsistent(source: &str, message: String) -> SceneError {
-    SceneError::Inconsistent {
-        origin: source.to_string(),
-        message,
-    }
-}
-
 fn int_in(
     source: &str,
     path: &str,
     v: Option<usize>,
     range: std::ops::RangeInclusive<usize>,
 ) -> Result<(), SceneError> {
-    match v {
-        Some(v) if !range.contains(&v) => Err(bad(source, path, v)),
-        _ => Ok(()),
-    }
+    int_in_table(CHECK_KEYS, source, path, v, range)
 }
 
 /// Fewest strain magnitudes: the moduli check's membrane fit needs

@@ -336,7 +336,8 @@ fn validate_ribbon(scene: &Scene, source: &str) -> Result<(), SceneError> {
     Ok(())
 }
 
-fn inconsistent(source: &str, message: String) -> SceneError {
+/// An inconsistent combination of keys, in words.
+pub fn inconsistent(source: &str, message: String) -> SceneError {
     SceneError::Inconsistent {
         origin: source.to_string(),
         message,
@@ -349,8 +350,20 @@ fn int_in(
     v: Option<usize>,
     range: std::ops::RangeInclusive<usize>,
 ) -> Result<(), SceneError> {
+    int_in_table(super::KEYS, source, path, v, range)
+}
+
+/// `v`, if set, in `range`; else the out-of-range error of key `path` of
+/// `keys` (a scene's or a check scene's table).
+pub fn int_in_table(
+    keys: &[super::KeyInfo],
+    source: &str,
+    path: &str,
+    v: Option<usize>,
+    range: std::ops::RangeInclusive<usize>,
+) -> Result<(), SceneError> {
     match v {
-        Some(v) if !range.contains(&v) => Err(bad(source, path, v)),
+        Some(v) if !range.contains(&v) => Err(super::keys::out_of_range(keys, source, path, v)),
         _ => Ok(()),
     }
 }
