@@ -5,7 +5,7 @@
 //! docs — or a doc page that lost a name — fails here.
 
 use latcon::minimise::Method;
-use latcon_checks::spec::CheckKind;
+use latcon_checks::registry::CheckKind;
 use latcon_fem::{BendingDiscretisation, StretchingLaw};
 use latcon_lattice::LatticeBending;
 use latcon_scene::mutant::Mutant;

@@ -30,7 +30,8 @@ use std::path::Path;
 
 use latcon::io::{parse_mesh_bytes, FileFormat, VtuFields};
 use latcon::mesh::{mesh_from_reference, strip, LatticeMesh};
-use latcon_checks::scene::{builtin_check_scenes, parse_check_scene, CHECK_KEYS};
+use latcon_checks::registry::all_check_keys;
+use latcon_checks::scene::{builtin_check_scenes, parse_check_scene};
 use latcon_scene::run::checkpoint::{parse_checkpoint, Checkpoint};
 use latcon_scene::run::start_file::parse_start;
 use latcon_scene::{self as scene, builtin_scenes, KEYS};
@@ -326,7 +327,8 @@ fn readers_never_panic_on_mutated_input() {
         b"name = \"f\"\n[mesh]\nkind = \"file\"\npath = \"m.vtu\"\nreference_field = \"reference\"\n[start]\nshape = \"file\"\n[model]\nkind = \"continuum\"\nstretchability = 1e-3\n[minimiser]\nmethod = \"none\"\n"
             .to_vec(),
     );
-    let key_words: Vec<&'static str> = KEYS.iter().chain(CHECK_KEYS).map(|k| k.path).collect();
+    let check_keys = all_check_keys();
+    let key_words: Vec<&'static str> = KEYS.iter().chain(&check_keys).map(|k| k.path).collect();
     let mut scene_words = vec![
         "[mesh]",
         "[start]",

@@ -20,7 +20,8 @@
 //! * [`inextensible`] — the lattice Möbius band against the inextensible
 //!   ribbon as `k → 0` (issue 14): ratios, fitted exponent, conclusion.
 //!
-//! Helpers: `keys` (a check scene's `[check]`/`[check.quick]` sizes),
+//! Helpers: [`params`] (a check's `[check]` keys as its own type; the keys
+//! several checks share),
 //! [`fit`] (clarabel QP least squares, small dense least squares),
 //! [`probe`] (stencil-local energies of maps of the plane),
 //! [`fixed_dofs`] (an [`Objective`](latcon::minimise::Objective) adapter
@@ -40,16 +41,14 @@ pub mod fixed_dofs;
 pub mod graphene;
 pub mod helix;
 pub mod inextensible;
-mod keys;
 pub mod moduli;
+pub mod params;
 pub mod prose;
 pub mod registry;
 pub mod scene;
 pub mod scene_checks;
 pub mod sections;
 pub mod soft_mode;
-pub mod spec;
-pub(crate) mod validate;
 
 use serde::{Deserialize, Serialize};
 

@@ -1,18 +1,22 @@
 //! Check scenes: a scene file with a `[check]` section. The scene part
 //! (`[mesh]`, `[model]`, `[minimiser]`) is the scene layer's, parsed and
-//! validated there; the `[check]` section is this layer's ([`CheckSpec`]),
-//! with its keys ([`CHECK_KEYS`]) and validation (`validate.rs`).
+//! validated there; the `[check]` section is this layer's: `kind` names a
+//! registered check ([`CheckKind`]), the rest are that check's own keys
+//! ([`CheckSpec`], each check's [`crate::params::CheckParams`] type).
 //!
-//! Lives here: [`CheckScene`], [`CHECK_KEYS`], the built-in check scenes
+//! Lives here: [`CheckScene`], the built-in check scenes (one per registered
+//! check, listed by the registry)
 //! ([`builtin_check_scenes`]), and the loaders: [`load_check_scene`] for a
 //! check scene, [`load_any`] for whatever a name or file holds (what
 //! `latcon run` and the report take).
 
-use super::spec::{CheckKind, CheckSpec};
-use super::validate::validate_check;
-use latcon_scene::keys::{apply_overrides_in, check_names_in, names_of, KeyInfo, KEYS};
+use serde::Deserialize;
+
+use super::registry::{
+    all_check_keys, check_requirements, CheckKind, CheckSpec, CHECK_SCENES, KIND_KEY,
+};
+use latcon_scene::keys::{apply_overrides_in, check_names_in, KeyInfo, KEYS};
 use latcon_scene::{self as scene, BuiltinScene, Scene, SceneError};
-use latcon_scene::{key, names_key};
 
 /// A check scene: the scene its check reads its sizes and lattice from,
 /// and its `[check]` section.
@@ -22,144 +26,34 @@ pub struct CheckScene {
     pub check: CheckSpec,
 }
 
-/// The keys of a `[check]` section, as the scene layer's [`KEYS`] are the
-/// scene's.
-pub const CHECK_KEYS: &[KeyInfo] = &[
-    names_key!(
-        "check.kind",
-        Some("check"),
-        || names_of(CheckKind::ALL, CheckKind::as_str),
-        ""
-    ),
-    key!(
-        "check.angles",
-        Some("angles"),
-        Int,
-        "integer 3 ..= 360 (lattice angles φ; an isotropy spread needs at least 3)"
-    ),
-    key!(
-        "check.radii",
-        Some("radii"),
-        Int,
-        "integer 4 ..= 64 (radii per probe)"
-    ),
-    key!(
-        "check.min_curvature",
-        None,
-        Float,
-        "9.9e-10 ≤ min_curvature, max_curvature/min_curvature ≥ 1.00045 (r0/r; the bending fit extrapolates to r0/r → 0)"
-    ),
-    key!(
-        "check.max_curvature",
-        None,
-        Float,
-        "min_curvature < max_curvature ≤ 0.5 (r0/r)"
-    ),
-    key!(
-        "check.strains",
-        Some("strains"),
-        Int,
-        "integer 3 ..= 64 (strain magnitudes, each ±; the membrane fit has 5 unknowns)"
-    ),
-    key!("check.max_strain", None, Float, "0 < max_strain ≤ 0.5"),
-    key!(
-        "check.max_rows",
-        None,
-        Int,
-        "power of two 8 ..= 256 (helix strips m = 2, 4, …)"
-    ),
-    key!(
-        "check.per_row",
-        None,
-        Int,
-        "integer 8 ..= 4096 (helix strips N_l)"
-    ),
-    key!(
-        "check.relaxed_max_side",
-        None,
-        Int,
-        "integer 3 ..= 2048 (dilatation, relaxed variant)"
-    ),
-    key!(
-        "check.young_modulus",
-        None,
-        Float,
-        "finite, > 0 (N/m; graphene)"
-    ),
-    key!("check.poisson_ratio", None, Float, "-1 < ν < 1 (graphene)"),
-    key!(
-        "check.bending_modulus",
-        None,
-        Float,
-        "finite, > 0 (N m; graphene)"
-    ),
-    key!(
-        "check.area_modulus_bound",
-        None,
-        Float,
-        "finite, > 0 (N/m; graphene)"
-    ),
-    key!(
-        "check.quick.side",
-        None,
-        Int,
-        "integer 1 ..= 2048 (≥ 3 for periodic)"
-    ),
-    key!("check.quick.angles", None, Int, "integer 3 ..= 360"),
-    key!("check.quick.radii", None, Int, "integer 4 ..= 64"),
-    key!("check.quick.strains", None, Int, "integer 3 ..= 64"),
-    key!("check.quick.max_rows", None, Int, "power of two 8 ..= 256"),
-    key!("check.quick.per_row", None, Int, "integer 8 ..= 4096"),
-    key!(
-        "check.quick.relaxed_max_side",
-        None,
-        Int,
-        "integer 3 ..= 2048"
-    ),
-];
-
-/// The built-in check scenes, embedded in the binary from
-/// `validation/checks/scenes/*.toml`.
-const BUILTIN: &[BuiltinScene] = &[
-    BuiltinScene {
-        name: "moduli",
-        toml: include_str!("../scenes/moduli.toml"),
-    },
-    BuiltinScene {
-        name: "helix",
-        toml: include_str!("../scenes/helix.toml"),
-    },
-    BuiltinScene {
-        name: "dilatation",
-        toml: include_str!("../scenes/dilatation.toml"),
-    },
-    BuiltinScene {
-        name: "graphene",
-        toml: include_str!("../scenes/graphene.toml"),
-    },
-    BuiltinScene {
-        name: "soft-mode",
-        toml: include_str!("../scenes/soft-mode.toml"),
-    },
-    BuiltinScene {
-        name: "inextensible-limit",
-        toml: include_str!("../scenes/inextensible-limit.toml"),
-    },
-];
-
 /// All built-in check scenes, in the registry's order.
 pub fn builtin_check_scenes() -> &'static [BuiltinScene] {
-    BUILTIN
+    &CHECK_SCENES
 }
 
 /// The built-in check scene called `name`, if any.
 pub fn builtin_check_scene(name: &str) -> Option<&'static BuiltinScene> {
-    BUILTIN.iter().find(|b| b.name == name)
+    CHECK_SCENES.iter().find(|b| b.name == name)
 }
 
-/// Every key a check scene may set: the scene's and its `[check]`'s.
+/// Every key a check scene may set: the scene's and every registered
+/// check's `[check]` keys (a check refuses the keys of others when its
+/// section is deserialised).
 pub fn check_scene_keys() -> Vec<KeyInfo> {
-    KEYS.iter().chain(CHECK_KEYS).copied().collect()
+    KEYS.iter().copied().chain(all_check_keys()).collect()
+}
+
+/// `check.kind` alone (the rest of the section is the check's).
+#[derive(Deserialize)]
+struct KindOnly {
+    kind: CheckKind,
+}
+
+fn parse_error(source: &str, e: toml::de::Error) -> SceneError {
+    SceneError::Parse {
+        origin: source.to_string(),
+        message: format!("[check]: {e}"),
+    }
 }
 
 /// Parses a check scene's text: overrides applied (scene and `[check]`
@@ -173,24 +67,27 @@ pub fn parse_check_scene(
 ) -> Result<CheckScene, SceneError> {
     let mut value = scene::parse_value(text, source, base)?;
     apply_overrides_in(&check_scene_keys(), &mut value, overrides, source)?;
-    check_names_in(CHECK_KEYS, &value, source)?;
+    check_names_in(&[KIND_KEY], &value, source)?;
     let table = value.as_table_mut().expect("a TOML document is a table");
     let has_start = table.contains_key("start");
-    let check_value = table
+    let mut check_value = table
         .remove("check")
         .ok_or_else(|| SceneError::Inconsistent {
             origin: source.to_string(),
             message: "a check scene needs a [check] section".to_string(),
         })?;
     let scene = scene::from_value_without_start(value, source)?;
-    let check: CheckSpec =
-        check_value
-            .try_into()
-            .map_err(|e: toml::de::Error| SceneError::Parse {
-                origin: source.to_string(),
-                message: format!("[check]: {e}"),
-            })?;
-    validate_check(&scene, &check, has_start, source)?;
+    let kind = KindOnly::deserialize(check_value.clone())
+        .map_err(|e| parse_error(source, e))?
+        .kind;
+    check_requirements(&scene, kind, has_start, source)?;
+    if let Some(t) = check_value.as_table_mut() {
+        t.remove("kind");
+    }
+    let check = kind
+        .parse_params(check_value)
+        .map_err(|e| parse_error(source, e))?;
+    check.validate(&scene, source)?;
     Ok(CheckScene { scene, check })
 }
 
@@ -243,7 +140,7 @@ pub fn load_any(spec: &str, overrides: &[String]) -> Result<(Loaded, String), Sc
 
 /// The built-in scenes' names followed by the check scenes'.
 fn names_of_all(scenes: &str) -> String {
-    let checks: Vec<&str> = BUILTIN.iter().map(|b| b.name).collect();
+    let checks: Vec<&str> = CHECK_SCENES.iter().map(|b| b.name).collect();
     format!("{scenes}, {}", checks.join(", "))
 }
 
@@ -280,7 +177,7 @@ mod tests {
                 parse_check_scene(b.toml, "t", &[], None)
                     .unwrap()
                     .check
-                    .kind
+                    .kind()
             })
             .collect();
         assert_eq!(kinds, CheckKind::ALL);

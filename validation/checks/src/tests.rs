@@ -2,10 +2,10 @@
 //! the defaults, a panic inside a check, check-scene validation, the
 //! observed order of a power law.
 
+use super::registry::{all_check_keys, CheckKind, CheckSpec};
 use super::scene::{
-    builtin_check_scene, builtin_check_scenes, load_check_scene, parse_check_scene, CHECK_KEYS,
+    builtin_check_scene, builtin_check_scenes, load_check_scene, parse_check_scene,
 };
-use super::spec::CheckKind;
 use super::*;
 
 #[test]
@@ -53,59 +53,57 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
     for b in builtin_check_scenes() {
         let (scene, _) = load_check_scene(b.name, &[]).unwrap();
         let check = &scene.check;
-        kinds.push(check.kind);
+        kinds.push(check.kind());
         // the scene files state the checks' default parameters
-        match check.kind {
-            CheckKind::Moduli => {
-                assert_eq!(
-                    moduli::params(&scene, false),
-                    moduli::ModuliParams::default()
-                );
-                assert_eq!(moduli::params(&scene, true), moduli::ModuliParams::quick());
+        let sc = &scene.scene;
+        match check {
+            CheckSpec::Moduli(k) => {
+                assert_eq!(k.params(sc, false), moduli::ModuliParams::default());
+                assert_eq!(k.params(sc, true), moduli::ModuliParams::quick());
             }
-            CheckKind::Helix => {
+            CheckSpec::Helix(k) => {
                 assert_eq!(
-                    helix::HelixParams::from_scene(&scene, false),
+                    helix::HelixParams::from_keys(sc, k, false),
                     helix::HelixParams::default()
                 );
                 assert_eq!(
-                    helix::HelixParams::from_scene(&scene, true),
+                    helix::HelixParams::from_keys(sc, k, true),
                     helix::HelixParams::quick()
                 );
             }
-            CheckKind::Dilatation => {
+            CheckSpec::Dilatation(k) => {
                 assert_eq!(
-                    dilatation::DilatationParams::from_scene(&scene, false),
+                    dilatation::DilatationParams::from_keys(sc, k, false),
                     dilatation::DilatationParams::default()
                 );
                 assert_eq!(
-                    dilatation::DilatationParams::from_scene(&scene, true),
+                    dilatation::DilatationParams::from_keys(sc, k, true),
                     dilatation::DilatationParams::quick()
                 );
             }
-            CheckKind::Graphene => {
+            CheckSpec::Graphene(k) => {
                 assert_eq!(
-                    graphene::GrapheneParams::from_scene(&scene, false),
+                    graphene::GrapheneParams::from_keys(sc, k),
                     graphene::GrapheneParams::default()
                 );
             }
-            CheckKind::SoftMode => {
+            CheckSpec::SoftMode(k) => {
                 // the series its scene file's comment promises
-                let full = soft_mode::SoftModeParams::from_scene(&scene, false);
+                let full = soft_mode::SoftModeParams::from_keys(sc, k, false);
                 assert_eq!(full.rows, [4, 6, 8, 12, 16]);
                 assert_eq!(full.stretchabilities, [1e-4, 1e-3, 1e-2, 1e-1]);
                 assert_eq!(full.rows_for_stretchability, 8);
-                let quick = soft_mode::SoftModeParams::from_scene(&scene, true);
+                let quick = soft_mode::SoftModeParams::from_keys(sc, k, true);
                 assert_eq!(quick.rows, [4, 6, 8]);
                 assert_eq!(quick.stretchabilities, [1e-3, 1e-2, 1e-1]);
             }
-            CheckKind::InextensibleLimit => {
+            CheckSpec::InextensibleLimit(_) => {
                 // the grid its scene file's comment promises
-                let full = inextensible::LimitParams::from_scene(&scene, false);
+                let full = inextensible::LimitParams::from_scene(sc, false);
                 assert_eq!(full.stretchabilities, [1e-3, 1e-4, 1e-5, 1e-6, 1e-7]);
                 assert_eq!((full.rows, full.fine_rows, full.nodes), (8, 12, 48));
                 assert_eq!(full.aspect_ratios.len(), 4);
-                let quick = inextensible::LimitParams::from_scene(&scene, true);
+                let quick = inextensible::LimitParams::from_scene(sc, true);
                 assert_eq!(quick.stretchabilities, [1e-3, 1e-4, 1e-5]);
                 assert_eq!((quick.rows, quick.fine_rows, quick.nodes), (4, 8, 32));
             }
@@ -115,7 +113,7 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
         assert_eq!(s.failures, 0, "{}: {s:?}", scene.scene.name);
         // the SI checks report the SI's errata; the soft mode is no SI claim
         let si_claims = !matches!(
-            check.kind,
+            check.kind(),
             CheckKind::SoftMode | CheckKind::InextensibleLimit
         );
         assert!(
@@ -151,7 +149,10 @@ fn a_panic_inside_a_check_is_an_error() {
     // run_check_scene reports it instead of unwinding into `latcon run`
     // (exit 101 before)
     let (mut scene, _) = load_check_scene("moduli", &[]).unwrap();
-    scene.check.quick.strains = Some(2);
+    let CheckSpec::Moduli(keys) = &mut scene.check else {
+        unreachable!("the moduli scene is a moduli check")
+    };
+    keys.quick.strains = Some(2);
     let e = run_check_scene(&scene, true).unwrap_err();
     assert!(e.starts_with("panic: ") && e.contains("unknowns"), "{e}");
 }
@@ -188,7 +189,7 @@ fn check_scene_validation() {
         ("check.angles", MIN_ANGLES),
         ("check.quick.angles", MIN_ANGLES),
     ] {
-        let allowed = latcon_scene::keys::find_key_in(CHECK_KEYS, path)
+        let allowed = latcon_scene::keys::find_key_in(&all_check_keys(), path)
             .unwrap()
             .allowed
             .text();
@@ -206,7 +207,7 @@ fn check_scene_validation() {
     // a range narrower than the derived minimum ratio, a lower bound
     // below the fit's underflow floor, and a bound that crosses the
     // check's default other bound
-    let ratio = super::validate::min_curvature_ratio();
+    let ratio = super::params::min_curvature_ratio();
     let floor = probe::smallest_curvature();
     for scene in ["moduli", "helix"] {
         let toml = builtin_check_scene(scene).unwrap().toml;
@@ -249,7 +250,7 @@ fn check_scene_validation() {
         }
     }
     // the key table states the derived limits
-    let allowed = latcon_scene::keys::find_key_in(CHECK_KEYS, "check.min_curvature")
+    let allowed = latcon_scene::keys::find_key_in(&all_check_keys(), "check.min_curvature")
         .unwrap()
         .allowed
         .text();
@@ -266,8 +267,11 @@ fn check_scene_validation() {
         None,
     )
     .unwrap();
-    assert_eq!(helix::HelixParams::from_scene(&s, false).angles, 7);
-    assert_eq!(helix::HelixParams::from_scene(&s, true).angles, 5);
+    let CheckSpec::Helix(k) = &s.check else {
+        panic!("a helix scene")
+    };
+    assert_eq!(helix::HelixParams::from_keys(&s.scene, k, false).angles, 7);
+    assert_eq!(helix::HelixParams::from_keys(&s.scene, k, true).angles, 5);
 }
 
 #[test]

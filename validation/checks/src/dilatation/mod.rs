@@ -52,11 +52,17 @@ use serde::Serialize;
 use self::relax::relax;
 use self::verdicts::results;
 use super::fit::{leading_coefficients, least_squares};
-use super::keys::CheckKeys;
 use super::probe::{spring_sum, LocalMap};
-use super::scene::CheckScene;
+mod params;
 use super::{CheckResult, Series, ToleranceKind};
+use crate::params::{pick, side};
+use crate::registry::{Check, Requirements};
+use latcon::minimise::Method;
+use latcon_report::Section;
+use latcon_scene::mutant::Mutant;
 use latcon_scene::MeshKind;
+use latcon_scene::Scene;
+pub use params::{DilatationKeys, DilatationQuickKeys};
 
 /// The SI-like size ladder.
 pub const SIZES: [usize; 14] = [1, 2, 3, 4, 6, 8, 11, 14, 20, 28, 40, 56, 80, 112];
@@ -115,20 +121,20 @@ impl DilatationParams {
 
     /// From a check scene: `mesh.side` is the largest `n`, `mesh.spacing`,
     /// `model.spring_stiffness`, `minimiser.gradient_tolerance`, `[check]`.
-    pub fn from_scene(c: &CheckScene, quick: bool) -> Self {
-        let scene = &c.scene;
+    pub fn from_keys(scene: &Scene, keys: &DilatationKeys, quick: bool) -> Self {
         let base = if quick {
             Self::quick()
         } else {
             Self::default()
         };
-        let k = CheckKeys::new(c, quick);
+        let q = &keys.quick;
         Self {
-            max_side: k.side(base.max_side),
-            max_strain: k.value(|c| c.max_strain, base.max_strain),
-            relaxed_max_side: k.size(
-                |c| c.relaxed_max_side,
-                |q| q.relaxed_max_side,
+            max_side: side(scene, quick, q.side, base.max_side),
+            max_strain: keys.max_strain.unwrap_or(base.max_strain),
+            relaxed_max_side: pick(
+                quick,
+                q.relaxed_max_side,
+                keys.relaxed_max_side,
                 base.relaxed_max_side,
             ),
             gradient_tolerance: scene.minimiser.gradient_tolerance,
@@ -429,5 +435,35 @@ pub fn run_with(p: &DilatationParams) -> DilatationResults {
         results,
         series,
         wall_time: t0.elapsed().as_secs_f64(),
+    }
+}
+
+/// Dilatation convergence.
+pub struct DilatationCheck;
+impl Check for DilatationCheck {
+    type Params = DilatationKeys;
+    type Output = DilatationResults;
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Triangle, MeshKind::Rhombus],
+        terms: &[LatticeTerms::SpringsOnly],
+        method: Some(Method::Newton),
+        what: "mesh.kind = triangle or rhombus (side = largest n), model.terms = springs-only, minimiser.method = newton (it relaxes the interior)",
+    };
+    fn run(
+        scene: &Scene,
+        keys: &DilatationKeys,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
+        Ok(run_with(&DilatationParams {
+            mutant,
+            ..DilatationParams::from_keys(scene, keys, quick)
+        }))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        dilatation_section(o)
     }
 }

@@ -39,11 +39,15 @@ use std::time::Instant;
 use latcon::SQRT3;
 use serde::Serialize;
 
-use super::keys::CheckKeys;
+mod params;
 use super::moduli::{self, ModuliParams};
-use super::scene::CheckScene;
 use super::{CheckResult, ToleranceKind};
+use crate::registry::{Check, Requirements};
+use latcon_lattice::LatticeTerms;
+use latcon_report::Section;
 use latcon_scene::mutant::Mutant;
+use latcon_scene::{MeshKind, Scene};
+pub use params::GrapheneKeys;
 
 /// 2D Young's modulus of graphene (N/m), typical literature value.
 pub const YOUNG_MODULUS: f64 = 340.0;
@@ -108,15 +112,13 @@ impl GrapheneParams {
 
     /// From a check scene: `model.stretchability` is the target `k`; the
     /// `[check]` keys override the inputs.
-    pub fn from_scene(c: &CheckScene, _quick: bool) -> Self {
-        let scene = &c.scene;
+    pub fn from_keys(scene: &Scene, keys: &GrapheneKeys) -> Self {
         let d = Self::default();
-        let k = CheckKeys::new(c, false);
         Self {
-            young_modulus: k.value(|c| c.young_modulus, d.young_modulus),
-            poisson_ratio: k.value(|c| c.poisson_ratio, d.poisson_ratio),
-            bending_modulus: k.value(|c| c.bending_modulus, d.bending_modulus),
-            area_modulus_bound: k.value(|c| c.area_modulus_bound, d.area_modulus_bound),
+            young_modulus: keys.young_modulus.unwrap_or(d.young_modulus),
+            poisson_ratio: keys.poisson_ratio.unwrap_or(d.poisson_ratio),
+            bending_modulus: keys.bending_modulus.unwrap_or(d.bending_modulus),
+            area_modulus_bound: keys.area_modulus_bound.unwrap_or(d.area_modulus_bound),
             target_stretchability: scene.model.stretchability,
             aspect_ratio: d.aspect_ratio,
             moduli: ModuliParams {
@@ -408,6 +410,33 @@ pub fn run_with(p: &GrapheneParams, mutant: Option<Mutant>) -> GrapheneResults {
         table,
         results,
         wall_time: t0.elapsed().as_secs_f64(),
+    }
+}
+
+/// The graphene mapping.
+pub struct GrapheneCheck;
+impl Check for GrapheneCheck {
+    type Params = GrapheneKeys;
+    type Output = GrapheneResults;
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Periodic],
+        terms: &[LatticeTerms::All],
+        method: None,
+        what: "mesh.kind = periodic, model.terms = all, minimiser.method = none",
+    };
+    fn run(
+        scene: &Scene,
+        keys: &GrapheneKeys,
+        _quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
+        Ok(run_with(&GrapheneParams::from_keys(scene, keys), mutant))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        graphene_section(o)
     }
 }
 

@@ -55,9 +55,15 @@ use serde::Serialize;
 
 use self::measure::{free_edges, periodic_patch_energies};
 use self::verdicts::{edge_results, periodic_results, restrict_to_interaction, series};
-use super::keys::CheckKeys;
-use super::scene::CheckScene;
+mod params;
 use super::{CheckResult, Series};
+use crate::params::{pick, side};
+use crate::registry::{Check, Requirements};
+use latcon_lattice::LatticeTerms;
+use latcon_report::Section;
+use latcon_scene::mutant::Mutant;
+use latcon_scene::{MeshKind, Scene};
+pub use params::{HelixKeys, HelixQuickKeys};
 
 /// Parameters of the helix check.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -121,25 +127,25 @@ impl HelixParams {
     }
 
     /// From a check scene (`mesh.side`, `mesh.spacing`,
-    /// `model.stretchability · model.spring_stiffness` as `kθ`, `[check]`).
-    pub fn from_scene(c: &CheckScene, quick: bool) -> Self {
-        let scene = &c.scene;
+    /// `model.stretchability · model.spring_stiffness` as `kθ`) and its
+    /// `[check]` keys.
+    pub fn from_keys(scene: &Scene, keys: &HelixKeys, quick: bool) -> Self {
         let base = if quick {
             Self::quick()
         } else {
             Self::default()
         };
-        let k = CheckKeys::new(c, quick);
+        let q = &keys.quick;
         Self {
-            side: k.side(base.side),
+            side: side(scene, quick, q.side, base.side),
             spacing: scene.mesh.spacing,
             k_theta: scene.model.stretchability * scene.model.spring_stiffness,
-            angles: k.size(|c| c.angles, |q| q.angles, base.angles),
-            radii: k.size(|c| c.radii, |q| q.radii, base.radii),
-            min_curvature: k.value(|c| c.min_curvature, base.min_curvature),
-            max_curvature: k.value(|c| c.max_curvature, base.max_curvature),
-            max_rows: k.size(|c| c.max_rows, |q| q.max_rows, base.max_rows),
-            per_row: k.size(|c| c.per_row, |q| q.per_row, base.per_row),
+            angles: pick(quick, q.angles, keys.angles, base.angles),
+            radii: pick(quick, q.radii, keys.radii, base.radii),
+            min_curvature: keys.min_curvature.unwrap_or(base.min_curvature),
+            max_curvature: keys.max_curvature.unwrap_or(base.max_curvature),
+            max_rows: pick(quick, q.max_rows, keys.max_rows, base.max_rows),
+            per_row: pick(quick, q.per_row, keys.per_row, base.per_row),
             bending: scene.model.lattice_bending,
             mutant: None,
         }
@@ -292,4 +298,34 @@ pub(crate) struct FreeEdges {
     pub edges: Vec<EdgeCase>,
     pub strip_slope: Vec<f64>,
     pub annulus_slope: Vec<f64>,
+}
+
+/// The helix test.
+pub struct HelixCheck;
+impl Check for HelixCheck {
+    type Params = HelixKeys;
+    type Output = HelixResults;
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Periodic],
+        terms: &[LatticeTerms::BendingOnly],
+        method: None,
+        what: "mesh.kind = periodic, model.terms = bending-only, minimiser.method = none (prescribed embeddings)",
+    };
+    fn run(
+        scene: &Scene,
+        keys: &HelixKeys,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
+        Ok(run_with(&HelixParams {
+            mutant,
+            ..HelixParams::from_keys(scene, keys, quick)
+        }))
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        helix_section(o)
+    }
 }

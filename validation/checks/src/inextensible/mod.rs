@@ -60,9 +60,15 @@ use std::time::Instant;
 use serde::Serialize;
 
 use self::rulings::{Profile, RulingComparison};
-use super::scene::CheckScene;
 use super::CheckResult;
+use crate::params::NoKeys;
+use crate::registry::{Check, Requirements};
+use latcon::minimise::Method;
+use latcon_lattice::LatticeTerms;
+use latcon_report::Section;
 use latcon_ribbon::RibbonEnergy;
+use latcon_scene::mutant::Mutant;
+use latcon_scene::MeshKind;
 use latcon_scene::{MeshSpec, RibbonSceneSpec, Scene};
 
 /// Nominal aspect ratios: `(label, a)`.
@@ -112,8 +118,7 @@ pub fn decades(k_min: f64) -> Vec<f64> {
 }
 
 impl LimitParams {
-    pub fn from_scene(c: &CheckScene, quick: bool) -> Self {
-        let scene = &c.scene;
+    pub fn from_scene(scene: &Scene, quick: bool) -> Self {
         let k_min = if quick {
             1e-5
         } else {
@@ -428,4 +433,34 @@ fn ribbon_at(
         profile_wunderlich,
         profile_sadowsky: Some(profile_sadowsky),
     })
+}
+
+/// The lattice against the inextensible ribbon as `k → 0`.
+pub struct InextensibleCheck;
+impl Check for InextensibleCheck {
+    type Params = NoKeys;
+    type Output = LimitResults;
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Mobius],
+        terms: &[LatticeTerms::All],
+        method: Some(Method::Newton),
+        what: "mesh.kind = mobius, model.terms = all, minimiser.method = newton (it minimises the `mobius` and `mobius-ribbon` scenes)",
+    };
+    fn run(
+        scene: &Scene,
+        _keys: &NoKeys,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
+        run_with(&LimitParams {
+            mutant,
+            ..LimitParams::from_scene(scene, quick)
+        })
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        inextensible_section(o)
+    }
 }

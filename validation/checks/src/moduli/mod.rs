@@ -28,36 +28,14 @@ pub use latcon_moduli::{
 pub use section::moduli_section;
 
 use super::fit::ConstrainedFit;
-use super::keys::CheckKeys;
-use super::scene::CheckScene;
+mod params;
 use super::{CheckResult, Series};
+use crate::registry::{Check, Requirements};
+use latcon_lattice::LatticeTerms;
+use latcon_report::Section;
 use latcon_scene::mutant::Mutant;
-
-/// From a check scene: `mesh.side`, `mesh.spacing`,
-/// `model.spring_stiffness` (`k_l`), `model.stretchability` (`kθ =
-/// k·k_l` in units `w = 1`) and the `[check]` keys.
-pub fn params(c: &CheckScene, quick: bool) -> ModuliParams {
-    let scene = &c.scene;
-    let base = if quick {
-        ModuliParams::quick()
-    } else {
-        ModuliParams::default()
-    };
-    let k = CheckKeys::new(c, quick);
-    ModuliParams {
-        side: k.side(base.side),
-        spacing: scene.mesh.spacing,
-        k_l: scene.model.spring_stiffness,
-        k_theta: scene.model.stretchability * scene.model.spring_stiffness,
-        angles: k.size(|c| c.angles, |q| q.angles, base.angles),
-        radii: k.size(|c| c.radii, |q| q.radii, base.radii),
-        min_curvature: k.value(|c| c.min_curvature, base.min_curvature),
-        max_curvature: k.value(|c| c.max_curvature, base.max_curvature),
-        strains: k.size(|c| c.strains, |q| q.strains, base.strains),
-        max_strain: k.value(|c| c.max_strain, base.max_strain),
-        bending: scene.model.lattice_bending,
-    }
-}
+use latcon_scene::{MeshKind, Scene};
+pub use params::{ModuliKeys, ModuliQuickKeys};
 
 /// One modulus in the comparison table.
 #[derive(Debug, Clone, Serialize)]
@@ -128,3 +106,30 @@ pub(crate) const FIT_TOLERANCE: f64 = 1e-6;
 
 #[cfg(test)]
 mod tests;
+
+/// The moduli probes and fit.
+pub struct ModuliCheck;
+impl Check for ModuliCheck {
+    type Params = ModuliKeys;
+    type Output = ModuliResults;
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Periodic],
+        terms: &[LatticeTerms::All],
+        method: None,
+        what: "mesh.kind = periodic, model.terms = all, minimiser.method = none",
+    };
+    fn run(
+        scene: &Scene,
+        keys: &ModuliKeys,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
+        try_run_with(&keys.params(scene, quick), mutant)
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        moduli_section(o)
+    }
+}

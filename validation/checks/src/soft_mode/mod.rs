@@ -70,9 +70,16 @@ use latcon::mesh::LatticeMesh;
 use latcon::minimise::{ModeClass, Modes, Objective};
 use serde::Serialize;
 
-use super::keys::CheckKeys;
-use super::scene::CheckScene;
+mod params;
 use super::{CheckResult, Series};
+use crate::params::pick;
+use crate::registry::{Check, Requirements};
+use latcon::minimise::Method;
+use latcon_lattice::LatticeTerms;
+use latcon_report::Section;
+use latcon_scene::mutant::Mutant;
+use latcon_scene::{MeshKind, Scene};
+pub use params::{SoftModeKeys, SoftModeQuickKeys};
 
 /// Overlap `|v·û|` from which the soft mode reads as sliding.
 pub const SLIDING_OVERLAP: f64 = 0.9;
@@ -120,10 +127,9 @@ fn row_series(max_rows: usize) -> Vec<usize> {
 }
 
 impl SoftModeParams {
-    pub fn from_scene(c: &CheckScene, quick: bool) -> Self {
-        let scene = &c.scene;
-        let keys = CheckKeys::new(c, quick);
-        let max_rows = keys.size(|c| c.max_rows, |q| q.max_rows, if quick { 8 } else { 16 });
+    pub fn from_keys(scene: &Scene, keys: &SoftModeKeys, quick: bool) -> Self {
+        let default_rows = if quick { 8 } else { 16 };
+        let max_rows = pick(quick, keys.quick.max_rows, keys.max_rows, default_rows);
         let all_k = vec![1e-4, 1e-3, 1e-2, 1e-1];
         SoftModeParams {
             aspect_ratio: scene
@@ -569,4 +575,34 @@ fn series(by_resolution: &[SoftModePoint], by_k: &[SoftModePoint]) -> Vec<Series
             y3,
         ),
     ]
+}
+
+/// The Möbius band's soft mode.
+pub struct SoftModeCheck;
+impl Check for SoftModeCheck {
+    type Params = SoftModeKeys;
+    type Output = SoftModeResults;
+    const REQUIRES: Requirements = Requirements {
+        mesh: &[MeshKind::Mobius],
+        terms: &[LatticeTerms::All],
+        method: Some(Method::Newton),
+        what: "mesh.kind = mobius, model.terms = all, minimiser.method = newton (it minimises the `mobius` scene)",
+    };
+    fn run(
+        scene: &Scene,
+        keys: &SoftModeKeys,
+        quick: bool,
+        mutant: Option<Mutant>,
+    ) -> Result<Self::Output, String> {
+        run_with(&SoftModeParams {
+            mutant,
+            ..SoftModeParams::from_keys(scene, keys, quick)
+        })
+    }
+    fn results(o: &Self::Output) -> &[CheckResult] {
+        &o.results
+    }
+    fn section(o: &Self::Output) -> Section {
+        soft_mode_section(o)
+    }
 }

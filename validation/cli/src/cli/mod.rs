@@ -68,11 +68,22 @@ pub fn run_command(command: Command) -> i32 {
             export_hessian,
         } => run::cmd_run(&scene, &set, out, quiet, resume, modes, export_hessian),
         Command::Scenes { keys } => {
-            use latcon_checks::scene::{builtin_check_scenes, CHECK_KEYS};
+            use latcon_checks::registry::check_keys_with_owners;
+            use latcon_checks::scene::builtin_check_scenes;
             if keys {
-                for k in scene::KEYS.iter().chain(CHECK_KEYS) {
+                let checks = check_keys_with_owners();
+                let rows = scene::KEYS.iter().map(|k| (k, String::new()));
+                let rows = rows.chain(checks.iter().map(|(k, owners)| {
+                    let of = if owners.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" [check: {}]", owners.join(", "))
+                    };
+                    (k, of)
+                }));
+                for (k, of) in rows {
                     let alias = k.alias.map(|a| format!(" ({a})")).unwrap_or_default();
-                    println!("{}{alias}: {}", k.path, k.allowed);
+                    println!("{}{alias}: {}{of}", k.path, k.allowed);
                 }
             } else {
                 for b in scene::builtin_scenes().iter().chain(builtin_check_scenes()) {

@@ -24,7 +24,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use latcon_checks::spec::CheckKind;
+use latcon_checks::registry::CheckKind;
 use latcon_report::{write_report_with, Report};
 use latcon_scene::mutant::Mutant;
 use latcon_study::{mobius_study, StudyOptions, StudySize};
