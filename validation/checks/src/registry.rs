@@ -50,6 +50,11 @@ pub trait Check {
     fn results(output: &Self::Output) -> &[CheckResult];
     /// Its report section.
     fn section(output: &Self::Output) -> Section;
+    /// What the report's opening section says of it: sentences computed
+    /// from its output, each linking to its section (none by default).
+    fn findings(_output: &Self::Output) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 /// What a check scene must be, for scene validation.
@@ -67,6 +72,8 @@ pub struct Requirements {
 pub struct CheckRun {
     pub results: Vec<CheckResult>,
     pub section: Section,
+    /// Its sentences for the report's opening section ([`Check::findings`]).
+    pub findings: Vec<String>,
     pub data: serde_json::Value,
 }
 
@@ -96,6 +103,7 @@ fn run_erased<C: Check>(
     Ok(CheckRun {
         results: C::results(&out).to_vec(),
         section: C::section(&out),
+        findings: C::findings(&out),
         data: serde_json::to_value(&out).map_err(|e| e.to_string())?,
     })
 }

@@ -9,6 +9,20 @@ use super::{CheckResult, Series as CheckSeries, ToleranceKind};
 use latcon_report::charts::{Axis, ChartSpec, LineChart, Series};
 use latcon_report::{Block, ChartRef, CheckRow, Erratum, Tolerance, Verdict};
 
+/// A Markdown link to section `section` of the report (for the opening
+/// section's sentences).
+pub fn section_link(section: &str, text: &str) -> String {
+    format!(
+        "[{text}](#{})",
+        latcon_report::model::section_anchor(section)
+    )
+}
+
+/// The verdict of result `id` among a check's own results.
+pub fn verdict_of(results: &[CheckResult], id: &str) -> Option<Verdict> {
+    results.iter().find(|r| r.id == id).map(|r| r.verdict)
+}
+
 /// Check rows of the results that are not errata.
 pub fn check_rows(results: &[CheckResult]) -> Vec<CheckRow> {
     results

@@ -281,3 +281,34 @@ fn observed_order_of_a_power_law() {
     let y: Vec<f64> = x.iter().map(|v| 3.0 * v * v).collect();
     assert!((log_log_slope(&x, &y) - 2.0).abs() < 1e-12);
 }
+
+#[test]
+fn each_checks_findings_flip_with_its_verdicts() {
+    // the opening section's sentences are computed from the check's own
+    // results: failing the result a sentence rests on flips the sentence
+    fn fail(results: &mut [CheckResult], id: &str) {
+        let r = results.iter_mut().find(|r| r.id == id).expect(id);
+        r.verdict = Verdict::Fails;
+        r.pass = false;
+    }
+    let mut m = moduli::run(true);
+    let holds = moduli::moduli_findings(&m).join(" ");
+    assert!(
+        holds.contains(" hold (") && holds.contains("0.5000 (μ)"),
+        "{holds}"
+    );
+    fail(&mut m.results, "moduli.splay");
+    let fails = moduli::moduli_findings(&m).join(" ");
+    assert!(fails.contains("do NOT hold"), "{fails}");
+
+    let mut h = helix::run(true);
+    let holds = helix::helix_findings(&h).join(" ");
+    assert!(holds.contains("converges to the continuum law"), "{holds}");
+    fail(&mut h.results, "helix.convergence-order");
+    assert!(helix::helix_findings(&h)[0].contains("NOT the derived 2"));
+
+    let mut d = dilatation::run(true);
+    assert!(dilatation::dilatation_findings(&d)[0].contains("matches its closed form"));
+    fail(&mut d.results, "dilatation.rhombus-closed-form");
+    assert!(dilatation::dilatation_findings(&d)[0].contains("does NOT match"));
+}

@@ -6,8 +6,8 @@
 use super::cases::CaseRow;
 use super::plan::{self, Role};
 use super::{
-    branches, claims, convergence, failures, minimality, pairs, rules, scaling, speed, Pairs,
-    Performance, StudyData, StudyOutput, SweepRun,
+    branches, claims, convergence, failures, findings, minimality, pairs, rules, scaling, speed,
+    Pairs, Performance, StudyData, StudyOutput, SweepRun,
 };
 use crate::sweep::grid::SweepModel;
 use latcon_report::{Erratum, Verdict};
@@ -159,6 +159,7 @@ pub(crate) fn analyse(
             note: c.reason.clone(),
         })
         .collect();
+    let findings = findings::study_findings(&claims, &speed);
     let data = StudyData {
         size: plan.size.as_str(),
         wall_time: None,
@@ -181,6 +182,7 @@ pub(crate) fn analyse(
     StudyOutput {
         sections,
         errata,
+        findings,
         speed,
         data,
     }

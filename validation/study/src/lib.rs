@@ -42,6 +42,7 @@ pub mod conditioning;
 pub mod convergence;
 pub mod failures;
 pub mod figures;
+pub mod findings;
 pub mod minimality;
 pub mod pairs;
 pub mod plan;
@@ -73,9 +74,11 @@ pub struct StudyOutput {
     pub sections: Vec<Section>,
     /// Claims the measurements contradict.
     pub errata: Vec<latcon_report::Erratum>,
-    /// Speed against accuracy at each `k` (also in `data`), for the
-    /// report's headline.
+    /// Speed against accuracy at each `k` (also in `data`).
     pub speed: Vec<speed::SpeedAtK>,
+    /// Its sentences for the report's opening section, computed from its
+    /// claims and speed results ([`findings::study_findings`]).
+    pub findings: Vec<String>,
     /// Every case and every analysis (serialised into the report's
     /// `results.json`).
     pub data: StudyData,

@@ -36,7 +36,7 @@
 //! (a factor 9/4); measured on a periodic patch.
 
 mod section;
-pub use section::dilatation_section;
+pub use section::{dilatation_findings, dilatation_section};
 mod relax;
 #[cfg(test)]
 mod tests;
@@ -465,5 +465,8 @@ impl Check for DilatationCheck {
     }
     fn section(o: &Self::Output) -> Section {
         dilatation_section(o)
+    }
+    fn findings(o: &Self::Output) -> Vec<String> {
+        dilatation_findings(o)
     }
 }

@@ -3,6 +3,7 @@
 use super::*;
 use crate::prose;
 use crate::sections::*;
+use crate::Verdict;
 use latcon_report::charts::{Series, SeriesStyle};
 use latcon_report::{Block, Section};
 
@@ -86,4 +87,18 @@ pub fn dilatation_section(r: &DilatationResults) -> Section {
         ));
     }
     s
+}
+
+/// The report's opening sentence on dilatation: the closed forms on every
+/// patch shape.
+pub fn dilatation_findings(o: &DilatationResults) -> Vec<String> {
+    let holds = |shape: &str| {
+        verdict_of(&o.results, &format!("dilatation.{shape}-closed-form")) == Some(Verdict::Holds)
+    };
+    let link = section_link("dilatation", "dilatation");
+    vec![if holds("triangle") && holds("rhombus") {
+        format!("Uniform dilatation matches its closed form on every patch to round-off ({link}).")
+    } else {
+        format!("Uniform dilatation does NOT match its closed form on every patch ({link}).")
+    }]
 }

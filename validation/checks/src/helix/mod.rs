@@ -42,7 +42,7 @@
 //! `verdicts` the results and chart series; `tests`.
 
 mod section;
-pub use section::helix_section;
+pub use section::{helix_findings, helix_section};
 mod measure;
 #[cfg(test)]
 mod tests;
@@ -327,5 +327,8 @@ impl Check for HelixCheck {
     }
     fn section(o: &Self::Output) -> Section {
         helix_section(o)
+    }
+    fn findings(o: &Self::Output) -> Vec<String> {
+        helix_findings(o)
     }
 }

@@ -3,6 +3,7 @@
 use super::*;
 use crate::prose;
 use crate::sections::*;
+use crate::Verdict;
 use latcon_report::charts::{Axis, LineChart};
 use latcon_report::{Block, Section};
 
@@ -113,4 +114,19 @@ fn free_edge_sentence(r: &HelixResults) -> String {
         None => "cannot be measured",
     };
     format!("{linear}; its slope {depends} ({}).", slopes.join(", "))
+}
+
+/// The report's opening sentence on the helix: the observed order of the
+/// bending energy's error against the derived 2.
+pub fn helix_findings(o: &HelixResults) -> Vec<String> {
+    let order = o.convergence_order_worst;
+    let link = section_link("helix", "helix");
+    vec![match verdict_of(&o.results, "helix.convergence-order") {
+        Some(Verdict::Holds) => format!(
+            "On homogeneous deformations the helix energy converges to the continuum law at order {order:.3} in r0/r (derived: 2) ({link})."
+        ),
+        _ => format!(
+            "On homogeneous deformations the helix energy converges at order {order:.3} in r0/r, NOT the derived 2 ({link})."
+        ),
+    }]
 }

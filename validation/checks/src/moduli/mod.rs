@@ -25,7 +25,7 @@ pub use latcon_moduli::{
     expected_moduli, ModuliParams, Probe, BENDING_POWERS, MEMBRANE_POWERS, MIN_BENDING_RADII,
     MIN_STRAINS,
 };
-pub use section::moduli_section;
+pub use section::{moduli_findings, moduli_section};
 
 use super::fit::ConstrainedFit;
 mod params;
@@ -131,5 +131,8 @@ impl Check for ModuliCheck {
     }
     fn section(o: &Self::Output) -> Section {
         moduli_section(o)
+    }
+    fn findings(o: &Self::Output) -> Vec<String> {
+        moduli_findings(o)
     }
 }

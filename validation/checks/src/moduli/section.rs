@@ -3,6 +3,7 @@
 use super::*;
 use crate::sections::*;
 use crate::Series as CheckSeries;
+use crate::Verdict;
 use latcon_report::charts::{Axis, LineChart, Series, SeriesStyle};
 use latcon_report::{Block, Datum, Section, Table};
 
@@ -107,4 +108,35 @@ pub fn moduli_section(r: &ModuliResults) -> Section {
         residual_chart(&membrane, "Membrane probes: deviation from the fitted leading order", "|strain|"),
     ));
     s
+}
+
+/// The report's opening sentence on the moduli: the measured bending
+/// moduli against the SI's printed values, and whether the true-area
+/// values hold (computed from this check's results).
+pub fn moduli_findings(o: &ModuliResults) -> Vec<String> {
+    let ratio = |id: &str| {
+        o.results
+            .iter()
+            .find(|r| r.id == id)
+            .map_or(f64::NAN, |r| r.measured / r.expected)
+    };
+    let (mu, mubar) = (ratio("moduli.splay-si"), ratio("moduli.saddle-splay-si"));
+    let link = section_link("moduli", "moduli");
+    vec![format!(
+        "The lattice's bending moduli are {mu:.4} (μ) and {mubar:.4} (μ̄) times the SI's printed values{}. {}",
+        if (mu - 0.5).abs() < 1e-3 && (mubar - 0.5).abs() < 1e-3 {
+            ": half, the SI's Riemann sum counting one triangle per lattice point instead of two"
+        } else {
+            ""
+        },
+        match verdict_of(&o.results, "moduli.splay") {
+            Some(Verdict::Holds) => {
+                format!("The true-area values μ = 3√3kθ/4, μ̄ = −√3kθ/2 hold ({link}).")
+            }
+            Some(_) => {
+                format!("The true-area values μ = 3√3kθ/4, μ̄ = −√3kθ/2 do NOT hold ({link}).")
+            }
+            None => String::new(),
+        }
+    )]
 }

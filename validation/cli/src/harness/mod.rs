@@ -200,6 +200,7 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
         ),
     );
     let mut data = serde_json::Map::new();
+    let mut findings = Vec::new();
 
     // the registered checks, each from its built-in scene
     for (i, kind) in CheckKind::ALL.into_iter().enumerate() {
@@ -211,6 +212,7 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
             .errata
             .extend(latcon_checks::sections::errata(&run.results));
         report.sections.push(run.section);
+        findings.extend(run.findings);
         data.insert(name.into(), run.data);
     }
     let n_checks = CheckKind::ALL.len();
@@ -240,7 +242,8 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
         serde_json::to_value(&study.data).map_err(|e| e.to_string())?,
     );
 
-    let opening = headline::headline(&report, &study.speed);
+    findings.extend(study.findings);
+    let opening = headline::headline(&report, &findings);
     report.sections.insert(0, opening);
     report.lead_sections = 1;
 

@@ -96,7 +96,9 @@ mod tests;
 pub use energy::{psi_decreases_with_a, psi_increases_with_a, psi_s_fraction};
 pub use mesh::mesh_converged;
 pub use metastable::metastable;
-pub use models::{area_stretch_below_lattice, bending_agreement, stvk_closes_gap, ModuliUsed};
+pub use models::{
+    agreement_id, area_stretch_below_lattice, bending_agreement, stvk_closes_gap, ModuliUsed,
+};
 pub use shape::{centreline_counts, flat_annulus_at_pi, self_intersecting_at_pi};
 
 /// `k_c ≈ 10⁻²` (main §3.2).

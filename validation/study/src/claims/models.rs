@@ -14,13 +14,25 @@ pub enum ModuliUsed {
     LatticeExact,
 }
 
+impl ModuliUsed {
+    /// The set's scene name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModuliUsed::Si => "si",
+            ModuliUsed::LatticeExact => "lattice-exact",
+        }
+    }
+}
+
+/// The id of [`bending_agreement`]'s claim for `set`.
+pub fn agreement_id(set: ModuliUsed) -> String {
+    format!("mobius.bending-agreement-{}", set.name())
+}
+
 /// `mobius.bending-agreement-<set>` (module docs). `rows`: lattice
 /// equilibria with [`ShapeData`](super::cases::ShapeData).
 pub fn bending_agreement(rows: &[&CaseRow], set: ModuliUsed) -> Claim {
-    let name = match set {
-        ModuliUsed::Si => "si",
-        ModuliUsed::LatticeExact => "lattice-exact",
-    };
+    let name = set.name();
     let limit = k_agree();
     let mut worst: Option<(f64, String)> = None;
     let mut above: Option<(f64, String)> = None;
@@ -99,7 +111,7 @@ pub fn bending_agreement(rows: &[&CaseRow], set: ModuliUsed) -> Claim {
         None => reason,
     };
     Claim {
-        id: format!("mobius.bending-agreement-{name}"),
+        id: agreement_id(set),
         title: format!(
             "Lattice and continuum Ψ_b coincide for k ≲ 10^(-5/3) ({} moduli)",
             if set == ModuliUsed::Si { "SI's printed" } else { "lattice-exact" }
