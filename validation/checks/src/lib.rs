@@ -36,6 +36,7 @@
 //! suite failure) and the corrected expectation, which passes.
 
 pub mod dilatation;
+pub mod error;
 pub use latcon_moduli::{fit, probe};
 pub mod fixed_dofs;
 pub mod graphene;
@@ -330,7 +331,9 @@ impl Summary {
 /// sweep runner does for its cases: `latcon run` then exits 1 with the
 /// message instead of aborting with 101.
 pub fn run_check_scene(scene: &CheckScene, quick: bool) -> Result<serde_json::Value, String> {
-    registry::run_check_scene(scene, quick, None).map(|(_, json)| json)
+    registry::run_check_scene(scene, quick, None)
+        .map(|(_, json)| json)
+        .map_err(String::from)
 }
 
 /// Fewest lattice angles an isotropy check compares (moduli: cylinders,

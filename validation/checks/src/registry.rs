@@ -17,6 +17,7 @@
 //! `register_checks!` below. The report, `latcon run`, `latcon scenes`
 //! (`--keys`) and scene validation then pick it up.
 
+use crate::error::CheckError;
 use serde::{Deserialize, Serialize};
 
 use super::params::CheckParams;
@@ -45,7 +46,7 @@ pub trait Check {
         params: &Self::Params,
         quick: bool,
         mutant: Option<Mutant>,
-    ) -> Result<Self::Output, String>;
+    ) -> Result<Self::Output, CheckError>;
     /// Its compared numbers.
     fn results(output: &Self::Output) -> &[CheckResult];
     /// Its report section.
@@ -98,7 +99,7 @@ fn run_erased<C: Check>(
     params: &C::Params,
     quick: bool,
     mutant: Option<Mutant>,
-) -> Result<CheckRun, String> {
+) -> Result<CheckRun, CheckError> {
     let out = C::run(scene, params, quick, mutant)?;
     Ok(CheckRun {
         results: C::results(&out).to_vec(),
@@ -289,7 +290,7 @@ macro_rules! register_checks {
                 scene: &Scene,
                 quick: bool,
                 mutant: Option<Mutant>,
-            ) -> Result<CheckRun, String> {
+            ) -> Result<CheckRun, CheckError> {
                 match self {
                     $(CheckSpec::$variant(p) => run_erased::<$check>(scene, p, quick, mutant),)*
                 }
@@ -313,7 +314,7 @@ pub fn run_check_scene(
     scene: &super::scene::CheckScene,
     quick: bool,
     mutant: Option<Mutant>,
-) -> Result<(CheckRun, serde_json::Value), String> {
+) -> Result<(CheckRun, serde_json::Value), CheckError> {
     let run = latcon_scene::panics::catch(|| scene.check.run(&scene.scene, quick, mutant))?;
     let json = serde_json::json!({
         "scene": scene.scene.name,

@@ -10,8 +10,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 /// The default panic hook still prints the panic's location to stderr.
 /// `f` must not leave shared state half-updated for the caller to reuse
 /// (the callers here only read their inputs).
-pub fn catch<T>(f: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
-    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|p| Err(format!("panic: {}", message(&*p))))
+pub fn catch<T, E: From<String>>(f: impl FnOnce() -> Result<T, E>) -> Result<T, E> {
+    catch_unwind(AssertUnwindSafe(f))
+        .unwrap_or_else(|p| Err(E::from(format!("panic: {}", message(&*p)))))
 }
 
 /// The message of a panic payload (`&str` or `String`).
@@ -33,9 +34,9 @@ mod tests {
             catch(|| Err::<(), _>("no".to_string())),
             Err("no".to_string())
         );
-        let e = catch::<()>(|| panic!("boom {}", 7)).unwrap_err();
+        let e = catch::<(), String>(|| panic!("boom {}", 7)).unwrap_err();
         assert_eq!(e, "panic: boom 7");
-        let e = catch::<()>(|| panic!("static")).unwrap_err();
+        let e = catch::<(), String>(|| panic!("static")).unwrap_err();
         assert_eq!(e, "panic: static");
     }
 }

@@ -42,6 +42,7 @@ mod relax;
 mod tests;
 mod verdicts;
 
+use crate::error::CheckError;
 use std::time::Instant;
 
 use latcon::mesh::{periodic_patch, rhombus, triangle_patch, LatticeMesh};
@@ -454,7 +455,7 @@ impl Check for DilatationCheck {
         keys: &DilatationKeys,
         quick: bool,
         mutant: Option<Mutant>,
-    ) -> Result<Self::Output, String> {
+    ) -> Result<Self::Output, CheckError> {
         Ok(run_with(&DilatationParams {
             mutant,
             ..DilatationParams::from_keys(scene, keys, quick)

@@ -34,6 +34,7 @@
 mod section;
 pub use section::graphene_section;
 
+use crate::error::CheckError;
 use std::time::Instant;
 
 use latcon::SQRT3;
@@ -429,7 +430,7 @@ impl Check for GrapheneCheck {
         keys: &GrapheneKeys,
         _quick: bool,
         mutant: Option<Mutant>,
-    ) -> Result<Self::Output, String> {
+    ) -> Result<Self::Output, CheckError> {
         Ok(run_with(&GrapheneParams::from_keys(scene, keys), mutant))
     }
     fn results(o: &Self::Output) -> &[CheckResult] {

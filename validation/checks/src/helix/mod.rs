@@ -48,6 +48,7 @@ mod measure;
 mod tests;
 mod verdicts;
 
+use crate::error::CheckError;
 use std::time::Instant;
 
 use latcon_lattice::LatticeBending;
@@ -316,7 +317,7 @@ impl Check for HelixCheck {
         keys: &HelixKeys,
         quick: bool,
         mutant: Option<Mutant>,
-    ) -> Result<Self::Output, String> {
+    ) -> Result<Self::Output, CheckError> {
         Ok(run_with(&HelixParams {
             mutant,
             ..HelixParams::from_keys(scene, keys, quick)

@@ -55,6 +55,7 @@ pub mod verdicts;
 #[cfg(test)]
 mod tests;
 
+use crate::error::CheckError;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -230,7 +231,7 @@ pub struct LimitResults {
 }
 
 /// Runs the check.
-pub fn run_with(p: &LimitParams) -> Result<LimitResults, String> {
+pub fn run_with(p: &LimitParams) -> Result<LimitResults, CheckError> {
     let t0 = Instant::now();
     let mut aspects = Vec::new();
     for (i, (label, a)) in p.aspect_ratios.iter().enumerate() {
@@ -248,7 +249,7 @@ fn measure_aspect(
     label: &str,
     a: f64,
     continuum: bool,
-) -> Result<AspectLimit, String> {
+) -> Result<AspectLimit, CheckError> {
     let realised = |m: usize| {
         latcon::mesh::StripSize::from_aspect_ratio(a, m, 1.0)
             .map(|s| s.aspect_ratio)
@@ -311,7 +312,7 @@ fn lattice_at(
     rows: usize,
     k: f64,
     ribbon: &RibbonPoint,
-) -> Result<LatticePoint, String> {
+) -> Result<LatticePoint, CheckError> {
     let t0 = Instant::now();
     let (base, source) = latcon_scene::load(name, &[]).map_err(|e| e.to_string())?;
     let scene = base
@@ -366,7 +367,7 @@ fn ribbon_energy(
     a: f64,
     nodes: usize,
     energy: RibbonEnergy,
-) -> Result<(f64, bool, Profile), String> {
+) -> Result<(f64, bool, Profile), CheckError> {
     let (base, source) = latcon_scene::load("mobius-ribbon", &[]).map_err(|e| e.to_string())?;
     let scene = Scene {
         mesh: MeshSpec {
@@ -402,7 +403,7 @@ fn ribbon_at(
     a: f64,
     nodes: usize,
     factor: Option<f64>,
-) -> Result<RibbonPoint, String> {
+) -> Result<RibbonPoint, CheckError> {
     let t0 = Instant::now();
     let (s, c1, profile_sadowsky) = ribbon_energy(p, a, nodes, RibbonEnergy::Sadowsky)?;
     let t1 = t0.elapsed().as_secs_f64();
@@ -451,7 +452,7 @@ impl Check for InextensibleCheck {
         _keys: &NoKeys,
         quick: bool,
         mutant: Option<Mutant>,
-    ) -> Result<Self::Output, String> {
+    ) -> Result<Self::Output, CheckError> {
         run_with(&LimitParams {
             mutant,
             ..LimitParams::from_scene(scene, quick)

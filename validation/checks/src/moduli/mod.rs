@@ -17,6 +17,7 @@ mod run;
 mod section;
 mod verdicts;
 
+use crate::error::CheckError;
 use latcon_fem::Moduli;
 use serde::Serialize;
 
@@ -123,7 +124,7 @@ impl Check for ModuliCheck {
         keys: &ModuliKeys,
         quick: bool,
         mutant: Option<Mutant>,
-    ) -> Result<Self::Output, String> {
+    ) -> Result<Self::Output, CheckError> {
         try_run_with(&keys.params(scene, quick), mutant)
     }
     fn results(o: &Self::Output) -> &[CheckResult] {

@@ -1,6 +1,7 @@
 //! The moduli check from the measurement (`latcon_moduli::measure`): the
 //! moduli table, the verdicts and the chart series.
 
+use crate::error::CheckError;
 use std::time::Instant;
 
 use latcon::SQRT3;
@@ -15,7 +16,7 @@ use latcon_scene::mutant::{perturb_mesh, Mutant};
 /// [`run_with`](super::run_with), with a failed fit (clarabel not solving
 /// the QP) as an error naming the fit. `mutant`: the deliberately wrong
 /// lattice to measure (`None`: the lattice as generated).
-pub fn try_run_with(p: &ModuliParams, mutant: Option<Mutant>) -> Result<ModuliResults, String> {
+pub fn try_run_with(p: &ModuliParams, mutant: Option<Mutant>) -> Result<ModuliResults, CheckError> {
     let t0 = Instant::now();
     let m = latcon_moduli::measure(p, &|mesh| perturb_mesh(mutant, mesh))?;
     let latcon_moduli::ModuliMeasurement {

@@ -64,6 +64,7 @@ mod tests;
 
 pub use section::soft_mode_section;
 
+use crate::error::CheckError;
 use std::time::Instant;
 
 use latcon::mesh::LatticeMesh;
@@ -223,7 +224,7 @@ pub struct SoftModeResults {
 }
 
 /// Runs the check.
-pub fn run_with(p: &SoftModeParams) -> Result<SoftModeResults, String> {
+pub fn run_with(p: &SoftModeParams) -> Result<SoftModeResults, CheckError> {
     let t0 = Instant::now();
     let mut rendered = None;
     let mut by_resolution = Vec::new();
@@ -274,7 +275,7 @@ fn measure(
     rows: usize,
     k: f64,
     render: bool,
-) -> Result<(SoftModePoint, Option<RenderedMode>), String> {
+) -> Result<(SoftModePoint, Option<RenderedMode>), CheckError> {
     let t0 = Instant::now();
     let (base, source) = latcon_scene::load("mobius", &[]).map_err(|e| e.to_string())?;
     let scene = base
@@ -317,7 +318,7 @@ fn point_of(
     k: f64,
     o: &latcon_scene::run::RunOutcome,
     t0: Instant,
-) -> Result<SoftModePoint, String> {
+) -> Result<SoftModePoint, CheckError> {
     let mut non_rigid = modes.modes.iter().filter(|m| m.class != ModeClass::Rigid);
     let soft = non_rigid
         .next()
@@ -593,7 +594,7 @@ impl Check for SoftModeCheck {
         keys: &SoftModeKeys,
         quick: bool,
         mutant: Option<Mutant>,
-    ) -> Result<Self::Output, String> {
+    ) -> Result<Self::Output, CheckError> {
         run_with(&SoftModeParams {
             mutant,
             ..SoftModeParams::from_keys(scene, keys, quick)

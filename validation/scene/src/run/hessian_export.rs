@@ -10,6 +10,7 @@
 //! is `coordinate real symmetric` (lower triangle), `<name>.gradient.mtx`
 //! an `array` of `3V` rows.
 
+use crate::run::error::RunError;
 use std::path::{Path, PathBuf};
 
 use super::RunOutcome;
@@ -24,7 +25,11 @@ pub fn hessian_paths(out: &Path, name: &str) -> (PathBuf, PathBuf) {
 
 /// Writes the Hessian and gradient of the outcome's final state (each
 /// file atomically).
-pub fn write_hessian(outcome: &RunOutcome, out: &Path) -> Result<(PathBuf, PathBuf), String> {
+pub fn write_hessian(outcome: &RunOutcome, out: &Path) -> Result<(PathBuf, PathBuf), RunError> {
+    write_hessian_inner(outcome, out).map_err(RunError::Output)
+}
+
+fn write_hessian_inner(outcome: &RunOutcome, out: &Path) -> Result<(PathBuf, PathBuf), String> {
     let energy = outcome.model.energy();
     let mut g = vec![0.0; outcome.x.len()];
     let (e, h) = energy.value_gradient_hessian(&outcome.x, &mut g, Default::default());

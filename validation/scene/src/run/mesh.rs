@@ -2,6 +2,7 @@
 //! (`mesh.kind = file`, `latcon::mesh::from_file`) with its reference
 //! coordinates from the point field `mesh.reference_field`.
 
+use crate::run::error::RunError;
 use std::path::Path;
 
 use latcon::io::{read_mesh_file, MeshFile};
@@ -32,7 +33,11 @@ pub struct FileMeshInfo {
 
 /// Generates the lattice mesh of a validated [`MeshSpec`], or reads it,
 /// with `mutant`'s defect of the mesh, if any ([`crate::mutant`]).
-pub fn build_mesh(spec: &MeshSpec, mutant: Option<Mutant>) -> Result<BuiltMesh, String> {
+pub fn build_mesh(spec: &MeshSpec, mutant: Option<Mutant>) -> Result<BuiltMesh, RunError> {
+    build_mesh_inner(spec, mutant).map_err(RunError::Mesh)
+}
+
+fn build_mesh_inner(spec: &MeshSpec, mutant: Option<Mutant>) -> Result<BuiltMesh, String> {
     let mut built = build_true_mesh(spec)?;
     perturb_mesh(mutant, &mut built.lattice);
     Ok(built)
@@ -141,7 +146,11 @@ fn reference_of(file: &MeshFile, field: Option<&str>) -> Result<(String, Vec<[f6
 
 /// Refuses a file mesh the scene's model cannot use: the lattice model
 /// needs its straight triplets.
-pub fn check_model(built: &BuiltMesh, scene: &Scene) -> Result<(), String> {
+pub fn check_model(built: &BuiltMesh, scene: &Scene) -> Result<(), RunError> {
+    check_model_inner(built, scene).map_err(RunError::Mesh)
+}
+
+fn check_model_inner(built: &BuiltMesh, scene: &Scene) -> Result<(), String> {
     if scene.model.kind != ModelKind::Lattice {
         return Ok(());
     }

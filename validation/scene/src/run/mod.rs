@@ -7,7 +7,9 @@
 //! Errors in the scene are caught before this (scene validation); what can
 //! still fail here is reported as a message, and nothing is written.
 
+pub use error::RunError;
 pub mod checkpoint;
+pub mod error;
 pub mod fields;
 pub mod hessian_export;
 pub mod lenient;
@@ -254,7 +256,7 @@ pub fn prepare(
     scene: &Scene,
     mutant: Option<Mutant>,
     with_start: bool,
-) -> Result<Prepared, String> {
+) -> Result<Prepared, RunError> {
     let t0 = Instant::now();
     let mesh = build_mesh(&scene.mesh, mutant)?;
     mesh::check_model(&mesh, scene)?;
@@ -271,7 +273,7 @@ pub fn prepare(
 }
 
 /// Runs a validated scene. `show_progress` draws a progress spinner.
-pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<RunOutcome, String> {
+pub fn run_scene(scene: &Scene, source: &str, show_progress: bool) -> Result<RunOutcome, RunError> {
     run_scene_with(
         scene,
         source,
@@ -291,7 +293,7 @@ pub fn run_scene_from(
     source: &str,
     initial: Option<start::Start>,
     show_progress: bool,
-) -> Result<RunOutcome, String> {
+) -> Result<RunOutcome, RunError> {
     run_scene_with(
         scene,
         source,
@@ -308,7 +310,7 @@ pub fn run_scene_with(
     scene: &Scene,
     source: &str,
     control: &RunControl,
-) -> Result<RunOutcome, String> {
+) -> Result<RunOutcome, RunError> {
     let prepared = prepare(scene, control.mutant, control.initial.is_none())?;
     run_prepared(scene, source, prepared, control)
 }
@@ -320,12 +322,12 @@ pub fn run_prepared(
     source: &str,
     prepared: Prepared,
     control: &RunControl,
-) -> Result<RunOutcome, String> {
+) -> Result<RunOutcome, RunError> {
     if scene.model.kind == crate::ModelKind::Ribbon {
-        return Err(format!(
+        return Err(RunError::Model(format!(
             "scene `{}` has model.kind = ribbon; it is run by `run::ribbon::run_ribbon` (`latcon run`), not by the sheet models' run (sweeps, --modes, --export-hessian)",
             scene.name
-        ));
+        )));
     }
     let t0 = Instant::now();
     let Prepared {
@@ -336,11 +338,11 @@ pub fn run_prepared(
     let lm = &built.lattice;
     let mut start = match &control.initial {
         Some(s) if s.x.len() != 3 * lm.n_vertices() => {
-            return Err(format!(
+            return Err(RunError::Start(format!(
                 "the given initial shape has {} coordinates, the mesh needs {}",
                 s.x.len(),
                 3 * lm.n_vertices()
-            ))
+            )))
         }
         Some(s) => s.clone(),
         None => match scene_start {
@@ -350,7 +352,7 @@ pub fn run_prepared(
     };
     // what positions mean: mesh, start and model (not the minimiser's
     // settings, so a run may resume with another method or tolerance)
-    let scene_json = checkpoint::checkpoint_scene(scene)?;
+    let scene_json = checkpoint::checkpoint_scene(scene).map_err(RunError::Checkpoint)?;
     let checkpoint = control.checkpoint_dir.as_ref().map(|d| {
         (
             checkpoint::checkpoint_path(d, &scene.name),
@@ -361,7 +363,9 @@ pub fn run_prepared(
     let mut resumed = None;
     if control.resume {
         if let Some((path, _)) = &checkpoint {
-            if let Some(mut c) = checkpoint::read_checkpoint(path, &scene_json, start.x.len())? {
+            if let Some(mut c) = checkpoint::read_checkpoint(path, &scene_json, start.x.len())
+                .map_err(RunError::Checkpoint)?
+            {
                 start.info.resumed_from = Some(ResumedFrom {
                     checkpoint: path.display().to_string(),
                     iteration: c.iteration,
@@ -403,7 +407,7 @@ pub fn run_prepared(
             &mut MinimiserObserver::new(control.mutant, &mut observer),
         );
         if let Some(e) = observer.error.take() {
-            return Err(format!("checkpoint: {e}"));
+            return Err(RunError::Checkpoint(format!("checkpoint: {e}")));
         }
         bar.finish(&r);
         if r.stop == StopReason::Interrupted {
@@ -417,7 +421,8 @@ pub fn run_prepared(
                         method: Some(options.method.as_str().to_string()),
                         x: r.x.clone(),
                     },
-                )?;
+                )
+                .map_err(RunError::Checkpoint)?;
             }
         }
         (r.x.clone(), Some(r), Some(options))
@@ -427,7 +432,9 @@ pub fn run_prepared(
         .is_some_and(|r| r.stop == StopReason::NonFinite)
         && !x.iter().all(|v| v.is_finite())
     {
-        return Err("the minimiser reached a non-finite state; nothing written".to_string());
+        return Err(RunError::Compute(
+            "the minimiser reached a non-finite state; nothing written".to_string(),
+        ));
     }
     let final_energies = model.report(lm, &x);
     let mut measurements = measure(&built, &x);
@@ -448,7 +455,7 @@ pub fn run_prepared(
                 Some(m)
             }
             Err(e) if control.modes_lenient => {
-                measurements.modes = Some(modes::ModesDigest::failed(n, e));
+                measurements.modes = Some(modes::ModesDigest::failed(n, e.to_string()));
                 None
             }
             Err(e) => return Err(e),
@@ -497,7 +504,11 @@ fn measure(built: &BuiltMesh, x: &[f64]) -> Measurements {
 /// Writes `<name>.vtu` (if the scene asks; with `mode_1 … mode_N` when
 /// modes were computed), `<name>.modes.json` (when they were) and
 /// `<name>.json` into `out`, each atomically (temp file + rename).
-pub fn write_outputs(outcome: &RunOutcome, out: &Path) -> Result<(), String> {
+pub fn write_outputs(outcome: &RunOutcome, out: &Path) -> Result<(), RunError> {
+    write_outputs_inner(outcome, out).map_err(RunError::Output)
+}
+
+fn write_outputs_inner(outcome: &RunOutcome, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let name = &outcome.scene.name;
     if outcome.scene.output.vtu {

@@ -10,6 +10,7 @@
 //! `lattice-exact` moduli on strip kinds), so each run is a cross-validation
 //! of the two models on one shape.
 
+use crate::run::error::RunError;
 use latcon::energy::Energy;
 use latcon::mesh::LatticeMesh;
 use latcon_fem::{
@@ -91,7 +92,11 @@ impl EnergyReport {
 }
 
 /// The fem moduli set a scene names.
-pub fn moduli_set(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<ModuliSet, String> {
+pub fn moduli_set(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<ModuliSet, RunError> {
+    moduli_set_inner(choice, lattice).map_err(RunError::Model)
+}
+
+fn moduli_set_inner(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<ModuliSet, String> {
     Ok(match choice {
         ModuliChoice::Named(NamedModuli::Si) => ModuliSet::Si,
         ModuliChoice::Named(NamedModuli::LatticeExact) => ModuliSet::LatticeExact,
@@ -120,7 +125,15 @@ fn build_continuum(
 impl SceneModel {
     /// The model `scene` names on `mesh`, built under `mutant` (`None`: the
     /// true model).
-    pub fn new(scene: &Scene, mesh: &LatticeMesh, mutant: Option<Mutant>) -> Result<Self, String> {
+    pub fn new(
+        scene: &Scene,
+        mesh: &LatticeMesh,
+        mutant: Option<Mutant>,
+    ) -> Result<Self, RunError> {
+        Self::build(scene, mesh, mutant).map_err(RunError::Model)
+    }
+
+    fn build(scene: &Scene, mesh: &LatticeMesh, mutant: Option<Mutant>) -> Result<Self, String> {
         let spec = &scene.model;
         // k = kθ/(w² k_l)  ⇒  kθ = k w² k_l
         let width = mesh.grid.map(|g| g.width).unwrap_or(scene.mesh.width);

@@ -15,6 +15,7 @@
 //! reported times the scene's `D`. Normalisation as the lattice's:
 //! `Ψ_b = E_b/(k_l A)`, `A = L w` (docs/, "The inextensible ribbon").
 
+use crate::run::error::RunError;
 use std::path::Path;
 use std::time::Instant;
 
@@ -149,16 +150,16 @@ pub fn run_ribbon(
     source: &str,
     show_progress: bool,
     mutant: Option<crate::mutant::Mutant>,
-) -> Result<RibbonOutcome, String> {
+) -> Result<RibbonOutcome, RunError> {
     let t0 = Instant::now();
     let ribbon = scene.ribbon.unwrap_or_default();
     let width = scene.mesh.width;
     let length = scene
         .mesh
         .aspect_ratio
-        .ok_or("mesh.aspect_ratio is required")?
+        .ok_or_else(|| RunError::Mesh("mesh.aspect_ratio is required".into()))?
         * width;
-    let (d, d_source) = bending_stiffness(scene)?;
+    let (d, d_source) = bending_stiffness(scene).map_err(RunError::Model)?;
     let spec = RibbonSpec {
         energy: ribbon.energy,
         nodes: ribbon.nodes,
@@ -168,12 +169,13 @@ pub fn run_ribbon(
         closure: Closure::Mobius,
         penalties: Penalties::default(),
     };
-    let model = RibbonModel::new(spec).map_err(|e| e.to_string())?;
+    let model = RibbonModel::new(spec).map_err(|e| RunError::Model(e.to_string()))?;
     let rho = scene
         .start
         .rho
         .unwrap_or(latcon::embed::sadowsky::DEFAULT_RHO);
-    let start = sadowsky_start(ribbon.nodes, length, width, rho).map_err(|e| e.to_string())?;
+    let start = sadowsky_start(ribbon.nodes, length, width, rho)
+        .map_err(|e| RunError::Start(e.to_string()))?;
     let energies_start = energies(&model, &start.x, d, scene);
     let (x, minimiser, options) = match scene.minimiser.method {
         None => (start.x.clone(), None, None),
@@ -208,7 +210,9 @@ pub fn run_ribbon(
         }
     };
     if !x.iter().all(|v| v.is_finite()) {
-        return Err("the minimiser reached a non-finite state; nothing written".to_string());
+        return Err(RunError::Compute(
+            "the minimiser reached a non-finite state; nothing written".to_string(),
+        ));
     }
     let centreline = measure(&model, &x);
     let summary = RibbonSummary {
@@ -318,7 +322,11 @@ impl RibbonOutcome {
 
 /// Writes `<name>.vtu` (the reconstructed developable surface, if the
 /// scene asks) and `<name>.json` into `out`, each atomically.
-pub fn write_ribbon_outputs(outcome: &RibbonOutcome, out: &Path) -> Result<(), String> {
+pub fn write_ribbon_outputs(outcome: &RibbonOutcome, out: &Path) -> Result<(), RunError> {
+    write_ribbon_outputs_inner(outcome, out).map_err(RunError::Output)
+}
+
+fn write_ribbon_outputs_inner(outcome: &RibbonOutcome, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let name = &outcome.summary.scene.name;
     if outcome.summary.scene.output.vtu {

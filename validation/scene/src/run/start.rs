@@ -2,6 +2,7 @@
 //! (`start.shape = file`: the points of a `.vtu`, `.vtk`, `.obj`, or the
 //! atoms of a LAMMPS `.dump`, one per mesh vertex in vertex order).
 
+use crate::run::error::RunError;
 use latcon::embed::{
     self, Cylinder, Embedding, Flat, Saddle, SadowskyBand, Sphere, TwistedAnnulus, DEFAULT_RHO,
 };
@@ -30,7 +31,11 @@ fn centroid(mesh: &LatticeMesh) -> [f64; 2] {
 }
 
 /// Embeds `mesh` as `spec` says, then adds the optional seeded perturbation.
-pub fn build_start(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, String> {
+pub fn build_start(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, RunError> {
+    build_start_inner(mesh, spec).map_err(RunError::Start)
+}
+
+fn build_start_inner(mesh: &LatticeMesh, spec: &StartSpec) -> Result<Start, String> {
     let err = |e: embed::EmbedError| e.to_string();
     let mut info = StartRecord::new(StartMade::Scene(spec.shape));
     if mesh.reference_3d.is_some() && spec.shape != StartShape::File {

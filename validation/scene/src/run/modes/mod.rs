@@ -13,6 +13,7 @@
 //! units; ParaView's Warp By Vector with scale factor `δ` then shows the
 //! shape displaced by at most `δ`.
 
+use crate::run::error::RunError;
 use latcon::io::VtuFields;
 use latcon::minimise::{lowest_modes, ModeClass, Modes, ModesOptions, Objective};
 use serde::{Deserialize, Serialize};
@@ -102,7 +103,11 @@ impl ModesDigest {
 }
 
 /// The `n` lowest modes of `energy` at `x` (default options).
-pub fn compute_modes(energy: &dyn Objective, x: &[f64], n: usize) -> Result<Modes, String> {
+pub fn compute_modes(energy: &dyn Objective, x: &[f64], n: usize) -> Result<Modes, RunError> {
+    compute_modes_inner(energy, x, n).map_err(RunError::Compute)
+}
+
+fn compute_modes_inner(energy: &dyn Objective, x: &[f64], n: usize) -> Result<Modes, String> {
     lowest_modes(energy, x, n, &ModesOptions::default()).map_err(|e| format!("--modes {n}: {e}"))
 }
 

@@ -54,6 +54,7 @@ pub(super) fn run_case(
                 ..Default::default()
             };
             pool.install(|| run::run_scene_with(&case.scene, &source, &control))
+                .map_err(String::from)
         })
     });
     // a run stopped by Ctrl-C is not a result: record nothing, so a rerun
