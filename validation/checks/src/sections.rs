@@ -23,6 +23,23 @@ pub fn verdict_of(results: &[CheckResult], id: &str) -> Option<Verdict> {
     results.iter().find(|r| r.id == id).map(|r| r.verdict)
 }
 
+/// The verdict of a sentence that states all of `ids` at once: fails if
+/// any fails, else inconclusive if any is (or is missing), else holds;
+/// `None` if none of them is among the results.
+pub fn combined(results: &[CheckResult], ids: &[&str]) -> Option<Verdict> {
+    let verdicts: Vec<Option<Verdict>> = ids.iter().map(|id| verdict_of(results, id)).collect();
+    if verdicts.iter().all(Option::is_none) {
+        return None;
+    }
+    Some(if verdicts.contains(&Some(Verdict::Fails)) {
+        Verdict::Fails
+    } else if verdicts.iter().all(|v| *v == Some(Verdict::Holds)) {
+        Verdict::Holds
+    } else {
+        Verdict::Inconclusive
+    })
+}
+
 /// Check rows of the results that are not errata.
 pub fn check_rows(results: &[CheckResult]) -> Vec<CheckRow> {
     results

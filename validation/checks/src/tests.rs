@@ -297,15 +297,30 @@ fn each_checks_findings_flip_with_its_verdicts() {
         holds.contains(" hold (") && holds.contains("0.5000 (μ)"),
         "{holds}"
     );
+    // the sentence states μ and μ̄: failing either flips it (it was
+    // decided by μ alone)
+    let mut m_bar = m.clone();
     fail(&mut m.results, "moduli.splay");
     let fails = moduli::moduli_findings(&m).join(" ");
+    assert!(fails.contains("do NOT hold"), "{fails}");
+    fail(&mut m_bar.results, "moduli.saddle-splay");
+    let fails = moduli::moduli_findings(&m_bar).join(" ");
     assert!(fails.contains("do NOT hold"), "{fails}");
 
     let mut h = helix::run(true);
     let holds = helix::helix_findings(&h).join(" ");
     assert!(holds.contains("converges to the continuum law"), "{holds}");
+    // an undecided order is said to be undecided, not to fail
+    let mut h_open = h.clone();
     fail(&mut h.results, "helix.convergence-order");
     assert!(helix::helix_findings(&h)[0].contains("NOT the derived 2"));
+    let r = h_open
+        .results
+        .iter_mut()
+        .find(|r| r.id == "helix.convergence-order");
+    r.unwrap().verdict = Verdict::Inconclusive;
+    let s = &helix::helix_findings(&h_open)[0];
+    assert!(s.contains("inconclusive") && !s.contains("NOT"), "{s}");
 
     let mut d = dilatation::run(true);
     assert!(dilatation::dilatation_findings(&d)[0].contains("matches its closed form"));

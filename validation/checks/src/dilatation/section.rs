@@ -92,13 +92,23 @@ pub fn dilatation_section(r: &DilatationResults) -> Section {
 /// The report's opening sentence on dilatation: the closed forms on every
 /// patch shape.
 pub fn dilatation_findings(o: &DilatationResults) -> Vec<String> {
-    let holds = |shape: &str| {
-        verdict_of(&o.results, &format!("dilatation.{shape}-closed-form")) == Some(Verdict::Holds)
-    };
+    let verdict = combined(
+        &o.results,
+        &[
+            "dilatation.triangle-closed-form",
+            "dilatation.rhombus-closed-form",
+        ],
+    );
     let link = section_link("dilatation", "dilatation");
-    vec![if holds("triangle") && holds("rhombus") {
-        format!("Uniform dilatation matches its closed form on every patch to round-off ({link}).")
-    } else {
-        format!("Uniform dilatation does NOT match its closed form on every patch ({link}).")
+    vec![match verdict {
+        Some(Verdict::Holds) => format!(
+            "Uniform dilatation matches its closed form on every patch to round-off ({link})."
+        ),
+        Some(Verdict::Fails) => {
+            format!("Uniform dilatation does NOT match its closed form on every patch ({link}).")
+        }
+        _ => format!(
+            "Whether uniform dilatation matches its closed form on every patch is inconclusive ({link})."
+        ),
     }]
 }

@@ -125,8 +125,11 @@ pub fn helix_findings(o: &HelixResults) -> Vec<String> {
         Some(Verdict::Holds) => format!(
             "On homogeneous deformations the helix energy converges to the continuum law at order {order:.3} in r0/r (derived: 2) ({link})."
         ),
-        _ => format!(
+        Some(Verdict::Fails) => format!(
             "On homogeneous deformations the helix energy converges at order {order:.3} in r0/r, NOT the derived 2 ({link})."
+        ),
+        _ => format!(
+            "On homogeneous deformations the helix energy's order in r0/r ({order:.3}; derived: 2) is inconclusive ({link})."
         ),
     }]
 }

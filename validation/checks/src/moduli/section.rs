@@ -129,13 +129,17 @@ pub fn moduli_findings(o: &ModuliResults) -> Vec<String> {
         } else {
             ""
         },
-        match verdict_of(&o.results, "moduli.splay") {
+        // decided by both true-area rows it states
+        match combined(&o.results, &["moduli.splay", "moduli.saddle-splay"]) {
             Some(Verdict::Holds) => {
                 format!("The true-area values μ = 3√3kθ/4, μ̄ = −√3kθ/2 hold ({link}).")
             }
-            Some(_) => {
+            Some(Verdict::Fails) => {
                 format!("The true-area values μ = 3√3kθ/4, μ̄ = −√3kθ/2 do NOT hold ({link}).")
             }
+            Some(Verdict::Inconclusive) => format!(
+                "Whether the true-area values μ = 3√3kθ/4, μ̄ = −√3kθ/2 hold is inconclusive ({link})."
+            ),
             None => String::new(),
         }
     )]
