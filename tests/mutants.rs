@@ -7,7 +7,10 @@
 //! * every check that holds under the true model fails under at least one
 //!   mutant (otherwise it is an identity and must not be a check);
 //! * no declared identity is among the counted checks;
-//! * every mutant is caught by at least one check (no blind spot);
+//! * every mutant is caught by at least one check (no blind spot), but
+//!   the physics mutants defined before their first run
+//!   (`Mutant::DEFINED_BEFORE_RUN`), whose catches are measured, not
+//!   required;
 //! * the claims section states the Ψ/k identity and the rules table, and
 //!   `mobius.psi-decreases-with-k` is not a claim.
 //!
@@ -73,11 +76,22 @@ fn every_counted_check_fails_under_some_mutant() {
             assert!(!counted.contains(id), "identity {id} is counted as a check");
         }
     }
+    // the mutants the checks were built with in view must each be caught;
+    // the physics mutants written down before their first run
+    // (docs/mutants.md) are measured, not required: whatever the report
+    // shows for them is its finding
+    let defined_before_run: Vec<&str> = latcon_scene::mutant::Mutant::DEFINED_BEFORE_RUN
+        .iter()
+        .map(|m| m.name())
+        .collect();
     for m in detail["mutants"].as_array().unwrap() {
+        let name = m["name"].as_str().unwrap();
+        if defined_before_run.contains(&name) {
+            continue;
+        }
         assert!(
             !m["caught_by"].as_array().unwrap().is_empty(),
-            "mutant {} is caught by no check",
-            m["name"]
+            "mutant {name} is caught by no check"
         );
     }
 

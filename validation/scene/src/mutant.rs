@@ -66,11 +66,29 @@ pub enum Mutant {
     /// would give. It breaks the sliding symmetry of the band at every
     /// resolution.
     SpringRestLengthModulated,
+    /// No angular spring centred on a boundary vertex (the generator loops
+    /// over interior vertices only).
+    BoundaryTripletsDropped,
+    /// Spring rest lengths measured on the start embedding instead of the
+    /// reference lattice.
+    SpringRestLengthsFromStart,
+    /// The continuum model's rest metric (its faces' rest shapes) taken
+    /// from the start state: deformed instead of rest area.
+    ContinuumReferenceFromStart,
+    /// The continuum's `H²` term weighted with `μ̄` and its `K` term with
+    /// `μ` (two moduli passed in the wrong order).
+    ContinuumBendingModuliSwapped,
+    /// The continuum's membrane law built with the area modulus `μ_s` as
+    /// its shear modulus.
+    ContinuumShearAsAreaModulus,
+    /// Newton's Armijo backtracking accepts its first trial step whatever
+    /// the decrease.
+    LineSearchAcceptsFirstTrial,
 }
 
 impl Mutant {
     /// Every mutant, in the order reports list them.
-    pub const ALL: [Mutant; 12] = [
+    pub const ALL: [Mutant; 18] = [
         Mutant::AngularStiffness,
         Mutant::AngularStiffnessAlongX,
         Mutant::SpringRestLength,
@@ -83,6 +101,25 @@ impl Mutant {
         Mutant::BendingTermMisclassified,
         Mutant::StudyAxesReversed,
         Mutant::SpringRestLengthModulated,
+        Mutant::BoundaryTripletsDropped,
+        Mutant::SpringRestLengthsFromStart,
+        Mutant::ContinuumReferenceFromStart,
+        Mutant::ContinuumBendingModuliSwapped,
+        Mutant::ContinuumShearAsAreaModulus,
+        Mutant::LineSearchAcceptsFirstTrial,
+    ];
+
+    /// The physics mutants written down (docs/mutants.md, "Physics
+    /// mutants, defined before their first run") before any was run: the
+    /// report counts which checks catch them, and none of them is required
+    /// to be caught.
+    pub const DEFINED_BEFORE_RUN: [Mutant; 6] = [
+        Mutant::BoundaryTripletsDropped,
+        Mutant::SpringRestLengthsFromStart,
+        Mutant::ContinuumReferenceFromStart,
+        Mutant::ContinuumBendingModuliSwapped,
+        Mutant::ContinuumShearAsAreaModulus,
+        Mutant::LineSearchAcceptsFirstTrial,
     ];
 
     /// Stable name (reports, `--mutant`).
@@ -100,6 +137,12 @@ impl Mutant {
             Mutant::BendingTermMisclassified => "bending-term-misclassified",
             Mutant::StudyAxesReversed => "study-axes-reversed",
             Mutant::SpringRestLengthModulated => "spring-rest-length-modulated-along-x",
+            Mutant::BoundaryTripletsDropped => "boundary-triplets-dropped",
+            Mutant::SpringRestLengthsFromStart => "spring-rest-lengths-from-start",
+            Mutant::ContinuumReferenceFromStart => "continuum-reference-from-start",
+            Mutant::ContinuumBendingModuliSwapped => "continuum-bending-moduli-swapped",
+            Mutant::ContinuumShearAsAreaModulus => "continuum-shear-modulus-as-area-modulus",
+            Mutant::LineSearchAcceptsFirstTrial => "newton-line-search-accepts-first-trial",
         }
     }
 
@@ -133,6 +176,24 @@ impl Mutant {
             }
             Mutant::SpringRestLengthModulated => {
                 "lattice: rest lengths × (1 + 0.01 cos(2π x/16r0)) along the reference x (an inhomogeneous sheet)"
+            }
+            Mutant::BoundaryTripletsDropped => {
+                "mesh: no angular spring centred on a boundary vertex"
+            }
+            Mutant::SpringRestLengthsFromStart => {
+                "lattice: spring rest lengths measured on the start shape, not the reference"
+            }
+            Mutant::ContinuumReferenceFromStart => {
+                "continuum: the faces' rest shapes taken from the start state (deformed for rest area)"
+            }
+            Mutant::ContinuumBendingModuliSwapped => {
+                "continuum: H² weighted with μ̄ and K with μ"
+            }
+            Mutant::ContinuumShearAsAreaModulus => {
+                "continuum: membrane shear modulus μ_sh = μ_s (the area modulus)"
+            }
+            Mutant::LineSearchAcceptsFirstTrial => {
+                "minimiser: Newton's line search accepts its first trial step whatever the decrease"
             }
         }
     }
@@ -204,11 +265,67 @@ pub fn perturb_mesh(mutant: Option<Mutant>, mesh: &mut LatticeMesh) {
                 }
             }
         }
+        Mutant::BoundaryTripletsDropped => {
+            let boundary: Vec<bool> = (0..mesh.n_vertices())
+                .map(|v| mesh.mesh.is_boundary_vertex(v))
+                .collect();
+            // from the last, so the indices still to visit stay valid
+            for t in (0..mesh.triplets.len()).rev() {
+                if boundary[mesh.triplets[t][1]] {
+                    mesh.remove_triplet(t);
+                }
+            }
+        }
         Mutant::ContinuumModuli
+        | Mutant::SpringRestLengthsFromStart
+        | Mutant::ContinuumReferenceFromStart
+        | Mutant::ContinuumBendingModuliSwapped
+        | Mutant::ContinuumShearAsAreaModulus
+        | Mutant::LineSearchAcceptsFirstTrial
         | Mutant::GaussianSignFlipped
         | Mutant::StopsOneIterationEarly
         | Mutant::BendingTermMisclassified
         | Mutant::StudyAxesReversed => {}
+    }
+}
+
+/// Applies `mutant`'s defect of the rest state that depends on the start
+/// positions `x` (`3 ×` vertices), if it has one, to the mesh a run is
+/// about to build its model on: the springs' rest lengths, or the faces'
+/// rest shapes (each face's start triangle laid flat in its own frame).
+pub fn perturb_from_start(mutant: Option<Mutant>, mesh: &mut LatticeMesh, x: &[f64]) {
+    let p = |v: usize| [x[3 * v], x[3 * v + 1], x[3 * v + 2]];
+    let dist = |a: [f64; 3], b: [f64; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    match mutant {
+        Some(Mutant::SpringRestLengthsFromStart) => {
+            let edges = mesh.mesh.edges().to_vec();
+            for (l, [a, b]) in mesh.rest.edge_lengths.iter_mut().zip(edges) {
+                *l = dist(p(a), p(b));
+            }
+        }
+        Some(Mutant::ContinuumReferenceFromStart) => {
+            let faces = mesh.mesh.faces().to_vec();
+            for (r, [a, b, c]) in mesh.rest.face_reference.iter_mut().zip(faces) {
+                // |ab| along the frame's first axis, c by its two distances
+                let (ab, ac, bc) = (dist(p(a), p(b)), dist(p(a), p(c)), dist(p(b), p(c)));
+                let cx = (ab * ab + ac * ac - bc * bc) / (2.0 * ab);
+                let cy = (ac * ac - cx * cx).max(0.0).sqrt();
+                // keep the reference frame's orientation
+                let [r0, r1, r2] = *r;
+                let turn = (r1[0] - r0[0]) * (r2[1] - r0[1]) - (r1[1] - r0[1]) * (r2[0] - r0[0]);
+                *r = [[0.0, 0.0], [ab, 0.0], [cx, cy.copysign(turn)]];
+            }
+        }
+        _ => {}
+    }
+}
+
+/// `mutant`'s defect of the minimiser's options, if it has one.
+pub fn perturb_options(mutant: Option<Mutant>, options: &mut latcon::minimise::MinimiseOptions) {
+    if mutant == Some(Mutant::LineSearchAcceptsFirstTrial) {
+        options.newton.line_search.c1 = f64::NEG_INFINITY;
     }
 }
 
@@ -231,6 +348,15 @@ pub fn continuum_weights(mutant: Option<Mutant>, declared: Moduli) -> Moduli {
         },
         Some(Mutant::GaussianSignFlipped) => Moduli {
             saddle_splay: -declared.saddle_splay,
+            ..declared
+        },
+        Some(Mutant::ContinuumBendingModuliSwapped) => Moduli {
+            splay: declared.saddle_splay,
+            saddle_splay: declared.splay,
+            ..declared
+        },
+        Some(Mutant::ContinuumShearAsAreaModulus) => Moduli {
+            shear: declared.area,
             ..declared
         },
         _ => declared,

@@ -48,7 +48,7 @@ pub(super) fn relax(
             / p.spacing
     };
     let start_displacement = displacement(&x0);
-    let options = MinimiseOptions {
+    let mut options = MinimiseOptions {
         method: Method::Newton,
         stop: StopCriteria {
             gradient_tolerance: p.gradient_tolerance,
@@ -57,6 +57,7 @@ pub(super) fn relax(
         },
         ..MinimiseOptions::default()
     };
+    latcon_scene::mutant::perturb_options(p.mutant, &mut options);
     let r = minimise_observed(
         &obj,
         x0,

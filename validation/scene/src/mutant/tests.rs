@@ -149,7 +149,13 @@ fn continuum_weights_are_the_declared_moduli_but_under_the_continuum_mutants() {
         }
     );
     for m in Mutant::ALL {
-        if !matches!(m, Mutant::ContinuumModuli | Mutant::GaussianSignFlipped) {
+        if !matches!(
+            m,
+            Mutant::ContinuumModuli
+                | Mutant::GaussianSignFlipped
+                | Mutant::ContinuumBendingModuliSwapped
+                | Mutant::ContinuumShearAsAreaModulus
+        ) {
             assert_eq!(continuum_weights(Some(m), declared), declared, "{m}");
         }
     }
@@ -233,4 +239,128 @@ fn no_mutant_changes_nothing() {
     assert_eq!(m.reference_area(), g.reference_area());
     assert!(!reverses_study_axes(None));
     assert!(reverses_study_axes(Some(Mutant::StudyAxesReversed)));
+}
+
+/// The minimised energy at the start of built-in scene `name` (small,
+/// not minimised) under `mutant`.
+fn start_energy(name: &str, mutant: Option<Mutant>) -> f64 {
+    let (scene, source) = crate::load(name, &["m=4".into(), "method=none".into()]).unwrap();
+    let control = crate::run::RunControl {
+        mutant,
+        ..Default::default()
+    };
+    crate::run::run_scene_with(&scene, &source, &control)
+        .unwrap()
+        .start_energies
+        .total
+}
+
+#[test]
+fn every_physics_mutant_of_the_energy_changes_the_start_energy() {
+    // an energy mutant that leaves the energy of the scene it is run on
+    // unchanged at the start would be no mutant of that scene; the
+    // minimiser's mutant changes the minimiser, not the energy
+    for m in Mutant::DEFINED_BEFORE_RUN {
+        let scene = match m {
+            Mutant::LineSearchAcceptsFirstTrial => continue,
+            Mutant::BoundaryTripletsDropped | Mutant::SpringRestLengthsFromStart => "mobius",
+            _ => "mobius-continuum",
+        };
+        let (truth, wrong) = (start_energy(scene, None), start_energy(scene, Some(m)));
+        assert!(
+            (wrong - truth).abs() > 1e-9 * truth.abs(),
+            "{m} on {scene}: {wrong} against {truth}"
+        );
+    }
+}
+
+#[test]
+fn the_start_dependent_mutants_are_their_definitions() {
+    // rest lengths from the start: the start's own edge lengths; the
+    // continuum's rest shapes from the start: each face's start triangle,
+    // same side lengths, same orientation as the reference frame
+    let mut mesh = mobius(4, 24, 1.0).unwrap();
+    let x: Vec<f64> = (0..mesh.n_vertices())
+        .flat_map(|v| {
+            let [a, b] = mesh.reference[v];
+            [1.1 * a, b + 0.05 * a.sin(), 0.2 * b * b]
+        })
+        .collect();
+    let p = |v: usize| [x[3 * v], x[3 * v + 1], x[3 * v + 2]];
+    let d = |a: [f64; 3], b: [f64; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    let reference = mesh.rest.face_reference.clone();
+    perturb_from_start(Some(Mutant::SpringRestLengthsFromStart), &mut mesh, &x);
+    for (l, &[a, b]) in mesh.rest.edge_lengths.iter().zip(mesh.mesh.edges()) {
+        assert!((l - d(p(a), p(b))).abs() < 1e-12);
+    }
+    perturb_from_start(Some(Mutant::ContinuumReferenceFromStart), &mut mesh, &x);
+    let side = |r: [f64; 2], s: [f64; 2]| ((r[0] - s[0]).powi(2) + (r[1] - s[1]).powi(2)).sqrt();
+    let turn = |r: &[[f64; 2]; 3]| {
+        (r[1][0] - r[0][0]) * (r[2][1] - r[0][1]) - (r[1][1] - r[0][1]) * (r[2][0] - r[0][0])
+    };
+    for ((r, old), &[a, b, c]) in mesh
+        .rest
+        .face_reference
+        .iter()
+        .zip(&reference)
+        .zip(mesh.mesh.faces())
+    {
+        assert!((side(r[0], r[1]) - d(p(a), p(b))).abs() < 1e-12);
+        assert!((side(r[0], r[2]) - d(p(a), p(c))).abs() < 1e-12);
+        assert!((side(r[1], r[2]) - d(p(b), p(c))).abs() < 1e-12);
+        assert_eq!(turn(r).signum(), turn(old).signum());
+    }
+    // the true model leaves the mesh as it is
+    let before = (
+        mesh.rest.edge_lengths.clone(),
+        mesh.rest.face_reference.clone(),
+    );
+    perturb_from_start(None, &mut mesh, &x);
+    assert_eq!(
+        (
+            mesh.rest.edge_lengths.clone(),
+            mesh.rest.face_reference.clone()
+        ),
+        before
+    );
+}
+
+#[test]
+fn boundary_triplets_dropped_removes_exactly_the_boundary_centred_triplets() {
+    let generated = strip(4, 12, 1.0).unwrap();
+    let on_boundary = |m: &LatticeMesh, t: &[usize; 3]| m.mesh.is_boundary_vertex(t[1]);
+    let interior = generated
+        .triplets
+        .iter()
+        .filter(|t| !on_boundary(&generated, t))
+        .count();
+    assert!(interior < generated.triplets.len());
+    let m = perturbed(Some(Mutant::BoundaryTripletsDropped), generated.clone());
+    assert_eq!(m.triplets.len(), interior);
+    assert!(m.triplets.iter().all(|t| !on_boundary(&m, t)));
+    assert_eq!(m.rest.triplet_stiffness.len(), interior);
+}
+
+#[test]
+fn the_swapped_continuum_moduli_are_their_definitions() {
+    let d = Moduli {
+        splay: 1.0,
+        saddle_splay: -0.5,
+        area: 0.8,
+        lame_lambda: 0.4,
+        shear: 0.4,
+    };
+    let s = continuum_weights(Some(Mutant::ContinuumBendingModuliSwapped), d);
+    assert_eq!((s.splay, s.saddle_splay), (-0.5, 1.0));
+    assert_eq!((s.area, s.lame_lambda, s.shear), (0.8, 0.4, 0.4));
+    let s = continuum_weights(Some(Mutant::ContinuumShearAsAreaModulus), d);
+    assert_eq!((s.shear, s.area, s.lame_lambda), (0.8, 0.8, 0.4));
+    let mut o = MinimiseOptions::default();
+    perturb_options(Some(Mutant::LineSearchAcceptsFirstTrial), &mut o);
+    assert_eq!(o.newton.line_search.c1, f64::NEG_INFINITY);
+    let mut o = MinimiseOptions::default();
+    perturb_options(None, &mut o);
+    assert_eq!(o, MinimiseOptions::default());
 }

@@ -331,25 +331,27 @@ pub fn run_prepared(
     }
     let t0 = Instant::now();
     let Prepared {
-        mesh: built,
+        mesh: mut built,
         start: scene_start,
         seconds: prepared_seconds,
     } = prepared;
-    let lm = &built.lattice;
     let mut start = match &control.initial {
-        Some(s) if s.x.len() != 3 * lm.n_vertices() => {
+        Some(s) if s.x.len() != 3 * built.lattice.n_vertices() => {
             return Err(RunError::Start(format!(
                 "the given initial shape has {} coordinates, the mesh needs {}",
                 s.x.len(),
-                3 * lm.n_vertices()
+                3 * built.lattice.n_vertices()
             )))
         }
         Some(s) => s.clone(),
         None => match scene_start {
             Some(s) => s,
-            None => start::build_start(lm, &scene.start)?,
+            None => start::build_start(&built.lattice, &scene.start)?,
         },
     };
+    // a mutant's defect of the rest state relative to the start, if any
+    crate::mutant::perturb_from_start(control.mutant, &mut built.lattice, &start.x);
+    let lm = &built.lattice;
     // what positions mean: mesh, start and model (not the minimiser's
     // settings, so a run may resume with another method or tolerance)
     let scene_json = checkpoint::checkpoint_scene(scene).map_err(RunError::Checkpoint)?;
@@ -383,6 +385,7 @@ pub fn run_prepared(
         (start.x.clone(), None, None)
     } else {
         let mut options = minimiser_options(scene, model.energy(), &start.x, lm.spacing);
+        crate::mutant::perturb_options(control.mutant, &mut options);
         if let Some(c) = &resumed {
             // the budget is the whole run's (checkpoint module docs)
             options.stop.max_iterations = checkpoint::remaining_iterations(

@@ -180,8 +180,9 @@ pub fn run_ribbon(
     let (x, minimiser, options) = match scene.minimiser.method {
         None => (start.x.clone(), None, None),
         Some(_) => {
-            let options =
+            let mut options =
                 super::minimiser_options(scene, model.energy(), &start.x, spec.edge_length());
+            crate::mutant::perturb_options(mutant, &mut options);
             let mut bar = super::progress::RunProgress::new(
                 show_progress,
                 &scene.name,
