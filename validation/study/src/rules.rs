@@ -21,6 +21,7 @@ use super::claims::{
 };
 use super::minimality::MINIMALITY_TOLERANCE;
 use latcon_checks::inextensible::verdicts::{CONVERGENCE_EXPONENT, RULING_MASK_CURVATURE};
+use latcon_checks::soft_mode::{DECAY_EXPONENT, SLIDING_OVERLAP};
 use latcon_report::{Datum, Table};
 
 /// One declared threshold or rule.
@@ -34,6 +35,32 @@ pub struct Rule {
     pub origin: &'static str,
     /// When it was set, relative to the results.
     pub set: &'static str,
+    /// The same, as a fact a sentence can count on.
+    pub timing: Timing,
+}
+
+/// When a rule was set relative to the results it judges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Timing {
+    /// A value the paper states.
+    Published,
+    /// Set before any result it judges had been seen.
+    BeforeResults,
+    /// Set after some result it judges had been seen (whatever else
+    /// came before: "before the grid was run, after two values had been
+    /// seen" is after).
+    AfterResults,
+    /// Written while the study was developed, not shown to predate the
+    /// results.
+    NotShown,
+}
+
+impl Rule {
+    /// Set after some of its results had been seen.
+    pub fn is_late(&self) -> bool {
+        self.timing == Timing::AfterResults
+    }
 }
 
 /// Issue 10's target for Newton's cost: time per steady iteration
@@ -58,6 +85,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "all",
             origin: "the paper's model has no self-contact",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "inconclusive, not holds",
@@ -65,6 +93,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "all",
             origin: "the study",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "non-finite values",
@@ -72,6 +101,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.bending-agreement-*, mobius.psi-decreases-with-a, mobius.mesh-converged",
             origin: "review of the first results",
             set: "after the first results (a512907, 2026-12-14)",
+            timing: Timing::AfterResults,
         },
         Rule {
             name: "stand-in equilibrium",
@@ -79,6 +109,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "all claims on the main sweep",
             origin: "introduced when Newton stalled at a = π, k = 1; it turned mobius.psi-decreases-with-k from inconclusive into holds",
             set: "after the results were seen (4517b4a, 2026-12-14)",
+            timing: Timing::AfterResults,
         },
         Rule {
             name: "k_c",
@@ -86,6 +117,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.psi-decreases-with-a, mobius.psi-increases-with-a",
             origin: "the paper (main §3.2)",
             set: "the paper's value",
+            timing: Timing::Published,
         },
         Rule {
             name: "k below which bending energies coincide",
@@ -93,6 +125,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.bending-agreement-*",
             origin: "the paper (SI §3.3)",
             set: "the paper's value",
+            timing: Timing::Published,
         },
         Rule {
             name: "“approximately 1 %”",
@@ -104,6 +137,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.psi-s-fraction",
             origin: "the study's reading of the SI",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "“weakly” increasing",
@@ -111,6 +145,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.psi-increases-with-a",
             origin: "the contrast the paper draws",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "converged energy",
@@ -118,6 +153,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.mesh-converged",
             origin: "the study",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "converged curve",
@@ -125,6 +161,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.mesh-converged",
             origin: "the study",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "converged shape",
@@ -132,6 +169,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.mesh-converged",
             origin: "the study",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "N_l ≈ 348 level",
@@ -139,6 +177,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.mesh-converged",
             origin: "review of the first results",
             set: "after the first results (a512907, 2026-12-14)",
+            timing: Timing::AfterResults,
         },
         Rule {
             name: "flat",
@@ -146,6 +185,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.flat-annulus-at-pi",
             origin: "the study",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "annulus",
@@ -153,6 +193,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.flat-annulus-at-pi",
             origin: "the study",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "“coincide”",
@@ -160,6 +201,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.bending-agreement-*",
             origin: "the study",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "a membrane law accounts for the stretching",
@@ -167,6 +209,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.stvk-closes-gap",
             origin: "the study",
             set: WITH_STUDY,
+            timing: Timing::NotShown,
         },
         Rule {
             name: "minimality margin",
@@ -174,6 +217,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.minimality-across-k",
             origin: "energy error of |∇E| ≤ 1e-8 at the softest modes (module docs of study::minimality)",
             set: "before the check was first run (2026-12-17)",
+            timing: Timing::BeforeResults,
         },
         Rule {
             name: "the lattice converges to the ribbon",
@@ -181,6 +225,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "inextensible-limit.converges-a=*",
             origin: "the slowest boundary-layer power k^(1/4) (module docs of checks::inextensible::verdicts)",
             set: "before the grid was first run (2026-12-17), after the a = 4π values at k = 1e-5, 1e-7 had been seen",
+            timing: Timing::AfterResults,
         },
         Rule {
             name: "ruling angle defined (mask)",
@@ -188,13 +233,15 @@ pub fn rules() -> Vec<Rule> {
             used_by: "the inextensible-limit section's ruling-angle table (a measurement, not a claim)",
             origin: "near an inflection κ → 0 the ruling is ill-defined (module docs of checks::inextensible::rulings)",
             set: "before any lattice ruling angle was computed (2026-12-17)",
+            timing: Timing::BeforeResults,
         },
         Rule {
             name: "Newton's time per iteration scales well",
             value: format!("fitted p ≤ {SCALING_EXPONENT_MAX} in t_iter ∝ V^p (least squares in log–log over the scaling series' points with V ≥ {SCALING_MIN_VERTICES}, at least {} of them)", super::scaling::VERDICT_MIN_POINTS),
             used_by: "the speed section's scaling verdict (not a claim of the paper)",
             origin: "the speed round's target (\"time per iteration ∝ V^≤1.3 from 3·10³ to 7·10⁵ vertices\", stated before the series existed); the range's start is its m = 16 band",
-            set: "with the scaling series (9281061, 2026-12-17), before it was first run in the report, after the speed round's own measurements (p = 1.44)",
+            set: "with the scaling series (9281061, 2026-12-17), before it was first run in the report, after the speed round's own measurements (p = 1.44) had been seen",
+            timing: Timing::AfterResults,
         },
         Rule {
             name: "k sufficiently large (C14)",
@@ -202,6 +249,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.metastable",
             origin: "the paper's large-k end (its collapsed bands are at k = 10⁻¹ … 1)",
             set: SET_C14,
+            timing: Timing::BeforeResults,
         },
         Rule {
             name: "two equilibria are different states (C14)",
@@ -209,6 +257,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.metastable",
             origin: "Newton's |∇E| ≤ 1e-8 fixes Ψ to ~1e-12 relative; rolled copies of one state agree to 1e-12",
             set: SET_C14,
+            timing: Timing::BeforeResults,
         },
         Rule {
             name: "Morse index tolerance (C14)",
@@ -216,6 +265,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.metastable",
             origin: "the modes' classification (0dafb43)",
             set: "with the modes (0dafb43, 2026-12-17), before C14 existed",
+            timing: Timing::BeforeResults,
         },
         Rule {
             name: "a branch state is an equilibrium of its band (C14)",
@@ -223,6 +273,7 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.metastable",
             origin: "the study's Newton tolerance ‖∇E‖ ≤ 1e-8; the continuation corrects to 1e-9",
             set: "in the session that added the branches section (5373759, 2026-12-17), before the section was first run",
+            timing: Timing::BeforeResults,
         },
         Rule {
             name: "collapsed (C14)",
@@ -230,6 +281,17 @@ pub fn rules() -> Vec<Rule> {
             used_by: "mobius.metastable",
             origin: "the study's self-intersection count",
             set: SET_C14,
+            timing: Timing::BeforeResults,
+        },
+        Rule {
+            name: "soft-mode decay statistic",
+            value: format!(
+                "p = ln(ρ_finest/ρ_coarsest)/ln(N_l,finest/N_l,coarsest) of ρ = λ_soft/λ_next ≤ {DECAY_EXPONENT} (inconclusive when the coarsest ρ is unresolved); sliding read from an overlap ≥ {SLIDING_OVERLAP} (a measurement, no verdict)"
+            ),
+            used_by: "soft-mode.vanishes-with-resolution, soft-mode.is-sliding",
+            origin: "a mode of the band's sliding symmetry, broken only by the discretisation, should soften with resolution",
+            set: "the thresholds before the series was first run (0c01136, 2026-12-17); the statistic changed after its first run had been seen (62e154b, 2026-12-17: from a fit over ≥ 3 resolved points, else inconclusive, to the two-point exponent; at --quick the old rule is inconclusive, the new one holds)",
+            timing: Timing::AfterResults,
         },
     ]
 }
@@ -276,9 +338,26 @@ mod tests {
         // the late rules say so
         let late: Vec<_> = rules()
             .into_iter()
-            .filter(|r| r.set.starts_with("after"))
+            .filter(Rule::is_late)
             .map(|r| r.name)
             .collect();
         assert!(late.contains(&"stand-in equilibrium"), "{late:?}");
+        // a rule set before a run but after some of its results were seen
+        // is late (the text-prefix filter missed these two)
+        assert!(
+            late.contains(&"the lattice converges to the ribbon"),
+            "{late:?}"
+        );
+        assert!(
+            late.contains(&"Newton's time per iteration scales well"),
+            "{late:?}"
+        );
+        assert!(late.contains(&"soft-mode decay statistic"), "{late:?}");
+        // every rule states its timing in words that agree with the flag
+        for r in rules() {
+            let says_after =
+                r.set.contains("after") && r.set.contains("seen") || r.set.starts_with("after");
+            assert_eq!(r.is_late(), says_after, "{}: {}", r.name, r.set);
+        }
     }
 }

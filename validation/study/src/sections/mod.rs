@@ -59,7 +59,7 @@ pub(crate) fn claims_section(
         {
             let late: Vec<&str> = rules::rules()
                 .into_iter()
-                .filter(|r| r.set.starts_with("after"))
+                .filter(rules::Rule::is_late)
                 .map(|r| r.name)
                 .collect();
             format!("{} ({})", late.len(), late.join(", "))
