@@ -35,12 +35,15 @@ pub enum MorseMethod {
     /// Negative pivots of the sparse `LDLᵀ` of `H + tolerance·I`
     /// (Sylvester's law of inertia): exact.
     LdltInertia,
-    /// Eigenvalues below `−tolerance` among the computed lowest modes,
-    /// when the slice is complete (a computed eigenvalue lies above
-    /// `−tolerance`): exact up to the eigensolver's accuracy.
+    /// Eigenvalues below `−tolerance` among the lowest eigenvalues the
+    /// eigensolver computed (its Lanczos slice: not the rigid modes added
+    /// from the rigid block, which are zero by construction), when the
+    /// slice is complete (one of its eigenvalues is `≥ −tolerance`):
+    /// exact up to the eigensolver's accuracy.
     SpectrumSlice,
-    /// As [`MorseMethod::SpectrumSlice`], but every computed eigenvalue is
-    /// below `−tolerance`: the count is only a lower bound.
+    /// As [`MorseMethod::SpectrumSlice`], but every eigenvalue of the
+    /// slice is below `−tolerance`: the count is only a lower bound (at
+    /// least `count`).
     SpectrumSliceLowerBound,
 }
 

@@ -45,9 +45,14 @@
 //!
 //! **Morse index**: eigenvalues below `−negative · s`, by the inertia of
 //! an `LDLᵀ` of `H + negative · s · I` ([`index_by_inertia`]); if that
-//! factorisation breaks down, counted from the computed spectrum
-//! ([`MorseMethod::SpectrumSlice`], a lower bound when every computed
-//! eigenvalue is negative). The method is recorded.
+//! factorisation breaks down, counted from the eigenvalues Lanczos
+//! computed — on the complement of the deflated rigid span (the rigid
+//! block's modes, zero by construction, are not part of it), or on the
+//! whole space where the span is not deflated — as
+//! [`MorseMethod::SpectrumSlice`] when the largest of them is `≥ −negative
+//! · s` (the slice then holds every eigenvalue below), else
+//! [`MorseMethod::SpectrumSliceLowerBound`], a lower bound. The method is
+//! recorded.
 //!
 //! **Condition estimate** `λ_max / λ_min`, `λ_min` the lowest non-rigid
 //! eigenvalue (when positive) and `λ_max` the largest Ritz value of `PHP`
@@ -342,39 +347,33 @@ pub(crate) fn lowest_modes_variant(
     let converged = ritz.accepted || converged;
     // the rigid block ZᵀHZ, diagonalised (when not deflated, the rigid
     // motions are among the Lanczos vectors, found by their overlap)
-    let mut vectors = if invariant {
+    let mut modes: Vec<Mode> = if invariant {
         rigid_block_modes(h, rigid)
+            .into_iter()
+            .map(|v| mode(h, rigid, v, scale, &t))
+            .collect()
     } else {
         Vec::new()
     };
-    vectors.extend(ritz.vectors);
-    let mut modes: Vec<Mode> = vectors
+    let slice: Vec<Mode> = ritz
+        .vectors
         .into_iter()
         .map(|v| mode(h, rigid, v, scale, &t))
         .collect();
-    modes.sort_by(|a, b| a.eigenvalue.total_cmp(&b.eigenvalue));
-    // Morse index: inertia, else the computed spectrum
+    // Morse index: inertia, else the Lanczos slice (not the rigid block)
     let tolerance = t.negative * scale;
     let (morse_index, morse_inertia_failure) = match index_by_inertia(h, tolerance) {
         Ok(m) => (m, None),
         Err(e) => {
-            let count = modes.iter().filter(|m| m.eigenvalue < -tolerance).count();
-            let complete = count < modes.len();
-            let method = if complete {
-                MorseMethod::SpectrumSlice
-            } else {
-                MorseMethod::SpectrumSliceLowerBound
-            };
+            let eigenvalues: Vec<f64> = slice.iter().map(|m| m.eigenvalue).collect();
             (
-                MorseIndex {
-                    count,
-                    tolerance,
-                    method,
-                },
+                index_from_spectrum(&eigenvalues, tolerance),
                 Some(e.to_string()),
             )
         }
     };
+    modes.extend(slice);
+    modes.sort_by(|a, b| a.eigenvalue.total_cmp(&b.eigenvalue));
     modes.truncate(n);
     let condition = condition_estimate(h, rigid, &modes, bound, options);
     let mut counts = ModeCounts::default();
@@ -421,6 +420,30 @@ pub(crate) fn lowest_modes_variant(
         morse_inertia_failure,
         condition,
     })
+}
+
+/// The Morse index counted from the Lanczos eigenvalues `slice` (module
+/// docs): the lowest eigenvalues of the complement of the deflated rigid
+/// span, or of the whole space where the span is not deflated (rigid modes
+/// found there by their overlap are eigenpairs of `H` and count). Never
+/// the rigid block's: zero modes by construction, they say nothing of the
+/// complement's spectrum. The count is of `λ < −tolerance`; exact
+/// ([`MorseMethod::SpectrumSlice`]) only when the slice reaches past
+/// `−tolerance` (its largest eigenvalue is `≥ −tolerance`, so every
+/// eigenvalue below it was computed), otherwise a lower bound
+/// ([`MorseMethod::SpectrumSliceLowerBound`]).
+fn index_from_spectrum(slice: &[f64], tolerance: f64) -> MorseIndex {
+    let count = slice.iter().filter(|&&l| l < -tolerance).count();
+    let complete = slice.iter().any(|&l| l >= -tolerance);
+    MorseIndex {
+        count,
+        tolerance,
+        method: if complete {
+            MorseMethod::SpectrumSlice
+        } else {
+            MorseMethod::SpectrumSliceLowerBound
+        },
+    }
 }
 
 /// `(Hv, Hv − (vᵀHv) v)`.

@@ -200,3 +200,93 @@ fn compressed_spring_patch_has_index_equal_to_its_vertex_count() {
         assert!(lowest.residual < 1e-9, "{}", lowest.residual);
     }
 }
+
+/// The modes of `H = diag(d)` with the rigid span `{e_rigid}`, `n` modes
+/// requested, tolerance `τ = negative · s` with `negative = 1.00005e-9`.
+fn diagonal_modes(d: &[f64], rigid: usize, n: usize) -> super::modes::Modes {
+    let h = super::test_problems::banded_csc(d.len(), 0, |r, _| d[r]);
+    let mut z = vec![0.0; d.len()];
+    z[rigid] = 1.0;
+    let options = ModesOptions {
+        thresholds: super::modes::ModeThresholds {
+            negative: 1.00005e-9,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    super::modes::lowest_modes_of(&h, &[z], n, &options).unwrap()
+}
+
+/// The Morse index when the `LDLᵀ` inertia fails (referee's example,
+/// issue "Morse index fallback"): `H = diag(10, 0, −2, −3, −1e-8)`, the
+/// zero direction `e₁` the rigid span (`He₁ = 0`: invariant, deflated).
+/// `s = 10`, `τ = 1.00005e-9 · s = 1.00005e-8`: `−1e-8` lies in `[−τ, 0)`,
+/// so the index is 2 (`−2`, `−3`). The `LDLᵀ` of `H + τI` meets the pivot
+/// `τ − 1e-8 = 5e-13 < 1e-13 · s` and fails, so the index is counted from
+/// the computed spectrum: exact only once a computed non-rigid eigenvalue
+/// reaches `−τ`, a lower bound before.
+///
+/// Catches: a fallback whose completeness counts the rigid mode (1 mode
+/// requested: the slice `{−3}` and the rigid `0` read "index 1,
+/// spectrum-slice"; true 2), and one that leaves out rigid-classified
+/// modes of a whole-space slice (rigid span not invariant: they are
+/// eigenpairs of `H`, here `−5`, and count: index 3, not 2).
+#[test]
+fn morse_fallback_is_exact_only_once_the_slice_passes_minus_tolerance() {
+    let tau = 1.00005e-9 * 10.0;
+    let truth = |d: &[f64]| d.iter().filter(|&&l| l < -tau).count();
+    // deflated: computed non-rigid slices {−3}, {−3, −2}, {−3, −2, −1e-8}, …
+    let d = [10.0, 0.0, -2.0, -3.0, -1e-8];
+    assert_eq!(truth(&d), 2);
+    for (n, count, method) in [
+        (1, 1, MorseMethod::SpectrumSliceLowerBound),
+        (2, 2, MorseMethod::SpectrumSliceLowerBound),
+        (3, 2, MorseMethod::SpectrumSlice),
+        (4, 2, MorseMethod::SpectrumSlice),
+        (5, 2, MorseMethod::SpectrumSlice),
+    ] {
+        let m = diagonal_modes(&d, 1, n);
+        assert_eq!(m.rigid_span, 1, "n = {n}");
+        assert!(
+            m.morse_inertia_failure.is_some(),
+            "n = {n}: the inertia must fail"
+        );
+        assert!((m.morse_index.tolerance - tau).abs() < 1e-20);
+        assert_eq!(
+            (m.morse_index.count, m.morse_index.method),
+            (count, method),
+            "n = {n}: {:?}",
+            m.modes
+                .iter()
+                .map(|m| (m.eigenvalue, m.class))
+                .collect::<Vec<_>>()
+        );
+    }
+    // not deflated (He₁ = −5e₁ ≠ 0): the whole-space slice includes the
+    // rigid-classified −5, which is an eigenvalue of H
+    let d = [10.0, -5.0, -2.0, -3.0, -1e-8];
+    assert_eq!(truth(&d), 3);
+    for (n, count, method) in [
+        (1, 1, MorseMethod::SpectrumSliceLowerBound),
+        (3, 3, MorseMethod::SpectrumSliceLowerBound),
+        (4, 3, MorseMethod::SpectrumSlice),
+        (5, 3, MorseMethod::SpectrumSlice),
+    ] {
+        let m = diagonal_modes(&d, 1, n);
+        assert_eq!(m.rigid_span, 0, "n = {n}");
+        assert_eq!(m.modes[0].class, ModeClass::Rigid);
+        assert!(
+            m.morse_inertia_failure.is_some(),
+            "n = {n}: the inertia must fail"
+        );
+        assert_eq!(
+            (m.morse_index.count, m.morse_index.method),
+            (count, method),
+            "n = {n}: {:?}",
+            m.modes
+                .iter()
+                .map(|m| (m.eigenvalue, m.class))
+                .collect::<Vec<_>>()
+        );
+    }
+}
