@@ -270,6 +270,7 @@ mod tests {
             psi: None,
             self_intersections: 0,
             morse_index: Some(0),
+            morse_lower_bound: false,
             condition,
         }
     }

@@ -112,6 +112,10 @@ pub struct Cell {
     /// Morse index of the final state (sweeps with `--modes`).
     #[serde(default)]
     pub morse_index: Option<usize>,
+    /// The Morse index is only a lower bound (the eigensolver's slice did
+    /// not pass −tolerance).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub morse_lower_bound: bool,
     /// `λ_max/λ_min` over the stiff modes of the final state (the soft
     /// sliding mode set aside).
     #[serde(default)]
@@ -150,6 +154,7 @@ pub fn failure_map(m: usize, per_method: &[(String, Option<usize>, Vec<&CaseRow>
                 psi: r.psi(),
                 self_intersections: r.self_intersections,
                 morse_index: r.modes.as_ref().and_then(|d| d.morse_index),
+                morse_lower_bound: r.modes.as_ref().is_some_and(|d| d.morse_is_lower_bound()),
                 condition: r.modes.as_ref().and_then(|d| d.condition_beyond_soft),
             });
         }
@@ -215,6 +220,7 @@ impl FailureMap {
 /// near one).
 fn cell_text(c: &Cell) -> String {
     match c.morse_index {
+        Some(i) if i > 0 && c.morse_lower_bound => format!("{} i≥{i}", c.iterations),
         Some(i) if i > 0 => format!("{} i{i}", c.iterations),
         _ => c.iterations.to_string(),
     }

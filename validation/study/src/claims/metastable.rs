@@ -37,6 +37,9 @@ pub const PSI_DISTINCT: f64 = 1e-6;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Index {
     Exact(usize),
+    /// At least this many unstable directions (the eigensolver's slice
+    /// did not reach past −tolerance): not stable when > 0.
+    AtLeast(usize),
     /// The Hessian test failed, no modes: a saddle of unknown index.
     Saddle,
     Unknown,
@@ -72,6 +75,7 @@ impl State {
 fn index_label(i: Index) -> String {
     match i {
         Index::Exact(n) => format!("index {n}"),
+        Index::AtLeast(n) => format!("index ≥ {n}"),
         Index::Saddle => "saddle".into(),
         Index::Unknown => "index unknown".into(),
     }
@@ -82,7 +86,9 @@ fn state(r: &CaseRow) -> Option<State> {
         return None;
     }
     let psi = r.psi().filter(|p| p.is_finite())?;
+    let lower_bound = r.modes.as_ref().is_some_and(|m| m.morse_is_lower_bound());
     let index = match (r.modes.as_ref().and_then(|m| m.morse_index), r.stable) {
+        (Some(n), _) if lower_bound => Index::AtLeast(n),
         (Some(n), _) => Index::Exact(n),
         (None, Some(true)) => Index::Exact(0),
         (None, Some(false)) => Index::Saddle,

@@ -28,7 +28,7 @@ fn eq(a_pi: u32, k: f64, psi: f64, index: usize, self_intersections: usize) -> C
         modes: Some(ModesDigest {
             requested: 10,
             morse_index: Some(index),
-            morse_method: Some("ldlt-inertia".into()),
+            morse_method: Some(latcon::minimise::MorseMethod::LdltInertia),
             rigid: 6,
             soft: 0,
             unstable: index,
@@ -107,4 +107,22 @@ fn unconverged_runs_are_not_states() {
     let rows = [eq(1, 1.0, 1.0, 0, 0), lost];
     let c = metastable(&rows.iter().collect::<Vec<_>>(), &[]);
     assert_eq!(c.verdict, Verdict::Inconclusive, "{}", c.reason);
+}
+
+#[test]
+fn a_lower_bound_index_is_said_to_be_one() {
+    // a saddle whose eigensolver slice did not pass −tolerance records
+    // "at least 2": the claim's numbers say "index ≥ 2", not "index 2"
+    let mut saddle = eq(1, 1.0, 1.0, 2, 0);
+    if let Some(m) = saddle.modes.as_mut() {
+        m.morse_method = Some(latcon::minimise::MorseMethod::SpectrumSliceLowerBound);
+    }
+    let rows = [saddle];
+    let c = metastable(&rows.iter().collect::<Vec<_>>(), &[]);
+    let text = serde_json::to_string(&c.numbers).unwrap();
+    assert!(text.contains("index ≥ 2"), "{text}");
+    let exact = [eq(1, 1.0, 1.0, 2, 0)];
+    let c = metastable(&exact.iter().collect::<Vec<_>>(), &[]);
+    let text = serde_json::to_string(&c.numbers).unwrap();
+    assert!(text.contains("index 2") && !text.contains('≥'), "{text}");
 }

@@ -50,8 +50,9 @@ pub struct ModesDigest {
     pub requested: usize,
     /// Number of eigenvalues below `−tolerance` (`None` if not computed).
     pub morse_index: Option<usize>,
-    /// `ldlt-inertia`, `spectrum-slice`, …
-    pub morse_method: Option<String>,
+    /// How the index was obtained (`ldlt-inertia`, `spectrum-slice`:
+    /// exact; `spectrum-slice-lower-bound`: at least `morse_index`).
+    pub morse_method: Option<latcon::minimise::MorseMethod>,
     pub rigid: usize,
     pub soft: usize,
     pub unstable: usize,
@@ -68,12 +69,17 @@ pub struct ModesDigest {
 }
 
 impl ModesDigest {
+    /// Whether the recorded Morse index is only a lower bound.
+    pub fn morse_is_lower_bound(&self) -> bool {
+        self.morse_method == Some(latcon::minimise::MorseMethod::SpectrumSliceLowerBound)
+    }
+
     pub fn of(modes: &Modes) -> Self {
         let c = &modes.counts;
         Self {
             requested: modes.requested,
             morse_index: Some(modes.morse_index.count),
-            morse_method: Some(modes.morse_index.method.as_str().to_string()),
+            morse_method: Some(modes.morse_index.method),
             rigid: c.rigid,
             soft: c.soft,
             unstable: c.unstable,
