@@ -95,6 +95,33 @@ fn every_counted_check_fails_under_some_mutant() {
         );
     }
 
+    // docs/mutants.md's measured table states these counts: each row
+    // `| \`name\` | N ...` against this run's catches
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/mutants.md"
+    ))
+    .unwrap();
+    let measured = &doc[doc.find("## Measured").expect("a measured section")..];
+    for m in detail["mutants"].as_array().unwrap() {
+        let name = m["name"].as_str().unwrap();
+        let row = format!("| `{name}` | ");
+        let line = measured
+            .lines()
+            .find(|l| l.starts_with(&row))
+            .unwrap_or_else(|| panic!("docs/mutants.md: no measured row for {name}"));
+        let n: usize = line[row.len()..]
+            .split(|c: char| !c.is_ascii_digit())
+            .next()
+            .and_then(|d| d.parse().ok())
+            .unwrap_or_else(|| panic!("docs/mutants.md: no count in {line}"));
+        assert_eq!(
+            n,
+            m["caught_by"].as_array().unwrap().len(),
+            "docs/mutants.md's count for {name}"
+        );
+    }
+
     // each mutant's whole report is kept, and says which model it is
     for m in &mutants {
         let r: serde_json::Value = serde_json::from_slice(
