@@ -91,6 +91,32 @@ fn the_fitted_exponent_recovers_a_known_power() {
     }
     // fewer than three points: no exponent
     assert!(fitted_exponent(&ks[..2], &[0.9, 0.99]).is_none());
+    // a series that crosses 1 has no exponent (the quick report's
+    // Sadowsky ratios 0.974 → 1.0225 gave "p = 0.45")
+    assert!(changes_sign(&[0.8182, 0.9744, 1.0225]));
+    assert!(!changes_sign(&[0.7874, 0.9377, 0.984]));
+    assert!(fitted_exponent(&ks[..3], &[0.8182, 0.9744, 1.0225]).is_none());
+}
+
+/// A negative mesh order (the finer mesh moves the smallest k's ratio
+/// away from 1, as in the quick report: 0.984 at m = 4, order −0.56)
+/// makes a converging coarse series inconclusive, not a pass; a positive
+/// one leaves the verdict to the exponent.
+#[test]
+fn a_negative_mesh_order_makes_the_verdict_inconclusive() {
+    let mut a = aspect("4π", |k| 1.0 - 30.0 * k.powf(0.7), 1.029);
+    a.exponent_wunderlich = Some(0.7);
+    a.mesh_order = Some(-0.56);
+    let v = verdict(&a);
+    assert_eq!(v.verdict, Verdict::Inconclusive, "{v:?}");
+    assert!(v.note.contains("mesh order -0.56"), "{}", v.note);
+    a.mesh_order = Some(0.9);
+    assert_eq!(verdict(&a).verdict, Verdict::Holds);
+    // and a series crossing 1 says why it has no exponent
+    let mut crossing = aspect("4π", |k| 1.0 - 2.0 * (k.log10() + 4.0), 1.029);
+    crossing.exponent_wunderlich = None;
+    let v = verdict(&crossing);
+    assert!(v.note.contains("changes sign"), "{}", v.note);
 }
 
 /// Richardson with order 2 recovers `f0` from `f0 + c h²` exactly.

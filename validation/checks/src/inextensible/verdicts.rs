@@ -8,7 +8,10 @@
 //!   `k` series; none with fewer than three.
 //! * **Converges** at an `a`: `p ≥` [`CONVERGENCE_EXPONENT`] against the
 //!   Wunderlich ribbon; inconclusive when a `k` of the series is missing or
-//!   did not converge (the section lists which).
+//!   did not converge (the section lists which), when `1 − ratio` changes
+//!   sign (no exponent), and when the finer mesh moves the smallest `k`'s
+//!   ratio away from 1 (a negative mesh order: the approach to 1 of the
+//!   coarse series is not resolved).
 //! * **Limited by resolution** at the smallest `k`: refining the mesh
 //!   (`m → m_fine`, each against the ribbon at its own realised `a`)
 //!   changes the ratio by at least its remaining distance from 1,
@@ -52,9 +55,21 @@ pub fn richardson(coarse: f64, fine: f64, order: f64) -> f64 {
     fine + (fine - coarse) / (r - 1.0)
 }
 
+/// Whether `1 − ratio` takes both signs over the finite ratios: the
+/// series crosses 1, and `|1 − ratio|` is no power of `k`.
+pub fn changes_sign(ratios: &[f64]) -> bool {
+    let d = || ratios.iter().filter(|r| r.is_finite()).map(|r| 1.0 - r);
+    d().any(|x| x > 0.0) && d().any(|x| x < 0.0)
+}
+
 /// Least-squares slope of `ln|1 − ratio|` on `ln k`; `None` with fewer
-/// than three finite points with `ratio ≠ 1`.
+/// than three finite points with `ratio ≠ 1`, or when `1 − ratio`
+/// changes sign ([`changes_sign`]: a fit through the crossing measures
+/// nothing).
 pub fn fitted_exponent(ks: &[f64], ratios: &[f64]) -> Option<f64> {
+    if changes_sign(ratios) {
+        return None;
+    }
     let (x, y): (Vec<f64>, Vec<f64>) = ks
         .iter()
         .zip(ratios)
@@ -134,10 +149,29 @@ pub fn verdict(a: &AspectLimit) -> CheckResult {
     let claim = format!(
         "|1 − Ψ_b^lat/Ψ_b^Wunderlich| ∝ k^p with fitted p ≥ {CONVERGENCE_EXPONENT} (least squares in log–log over the k shown)"
     );
+    let ratios: Vec<f64> = a
+        .points
+        .iter()
+        .filter(|q| q.converged)
+        .map(|q| q.ratio_wunderlich)
+        .collect();
     match (a.missing.is_empty(), a.exponent_wunderlich) {
+        // refining the mesh moves the smallest k's ratio away from 1: the
+        // coarse series' approach to 1 is not resolved
+        (true, Some(p)) if a.mesh_order.is_some_and(|q| q < 0.0) => {
+            CheckResult::informational(id(a), title, claim, CONVERGENCE_EXPONENT, p).with_note(
+                format!(
+                    "inconclusive at this resolution: p = {p:.2} on m = {}, but the finer mesh moves the smallest k's ratio away from 1 (mesh order {:.2})",
+                    a.points.first().map_or(0, |q| q.rows),
+                    a.mesh_order.unwrap_or(f64::NAN)
+                ),
+            )
+        }
         (true, Some(p)) => CheckResult::at_least(id(a), title, claim, CONVERGENCE_EXPONENT, p),
         (complete, _) => {
-            let why = if complete {
+            let why = if complete && changes_sign(&ratios) {
+                "1 − ratio changes sign across k: no power law to fit".to_string()
+            } else if complete {
                 "fewer than three usable points: no exponent".to_string()
             } else {
                 format!("missing or unconverged k = {}", k_list(&a.missing))
