@@ -23,6 +23,7 @@
 use serde_json::{json, Value};
 
 use super::model::Report;
+use crate::error::ReportError;
 
 /// Format name and version written into `results.json`.
 pub const FORMAT: &str = "latcon-report";
@@ -78,12 +79,12 @@ pub fn results_json(report: &Report) -> Value {
 }
 
 /// Reads the report back from a `results.json` value.
-pub fn read_report(v: &Value) -> Result<Report, String> {
+pub fn read_report(v: &Value) -> Result<Report, ReportError> {
     if v.get("format").and_then(Value::as_str) != Some(FORMAT) {
-        return Err(format!("not a {FORMAT} document"));
+        return Err(ReportError::NotAReport);
     }
-    let r = v.get("report").ok_or("no `report` member")?;
-    serde_json::from_value(r.clone()).map_err(|e| e.to_string())
+    let r = v.get("report").ok_or(ReportError::NoReportMember)?;
+    Ok(serde_json::from_value(r.clone())?)
 }
 
 #[cfg(test)]

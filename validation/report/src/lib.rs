@@ -8,11 +8,13 @@
 //! * [`json`] — `results.json` (every number in the report, as data);
 //! * [`write`] — all of the above into a report directory;
 //! * [`format`] — number formatting and escaping helpers;
+//! * [`error`] — [`ReportError`], the kit's one error type;
 //!
 //! The kit is content-independent: checks and sweeps build a [`Report`]
 //! and call [`write_report`]; nothing here knows what is being validated.
 
 pub mod charts;
+pub mod error;
 pub mod format;
 pub mod html;
 pub mod json;
@@ -24,6 +26,7 @@ pub mod serde_num;
 mod testutil;
 pub mod write;
 
+pub use error::ReportError;
 pub use format::{fmt_num, fmt_num_sig};
 pub use model::{
     Block, ChartRef, CheckRow, Datum, Erratum, Report, Section, Summary, Table, Tolerance, Verdict,

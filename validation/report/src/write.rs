@@ -21,6 +21,7 @@ use super::html::{render_charts, render_html};
 use super::json::results_json_with;
 use super::markdown::render_markdown;
 use super::model::Report;
+use crate::error::ReportError;
 
 /// Paths written by [`write_report`] and the report's [`Report::problems`].
 #[derive(Debug, Clone)]
@@ -32,17 +33,8 @@ pub struct ReportFiles {
     pub problems: Vec<String>,
 }
 
-/// A write failure, with the path.
-#[derive(Debug, thiserror::Error)]
-#[error("cannot write {}: {source}", path.display())]
-pub struct ReportError {
-    pub path: PathBuf,
-    #[source]
-    pub source: io::Error,
-}
-
 fn at(path: &Path) -> impl FnOnce(io::Error) -> ReportError + '_ {
-    move |source| ReportError {
+    move |source| ReportError::Write {
         path: path.to_path_buf(),
         source,
     }
@@ -73,9 +65,12 @@ pub fn write_report_with(
         charts.push(write_chart(&parent, &name, &c.svg).map_err(at(&path))?);
     }
     let json = dir.join("results.json");
-    latcon::io::write_json_atomic(&json, &results_json_with(report, extra))
-        .map_err(|e| io::Error::other(e.to_string()))
-        .map_err(at(&json))?;
+    latcon::io::write_json_atomic(&json, &results_json_with(report, extra)).map_err(|source| {
+        ReportError::WriteJson {
+            path: json.clone(),
+            source,
+        }
+    })?;
     let markdown = dir.join("report.md");
     latcon::io::write_atomic(&markdown, render_markdown(report).as_bytes())
         .map_err(at(&markdown))?;

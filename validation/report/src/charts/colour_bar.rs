@@ -59,14 +59,12 @@ pub(super) fn vertical(
         let ya = bottom - (bottom - top) * k / BAR_STEPS;
         let yb = bottom - (bottom - top) * (k + 1) / BAR_STEPS;
         let t = (k as f64 + 0.5) / BAR_STEPS as f64;
-        root.draw(&Rectangle::new([(bx0, yb), (bx1, ya)], viridis(t).filled()))
-            .map_err(|e| e.to_string())?;
+        root.draw(&Rectangle::new([(bx0, yb), (bx1, ya)], viridis(t).filled()))?;
     }
     root.draw(&Rectangle::new(
         [(bx0, top), (bx1, bottom)],
         GREY.stroke_width(1),
-    ))
-    .map_err(|e| e.to_string())?;
+    ))?;
     let st = font_at(TICK_PX, BLACKISH, HPos::Left, VPos::Center);
     let ticks = match ticks {
         Ticks::Axis => axis_ticks(scale, ((bottom - top) / 28).clamp(2, 8) as usize),
@@ -77,8 +75,7 @@ pub(super) fn vertical(
         root.draw(&PathElement::new(
             vec![(bx1, y), (bx1 + 4, y)],
             BLACKISH.stroke_width(1),
-        ))
-        .map_err(|e| e.to_string())?;
+        ))?;
         text(root, &tick, (bx1 + 7, y), &st)?;
     }
     let st =
@@ -103,14 +100,12 @@ pub(super) fn horizontal(
         let xa = bx0 + (bx1 - bx0) * k / BAR_STEPS;
         let xb = bx0 + (bx1 - bx0) * (k + 1) / BAR_STEPS;
         let t = (k as f64 + 0.5) / BAR_STEPS as f64;
-        root.draw(&Rectangle::new([(xa, by0), (xb, by1)], viridis(t).filled()))
-            .map_err(|e| e.to_string())?;
+        root.draw(&Rectangle::new([(xa, by0), (xb, by1)], viridis(t).filled()))?;
     }
     root.draw(&Rectangle::new(
         [(bx0, by0), (bx1, by1)],
         GREY.stroke_width(1),
-    ))
-    .map_err(|e| e.to_string())?;
+    ))?;
     let st = font_at(TICK_PX, BLACKISH, HPos::Center, VPos::Top);
     let max = ((bx1 - bx0) / 80).clamp(2, 10) as usize;
     for (v, tick) in axis_ticks(scale, max) {
@@ -118,8 +113,7 @@ pub(super) fn horizontal(
         root.draw(&PathElement::new(
             vec![(x, by1), (x, by1 + 4)],
             BLACKISH.stroke_width(1),
-        ))
-        .map_err(|e| e.to_string())?;
+        ))?;
         text(root, &tick, (x, by1 + 6), &st)?;
     }
     let st = font_at(LABEL_PX, BLACKISH, HPos::Left, VPos::Center);

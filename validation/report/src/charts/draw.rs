@@ -12,13 +12,14 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::AxisCoord;
+use crate::error::ReportError;
 use crate::format::escape_html;
 
 /// The root drawing area of one chart.
 pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
-/// Drawing result with the error as text.
-pub type Drawn = Result<(), String>;
+/// Drawing result (the error: [`ReportError::Draw`]).
+pub type Drawn = Result<(), ReportError>;
 
 /// plotters' SVG backend writes `font-size` as size / 1.24; multiplying by
 /// this makes our sizes CSS pixels.
@@ -47,13 +48,13 @@ pub fn render_svg(w: u32, h: u32, draw: impl FnOnce(&Area<'_>) -> Drawn) -> Stri
     let result = {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
         root.fill(&WHITE)
-            .map_err(|e| e.to_string())
+            .map_err(ReportError::from)
             .and_then(|()| draw(&root))
-            .and_then(|()| root.present().map_err(|e| e.to_string()))
+            .and_then(|()| root.present().map_err(ReportError::from))
     };
     match result {
         Ok(()) => svg,
-        Err(e) => error_svg(w, h, &e),
+        Err(e) => error_svg(w, h, &e.to_string()),
     }
 }
 
@@ -97,7 +98,7 @@ pub fn fit_text(s: &str, px: f64, max_w: f64) -> String {
 
 pub fn text(area: &Area<'_>, s: &str, at: (i32, i32), style: &TextStyle<'_>) -> Drawn {
     area.draw(&Text::new(s.to_string(), at, style.clone()))
-        .map_err(|e| e.to_string())
+        .map_err(ReportError::from)
 }
 
 /// Draws the title centred in the top band.
@@ -118,7 +119,7 @@ pub fn footer_height(n: usize) -> u32 {
 }
 
 /// Writes `warnings` at the bottom of `root`, returns the height they take.
-pub fn footer(root: &Area<'_>, warnings: &[String]) -> Result<u32, String> {
+pub fn footer(root: &Area<'_>, warnings: &[String]) -> Result<u32, ReportError> {
     let (w, h) = root.dim_in_pixel();
     if warnings.is_empty() {
         return Ok(0);
@@ -179,7 +180,7 @@ pub fn marker(area: &Area<'_>, (x, y): (i32, i32), shape: Shape, s: i32, c: RGBC
                 })
         }
     };
-    r.map_err(|e| e.to_string())
+    r.map_err(ReportError::from)
 }
 
 /// One legend line.
@@ -232,8 +233,7 @@ pub fn legend(area: &Area<'_>, (x, y): (i32, i32), w: u32, entries: &[LegendEntr
     area.draw(&Rectangle::new(
         [(x, y), (x + w as i32, y + h)],
         RGBColor(0xCC, 0xCC, 0xCC).stroke_width(1),
-    ))
-    .map_err(|e| e.to_string())?;
+    ))?;
     let st = font_at(LEGEND_PX, BLACKISH, HPos::Left, VPos::Center);
     for (i, e) in entries.iter().enumerate() {
         let cy = y + 4 + LEGEND_LINE_H / 2 + i as i32 * LEGEND_LINE_H;
@@ -242,29 +242,23 @@ pub fn legend(area: &Area<'_>, (x, y): (i32, i32), w: u32, entries: &[LegendEntr
             area.draw(&Rectangle::new(
                 [(x0 + 4, cy - 7), (x1 - 4, cy + 7)],
                 e.color.filled(),
-            ))
-            .map_err(|e| e.to_string())?;
+            ))?;
             area.draw(&Rectangle::new(
                 [(x0 + 4, cy - 7), (x1 - 4, cy + 7)],
                 GREY.stroke_width(1),
-            ))
-            .map_err(|e| e.to_string())?;
+            ))?;
         }
         match e.line {
-            Some(false) => area
-                .draw(&PathElement::new(
-                    vec![(x0, cy), (x1, cy)],
-                    e.color.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?,
-            Some(true) => area
-                .draw(&DashedPathElement::new(
-                    vec![(x0, cy), (x1, cy)],
-                    6,
-                    4,
-                    e.color.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?,
+            Some(false) => area.draw(&PathElement::new(
+                vec![(x0, cy), (x1, cy)],
+                e.color.stroke_width(2),
+            ))?,
+            Some(true) => area.draw(&DashedPathElement::new(
+                vec![(x0, cy), (x1, cy)],
+                6,
+                4,
+                e.color.stroke_width(2),
+            ))?,
             None => {}
         }
         if let Some(m) = e.marker {
@@ -275,8 +269,7 @@ pub fn legend(area: &Area<'_>, (x, y): (i32, i32), w: u32, entries: &[LegendEntr
                 ((x0 + x1) / 2, cy),
                 7,
                 e.color.stroke_width(2),
-            ))
-            .map_err(|e| e.to_string())?;
+            ))?;
         }
         let label = fit_text(&e.label, LEGEND_PX, w as f64 - 44.0);
         text(area, &label, (x1 + 6, cy), &st)?;
@@ -292,13 +285,13 @@ pub fn xy_chart<'a, 'b>(
     body: &'a Area<'b>,
     x: AxisCoord,
     y: AxisCoord,
-) -> Result<XyChart<'a, 'b>, String> {
+) -> Result<XyChart<'a, 'b>, ReportError> {
     ChartBuilder::on(body)
         .margin(10)
         .x_label_area_size(48)
         .y_label_area_size(74)
         .build_cartesian_2d(x, y)
-        .map_err(|e| e.to_string())
+        .map_err(ReportError::from)
 }
 
 /// Grid, axes, tick labels and axis titles.
@@ -317,7 +310,7 @@ pub fn mesh(chart: &mut XyChart<'_, '_>, x_label: &str, y_label: &str) -> Drawn 
         .light_line_style(RGBColor(0xF0, 0xF0, 0xF0).stroke_width(1))
         .axis_style(BLACKISH.stroke_width(1))
         .draw()
-        .map_err(|e| e.to_string())
+        .map_err(ReportError::from)
 }
 
 /// "no data" in the middle of the plotting area.

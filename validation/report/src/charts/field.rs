@@ -253,13 +253,11 @@ pub fn field_heatmap(c: &FieldHeatmap) -> String {
                         .iter()
                         .map(|&i| chart.backend_coord(&(c.points[i][0], c.points[i][1])))
                         .collect();
-                    root.draw(&Polygon::new(pts, colour_of(*t).filled()))
-                        .map_err(|e| e.to_string())?;
+                    root.draw(&Polygon::new(pts, colour_of(*t).filled()))?;
                 }
                 Item::Dot(i, t) => {
                     let at = chart.backend_coord(&(c.points[*i][0], c.points[*i][1]));
-                    root.draw(&Circle::new(at, r, colour_of(*t).filled()))
-                        .map_err(|e| e.to_string())?;
+                    root.draw(&Circle::new(at, r, colour_of(*t).filled()))?;
                 }
             }
         }

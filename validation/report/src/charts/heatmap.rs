@@ -156,10 +156,8 @@ pub fn heatmap(c: &Heatmap) -> String {
                 let (cx0, cy0) = (x0 + k as f64 * cw, y0 + r as f64 * rh);
                 let rect = [(px(cx0), px(cy0)), (px(cx0 + cw), px(cy0 + rh))];
                 let fill = cell.as_ref().map_or(NO_VALUE, |(i, _)| res.cats[*i].1);
-                root.draw(&Rectangle::new(rect, fill.filled()))
-                    .map_err(|e| e.to_string())?;
-                root.draw(&Rectangle::new(rect, WHITE.stroke_width(1)))
-                    .map_err(|e| e.to_string())?;
+                root.draw(&Rectangle::new(rect, fill.filled()))?;
+                root.draw(&Rectangle::new(rect, WHITE.stroke_width(1)))?;
                 let label = cell.as_ref().and_then(|(_, t)| t.as_deref()).unwrap_or("");
                 if !label.is_empty() {
                     let mut size = 12.0_f64.min(rh * 0.5);

@@ -181,14 +181,12 @@ pub fn line_chart(c: &LineChart) -> String {
         mesh(&mut chart, &c.x.label, &c.y.label)?;
         let (xr, _) = chart.plotting_area().get_pixel_range();
         for (ry, label) in &p.refs {
-            chart
-                .draw_series(std::iter::once(DashedPathElement::new(
-                    vec![(p.x.lo, *ry), (p.x.hi, *ry)],
-                    8,
-                    5,
-                    GREY.stroke_width(2),
-                )))
-                .map_err(|e| e.to_string())?;
+            chart.draw_series(std::iter::once(DashedPathElement::new(
+                vec![(p.x.lo, *ry), (p.x.hi, *ry)],
+                8,
+                5,
+                GREY.stroke_width(2),
+            )))?;
             let (_, py) = chart.backend_coord(&(p.x.hi, *ry));
             let st = font_at(NOTE_PX, GREY, HPos::Right, VPos::Bottom);
             let label = fit_text(label, NOTE_PX, (xr.end - xr.start) as f64 - 12.0);
@@ -203,8 +201,7 @@ pub fn line_chart(c: &LineChart) -> String {
             for run in runs {
                 if lines && run.len() >= 2 {
                     chart
-                        .draw_series(LineSeries::new(run.iter().copied(), color.stroke_width(2)))
-                        .map_err(|e| e.to_string())?;
+                        .draw_series(LineSeries::new(run.iter().copied(), color.stroke_width(2)))?;
                 }
                 if markers || run.len() == 1 {
                     for pt in run {

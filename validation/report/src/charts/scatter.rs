@@ -168,12 +168,10 @@ pub fn scatter_chart(c: &ScatterChart) -> String {
                 }
                 step.push((x, y));
             }
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    step,
-                    BLACKISH.stroke_width(2),
-                )))
-                .map_err(|e| e.to_string())?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                step,
+                BLACKISH.stroke_width(2),
+            )))?;
         }
         for &i in &p.drawable {
             let pt = &c.points[i];
@@ -184,8 +182,7 @@ pub fn scatter_chart(c: &ScatterChart) -> String {
         let label_style = font_at(NOTE_PX, BLACKISH, HPos::Left, VPos::Bottom);
         for &i in &p.front {
             let at = chart.backend_coord(&(c.points[i].x, c.points[i].y));
-            root.draw(&Circle::new(at, 9, BLACKISH.stroke_width(2)))
-                .map_err(|e| e.to_string())?;
+            root.draw(&Circle::new(at, 9, BLACKISH.stroke_width(2)))?;
         }
         let labelled: Vec<usize> = match c.labels {
             PointLabels::None => Vec::new(),

@@ -409,8 +409,7 @@ pub fn shape_view(c: &ShapeView) -> String {
                         (px.round() as i32, py.round() as i32)
                     })
                     .collect();
-                root.draw(&Polygon::new(pts, shaded(&c.points, f, l).filled()))
-                    .map_err(|e| e.to_string())?;
+                root.draw(&Polygon::new(pts, shaded(&c.points, f, l).filled()))?;
             }
         }
         if p.faces.is_empty() {
