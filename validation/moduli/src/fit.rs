@@ -17,6 +17,8 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 use serde::{Deserialize, Serialize};
 
+use crate::error::ModuliError;
+
 /// One linear inequality `coefficients · c ≥ bound`, with a name for the
 /// report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -63,12 +65,14 @@ pub struct ConstrainedFit {
 ///
 /// * `a` — rows of `A` (`m × n`, `m ≥ n`), `b` — `m` values.
 ///
-/// Errors when clarabel does not report `Solved` (or `AlmostSolved`).
+/// Errors ([`ModuliError::Setup`], [`ModuliError::NotSolved`]) when
+/// clarabel refuses the data or does not report `Solved` (or
+/// `AlmostSolved`).
 pub fn constrained_least_squares(
     a: &[Vec<f64>],
     b: &[f64],
     constraints: &[Inequality],
-) -> Result<ConstrainedFit, String> {
+) -> Result<ConstrainedFit, ModuliError> {
     let m = a.len();
     assert_eq!(b.len(), m, "one right-hand side per row");
     let n = a.first().map_or(0, Vec::len);
@@ -118,12 +122,12 @@ pub fn constrained_least_squares(
         tol_feas: 1e-12,
         ..DefaultSettings::default()
     };
-    let mut solver = DefaultSolver::new(&p_csc, &q, &a_csc, &h, &cones, settings)
-        .map_err(|e| format!("clarabel setup: {e}"))?;
+    let mut solver =
+        DefaultSolver::new(&p_csc, &q, &a_csc, &h, &cones, settings).map_err(ModuliError::Setup)?;
     solver.solve();
     let status = solver.solution.status;
     if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
-        return Err(format!("clarabel did not solve the fit: {status:?}"));
+        return Err(ModuliError::NotSolved(status));
     }
     let c = solver.solution.x.clone();
     let residual = residual_norm(a, b, &c);

@@ -10,12 +10,12 @@ use std::sync::OnceLock;
 
 use latcon_fem::Moduli;
 
-use crate::{measure, ModuliParams};
+use crate::{measure, ModuliError, ModuliParams};
 
 /// Fitted moduli per unit `kθ` (bending) and per unit `k_l` (membrane), or
 /// why the fit failed.
-fn unit_fit() -> &'static Result<Moduli, String> {
-    static FIT: OnceLock<Result<Moduli, String>> = OnceLock::new();
+fn unit_fit() -> &'static Result<Moduli, ModuliError> {
+    static FIT: OnceLock<Result<Moduli, ModuliError>> = OnceLock::new();
     FIT.get_or_init(|| {
         let params = ModuliParams {
             k_l: 1.0,
@@ -28,10 +28,8 @@ fn unit_fit() -> &'static Result<Moduli, String> {
 
 /// The `fitted` set for lattice constants `k_l` (springs) and `k_theta`
 /// (angular springs).
-pub fn fitted_moduli(k_l: f64, k_theta: f64) -> Result<Moduli, String> {
-    let u = unit_fit()
-        .as_ref()
-        .map_err(|e| format!("the moduli fit: {e}"))?;
+pub fn fitted_moduli(k_l: f64, k_theta: f64) -> Result<Moduli, ModuliError> {
+    let u = unit_fit().as_ref().map_err(ModuliError::Fitted)?;
     let m = Moduli {
         splay: u.splay * k_theta,
         saddle_splay: u.saddle_splay * k_theta,
@@ -45,7 +43,7 @@ pub fn fitted_moduli(k_l: f64, k_theta: f64) -> Result<Moduli, String> {
     {
         Ok(m)
     } else {
-        Err(format!("the moduli fit returned non-finite values: {m:?}"))
+        Err(ModuliError::NonFinite(m))
     }
 }
 

@@ -5,7 +5,8 @@
 //! boundaries; [`probe`]), divided by the reference area, fitted in their
 //! amplitude ([`fit`]), and the continuum coefficients fitted to all of
 //! them at once ([`measure`]); the `fitted` moduli set a continuum scene
-//! may name ([`fitted`]). A measurement, not a verdict: the moduli check
+//! may name ([`fitted`]); what can fail is one [`ModuliError`] ([`error`]).
+//! A measurement, not a verdict: the moduli check
 //! (`latcon-checks`) compares it with the SI and the true-area derivation.
 //!
 //! The probes:
@@ -40,6 +41,7 @@
 //! `r0 cos2ψ/R`: `(√3/2)kθ/R²`): `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2` — half the
 //! SI's printed values, which assign one triangle `√3r0²/4` to each point.
 
+pub mod error;
 pub mod fit;
 pub mod fitted;
 mod measure;
@@ -52,6 +54,7 @@ use latcon_fem::{Moduli, ModuliSet};
 use latcon_lattice::LatticeBending;
 use serde::Serialize;
 
+pub use error::ModuliError;
 pub use measure::{measure, ModuliMeasurement};
 pub use probes::signed_strains;
 

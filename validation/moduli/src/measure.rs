@@ -5,6 +5,7 @@ use latcon::mesh::{periodic_patch, single_triangle, LatticeMesh};
 use latcon_fem::Moduli;
 use serde::Serialize;
 
+use crate::error::ModuliError;
 use crate::fit::{
     constrained_least_squares, leading_coefficients, ConstrainedFit, Inequality, PolynomialFit,
 };
@@ -42,7 +43,7 @@ pub struct ModuliMeasurement {
 pub fn measure(
     p: &ModuliParams,
     perturb: &dyn Fn(&mut LatticeMesh),
-) -> Result<ModuliMeasurement, String> {
+) -> Result<ModuliMeasurement, ModuliError> {
     let mut mesh = periodic_patch(p.side, p.spacing).expect("valid periodic patch");
     perturb(&mut mesh);
     let curv = geometric(p.min_curvature, p.max_curvature, p.radii);
@@ -98,7 +99,10 @@ pub fn measure(
             Inequality::new("μ̄ > −2μ", vec![2.0, 1.0], 0.0),
         ],
     )
-    .map_err(|e| format!("the bending fit (μ, μ̄) over {} probes: {e}", bending.len()))?;
+    .map_err(|e| ModuliError::BendingFit {
+        probes: bending.len(),
+        source: Box::new(e),
+    })?;
 
     // --- membrane probes ------------------------------------------------
     let strains = signed_strains(p);
@@ -140,11 +144,9 @@ pub fn measure(
             Inequality::new("λ + μ_sh > 0", vec![1.0, 1.0], 0.0),
         ],
     )
-    .map_err(|e| {
-        format!(
-            "the membrane fit (λ, μ_sh) over {} probes: {e}",
-            membrane.len()
-        )
+    .map_err(|e| ModuliError::MembraneFit {
+        probes: membrane.len(),
+        source: Box::new(e),
     })?;
 
     // area law, both strain measures, from the dilatation densities:

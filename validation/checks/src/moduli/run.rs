@@ -17,7 +17,8 @@ use latcon_scene::mutant::{perturb_mesh, Mutant};
 /// lattice to measure (`None`: the lattice as generated).
 pub fn try_run_with(p: &ModuliParams, mutant: Option<Mutant>) -> Result<ModuliResults, String> {
     let t0 = Instant::now();
-    let m = latcon_moduli::measure(p, &|mesh| perturb_mesh(mutant, mesh))?;
+    let m =
+        latcon_moduli::measure(p, &|mesh| perturb_mesh(mutant, mesh)).map_err(|e| e.to_string())?;
     let latcon_moduli::ModuliMeasurement {
         bending_probes: bending,
         membrane_probes: membrane,

@@ -95,12 +95,13 @@ pub fn moduli_set(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<Modul
     Ok(match choice {
         ModuliChoice::Named(NamedModuli::Si) => ModuliSet::Si,
         ModuliChoice::Named(NamedModuli::LatticeExact) => ModuliSet::LatticeExact,
-        ModuliChoice::Named(NamedModuli::Fitted) => {
-            ModuliSet::Fitted(latcon_moduli::fitted::fitted_moduli(
+        ModuliChoice::Named(NamedModuli::Fitted) => ModuliSet::Fitted(
+            latcon_moduli::fitted::fitted_moduli(
                 lattice.spring_stiffness,
                 lattice.bending_stiffness,
-            )?)
-        }
+            )
+            .map_err(|e| e.to_string())?,
+        ),
         ModuliChoice::Values(v) => ModuliSet::User(*v),
     })
 }
