@@ -278,7 +278,9 @@ fn read_mesh(bytes: &[u8], format: FileFormat) -> Result<(), String> {
         Some(r) if r.components == 3 => r.values.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
         _ => f.points.clone(),
     };
-    mesh_from_reference(f.triangles, &reference).map(|_| ())
+    mesh_from_reference(f.triangles, &reference)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 fn case_seed() -> Vec<u8> {

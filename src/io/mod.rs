@@ -10,7 +10,7 @@
 //! * [`json`] — [`write_json_atomic`]: any `Serialize` value, pretty-printed;
 //! * [`read`] — [`read_mesh_file`]: triangle meshes from `.vtu`, `.vtk`,
 //!   `.obj` files (the scene keys `mesh.kind = file`, `start.shape = file`),
-//!   and [`read_dump`]: positions from a LAMMPS dump.
+//!   and [`read_dump`]: positions from a LAMMPS dump ([`DumpError`]).
 //!
 //! Every writer serialises into memory first and then calls
 //! [`write_atomic`]; errors are [`OutputError`], naming the path.
@@ -26,7 +26,7 @@ use std::path::PathBuf;
 pub use atomic::write_atomic;
 pub use json::{to_json_pretty, write_json_atomic};
 pub use matrix_market::{symmetric_matrix_market, vector_matrix_market};
-pub use read::dump::read_dump;
+pub use read::dump::{read_dump, DumpError};
 pub use read::{parse_mesh_bytes, read_mesh_file, FileFormat, MeshFile, PointField, ReadError};
 pub use vtk::{vtu_bytes, write_vtu, FieldData, VtuFields};
 

@@ -1,8 +1,8 @@
 //! A [`LatticeMesh`] from an arbitrary triangle list and per-vertex
 //! reference coordinates (meshes read from files, `mesh.kind = file`).
 //!
-//! Lives here: [`mesh_from_reference`] and its checks, each an error naming
-//! the vertex, edge or triangle: non-finite reference coordinates, vertices
+//! Lives here: [`mesh_from_reference`] and its checks, each a
+//! [`FileMeshError`] naming the vertex, edge or triangle: non-finite reference coordinates, vertices
 //! in no triangle, repeated or out-of-range corners, edges of more than two
 //! triangles and vertices whose triangles form more than one fan
 //! (non-manifold), triangles of (near) zero reference area, and a flat
@@ -39,6 +39,58 @@ pub const STRAIGHT_TOLERANCE: f64 = 1e-6;
 /// squared (an equilateral triangle has 0.43).
 pub const MIN_AREA_RATIO: f64 = 1e-10;
 
+/// Why a triangle list and reference make no mesh; each variant names the
+/// vertex, edge or triangle (the caller adds the file).
+#[derive(Debug, PartialEq, thiserror::Error)]
+pub enum FileMeshError {
+    #[error("vertex {vertex}: reference coordinates {coordinates:?} are not finite")]
+    NonFiniteReference {
+        vertex: usize,
+        coordinates: [f64; 3],
+    },
+    #[error("the mesh has no triangles")]
+    NoTriangles,
+    #[error("triangle {triangle} uses vertex {vertex}, but there are {vertices} vertices")]
+    VertexOutOfRange {
+        triangle: usize,
+        vertex: usize,
+        vertices: usize,
+    },
+    #[error("vertex {vertex} is in no triangle")]
+    UnusedVertex { vertex: usize },
+    #[error("triangle {triangle} repeats a vertex: {vertices:?}")]
+    RepeatedVertex {
+        triangle: usize,
+        vertices: [usize; 3],
+    },
+    #[error("edge ({0}, {1}) is shared by more than two triangles (non-manifold)")]
+    NonManifoldEdge(usize, usize),
+    #[error("triangles {0} and {1} have the same three vertices")]
+    DuplicateTriangle(usize, usize),
+    /// Any other refusal of the connectivity (its own message).
+    #[error(transparent)]
+    Topology(MeshError),
+    #[error("vertex {vertex} is non-manifold: its {triangles} triangles do not form one fan")]
+    NonManifoldVertex { vertex: usize, triangles: usize },
+    #[error(
+        "triangle {triangle} (vertices {vertices:?}) has zero reference area ({area:e}, longest edge {longest:e})"
+    )]
+    ZeroArea {
+        triangle: usize,
+        vertices: [usize; 3],
+        area: f64,
+        longest: f64,
+    },
+    #[error(
+        "the flat reference folds over edge ({}, {}): triangles {} and {} lie on the same side of it (a sheet that is no single flat chart, e.g. a Möbius band, needs its reference in 3-D)",
+        .edge[0], .edge[1], .triangles[0], .triangles[1]
+    )]
+    Folds {
+        edge: [usize; 2],
+        triangles: [usize; 2],
+    },
+}
+
 /// A mesh built from a file, with what the lattice model needs to know.
 #[derive(Debug, Clone)]
 pub struct FileMesh {
@@ -55,45 +107,45 @@ pub struct FileMesh {
 pub fn mesh_from_reference(
     triangles: Vec<[usize; 3]>,
     reference: &[[f64; 3]],
-) -> Result<FileMesh, String> {
+) -> Result<FileMesh, FileMeshError> {
     let n = reference.len();
     if let Some((v, p)) = reference
         .iter()
         .enumerate()
         .find(|(_, p)| !p.iter().all(|c| c.is_finite()))
     {
-        return Err(format!(
-            "vertex {v}: reference coordinates {p:?} are not finite"
-        ));
+        return Err(FileMeshError::NonFiniteReference {
+            vertex: v,
+            coordinates: *p,
+        });
     }
     if triangles.is_empty() {
-        return Err("the mesh has no triangles".to_string());
+        return Err(FileMeshError::NoTriangles);
     }
     let mut used = vec![false; n];
     for (t, tri) in triangles.iter().enumerate() {
         for &v in tri {
             if v >= n {
-                return Err(format!(
-                    "triangle {t} uses vertex {v}, but there are {n} vertices"
-                ));
+                return Err(FileMeshError::VertexOutOfRange {
+                    triangle: t,
+                    vertex: v,
+                    vertices: n,
+                });
             }
             used[v] = true;
         }
     }
     if let Some(v) = used.iter().position(|u| !u) {
-        return Err(format!("vertex {v} is in no triangle"));
+        return Err(FileMeshError::UnusedVertex { vertex: v });
     }
     let mesh = TriMesh::new(n, triangles).map_err(|e| match e {
-        MeshError::DegenerateFace { face, vertices } => {
-            format!("triangle {face} repeats a vertex: {vertices:?}")
-        }
-        MeshError::NonManifoldEdge(a, b) => {
-            format!("edge ({a}, {b}) is shared by more than two triangles (non-manifold)")
-        }
-        MeshError::DuplicateFace(f, g) => {
-            format!("triangles {f} and {g} have the same three vertices")
-        }
-        e => e.to_string(),
+        MeshError::DegenerateFace { face, vertices } => FileMeshError::RepeatedVertex {
+            triangle: face,
+            vertices,
+        },
+        MeshError::NonManifoldEdge(a, b) => FileMeshError::NonManifoldEdge(a, b),
+        MeshError::DuplicateFace(f, g) => FileMeshError::DuplicateTriangle(f, g),
+        e => FileMeshError::Topology(e),
     })?;
     let links: Vec<(Vec<usize>, bool)> = (0..n).map(|v| mesh.vertex_link(v)).collect();
     for (v, (ring, closed)) in links.iter().enumerate() {
@@ -104,9 +156,10 @@ pub fn mesh_from_reference(
             ring.len().saturating_sub(1)
         };
         if fan != faces {
-            return Err(format!(
-                "vertex {v} is non-manifold: its {faces} triangles do not form one fan"
-            ));
+            return Err(FileMeshError::NonManifoldVertex {
+                vertex: v,
+                triangles: faces,
+            });
         }
     }
 
@@ -177,7 +230,7 @@ fn face_charts(
     mesh: &TriMesh,
     reference: &[[f64; 3]],
     flat: bool,
-) -> Result<Vec<[[f64; 2]; 3]>, String> {
+) -> Result<Vec<[[f64; 2]; 3]>, FileMeshError> {
     let mut out = Vec::with_capacity(mesh.n_faces());
     for (f, tri) in mesh.faces().iter().enumerate() {
         let [p0, p1, p2] = tri.map(|v| reference[v]);
@@ -185,9 +238,12 @@ fn face_charts(
         let area = 0.5 * norm(cross(e1, e2));
         let longest = norm(e1).max(norm(e2)).max(dist(p2, p1));
         if area.is_nan() || area <= MIN_AREA_RATIO * longest * longest {
-            return Err(format!(
-                "triangle {f} (vertices {tri:?}) has zero reference area ({area:e}, longest edge {longest:e})"
-            ));
+            return Err(FileMeshError::ZeroArea {
+                triangle: f,
+                vertices: *tri,
+                area,
+                longest,
+            });
         }
         out.push(if flat {
             [[p0[0], p0[1]], [p1[0], p1[1]], [p2[0], p2[1]]]
@@ -204,7 +260,7 @@ fn face_charts(
 /// A flat reference must not fold: across every interior edge the two
 /// opposite vertices lie on opposite sides. (A non-orientable mesh always
 /// folds somewhere in a flat chart: give its reference in 3-D.)
-fn check_no_fold(mesh: &TriMesh, reference: &[[f64; 3]]) -> Result<(), String> {
+fn check_no_fold(mesh: &TriMesh, reference: &[[f64; 3]]) -> Result<(), FileMeshError> {
     for e in 0..mesh.n_edges() {
         let faces = mesh.edge_faces(e);
         if faces.len() != 2 {
@@ -217,10 +273,10 @@ fn check_no_fold(mesh: &TriMesh, reference: &[[f64; 3]]) -> Result<(), String> {
             (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0])
         };
         if side(opp[0]) * side(opp[1]) >= 0.0 {
-            return Err(format!(
-                "the flat reference folds over edge ({a}, {b}): triangles {} and {} lie on the same side of it (a sheet that is no single flat chart, e.g. a Möbius band, needs its reference in 3-D)",
-                faces[0], faces[1]
-            ));
+            return Err(FileMeshError::Folds {
+                edge: [a, b],
+                triangles: [faces[0], faces[1]],
+            });
         }
     }
     Ok(())

@@ -12,7 +12,7 @@ pub mod patch;
 pub mod strip;
 pub mod topology;
 
-pub use from_file::{mesh_from_reference, FileMesh};
+pub use from_file::{mesh_from_reference, FileMesh, FileMeshError};
 pub use lattice_mesh::{LatticeKind, LatticeMesh, LineDirection, RestState, StripGrid};
 pub use patch::{periodic_patch, rhombus, single_triangle, triangle_patch, PatchError};
 pub use strip::{annulus, mobius, strip, StripError, StripIdentification, StripSize};

@@ -1,20 +1,47 @@
 //! Positions from a LAMMPS `custom` dump (`dump … custom … id x y z`):
 //! the reader LAMMPS's minimised bands come back through (`start.shape =
 //! file` with a `.dump`).
+//!
+//! Lives here: [`read_dump`] and [`DumpError`], each variant naming the
+//! atom line or column that is wrong (the caller adds the file's name).
+
+/// Why a dump's positions could not be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum DumpError {
+    /// No `ITEM: ATOMS` header at all.
+    #[error("no `ITEM: ATOMS` section")]
+    NoAtoms,
+    /// The last `ITEM: ATOMS` header lacks one of `id x y z`.
+    #[error("the dump has no `{column}` column")]
+    NoColumn { column: &'static str },
+    /// A number that is missing or does not parse (1-based line within
+    /// the section, 1-based column).
+    #[error("atom line {line}: bad or missing column {column}")]
+    BadField { line: usize, column: usize },
+    /// An atom id outside `1..=atoms`.
+    #[error("atom line {line}: id {id} outside 1..={atoms}")]
+    IdOutOfRange {
+        line: usize,
+        id: usize,
+        atoms: usize,
+    },
+    /// Not every atom of the mesh got a finite position (`found`: how many
+    /// lines were read).
+    #[error("the dump has {found} atoms with positions, the mesh {atoms}")]
+    AtomCount { found: usize, atoms: usize },
+}
 
 /// Positions from a LAMMPS `custom` dump with columns `id x y z` (the
 /// last snapshot), ordered by id; `n` atoms expected.
-pub fn read_dump(text: &str, n: usize) -> Result<Vec<[f64; 3]>, String> {
-    let start = text
-        .rfind("ITEM: ATOMS")
-        .ok_or("no `ITEM: ATOMS` section")?;
+pub fn read_dump(text: &str, n: usize) -> Result<Vec<[f64; 3]>, DumpError> {
+    let start = text.rfind("ITEM: ATOMS").ok_or(DumpError::NoAtoms)?;
     let mut lines = text[start..].lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split_whitespace().collect();
-    let col = |name: &str| {
+    let col = |name: &'static str| {
         header[2..]
             .iter()
             .position(|h| *h == name)
-            .ok_or(format!("the dump has no `{name}` column"))
+            .ok_or(DumpError::NoColumn { column: name })
     };
     let (ci, cx, cy, cz) = (col("id")?, col("x")?, col("y")?, col("z")?);
     let mut positions = vec![[f64::NAN; 3]; n];
@@ -24,24 +51,30 @@ pub fn read_dump(text: &str, n: usize) -> Result<Vec<[f64; 3]>, String> {
         .take_while(|(_, l)| !l.starts_with("ITEM:"))
     {
         let w: Vec<&str> = line.split_whitespace().collect();
-        let field = |c: usize| -> Result<f64, String> {
-            w.get(c).and_then(|s| s.parse().ok()).ok_or(format!(
-                "atom line {}: bad or missing column {}",
-                k + 1,
-                c + 1
-            ))
+        let field = |c: usize| -> Result<f64, DumpError> {
+            w.get(c)
+                .and_then(|s| s.parse().ok())
+                .ok_or(DumpError::BadField {
+                    line: k + 1,
+                    column: c + 1,
+                })
         };
         let id = field(ci)? as usize;
         if id == 0 || id > n {
-            return Err(format!("atom line {}: id {id} outside 1..={n}", k + 1));
+            return Err(DumpError::IdOutOfRange {
+                line: k + 1,
+                id,
+                atoms: n,
+            });
         }
         positions[id - 1] = [field(cx)?, field(cy)?, field(cz)?];
         seen += 1;
     }
     if seen != n || positions.iter().any(|p| p.iter().any(|v| !v.is_finite())) {
-        return Err(format!(
-            "the dump has {seen} atoms with positions, the mesh {n}"
-        ));
+        return Err(DumpError::AtomCount {
+            found: seen,
+            atoms: n,
+        });
     }
     Ok(positions)
 }

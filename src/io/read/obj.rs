@@ -77,23 +77,33 @@ pub fn parse_obj(bytes: &[u8], name: &str) -> Result<MeshFile, ReadError> {
     Ok(mesh)
 }
 
+/// Why an `f` corner names no vertex (the reader's [`ReadError`] adds the
+/// file, line, triangle and corner).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+enum CornerError {
+    #[error("not a vertex index")]
+    NotAnIndex,
+    #[error("index 0 (OBJ indices start at 1)")]
+    Zero,
+    #[error("vertex {index} is not defined ({defined} vertices so far)")]
+    Undefined { index: i64, defined: usize },
+}
+
 /// The 0-based vertex of an `f` corner: 1-based, or negative relative to
 /// the `defined` vertices so far.
-fn vertex_index(word: &str, defined: usize) -> Result<usize, String> {
+fn vertex_index(word: &str, defined: usize) -> Result<usize, CornerError> {
     let head = word.split('/').next().unwrap_or("");
-    let i: i64 = head.parse().map_err(|_| "not a vertex index".to_string())?;
+    let i: i64 = head.parse().map_err(|_| CornerError::NotAnIndex)?;
     let n = defined as i64;
     let v = if i > 0 {
         i - 1
     } else if i < 0 {
         n + i
     } else {
-        return Err("index 0 (OBJ indices start at 1)".to_string());
+        return Err(CornerError::Zero);
     };
     if v < 0 || v >= n {
-        return Err(format!(
-            "vertex {i} is not defined ({defined} vertices so far)"
-        ));
+        return Err(CornerError::Undefined { index: i, defined });
     }
     Ok(v as usize)
 }

@@ -96,7 +96,9 @@ fn the_flat_fundamental_domain_of_a_mobius_band_is_refused_as_folded() {
     // latcon's .vtu `reference` of a Möbius band is its flat fundamental
     // domain: seam triangles span the strip and the chart folds
     let lm = mobius(4, 12, 1.0).unwrap();
-    let e = mesh_from_reference(lm.mesh.faces().to_vec(), &flat_reference(&lm)).unwrap_err();
+    let e = mesh_from_reference(lm.mesh.faces().to_vec(), &flat_reference(&lm))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("folds over edge"), "{e}");
 }
 
@@ -125,18 +127,23 @@ fn bad_meshes_are_refused_naming_the_element() {
     nan[2][1] = f64::NAN;
     assert!(mesh_from_reference(faces.clone(), &nan)
         .unwrap_err()
+        .to_string()
         .starts_with("vertex 2:"));
     // zero-area triangle: collapse one triangle's corner onto another
     let mut flat = r.clone();
     let [a, b, _] = faces[0];
     flat[b] = flat[a];
     flat[b][0] += 1e-14;
-    let e = mesh_from_reference(faces.clone(), &flat).unwrap_err();
+    let e = mesh_from_reference(faces.clone(), &flat)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("zero reference area"), "{e}");
     // a vertex in no triangle
     let mut extra = r.clone();
     extra.push([9.0, 9.0, 0.0]);
-    let e = mesh_from_reference(faces.clone(), &extra).unwrap_err();
+    let e = mesh_from_reference(faces.clone(), &extra)
+        .unwrap_err()
+        .to_string();
     assert_eq!(e, format!("vertex {} is in no triangle", r.len()));
     // an edge of three triangles (an interior edge gets a third)
     let mut three = faces.clone();
@@ -147,7 +154,7 @@ fn bad_meshes_are_refused_naming_the_element() {
     three.push([p, q, r.len()]);
     let mut r3 = r.clone();
     r3.push([0.3, -2.0, 0.0]);
-    let e = mesh_from_reference(three, &r3).unwrap_err();
+    let e = mesh_from_reference(three, &r3).unwrap_err().to_string();
     assert!(e.contains("non-manifold"), "{e}");
     // two fans at one vertex (a bowtie): vertex-manifoldness
     let bow = vec![[0, 1, 2], [0, 3, 4]];
@@ -158,6 +165,6 @@ fn bad_meshes_are_refused_naming_the_element() {
         [-1.0, 0.0, 0.0],
         [-1.0, -1.0, 0.0],
     ];
-    let e = mesh_from_reference(bow, &rb).unwrap_err();
+    let e = mesh_from_reference(bow, &rb).unwrap_err().to_string();
     assert!(e.starts_with("vertex 0 is non-manifold"), "{e}");
 }
