@@ -23,6 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cases::CaseRow;
 use super::pairs;
+use crate::StudyError;
 
 /// Largest order the solver looks for.
 pub const MAX_ORDER: f64 = 20.0;
@@ -31,35 +32,32 @@ pub const MAX_ORDER: f64 = 20.0;
 /// strictly decreasing and positive).
 ///
 /// # Errors
-/// A message when the differences change sign, vanish, or do not shrink
-/// (`p ≤ 0`), or the order exceeds [`MAX_ORDER`].
-pub fn observed_order(h: [f64; 3], f: [f64; 3]) -> Result<f64, String> {
+/// Why there is none ([`StudyError::Oscillating`], [`StudyError::SameValue`],
+/// [`StudyError::NotShrinking`] …) when the differences change sign, vanish,
+/// or do not shrink (`p ≤ 0`), or the order exceeds [`MAX_ORDER`].
+pub fn observed_order(h: [f64; 3], f: [f64; 3]) -> Result<f64, StudyError> {
     let [h1, h2, h3] = h;
     if !(h1 > h2 && h2 > h3 && h3 > 0.0) {
-        return Err("resolutions are not strictly refining".into());
+        return Err(StudyError::NotRefining);
     }
     if !f.iter().all(|v| v.is_finite()) {
-        return Err("non-finite value".into());
+        return Err(StudyError::NonFiniteValue);
     }
     let (d1, d2) = (f[0] - f[1], f[1] - f[2]);
     if d1 == 0.0 || d2 == 0.0 {
-        return Err("two resolutions give the same value".into());
+        return Err(StudyError::SameValue);
     }
     let rho = d1 / d2;
     if rho < 0.0 {
-        return Err(format!(
-            "differences change sign ({d1:.3e}, {d2:.3e}): oscillating, no order"
-        ));
+        return Err(StudyError::Oscillating { d1, d2 });
     }
     let g = |p: f64| (h1.powf(p) - h2.powf(p)) / (h2.powf(p) - h3.powf(p));
     let g0 = (h1 / h2).ln() / (h2 / h3).ln();
     if rho <= g0 {
-        return Err(format!(
-            "differences do not shrink ({d1:.3e} then {d2:.3e}): order ≤ 0"
-        ));
+        return Err(StudyError::NotShrinking { d1, d2 });
     }
     if rho >= g(MAX_ORDER) {
-        return Err(format!("order above {MAX_ORDER}"));
+        return Err(StudyError::OrderTooHigh);
     }
     let (mut lo, mut hi) = (1e-9, MAX_ORDER);
     for _ in 0..200 {
@@ -123,7 +121,7 @@ pub fn sequence(quantity: &str, n_l: &[usize], values: &[f64]) -> Sequence {
             [values[n - 3], values[n - 2], values[n - 1]],
         ) {
             Ok(p) => (Some(p), String::new()),
-            Err(e) => (None, e),
+            Err(e) => (None, e.to_string()),
         }
     } else {
         (None, format!("{n} resolution(s): an order needs three"))
@@ -441,12 +439,12 @@ mod tests {
     #[test]
     fn no_order_for_oscillating_or_stalling_sequences() {
         let h = [0.3, 0.2, 0.1];
-        let e = observed_order(h, [1.0, 0.9, 0.95]).unwrap_err();
+        let e = observed_order(h, [1.0, 0.9, 0.95]).unwrap_err().to_string();
         assert!(e.contains("change sign"), "{e}");
         // differences growing: order ≤ 0
-        let e = observed_order(h, [1.0, 0.99, 0.9]).unwrap_err();
+        let e = observed_order(h, [1.0, 0.99, 0.9]).unwrap_err().to_string();
         assert!(e.contains("do not shrink"), "{e}");
-        let e = observed_order(h, [1.0, 1.0, 0.9]).unwrap_err();
+        let e = observed_order(h, [1.0, 1.0, 0.9]).unwrap_err().to_string();
         assert!(e.contains("same value"), "{e}");
         assert!(observed_order([0.1, 0.2, 0.3], [1.0, 2.0, 3.0]).is_err());
         let s = sequence("x", &[10, 20], &[1.0, 1.1]);

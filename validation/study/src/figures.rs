@@ -39,6 +39,7 @@ use latcon::mesh::LatticeMesh;
 use latcon_fem::GaussianBoundary;
 
 use super::cases::{a_label, k_label, read_points, to_principal_frame, CaseRow};
+use crate::StudyError;
 use latcon_report::charts::{
     Axis, ChartSpec, FieldHeatmap, LineChart, Series, SeriesStyle, ValuesAt,
 };
@@ -420,10 +421,9 @@ pub struct Fields {
 
 /// The fields of the paper's heatmaps (module docs), as `run::fields`
 /// computes them for the `.vtu` files.
-pub fn vertex_fields(mesh: &LatticeMesh, x: &[f64]) -> Result<Fields, String> {
+pub fn vertex_fields(mesh: &LatticeMesh, x: &[f64]) -> Result<Fields, StudyError> {
     let points: Vec<[f64; 3]> = x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-    let c = latcon_fem::fields::vertex_curvatures(&mesh.mesh, x, GaussianBoundary::Interior)
-        .map_err(|e| e.to_string())?;
+    let c = latcon_fem::fields::vertex_curvatures(&mesh.mesh, x, GaussianBoundary::Interior)?;
     let j = face_area_ratios(&mesh.mesh, &mesh.rest.face_reference, &points);
     let eps2: Vec<f64> = face_area_strains(&j).iter().map(|e| e * e).collect();
     let areas = reference_face_areas(&mesh.rest.face_reference);

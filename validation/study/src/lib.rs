@@ -25,7 +25,9 @@
 //! * [`pairs`] — lattice vs continuum and start vs start shape distances;
 //! * [`figures`] — the paper-like charts;
 //! * [`branches`] — branches of equilibria in k from stored case states
-//!   (their states join C14).
+//!   (their states join C14);
+//! * [`error`] — [`StudyError`], the one error type of the study and its
+//!   sweeps.
 //!
 //! Output layout under `out`: `sweeps/<size>-<sweep>/` holds each sweep
 //! (its `cases/`, `results.json`, `timings.json`, `states/*.f64` final
@@ -40,6 +42,7 @@ pub mod cases;
 pub mod claims;
 pub mod conditioning;
 pub mod convergence;
+pub mod error;
 pub mod failures;
 pub mod figures;
 pub mod minimality;
@@ -54,6 +57,7 @@ mod analyse;
 mod run;
 mod sections;
 
+pub use error::StudyError;
 pub use run::{mobius_study, StudyOptions};
 
 use serde::Serialize;

@@ -6,6 +6,7 @@ use super::plan::{self, Role, StudySize};
 use super::{branches, scaling};
 use super::{sweep_jobs, StudyOutput, SweepRun, WallTime};
 use crate::sweep::{run_sweep, RunnerOptions, Shard, Sweep, SweepOptions};
+use crate::StudyError;
 use latcon_report::Block;
 use latcon_scene::mutant::Mutant;
 
@@ -49,9 +50,10 @@ impl StudyOptions<'_> {
 /// sections.
 ///
 /// # Errors
-/// A sweep that cannot be built or written, or a case file that cannot be
-/// read back. Cases that fail or do not converge are results, not errors.
-pub fn mobius_study(out: &Path, options: &StudyOptions) -> Result<StudyOutput, String> {
+/// A sweep that cannot be built or written ([`StudyError::StudySweep`]),
+/// an interrupted sweep, or a case file that cannot be read back. Cases
+/// that fail or do not converge are results, not errors.
+pub fn mobius_study(out: &Path, options: &StudyOptions) -> Result<StudyOutput, StudyError> {
     let StudyOptions {
         size,
         show_progress,
@@ -71,7 +73,10 @@ pub fn mobius_study(out: &Path, options: &StudyOptions) -> Result<StudyOutput, S
                 ..s.options.clone()
             },
         )
-        .map_err(|e| format!("study sweep {}: {e}", s.key))?;
+        .map_err(|e| StudyError::StudySweep {
+            key: s.key.clone(),
+            source: Box::new(e),
+        })?;
         let dir = out
             .join("sweeps")
             .join(format!("{}-{}", size.as_str(), s.key));
@@ -96,15 +101,16 @@ pub fn mobius_study(out: &Path, options: &StudyOptions) -> Result<StudyOutput, S
             modes: matches!(s.role, Role::Failures | Role::Main).then_some(STUDY_MODES),
             jobs,
         };
-        let report =
-            run_sweep(&sweep, &options).map_err(|e| format!("study sweep {}: {e}", s.key))?;
+        let report = run_sweep(&sweep, &options).map_err(|e| StudyError::StudySweep {
+            key: s.key.clone(),
+            source: Box::new(e),
+        })?;
         if report.interrupted > 0 {
-            return Err(format!(
-                "interrupted in study sweep {}: {} case(s) not finished and not recorded; finished cases are kept under {}, rerun the same command to resume",
-                s.key,
-                report.interrupted,
-                dir.display()
-            ));
+            return Err(StudyError::Interrupted {
+                key: s.key.clone(),
+                cases: report.interrupted,
+                dir,
+            });
         }
         let loaded = cases::load_sweep(&sweep, &dir, &s.key)?;
         runs.push(SweepRun {

@@ -10,6 +10,7 @@ use latcon_study::sweep;
 
 fn parse_shard(s: &str) -> Result<sweep::Shard, String> {
     s.parse()
+        .map_err(|e: latcon_study::StudyError| e.to_string())
 }
 
 #[derive(Parser, Debug)]

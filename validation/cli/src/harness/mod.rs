@@ -232,7 +232,9 @@ pub fn build_report(out: &Path, options: &ReportOptions) -> Result<BuiltReport, 
         latcon_exe: options.latcon_exe.as_deref(),
         mutant,
     };
-    let study = bar.suspend(|| mobius_study(out, &study_options))?;
+    let study = bar
+        .suspend(|| mobius_study(out, &study_options))
+        .map_err(|e| e.to_string())?;
     report.errata.extend(study.errata);
     report.sections.extend(study.sections);
     data.insert(

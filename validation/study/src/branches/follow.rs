@@ -23,6 +23,7 @@ use latcon_lattice::{LatticeModel, LatticeTerms};
 use super::{BandBranch, BandState, BranchEventRecord, BranchPointRecord, PlannedBranch};
 use crate::cases::k_label;
 use crate::sweep::runner::read_state;
+use crate::StudyError;
 
 /// The driver's options towards `p_end = ln k_end`: steps of 0.5 in
 /// `ln k` growing to 1 (twice the lattice test's, `tests/branches.rs`, to
@@ -86,13 +87,13 @@ fn record(mesh: &LatticeMesh, q: &BranchPoint) -> BranchPointRecord {
 }
 
 /// One segment from `x` at `k0` towards `k1`.
-fn segment(mesh: &LatticeMesh, x: &[f64], k0: f64, k1: f64) -> Result<Branch, String> {
+fn segment(mesh: &LatticeMesh, x: &[f64], k0: f64, k1: f64) -> Result<Branch, StudyError> {
     let energy = energy_at(mesh, k0);
     let family = SoftScaled {
         objective: &energy,
         p0: k0.ln(),
     };
-    continue_branch(&family, x, k0.ln(), &options(k1.ln())).map_err(|e| e.to_string())
+    Ok(continue_branch(&family, x, k0.ln(), &options(k1.ln()))?)
 }
 
 /// The state at `target`, checked afresh, as a band state.
@@ -151,14 +152,14 @@ pub fn follow_planned(plan: &PlannedBranch) -> BandBranch {
     let mesh = match start.lattice_mesh() {
         Ok(m) => m,
         Err(e) => {
-            b.error = Some(e);
+            b.error = Some(e.to_string());
             return b;
         }
     };
     let x = match start.state.as_ref().map(|p| read_state(p)) {
         Some(Ok(x)) => x,
         Some(Err(e)) => {
-            b.error = Some(e);
+            b.error = Some(e.to_string());
             return b;
         }
         None => {

@@ -7,18 +7,21 @@ use super::{shape_data, CaseRow};
 use crate::sweep::grid::Sweep;
 use crate::sweep::record;
 use crate::sweep::runner;
+use crate::StudyError;
 
 /// Reads every case of `sweep` from `dir` (its case files and states) into
 /// rows tagged `key`, computing [`ShapeData`] where a state exists.
-pub fn load_sweep(sweep: &Sweep, dir: &Path, key: &str) -> Result<Vec<CaseRow>, String> {
+pub fn load_sweep(sweep: &Sweep, dir: &Path, key: &str) -> Result<Vec<CaseRow>, StudyError> {
     use rayon::prelude::*;
     sweep
         .cases
         .par_iter()
         .map(|case| {
             let path = runner::case_path(dir, &case.id);
-            let file =
-                record::read_case(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+            let file = record::read_case(&path).map_err(|e| StudyError::ReadCase {
+                path: path.clone(),
+                source: Box::new(e),
+            })?;
             let mut row = CaseRow::from_record(key, &file.record);
             row.mutant = sweep.options.mutant;
             let state = runner::state_path(dir, &case.id);
@@ -31,8 +34,12 @@ pub fn load_sweep(sweep: &Sweep, dir: &Path, key: &str) -> Result<Vec<CaseRow>, 
                     .as_ref()
                     .map_or(f64::NAN, |c| c.length);
                 row.shape = Some(
-                    shape_data(&mesh, &x, &result.energies, length)
-                        .map_err(|e| format!("{}: {e}", case.id))?,
+                    shape_data(&mesh, &x, &result.energies, length).map_err(|e| {
+                        StudyError::CaseShape {
+                            id: case.id.clone(),
+                            source: Box::new(e),
+                        }
+                    })?,
                 );
                 row.state = Some(state);
             }

@@ -36,6 +36,7 @@ pub use self::load::{load_sweep, read_points};
 pub use self::shape::{flatness, paper_counts, principal_axes, shape_data, to_principal_frame};
 use crate::sweep::grid::SweepModel;
 use crate::sweep::record::CaseRecord;
+use crate::StudyError;
 use latcon_scene::run::model::ContinuumEnergies;
 use latcon_scene::{MeshSpec, StartShape};
 
@@ -350,12 +351,16 @@ impl CaseRow {
 
     /// The case's mesh, built from its recorded scene by the run's own
     /// builder, under the mutant the case ran under.
-    pub fn lattice_mesh(&self) -> Result<LatticeMesh, String> {
+    pub fn lattice_mesh(&self) -> Result<LatticeMesh, StudyError> {
         let spec = self
             .mesh
             .as_ref()
-            .ok_or_else(|| format!("{}: no recorded mesh", self.id))?;
-        Ok(latcon_scene::run::mesh::build_mesh(spec, self.mutant)?.lattice)
+            .ok_or_else(|| StudyError::NoRecordedMesh {
+                id: self.id.clone(),
+            })?;
+        Ok(latcon_scene::run::mesh::build_mesh(spec, self.mutant)
+            .map_err(StudyError::CaseMesh)?
+            .lattice)
     }
 
     /// A result the claims may rest on: finished without error, converged,

@@ -9,6 +9,8 @@ use super::{
 };
 use latcon_scene::run::model::EnergyReport;
 
+use crate::StudyError;
+
 /// The centreline counts in the paper's convention (see [`PaperCounts`]).
 pub fn paper_counts(c: &Centreline) -> PaperCounts {
     let n_edges = c.torsion.len();
@@ -127,21 +129,23 @@ pub fn shape_data(
     x: &[f64],
     energies: &EnergyReport,
     centreline_length: f64,
-) -> Result<ShapeData, String> {
+) -> Result<ShapeData, StudyError> {
     let points: Vec<[f64; 3]> = x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
     if points.len() != mesh.n_vertices() {
-        return Err(format!(
-            "state has {} points, the mesh {}",
-            points.len(),
-            mesh.n_vertices()
-        ));
+        return Err(StudyError::StatePoints {
+            points: points.len(),
+            vertices: mesh.n_vertices(),
+        });
     }
-    let grid = mesh.grid.ok_or("not a strip mesh")?;
+    let grid = mesh.grid.ok_or(StudyError::NotAStrip)?;
     let (flat, hole, winding) = flatness(&points, &grid.centreline());
     let cross = |set: ModuliSet, law: StretchingLaw| {
         energies
             .cross_of(set, law)
-            .ok_or_else(|| format!("no recorded {} evaluation with the {law:?} law", set.name()))
+            .ok_or(StudyError::NoCrossEvaluation {
+                set: set.name(),
+                law,
+            })
     };
     let si = cross(ModuliSet::Si, StretchingLaw::Area)?;
     let exact = cross(ModuliSet::LatticeExact, StretchingLaw::Area)?;

@@ -7,6 +7,7 @@ use std::process::Command;
 use latcon_scene::run::summary::RunSummary;
 
 use super::{planned_vertices, ScalingPlan, ScalingPoint, ScalingSeries, SCALING_A_PI, SCALING_K};
+use crate::StudyError;
 
 /// Runs one point as `exe run <its scene file>` into `dir` and reads its
 /// `mobius.json` back.
@@ -20,8 +21,8 @@ pub fn measure_point(exe: &Path, dir: &Path, m: usize, plan: &ScalingPlan) -> Sc
 /// The scene of the point at `m`: the built-in `mobius` band at `a = 4π`,
 /// `k = 1e-3`, cut after the plan's iterations (`gtol = 1e-12`, which none
 /// reaches first), with its history and no `.vtu`.
-pub fn point_scene(m: usize, plan: &ScalingPlan) -> Result<latcon_scene::Scene, String> {
-    let (base, source) = latcon_scene::load("mobius", &[]).map_err(|e| e.to_string())?;
+pub fn point_scene(m: usize, plan: &ScalingPlan) -> Result<latcon_scene::Scene, StudyError> {
+    let (base, source) = latcon_scene::load("mobius", &[])?;
     let mut scene = base
         .with_strip(SCALING_A_PI as f64 * std::f64::consts::PI, m)
         .with_stretchability(SCALING_K)
@@ -30,35 +31,57 @@ pub fn point_scene(m: usize, plan: &ScalingPlan) -> Result<latcon_scene::Scene, 
     scene.minimiser.linear_solver = plan.linear_solver;
     scene.output.history = true;
     scene.output.vtu = false;
-    scene.validated(&source).map_err(|e| e.to_string())
+    Ok(scene.validated(&source)?)
 }
 
-fn run_point(exe: &Path, dir: &Path, m: usize, plan: &ScalingPlan) -> Result<ScalingPoint, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+fn run_point(
+    exe: &Path,
+    dir: &Path,
+    m: usize,
+    plan: &ScalingPlan,
+) -> Result<ScalingPoint, StudyError> {
+    std::fs::create_dir_all(dir).map_err(|source| StudyError::PointIo {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     // the child runs the scene as a file: what it computes is this value
     let file = dir.join("scene.toml");
-    let text = toml::to_string(&point_scene(m, plan)?).map_err(|e| e.to_string())?;
-    latcon::io::write_atomic(&file, text.as_bytes()).map_err(|e| e.to_string())?;
+    let text = toml::to_string(&point_scene(m, plan)?)?;
+    latcon::io::write_atomic(&file, text.as_bytes()).map_err(|source| StudyError::WriteScene {
+        path: file.clone(),
+        source,
+    })?;
     let out = Command::new(exe)
         .args(["run", "--quiet"])
         .arg(&file)
         .arg("--out")
         .arg(dir)
         .output()
-        .map_err(|e| e.to_string())?;
+        .map_err(|source| StudyError::Spawn {
+            program: exe.to_path_buf(),
+            source,
+        })?;
     // exit 3: not converged, as a run cut after a few iterations is
     if !out.status.success() && out.status.code() != Some(3) {
         let err = String::from_utf8_lossy(&out.stderr);
-        return Err(format!(
-            "latcon run exited with {}: {}",
-            out.status,
-            err.trim().lines().last().unwrap_or("")
-        ));
+        return Err(StudyError::ChildFailed {
+            status: out.status,
+            last_line: err.trim().lines().last().unwrap_or("").to_string(),
+        });
     }
     let path = dir.join("mobius.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let summary: RunSummary = serde_json::from_str(&text).map_err(|e| e.to_string())?;
-    let minimiser = summary.minimiser.ok_or("no minimiser record")?;
+    let text = std::fs::read_to_string(&path).map_err(|source| StudyError::PointIo {
+        path: path.clone(),
+        source,
+    })?;
+    let summary: RunSummary =
+        serde_json::from_str(&text).map_err(|source| StudyError::RunRecord {
+            path: path.clone(),
+            source,
+        })?;
+    let minimiser = summary
+        .minimiser
+        .ok_or(StudyError::NoMinimiserRecord { path })?;
     let times: Vec<f64> = minimiser
         .history
         .unwrap_or_default()

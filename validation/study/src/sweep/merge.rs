@@ -20,7 +20,7 @@ use serde_json::Value;
 
 use super::record::{self, CaseFile, Status};
 use super::runner::{case_path, cases_dir};
-use super::SweepError;
+use crate::error::{StudyError, SweepId};
 
 /// What a merge did.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -116,16 +116,18 @@ struct Found {
     path: PathBuf,
 }
 
-fn read_dir_cases(dir: &Path) -> Result<Vec<Found>, SweepError> {
+fn read_dir_cases(dir: &Path) -> Result<Vec<Found>, StudyError> {
     let cases = cases_dir(dir);
     if !cases.is_dir() {
-        return Err(SweepError::BadInput(format!(
-            "{} has no cases/ directory: not the output of `latcon sweep`",
-            dir.display()
-        )));
+        return Err(StudyError::NotASweepDir {
+            dir: dir.to_path_buf(),
+        });
     }
     let mut names: Vec<(String, PathBuf)> = std::fs::read_dir(&cases)
-        .map_err(|e| SweepError::Failure(format!("reading {}: {e}", cases.display())))?
+        .map_err(|source| StudyError::Read {
+            path: cases.clone(),
+            source,
+        })?
         .flatten()
         .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
         .filter(|(n, _)| n.ends_with(".json") && !n.starts_with('.'))
@@ -133,16 +135,19 @@ fn read_dir_cases(dir: &Path) -> Result<Vec<Found>, SweepError> {
     names.sort();
     let mut found = Vec::new();
     for (name, path) in names {
-        let bytes = std::fs::read(&path)
-            .map_err(|e| SweepError::Failure(format!("reading {}: {e}", path.display())))?;
-        let record = record::parse_case(&bytes)
-            .map_err(|e| SweepError::Failure(format!("{}: {e}", path.display())))?;
+        let bytes = std::fs::read(&path).map_err(|source| StudyError::Read {
+            path: path.clone(),
+            source,
+        })?;
+        let record = record::parse_case(&bytes).map_err(|e| StudyError::CaseFile {
+            path: path.clone(),
+            source: Box::new(e),
+        })?;
         if format!("{}.json", record.id) != name {
-            return Err(SweepError::Failure(format!(
-                "{} records case `{}`, not the one its name says",
-                path.display(),
-                record.id
-            )));
+            return Err(StudyError::CaseIdMismatch {
+                path,
+                id: record.id,
+            });
         }
         found.push(Found {
             record,
@@ -156,28 +161,22 @@ fn read_dir_cases(dir: &Path) -> Result<Vec<Found>, SweepError> {
 /// Merges the sweep directories `dirs` into `out`.
 ///
 /// # Errors
-/// [`SweepError::BadInput`] for no inputs, an input that is not a sweep
-/// directory, or inputs of different sweeps; [`SweepError::Failure`] for an
-/// unreadable or malformed case file, two different results for one case,
-/// or a write error.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> {
+/// Bad input ([`StudyError::exit_code`] 2) for no inputs, an input that
+/// is not a sweep directory, or inputs of different sweeps; a failure
+/// (exit code 1) for an unreadable or malformed case file, two different
+/// results for one case, or a write error.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport, StudyError> {
     if dirs.is_empty() {
-        return Err(SweepError::BadInput(
-            "merge needs at least one directory".into(),
-        ));
+        return Err(StudyError::NoMergeInputs);
     }
     let mut all = Vec::new();
     for d in dirs {
         all.push((d, read_dir_cases(d)?));
     }
     let Some(first) = all.iter().find_map(|(d, f)| f.first().map(|f| (*d, f))) else {
-        return Err(SweepError::BadInput(format!(
-            "no case files in {}",
-            dirs.iter()
-                .map(|d| d.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )));
+        return Err(StudyError::NoCaseFiles {
+            dirs: dirs.to_vec(),
+        });
     };
     let (first_dir, first) = (first.0.clone(), &first.1.record);
     for (d, found) in &all {
@@ -185,15 +184,18 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> {
             .iter()
             .find(|f| f.record.fingerprint != first.fingerprint)
         {
-            return Err(SweepError::BadInput(format!(
-                "{} and {} hold different sweeps ({}, fingerprint {} vs {}, fingerprint {}); merge only shards of one sweep",
-                first_dir.display(),
-                d.display(),
-                first.header().name,
-                first.fingerprint,
-                f.record.header().name,
-                f.record.fingerprint
-            )));
+            return Err(StudyError::DifferentSweeps {
+                first_dir: first_dir.to_path_buf(),
+                dir: d.to_path_buf(),
+                first: Box::new(SweepId {
+                    name: first.header().name.clone(),
+                    fingerprint: first.fingerprint.clone(),
+                }),
+                other: Box::new(SweepId {
+                    name: f.record.header().name.clone(),
+                    fingerprint: f.record.fingerprint.clone(),
+                }),
+            });
         }
     }
     let mut report = MergeReport {
@@ -226,26 +228,27 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> {
                     chosen.insert(f.record.id.clone(), f);
                 }
                 _ => {
-                    return Err(SweepError::Failure(format!(
-                        "case {} differs between {} and {} (first at {}); remove one of them",
-                        f.record.id,
-                        kept.path.display(),
-                        f.path.display(),
-                        first_difference(&a, &b, "").unwrap_or_default()
-                    )))
+                    return Err(StudyError::CaseDiffers {
+                        at: first_difference(&a, &b, "").unwrap_or_default(),
+                        id: f.record.id,
+                        first: kept.path.clone(),
+                        second: f.path,
+                    })
                 }
             }
         }
     }
 
     let dir = cases_dir(out);
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| SweepError::Failure(format!("cannot create {}: {e}", dir.display())))?;
+    std::fs::create_dir_all(&dir).map_err(|source| StudyError::CreateDir {
+        path: dir.clone(),
+        source,
+    })?;
     for (id, f) in &chosen {
-        record::write_if_changed(&case_path(out, id), &f.bytes).map_err(SweepError::Failure)?;
+        record::write_if_changed(&case_path(out, id), &f.bytes)?;
     }
     let records: Vec<CaseFile> = chosen.into_values().map(|f| f.record).collect();
-    record::write_results(out, &records).map_err(SweepError::Failure)?;
+    record::write_results(out, &records)?;
     report.cases = records.len();
     report.missing = report.total.saturating_sub(report.cases);
     Ok(report)

@@ -33,32 +33,3 @@ pub use grid::{CustomAxes, GridChoice, ModelChoice, Resolution, StartChoice, Swe
 pub use merge::merge;
 pub use runner::{run_sweep, RunnerOptions, SweepReport};
 pub use shard::Shard;
-
-/// What went wrong in a sweep or merge, split by exit code.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum SweepError {
-    /// Bad input (exit 2): nothing was computed or written.
-    BadInput(String),
-    /// A failure while computing or writing (exit 1).
-    Failure(String),
-}
-
-impl SweepError {
-    /// The process exit code for this error.
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            SweepError::BadInput(_) => 2,
-            SweepError::Failure(_) => 1,
-        }
-    }
-}
-
-impl std::fmt::Display for SweepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SweepError::BadInput(m) | SweepError::Failure(m) => f.write_str(m),
-        }
-    }
-}
-
-impl std::error::Error for SweepError {}

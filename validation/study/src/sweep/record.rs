@@ -23,7 +23,7 @@
 //! [`latcon_scene::run::lenient`]: non-finite numbers, written as `null`, read
 //! back as `NaN`). A file of an older format (`latcon-sweep-case/1`, whose
 //! records had no typed axes; `latcon-sweep-case/2`, whose energy terms had
-//! no typed role) is refused with [`CaseError::OldFormat`], never misread:
+//! no typed role) is refused with [`StudyError::OldCaseFormat`], never misread:
 //! re-run the sweep.
 //!
 //! Everything but `timing` is a deterministic function of the definition,
@@ -44,9 +44,11 @@ use latcon_scene::run::summary::{RunSummary, Timing};
 use latcon_scene::run::{lenient, RunOutcome};
 use latcon_scene::StartShape;
 
+use crate::StudyError;
+
 /// `format` of a case file.
 pub const CASE_FORMAT: &str = "latcon-sweep-case/3";
-/// Earlier `format`s of case files, refused with [`CaseError::OldFormat`]:
+/// Earlier `format`s of case files, refused with [`StudyError::OldCaseFormat`]:
 /// `/1` had no typed axes, `/2` no typed term roles.
 pub const OLD_CASE_FORMATS: &[&str] = &["latcon-sweep-case/1", "latcon-sweep-case/2"];
 /// `format` of `results.json`.
@@ -201,60 +203,31 @@ pub fn without_timing(value: &Value) -> Value {
     v
 }
 
-/// Why a case file was not read.
-#[derive(Debug, Clone, PartialEq)]
-pub enum CaseError {
-    /// A case file of an earlier format (its `format`).
-    OldFormat(String),
-    /// Not a case file (the reason).
-    Bad(String),
-}
-
-impl std::fmt::Display for CaseError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            CaseError::OldFormat(found) => write!(
-                f,
-                "a case file of an older format ({found}; this latcon reads \"{CASE_FORMAT}\", \
-                 which records each case's typed axes and each energy term's role); it is not \
-                 read: re-run the sweep into a new directory, or remove the old one"
-            ),
-            CaseError::Bad(why) => f.write_str(why),
-        }
-    }
-}
-
 /// Parses and checks a case file's bytes.
-pub fn parse_case(bytes: &[u8]) -> Result<CaseFile, CaseError> {
-    let value: Value =
-        serde_json::from_slice(bytes).map_err(|e| CaseError::Bad(format!("not JSON: {e}")))?;
+pub fn parse_case(bytes: &[u8]) -> Result<CaseFile, StudyError> {
+    let value: Value = serde_json::from_slice(bytes).map_err(StudyError::CaseNotJson)?;
     match value.get("format").and_then(Value::as_str) {
         Some(CASE_FORMAT) => {}
         Some(old) if OLD_CASE_FORMATS.contains(&old) => {
-            return Err(CaseError::OldFormat(old.to_string()))
+            return Err(StudyError::OldCaseFormat(old.to_string()))
         }
         other => {
-            return Err(CaseError::Bad(format!(
-                "format is {}, expected \"{CASE_FORMAT}\"",
-                other.map_or("missing".to_string(), |f| format!("\"{f}\""))
-            )))
+            return Err(StudyError::CaseFormat {
+                found: other.map(str::to_string),
+            })
         }
     }
-    let record: CaseRecord = lenient::from_value(&value).map_err(CaseError::Bad)?;
+    let record: CaseRecord = lenient::from_value(&value).map_err(StudyError::CaseFields)?;
     match (record.status, &record.result) {
-        (Status::Ok, None) => {
-            return Err(CaseError::Bad("status \"ok\" without a result".to_string()))
-        }
-        (Status::Error, Some(_)) => {
-            return Err(CaseError::Bad("status \"error\" with a result".to_string()))
-        }
+        (Status::Ok, None) => return Err(StudyError::OkWithoutResult),
+        (Status::Error, Some(_)) => return Err(StudyError::ErrorWithResult),
         _ => {}
     }
     let fingerprint = record
         .sweep
         .fingerprint
         .clone()
-        .ok_or_else(|| CaseError::Bad("field `sweep.fingerprint` missing".to_string()))?;
+        .ok_or(StudyError::NoFingerprint)?;
     Ok(CaseFile {
         id: record.id.clone(),
         index: record.index,
@@ -267,8 +240,8 @@ pub fn parse_case(bytes: &[u8]) -> Result<CaseFile, CaseError> {
 }
 
 /// Reads and parses `path`.
-pub fn read_case(path: &Path) -> Result<CaseFile, CaseError> {
-    let bytes = std::fs::read(path).map_err(|e| CaseError::Bad(format!("cannot read: {e}")))?;
+pub fn read_case(path: &Path) -> Result<CaseFile, StudyError> {
+    let bytes = std::fs::read(path).map_err(StudyError::CaseUnreadable)?;
     parse_case(&bytes)
 }
 
@@ -357,19 +330,21 @@ pub fn timings_json(records: &[CaseFile]) -> Value {
 
 /// Writes `bytes` to `path` atomically unless the file already holds
 /// exactly them (a rerun that changes nothing touches nothing).
-pub fn write_if_changed(path: &Path, bytes: &[u8]) -> Result<bool, String> {
+pub fn write_if_changed(path: &Path, bytes: &[u8]) -> Result<bool, StudyError> {
     if std::fs::read(path).is_ok_and(|old| old == bytes) {
         return Ok(false);
     }
-    latcon::io::write_atomic(path, bytes)
-        .map_err(|e| format!("writing {}: {e}", path.display()))?;
+    latcon::io::write_atomic(path, bytes).map_err(|source| StudyError::Write {
+        path: path.to_path_buf(),
+        source,
+    })?;
     Ok(true)
 }
 
 /// Writes `dir/results.json` and `dir/timings.json` from `records`.
-pub fn write_results(dir: &Path, records: &[CaseFile]) -> Result<(), String> {
+pub fn write_results(dir: &Path, records: &[CaseFile]) -> Result<(), StudyError> {
     let results = results_json(records);
-    let timings = latcon::io::to_json_pretty(&timings_json(records)).map_err(|e| e.to_string())?;
+    let timings = latcon::io::to_json_pretty(&timings_json(records)).map_err(StudyError::Json)?;
     write_if_changed(&dir.join("results.json"), &results)?;
     write_if_changed(&dir.join("timings.json"), &timings)?;
     Ok(())
@@ -525,12 +500,12 @@ mod tests {
     #[test]
     fn malformed_case_files_are_rejected() {
         let bad = |v: &Value| match parse_case(&serde_json::to_vec(v).unwrap()) {
-            Err(CaseError::Bad(why)) => why,
+            Err(e) if !matches!(e, StudyError::OldCaseFormat(_)) => e.to_string(),
             other => panic!("{other:?}"),
         };
         assert!(matches!(
             parse_case(b"{\"format\": \"latcon-sweep-case/3\""),
-            Err(CaseError::Bad(_))
+            Err(StudyError::CaseNotJson(_))
         ));
         assert!(bad(&json!({})).contains("format"));
         let v: Value = serde_json::from_slice(&fixture().bytes).unwrap();
@@ -560,7 +535,10 @@ mod tests {
         v["format"] = json!("latcon-sweep-case/1");
         v.as_object_mut().unwrap().remove("axes");
         let e = parse_case(&serde_json::to_vec(&v).unwrap()).unwrap_err();
-        assert_eq!(e, CaseError::OldFormat("latcon-sweep-case/1".into()));
+        assert!(
+            matches!(&e, StudyError::OldCaseFormat(f) if f == "latcon-sweep-case/1"),
+            "{e:?}"
+        );
         let text = e.to_string();
         assert!(
             text.contains("older format") && text.contains("re-run"),
@@ -569,15 +547,15 @@ mod tests {
         // a /2 file (typed axes, but terms without their role) is old too
         let mut v2: Value = serde_json::from_slice(&fixture().bytes).unwrap();
         v2["format"] = json!("latcon-sweep-case/2");
-        assert_eq!(
+        assert!(matches!(
             parse_case(&serde_json::to_vec(&v2).unwrap()).unwrap_err(),
-            CaseError::OldFormat("latcon-sweep-case/2".into())
-        );
+            StudyError::OldCaseFormat(f) if f == "latcon-sweep-case/2"
+        ));
         // an unknown format is no old one
         v["format"] = json!("something-else/7");
         assert!(matches!(
             parse_case(&serde_json::to_vec(&v).unwrap()),
-            Err(CaseError::Bad(_))
+            Err(StudyError::CaseFormat { .. })
         ));
     }
 }

@@ -9,6 +9,8 @@
 
 use std::str::FromStr;
 
+use crate::StudyError;
+
 /// Shard `index` of `count`, `1 ≤ index ≤ count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
@@ -38,12 +40,13 @@ impl std::fmt::Display for Shard {
 }
 
 impl FromStr for Shard {
-    type Err = String;
+    type Err = StudyError;
 
-    /// Parses `i/n`.
-    fn from_str(s: &str) -> Result<Self, String> {
-        let err = |why: &str| {
-            format!("`{s}` is not a shard: {why} (expected i/n with 1 ≤ i ≤ n, e.g. 2/4)")
+    /// Parses `i/n` ([`StudyError::Shard`] names the part that is wrong).
+    fn from_str(s: &str) -> Result<Self, StudyError> {
+        let err = |why: &'static str| StudyError::Shard {
+            input: s.to_string(),
+            why,
         };
         let (i, n) = s.split_once('/').ok_or_else(|| err("no `/`"))?;
         let i: usize = i
@@ -70,10 +73,13 @@ mod tests {
 
     #[test]
     fn parses_and_rejects() {
-        assert_eq!("2/4".parse::<Shard>(), Ok(Shard { index: 2, count: 4 }));
-        assert_eq!("1/1".parse::<Shard>(), Ok(Shard::ALL));
+        assert_eq!(
+            "2/4".parse::<Shard>().unwrap(),
+            Shard { index: 2, count: 4 }
+        );
+        assert_eq!("1/1".parse::<Shard>().unwrap(), Shard::ALL);
         for bad in ["0/3", "4/3", "3", "a/3", "1/0", "-1/3", "1/3/5", ""] {
-            let e = bad.parse::<Shard>().unwrap_err();
+            let e = bad.parse::<Shard>().unwrap_err().to_string();
             assert!(e.contains("1 ≤ i ≤ n"), "{bad}: {e}");
         }
     }

@@ -6,6 +6,8 @@ use serde::{Deserialize, Serialize};
 use latcon_fem::StretchingLaw;
 use latcon_scene::{ModelKind, ModelSpec, ModuliChoice, NamedModuli, StartShape};
 
+use crate::StudyError;
+
 /// Which `(k, a)` pairs a sweep covers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum GridChoice {
@@ -215,22 +217,21 @@ pub const STARTS: &[StartChoice] = &[
 /// Finds `name` in an axis table; the error lists the known names.
 pub fn axis_value<T: AxisName>(
     table: &'static [AxisValue<T>],
-    what: &str,
+    what: &'static str,
     name: &str,
-) -> Result<AxisValue<T>, String> {
+) -> Result<AxisValue<T>, StudyError> {
     table
         .iter()
         .find(|v| v.name() == name)
         .copied()
-        .ok_or_else(|| {
-            format!(
-                "unknown {what} `{name}`; known: {}",
-                table
-                    .iter()
-                    .map(|v| v.name())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
+        .ok_or_else(|| StudyError::UnknownAxisValue {
+            axis: what,
+            name: name.to_string(),
+            known: table
+                .iter()
+                .map(|v| v.name())
+                .collect::<Vec<_>>()
+                .join(", "),
         })
 }
 
@@ -240,11 +241,11 @@ pub type ModelChoice = AxisValue<SweepModel>;
 pub type StartChoice = AxisValue<StartShape>;
 
 /// Parses one `--models` entry.
-pub fn parse_model(name: &str) -> Result<ModelChoice, String> {
+pub fn parse_model(name: &str) -> Result<ModelChoice, StudyError> {
     axis_value(MODELS, "model", name)
 }
 
 /// Parses one `--starts` entry.
-pub fn parse_start(name: &str) -> Result<StartChoice, String> {
+pub fn parse_start(name: &str) -> Result<StartChoice, StudyError> {
     axis_value(STARTS, "start", name)
 }

@@ -6,7 +6,7 @@ use std::collections::BTreeSet;
 use serde_json::json;
 
 use super::{Case, CaseAxes, ModelHeader, Sweep, SweepHeader, SweepModel, SweepOptions};
-use crate::sweep::SweepError;
+use crate::StudyError;
 use latcon_scene as scene;
 use latcon_scene::StartShape;
 
@@ -92,16 +92,15 @@ impl Sweep {
     /// sweep's `--set` overrides and builds and validates every case.
     ///
     /// # Errors
-    /// [`SweepError::BadInput`] for an unknown scene, a bad override, a
-    /// `--set` of a key the cases set, an empty axis, or a case whose scene
-    /// does not validate (the message names the case).
-    pub fn build(spec: &str, options: SweepOptions) -> Result<Sweep, SweepError> {
-        let bad = SweepError::BadInput;
+    /// Bad input ([`StudyError::exit_code`] 2) for an unknown scene, a bad
+    /// override, a `--set` of a key the cases set, an empty axis, or a case
+    /// whose scene does not validate (the message names the case).
+    pub fn build(spec: &str, options: SweepOptions) -> Result<Sweep, StudyError> {
         let mut options = options;
         options.models = dedup(&options.models);
         options.starts = dedup(&options.starts);
         if options.models.is_empty() || options.starts.is_empty() {
-            return Err(bad("a sweep needs at least one model and one start".into()));
+            return Err(StudyError::NoModelOrStart);
         }
         if let Some(c) = &options.custom {
             let name_ok = !c.name.is_empty()
@@ -109,30 +108,27 @@ impl Sweep {
                     .chars()
                     .all(|ch| ch.is_ascii_lowercase() || ch.is_ascii_digit() || ch == '-');
             if !name_ok {
-                return Err(bad(format!(
-                    "custom grid name `{}`: use [a-z0-9-]+",
-                    c.name
-                )));
+                return Err(StudyError::CustomGridName {
+                    name: c.name.clone(),
+                });
             }
             if c.pairs.is_empty() || c.rows.is_empty() {
-                return Err(bad(format!(
-                    "custom grid `{}` needs at least one (k, a) pair and one row count",
-                    c.name
-                )));
+                return Err(StudyError::CustomGridEmpty {
+                    name: c.name.clone(),
+                });
             }
         }
-        let (text, source) = scene::load_text(spec).map_err(|e| bad(e.to_string()))?;
-        let base = scene::parse(&text, &source, &options.base_overrides)
-            .map_err(|e| bad(e.to_string()))?;
+        let (text, source) = scene::load_text(spec)?;
+        let base = scene::parse(&text, &source, &options.base_overrides)?;
         let fixed = case_key_paths(&options);
         for o in &options.base_overrides {
             let name = o.split_once('=').map_or(o.as_str(), |(n, _)| n.trim());
             if let Some(key) = scene::keys::find_key(name) {
                 if fixed.contains(key.path) {
-                    return Err(bad(format!(
-                        "--set {o}: every case of the sweep sets {}; remove it (choose the grid with --grid, --resolution, --models, --starts)",
-                        scene::keys::describe(key)
-                    )));
+                    return Err(StudyError::CaseKeySet {
+                        set: o.clone(),
+                        key: scene::keys::describe(key),
+                    });
                 }
             }
         }
@@ -165,28 +161,31 @@ impl Sweep {
                                 k_slug(k)
                             );
                             if !ids.insert(id.clone()) {
-                                return Err(SweepError::Failure(format!(
-                                    "internal error: two cases of the sweep have the id {id}"
-                                )));
+                                return Err(StudyError::DuplicateCaseId { id });
                             }
                             let scene =
                                 case_scene(&base, model.value, start.value, (m, a, k), &source)
-                                    .map_err(|e| {
-                                        bad(format!(
-                                            "case {id} (model {}, overrides {}): {e}",
-                                            model.name(),
-                                            overrides.join(" ")
-                                        ))
+                                    .map_err(|source| StudyError::CaseScene {
+                                        id: id.clone(),
+                                        model: model.name(),
+                                        overrides: overrides.clone(),
+                                        source: Box::new(source),
                                     })?;
-                            let a_requested = scene.mesh.aspect_ratio.ok_or_else(|| {
-                                bad(format!("case {id}: the scene's mesh has no aspect ratio"))
-                            })?;
+                            let a_requested = scene
+                                .mesh
+                                .aspect_ratio
+                                .ok_or_else(|| StudyError::CaseNoAspectRatio { id: id.clone() })?;
                             let size = latcon::mesh::StripSize::from_aspect_ratio(
                                 a_requested,
                                 m,
                                 scene.mesh.width,
                             )
-                            .map_err(|e| bad(format!("case {id}: {e}")))?;
+                            .map_err(|source| {
+                                StudyError::CaseStrip {
+                                    id: id.clone(),
+                                    source,
+                                }
+                            })?;
                             let axes = CaseAxes {
                                 model: model.value,
                                 start: start.value,

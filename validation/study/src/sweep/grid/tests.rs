@@ -7,7 +7,6 @@ use std::collections::BTreeSet;
 use serde_json::json;
 
 use super::*;
-use crate::sweep::SweepError;
 use latcon_scene as scene;
 
 fn options(grid: GridChoice, resolution: Resolution) -> SweepOptions {
@@ -281,7 +280,7 @@ fn bad_definitions_are_bad_input() {
     o.base_overrides = vec!["k=1e-2".into()];
     let e = Sweep::build("mobius", o).unwrap_err();
     assert!(
-        matches!(&e, SweepError::BadInput(m) if m.contains("model.stretchability")),
+        e.exit_code() == 2 && e.to_string().contains("model.stretchability"),
         "{e}"
     );
     let mut o = options(GridChoice::Quick, Resolution::Paper);
@@ -292,7 +291,10 @@ fn bad_definitions_are_bad_input() {
     let mut o = options(GridChoice::Quick, Resolution::Paper);
     o.starts.clear();
     assert_eq!(Sweep::build("mobius", o).unwrap_err().exit_code(), 2);
-    assert!(parse_start("flat").unwrap_err().contains("twisted-annulus"));
+    assert!(parse_start("flat")
+        .unwrap_err()
+        .to_string()
+        .contains("twisted-annulus"));
 }
 
 /// Every case's scene, built as a typed value, equals the scene its

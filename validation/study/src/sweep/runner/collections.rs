@@ -13,6 +13,7 @@ use std::path::Path;
 use super::layout::vtk_path;
 use crate::sweep::grid::{a_slug, Case};
 use crate::sweep::Sweep;
+use crate::StudyError;
 
 /// The chain's file stem, from its typed axes: `lattice_sadowsky_m8_a4pi`.
 pub fn chain_name(case: &Case) -> String {
@@ -41,7 +42,7 @@ pub fn pvd_text(entries: &[(f64, String)]) -> String {
 }
 
 /// Writes the chains' `.pvd` files into `out/vtk`; returns how many.
-pub fn write_collections(out: &Path, sweep: &Sweep) -> Result<usize, String> {
+pub fn write_collections(out: &Path, sweep: &Sweep) -> Result<usize, StudyError> {
     let mut chains: BTreeMap<String, Vec<(f64, String)>> = BTreeMap::new();
     for case in &sweep.cases {
         if vtk_path(out, &case.id).is_file() {
@@ -55,7 +56,7 @@ pub fn write_collections(out: &Path, sweep: &Sweep) -> Result<usize, String> {
         entries.sort_by(|p, q| p.0.total_cmp(&q.0));
         let path = out.join("vtk").join(format!("{name}.pvd"));
         latcon::io::write_atomic(&path, pvd_text(entries).as_bytes())
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+            .map_err(|source| StudyError::WriteCollection { path, source })?;
     }
     Ok(chains.len())
 }

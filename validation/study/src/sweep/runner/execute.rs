@@ -8,6 +8,7 @@ use super::layout::{case_path, read_state, state_path, vtk_path, write_state};
 use super::{interrupt_requested, Ctx, Initial, Plan};
 use crate::sweep::grid::Case;
 use crate::sweep::record::{self, InitialShape, Status};
+use crate::StudyError;
 use latcon_scene::run;
 use latcon_scene::run::start::Start;
 use latcon_scene::run::summary::{StartMade, StartRecord};
@@ -83,7 +84,7 @@ pub(super) fn run_case(
                     o.mesh.lattice.mesh.faces(),
                     &fields,
                 )
-                .map_err(|e| e.to_string());
+                .map_err(StudyError::from);
             }
             if w.is_ok() && (ctx.sweep.options.continuation || ctx.options.states) {
                 w = write_state(&state_path(out, &case.id), &o.x);
@@ -91,7 +92,7 @@ pub(super) fn run_case(
             w.and_then(|()| {
                 let r = record::ok_record(ctx.sweep, case, o, &initial_shape);
                 latcon::io::write_json_atomic(case_path(out, &case.id), &r)
-                    .map_err(|e| e.to_string())
+                    .map_err(StudyError::from)
             })
         }
         Err(e) => {
@@ -102,7 +103,7 @@ pub(super) fn run_case(
                 e,
                 t0.elapsed().as_secs_f64(),
             );
-            latcon::io::write_json_atomic(case_path(out, &case.id), &r).map_err(|e| e.to_string())
+            latcon::io::write_json_atomic(case_path(out, &case.id), &r).map_err(StudyError::from)
         }
     };
     let line = match (&outcome, &written) {
@@ -170,7 +171,10 @@ pub(super) fn run_unit(
                 };
                 match x {
                     Ok(x) => Initial::Continue { from, x },
-                    Err(why) => Initial::Unavailable { from, why },
+                    Err(why) => Initial::Unavailable {
+                        from,
+                        why: why.to_string(),
+                    },
                 }
             }
             Some((from, false, _)) if ctx.sweep.options.continuation => Initial::Unavailable {

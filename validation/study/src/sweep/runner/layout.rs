@@ -4,6 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use crate::StudyError;
+
 pub fn cases_dir(out: &Path) -> PathBuf {
     out.join("cases")
 }
@@ -67,16 +69,24 @@ pub(super) fn remove_stale_temps(dirs: &[PathBuf], whole_sweep: bool) -> usize {
     removed
 }
 
-pub(super) fn write_state(path: &Path, x: &[f64]) -> Result<(), String> {
+pub(super) fn write_state(path: &Path, x: &[f64]) -> Result<(), StudyError> {
     let bytes: Vec<u8> = x.iter().flat_map(|v| v.to_le_bytes()).collect();
-    latcon::io::write_atomic(path, &bytes).map_err(|e| format!("writing {}: {e}", path.display()))
+    latcon::io::write_atomic(path, &bytes).map_err(|source| StudyError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Reads a state file (raw little-endian f64) written by the runner.
-pub fn read_state(path: &Path) -> Result<Vec<f64>, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+pub fn read_state(path: &Path) -> Result<Vec<f64>, StudyError> {
+    let bytes = std::fs::read(path).map_err(|source| StudyError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     if bytes.len() % 8 != 0 {
-        return Err(format!("{}: length is not a multiple of 8", path.display()));
+        return Err(StudyError::StateLength {
+            path: path.to_path_buf(),
+        });
     }
     Ok(bytes
         .chunks_exact(8)

@@ -60,7 +60,7 @@ use std::time::Instant;
 use super::grid::Sweep;
 use super::record::{self, CaseFile, Status};
 use super::shard::Shard;
-use super::SweepError;
+use crate::StudyError;
 
 mod collections;
 mod execute;
@@ -212,19 +212,16 @@ enum Initial {
 /// Runs `sweep` (the shard `options.shard` of it) into `options.out`.
 ///
 /// # Errors
-/// [`SweepError::BadInput`] if the output directory is unusable or holds
-/// another sweep's case files (nothing is written then);
-/// [`SweepError::Failure`] if a result could not be written or the thread
+/// Bad input ([`StudyError::exit_code`] 2) if the output directory is
+/// unusable or holds another sweep's case files (nothing is written then);
+/// a failure (exit code 1) if a result could not be written or the thread
 /// pool could not start. Case errors are not errors of the sweep: they are
 /// recorded, counted in the report, and give exit code 1 there.
-pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, SweepError> {
+pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, StudyError> {
     let t0 = Instant::now();
     let out = &options.out;
     if out.exists() && !out.is_dir() {
-        return Err(SweepError::BadInput(format!(
-            "--out {}: exists and is not a directory",
-            out.display()
-        )));
+        return Err(StudyError::OutNotADirectory { path: out.clone() });
     }
     let existing = scan(out, sweep)?;
 
@@ -263,8 +260,7 @@ pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, 
     work.sort_by(|a, b| cost(b).cmp(&cost(a)).then(a.0.cmp(&b.0)));
 
     let mk = |d: PathBuf| {
-        std::fs::create_dir_all(&d)
-            .map_err(|e| SweepError::Failure(format!("cannot create {}: {e}", d.display())))
+        std::fs::create_dir_all(&d).map_err(|source| StudyError::CreateDir { path: d, source })
     };
     mk(cases_dir(out))?;
     let mut dirs = vec![cases_dir(out)];
@@ -295,7 +291,7 @@ pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, 
     let pools = (0..jobs)
         .map(|_| rayon::ThreadPoolBuilder::new().num_threads(1).build())
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| SweepError::Failure(format!("cannot start worker threads: {e}")))?;
+        .map_err(StudyError::ThreadPool)?;
     std::thread::scope(|s| {
         for (w, pool) in pools.iter().enumerate() {
             let (ctx, next, work) = (&ctx, &next, &work);
@@ -315,26 +311,23 @@ pub fn run_sweep(sweep: &Sweep, options: &RunnerOptions) -> Result<SweepReport, 
     report.ran -= report.interrupted;
     let failures = ctx.failures.into_inner().expect("no poisoning");
     if !failures.is_empty() {
-        return Err(SweepError::Failure(format!(
-            "could not write the results of {} case(s): {}",
-            failures.len(),
-            failures.join("; ")
-        )));
+        return Err(StudyError::CaseWrites { failures });
     }
 
     if options.vtk {
-        collections::write_collections(out, sweep).map_err(SweepError::Failure)?;
+        collections::write_collections(out, sweep)?;
     }
     if options.shard.is_all() && report.interrupted == 0 {
         let mut records = Vec::with_capacity(sweep.cases.len());
         for c in &sweep.cases {
             let path = case_path(out, &c.id);
-            let r = record::read_case(&path).map_err(|e| {
-                SweepError::Failure(format!("reading back {}: {e}", path.display()))
+            let r = record::read_case(&path).map_err(|e| StudyError::ReadBack {
+                path: path.clone(),
+                source: Box::new(e),
             })?;
             records.push(r);
         }
-        record::write_results(out, &records).map_err(SweepError::Failure)?;
+        record::write_results(out, &records)?;
         report.results_written = true;
     }
     report.elapsed = t0.elapsed().as_secs_f64();

@@ -6,12 +6,12 @@ use std::path::Path;
 
 use super::layout::{cases_dir, state_path, vtk_path};
 use super::{Existing, Plan, RunnerOptions};
+use crate::error::{StudyError, SweepId};
 use crate::sweep::grid::{Case, Sweep};
 use crate::sweep::record::{self, Status};
-use crate::sweep::SweepError;
 
 /// Reads every case file in `DIR/cases`, by file stem.
-pub(super) fn scan(out: &Path, sweep: &Sweep) -> Result<HashMap<String, Existing>, SweepError> {
+pub(super) fn scan(out: &Path, sweep: &Sweep) -> Result<HashMap<String, Existing>, StudyError> {
     let mut found = HashMap::new();
     let dir = cases_dir(out);
     let Ok(entries) = std::fs::read_dir(&dir) else {
@@ -27,27 +27,27 @@ pub(super) fn scan(out: &Path, sweep: &Sweep) -> Result<HashMap<String, Existing
         }
         let existing = match record::read_case(&e.path()) {
             Ok(c) if c.fingerprint != sweep.fingerprint => {
-                return Err(SweepError::BadInput(format!(
-                    "{} belongs to another sweep ({}, fingerprint {}); this sweep is {} (fingerprint {}). \
-                     One directory holds one sweep: use another --out, or remove {}",
-                    e.path().display(),
-                    c.header().name,
-                    c.fingerprint,
-                    sweep.name,
-                    sweep.fingerprint,
-                    dir.display()
-                )))
+                return Err(StudyError::AnotherSweep {
+                    file: e.path(),
+                    found: Box::new(SweepId {
+                        name: c.header().name.clone(),
+                        fingerprint: c.fingerprint.clone(),
+                    }),
+                    sweep: Box::new(SweepId {
+                        name: sweep.name.clone(),
+                        fingerprint: sweep.fingerprint.clone(),
+                    }),
+                    dir,
+                })
             }
-            Ok(c) if c.id != stem => {
-                Existing::Broken(format!("it records case `{}`", c.id))
-            }
+            Ok(c) if c.id != stem => Existing::Broken(format!("it records case `{}`", c.id)),
             Ok(c) => Existing::Parsed(Box::new(c)),
-            Err(old @ record::CaseError::OldFormat(_)) => {
-                return Err(SweepError::BadInput(format!(
-                    "{}: {old} ({})",
-                    e.path().display(),
-                    dir.display()
-                )))
+            Err(old @ StudyError::OldCaseFormat(_)) => {
+                return Err(StudyError::OldCaseFile {
+                    file: e.path(),
+                    dir,
+                    source: Box::new(old),
+                })
             }
             Err(why) => Existing::Broken(why.to_string()),
         };
