@@ -100,12 +100,13 @@ fn moduli_set_inner(choice: &ModuliChoice, lattice: &LatticeModel) -> Result<Mod
     Ok(match choice {
         ModuliChoice::Named(NamedModuli::Si) => ModuliSet::Si,
         ModuliChoice::Named(NamedModuli::LatticeExact) => ModuliSet::LatticeExact,
-        ModuliChoice::Named(NamedModuli::Fitted) => {
-            ModuliSet::Fitted(latcon_moduli::fitted::fitted_moduli(
+        ModuliChoice::Named(NamedModuli::Fitted) => ModuliSet::Fitted(
+            latcon_moduli::fitted::fitted_moduli(
                 lattice.spring_stiffness,
                 lattice.bending_stiffness,
-            )?)
-        }
+            )
+            .map_err(|e| e.to_string())?,
+        ),
         ModuliChoice::Values(v) => ModuliSet::User(*v),
     })
 }
