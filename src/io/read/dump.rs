@@ -18,6 +18,9 @@ pub enum DumpError {
     /// the section, 1-based column).
     #[error("atom line {line}: bad or missing column {column}")]
     BadField { line: usize, column: usize },
+    /// An atom id that is no integer (`1.9` is not atom 1).
+    #[error("atom line {line}: id `{text}` is not an integer")]
+    BadId { line: usize, text: String },
     /// An atom id outside `1..=atoms`.
     #[error("atom line {line}: id {id} outside 1..={atoms}")]
     IdOutOfRange {
@@ -59,7 +62,17 @@ pub fn read_dump(text: &str, n: usize) -> Result<Vec<[f64; 3]>, DumpError> {
                     column: c + 1,
                 })
         };
-        let id = field(ci)? as usize;
+        let text = w.get(ci).copied().unwrap_or("");
+        let id: usize = text.parse().map_err(|_| match text.parse::<f64>() {
+            Ok(_) => DumpError::BadId {
+                line: k + 1,
+                text: text.to_string(),
+            },
+            Err(_) => DumpError::BadField {
+                line: k + 1,
+                column: ci + 1,
+            },
+        })?;
         if id == 0 || id > n {
             return Err(DumpError::IdOutOfRange {
                 line: k + 1,
@@ -94,5 +107,22 @@ mod tests {
         assert!(read_dump(dump, 3).is_err());
         assert!(read_dump("ITEM: ATOMS id x y z\n3 1 2 3\n", 2).is_err());
         assert!(read_dump("ITEM: ATOMS id x y z\n1 1 nan 3\n", 1).is_err());
+        // a non-integer id is no atom (it was read as atom 1); a negative
+        // one neither; an id that is no number is a bad field
+        assert_eq!(
+            read_dump("ITEM: ATOMS id x y z\n1.9 1 2 3\n", 1),
+            Err(DumpError::BadId {
+                line: 1,
+                text: "1.9".into()
+            })
+        );
+        assert!(matches!(
+            read_dump("ITEM: ATOMS id x y z\n-1 1 2 3\n", 1),
+            Err(DumpError::BadId { .. })
+        ));
+        assert_eq!(
+            read_dump("ITEM: ATOMS id x y z\nx 1 2 3\n", 1),
+            Err(DumpError::BadField { line: 1, column: 1 })
+        );
     }
 }

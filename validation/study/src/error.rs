@@ -246,10 +246,9 @@ pub enum StudyError {
     /// A case row without the mesh it ran on.
     #[error("{id}: no recorded mesh")]
     NoRecordedMesh { id: String },
-    /// The scene layer could not rebuild a case's mesh (its message; the
-    /// scene layer's run errors are text).
+    /// The scene layer could not rebuild a case's mesh.
     #[error("{0}")]
-    CaseMesh(String),
+    CaseMesh(#[source] latcon_scene::run::RunError),
     /// A state of another size than its mesh.
     #[error("state has {points} points, the mesh {vertices}")]
     StatePoints { points: usize, vertices: usize },
