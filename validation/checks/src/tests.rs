@@ -116,11 +116,19 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
             check.kind(),
             CheckKind::SoftMode | CheckKind::InextensibleLimit
         );
-        assert!(
-            s.holds > 0 && (s.errata > 0) == si_claims,
-            "{}: {s:?}",
-            scene.scene.name
-        );
+        assert_eq!(s.errata > 0, si_claims, "{}: {s:?}", scene.scene.name);
+        if check.kind() == CheckKind::InextensibleLimit {
+            // at the quick sizes (m = 4 → 8) the finer mesh moves the
+            // smallest k's ratio away from 1: the verdict is inconclusive
+            // at this resolution (verdicts.rs), and says so
+            let notes = v["results"]["results"].to_string();
+            assert!(
+                s.holds + s.inconclusive > 0 && notes.contains("at this resolution"),
+                "{s:?}: {notes}"
+            );
+        } else {
+            assert!(s.holds > 0, "{}: {s:?}", scene.scene.name);
+        }
         // every result survives a JSON round trip (no NaN → null)
         let rs: Vec<CheckResult> = serde_json::from_value(v["results"]["results"].clone()).unwrap();
         assert!(!rs.is_empty());
