@@ -89,7 +89,13 @@ impl std::str::FromStr for LatticeBending {
         Self::ALL
             .into_iter()
             .find(|b| b.name() == s)
-            .ok_or_else(|| format!("unknown lattice bending `{s}`"))
+            .ok_or_else(|| {
+                let names: Vec<&str> = Self::ALL.iter().map(|b| b.name()).collect();
+                format!(
+                    "unknown lattice bending `{s}` (one of {})",
+                    names.join(", ")
+                )
+            })
     }
 }
 
@@ -105,6 +111,11 @@ mod tests {
             assert_eq!(b.name().parse::<LatticeBending>(), Ok(b));
         }
         assert!("bogus".parse::<LatticeBending>().is_err());
+        // the message lists the registry's names, not a copy of them
+        let e = "bogus".parse::<LatticeBending>().unwrap_err();
+        for b in LatticeBending::ALL {
+            assert!(e.contains(b.name()), "{e}");
+        }
     }
 
     #[test]

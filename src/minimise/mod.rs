@@ -117,10 +117,25 @@ impl std::fmt::Display for Method {
     }
 }
 
-/// A method name [`Method::from_str`](std::str::FromStr) did not know.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown minimiser {0:?} (expected cg, fire, lbfgs or newton)")]
+/// A method name [`Method::from_str`](std::str::FromStr) did not know;
+/// its message lists [`Method::ALL`]'s names.
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct UnknownMethod(pub String);
+
+impl std::fmt::Display for UnknownMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let names: Vec<&str> = Method::ALL.iter().map(|m| m.as_str()).collect();
+        let (last, rest) = names.split_last().expect("at least one method");
+        write!(
+            f,
+            "unknown minimiser {:?} (expected {} or {last})",
+            self.0,
+            rest.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownMethod {}
 
 impl std::str::FromStr for Method {
     type Err = UnknownMethod;

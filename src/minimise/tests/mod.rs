@@ -167,6 +167,13 @@ fn method_names_round_trip() {
     }
     assert_eq!("Newton".parse::<Method>().unwrap(), Method::Newton);
     assert!("bfgs".parse::<Method>().is_err());
+    // the names above are the expectation for every method: a method
+    // added to ALL without its name here fails (zip would skip it)
+    assert_eq!(Method::ALL.len(), 4);
+    assert_eq!(
+        "bfgs".parse::<Method>().unwrap_err().to_string(),
+        "unknown minimiser \"bfgs\" (expected cg, fire, lbfgs or newton)"
+    );
     let options = MinimiseOptions {
         method: Method::Newton,
         newton: NewtonParams {
