@@ -57,23 +57,28 @@ pub fn interior_densities(
         .with_bending(Some(bending))
         .with_stretching(None);
     let model = ContinuumModel::build(lm, &spec).unwrap();
+    // a stencil belongs to its first vertex, or to the face of its first
+    // three (the discretisation's own statement, not a list of them here)
+    let per_vertex = (bending.entry().build)(&lm.mesh, Default::default())
+        .unwrap()
+        .per_vertex;
     let mut energy = 0.0;
     let mut area = 0.0;
     for (t, wt) in model.energy().terms().iter().enumerate() {
         for (s, v) in model.energy().stencil_values(t, x).into_iter().enumerate() {
             let st = wt.term.stencil(s);
-            let keep = match bending {
-                BendingDiscretisation::Vertex => interior[st[0]],
-                BendingDiscretisation::ShapeOperator => st[..3].iter().all(|&p| interior[p]),
+            let keep = if per_vertex {
+                interior[st[0]]
+            } else {
+                st[..3].iter().all(|&p| interior[p])
             };
             if keep {
                 energy += wt.weight * v;
                 if t == 0 {
-                    area += match bending {
-                        BendingDiscretisation::Vertex => vertex_area,
-                        BendingDiscretisation::ShapeOperator => {
-                            latcon::geometry::triangle_area_2d(&lm.rest.face_reference[s])
-                        }
+                    area += if per_vertex {
+                        vertex_area
+                    } else {
+                        latcon::geometry::triangle_area_2d(&lm.rest.face_reference[s])
                     };
                 }
             }
