@@ -184,6 +184,13 @@ fn summary_section(h: &mut String, s: &Summary) {
     count(h, "holds", s.holds, "claims hold");
     count(h, "fails", s.fails, "claims fail");
     count(h, "inconclusive", s.inconclusive, "inconclusive");
+    count(h, "derived", s.derived, "derived (not counted)");
+    count(
+        h,
+        "informational",
+        s.informational,
+        "informational (not counted)",
+    );
     count(
         h,
         "errata",
@@ -200,7 +207,7 @@ fn summary_section(h: &mut String, s: &Summary) {
         let c = &r.check;
         let pf = pass_class(c);
         h.push_str(&format!(
-            "<tr class=\"{pf}\"><td><a href=\"#{}\">{}</a></td><td>{}</td><td><a href=\"#{}\">{}</a></td>{}{}<td>{}</td><td class=\"num\">{}</td><td class=\"result {pf}\">{pf}</td><td class=\"verdict {v}\">{v}</td></tr>\n",
+            "<tr class=\"{pf}\"><td><a href=\"#{}\">{}</a></td><td>{}</td><td><a href=\"#{}\">{}</a></td>{}{}<td>{}</td><td class=\"num\">{}</td><td class=\"result {pf}\">{pf}</td><td class=\"verdict {v}\">{}</td></tr>\n",
             r.anchor,
             esc(&c.id),
             esc(&c.title),
@@ -210,6 +217,7 @@ fn summary_section(h: &mut String, s: &Summary) {
             datum_td(&c.measured),
             esc(&c.tolerance.display()),
             esc(&c.deviation_display()),
+            esc(&c.verdict_shown()),
             v = c.verdict.label(),
         ));
     }
@@ -274,7 +282,7 @@ fn check_table(h: &mut String, rows: &[CheckRow]) {
             datum_td(&c.measured),
             esc(&c.tolerance.display()),
             esc(&c.deviation_display()),
-            esc(&c.note),
+            esc(&c.shown_note()),
             v = c.verdict.label(),
         ));
     }

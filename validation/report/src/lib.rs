@@ -29,6 +29,7 @@ pub mod write;
 pub use error::ReportError;
 pub use format::{fmt_num, fmt_num_sig};
 pub use model::{
-    Block, ChartRef, CheckRow, Datum, Erratum, Report, Section, Summary, Table, Tolerance, Verdict,
+    Block, ChartRef, CheckRow, Datum, Erratum, Report, Section, Standing, Summary, Table,
+    Tolerance, Verdict,
 };
 pub use write::{write_report, write_report_with, ReportFiles};

@@ -13,8 +13,8 @@ use super::model::{Block, CheckRow, Datum, Report, Table, Verdict};
 fn summary_and_errata(m: &mut String, report: &Report, s: &super::model::Summary) {
     m.push_str("## Summary\n\n");
     m.push_str(&format!(
-        "**{} checks: {} passed, {} failed.** Claims: {} hold, {} fail, {} inconclusive. Errata: {}.\n\n",
-        s.checks, s.passed, s.failed, s.holds, s.fails, s.inconclusive, s.errata
+        "**{} checks (independent facts): {} passed, {} failed.** Claims: {} hold, {} fail, {} inconclusive. Errata: {}. Not counted: {} derived (restatements of counted checks), {} informational.\n\n",
+        s.checks, s.passed, s.failed, s.holds, s.fails, s.inconclusive, s.errata, s.derived, s.informational
     ));
     if s.rows.is_empty() {
         m.push_str("No checks in this report.\n\n");
@@ -44,7 +44,7 @@ fn summary_and_errata(m: &mut String, report: &Report, s: &super::model::Summary
                     c.tolerance.display(),
                     c.deviation_display(),
                     result(c).into(),
-                    c.verdict.label().into(),
+                    c.verdict_shown(),
                 ]
             })
             .collect();
@@ -172,7 +172,7 @@ fn check_table(m: &mut String, rows: &[CheckRow]) {
                 c.deviation_display(),
                 result(c).into(),
                 c.verdict.label().into(),
-                c.note.clone(),
+                c.shown_note(),
             ]
         })
         .collect();

@@ -113,6 +113,7 @@ pub fn sample_report() -> Report {
             pass: true,
             verdict: Verdict::Holds,
             note: "".into(),
+            standing: Default::default(),
         },
         CheckRow {
             id: "C2".into(),
@@ -123,6 +124,7 @@ pub fn sample_report() -> Report {
             pass: false,
             verdict: Verdict::Fails,
             note: "method B is first order".into(),
+            standing: Default::default(),
         },
         CheckRow {
             id: "C3".into(),
@@ -133,6 +135,7 @@ pub fn sample_report() -> Report {
             pass: false,
             verdict: Verdict::Inconclusive,
             note: "eigen-solver did not converge".into(),
+            standing: Default::default(),
         },
         CheckRow {
             id: "C4".into(),
@@ -143,6 +146,7 @@ pub fn sample_report() -> Report {
             pass: false,
             verdict: Verdict::Fails,
             note: "".into(),
+            standing: Default::default(),
         },
     ];
     r.sections.push(

@@ -94,6 +94,7 @@ fn empty_report_renders() {
             pass: true,
             verdict: Verdict::Holds,
             note: String::new(),
+            standing: Default::default(),
         }])),
     );
     assert!(to_html(&r, None).contains("<li class=\"total\">1 check</li>"));

@@ -257,6 +257,57 @@ pub struct CheckRow {
     pub verdict: Verdict,
     #[serde(default)]
     pub note: String,
+    /// Whether the row counts as an independent fact ([`Standing`]).
+    #[serde(default)]
+    pub standing: Standing,
+}
+
+/// Whether a check row counts as an independent fact of the report.
+///
+/// A report is worth the number of independent facts it can get wrong:
+/// [`Summary`] counts the [`Standing::Counted`] rows only; a row that is
+/// an algebraic function of counted rows is shown (under the row it
+/// restates, with the algebra) but not counted, and a number reported for
+/// reading, on which no pass/fail statement is possible, is its own
+/// category.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Standing {
+    /// A fact no other counted row measures.
+    #[default]
+    Counted,
+    /// A number for reading, with no verdict (a qualitative claim, a
+    /// measurement the report shows but cannot judge): never counted.
+    Informational,
+    /// An algebraic function of counted rows' quantities (`restates`, the
+    /// row it is shown under): not counted.
+    Derived {
+        /// The counted row it is shown under.
+        restates: String,
+        /// The algebra that makes it a restatement.
+        algebra: String,
+    },
+}
+
+impl Standing {
+    /// Whether the row is counted among the independent facts.
+    pub fn is_counted(&self) -> bool {
+        matches!(self, Standing::Counted)
+    }
+
+    /// What the report says about a row that is not counted; empty for a
+    /// counted row.
+    pub fn note(&self) -> String {
+        match self {
+            Standing::Counted => String::new(),
+            Standing::Informational => {
+                "informational (not counted): a number for reading, no verdict".into()
+            }
+            Standing::Derived { restates, algebra } => {
+                format!("derived from {restates} (not counted): {algebra}")
+            }
+        }
+    }
 }
 
 /// `|measured − expected|` and, for non-zero expected, that over `|expected|`.
@@ -268,6 +319,26 @@ pub struct Deviation {
 }
 
 impl CheckRow {
+    /// The note as the tables show it: what its standing says (for a row
+    /// that is not counted), then the note.
+    pub fn shown_note(&self) -> String {
+        match (self.standing.note(), self.note.is_empty()) {
+            (s, _) if s.is_empty() => self.note.clone(),
+            (s, true) => s,
+            (s, false) => format!("{s} — {}", self.note),
+        }
+    }
+
+    /// The verdict as the summary table shows it: the label, marked for a
+    /// row that is not counted.
+    pub fn verdict_shown(&self) -> String {
+        match self.standing {
+            Standing::Counted => self.verdict.label().into(),
+            Standing::Informational => "informational".into(),
+            Standing::Derived { .. } => format!("{} (derived)", self.verdict.label()),
+        }
+    }
+
     /// The deviation, when expected and measured are both numbers.
     pub fn deviation(&self) -> Option<Deviation> {
         let (e, m) = (self.expected.as_f64()?, self.measured.as_f64()?);
@@ -311,7 +382,15 @@ pub struct Erratum {
 /// Counts and the table of all checks, built by [`Report::summary`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// Counted rows ([`Standing::Counted`]): the independent facts; the
+    /// pass/fail and verdict counts are over these.
     pub checks: usize,
+    /// Rows derived from counted ones (restatements, shown, not counted).
+    #[serde(default)]
+    pub derived: usize,
+    /// Numbers for reading, with no verdict (not counted).
+    #[serde(default)]
+    pub informational: usize,
     pub passed: usize,
     pub failed: usize,
     pub holds: usize,
@@ -390,6 +469,8 @@ impl Report {
     pub fn summary(&self) -> Summary {
         let mut s = Summary {
             checks: 0,
+            derived: 0,
+            informational: 0,
             passed: 0,
             failed: 0,
             holds: 0,
@@ -399,17 +480,23 @@ impl Report {
             rows: Vec::new(),
         };
         for (sec, row) in self.checks() {
-            s.checks += 1;
-            // an inconclusive check neither passes nor fails
-            if row.pass {
-                s.passed += 1;
-            } else if row.verdict != Verdict::Inconclusive {
-                s.failed += 1;
-            }
-            match row.verdict {
-                Verdict::Holds => s.holds += 1,
-                Verdict::Fails => s.fails += 1,
-                Verdict::Inconclusive => s.inconclusive += 1,
+            match row.standing {
+                Standing::Counted => {
+                    s.checks += 1;
+                    // an inconclusive check neither passes nor fails
+                    if row.pass {
+                        s.passed += 1;
+                    } else if row.verdict != Verdict::Inconclusive {
+                        s.failed += 1;
+                    }
+                    match row.verdict {
+                        Verdict::Holds => s.holds += 1,
+                        Verdict::Fails => s.fails += 1,
+                        Verdict::Inconclusive => s.inconclusive += 1,
+                    }
+                }
+                Standing::Derived { .. } => s.derived += 1,
+                Standing::Informational => s.informational += 1,
             }
             s.rows.push(SummaryRow {
                 section_id: sec.id.clone(),

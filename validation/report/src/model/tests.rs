@@ -14,6 +14,7 @@ fn row(id: &str, pass: bool, verdict: Verdict) -> CheckRow {
         pass,
         verdict,
         note: String::new(),
+        standing: Default::default(),
     }
 }
 
@@ -129,4 +130,39 @@ fn problems_list_duplicates_and_chart_files_are_unique() {
     assert!(p.iter().any(|m| m == "duplicate check id `d`"), "{p:?}");
     assert!(p.iter().any(|m| m == "duplicate chart id `c_1`"), "{p:?}");
     assert_eq!(r.chart_files(), ["charts/c_1.svg", "charts/c_1-2.svg"]);
+}
+
+/// Only counted rows enter the counts of independent facts; derived and
+/// informational rows are counted apart, stay in the summary table, and
+/// say why in their note. Fails for a summary that counts a derived or
+/// informational row among the checks or their verdicts.
+#[test]
+fn summary_counts_independent_facts_only() {
+    let derived = CheckRow {
+        standing: Standing::Derived {
+            restates: "a1".into(),
+            algebra: "b = 2a".into(),
+        },
+        ..row("b", false, Verdict::Fails)
+    };
+    let informational = CheckRow {
+        standing: Standing::Informational,
+        ..row("c", false, Verdict::Inconclusive)
+    };
+    let mut r = Report::new("t", "g");
+    r.sections
+        .push(Section::new("a", "A").with_block(Block::CheckTable(vec![
+            row("a1", true, Verdict::Holds),
+            derived,
+            informational,
+        ])));
+    let s = r.summary();
+    assert_eq!(
+        (s.checks, s.holds, s.fails, s.inconclusive, s.failed),
+        (1, 1, 0, 0, 0)
+    );
+    assert_eq!((s.derived, s.informational, s.rows.len()), (1, 1, 3));
+    assert_eq!(s.rows[1].check.verdict_shown(), "fails (derived)");
+    assert!(s.rows[1].check.shown_note().starts_with("derived from a1"));
+    assert_eq!(s.rows[2].check.verdict_shown(), "informational");
 }
