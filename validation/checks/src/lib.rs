@@ -70,6 +70,10 @@ pub enum ToleranceKind {
 /// statement is possible: a qualitative claim, or a non-finite measurement).
 pub use latcon_report::Verdict;
 
+/// Whether a result counts as an independent fact (the report kit's
+/// type): counted, informational, or derived from a counted result.
+pub use latcon_report::Standing;
+
 /// One compared number: what was claimed, what was measured, the verdict.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CheckResult {
@@ -92,6 +96,10 @@ pub struct CheckResult {
     /// errata, not counted as a suite failure.
     #[serde(default)]
     pub is_erratum: bool,
+    /// Counted, informational (set by [`informational`](Self::informational)),
+    /// or derived from a counted result ([`restating`](Self::restating)).
+    #[serde(default)]
+    pub standing: Standing,
 }
 
 impl CheckResult {
@@ -118,6 +126,7 @@ impl CheckResult {
             verdict: Verdict::Inconclusive,
             note: String::new(),
             is_erratum: false,
+            standing: Standing::Counted,
         };
         if expected.is_finite() && measured.is_finite() {
             let ok = r.deviation() <= tolerance;
@@ -173,6 +182,7 @@ impl CheckResult {
             verdict: Verdict::Inconclusive,
             note: String::new(),
             is_erratum: false,
+            standing: Standing::Informational,
         }
     }
 
@@ -231,6 +241,16 @@ impl CheckResult {
         measured: f64,
     ) -> Self {
         Self::bounded(id, title, claim, bound, measured, false)
+    }
+
+    /// Marks the result as an algebraic function of the counted result
+    /// `restates` (shown under it with `algebra`, not counted).
+    pub fn restating(mut self, restates: impl Into<String>, algebra: impl Into<String>) -> Self {
+        self.standing = Standing::Derived {
+            restates: restates.into(),
+            algebra: algebra.into(),
+        };
+        self
     }
 
     /// Sets the note.

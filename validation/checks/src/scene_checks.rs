@@ -15,13 +15,16 @@
 //!   and every triplet's unwrapped reference straight with
 //!   both arms `r0`. Fails for a generator that drops or mis-unwraps a
 //!   stencil (e.g. across the Möbius seam).
-//! * `gauss-bonnet` (strip-family meshes, every continuum model evaluated
-//!   on the shape with vertex bending and `K` at interior vertices) — the
-//!   Gaussian term divided by the declared `μ̄`, plus the boundary's
-//!   turning `Σ_boundary (π − Σθ)`, equals `2πχ` (discrete Gauss–Bonnet, an
-//!   exact theorem for the angle defect). Fails for a Gaussian term with the
-//!   wrong sign or modulus. Skipped where the interior `∫K` vanishes (a
-//!   cylinder): there it would only restate the boundary's turning.
+//! * `gaussian-weight` (strip-family meshes; the scene's continuum model
+//!   where it has vertex bending with `K` at interior vertices, else the
+//!   continuum cross-evaluated on the shape with the lattice-exact moduli)
+//!   — the weight the Gaussian term was built with, `E_K / Σ_interior (2π
+//!   − Σθ)`, the angle defects from discrete Gauss–Bonnet (`2πχ −
+//!   Σ_boundary (π − Σθ)`, exact for any positions), against the declared
+//!   `μ̄`. That is all Gauss–Bonnet can detect: a Gaussian term with the
+//!   wrong sign or modulus (it replaced five `gauss-bonnet` rows, issue 25:
+//!   the same identity per moduli set). Skipped where the interior `∫K`
+//!   vanishes (a cylinder): the weight is not measurable there.
 //! * `cylinder-closed-form` (continuum scenes evaluated on a cylinder of
 //!   radius `r`) — `Ψ_b = 2μH²/k_l = μ/(2r²k_l)` with the declared `μ`, to
 //!   the vertex discretisation's `O((r0/r)²)` (tolerance `(r0/r)²`).
@@ -33,7 +36,6 @@ use latcon::mesh::{LatticeKind, LatticeMesh};
 use latcon_fem::{GaussianBoundary, ModuliSet, StretchingLaw};
 
 use crate::CheckResult;
-use latcon_scene::run::model::ContinuumEnergies;
 use latcon_scene::run::RunOutcome;
 use latcon_scene::{ModelKind, StartShape};
 
@@ -80,55 +82,43 @@ pub fn scene_checks(o: &RunOutcome) -> Vec<CheckResult> {
         }
     }
     let euler = lm.mesh.euler_characteristic() as f64;
-    // (one per moduli set: the bending parts do not depend on the
-    // membrane law of the cross evaluation)
-    let mut candidates: Vec<(&str, &ContinuumEnergies)> = [ModuliSet::Si, ModuliSet::LatticeExact]
-        .into_iter()
-        .filter_map(|set| o.final_energies.cross_of(set, StretchingLaw::Area))
-        .map(|c| (c.moduli.as_str(), c))
-        .collect();
+    // the scene's own continuum model where it has the vertex Gaussian
+    // term at interior vertices; else the continuum cross-evaluated with the
+    // lattice-exact moduli (the SI set's would be the same measurement with
+    // another declared μ̄: one row per shape)
     let own = o.final_energies.continuum.as_ref();
     let own_interior = o.scene.model.gaussian_boundary == GaussianBoundary::Interior;
-    if let Some(c) = own.filter(|c| c.bending == "vertex" && own_interior) {
-        candidates.insert(0, ("scene", c));
-    }
-    let gb_id = |which: &str, set: &str| {
-        if which == "scene" {
-            id("gauss-bonnet")
-        } else {
-            id(&format!("gauss-bonnet-cross-{set}"))
-        }
+    let evaluated = match own.filter(|c| c.bending == "vertex" && own_interior) {
+        Some(c) => Some(("scene", c)),
+        None => o
+            .final_energies
+            .cross_of(ModuliSet::LatticeExact, StretchingLaw::Area)
+            .map(|c| ("lattice-exact", c)),
     };
-    if lm.grid.is_some() {
+    if let (Some(_), Some((which, c))) = (lm.grid, evaluated) {
         let turning = boundary_turning(lm, &o.x);
-        for (which, c) in candidates {
-            let mu_bar = declared_saddle_splay(o, which);
-            let Some(mu_bar) = mu_bar.filter(|m| *m != 0.0) else {
-                continue;
-            };
-            let interior = c.split.bending_k / mu_bar;
-            if interior.abs() < 1e-6 * 2.0 * PI {
-                // no interior Gaussian curvature (a cylinder): the sum would
-                // restate the boundary's turning, not test the K term
-                continue;
-            }
-            let total = interior + turning;
+        // Σ_interior (2π − Σθ) by discrete Gauss–Bonnet, from the boundary
+        let angle_defects = 2.0 * PI * euler - turning;
+        let declared = declared_saddle_splay(o, which).filter(|m| *m != 0.0);
+        // skipped where the interior ∫K vanishes (a cylinder): the weight
+        // is then not measurable from this shape
+        if let Some(mu_bar) = declared.filter(|_| angle_defects.abs() >= 1e-6 * 2.0 * PI) {
             out.push(
                 CheckResult::compare(
-                    gb_id(which, &c.moduli),
+                    id("gaussian-weight"),
                     format!(
-                        "∫K / 2π + boundary turning / 2π ({} model, {} moduli)",
+                        "Weight of the built Gaussian term, E_K / Σ_interior angle defects ({} model, {} moduli)",
                         if which == "scene" { "the scene's" } else { "cross-evaluated" },
                         c.moduli
                     ),
-                    "discrete Gauss–Bonnet: Σ_interior (2π − Σθ) + Σ_boundary (π − Σθ) = 2πχ",
-                    euler,
-                    total / (2.0 * PI),
+                    "the declared μ̄: E_K = μ̄ Σ_interior (2π − Σθ), the angle defects from discrete Gauss–Bonnet, 2πχ − Σ_boundary (π − Σθ)",
+                    mu_bar,
+                    c.split.bending_k / angle_defects,
                     1e-9,
-                    crate::ToleranceKind::Absolute,
+                    crate::ToleranceKind::Relative,
                 )
                 .with_note(format!(
-                    "χ = {euler}; Gaussian term E_K = {:.6e}, μ̄ = {mu_bar:.6e} (declared), boundary turning {turning:.6e}",
+                    "χ = {euler}; E_K = {:.6e}, boundary turning {turning:.6e}; what Gauss–Bonnet can detect: a Gaussian term built with another weight than the declared μ̄ (the angle-defect sum itself is 2πχ − turning for any positions)",
                     c.split.bending_k
                 )),
             );

@@ -40,11 +40,25 @@ pub fn combined(results: &[CheckResult], ids: &[&str]) -> Option<Verdict> {
     })
 }
 
-/// Check rows of the results that are not errata.
+/// Check rows of the results that are not errata, each derived row
+/// ([`crate::Standing::Derived`]) right under the row it restates when that
+/// row is among them.
 pub fn check_rows(results: &[CheckResult]) -> Vec<CheckRow> {
-    results
-        .iter()
-        .filter(|r| !r.is_erratum)
+    let kept: Vec<&CheckResult> = results.iter().filter(|r| !r.is_erratum).collect();
+    let parent = |r: &CheckResult| match &r.standing {
+        crate::Standing::Derived { restates, .. } => kept
+            .iter()
+            .any(|p| &p.id == restates && !matches!(p.standing, crate::Standing::Derived { .. }))
+            .then_some(restates.clone()),
+        _ => None,
+    };
+    let mut ordered: Vec<&CheckResult> = Vec::with_capacity(kept.len());
+    for r in kept.iter().filter(|r| parent(r).is_none()) {
+        ordered.push(r);
+        ordered.extend(kept.iter().filter(|d| parent(d).as_deref() == Some(&r.id)));
+    }
+    ordered
+        .into_iter()
         .map(|r| CheckRow {
             id: r.id.clone(),
             title: r.title.clone(),
@@ -64,6 +78,7 @@ pub fn check_rows(results: &[CheckResult]) -> Vec<CheckRow> {
             } else {
                 format!("{} — {}", r.claim, r.note)
             },
+            standing: r.standing.clone(),
         })
         .collect()
 }

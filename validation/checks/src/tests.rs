@@ -335,3 +335,30 @@ fn each_checks_findings_flip_with_its_verdicts() {
     fail(&mut d.results, "dilatation.rhombus-closed-form");
     assert!(dilatation::dilatation_findings(&d)[0].contains("does NOT match"));
 }
+
+/// A derived row is listed right under the counted row it restates and no
+/// row is lost or duplicated, whatever the order the check produced them
+/// in (also a derived row whose parent is absent or itself derived keeps
+/// its place). Fails for an ordering that drops a row whose parent is not
+/// a top-level row, or lists a derived row twice.
+#[test]
+fn derived_rows_sit_under_the_row_they_restate() {
+    let row =
+        |id: &str| CheckResult::compare(id, "t", "c", 1.0, 1.0, 1e-6, ToleranceKind::Relative);
+    let results = vec![
+        row("b-derived").restating("a", "b = 2a"),
+        row("a"),
+        row("c"),
+        row("d-orphan").restating("absent", "d = a − c"),
+        row("e-chain").restating("b-derived", "e = b + 1"),
+        CheckResult::informational("f", "t", "c", 0.0, 3.0),
+    ];
+    let ids: Vec<String> = crate::sections::check_rows(&results)
+        .into_iter()
+        .map(|r| r.id)
+        .collect();
+    assert_eq!(ids, ["a", "b-derived", "c", "d-orphan", "e-chain", "f"]);
+    let rows = crate::sections::check_rows(&results);
+    assert!(rows[0].standing.is_counted() && !rows[1].standing.is_counted());
+    assert_eq!(rows[5].standing, Standing::Informational);
+}

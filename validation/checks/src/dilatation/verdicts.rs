@@ -47,6 +47,10 @@ pub(super) fn results(
             worst(&|c| (c.mu_tilde_area_strain / c.closed_form_area_strain - 1.0).abs()),
             1e-12,
             Absolute,
+        )
+        .restating(
+            format!("dilatation.{shape}-closed-form"),
+            "μ̃_A/closed_A = μ̃/closed: the same energies over closed forms that differ by the same factor (1 + e/2)², so the same ratio",
         ));
         if let Some((_, [a, b])) = large_n_fit.iter().find(|(s, _)| s == shape) {
             out.push(
@@ -58,6 +62,10 @@ pub(super) fn results(
                     *a,
                     1e-12,
                     Relative,
+                )
+                .restating(
+                    format!("dilatation.{shape}-closed-form"),
+                    "the n → ∞ limit of the closed form that row verifies at every n",
                 )
                 .with_note(format!(
                     "fit a + b/n over n ≥ 14: b = {b:.12} (closed form {:.12})",
@@ -98,15 +106,21 @@ pub(super) fn results(
         .iter()
         .find(|c| c.shape == "triangle" && c.side == 1 && c.strain == p.max_strain)
     {
-        out.push(CheckResult::compare(
-            "dilatation.isolated-triangle",
-            "n = 1 (isolated triangle): μ̃_s",
-            "SI eq. k_l_mu_s_1 and Fig. numValBulk01(b): μ̃_s1 = √3",
-            SQRT3,
-            c.mu_tilde,
-            1e-12,
-            Relative,
-        ));
+        out.push(
+            CheckResult::compare(
+                "dilatation.isolated-triangle",
+                "n = 1 (isolated triangle): μ̃_s",
+                "SI eq. k_l_mu_s_1 and Fig. numValBulk01(b): μ̃_s1 = √3",
+                SQRT3,
+                c.mu_tilde,
+                1e-12,
+                Relative,
+            )
+            .restating(
+                "moduli.area-isolated-triangle",
+                "the same isolated triangle under the same dilatation (there by the moduli probe)",
+            ),
+        );
     }
     if !relaxed.is_empty() {
         let worst = relaxed

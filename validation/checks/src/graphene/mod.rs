@@ -354,6 +354,10 @@ pub fn run_with(p: &GrapheneParams, mutant: Option<Mutant>) -> GrapheneResults {
             1e-6,
             Relative,
         )
+        .restating(
+            "moduli.splay",
+            "kθ = D/(μ/kθ): graphene's D over the μ/kθ that moduli.splay measures, a rescaling",
+        )
         .with_note(format!(
             "D = {d:e} N m = {:.3} eV; kθ = {k_theta_measured:.4e} N m",
             d / ELECTRON_VOLT

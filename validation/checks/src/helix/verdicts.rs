@@ -42,7 +42,11 @@ pub(super) fn periodic_results(p: &HelixParams, patch: &Periodic) -> Vec<CheckRe
             1e-6,
             ToleranceKind::Relative,
         )
-        .with_note("Leading coefficient of E_B/(N kθ) in (r0/r)², averaged over φ: 9/16."),
+        .with_note("Leading coefficient of E_B/(N kθ) in (r0/r)², averaged over φ: 9/16.")
+        .restating(
+            "helix.splay",
+            "μ = 2c₂kθ/(√3r0²/2): c₂ against 9/16 is μ against 3√3kθ/4, rescaled",
+        ),
     );
     results.push(
         CheckResult::si_value(
@@ -56,15 +60,21 @@ pub(super) fn periodic_results(p: &HelixParams, patch: &Periodic) -> Vec<CheckRe
         )
         .with_note("A triangular lattice has two triangles, √3r0²/2, per point."),
     );
-    results.push(CheckResult::compare(
-        "helix.EL-true-area",
-        "E_B = 3√3kθA/(8r²) with the sheet's area",
-        "eq. EL corrected for the area per point (docs/design.md §6.1)",
-        c2_law,
-        c2_mean,
-        1e-6,
-        ToleranceKind::Relative,
-    ));
+    results.push(
+        CheckResult::compare(
+            "helix.EL-true-area",
+            "E_B = 3√3kθA/(8r²) with the sheet's area",
+            "eq. EL corrected for the area per point (docs/design.md §6.1)",
+            c2_law,
+            c2_mean,
+            1e-6,
+            ToleranceKind::Relative,
+        )
+        .restating(
+            "helix.splay",
+            "μ = 2c₂kθ/(√3r0²/2): the same c₂ as helix.EL-si-area against the same 9/16 (the SI's area with its factor and the true area with the corrected law give one number)",
+        ),
+    );
     // μ from E_B = 2μH²A, H² = 1/(4r²): μ/kθ = 2 c₂ / (N-area per point)
     let mu_measured = 2.0 * c2_mean / true_area * kt;
     results.push(

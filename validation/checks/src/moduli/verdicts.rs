@@ -102,6 +102,10 @@ pub(super) fn results(
             fitted.saddle_splay / fitted.splay,
             FIT_TOLERANCE,
             Relative,
+        )
+        .restating(
+            "moduli.saddle-splay",
+            "μ̄/μ of moduli.saddle-splay's and moduli.splay's fitted values",
         ),
         CheckResult::compare(
             "moduli.bending-poisson",
@@ -111,6 +115,10 @@ pub(super) fn results(
             fitted.bending_poisson_ratio(),
             FIT_TOLERANCE,
             Relative,
+        )
+        .restating(
+            "moduli.saddle-splay",
+            "ν = 1 + μ̄/μ of moduli.saddle-splay's and moduli.splay's fitted values",
         ),
         CheckResult::compare(
             "moduli.bending-fit-residual",
@@ -232,6 +240,10 @@ pub(super) fn results(
             fitted.membrane_poisson_ratio(),
             FIT_TOLERANCE,
             Relative,
+        )
+        .restating(
+            "moduli.lame-lambda",
+            "λ/(λ + 2μ_sh) of moduli.lame-lambda's and moduli.shear's fitted values",
         ),
         CheckResult::compare(
             "moduli.membrane-fit-residual",
