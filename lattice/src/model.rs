@@ -100,13 +100,9 @@ impl LatticeModel {
     pub fn energy(&self, mesh: &LatticeMesh, terms: LatticeTerms) -> Energy {
         let mut e = Energy::new(mesh.n_vertices());
         if terms != LatticeTerms::BendingOnly {
-            e.add_term(
-                self.spring_stiffness,
-                Box::new(Springs::new(
-                    mesh.mesh.edges().to_vec(),
-                    mesh.rest.edge_lengths.clone(),
-                )),
-            );
+            for (w, springs) in springs_by_stiffness(mesh) {
+                e.add_term(w * self.spring_stiffness, Box::new(springs));
+            }
         }
         if terms != LatticeTerms::SpringsOnly {
             for (w, term) in (self.bending.entry().terms)(mesh) {
@@ -143,4 +139,29 @@ impl LatticeModel {
             psi_b: bending / scale,
         }
     }
+}
+
+/// The linear springs of `mesh`, one [`Springs`] term per distinct relative
+/// stiffness (`rest.edge_stiffness`; one term on the homogeneous lattice),
+/// each with that stiffness as its weight factor.
+fn springs_by_stiffness(mesh: &LatticeMesh) -> Vec<(f64, Springs)> {
+    let mut groups: Vec<(f64, Vec<[usize; 2]>, Vec<f64>)> = Vec::new();
+    let edges = mesh.mesh.edges();
+    for ((e, &l), &w) in edges
+        .iter()
+        .zip(&mesh.rest.edge_lengths)
+        .zip(&mesh.rest.edge_stiffness)
+    {
+        match groups.iter_mut().find(|(gw, _, _)| *gw == w) {
+            Some((_, g, r)) => {
+                g.push(*e);
+                r.push(l);
+            }
+            None => groups.push((w, vec![*e], vec![l])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(w, g, r)| (w, Springs::new(g, r)))
+        .collect()
 }

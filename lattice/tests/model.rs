@@ -226,3 +226,56 @@ fn every_term_lands_in_exactly_one_part_and_the_split_adds_up() {
         assert_relative_eq!(e.psi_s + e.psi_b, e.psi, max_relative = 1e-14);
     }
 }
+
+/// Each spring weighted by its relative stiffness (`rest.edge_stiffness`,
+/// an inhomogeneous sheet): the assembled value against the direct sum
+/// `Σ_e s_e k_l ½(|x_b − x_a| − l_e)²` over the mesh's edges, and the
+/// assembled derivatives against finite differences, across the Möbius
+/// seam. Fails if the stiffness is ignored (the homogeneous energy: the
+/// direct sum differs by the factors), applied twice, or applied to the
+/// wrong edge (the edges are grouped by stiffness, so a grouping that lost
+/// the rest length's pairing with its edge shows here).
+#[test]
+fn each_spring_is_weighted_by_its_relative_stiffness() {
+    let mut mesh = mobius(4, 9, 0.4).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    // three distinct factors, and rest lengths off the reference
+    for (s, l) in mesh
+        .rest
+        .edge_stiffness
+        .iter_mut()
+        .zip(mesh.rest.edge_lengths.iter_mut())
+    {
+        *s = [0.5, 1.0, 2.0][rng.gen_range(0..3)];
+        *l *= 1.0 + 0.05 * rng.gen_range(-1.0..1.0);
+    }
+    let (k_l, k_theta) = (1.3, 0.02);
+    let model = LatticeModel::new(k_l, k_theta);
+    let energy = model.energy(&mesh, LatticeTerms::SpringsOnly);
+    let x: Vec<f64> = twisted(&mesh)
+        .iter()
+        .map(|v| v + 1e-2 * rng.gen_range(-1.0..1.0))
+        .collect();
+    let p = |v: usize| [x[3 * v], x[3 * v + 1], x[3 * v + 2]];
+    let direct: f64 = mesh
+        .mesh
+        .edges()
+        .iter()
+        .zip(&mesh.rest.edge_lengths)
+        .zip(&mesh.rest.edge_stiffness)
+        .map(|((&[a, b], &l), &s)| {
+            let (pa, pb) = (p(a), p(b));
+            let r = ((pb[0] - pa[0]).powi(2) + (pb[1] - pa[1]).powi(2) + (pb[2] - pa[2]).powi(2))
+                .sqrt();
+            s * k_l * 0.5 * (r - l).powi(2)
+        })
+        .sum();
+    let assembled = energy.value(&x);
+    assert!(
+        (assembled - direct).abs() <= 1e-12 * direct,
+        "assembled {assembled}, direct {direct}"
+    );
+    let r = check_energy(&energy, &x, 1.0, 1e-6);
+    assert!(r.gradient_error < 1e-6, "{r:?}");
+    assert!(r.hessian_error < 1e-6, "{r:?}");
+}

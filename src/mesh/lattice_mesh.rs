@@ -83,6 +83,9 @@ pub struct RestState {
     /// Relative stiffness of each triplet's angular spring (it multiplies
     /// `kθ`): 1 on the paper's homogeneous lattice.
     pub triplet_stiffness: Vec<f64>,
+    /// Relative stiffness of each edge's linear spring (it multiplies
+    /// `k_l`), `edges()` order: 1 on the paper's homogeneous lattice.
+    pub edge_stiffness: Vec<f64>,
     /// The area energies are normalised by (`Ψ = E/(k_l A)`): the sum of
     /// the reference face areas as generated.
     pub reference_area: f64,
@@ -234,9 +237,10 @@ pub fn rest_state(
             edge_reference[e] = [pa, pb];
         }
     }
-    let edge_lengths = edge_reference.iter().map(edge_length).collect();
+    let edge_lengths: Vec<f64> = edge_reference.iter().map(edge_length).collect();
     let reference_area = face_reference.iter().map(triangle_area_2d).sum();
     RestState {
+        edge_stiffness: vec![1.0; edge_lengths.len()],
         edge_lengths,
         face_reference,
         edge_reference,

@@ -111,20 +111,21 @@ pub fn triplet_energy(t: &[[f64; 2]; 3], map: &LocalMap) -> f64 {
     triplet_kernel(&x, Order::Value, &mut [], &mut [])
 }
 
-/// `Σ_springs ½ (r − r0)²` with each edge's unwrapped reference points
-/// mapped by `map` centred at the edge midpoint (SI eq. `ELs` without the
-/// factor `k_l`).
+/// `Σ_springs s ½ (r − r0)²` with each edge's unwrapped reference points
+/// mapped by `map` centred at the edge midpoint, `s` the spring's relative
+/// stiffness (SI eq. `ELs` without the factor `k_l`).
 pub fn spring_sum(mesh: &LatticeMesh, map: &LocalMap) -> f64 {
     mesh.rest
         .edge_reference
         .iter()
         .zip(&mesh.rest.edge_lengths)
-        .map(|([a, b], &r0)| {
+        .zip(&mesh.rest.edge_stiffness)
+        .map(|(([a, b], &r0), &s)| {
             let c = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
             let mut x = [0.0; 6];
             x[..3].copy_from_slice(&map.map(c, *a));
             x[3..].copy_from_slice(&map.map(c, *b));
-            spring_kernel(&x, r0, Order::Value, &mut [], &mut [])
+            s * spring_kernel(&x, r0, Order::Value, &mut [], &mut [])
         })
         .sum()
 }
