@@ -84,11 +84,54 @@ pub enum Mutant {
     /// Newton's Armijo backtracking accepts its first trial step whatever
     /// the decrease.
     LineSearchAcceptsFirstTrial,
+    /// Springs assembled per triangle with every edge's stiffness halved:
+    /// an interior edge is visited twice (right), a boundary edge once
+    /// (half as stiff).
+    BoundarySpringsHalfStiffness,
+    /// `E = k_l(l − l0)²` for `(k_l/2)(l − l0)²`: every spring twice as
+    /// stiff.
+    SpringEnergyFactorTwo,
+    /// The springs across the Möbius seam emitted twice by the generator
+    /// that identifies the seam.
+    MobiusSeamSpringDuplicated,
+}
+
+/// What a mutant breaks. Only the first two are physics: a check that
+/// catches a measurement or evaluator mutant shows that the measurement
+/// is read, not that the model is tested.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MutantTarget {
+    /// The minimised energy (a stencil, a stiffness, a rest state, a
+    /// modulus the model is built with).
+    Energy,
+    /// The minimiser (the point it returns, its line search).
+    Minimiser,
+    /// A measurement or an evaluator (a record's split, a normalising
+    /// area, the order a claim sees a series in): the minimised energy and
+    /// the minimiser are the true ones.
+    Measurement,
+}
+
+impl MutantTarget {
+    /// Whether a mutant of this target changes the physics (the energy that
+    /// is minimised or the minimiser).
+    pub fn is_physics(self) -> bool {
+        !matches!(self, MutantTarget::Measurement)
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            MutantTarget::Energy => "energy",
+            MutantTarget::Minimiser => "minimiser",
+            MutantTarget::Measurement => "measurement",
+        }
+    }
 }
 
 impl Mutant {
     /// Every mutant, in the order reports list them.
-    pub const ALL: [Mutant; 18] = [
+    pub const ALL: [Mutant; 21] = [
         Mutant::AngularStiffness,
         Mutant::AngularStiffnessAlongX,
         Mutant::SpringRestLength,
@@ -107,20 +150,57 @@ impl Mutant {
         Mutant::ContinuumBendingModuliSwapped,
         Mutant::ContinuumShearAsAreaModulus,
         Mutant::LineSearchAcceptsFirstTrial,
+        Mutant::BoundarySpringsHalfStiffness,
+        Mutant::SpringEnergyFactorTwo,
+        Mutant::MobiusSeamSpringDuplicated,
     ];
 
     /// The physics mutants written down (docs/mutants.md, "Physics
     /// mutants, defined before their first run") before any was run: the
     /// report counts which checks catch them, and none of them is required
     /// to be caught.
-    pub const DEFINED_BEFORE_RUN: [Mutant; 6] = [
+    pub const DEFINED_BEFORE_RUN: [Mutant; 9] = [
         Mutant::BoundaryTripletsDropped,
         Mutant::SpringRestLengthsFromStart,
         Mutant::ContinuumReferenceFromStart,
         Mutant::ContinuumBendingModuliSwapped,
         Mutant::ContinuumShearAsAreaModulus,
         Mutant::LineSearchAcceptsFirstTrial,
+        Mutant::BoundarySpringsHalfStiffness,
+        Mutant::SpringEnergyFactorTwo,
+        Mutant::MobiusSeamSpringDuplicated,
     ];
+
+    /// What the mutant breaks. `area-one-triangle-per-point` halves the
+    /// area the probes and the records divide by (`rest.reference_area`),
+    /// which no energy term reads; `bending-term-misclassified` relabels a
+    /// record's split; `study-axes-reversed` reorders what a claim sees.
+    pub fn target(self) -> MutantTarget {
+        match self {
+            Mutant::AreaOneTrianglePerPoint
+            | Mutant::BendingTermMisclassified
+            | Mutant::StudyAxesReversed => MutantTarget::Measurement,
+            Mutant::StopsOneIterationEarly | Mutant::LineSearchAcceptsFirstTrial => {
+                MutantTarget::Minimiser
+            }
+            Mutant::AngularStiffness
+            | Mutant::AngularStiffnessAlongX
+            | Mutant::SpringRestLength
+            | Mutant::SpringRestLengthAlongX
+            | Mutant::MobiusSeamTripletDropped
+            | Mutant::ContinuumModuli
+            | Mutant::GaussianSignFlipped
+            | Mutant::SpringRestLengthModulated
+            | Mutant::BoundaryTripletsDropped
+            | Mutant::SpringRestLengthsFromStart
+            | Mutant::ContinuumReferenceFromStart
+            | Mutant::ContinuumBendingModuliSwapped
+            | Mutant::ContinuumShearAsAreaModulus
+            | Mutant::BoundarySpringsHalfStiffness
+            | Mutant::SpringEnergyFactorTwo
+            | Mutant::MobiusSeamSpringDuplicated => MutantTarget::Energy,
+        }
+    }
 
     /// Stable name (reports, `--mutant`).
     pub fn name(self) -> &'static str {
@@ -143,6 +223,9 @@ impl Mutant {
             Mutant::ContinuumBendingModuliSwapped => "continuum-bending-moduli-swapped",
             Mutant::ContinuumShearAsAreaModulus => "continuum-shear-modulus-as-area-modulus",
             Mutant::LineSearchAcceptsFirstTrial => "newton-line-search-accepts-first-trial",
+            Mutant::BoundarySpringsHalfStiffness => "boundary-springs-half-stiffness",
+            Mutant::SpringEnergyFactorTwo => "spring-energy-factor-two",
+            Mutant::MobiusSeamSpringDuplicated => "mobius-seam-spring-duplicated",
         }
     }
 
@@ -194,6 +277,15 @@ impl Mutant {
             }
             Mutant::LineSearchAcceptsFirstTrial => {
                 "minimiser: Newton's line search accepts its first trial step whatever the decrease"
+            }
+            Mutant::BoundarySpringsHalfStiffness => {
+                "lattice: springs on boundary edges half as stiff (assembled per triangle, each edge's stiffness halved)"
+            }
+            Mutant::SpringEnergyFactorTwo => {
+                "lattice: every spring k_l(l − l0)² instead of (k_l/2)(l − l0)²"
+            }
+            Mutant::MobiusSeamSpringDuplicated => {
+                "mesh: the springs across the Möbius seam emitted twice"
             }
         }
     }
@@ -273,6 +365,31 @@ pub fn perturb_mesh(mutant: Option<Mutant>, mesh: &mut LatticeMesh) {
             for t in (0..mesh.triplets.len()).rev() {
                 if boundary[mesh.triplets[t][1]] {
                     mesh.remove_triplet(t);
+                }
+            }
+        }
+        Mutant::BoundarySpringsHalfStiffness => {
+            for (e, s) in rest.edge_stiffness.iter_mut().enumerate() {
+                if mesh.mesh.is_boundary_edge(e) {
+                    *s *= 0.5;
+                }
+            }
+        }
+        Mutant::SpringEnergyFactorTwo => rest.edge_stiffness.iter_mut().for_each(|s| *s *= 2.0),
+        Mutant::MobiusSeamSpringDuplicated => {
+            if let LatticeKind::Mobius { .. } = mesh.kind {
+                // an edge across the seam: its unwrapped reference end is
+                // not its vertex's representative position
+                let edges = mesh.mesh.edges();
+                for (e, s) in rest.edge_stiffness.iter_mut().enumerate() {
+                    let [a, b] = edges[e];
+                    let [ra, rb] = rest.edge_reference[e];
+                    let off = |p: [f64; 2], q: [f64; 2]| {
+                        (p[0] - q[0]).abs() + (p[1] - q[1]).abs() > 1e-9 * mesh.spacing
+                    };
+                    if off(ra, mesh.reference[a]) || off(rb, mesh.reference[b]) {
+                        *s *= 2.0;
+                    }
                 }
             }
         }

@@ -132,11 +132,13 @@ pub fn run_report(out: &Path, options: &ReportOptions) -> Result<String, String>
         .map(|m| format!(" under mutant {m}"))
         .unwrap_or_default();
     Ok(format!(
-        "report ({mode}){mutant_note}: {} checks — {} hold, {} fail, {} inconclusive; {} errata; {} charts{}; {:.1} s → {}",
+        "report ({mode}){mutant_note}: {} checks (independent facts) — {} hold, {} fail, {} inconclusive; not counted: {} derived, {} informational; {} errata; {} charts{}; {:.1} s → {}",
         summary.checks,
         summary.holds,
         summary.fails,
         summary.inconclusive,
+        summary.derived,
+        summary.informational,
         summary.errata,
         files.charts.len(),
         table.as_ref().map(|t| format!("; {}", t.summary_line())).unwrap_or_default(),

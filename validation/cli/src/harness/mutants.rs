@@ -24,7 +24,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use latcon_scene::mutant::Mutant;
+use latcon_scene::mutant::{Mutant, MutantTarget};
 use serde::Serialize;
 
 use super::{build_report, write_built, ReportOptions};
@@ -114,6 +114,9 @@ pub const IDENTITIES: &[Identity] = &[
 pub struct MutantInfo {
     pub name: String,
     pub description: String,
+    /// What it breaks: the energy or the minimiser (physics, counted), or a
+    /// measurement or evaluator (its own table, not counted).
+    pub target: MutantTarget,
     /// Check ids whose verdict holds under the true model and fails here.
     pub caught_by: Vec<String>,
 }
@@ -145,8 +148,18 @@ pub struct MutantRow {
     pub id: String,
     /// Under the true model.
     pub truth: Verdict,
+    /// Whether the true model's report counts it among the independent
+    /// facts (a check row that is neither derived nor informational; not
+    /// an erratum).
+    pub counted: bool,
     /// By mutant name; a mutant under which the id did not appear is absent.
     pub verdicts: BTreeMap<String, Verdict>,
+    /// Relative deviation of measured from expected (absolute where the
+    /// expected value is 0; `null` where either is not a number), by
+    /// mutant name and `"none"` (the true model): the row's fingerprint. Two
+    /// counted rows whose fingerprints agree everywhere measure the same
+    /// number ([`MutantTable::restatements`]).
+    pub deviations: BTreeMap<String, Option<f64>>,
     pub status: Status,
     /// Mutants under which the verdict differs from the true model's.
     pub changed_by: Vec<String>,
@@ -160,22 +173,80 @@ pub struct MutantTable {
     pub identities: Vec<Identity>,
 }
 
-/// Verdict of every check id and erratum of a report (a check row's verdict
-/// wins where an id is both).
-pub fn verdicts_of(report: &Report) -> BTreeMap<String, Verdict> {
-    let mut out: BTreeMap<String, Verdict> = report
+/// What one report says about one check id or erratum.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Outcome {
+    pub verdict: Verdict,
+    /// Relative deviation (absolute where the expected value is 0).
+    pub deviation: Option<f64>,
+    /// A counted check row (not an erratum, not derived, not informational).
+    pub counted: bool,
+}
+
+/// The relative deviation of `measured` from `expected`, absolute where
+/// `expected` is 0; `None` unless both are finite numbers.
+fn deviation(expected: &Datum, measured: &Datum) -> Option<f64> {
+    let (e, m) = (expected.as_f64()?, measured.as_f64()?);
+    let d = (m - e).abs();
+    (e.is_finite() && m.is_finite()).then(|| if e != 0.0 { d / e.abs() } else { d })
+}
+
+/// Outcome of every check id and erratum of a report (a check row wins
+/// where an id is both).
+pub fn outcomes_of(report: &Report) -> BTreeMap<String, Outcome> {
+    let mut out: BTreeMap<String, Outcome> = report
         .errata
         .iter()
-        .map(|e| (e.id.clone(), e.verdict))
+        .map(|e| {
+            let o = Outcome {
+                verdict: e.verdict,
+                deviation: deviation(&e.printed, &e.measured),
+                counted: false,
+            };
+            (e.id.clone(), o)
+        })
         .collect();
     for (_, row) in report.checks() {
-        out.insert(row.id.clone(), row.verdict);
+        let o = Outcome {
+            verdict: row.verdict,
+            deviation: deviation(&row.expected, &row.measured),
+            counted: row.standing.is_counted(),
+        };
+        out.insert(row.id.clone(), o);
     }
     out
 }
 
-/// One mutant's verdicts, by check id.
-pub type MutantRun = (Mutant, BTreeMap<String, Verdict>);
+/// Verdict of every check id and erratum of a report.
+pub fn verdicts_of(report: &Report) -> BTreeMap<String, Verdict> {
+    outcomes_of(report)
+        .into_iter()
+        .map(|(id, o)| (id, o.verdict))
+        .collect()
+}
+
+/// One mutant's outcomes, by check id.
+pub type MutantRun = (Mutant, BTreeMap<String, Outcome>);
+
+/// Two fingerprints agree when every entry of either is in both and equal
+/// to `RESTATEMENT` relative (both `null`, both within it, or both at most
+/// [`EXACT`]).
+pub const RESTATEMENT: f64 = 1e-6;
+
+/// Deviations at most this are rounding (a check that holds to the last
+/// digits): two of them are the same "exact" entry, whatever their digits.
+pub const EXACT: f64 = 1e-10;
+
+fn same_number(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            (a.abs() <= EXACT && b.abs() <= EXACT)
+                || (a - b).abs() <= RESTATEMENT * a.abs().max(b.abs())
+        }
+        _ => false,
+    }
+}
 
 /// Builds the report under each mutant in [`Mutant::ALL`], writing each into
 /// `out/mutants/<name>/`; returns each mutant's verdicts.
@@ -206,28 +277,39 @@ pub fn run_mutants(out: &Path, options: &ReportOptions) -> Result<Vec<MutantRun>
             t0.elapsed().as_secs_f64(),
             Some(m),
         )?;
-        runs.push((m, verdicts_of(&built.report)));
+        runs.push((m, outcomes_of(&built.report)));
     }
     Ok(runs)
 }
 
 impl MutantTable {
-    /// The table from the true model's report and each mutant's verdicts.
+    /// The table from the true model's report and each mutant's outcomes.
+    /// A row's status and a mutant's catches count the physics mutants
+    /// ([`MutantTarget::is_physics`]) for the rows; a measurement mutant's
+    /// catches are listed in its own table.
     pub fn build(truth: &Report, runs: &[MutantRun]) -> Self {
-        let truth_verdicts = verdicts_of(truth);
+        let truth_outcomes = outcomes_of(truth);
+        let physics = |m: &Mutant| m.target().is_physics();
         let mut rows = Vec::new();
-        for (id, &t) in &truth_verdicts {
+        for (id, t) in &truth_outcomes {
             let verdicts: BTreeMap<String, Verdict> = runs
                 .iter()
-                .filter_map(|(m, v)| v.get(id).map(|&x| (m.name().to_string(), x)))
+                .filter_map(|(m, v)| v.get(id).map(|x| (m.name().to_string(), x.verdict)))
                 .collect();
+            let mut deviations: BTreeMap<String, Option<f64>> = runs
+                .iter()
+                .map(|(m, v)| (m.name().to_string(), v.get(id).and_then(|x| x.deviation)))
+                .collect();
+            deviations.insert("none".into(), t.deviation);
             let changed_by: Vec<String> = runs
                 .iter()
-                .filter(|(_, v)| v.get(id) != Some(&t))
+                .filter(|(_, v)| v.get(id).map(|x| x.verdict) != Some(t.verdict))
                 .map(|(m, _)| m.name().to_string())
                 .collect();
-            let caught = runs.iter().any(|(_, v)| v.get(id) == Some(&Verdict::Fails));
-            let status = match t {
+            let caught = runs
+                .iter()
+                .any(|(m, v)| physics(m) && v.get(id).map(|x| x.verdict) == Some(Verdict::Fails));
+            let status = match t.verdict {
                 Verdict::Holds if caught => Status::Caught,
                 Verdict::Holds => Status::NotCaught,
                 Verdict::Fails => Status::FailsUnderTrueModel,
@@ -235,8 +317,10 @@ impl MutantTable {
             };
             rows.push(MutantRow {
                 id: id.clone(),
-                truth: t,
+                truth: t.verdict,
+                counted: t.counted,
                 verdicts,
+                deviations,
                 status,
                 changed_by,
             });
@@ -246,9 +330,14 @@ impl MutantTable {
             .map(|(m, v)| MutantInfo {
                 name: m.name().into(),
                 description: m.description().into(),
-                caught_by: truth_verdicts
+                target: m.target(),
+                caught_by: truth_outcomes
                     .iter()
-                    .filter(|(id, &t)| t == Verdict::Holds && v.get(*id) == Some(&Verdict::Fails))
+                    .filter(|(id, t)| {
+                        t.counted
+                            && t.verdict == Verdict::Holds
+                            && v.get(*id).map(|x| x.verdict) == Some(Verdict::Fails)
+                    })
                     .map(|(id, _)| id.clone())
                     .collect(),
             })
@@ -258,6 +347,35 @@ impl MutantTable {
             rows,
             identities: IDENTITIES.to_vec(),
         }
+    }
+
+    /// Pairs of counted rows whose fingerprints ([`MutantRow::deviations`])
+    /// agree to [`RESTATEMENT`] under the true model and every mutant: the
+    /// same number reached twice (one of each pair is a restatement and
+    /// must be a derived row). A row with no numeric deviation under the
+    /// true model has no fingerprint and is never paired.
+    pub fn restatements(&self) -> Vec<(String, String)> {
+        let counted: Vec<&MutantRow> = self
+            .rows
+            .iter()
+            .filter(|r| r.counted && r.deviations.get("none").copied().flatten().is_some())
+            .collect();
+        let mut out = Vec::new();
+        for (i, a) in counted.iter().enumerate() {
+            for b in &counted[i + 1..] {
+                let keys = a.deviations.keys().chain(b.deviations.keys());
+                let agree = keys.into_iter().all(|k| {
+                    same_number(
+                        a.deviations.get(k).copied().flatten(),
+                        b.deviations.get(k).copied().flatten(),
+                    )
+                });
+                if agree {
+                    out.push((a.id.clone(), b.id.clone()));
+                }
+            }
+        }
+        out
     }
 
     /// `{check_id: {"none" | mutant: "holds" | "fails" | "inconclusive"}}`
@@ -277,28 +395,81 @@ impl MutantTable {
             .collect()
     }
 
-    fn count(&self, s: Status) -> usize {
-        self.rows.iter().filter(|r| r.status == s).count()
+    fn caught_mutants(&self, physics: bool) -> (usize, usize) {
+        let of: Vec<&MutantInfo> = self
+            .mutants
+            .iter()
+            .filter(|m| m.target.is_physics() == physics)
+            .collect();
+        let caught = of.iter().filter(|m| !m.caught_by.is_empty()).count();
+        (caught, of.len())
     }
 
     /// One line for the command's summary.
     pub fn summary_line(&self) -> String {
+        let (physics, n_physics) = self.caught_mutants(true);
+        let (measurement, n_measurement) = self.caught_mutants(false);
         format!(
-            "mutants: {} checks caught, {} not caught, {} fail and {} are inconclusive under the true model; {} of {} mutants caught by some check",
+            "mutants: {} checks caught, {} not caught, {} fail and {} are inconclusive under the true model; {} of {} physics mutants caught by some check ({} of {} measurement mutants, not counted)",
             self.count(Status::Caught),
             self.count(Status::NotCaught),
             self.count(Status::FailsUnderTrueModel),
             self.count(Status::InconclusiveUnderTrueModel),
-            self.mutants.iter().filter(|m| !m.caught_by.is_empty()).count(),
-            self.mutants.len()
+            physics,
+            n_physics,
+            measurement,
+            n_measurement
         )
+    }
+
+    fn count(&self, s: Status) -> usize {
+        self.rows
+            .iter()
+            .filter(|r| r.counted && r.status == s)
+            .count()
+    }
+}
+
+/// The table of the mutants of one kind and the checks that catch each.
+fn mutant_table(t: &MutantTable, physics: bool, caption: &str) -> Table {
+    Table {
+        caption: caption.into(),
+        columns: vec![
+            "mutant".into(),
+            "breaks".into(),
+            "what is wrong".into(),
+            "caught by".into(),
+        ],
+        rows: t
+            .mutants
+            .iter()
+            .filter(|m| m.target.is_physics() == physics)
+            .map(|m| {
+                vec![
+                    Datum::Text(m.name.clone()),
+                    Datum::Text(m.target.label().into()),
+                    Datum::Text(m.description.clone()),
+                    Datum::Text(if m.caught_by.is_empty() {
+                        "no check: a blind spot".into()
+                    } else {
+                        format!("{} checks: {}", m.caught_by.len(), m.caught_by.join(", "))
+                    }),
+                ]
+            })
+            .collect(),
     }
 }
 
 /// The report section "Can these checks fail?".
 pub fn section(t: &MutantTable) -> Section {
     let mut columns = vec!["check".to_string(), "true model".to_string()];
-    columns.extend(t.mutants.iter().map(|m| m.name.clone()));
+    columns.extend(t.mutants.iter().map(|m| {
+        if m.target.is_physics() {
+            m.name.clone()
+        } else {
+            format!("{} (measurement)", m.name)
+        }
+    }));
     columns.push("status".into());
     let rows = t
         .rows
@@ -312,7 +483,11 @@ pub fn section(t: &MutantTable) -> Section {
                     None => Datum::Text("absent".into()),
                 });
             }
-            row.push(r.status.label().into());
+            row.push(if r.counted {
+                r.status.label().into()
+            } else {
+                "not counted".into()
+            });
             row
         })
         .collect();
@@ -323,26 +498,19 @@ pub fn section(t: &MutantTable) -> Section {
         columns,
         rows,
     };
-    let mutant_table = Table {
-        caption: "The mutants, and the checks that catch each (hold under the true model, fail under the mutant)."
-            .into(),
-        columns: vec!["mutant".into(), "what is wrong".into(), "caught by".into()],
-        rows: t
-            .mutants
-            .iter()
-            .map(|m| {
-                vec![
-                    Datum::Text(m.name.clone()),
-                    Datum::Text(m.description.clone()),
-                    Datum::Text(if m.caught_by.is_empty() {
-                        "no check: a blind spot".into()
-                    } else {
-                        format!("{} checks: {}", m.caught_by.len(), m.caught_by.join(", "))
-                    }),
-                ]
-            })
-            .collect(),
-    };
+    let physics_table = mutant_table(
+        t,
+        true,
+        "Physics mutants (a defect of the minimised energy or of the minimiser), and the counted checks that \
+         catch each (hold under the true model, fail under the mutant).",
+    );
+    let measurement_table = mutant_table(
+        t,
+        false,
+        "Measurement and evaluator mutants (the energy and the minimiser are the true ones; a record, a \
+         normalising area or a claim's reading is wrong): what catches them shows that a measurement is read, \
+         not that the model is tested. Not counted toward “every check can fail”.",
+    );
     let identity_table = Table {
         caption: "Identities: comparisons that no model could make come out otherwise. They are not checks \
                   and are not counted; what replaced each is named."
@@ -359,22 +527,35 @@ pub fn section(t: &MutantTable) -> Section {
             .map(|i| vec![i.id.into(), i.kind.into(), i.restates.into(), i.instead.into()])
             .collect(),
     };
+    let (physics, n_physics) = t.caught_mutants(true);
+    let (measurement, n_measurement) = t.caught_mutants(false);
     let intro = format!(
         "A check that no wrong model can fail tells the reader nothing. The whole report was rerun under each of \
-         {} deliberately wrong models (mutants). Of the checks that hold under the true model, {} fail under at \
-         least one mutant and {} under none. {} checks and errata fail under the true model (findings: they \
-         evidently can fail), {} are inconclusive at this size. {} of the {} mutants are caught by at least one check.",
+         {} deliberately wrong models (mutants): {} physics mutants (of the energy that is minimised, or of the \
+         minimiser) and {} of a measurement or an evaluator, tabulated apart and not counted. Of the counted \
+         checks that hold under the true model, {} fail under at least one physics mutant and {} under none. {} \
+         counted checks fail under the true model (findings: they evidently can fail), {} are inconclusive at this \
+         size. {} of the {} physics mutants are caught by at least one check ({} of {} measurement mutants). Each \
+         row's deviation under every model is in results.json (data.mutants_detail.rows[i].deviations); {} pairs \
+         of counted checks measure the same number (their deviations agree to {:e} under every model).",
         t.mutants.len(),
+        n_physics,
+        n_measurement,
         t.count(Status::Caught),
         t.count(Status::NotCaught),
         t.count(Status::FailsUnderTrueModel),
         t.count(Status::InconclusiveUnderTrueModel),
-        t.mutants.iter().filter(|m| !m.caught_by.is_empty()).count(),
-        t.mutants.len()
+        physics,
+        n_physics,
+        measurement,
+        n_measurement,
+        t.restatements().len(),
+        RESTATEMENT,
     );
     Section::new("mutants", "Can these checks fail?")
         .with_intro(intro)
-        .with_block(Block::Table(mutant_table))
+        .with_block(Block::Table(physics_table))
+        .with_block(Block::Table(measurement_table))
         .with_block(Block::Table(verdict_table))
         .with_block(Block::Table(identity_table))
 }

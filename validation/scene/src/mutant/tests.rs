@@ -256,25 +256,6 @@ fn start_energy(name: &str, mutant: Option<Mutant>) -> f64 {
 }
 
 #[test]
-fn every_physics_mutant_of_the_energy_changes_the_start_energy() {
-    // an energy mutant that leaves the energy of the scene it is run on
-    // unchanged at the start would be no mutant of that scene; the
-    // minimiser's mutant changes the minimiser, not the energy
-    for m in Mutant::DEFINED_BEFORE_RUN {
-        let scene = match m {
-            Mutant::LineSearchAcceptsFirstTrial => continue,
-            Mutant::BoundaryTripletsDropped | Mutant::SpringRestLengthsFromStart => "mobius",
-            _ => "mobius-continuum",
-        };
-        let (truth, wrong) = (start_energy(scene, None), start_energy(scene, Some(m)));
-        assert!(
-            (wrong - truth).abs() > 1e-9 * truth.abs(),
-            "{m} on {scene}: {wrong} against {truth}"
-        );
-    }
-}
-
-#[test]
 fn the_start_dependent_mutants_are_their_definitions() {
     // rest lengths from the start: the start's own edge lengths; the
     // continuum's rest shapes from the start: each face's start triangle,
@@ -363,4 +344,119 @@ fn the_swapped_continuum_moduli_are_their_definitions() {
     let mut o = MinimiseOptions::default();
     perturb_options(None, &mut o);
     assert_eq!(o, MinimiseOptions::default());
+}
+
+#[test]
+fn spring_stiffness_mutants_set_the_factors_they_define() {
+    // boundary edges (one face) at 0.5, the others at 1
+    let g = strip(4, 12, 1.0).unwrap();
+    let m = perturbed(Some(Mutant::BoundarySpringsHalfStiffness), g.clone());
+    let faces_of = |e: usize| {
+        let [a, b] = g.mesh.edges()[e];
+        g.mesh
+            .faces()
+            .iter()
+            .filter(|f| f.contains(&a) && f.contains(&b))
+            .count()
+    };
+    for (e, &s) in m.rest.edge_stiffness.iter().enumerate() {
+        assert_eq!(s, if faces_of(e) == 1 { 0.5 } else { 1.0 }, "edge {e}");
+    }
+    assert!(m.rest.edge_stiffness.contains(&0.5));
+    let m = perturbed(Some(Mutant::SpringEnergyFactorTwo), g.clone());
+    assert!(m.rest.edge_stiffness.iter().all(|&s| s == 2.0));
+    // the seam: the edges joining the band's first and last columns
+    let g = mobius(4, 9, 0.4).unwrap();
+    let grid = g.grid.unwrap();
+    let column = |v: usize| {
+        (0..=grid.rows)
+            .flat_map(|j| (0..grid.per_row).map(move |i| (i, j)))
+            .find(|&(i, j)| grid.vertex(i, j) == v)
+            .unwrap()
+            .0
+    };
+    let m = perturbed(Some(Mutant::MobiusSeamSpringDuplicated), g.clone());
+    let mut across = 0;
+    for (e, &s) in m.rest.edge_stiffness.iter().enumerate() {
+        let [a, b] = g.mesh.edges()[e];
+        let mut cols = [column(a), column(b)];
+        cols.sort();
+        let crosses = cols == [0, grid.per_row - 1];
+        across += usize::from(crosses);
+        assert_eq!(s, if crosses { 2.0 } else { 1.0 }, "edge {e} {cols:?}");
+    }
+    assert!(across >= grid.rows, "{across} seam edges");
+    // not a Möbius band: unchanged
+    let g = strip(4, 12, 1.0).unwrap();
+    let m = perturbed(Some(Mutant::MobiusSeamSpringDuplicated), g.clone());
+    assert_eq!(m.rest.edge_stiffness, g.rest.edge_stiffness);
+}
+
+/// The minimised energy of built-in scene `name` (small) under `mutant`,
+/// at its start moved by a seeded random displacement of `1e-2 r0`.
+fn near_start_energy(name: &str, mutant: Option<Mutant>) -> f64 {
+    use rand::{Rng, SeedableRng};
+    let (scene, _) = crate::load(name, &["m=4".into(), "method=none".into()]).unwrap();
+    let prepared = crate::run::prepare(&scene, mutant, true).unwrap();
+    let mut lattice = prepared.mesh.lattice;
+    let start = prepared.start.unwrap();
+    perturb_from_start(mutant, &mut lattice, &start.x);
+    let model = crate::run::model::SceneModel::new(&scene, &lattice, mutant).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let x: Vec<f64> = start
+        .x
+        .iter()
+        .map(|v| v + 1e-2 * lattice.spacing * rng.gen_range(-1.0..1.0))
+        .collect();
+    model.energy().value(&x)
+}
+
+/// Every mutant of the minimised energy changes the start-state energy of
+/// the built-in scene it is aimed at (the continuum's on
+/// `mobius-continuum`, the others on the lattice band `mobius`), or, where
+/// the defect is inert at that one state, the energy next to it: a mutant
+/// that did neither would be no defect of the energy at all. Fails for an
+/// energy mutant whose perturbation is never applied where the model is
+/// built, or that is a no-op on its scene. Three are inert at the start,
+/// measured (the stencils they change are at rest there): the Sadowsky
+/// start leaves the seam triplet `mobius-seam-triplet-dropped` drops
+/// exactly straight (`θ = π`: the start is symmetric about the seam) and
+/// the seam springs `mobius-seam-spring-duplicated` doubles at their rest
+/// lengths, and it is developable, so the Gaussian term
+/// `gaussian-sign-flipped` flips is 0; only the energy around the start
+/// (and its Hessian) changes.
+#[test]
+fn every_energy_mutant_changes_the_start_energy_of_its_scene() {
+    let mut inert_at_start = Vec::new();
+    for m in Mutant::ALL {
+        if m.target() != MutantTarget::Energy {
+            continue;
+        }
+        let scene = if m.description().starts_with("continuum:") {
+            "mobius-continuum"
+        } else {
+            "mobius"
+        };
+        let (truth, mutated) = (start_energy(scene, None), start_energy(scene, Some(m)));
+        if (mutated - truth).abs() > 1e-9 * truth.abs() {
+            continue;
+        }
+        inert_at_start.push(m);
+        let (truth, mutated) = (
+            near_start_energy(scene, None),
+            near_start_energy(scene, Some(m)),
+        );
+        assert!(
+            (mutated - truth).abs() > 1e-9 * truth.abs(),
+            "{m} on {scene}: the energy at and next to the start is the true one ({mutated}, {truth})"
+        );
+    }
+    assert_eq!(
+        inert_at_start,
+        [
+            Mutant::MobiusSeamTripletDropped,
+            Mutant::GaussianSignFlipped,
+            Mutant::MobiusSeamSpringDuplicated
+        ]
+    );
 }
