@@ -16,8 +16,7 @@
 //!   both arms `r0`. Fails for a generator that drops or mis-unwraps a
 //!   stencil (e.g. across the Möbius seam).
 //! * `gaussian-weight` (strip-family meshes; the scene's continuum model
-//!   where it has vertex bending with `K` at interior vertices, else the
-//!   continuum cross-evaluated on the shape with the lattice-exact moduli)
+//!   where it has vertex bending with `K` at interior vertices)
 //!   — the weight the Gaussian term was built with, `E_K / Σ_interior (2π
 //!   − Σθ)`, the angle defects from discrete Gauss–Bonnet (`2πχ −
 //!   Σ_boundary (π − Σθ)`, exact for any positions), against the declared
@@ -33,7 +32,7 @@
 use std::f64::consts::PI;
 
 use latcon::mesh::{LatticeKind, LatticeMesh};
-use latcon_fem::{GaussianBoundary, ModuliSet, StretchingLaw};
+use latcon_fem::GaussianBoundary;
 
 use crate::CheckResult;
 use latcon_scene::run::RunOutcome;
@@ -83,18 +82,15 @@ pub fn scene_checks(o: &RunOutcome) -> Vec<CheckResult> {
     }
     let euler = lm.mesh.euler_characteristic() as f64;
     // the scene's own continuum model where it has the vertex Gaussian
-    // term at interior vertices; else the continuum cross-evaluated with the
-    // lattice-exact moduli (the SI set's would be the same measurement with
-    // another declared μ̄: one row per shape)
+    // term at interior vertices (the weight is the model's, not the
+    // shape's: a cross-evaluation on a lattice scene, or another moduli
+    // set, would measure the same built weight again — their deviations
+    // agreed under every mutant)
     let own = o.final_energies.continuum.as_ref();
     let own_interior = o.scene.model.gaussian_boundary == GaussianBoundary::Interior;
-    let evaluated = match own.filter(|c| c.bending == "vertex" && own_interior) {
-        Some(c) => Some(("scene", c)),
-        None => o
-            .final_energies
-            .cross_of(ModuliSet::LatticeExact, StretchingLaw::Area)
-            .map(|c| ("lattice-exact", c)),
-    };
+    let evaluated = own
+        .filter(|c| c.bending == "vertex" && own_interior)
+        .map(|c| ("scene", c));
     if let (Some(_), Some((which, c))) = (lm.grid, evaluated) {
         let turning = boundary_turning(lm, &o.x);
         // Σ_interior (2π − Σθ) by discrete Gauss–Bonnet, from the boundary
