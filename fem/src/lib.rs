@@ -82,6 +82,10 @@
 //!            (c[0] + c[2] - 2.0 - ln_j * 2.0) * (0.5 * p.shear)
 //!                + ln_j * ln_j * (0.5 * p.lambda)
 //!        }
+//!        // St Venant–Kirchhoff's to second order in E
+//!        fn small_strain_lame(moduli: &Moduli) -> [f64; 2] {
+//!            [moduli.lame_lambda, moduli.shear]
+//!        }
 //!    }
 //!    # use latcon::energy::{Order, Term};
 //!    # use latcon_fem::stretching::MembraneTerm;
@@ -96,7 +100,10 @@
 //!
 //!    The density must be isotropic (depend on `tr C` and `det C` only):
 //!    the rest frame of a face is arbitrary. Document the formula, its
-//!    small-strain limit and its domain (here: `J > 0`).
+//!    small-strain limit (derived in the file, and stated as
+//!    `small_strain_lame`: the Lamé constants the moduli probes of
+//!    `latcon-moduli` measure the law against) and its domain (here:
+//!    `J > 0`).
 //! 2. **The registration.** Declare the module in `src/stretching/mod.rs`
 //!    (`pub mod neo_hookean;`), add a variant to
 //!    [`stretching::StretchingLaw`] and its one line in

@@ -8,6 +8,11 @@
 //! `ε = e + e²/2`), with `μ_s = √3k_l/2`, `W = √3 k_l ε²`: the lattice's
 //! `√3 k_l e²` to leading order in `e`.
 //!
+//! Small-strain limit: with `C = I + 2E`, `J = √det(I + 2E) = 1 + tr E +
+//! O(E²)`, so `ε = tr E/2 + O(E²)` and `W = (μ_s/2)(tr E)² + O(E³)`: the
+//! linear density `(λ/2)(tr E)² + μ_sh tr(E²)` with `λ = μ_s`, `μ_sh = 0`
+//! (shear free).
+//!
 //! Domain: any `J ≥ 0`; the energy is finite even for a collapsed face.
 
 use super::{det_c, MembraneLaw};
@@ -38,5 +43,10 @@ impl MembraneLaw for AreaLaw {
     fn energy_density<D: Scalar>(p: &AreaParams, c: &[D; 3]) -> D {
         let eps = (det_c(c).sqrt() - 1.0) * 0.5;
         eps * eps * (2.0 * p.area_modulus)
+    }
+
+    /// `λ = μ_s`, `μ_sh = 0` (module docs).
+    fn small_strain_lame(moduli: &Moduli) -> [f64; 2] {
+        [moduli.area, 0.0]
     }
 }

@@ -64,6 +64,16 @@ pub trait MembraneLaw: Send + Sync + 'static {
     /// `tr C`, `det C` only) and generic over [`Scalar`] so that `num-dual`
     /// differentiates it.
     fn energy_density<D: Scalar>(params: &Self::Params, c: &[D; 3]) -> D;
+
+    /// The law's small-strain limit as a closed form of the moduli it is
+    /// built from: the 2D Lamé constants `[λ, μ_sh]` of the linear
+    /// isotropic density `(λ/2)(tr E)² + μ_sh tr(E²)` that
+    /// [`energy_density`](Self::energy_density) reduces to as `E → 0`
+    /// (derived in the law's file). What the moduli probes
+    /// (`latcon-moduli`'s `continuum`) compare a built model with; it
+    /// takes the [`Moduli`], not [`Self::Params`], so that a law reading
+    /// the wrong modulus in [`params`](Self::params) is seen.
+    fn small_strain_lame(moduli: &Moduli) -> [f64; 2];
 }
 
 /// Second Piola–Kirchhoff stress `S = 2 ∂W/∂C` of `law` at `C` (by
@@ -236,10 +246,13 @@ pub enum StretchingLaw {
 /// Constructor of a law's term: mesh, per-face rest positions, moduli.
 pub type LawBuilder = fn(&TriMesh, &[[[f64; 2]; 3]], &Moduli) -> Result<Box<dyn Term>, FemError>;
 
-/// A law's name and constructor, produced by [`StretchingLaw::entry`].
+/// A law's name, constructor and small-strain limit, produced by
+/// [`StretchingLaw::entry`].
 pub struct LawEntry {
     pub name: &'static str,
     pub build: LawBuilder,
+    /// [`MembraneLaw::small_strain_lame`]: `[λ, μ_sh]` of the moduli.
+    pub small_strain_lame: fn(&Moduli) -> [f64; 2],
 }
 
 impl LawEntry {
@@ -258,6 +271,7 @@ impl LawEntry {
         Self {
             name: L::NAME,
             build: build::<L>,
+            small_strain_lame: L::small_strain_lame,
         }
     }
 }
@@ -295,6 +309,12 @@ impl StretchingLaw {
         moduli: &Moduli,
     ) -> Result<Box<dyn Term>, FemError> {
         (self.entry().build)(mesh, face_reference, moduli)
+    }
+
+    /// The law's small-strain Lamé constants `[λ, μ_sh]` for `moduli`
+    /// ([`MembraneLaw::small_strain_lame`]).
+    pub fn small_strain_lame(self, moduli: &Moduli) -> [f64; 2] {
+        (self.entry().small_strain_lame)(moduli)
     }
 }
 

@@ -41,4 +41,9 @@ impl MembraneLaw for NeoHookean {
         let ln_j = det_c(c).ln() * 0.5;
         (c[0] + c[2] - 2.0 - ln_j * 2.0) * (0.5 * p.shear) + ln_j * ln_j * (0.5 * p.lambda)
     }
+
+    /// St Venant–Kirchhoff's to second order (module docs): `λ`, `μ_sh`.
+    fn small_strain_lame(moduli: &Moduli) -> [f64; 2] {
+        [moduli.lame_lambda, moduli.shear]
+    }
 }

@@ -76,6 +76,13 @@ impl MembraneLaw for Skalak {
         let i2 = (e11 + e22) * 2.0 + (e11 * e22 - e12 * e12) * 4.0;
         tr_e2 * p.shear + i2 * i2 * (0.25 * p.shear * p.dilation_parameter())
     }
+
+    /// `μ_sh = G`, `λ = 2Gc = K − G` (module docs), with `G = μ_sh` and
+    /// `K = λ + μ_sh` of the moduli.
+    fn small_strain_lame(moduli: &Moduli) -> [f64; 2] {
+        let (g, k) = (moduli.shear, moduli.bulk());
+        [k - g, g]
+    }
 }
 
 #[cfg(test)]

@@ -52,4 +52,9 @@ impl MembraneLaw for StVenantKirchhoff {
         let tr_e2 = e11 * e11 + e12 * e12 * 2.0 + e22 * e22;
         tr * tr * (0.5 * p.lambda) + tr_e2 * p.shear
     }
+
+    /// Exactly quadratic in `E`: its own `λ`, `μ_sh`.
+    fn small_strain_lame(moduli: &Moduli) -> [f64; 2] {
+        [moduli.lame_lambda, moduli.shear]
+    }
 }
