@@ -34,6 +34,9 @@ pub enum ModuliError {
     /// (the error is the one that measurement keeps).
     #[error("the moduli fit: {0}")]
     Fitted(#[source] &'static ModuliError),
+    /// A continuum model to probe could not be built.
+    #[error("building the continuum model to probe: {0}")]
+    ContinuumModel(#[source] latcon_fem::FemError),
     /// The `fitted` set, scaled to the lattice constants, is not finite.
     #[error("the moduli fit returned non-finite values: {0:?}")]
     NonFinite(Moduli),

@@ -41,6 +41,7 @@
 //! `r0 cos2ψ/R`: `(√3/2)kθ/R²`): `μ = 3√3kθ/4`, `μ̄ = −√3kθ/2` — half the
 //! SI's printed values, which assign one triangle `√3r0²/4` to each point.
 
+pub mod continuum;
 pub mod error;
 pub mod fit;
 pub mod fitted;
