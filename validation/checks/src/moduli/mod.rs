@@ -9,10 +9,16 @@
 //! `μ̄ = −√3kθ/2`, `λ = μ_sh = √3k_l/4` — half the SI's printed bending
 //! values, which assign one triangle `√3r0²/4` to each point.
 //!
+//! The continuum model goes through the same probes (`continuum`): its
+//! measured `μ`, `μ̄`, `λ`, `μ_sh` for every registered discretisation ×
+//! law against the moduli it was built with, counted as
+//! `moduli.continuum.*` rows.
+//!
 //! Files: this one (the results, the parameters from a check scene), `run`
 //! (table, verdicts and series from the measurement), `verdicts`,
-//! `section`, `tests`.
+//! `continuum` (the continuum model's rows and table), `section`, `tests`.
 
+mod continuum;
 mod run;
 mod section;
 mod verdicts;
@@ -71,6 +77,9 @@ pub struct ModuliResults {
     pub table: Vec<ModulusRow>,
     /// The `fitted` moduli set (absolute, for `params.k_l`, `k_theta`).
     pub fitted: Moduli,
+    /// The continuum model through the same probes, every registered
+    /// discretisation × law (`latcon_moduli::continuum`).
+    pub continuum: Vec<latcon_moduli::continuum::ContinuumProbes>,
     pub results: Vec<CheckResult>,
     pub series: Vec<Series>,
     /// Seconds.

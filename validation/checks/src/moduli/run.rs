@@ -1,5 +1,6 @@
-//! The moduli check from the measurement (`latcon_moduli::measure`): the
-//! moduli table, the verdicts and the chart series.
+//! The moduli check from the measurement (`latcon_moduli::measure`, and
+//! `latcon_moduli::continuum` for the continuum model): the moduli table,
+//! the verdicts and the chart series.
 
 use crate::error::CheckError;
 use std::time::Instant;
@@ -130,7 +131,8 @@ pub fn try_run_with(p: &ModuliParams, mutant: Option<Mutant>) -> Result<ModuliRe
         ),
     ];
 
-    let results = results(
+    let continuum = super::continuum::measure(p, mutant)?;
+    let mut results = results(
         p,
         &bending,
         &membrane,
@@ -140,6 +142,7 @@ pub fn try_run_with(p: &ModuliParams, mutant: Option<Mutant>) -> Result<ModuliRe
         mu_s_r * kl,
         mu_s1 * kl,
     );
+    results.extend(super::continuum::results(&continuum));
     let mut series = Vec::new();
     for pr in bending.iter().chain(&membrane).chain([&triangle_probe]) {
         let label = if pr.angle != 0.0 || matches!(pr.kind.as_str(), "cylinder" | "saddle") {
@@ -176,6 +179,7 @@ pub fn try_run_with(p: &ModuliParams, mutant: Option<Mutant>) -> Result<ModuliRe
         membrane_fit,
         table,
         fitted,
+        continuum,
         results,
         series,
         wall_time: t0.elapsed().as_secs_f64(),

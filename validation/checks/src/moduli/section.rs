@@ -48,6 +48,7 @@ pub fn moduli_section(r: &ModuliResults) -> Section {
          check that passes is the corrected one.",
     );
     s = s.with_block(Block::Table(table));
+    s = s.with_block(Block::Table(super::continuum::table(&r.continuum)));
     s = s.with_block(Block::CheckTable(check_rows(&r.results)));
     // fit residuals: |density / (c₂ · amplitude²) − 1| against |amplitude|
     let residual_chart = |keep: &dyn Fn(&CheckSeries) -> bool, title: &str, x_label: &str| {
