@@ -342,19 +342,43 @@ mod tests {
     }
 
     /// The check's mutant reaches the probed model as it reaches a scene
-    /// run's (`continuum_weights`): each continuum-weight mutant fails
-    /// rows, the others (no continuum weights) none.
+    /// run's (`continuum_weights`), at the report's quick sizes: the rows
+    /// each continuum-weight mutant fails (what `docs/mutants.md`'s counts
+    /// gain from these rows), none under the others (no continuum weights;
+    /// `continuum-reference-from-start` changes the rest shapes from a
+    /// start state, which a probe has none of).
     #[test]
     fn the_continuum_weight_mutants_reach_the_probed_model() {
-        let p = small();
+        let p = ModuliParams::quick();
         for m in Mutant::ALL {
-            let declared = latcon_moduli::continuum::probe_moduli(1.0, 1.0);
-            let weighted = continuum_weights(Some(m), declared) != declared;
-            let bad = results(&measure(&p, Some(m)).unwrap())
-                .iter()
+            let bad: Vec<String> = results(&measure(&p, Some(m)).unwrap())
+                .into_iter()
                 .filter(|r| r.verdict != crate::Verdict::Holds)
-                .count();
-            assert_eq!(bad > 0, weighted, "{m}: {bad} rows fail");
+                .map(|r| r.id)
+                .collect();
+            let discs = ["vertex", "shape-operator"];
+            let lame_laws = ["stvk", "neo-hookean", "skalak"];
+            let want = match m {
+                // every row
+                Mutant::ContinuumModuli => {
+                    let mut all = ids(&discs, &["splay", "saddle-splay"]);
+                    for law in StretchingLaw::ALL {
+                        all.push(format!("moduli.continuum.{}.lambda", law.name()));
+                        if law != StretchingLaw::Area {
+                            all.push(format!("moduli.continuum.{}.shear", law.name()));
+                        }
+                    }
+                    all
+                }
+                Mutant::GaussianSignFlipped => ids(&discs, &["saddle-splay"]),
+                Mutant::ContinuumBendingModuliSwapped => ids(&discs, &["splay", "saddle-splay"]),
+                Mutant::ContinuumShearAsAreaModulus => ids(&lame_laws, &["shear"]),
+                _ => Vec::new(),
+            };
+            let (mut bad, mut want) = (bad, want);
+            bad.sort();
+            want.sort();
+            assert_eq!(bad, want, "{m}");
         }
     }
 }
