@@ -45,7 +45,9 @@ pub fn moduli_section(r: &ModuliResults) -> Section {
          isolated triangle (μ_s1). The continuum coefficients are fitted by constrained least squares \
          (clarabel; μ > 0, μ_sh > 0, λ + μ_sh > 0, −2μ < μ̄ < 0); the fit is the `fitted` moduli set. \
          Where the SI's printed value disagrees with the measurement it is listed under errata, and the \
-         check that passes is the corrected one.",
+         check that passes is the corrected one. The continuum model goes through the same probes, for every \
+         registered bending discretisation × membrane law (second table): its measured μ, μ̄ and small-strain \
+         λ, μ_sh against the moduli it was built with (`moduli.continuum.*`).",
     );
     s = s.with_block(Block::Table(table));
     s = s.with_block(Block::Table(super::continuum::table(&r.continuum)));
