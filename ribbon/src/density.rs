@@ -39,22 +39,36 @@ pub fn classical_sadowsky(kappa: f64, tau: f64) -> f64 {
 }
 
 /// The ruling parameter `η` (the rulings are `d − η t`; `η = τ/κ` on a
-/// rectifying developable), regularised where the corrected density
-/// switches to its twist branch.
-///
-/// `η = τ/κ` where `|κ| ≥ |τ|`; where `|τ| > |κ|`, `η = 2r − r³` with
-/// `r = κ/τ ∈ (−1, 1)`: the odd cubic that meets `1/r` with equal value
-/// (`±1`) and slope (`−1`) at `r = ±1`, so `η` is C¹ in `(κ, τ)` away from
-/// the origin, bounded (`|η| ≤ 4√6/9 ≈ 1.089` there) and passes through 0
-/// where `κ` changes sign (a Möbius centreline must: its normal flips). At
-/// `κ = τ = 0` (a flat piece) `η = 0`.
+/// rectifying developable), regularised where the twist dominates: the
+/// default switch `c = 1` ([`DEFAULT_RULING_SWITCH`]) of
+/// [`regularised_ruling_parameter`], where the corrected density switches
+/// to its twist branch.
 pub fn ruling_parameter<D: Scalar>(kappa: D, tau: D) -> D {
+    regularised_ruling_parameter(kappa, tau, DEFAULT_RULING_SWITCH)
+}
+
+/// The default `c` of [`regularised_ruling_parameter`] (scene key
+/// `ribbon.ruling_switch`): `|τ| = |κ|`, the corrected density's switch.
+pub const DEFAULT_RULING_SWITCH: f64 = 1.0;
+
+/// The ruling parameter regularised beyond `|τ| = c|κ|` (`c > 0`).
+///
+/// `η = τ/κ` where `|τ| ≤ c|κ|`; beyond, `η = 2c² r − c⁴ r³` with
+/// `r = κ/τ ∈ (−1/c, 1/c)`: the odd cubic that meets `1/r` with equal value
+/// (`±c`) and slope (`−c²`) at `r = ±1/c`, so `η` is C¹ in `(κ, τ)` away
+/// from the origin, bounded (`|η| ≤ (4√6/9) c ≈ 1.089 c` there) and passes
+/// through 0 where `κ` changes sign (a Möbius centreline must: its normal
+/// flips). At `κ = τ = 0` (a flat piece) `η = 0`. As `c → ∞` it tends to
+/// `τ/κ` wherever `κ ≠ 0` (docs: "The inextensible ribbon" measures the
+/// energy along that limit).
+pub fn regularised_ruling_parameter<D: Scalar>(kappa: D, tau: D, switch: f64) -> D {
     let (k, t) = (kappa.re().abs(), tau.re().abs());
-    if k >= t && k != 0.0 {
+    if t <= switch * k && k != 0.0 {
         tau / kappa
     } else if t != 0.0 {
         let r = kappa / tau;
-        r * 2.0 - r * r * r
+        let c2 = switch * switch;
+        r * (2.0 * c2) - r * r * r * (c2 * c2)
     } else {
         D::from(0.0)
     }
@@ -174,6 +188,35 @@ mod tests {
         }
         assert_eq!(ruling_parameter(0.0, 0.8), 0.0);
         assert_eq!(ruling_parameter(0.0, 0.0), 0.0);
+    }
+
+    /// With switch `c`, `η = τ/κ` up to `|τ/κ| = c` and the cubic meets it
+    /// there with equal value `±c` and slope in κ `−c²/τ`, bounded by
+    /// `(4√6/9) c`. Catches a cubic not rescaled with `c` (`2r − r³`: a jump
+    /// from `c` to `2/c − 1/c³`).
+    #[test]
+    fn regularised_ruling_parameter_is_c1_at_any_switch() {
+        let tau = 0.8;
+        for c in [2.0, 7.5] {
+            for k in [tau / c, -tau / c] {
+                let f = |kk| regularised_ruling_parameter(kk, Dual2_64::from(tau), c);
+                let (a, da, _) = second(f, k * (1.0 + 1e-10));
+                let (b, db, _) = second(f, k * (1.0 - 1e-10));
+                assert!((a - b).abs() < 1e-8 * c && (a - tau / k).abs() < 1e-8 * c);
+                assert!(
+                    (da - db).abs() < 1e-7 * c * c && (da + c * c / tau).abs() < 1e-7 * c * c,
+                    "c = {c}: {da} {db}"
+                );
+            }
+            let peak = (0..=1000)
+                .map(|i| {
+                    let kk = tau / c * i as f64 / 1000.0;
+                    regularised_ruling_parameter(kk, tau, c).abs()
+                })
+                .fold(0.0, f64::max);
+            assert!((peak / c - 4.0 * 6f64.sqrt() / 9.0).abs() < 1e-5, "{peak}");
+            assert_eq!(regularised_ruling_parameter(0.3, 0.5, c), 0.5 / 0.3);
+        }
     }
 
     /// `F` equals `atanh(x)/x` (closed form) on both sides of the series

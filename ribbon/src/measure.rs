@@ -10,7 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::density::ruling_parameter;
+use crate::density::regularised_ruling_parameter;
 use crate::frame::vertex_strains;
 use crate::model::{Closure, RibbonModel};
 
@@ -25,7 +25,8 @@ pub struct NodeStrains {
     pub torsion: f64,
     /// Geodesic curvature `κ_g` (zero up to the penalty's residual).
     pub geodesic_curvature: f64,
-    /// Ruling parameter `η` (regularised `τ/κ`, `crate::density`).
+    /// Ruling parameter `η` (`τ/κ` regularised beyond the spec's
+    /// `ruling_switch`, `crate::density`).
     pub ruling_parameter: f64,
 }
 
@@ -53,7 +54,11 @@ pub fn centreline_strains(model: &RibbonModel, x: &[f64]) -> Vec<NodeStrains> {
                 curvature: s.curvature,
                 torsion: s.torsion,
                 geodesic_curvature: s.geodesic_curvature,
-                ruling_parameter: ruling_parameter(s.curvature, s.torsion),
+                ruling_parameter: regularised_ruling_parameter(
+                    s.curvature,
+                    s.torsion,
+                    spec.ruling_switch,
+                ),
             }
         })
         .collect()

@@ -67,6 +67,15 @@ pub struct RibbonSpec {
     pub bending_stiffness: f64,
     pub closure: Closure,
     pub penalties: Penalties,
+    /// Where Wunderlich's `η` leaves `τ/κ`: `|τ| = c|κ|`
+    /// (`crate::density::regularised_ruling_parameter`; default 1, the
+    /// corrected density's switch; scene key `ribbon.ruling_switch`).
+    #[serde(default = "default_ruling_switch")]
+    pub ruling_switch: f64,
+}
+
+fn default_ruling_switch() -> f64 {
+    crate::density::DEFAULT_RULING_SWITCH
 }
 
 /// Smallest node count: Wunderlich's stencil spans five nodes, and a
@@ -135,6 +144,7 @@ impl RibbonSpec {
             ("penalties.geodesic", self.penalties.geodesic),
             ("penalties.length", self.penalties.length),
             ("penalties.gauge", self.penalties.gauge),
+            ("ruling_switch", self.ruling_switch),
         ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(RibbonError::BadParameter { name, value });
@@ -206,6 +216,7 @@ impl RibbonModel {
                 .collect(),
             length: l,
             width: w,
+            ruling_switch: spec.ruling_switch,
         };
         let geodesic = GeodesicTerm {
             stencils: spec

@@ -10,8 +10,8 @@
 
 use latcon::energy::{Order, StencilShare, Term, TermRole};
 
-use crate::density::{corrected_sadowsky, ruling_parameter, width_factor};
-use crate::frame::vertex_strains;
+use crate::density::{corrected_sadowsky, regularised_ruling_parameter, width_factor};
+use crate::frame::{vertex_strains, VertexStrains};
 use crate::kernel::{evaluate, Kernel};
 use crate::RibbonEnergy;
 use latcon::dual::{dot, normalise, point, sub, Scalar};
@@ -48,10 +48,12 @@ impl Kernel<15> for SadowskyKernel {
 
 /// Wunderlich's density at node `i`: `ℓ Q̄(κ_i, τ_i) F(w η'_i/2)`,
 /// `η'_i = (η_{i+1} − η_{i−1})/(2ℓ)`. Local points `x_{i−2} … x_{i+2}`
-/// (slots 0–4), `d_{i−2} … d_{i+1}` (slots 5–8).
+/// (slots 0–4), `d_{i−2} … d_{i+1}` (slots 5–8); `η` regularised beyond
+/// `|τ| = switch · |κ|`.
 struct WunderlichKernel {
     length: f64,
     width: f64,
+    switch: f64,
 }
 
 impl Kernel<27> for WunderlichKernel {
@@ -59,8 +61,9 @@ impl Kernel<27> for WunderlichKernel {
         let at =
             |a: usize| vertex_strains(&gather(x, [a - 1, a, a + 1], [a + 4, a + 5]), self.length);
         let (before, centre, after) = (at(1), at(2), at(3));
-        let eta_before = ruling_parameter(before.curvature, before.torsion);
-        let eta_after = ruling_parameter(after.curvature, after.torsion);
+        let eta =
+            |s: VertexStrains<D>| regularised_ruling_parameter(s.curvature, s.torsion, self.switch);
+        let (eta_before, eta_after) = (eta(before), eta(after));
         let slope = (eta_after - eta_before) / (2.0 * self.length);
         corrected_sadowsky(centre.curvature, centre.torsion)
             * width_factor(slope * (0.5 * self.width))
@@ -108,6 +111,8 @@ pub struct BendingTerm {
     pub stencils: Vec<Stencil>,
     pub length: f64,
     pub width: f64,
+    /// `c` of `crate::density::regularised_ruling_parameter` (Wunderlich).
+    pub ruling_switch: f64,
 }
 
 /// `(C_g D w/2) Σ_i ℓ κ_g²`: the in-plane curvature held at zero by a
@@ -176,6 +181,7 @@ impl Term for BendingTerm {
                 let k = WunderlichKernel {
                     length: self.length,
                     width: self.width,
+                    switch: self.ruling_switch,
                 };
                 evaluate(&k, signs, x, order, g, h)
             }

@@ -20,6 +20,7 @@ fn minimum(nodes: usize) -> (f64, usize) {
         bending_stiffness: 1.0,
         closure: Closure::Mobius,
         penalties: Penalties::default(),
+        ruling_switch: 1.0,
     })
     .unwrap();
     let start = sadowsky_start(nodes, length, 1.0, 0.5).unwrap();

@@ -19,6 +19,7 @@ fn model(energy: RibbonEnergy, penalties: Penalties, length: f64) -> RibbonModel
         bending_stiffness: D,
         closure: Closure::Mobius,
         penalties,
+        ruling_switch: 1.0,
     })
     .unwrap()
 }

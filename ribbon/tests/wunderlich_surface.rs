@@ -291,6 +291,7 @@ fn crate_energies(arc: &Arclength, nodes: usize) -> (f64, f64) {
             bending_stiffness: STIFFNESS,
             closure: Closure::Orientable,
             penalties: Penalties::default(),
+            ruling_switch: 1.0,
         })
         .unwrap();
         model.bending_energy(&x)

@@ -18,6 +18,7 @@ pub fn spec(energy: RibbonEnergy, nodes: usize, length: f64, closure: Closure) -
         bending_stiffness: D,
         closure,
         penalties: Penalties::default(),
+        ruling_switch: 1.0,
     }
 }
 

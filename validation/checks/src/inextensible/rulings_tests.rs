@@ -84,6 +84,7 @@ fn the_ribbon_angle_is_the_angle_of_its_reconstructed_rulings() {
         bending_stiffness: 1.0,
         closure: Closure::Mobius,
         penalties: Penalties::default(),
+        ruling_switch: 1.0,
     };
     let model = RibbonModel::new(spec).unwrap();
     let start = sadowsky_start(n, length, 1.0, latcon::embed::sadowsky::DEFAULT_RHO).unwrap();
