@@ -44,6 +44,10 @@ pub struct RibbonSceneSpec {
     /// Bending stiffness `D`; default the splay modulus `μ` of
     /// `model.moduli` (lattice-exact: `3√3kθ/4`).
     pub bending_stiffness: Option<f64>,
+    /// Where Wunderlich's ruling parameter leaves `τ/κ`: `|τ| = c|κ|`
+    /// (default 1, `latcon_ribbon::density::regularised_ruling_parameter`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ruling_switch: Option<f64>,
 }
 
 impl Default for RibbonSceneSpec {
@@ -52,6 +56,7 @@ impl Default for RibbonSceneSpec {
             energy: latcon_ribbon::RibbonEnergy::default(),
             nodes: ribbon_nodes(),
             bending_stiffness: None,
+            ruling_switch: None,
         }
     }
 }

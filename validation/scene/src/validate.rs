@@ -333,6 +333,9 @@ fn validate_ribbon(scene: &Scene, source: &str) -> Result<(), SceneError> {
     if let Some(d) = spec.bending_stiffness {
         positive(source, "ribbon.bending_stiffness", d)?;
     }
+    if let Some(c) = spec.ruling_switch {
+        positive(source, "ribbon.ruling_switch", c)?;
+    }
     Ok(())
 }
 

@@ -292,6 +292,12 @@ pub const KEYS: &[KeyInfo] = &[
         Float,
         "finite, > 0 (ribbon model; default the splay modulus μ of model.moduli)"
     ),
+    key!(
+        "ribbon.ruling_switch",
+        None,
+        Float,
+        "finite, > 0 (ribbon model, wunderlich: η = τ/κ up to |τ| = c|κ|, regularised beyond; default 1)"
+    ),
     names_key!(
         "minimiser.method",
         Some("method"),

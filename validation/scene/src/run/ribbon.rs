@@ -168,6 +168,9 @@ pub fn run_ribbon(
         bending_stiffness: 1.0,
         closure: Closure::Mobius,
         penalties: Penalties::default(),
+        ruling_switch: ribbon
+            .ruling_switch
+            .unwrap_or(latcon_ribbon::density::DEFAULT_RULING_SWITCH),
     };
     let model = RibbonModel::new(spec).map_err(|e| RunError::Model(e.to_string()))?;
     let rho = scene
@@ -311,6 +314,9 @@ impl RibbonOutcome {
             c.max_abs_geodesic_curvature,
             c.max_abs_edge_strain
         );
+        if s.model.energy == latcon_ribbon::RibbonEnergy::Wunderlich {
+            out += &ruling_departure_line(&c.nodes, s.model.ruling_switch);
+        }
         if let Some(k) = &c.polyline_counts {
             out += &format!(
                 "\ncentreline (lattice rules): κ {} zeros, {} peaks; τ {} zeros, {} peaks; {} switching points",
@@ -319,6 +325,29 @@ impl RibbonOutcome {
         }
         out
     }
+}
+
+/// Where Wunderlich's regularised `η` leaves `τ/κ`: the nodes beyond the
+/// switch `|τ| = c|κ|` and the largest `|η − τ/κ|` (its node, `τ/κ`, `η`).
+fn ruling_departure_line(nodes: &[latcon_ribbon::NodeStrains], switch: f64) -> String {
+    let beyond = nodes
+        .iter()
+        .filter(|n| n.torsion.abs() > switch * n.curvature.abs())
+        .count();
+    let worst = nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (i, n.torsion / n.curvature, n.ruling_parameter))
+        .filter(|(_, raw, _)| raw.is_finite())
+        .max_by(|a, b| (a.1 - a.2).abs().total_cmp(&(b.1 - b.2).abs()));
+    let mut out = format!(
+        "\nruling parameter: η = τ/κ up to |τ| = {switch}|κ| (ribbon.ruling_switch), regularised at {beyond} of {} nodes",
+        nodes.len()
+    );
+    if let Some((i, raw, eta)) = worst.filter(|w| w.1 != w.2) {
+        out += &format!("; largest |η − τ/κ| at node {i}: τ/κ = {raw:.4}, η = {eta:.4}");
+    }
+    out
 }
 
 /// Writes `<name>.vtu` (the reconstructed developable surface, if the
