@@ -159,6 +159,7 @@ impl Claim {
             pass: self.verdict == Verdict::Holds,
             verdict: self.verdict,
             note: self.reason.clone(),
+            standing: Default::default(),
         }
     }
 }
