@@ -2,11 +2,13 @@
 //! `Ψ_b/k` against the ribbon's at each `a` and `k`, the ratios against
 //! `k`, the fitted exponents, the mesh's share at the smallest `k`, the
 //! finite-width correction against `a`, the ruling angles along the
-//! centreline (lattice against ribbon, after alignment), and the
-//! conclusion computed in [`crate::inextensible::verdicts`].
+//! centreline (lattice against ribbon, after alignment), the published
+//! energy beside ours (one row, its verdict computed from the row's
+//! numbers in [`crate::inextensible::summaries`]), and the conclusion
+//! computed in [`crate::inextensible::verdicts`].
 
 use crate::inextensible::rulings::RulingComparison;
-use crate::inextensible::summaries::speed_points;
+use crate::inextensible::summaries::{published_comparison, speed_points};
 use crate::inextensible::verdicts::{CONVERGENCE_EXPONENT, RULING_MASK_CURVATURE};
 use crate::inextensible::{LatticePoint, LimitResults};
 use crate::sections::check_rows;
@@ -368,6 +370,39 @@ fn speed_table_and_chart(r: &LimitResults) -> (Table, ScatterChart) {
     (table, chart)
 }
 
+/// The published energy beside ours (only when the published `a` was
+/// run): the numbers and the verdict computed from them.
+fn published_table(r: &LimitResults) -> Option<Table> {
+    let c = published_comparison(&r.aspects)?;
+    Some(Table {
+        caption: "A published energy: Starostin & van der Heijden (Nature Materials 2007, supplement §3), \
+                  U = V/(Dw) at w = π/30 (a = 30). Ours converted assuming V = (D/2)∫∫κ₁² dA on width 2w and \
+                  length 2π (U = 4a²/(3√3π)·Ψ_b/k); under that normalisation every closed band has U ≥ 2π. \
+                  The verdict is computed from the numbers in the row."
+            .to_string(),
+        columns: [
+            "realised a",
+            "W∞ (Ψ_b/k)",
+            "U ours (assumed normalisation)",
+            "U published",
+            "bound 2π",
+            "ratio ours/published",
+            "verdict",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: vec![vec![
+            c.aspect_ratio.into(),
+            c.psi_b_over_k.into(),
+            c.ours.into(),
+            c.published.into(),
+            c.bound.into(),
+            c.ratio().into(),
+            c.verdict_text().into(),
+        ]],
+    })
+}
+
 pub fn inextensible_section(r: &LimitResults) -> Section {
     let k_min = r
         .params
@@ -421,6 +456,10 @@ pub fn inextensible_section(r: &LimitResults) -> Section {
         .with_block(Block::Table(lattice_table(r)))
         .with_block(Block::Table(ribbon_table(r)));
     let s = match continuum_table(r) {
+        Some(t) => s.with_block(Block::Table(t)),
+        None => s,
+    };
+    let s = match published_table(r) {
         Some(t) => s.with_block(Block::Table(t)),
         None => s,
     };

@@ -1,6 +1,7 @@
 //! The sentences and chart points beside the verdicts (issue 14 items 3
 //! and 4): the ruling-angle comparison, the continuum, speed against
-//! accuracy, and the published energy's conversion — pure functions of
+//! accuracy, and the published energy's conversion and comparison
+//! ([`PublishedComparison`], its verdict from its numbers) — pure functions of
 //! the measured points, tested on synthetic data (`tests`). The mask
 //! threshold they report is declared with the verdicts
 //! ([`super::verdicts::RULING_MASK_CURVATURE`]).
@@ -307,34 +308,118 @@ pub fn as_published_u(a: f64, psi_b_over_k: f64) -> f64 {
     4.0 * a * a / (3.0 * 3f64.sqrt() * std::f64::consts::PI) * psi_b_over_k
 }
 
-/// The published-energy sentence: our `W∞` at `a = 30` as `U` under the
-/// stated assumption, and why the published value cannot be that `U`
-/// (every closed curve of length `2π` has `∫κ² ds ≥ 2π`, and `Q̄ F ≥ κ²`).
-pub fn published_conclusion(aspects: &[AspectLimit]) -> String {
-    let Some(a) = aspects
+/// Relative agreement the published comparison asks for when it is
+/// comparable at all: our `W∞` is uncertain by ~0.5 % (docs/, "The
+/// inextensible ribbon"), the published value is given to 3 digits.
+pub const PUBLISHED_AGREEMENT: f64 = 0.02;
+
+/// The published energy beside ours, under the normalisation the
+/// conversion assumes ([`as_published_u`]), and a verdict computed from
+/// these numbers alone ([`PublishedComparison::verdict`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PublishedComparison {
+    /// Our realised `a` and Wunderlich `W∞` (`Ψ_b/k`) there.
+    pub aspect_ratio: f64,
+    pub psi_b_over_k: f64,
+    /// Ours as `U`, assuming `V = (D/2)∫∫κ₁² dA` on width `2w`, length `2π`.
+    pub ours: f64,
+    pub published: f64,
+    /// The least `U` any closed band of length `2π` has under that
+    /// normalisation: `∫ Q̄ F ds ≥ ∫ κ² ds ≥ (∫|κ| ds)²/2π ≥ 2π` (Fenchel,
+    /// Cauchy–Schwarz; `Q̄ F ≥ κ²`).
+    pub bound: f64,
+}
+
+/// What the comparison can say.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PublishedVerdict {
+    /// The published value cannot be an energy under the assumed
+    /// normalisation (or ours is not, which would be our bug): the reason.
+    NotComparable(String),
+    /// Within [`PUBLISHED_AGREEMENT`]; the ratio ours/published.
+    Agrees(f64),
+    Disagrees(f64),
+}
+
+impl PublishedComparison {
+    pub fn new(aspect_ratio: f64, psi_b_over_k: f64) -> Self {
+        Self {
+            aspect_ratio,
+            psi_b_over_k,
+            ours: as_published_u(aspect_ratio, psi_b_over_k),
+            published: PUBLISHED_U,
+            bound: 2.0 * std::f64::consts::PI,
+        }
+    }
+
+    pub fn ratio(&self) -> f64 {
+        self.ours / self.published
+    }
+
+    /// From the numbers beside it: not comparable when either value is
+    /// below the bound the assumed normalisation implies, else agrees or
+    /// disagrees by the ratio.
+    pub fn verdict(&self) -> PublishedVerdict {
+        if !(self.ours.is_finite() && self.published.is_finite()) {
+            PublishedVerdict::NotComparable("a value is not finite".into())
+        } else if self.ours < self.bound {
+            PublishedVerdict::NotComparable(format!(
+                "our U = {:.3} is below the bound 2π = {:.3} of the assumed normalisation: our conversion is wrong",
+                self.ours, self.bound
+            ))
+        } else if self.published < self.bound {
+            PublishedVerdict::NotComparable(format!(
+                "the published U = {} is below the bound 2π = {:.3} that every closed band has under the assumed \
+                 normalisation (∫κ² ds ≥ 4π²/L, Q̄F ≥ κ²), so their V or L is normalised otherwise",
+                self.published, self.bound
+            ))
+        } else if (self.ratio() - 1.0).abs() <= PUBLISHED_AGREEMENT {
+            PublishedVerdict::Agrees(self.ratio())
+        } else {
+            PublishedVerdict::Disagrees(self.ratio())
+        }
+    }
+
+    /// The verdict in words (the published row's last column).
+    pub fn verdict_text(&self) -> String {
+        match self.verdict() {
+            PublishedVerdict::NotComparable(why) => format!("not comparable: {why}"),
+            PublishedVerdict::Agrees(r) => {
+                format!(
+                    "agrees: ratio {r:.4} within {PUBLISHED_AGREEMENT} (normalisation inferred)"
+                )
+            }
+            PublishedVerdict::Disagrees(r) => {
+                format!("disagrees: ratio {r:.4}, beyond {PUBLISHED_AGREEMENT} (normalisation inferred)")
+            }
+        }
+    }
+}
+
+/// The comparison at the published `a` (none if that `a` was not run).
+pub fn published_comparison(aspects: &[AspectLimit]) -> Option<PublishedComparison> {
+    let a = aspects
         .iter()
-        .find(|a| (a.nominal - PUBLISHED_A).abs() < 1e-9)
-    else {
+        .find(|a| (a.nominal - PUBLISHED_A).abs() < 1e-9)?;
+    Some(PublishedComparison::new(
+        a.ribbon.aspect_ratio,
+        a.ribbon.wunderlich_limit,
+    ))
+}
+
+/// The published-energy sentence: the numbers of [`published_comparison`]
+/// and its verdict.
+pub fn published_conclusion(aspects: &[AspectLimit]) -> String {
+    let Some(c) = published_comparison(aspects) else {
         return String::new();
     };
-    let u = as_published_u(a.ribbon.aspect_ratio, a.ribbon.wunderlich_limit);
-    let bound = 2.0 * std::f64::consts::PI;
-    let verdict = if PUBLISHED_U < bound {
-        format!(
-            "the published {PUBLISHED_U} is below the bound 2π = {bound:.3} that normalisation implies (∫κ² ds ≥ \
-             4π²/L), so their V or L must be normalised otherwise: the conversion is not verified and no \
-             agreement is claimed"
-        )
-    } else {
-        format!(
-            "against the published {PUBLISHED_U}: ratio {:.3} (normalisation inferred, not verified)",
-            u / PUBLISHED_U
-        )
-    };
     format!(
-        " Published energy: Starostin & van der Heijden (2007) give U = V/(Dw) = {PUBLISHED_U} at w = π/30 \
+        " Published energy: Starostin & van der Heijden (2007) give U = V/(Dw) = {} at w = π/30 \
          (a = 30); assuming V = (D/2)∫∫κ₁² dA on width 2w and length 2π, our Wunderlich W∞ at a = {:.4} is \
-         U = {u:.2}; {verdict}.",
-        a.ribbon.aspect_ratio
+         U = {:.2}; {}.",
+        c.published,
+        c.aspect_ratio,
+        c.ours,
+        c.verdict_text()
     )
 }

@@ -256,6 +256,47 @@ fn the_published_normalisation_gives_a_ring_its_closed_form() {
     }
 }
 
+/// The published row's verdict follows the numbers in it: a published
+/// value below the bound `2π` of the assumed normalisation is not
+/// comparable, one above it is judged by the ratio, and our own value below
+/// the bound is flagged as our bug. Catches the old verdict, decided by
+/// `PUBLISHED_U < 2π` alone (two constants: it would say "not comparable"
+/// for every synthetic row here whatever our number).
+#[test]
+fn the_published_verdict_is_computed_from_the_numbers_beside_it() {
+    use super::summaries::{PublishedComparison, PublishedVerdict, PUBLISHED_U};
+    let pi = std::f64::consts::PI;
+    let real = PublishedComparison::new(30.0222, 0.083585);
+    assert!((real.ours - 18.46).abs() < 0.01, "U = {}", real.ours);
+    assert_eq!(real.published, PUBLISHED_U);
+    assert!(
+        matches!(real.verdict(), PublishedVerdict::NotComparable(ref w) if w.contains("published"))
+    );
+    let with = |published: f64| PublishedComparison { published, ..real };
+    assert_eq!(with(real.ours).verdict(), PublishedVerdict::Agrees(1.0));
+    assert!(matches!(
+        with(1.01 * real.ours).verdict(),
+        PublishedVerdict::Agrees(_)
+    ));
+    assert!(matches!(
+        with(1.1 * real.ours).verdict(),
+        PublishedVerdict::Disagrees(_)
+    ));
+    assert!(matches!(
+        with(0.9 * 2.0 * pi).verdict(),
+        PublishedVerdict::NotComparable(_)
+    ));
+    // our number below the bound: our conversion, not theirs
+    let broken = PublishedComparison {
+        ours: 5.0,
+        published: 7.0,
+        ..real
+    };
+    assert!(
+        matches!(broken.verdict(), PublishedVerdict::NotComparable(ref w) if w.contains("our U"))
+    );
+}
+
 /// Two meshes with `|1 − r| ∝ m^−2` give order 2 from either side of 1;
 /// catches `ln(r_c/r_f)` in place of `ln(|1 − r_c|/|1 − r_f|)` and a
 /// swapped mesh ratio (order −2).
