@@ -45,13 +45,31 @@ fn every_counted_check_fails_under_some_mutant() {
         .collect();
     assert_eq!(mutants.len(), latcon_scene::mutant::Mutant::ALL.len());
 
+    // the counted checks: neither derived nor informational
     let ids: Vec<String> = results["summary"]["rows"]
         .as_array()
         .unwrap()
         .iter()
+        .filter(|r| r["check"]["standing"]["kind"] == "counted")
         .map(|r| r["check"]["id"].as_str().unwrap().to_string())
         .collect();
+    assert_eq!(
+        ids.len() as u64,
+        results["summary"]["checks"].as_u64().unwrap()
+    );
     assert!(ids.len() > 40, "{} checks", ids.len());
+    let physics: Vec<String> = detail["mutants"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| m["target"] != "measurement")
+        .map(|m| m["name"].as_str().unwrap().to_string())
+        .collect();
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/mutants.md"
+    ))
+    .unwrap();
     let mut not_caught = Vec::new();
     for id in &ids {
         let row = &table[id.as_str()];
@@ -60,13 +78,54 @@ fn every_counted_check_fails_under_some_mutant() {
             assert!(row[m.as_str()].is_string(), "{id}: no verdict under {m}");
         }
         let truth = row["none"].as_str().unwrap();
-        if truth == "holds" && !mutants.iter().any(|m| row[m.as_str()] == "fails") {
+        if truth == "holds" && !physics.iter().any(|m| row[m.as_str()] == "fails") {
             not_caught.push(id.clone());
         }
     }
+    // what no physics mutant makes fail, as docs/mutants.md states it (a
+    // paper claim caught only by a measurement mutant is listed there, not
+    // hidden); anything else not caught is an identity, not a check
+    let doc_not_caught = doc_list(&doc, "Not caught by any physics mutant:");
+    assert_eq!(
+        not_caught, doc_not_caught,
+        "counted checks that hold under the true model and under every physics mutant, against docs/mutants.md"
+    );
+
+    // item 1 of issue 25: every counted check has a deviation under every
+    // model, and no two counted checks measure the same number (their
+    // deviations agree to 1e-6 relative, or both are below 1e-10, under
+    // the true model and every mutant)
+    let rows = detail["rows"].as_array().unwrap();
+    let fingerprint = |id: &str| {
+        let r = rows.iter().find(|r| r["id"] == id).unwrap();
+        assert_eq!(r["counted"], true, "{id}");
+        let d = r["deviations"].as_object().unwrap();
+        assert_eq!(d.len(), mutants.len() + 1, "{id}: deviations {d:?}");
+        d.clone()
+    };
+    let same = |a: &serde_json::Value, b: &serde_json::Value| match (a.as_f64(), b.as_f64()) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            (a.abs() <= 1e-10 && b.abs() <= 1e-10) || (a - b).abs() <= 1e-6 * a.abs().max(b.abs())
+        }
+        _ => false,
+    };
+    let prints: Vec<(&String, serde_json::Map<String, serde_json::Value>)> =
+        ids.iter().map(|id| (id, fingerprint(id))).collect();
+    let mut restated = Vec::new();
+    for (i, (a, fa)) in prints.iter().enumerate() {
+        if fa["none"].is_null() {
+            continue; // no number: a claim stated in text
+        }
+        for (b, fb) in &prints[i + 1..] {
+            if fa.keys().all(|k| same(&fa[k], &fb[k])) {
+                restated.push(format!("{a} = {b}"));
+            }
+        }
+    }
     assert!(
-        not_caught.is_empty(),
-        "checks that hold under the true model and under every mutant (identities, not checks): {not_caught:?}"
+        restated.is_empty(),
+        "counted checks that measure the same number (make one a derived row): {restated:?}"
     );
 
     let counted: BTreeSet<&str> = ids.iter().map(String::as_str).collect();
@@ -97,11 +156,6 @@ fn every_counted_check_fails_under_some_mutant() {
 
     // docs/mutants.md's measured table states these counts: each row
     // `| \`name\` | N ...` against this run's catches
-    let doc = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../docs/mutants.md"
-    ))
-    .unwrap();
     let measured = &doc[doc.find("## Measured").expect("a measured section")..];
     for m in detail["mutants"].as_array().unwrap() {
         let name = m["name"].as_str().unwrap();
@@ -142,4 +196,19 @@ fn every_counted_check_fails_under_some_mutant() {
     );
     assert!(md.contains("after the results were seen"), "no rules table");
     assert!(md.contains("Can these checks fail?"));
+}
+
+/// The backquoted ids on the line of `doc`'s measured section that starts
+/// with `label` (none: an empty list).
+fn doc_list(doc: &str, label: &str) -> Vec<String> {
+    let measured = &doc[doc.find("## Measured").expect("a measured section")..];
+    let line = measured
+        .lines()
+        .find(|l| l.starts_with(label))
+        .unwrap_or_else(|| panic!("docs/mutants.md: no line `{label}`"));
+    line.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
 }
