@@ -88,14 +88,16 @@ pub fn scene_checks(o: &RunOutcome) -> Vec<CheckResult> {
     // agreed under every mutant)
     let own = o.final_energies.continuum.as_ref();
     let own_interior = o.scene.model.gaussian_boundary == GaussianBoundary::Interior;
-    let evaluated = own
-        .filter(|c| c.bending == "vertex" && own_interior)
-        .map(|c| ("scene", c));
-    if let (Some(_), Some((which, c))) = (lm.grid, evaluated) {
+    let evaluated = own.filter(|c| c.bending == "vertex" && own_interior);
+    if let (Some(_), Some(c)) = (lm.grid, evaluated) {
         let turning = boundary_turning(lm, &o.x);
         // Σ_interior (2π − Σθ) by discrete Gauss–Bonnet, from the boundary
         let angle_defects = 2.0 * PI * euler - turning;
-        let declared = declared_saddle_splay(o, which).filter(|m| *m != 0.0);
+        let declared = o
+            .model
+            .continuum_record()
+            .map(|r| r.moduli.moduli.saddle_splay)
+            .filter(|m| *m != 0.0);
         // skipped where the interior ∫K vanishes (a cylinder): the weight
         // is then not measurable from this shape
         if let Some(mu_bar) = declared.filter(|_| angle_defects.abs() >= 1e-6 * 2.0 * PI) {
@@ -103,8 +105,7 @@ pub fn scene_checks(o: &RunOutcome) -> Vec<CheckResult> {
                 CheckResult::compare(
                     id("gaussian-weight"),
                     format!(
-                        "Weight of the built Gaussian term, E_K / Σ_interior angle defects ({} model, {} moduli)",
-                        if which == "scene" { "the scene's" } else { "cross-evaluated" },
+                        "Weight of the built Gaussian term, E_K / Σ_interior angle defects (the scene's model, {} moduli)",
                         c.moduli
                     ),
                     "the declared μ̄: E_K = μ̄ Σ_interior (2π − Σθ), the angle defects from discrete Gauss–Bonnet, 2πχ − Σ_boundary (π − Σθ)",
@@ -143,29 +144,6 @@ pub fn scene_checks(o: &RunOutcome) -> Vec<CheckResult> {
         );
     }
     out
-}
-
-/// `μ̄` as declared for the scene's own model (`which = "scene"`) or a named
-/// cross-evaluation set (`si`, `lattice-exact`), from the moduli tables, not
-/// from the built model.
-fn declared_saddle_splay(o: &RunOutcome, which: &str) -> Option<f64> {
-    let (kl, kt) = (
-        o.model.lattice.spring_stiffness,
-        o.model.lattice.bending_stiffness,
-    );
-    match which {
-        "scene" => o
-            .model
-            .continuum_record()
-            .map(|r| r.moduli.moduli.saddle_splay),
-        "si" => Some(latcon_fem::ModuliSet::Si.moduli(kl, kt).saddle_splay),
-        "lattice-exact" => Some(
-            latcon_fem::ModuliSet::LatticeExact
-                .moduli(kl, kt)
-                .saddle_splay,
-        ),
-        _ => None,
-    }
 }
 
 fn declared_splay(o: &RunOutcome) -> f64 {
