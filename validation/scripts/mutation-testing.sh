@@ -15,7 +15,8 @@
 #     this script records from the unmutated tree first; a mutant is killed
 #     when one of them stops holding;
 #   * runs the samples in batches of BATCH mutants (default 5), one
-#     cargo-mutants invocation per batch, -j 1, appending each mutant's
+#     cargo-mutants invocation per batch, one mutant at a time (--in-place
+#     runs them one by one, as -j 1 would), appending each mutant's
 #     outcome to validation/scripts/mutation-results/<oracle>/outcomes.tsv
 #     (name, file, outcome, build s, test s) and what killed it to
 #     .../<oracle>/evidence.tsv. A rerun skips every mutant already in
@@ -133,16 +134,21 @@ oracle_args() {
 # Runs the mutants named in file $2 with oracle $1 into output dir $3.
 run_batch() {
     local oracle="$1" batch="$2" out="$3"
-    local -a re=()
+    local -a re=() only=()
     while IFS= read -r r; do re+=(-F "$r"); done < <(python3 "$helper" regexes "$batch")
+    # cargo-mutants 27.1 applies -F/-E to every genre but "delete field"
+    # (StructField) mutants, which only --file limits: name just the
+    # batch's files, so those come along only with a batch in their file
+    # (recorded, not counted: the score counts the sample's names)
+    while IFS= read -r f; do only+=(-f "$f"); done < <(cut -d: -f1 "$batch" | sort -u)
     prepare_tree
     rm -rf "$out"
     local rc=0
     # shellcheck disable=SC2046 # oracle_args is a list of options
     (cd "$tree" && LATCON_REPORT_ORACLE="$results/true-model-holds.txt" \
-        cargo mutants --workspace --in-place --baseline skip -j 1 --no-shuffle \
+        cargo mutants --workspace --in-place --baseline skip --no-shuffle \
         --build-timeout "$BUILD_TIMEOUT" --colors never -o "$out" \
-        "${files[@]}" "${re[@]}" $(oracle_args "$oracle")) >&2 || rc=$?
+        "${only[@]}" "${re[@]}" $(oracle_args "$oracle")) >&2 || rc=$?
     git -C "$tree" reset --quiet --hard "$(commit_under_test)"
     # 0 all caught, 2 some missed, 3 some timed out; others are errors
     case "$rc" in
