@@ -205,4 +205,30 @@ mod tests {
         assert_eq!(h.get(1, 0), 5.0);
         assert_eq!(h.get((1usize << 32) + 1, 0), 0.0);
     }
+
+    /// `asymmetry` is `max |a_rc − a_cr|` over the pattern: 0 for a
+    /// symmetric matrix, 3 for a 2 × 2 one with off-diagonals 5 and 2, and a
+    /// one-sided entry counts against the missing zero. Fails for a loop
+    /// that visits no entries (the cargo-mutants survivor
+    /// `sparse.rs:172:54`, `c + 1 → c * 1`: always 0; shown: 0 for 3).
+    #[test]
+    fn asymmetry_is_the_largest_difference_of_transposed_entries() {
+        let matrix = |values: Vec<f64>| SymmetricCsc {
+            n: 2,
+            col_ptr: vec![0, 2, 4].into(),
+            row_idx: SymmetricCsc::row_indices([0, 1, 0, 1]),
+            values,
+            diag: vec![0, 3].into(),
+        };
+        assert_eq!(matrix(vec![1.0, 5.0, 5.0, 2.0]).asymmetry(), 0.0);
+        assert_eq!(matrix(vec![1.0, 5.0, 2.0, 2.0]).asymmetry(), 3.0);
+        let one_sided = SymmetricCsc {
+            n: 2,
+            col_ptr: vec![0, 2, 3].into(),
+            row_idx: SymmetricCsc::row_indices([0, 1, 1]),
+            values: vec![1.0, -4.0, 2.0],
+            diag: vec![0, 2].into(),
+        };
+        assert_eq!(one_sided.asymmetry(), 4.0);
+    }
 }
