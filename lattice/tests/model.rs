@@ -279,3 +279,16 @@ fn each_spring_is_weighted_by_its_relative_stiffness() {
     assert!(r.gradient_error < 1e-6, "{r:?}");
     assert!(r.hessian_error < 1e-6, "{r:?}");
 }
+
+/// Stretchability `k = kθ/(w²k_l)` (paper eq. nondimParam_01) at values
+/// where it is none of 0, ±1: `0.3/(0.5² · 2) = 0.6`, and the paper's
+/// units (`w = 1`, `k_l = 1`) give back `k`. Fails for a formula with
+/// `w` to the first power (1.2), `k_l` in the numerator (2.4), or a
+/// constant (the cargo-mutants survivor `model.rs:80:9`).
+#[test]
+fn stretchability_is_k_theta_over_width_squared_times_k_l() {
+    let k = LatticeModel::new(2.0, 0.3).stretchability(0.5);
+    assert!((k - 0.6).abs() < 1e-15, "{k}");
+    let paper = LatticeModel::from_stretchability(1e-3).stretchability(1.0);
+    assert!((paper - 1e-3).abs() < 1e-18, "{paper}");
+}

@@ -322,3 +322,38 @@ fn sequential_and_batched_gradients_agree_bit_for_bit() {
     };
     assert_eq!(in_pool(1), in_pool(2));
 }
+
+/// `project_psd` clamps the eigenvalues and rebuilds `V Λ Vᵀ`: a rotated
+/// `diag(2, −1)` projects to the same rotation of `diag(2, 0)` (and, for a
+/// negative-weight term, of `diag(0, −1)`), a PSD block is left alone. The
+/// expected matrices are written from the rotation by hand. Fails for a
+/// rebuild that is not `V Λ Vᵀ` (the cargo-mutants survivor
+/// `assembly.rs:680:69`, `V·Λ + Vᵀ`) or a clamp on the wrong side.
+#[test]
+fn psd_projection_clamps_the_eigenvalues_of_a_rotated_block() {
+    let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    // R diag(a, b) Rᵀ with R = [[c, −s], [s, c]]
+    let rotated = |a: f64, b: f64| {
+        [
+            a * c * c + b * s * s,
+            (a - b) * c * s,
+            (a - b) * c * s,
+            a * s * s + b * c * c,
+        ]
+    };
+    for (sign, expected) in [(1.0, rotated(2.0, 0.0)), (-1.0, rotated(0.0, -1.0))] {
+        let mut h = rotated(2.0, -1.0);
+        super::project_psd(&mut h, 2, sign);
+        for (got, want) in h.iter().zip(&expected) {
+            assert!(
+                (got - want).abs() < 1e-14,
+                "sign {sign}: {h:?} vs {expected:?}"
+            );
+        }
+    }
+    let mut psd = rotated(3.0, 0.5);
+    super::project_psd(&mut psd, 2, 1.0);
+    for (got, want) in psd.iter().zip(&rotated(3.0, 0.5)) {
+        assert!((got - want).abs() < 1e-14);
+    }
+}
