@@ -94,9 +94,9 @@ pub const PATCH_SIDES: [usize; 3] = [3, 4, 5];
 ///   is left is the first omitted term, `~x⁶` relative to `c₂` at `x ≤ 0.1`
 ///   (`≲ 1e-6` for coefficients of order one), and the round-off of the
 ///   second difference amplified by the extrapolation
-///   (`crate::fit::extrapolation_gain`). Measured (`tests`): ≤ 3.5e-9
-///   (the shape operator's saddles), ≤ 1.3e-9 otherwise, at the quick and
-///   default sizes; the order of the discretisation error in `x` is 2.
+///   (`crate::fit::extrapolation_gain`). Measured (`tests`): `μ̄` of the
+///   shape operator 2.6e-9 (quick sizes) and 9.1e-9 (default), everything
+///   else ≤ 4.2e-9; the order of the discretisation error in `x` is 2.
 ///
 /// The lattice check's fit tolerance is the same number for the same
 /// reason (`latcon-checks`' `FIT_TOLERANCE`); a wrong modulus is off by

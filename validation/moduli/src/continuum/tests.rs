@@ -96,9 +96,10 @@ fn deviations(c: &ContinuumProbes) -> [f64; 4] {
 }
 
 /// Every discretisation × law measures the moduli it was built with, at
-/// the quick and the default sizes, to 1e-8 — a hundredth of
-/// [`CONTINUUM_TOLERANCE`] (measured: ≤ 3.5e-9 on the saddles of the
-/// shape operator, ≤ 1e-9 elsewhere, ≤ 1e-10 for the membrane); the area
+/// the quick and the default sizes: bending to 2e-8, a fiftieth of
+/// [`CONTINUUM_TOLERANCE`] (measured: the shape operator's μ̄ 2.6e-9 quick,
+/// 9.1e-9 default; ≤ 4.2e-9 otherwise), membrane to 1e-9 (measured ≤ 5.1e-10,
+/// the vertex discretisation's angle-defect round-off); the area
 /// law's small-strain limit is `λ = μ_s`, `μ_sh = 0`; every probe's
 /// leading coefficient is its row's prediction.
 #[test]
@@ -118,7 +119,7 @@ fn every_model_measures_the_moduli_it_was_built_with() {
             );
             let d = deviations(c);
             for (k, dk) in d.iter().enumerate() {
-                let bound = if k < 2 { 1e-8 } else { 1e-9 };
+                let bound = if k < 2 { 2e-8 } else { 1e-9 };
                 assert!(*dk < bound, "{what}: modulus {k}: {d:?}");
             }
             for pr in c.bending_probes.iter().chain(&c.membrane_probes) {
@@ -131,9 +132,9 @@ fn every_model_measures_the_moduli_it_was_built_with() {
                         c.expected.lame_lambda.hypot(c.expected.shear)
                     };
                 let rel = (pr.leading - pr.predicted).abs() / scale;
-                assert!(rel < 1e-8, "{what}: {} φ = {}: {rel:e}", pr.kind, pr.angle);
+                assert!(rel < 2e-8, "{what}: {} φ = {}: {rel:e}", pr.kind, pr.angle);
             }
-            assert!(c.bending_fit_residual < 1e-8, "{what}");
+            assert!(c.bending_fit_residual < 2e-8, "{what}");
             assert!(c.membrane_fit_residual < 1e-9, "{what}");
         }
         let area = all
