@@ -39,19 +39,32 @@ pub(crate) fn analyse(
         .filter(|r| r.sweep.starts_with("failures-"))
         .collect();
     let (main_claims, stand_ins) = with_stand_ins(&main, &failure_rows);
-    let mut k6: Vec<&CaseRow> = main_claims.clone();
+    // the paper's claims rest on the paper-resolution sweep where there is
+    // one (its bands have no stand-ins: no other minimiser runs on them)
+    let resolved = of(rows, "paper-resolution");
+    let claim_rows = if resolved.is_empty() {
+        main_claims.clone()
+    } else {
+        resolved
+    };
+    let mut k6: Vec<&CaseRow> = claim_rows.clone();
     k6.extend(conv_rows.iter().copied());
     let conv = convergence::study(&conv_rows, plan.convergence_a);
-    let mut claims = claims::evaluate_all(&main_claims, &k6, Some(&conv), mutant);
+    let mut claims = claims::evaluate_all(&claim_rows, &k6, Some(&conv), mutant);
     // C14: every lattice equilibrium of every start and minimiser
     let c14_rows: Vec<&CaseRow> = rows
         .iter()
         .filter(|r| r.model == SweepModel::Lattice)
         .filter(|r| r.sweep == "main" || r.sweep == "twisted" || r.sweep.starts_with("failures-"))
         .collect();
-    claims.push(claims::metastable(
-        &c14_rows,
-        &branches::band_states(&branches),
+    let c14_bands: Vec<&CaseRow> = c14_rows
+        .iter()
+        .copied()
+        .filter(|r| r.k >= claims::metastable::K_LARGE)
+        .collect();
+    claims.push(claims::resolution::at_paper_resolution(
+        claims::metastable(&c14_rows, &branches::band_states(&branches)),
+        claims::resolution::coarsest(&c14_bands),
     ));
     let lattice_rows: Vec<&CaseRow> = rows
         .iter()

@@ -8,11 +8,17 @@
 //! | sweep | quick | default | full |
 //! |---|---|---|---|
 //! | `main`: lattice, Sadowsky-type start, Newton | `a ∈ {π, 2π}`, `k ∈ {1e-6, 1e-3, 1e-1}`, `m = 4` | paper grid (37), `m = 8` | paper grid, `m = 8, 16` |
+//! | `paper-resolution`: lattice, Sadowsky-type start, Newton | – | paper grid, `m` per `a` with `N_l > 173` ([`Resolution::Converged`]: `m = 64, 32, 16, 12, 8`) | same |
 //! | `twisted`: lattice, twisted-annulus start, Newton | `a = 2π`, `k ∈ {1e-3, 1e-1}`, `m = 4` | reduced grid (12), `m = 8` | paper grid, `m = 8, 16` |
 //! | `continuum`: both continuum models (StVK), Newton | quick `main` axes, Sadowsky | reduced grid, `m = 8`, Sadowsky | paper grid, `m = 8, 16`, both starts |
 //! | `convergence`: lattice, Sadowsky, Newton | `a = π`, `k = 1e-3`, `m = 4, 8, 12` | `a = 4π`, `k ∈ {1e-6, 1e-3, 1e-1}`, `m = 8, 16, 24, 32, 40` (`N_l = 87 … 435`) | same |
 //! | `speed-<cg, fire, lbfgs>` | `a = π`, `k = 1e-3`, `m = 4, 8` | `a = 4π`, three `k`, `m = 8, 16` | `m = 8, 16, 24` |
 //! | `failures-<cg, fire, lbfgs>` (no history) | `main` axes | paper grid, `m = 8` | paper grid, `m = 8` |
+//!
+//! The paper's claims rest on `paper-resolution` where it exists (the
+//! paper's results are for `173 < N_l < 347`, SI §2); at `quick` they rest
+//! on `main` and are inconclusive at that resolution
+//! ([`crate::claims::resolution`]).
 //!
 //! Newton's points of the speed study are the convergence sweep's runs on
 //! every mesh but the finest (the reference), and Newton's failure map is the `main` sweep
@@ -64,6 +70,8 @@ impl StudySize {
 #[serde(rename_all = "snake_case")]
 pub enum Role {
     Main,
+    /// The main sweep's grid at the paper's resolution (the claims').
+    PaperResolution,
     Twisted,
     Continuum,
     Convergence,
@@ -196,6 +204,22 @@ pub fn plan(size: StudySize) -> Plan {
         None,
         options(lattice, sadowsky, g, main_resolution, c, vec![]),
     );
+    if size != StudySize::Quick {
+        add(
+            "paper-resolution",
+            Role::PaperResolution,
+            "newton",
+            None,
+            options(
+                lattice,
+                sadowsky,
+                GridChoice::Paper,
+                Resolution::Converged,
+                None,
+                vec![],
+            ),
+        );
+    }
     let (g, c) = sub_axes("study-twisted");
     add(
         "twisted",
@@ -299,6 +323,19 @@ mod tests {
         for size in [StudySize::Quick, StudySize::Default, StudySize::Full] {
             let p = plan(size);
             let keys: Vec<&str> = p.sweeps.iter().map(|s| s.key.as_str()).collect();
+            let resolved: &[&str] = if size == StudySize::Quick {
+                &[]
+            } else {
+                &["paper-resolution"]
+            };
+            let keys: Vec<&str> = keys.into_iter().filter(|k| !resolved.contains(k)).collect();
+            assert_eq!(
+                p.sweeps
+                    .iter()
+                    .filter(|s| s.role == Role::PaperResolution)
+                    .count(),
+                resolved.len()
+            );
             assert_eq!(
                 keys,
                 [
@@ -340,6 +377,7 @@ mod tests {
                 }
                 StudySize::Default => {
                     assert_eq!(count("main"), 37);
+                    assert_eq!(count("paper-resolution"), 37);
                     assert_eq!(count("twisted"), 12);
                     assert_eq!(count("continuum"), 24);
                     assert_eq!(count("convergence"), 15);
@@ -353,6 +391,44 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The paper-resolution bands against hand values: `m` the fewest even
+    /// rows with `N_l = round(a√3m/2) > 173` (π: m = 62 gives 168.7 → 169,
+    /// 64 gives 174.1; 6π: m = 10 gives 163.2, 12 gives 195.9 → 196).
+    /// Fails for odd `m` (6π would take 11: 179.6) and for the grid's own
+    /// rows (m = 8 everywhere). (`≥ 173` instead of `> 173` gives the same
+    /// rows on this grid; the claims' side of that boundary is tested in
+    /// `claims::resolution`.)
+    #[test]
+    fn the_paper_resolution_sweep_has_the_fewest_rows_with_n_l_above_173() {
+        let p = plan(StudySize::Default);
+        let s = p
+            .sweeps
+            .iter()
+            .find(|s| s.role == Role::PaperResolution)
+            .unwrap();
+        let sw = Sweep::build("mobius", s.options.clone()).unwrap();
+        let expected = [
+            (1u32, 64usize, 174usize),
+            (2, 32, 174),
+            (4, 16, 174),
+            (6, 12, 196),
+            (8, 8, 174),
+        ];
+        for c in &sw.cases {
+            let (_, m, n_l) = expected
+                .iter()
+                .find(|e| e.0 == c.axes.a_pi)
+                .copied()
+                .unwrap();
+            assert_eq!(c.axes.m, m, "{}", c.id);
+            let size =
+                latcon::mesh::StripSize::from_aspect_ratio(c.axes.a_requested, m, 1.0).unwrap();
+            assert_eq!(size.per_row, n_l, "{}", c.id);
+        }
+        let at = |a| sw.cases.iter().filter(|c| c.axes.a_pi == a).count();
+        assert_eq!([at(1), at(2), at(4), at(6), at(8)], [9, 7, 7, 7, 7]);
     }
 
     #[test]

@@ -111,7 +111,9 @@ pub enum Command {
         /// minutes on 2 cores) or a tiny one for tests.
         #[arg(long, value_enum, default_value_t = sweep::GridChoice::Reduced)]
         grid: sweep::GridChoice,
-        /// Mesh resolution: paper-like (m = 8), fine (m = 16) or both.
+        /// Mesh resolution: paper-like (m = 8), fine (m = 16), both, or
+        /// converged (at each a the fewest rows with N_l > 173, the paper's
+        /// converged range).
         #[arg(long, value_enum, default_value_t = sweep::Resolution::Paper)]
         resolution: sweep::Resolution,
         /// Models, comma-separated: lattice, continuum-lattice-exact, continuum-si.

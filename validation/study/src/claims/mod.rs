@@ -18,6 +18,11 @@
 //!   definition and in the declared table of [`super::rules`], which says
 //!   when each was set (not all before the first results).
 //!
+//! * **resolution**: the paper's results are for `173 < N_l < 347` (SI
+//!   §2); a paper claim evaluated on coarser bands is inconclusive at this
+//!   resolution ([`resolution`]; the default report's `paper-resolution`
+//!   sweep is in that range, `quick` is not).
+//!
 //! Not a claim: main §3.2's "Ψ decreases monotonically as k increases"
 //! (read as `Ψ/k`, what Fig. Moebius_energy plots) is an identity for
 //! minima on one branch (`d(Ψ/k)/dk = −Ψ_s/k² ≤ 0`, and `Ψ(k₂)/k₂ ≤
@@ -89,6 +94,7 @@ pub mod metastable;
 #[cfg(test)]
 mod metastable_tests;
 mod models;
+pub mod resolution;
 mod shape;
 #[cfg(test)]
 mod tests;
@@ -270,17 +276,26 @@ pub fn evaluate_all(
             .and_then(|s| s.limit)
             .map(|l| (c.a_pi, l))
     });
+    use resolution::{at_paper_resolution as at, coarsest, coarsest_finest};
+    let all = coarsest(main);
+    let of = |keep: fn(&CaseRow) -> bool| {
+        let rows: Vec<&CaseRow> = main.iter().copied().filter(|r| keep(r)).collect();
+        coarsest(&rows)
+    };
+    let at_pi = of(|r| r.a_pi == 1);
+    let at_k6 = of(|r| same_k(r.k, 1e-6));
+    let k6_rows: Vec<&CaseRow> = k6.iter().copied().filter(|r| same_k(r.k, 1e-6)).collect();
     vec![
-        psi_s_fraction(k6, limit),
-        psi_decreases_with_a(main, mutant),
-        psi_increases_with_a(main),
-        centreline_counts(main),
+        at(psi_s_fraction(k6, limit), coarsest_finest(&k6_rows)),
+        at(psi_decreases_with_a(main, mutant), all),
+        at(psi_increases_with_a(main), all),
+        at(centreline_counts(main), at_k6),
         mesh_converged(convergence),
-        self_intersecting_at_pi(main),
-        flat_annulus_at_pi(main),
-        bending_agreement(main, ModuliUsed::LatticeExact),
-        bending_agreement(main, ModuliUsed::Si),
-        area_stretch_below_lattice(main),
+        at(self_intersecting_at_pi(main), at_pi),
+        at(flat_annulus_at_pi(main), at_pi),
+        at(bending_agreement(main, ModuliUsed::LatticeExact), all),
+        at(bending_agreement(main, ModuliUsed::Si), all),
+        at(area_stretch_below_lattice(main), all),
         stvk_closes_gap(main),
     ]
 }

@@ -79,6 +79,28 @@ pub enum Resolution {
     Fine,
     /// Both.
     Both,
+    /// The paper's converged range: at each `a` the fewest rows (even,
+    /// for the Möbius band) whose centreline has `N_l > 173` points
+    /// ([`PAPER_N_L`], SI §2): `m = 64, 32, 16, 12, 8` at `a = π, 2π, 4π,
+    /// 6π, 8π`. The grid's own row counts are not used.
+    Converged,
+}
+
+/// The paper's range of centreline points, `173 < N_l < 347` (SI §2:
+/// "a choice of N_l in the range 173 < N_l < 347 produces converged
+/// results"); its claims are about bands in this range.
+pub const PAPER_N_L: [usize; 2] = [173, 347];
+
+/// The fewest even rows `m` whose strip of aspect ratio `a_pi·π` has
+/// `N_l = round(a√3m/2) > PAPER_N_L[0]` (the [`Resolution::Converged`]
+/// rows).
+pub fn converged_rows(a_pi: u32) -> usize {
+    let a = a_pi as f64 * std::f64::consts::PI;
+    let n_l = |m: usize| (a * 3f64.sqrt() * m as f64 / 2.0).round() as usize;
+    (1..)
+        .map(|h| 2 * h)
+        .find(|&m| n_l(m) > PAPER_N_L[0])
+        .expect("N_l grows with m")
 }
 
 impl Resolution {
@@ -87,16 +109,19 @@ impl Resolution {
             Resolution::Paper => "paper",
             Resolution::Fine => "fine",
             Resolution::Both => "both",
+            Resolution::Converged => "converged",
         }
     }
 
-    /// The row counts this resolution picks from `grid`.
-    pub fn rows(self, grid: GridChoice) -> Vec<usize> {
+    /// The row counts this resolution picks from `grid` at aspect ratio
+    /// `a_pi·π`.
+    pub fn rows_at(self, grid: GridChoice, a_pi: u32) -> Vec<usize> {
         let [paper, fine] = grid.rows();
         match self {
             Resolution::Paper => vec![paper],
             Resolution::Fine => vec![fine],
             Resolution::Both => vec![paper, fine],
+            Resolution::Converged => vec![converged_rows(a_pi)],
         }
     }
 }

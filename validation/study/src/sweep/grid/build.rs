@@ -143,6 +143,9 @@ impl Sweep {
                     let mut a_values: Vec<u32> = pairs.iter().map(|p| p.1).collect();
                     a_values.dedup();
                     for a in a_values {
+                        if !options.rows_at(a).contains(&m) {
+                            continue;
+                        }
                         for &(k, _) in pairs.iter().filter(|p| p.1 == a) {
                             // the case as `--set` arguments (recorded and
                             // fingerprinted; the scene is built as a value)

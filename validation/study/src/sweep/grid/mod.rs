@@ -38,8 +38,8 @@ mod tests;
 use serde::{Deserialize, Serialize};
 
 pub use self::axes::{
-    axis_value, parse_model, parse_start, AxisName, AxisValue, GridChoice, ModelChoice, Resolution,
-    StartChoice, SweepModel, MODELS, STARTS,
+    axis_value, converged_rows, parse_model, parse_start, AxisName, AxisValue, GridChoice,
+    ModelChoice, Resolution, StartChoice, SweepModel, MODELS, PAPER_N_L, STARTS,
 };
 pub use self::build::{a_slug, fnv1a64, k_slug};
 pub use self::options::{CustomAxes, SweepOptions};

@@ -52,12 +52,23 @@ impl SweepOptions {
         }
     }
 
-    /// The row counts `m` of the sweep.
-    pub fn rows(&self) -> Vec<usize> {
+    /// The row counts `m` of the sweep at aspect ratio `a_pi·π`.
+    pub fn rows_at(&self, a_pi: u32) -> Vec<usize> {
         match &self.custom {
             Some(c) => dedup(&c.rows),
-            None => self.resolution.rows(self.grid),
+            None => self.resolution.rows_at(self.grid, a_pi),
         }
+    }
+
+    /// Every row count `m` of the sweep, in the order of the first `a`
+    /// that uses each.
+    pub fn rows(&self) -> Vec<usize> {
+        let all: Vec<usize> = self
+            .pairs()
+            .iter()
+            .flat_map(|p| self.rows_at(p.1))
+            .collect();
+        dedup(&all)
     }
 
     /// The grid's name: the named grid's, or the custom axes'.
