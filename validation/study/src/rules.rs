@@ -15,6 +15,7 @@ use serde::Serialize;
 
 use super::branches::BRANCH_EQUILIBRIUM;
 use super::claims::metastable::{K_LARGE, PSI_DISTINCT};
+use super::claims::resolution::PAPER_N_L;
 use super::claims::{
     k_agree, AGREE, CONVERGED_CURVE, CONVERGED_ENERGY, CONVERGED_SHAPE, FLAT, HOLE, K_C,
     PSI_S_FRACTION_BAND, STRETCH_AGREE,
@@ -109,6 +110,17 @@ pub fn rules() -> Vec<Rule> {
             used_by: "all claims on the main sweep",
             origin: "introduced when Newton stalled at a = π, k = 1; it turned mobius.psi-decreases-with-k from inconclusive into holds",
             set: "after the results were seen (4517b4a, 2026-12-14)",
+            timing: Timing::AfterResults,
+        },
+        Rule {
+            name: "paper resolution",
+            value: format!(
+                "a paper claim on bands with N_l ≤ {} is inconclusive at this resolution (the paper's {} < N_l < {})",
+                PAPER_N_L[0], PAPER_N_L[0], PAPER_N_L[1]
+            ),
+            used_by: "all paper claims but mobius.mesh-converged (mobius.stvk-closes-gap is the study's own)",
+            origin: "the range is the paper's (SI §2); the rule was asked for by issue 25",
+            set: "after quick's verdicts at N_l = 11 and 22 had been seen (issue 25, 2026-12-25)",
             timing: Timing::AfterResults,
         },
         Rule {
