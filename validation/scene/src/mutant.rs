@@ -14,7 +14,8 @@
 //! ([`perturb_mesh`]), the weights a continuum model is built with
 //! ([`continuum_weights`]), the lattice energies' split ([`lattice_split`]),
 //! the point a minimiser hands back ([`MinimiserObserver`], through the
-//! core's `Observer::returned_point`), the study's series order
+//! core's `Observer::returned_point`), the Hessians Newton solves with
+//! ([`MinimisedObjective`], a wrapper around the model's energy), the study's series order
 //! ([`reverses_study_axes`]). The core and the model crates hold no mutant
 //! state and know no mutant; `None` everywhere is the true model.
 
@@ -94,6 +95,10 @@ pub enum Mutant {
     /// The springs across the Möbius seam emitted twice by the generator
     /// that identifies the seam.
     MobiusSeamSpringDuplicated,
+    /// Newton's step solve uses the Hessian of the stretching terms only
+    /// (a term missing from the Hessian assembly; the energy and gradient
+    /// stay right): [`MinimisedObjective`].
+    NewtonHessianWithoutBending,
 }
 
 /// What a mutant breaks. Only the first two are physics: a check that
@@ -131,7 +136,7 @@ impl MutantTarget {
 
 impl Mutant {
     /// Every mutant, in the order reports list them.
-    pub const ALL: [Mutant; 21] = [
+    pub const ALL: [Mutant; 22] = [
         Mutant::AngularStiffness,
         Mutant::AngularStiffnessAlongX,
         Mutant::SpringRestLength,
@@ -153,13 +158,14 @@ impl Mutant {
         Mutant::BoundarySpringsHalfStiffness,
         Mutant::SpringEnergyFactorTwo,
         Mutant::MobiusSeamSpringDuplicated,
+        Mutant::NewtonHessianWithoutBending,
     ];
 
     /// The physics mutants written down (docs/mutants.md, "Physics
     /// mutants, defined before their first run") before any was run: the
     /// report counts which checks catch them, and none of them is required
     /// to be caught.
-    pub const DEFINED_BEFORE_RUN: [Mutant; 9] = [
+    pub const DEFINED_BEFORE_RUN: [Mutant; 10] = [
         Mutant::BoundaryTripletsDropped,
         Mutant::SpringRestLengthsFromStart,
         Mutant::ContinuumReferenceFromStart,
@@ -169,6 +175,7 @@ impl Mutant {
         Mutant::BoundarySpringsHalfStiffness,
         Mutant::SpringEnergyFactorTwo,
         Mutant::MobiusSeamSpringDuplicated,
+        Mutant::NewtonHessianWithoutBending,
     ];
 
     /// What the mutant breaks. `area-one-triangle-per-point` halves the
@@ -180,9 +187,9 @@ impl Mutant {
             Mutant::AreaOneTrianglePerPoint
             | Mutant::BendingTermMisclassified
             | Mutant::StudyAxesReversed => MutantTarget::Measurement,
-            Mutant::StopsOneIterationEarly | Mutant::LineSearchAcceptsFirstTrial => {
-                MutantTarget::Minimiser
-            }
+            Mutant::StopsOneIterationEarly
+            | Mutant::LineSearchAcceptsFirstTrial
+            | Mutant::NewtonHessianWithoutBending => MutantTarget::Minimiser,
             Mutant::AngularStiffness
             | Mutant::AngularStiffnessAlongX
             | Mutant::SpringRestLength
@@ -226,6 +233,7 @@ impl Mutant {
             Mutant::BoundarySpringsHalfStiffness => "boundary-springs-half-stiffness",
             Mutant::SpringEnergyFactorTwo => "spring-energy-factor-two",
             Mutant::MobiusSeamSpringDuplicated => "mobius-seam-spring-duplicated",
+            Mutant::NewtonHessianWithoutBending => "newton-hessian-without-bending",
         }
     }
 
@@ -286,6 +294,9 @@ impl Mutant {
             }
             Mutant::MobiusSeamSpringDuplicated => {
                 "mesh: the springs across the Möbius seam emitted twice"
+            }
+            Mutant::NewtonHessianWithoutBending => {
+                "minimiser: Newton's steps solve with the stretching terms' Hessian only (bending missing from the assembly)"
             }
         }
     }
@@ -399,6 +410,7 @@ pub fn perturb_mesh(mutant: Option<Mutant>, mesh: &mut LatticeMesh) {
         | Mutant::ContinuumBendingModuliSwapped
         | Mutant::ContinuumShearAsAreaModulus
         | Mutant::LineSearchAcceptsFirstTrial
+        | Mutant::NewtonHessianWithoutBending
         | Mutant::GaussianSignFlipped
         | Mutant::StopsOneIterationEarly
         | Mutant::BendingTermMisclassified
@@ -551,6 +563,9 @@ impl Observer for MinimiserObserver<'_> {
         }
     }
 }
+
+mod objective;
+pub use objective::MinimisedObjective;
 
 #[cfg(test)]
 mod tests;

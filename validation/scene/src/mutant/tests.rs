@@ -460,3 +460,62 @@ fn every_energy_mutant_changes_the_start_energy_of_its_scene() {
         ]
     );
 }
+
+/// [`MinimisedObjective`] against its definition on a Möbius band (seam
+/// included) in a bent state: under `newton-hessian-without-bending` its
+/// Hessians are the springs-only energy's (built separately), its values
+/// and gradients the whole energy's; otherwise everything is the whole
+/// energy's. Fails for a no-op wrapper (the two Hessians differ here, as
+/// asserted), for one that drops bending from the gradient too, and for
+/// one that keeps the bending Hessian in the scaled (homotopy) solve.
+#[test]
+fn the_hessian_mutant_solves_with_the_stretching_hessian_only() {
+    use latcon::energy::HessianOptions;
+    use latcon::minimise::Objective;
+    let mesh = mobius(4, 14, 1.0).unwrap();
+    let model = LatticeModel::new(1.0, 0.3);
+    let all = model.energy(&mesh, latcon_lattice::LatticeTerms::All);
+    let springs = model.energy(&mesh, latcon_lattice::LatticeTerms::SpringsOnly);
+    let x: Vec<f64> = mesh
+        .reference
+        .iter()
+        .flat_map(|p| [p[0], p[1], 0.2 * (0.7 * p[0]).sin() + 0.05 * p[1] * p[1]])
+        .collect();
+    let n = x.len();
+    let options = HessianOptions::default();
+    let dense = |h: &latcon::energy::SymmetricCsc| h.to_dense();
+    let close = |a: &[Vec<f64>], b: &[Vec<f64>]| {
+        let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        a.iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .all(|(p, q)| (p - q).abs() <= 1e-12 * scale)
+    };
+    let (mut g_all, mut g_springs, mut g) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let (e_all, h_all) = Objective::value_gradient_hessian(&all, &x, &mut g_all, options).unwrap();
+    let (_, h_springs) =
+        Objective::value_gradient_hessian(&springs, &x, &mut g_springs, options).unwrap();
+    assert!(!close(&dense(&h_all), &dense(&h_springs)));
+
+    let wrong = MinimisedObjective::new(Some(Mutant::NewtonHessianWithoutBending), &all);
+    let (e, h) = wrong.value_gradient_hessian(&x, &mut g, options).unwrap();
+    assert_eq!(e, e_all);
+    assert_eq!(g, g_all);
+    assert!(close(&dense(&h), &dense(&h_springs)));
+    // the homotopy's scaled solve: the scaled value and gradient, the
+    // stretching Hessian
+    let mut g_scaled = vec![0.0; n];
+    let e_scaled = all.value_gradient_scaled(&x, &mut g_scaled, 0.5);
+    let (e, h) = wrong
+        .value_gradient_hessian_scaled(&x, &mut g, options, 0.5)
+        .unwrap();
+    assert_eq!((e, &g), (e_scaled, &g_scaled));
+    assert!(close(&dense(&h), &dense(&h_springs)));
+
+    for mutant in [None, Some(Mutant::LineSearchAcceptsFirstTrial)] {
+        let right = MinimisedObjective::new(mutant, &all);
+        let (e, h) = right.value_gradient_hessian(&x, &mut g, options).unwrap();
+        assert_eq!((e, &g), (e_all, &g_all));
+        assert!(close(&dense(&h), &dense(&h_all)));
+    }
+}

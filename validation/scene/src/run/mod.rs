@@ -404,7 +404,7 @@ pub fn run_prepared(
         observer.iteration_offset = resumed_from.unwrap_or(0);
         observer.method = Some(options.method.as_str().to_string());
         let r = minimise_observed(
-            model.energy(),
+            &crate::mutant::MinimisedObjective::new(control.mutant, model.energy()),
             start.x.clone(),
             &options,
             &mut MinimiserObserver::new(control.mutant, &mut observer),
