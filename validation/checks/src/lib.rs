@@ -314,7 +314,11 @@ impl Series {
     }
 }
 
-/// Counts over a list of results.
+/// Counts over a list of results: the verdicts of the independent facts,
+/// and how many are not counted, as the report's summary does. A derived
+/// result counts as derived when the result it restates is in the same
+/// list (`latcon run graphene` alone: its `k_θ` restates `moduli.splay`,
+/// which that run does not have, so there it is a fact of its own).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Summary {
     pub holds: usize,
@@ -323,12 +327,31 @@ pub struct Summary {
     /// SI values the measurement contradicts.
     pub errata: usize,
     pub inconclusive: usize,
+    /// Restatements of counted results (not counted).
+    #[serde(default)]
+    pub derived: usize,
+    /// Numbers for reading, with no verdict (not counted).
+    #[serde(default)]
+    pub informational: usize,
 }
 
 impl Summary {
     pub fn of(results: &[CheckResult]) -> Self {
         let mut s = Summary::default();
+        let present = |id: &str| results.iter().any(|r| r.id == id);
         for r in results {
+            match &r.standing {
+                Standing::Counted => {}
+                Standing::Derived { restates, .. } if present(restates) => {
+                    s.derived += 1;
+                    continue;
+                }
+                Standing::Derived { .. } => {}
+                Standing::Informational => {
+                    s.informational += 1;
+                    continue;
+                }
+            }
             match r.verdict {
                 Verdict::Holds => s.holds += 1,
                 Verdict::Inconclusive => s.inconclusive += 1,

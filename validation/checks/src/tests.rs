@@ -31,18 +31,28 @@ fn compare_sets_verdicts() {
     assert!(r.is_erratum && !r.is_failure() && (r.ratio() - 0.5).abs() < 1e-15);
     let r = CheckResult::si_value("a", "t", "c", 2.0, 2.0, 1e-6, ToleranceKind::Relative);
     assert!(!r.is_erratum && r.pass);
+    // counted results only: a derived row's hold and an informational
+    // row are counted apart (they are no independent facts)
     let s = Summary::of(&[
         CheckResult::si_value("a", "t", "c", 2.0, 1.0, 1e-6, ToleranceKind::Relative),
         CheckResult::compare("b", "t", "c", 1.0, 1.0, 1e-6, ToleranceKind::Relative),
         CheckResult::informational("c", "t", "c", 0.0, 3.0),
+        CheckResult::compare("d", "t", "c", 2.0, 2.0, 1e-6, ToleranceKind::Relative)
+            .restating("b", "d = 2b"),
+        CheckResult::compare("e", "t", "c", 1.0, f64::NAN, 1e-6, ToleranceKind::Relative),
+        // restating a row this list does not have: a fact of its own here
+        CheckResult::compare("f", "t", "c", 2.0, 2.0, 1e-6, ToleranceKind::Relative)
+            .restating("moduli.splay", "f = 2 splay"),
     ]);
     assert_eq!(
         s,
         Summary {
-            holds: 1,
+            holds: 2,
             failures: 0,
             errata: 1,
-            inconclusive: 1
+            inconclusive: 1,
+            derived: 1,
+            informational: 1,
         }
     );
 }

@@ -30,8 +30,8 @@ fn cmd_run_check(c: &CheckScene, source: &str, out: &std::path::Path) -> i32 {
     }
     let s = Summary::of(&run.results);
     println!(
-        "check scene {name} ({source}): {} hold, {} fail, {} inconclusive, {} errata (SI values the measurement contradicts)",
-        s.holds, s.failures, s.inconclusive, s.errata
+        "check scene {name} ({source}): {} hold, {} fail, {} inconclusive, {} errata (SI values the measurement contradicts); not counted: {} derived, {} informational",
+        s.holds, s.failures, s.inconclusive, s.errata, s.derived, s.informational
     );
     for r in &run.results {
         let mark = match r.verdict {
