@@ -7,10 +7,10 @@
 //! * every check that holds under the true model fails under at least one
 //!   mutant (otherwise it is an identity and must not be a check);
 //! * no declared identity is among the counted checks;
-//! * every mutant is caught by at least one check (no blind spot), but
-//!   the physics mutants defined before their first run
+//! * every physics mutant is caught by at least one check (no blind
+//!   spot), but those defined before their first run
 //!   (`Mutant::DEFINED_BEFORE_RUN`), whose catches are measured, not
-//!   required;
+//!   required (measurement mutants: reported, not required);
 //! * the claims section states the Ψ/k identity and the rules table, and
 //!   `mobius.psi-decreases-with-k` is not a claim.
 //!
@@ -143,9 +143,13 @@ fn every_counted_check_fails_under_some_mutant() {
         .iter()
         .map(|m| m.name())
         .collect();
+    // (measurement mutants are in their own table, not counted toward
+    // "every check can fail", issue 25 item 3: whether a check reads the
+    // measurement is reported, not required — at --quick the claims that
+    // read the study's series order are inconclusive at that resolution)
     for m in detail["mutants"].as_array().unwrap() {
         let name = m["name"].as_str().unwrap();
-        if defined_before_run.contains(&name) {
+        if defined_before_run.contains(&name) || m["target"] == "measurement" {
             continue;
         }
         assert!(
