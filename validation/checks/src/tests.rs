@@ -133,7 +133,8 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
             // at this resolution (verdicts.rs), and says so
             let notes = v["results"]["results"].to_string();
             assert!(
-                s.holds + s.inconclusive > 0 && notes.contains("at this resolution"),
+                s.holds + s.inconclusive + s.informational > 0
+                    && notes.contains("at this resolution"),
                 "{s:?}: {notes}"
             );
         } else {
