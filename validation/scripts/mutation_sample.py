@@ -165,6 +165,9 @@ if __name__ == "__main__":
         if Path(args[1]).exists():
             done = {l.split("\t")[0] for l in Path(args[1]).read_text().splitlines()}
         todo = [n for n in names(args[0]) if n not in done]
-        print("\n".join(todo[: int(args[2])]))
+        # nothing at all when every mutant has been run (an empty line
+        # would be a batch with no filter: every mutant of the workspace)
+        if todo:
+            print("\n".join(todo[: int(args[2])]))
     else:
         sys.exit(f"unknown command {cmd}")
