@@ -1,6 +1,7 @@
 //! Whole-model checks of the lattice energy: derivatives of the assembled
 //! energy across the Möbius seam, rest states, and the cylinder wrap against
-//! an independent chord-geometry computation.
+//! an independent chord-geometry computation; and the model's own values
+//! (stretchability, the terms' scene names, `with_bending`).
 
 use latcon::energy::testing::check_energy;
 use latcon::energy::HessianOptions;
@@ -291,4 +292,40 @@ fn stretchability_is_k_theta_over_width_squared_times_k_l() {
     assert!((k - 0.6).abs() < 1e-15, "{k}");
     let paper = LatticeModel::from_stretchability(1e-3).stretchability(1.0);
     assert!((paper - 1e-3).abs() < 1e-18, "{paper}");
+}
+
+/// `LatticeTerms::name` is the scene name, as serde spells it (kebab-case):
+/// `all`, `springs-only`, `bending-only` — each name read back by serde's
+/// own deserialiser is its variant. Fails for a name that is not serde's
+/// (e.g. `springs_only`, or the empty string of the cargo-mutants survivor
+/// `model.rs:47:9`: not a variant) or two variants under one name.
+#[test]
+fn terms_names_are_the_scene_names_serde_reads() {
+    use serde::de::value::{Error, StrDeserializer};
+    use serde::Deserialize;
+    let expected = ["all", "springs-only", "bending-only"];
+    for (terms, name) in LatticeTerms::ALL.into_iter().zip(expected) {
+        assert_eq!(terms.name(), name, "{terms:?}");
+        let read = LatticeTerms::deserialize(StrDeserializer::<Error>::new(terms.name()));
+        assert_eq!(read, Ok(terms), "{terms:?}");
+    }
+}
+
+/// `with_bending` keeps both stiffnesses and swaps the interaction: from
+/// the paper's angular springs to the dihedral ones and back. Fails for a
+/// `with_bending` that ignores its argument (the unsampled cargo-mutants
+/// survivor `model.rs:94:16`, the `bending` field deleted: `Self { ..self }`).
+#[test]
+fn with_bending_swaps_only_the_interaction() {
+    use latcon_lattice::LatticeBending;
+    let angular = LatticeModel::new(2.0, 0.3);
+    assert_eq!(angular.bending, LatticeBending::Angular);
+    let dihedral = angular.with_bending(LatticeBending::Dihedral);
+    let expected = LatticeModel {
+        spring_stiffness: 2.0,
+        bending_stiffness: 0.3,
+        bending: LatticeBending::Dihedral,
+    };
+    assert_eq!(dihedral, expected);
+    assert_eq!(dihedral.with_bending(LatticeBending::Angular), angular);
 }
