@@ -1,7 +1,9 @@
 //! The ribbon's energy on closed-form shapes equals the formula
 //! (issue 14 item 5): a circle band, an untwisted stadium band and uniform
-//! helices on both branches of the corrected Sadowsky density. Expected
-//! values are derived here, not taken from the code.
+//! helices on both branches of the corrected Sadowsky density; and the
+//! surfaces reconstructed on a helix (its cylinder) and on a circle band
+//! (its prism side). Expected values are derived here, not taken from the
+//! code.
 
 mod support;
 
@@ -145,4 +147,53 @@ fn reconstructed_surface_of_a_helix_is_its_cylinder() {
         let radial = (p[0] * p[0] + p[1] * p[1]).sqrt();
         assert!((radial - r).abs() < 1e-3, "point {p:?} off the cylinder");
     }
+}
+
+/// The reconstructed surface of a circle band (the regular `n`-gon of
+/// circumradius `R`, axial director: `τ = 0`, so `η = 0` and every ruling is
+/// `e_z`) is the side of a right prism: `n` planar rectangles `ℓ × w`, so
+/// its triangles cover the area `n ℓ w = L w` exactly, and each triangle
+/// joins two neighbouring columns `c, c + 1 (mod n)` (one column of
+/// `ROWS + 1` points per node). Fails for triangles stitched to any other
+/// column, e.g. the cargo-mutants survivor `surface.rs:96:28`
+/// (`(c + 1) / n` for `(c + 1) % n`: every column but the last joined to
+/// column 0, the last to column 1; measured area 4.9 `L w`).
+#[test]
+fn reconstructed_surface_of_a_circle_band_is_its_prism_side() {
+    use latcon_ribbon::surface::ROWS;
+    let (r, n) = (1.7, 24);
+    let (x, length) = circle(n, r);
+    let m = RibbonModel::new(spec(RibbonEnergy::Sadowsky, n, length, Closure::Orientable)).unwrap();
+    let surface = latcon_ribbon::developable_surface(&m, &x);
+    assert_eq!(surface.points.len(), n * (ROWS + 1));
+    assert_eq!(surface.triangles.len(), 2 * ROWS * n);
+    let (mut area, mut strays) = (0.0, Vec::new());
+    for t in &surface.triangles {
+        let [a, b, c] = t.map(|i| surface.points[i]);
+        let (u, v) = (
+            [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+            [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+        );
+        let normal = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        area += 0.5 * normal.iter().map(|q| q * q).sum::<f64>().sqrt();
+        let mut columns: Vec<usize> = t.iter().map(|i| i / (ROWS + 1)).collect();
+        columns.sort_unstable();
+        columns.dedup();
+        if !matches!(columns[..], [lo, hi] if hi == lo + 1 || (lo == 0 && hi == n - 1)) {
+            strays.push((*t, columns));
+        }
+    }
+    assert!(
+        rel(area, length * WIDTH) < 1e-12,
+        "{area} vs {}",
+        length * WIDTH
+    );
+    assert!(
+        strays.is_empty(),
+        "not between neighbouring columns: {strays:?}"
+    );
 }
