@@ -41,7 +41,7 @@ pub(crate) fn analyse(
     let (main_claims, stand_ins) = with_stand_ins(&main, &failure_rows);
     // the paper's claims rest on the paper-resolution sweep where there is
     // one (its bands have no stand-ins: no other minimiser runs on them)
-    let resolved = of(rows, "paper-resolution");
+    let resolved = of(rows, plan::PAPER_RESOLUTION);
     let claim_rows = if resolved.is_empty() {
         main_claims.clone()
     } else {

@@ -106,6 +106,9 @@ pub struct Plan {
     pub gradient_methods: Vec<String>,
 }
 
+/// The key of the paper-resolution sweep (the claims' rows where it runs).
+pub const PAPER_RESOLUTION: &str = "paper-resolution";
+
 /// The gradient methods, in the order the report lists them.
 pub const GRADIENT_METHODS: [&str; 3] = ["lbfgs", "fire", "cg"];
 
@@ -206,7 +209,7 @@ pub fn plan(size: StudySize) -> Plan {
     );
     if size != StudySize::Quick {
         add(
-            "paper-resolution",
+            PAPER_RESOLUTION,
             Role::PaperResolution,
             "newton",
             None,

@@ -3,7 +3,7 @@
 //! [`psi_increases_with_a`] (definitions in the parent module's docs).
 
 use super::{
-    combine, groups, monotone, same_k, table, usable_note, Claim, K_C, PSI_S_FRACTION_BAND,
+    combine, groups, monotone, same_k, series, table, usable_note, Claim, K_C, PSI_S_FRACTION_BAND,
 };
 use crate::cases::{a_label, k_label, CaseRow};
 use latcon_report::{Datum, Verdict};
@@ -155,7 +155,7 @@ pub fn psi_decreases_with_a(rows: &[&CaseRow], mutant: Option<Mutant>) -> Claim 
     let mut reasons = Vec::new();
     let mut numbers = Vec::new();
     let mut held = 0;
-    for ((m, kbits), mut g) in groups(&below, |r| (r.m, r.k.to_bits())) {
+    for ((m, kbits), mut g) in groups(&below, |r| (series(r), r.k.to_bits())) {
         let k = f64::from_bits(kbits);
         g.sort_by_key(|r| r.a_pi);
         let seq: Vec<(String, f64, bool)> = g
@@ -169,19 +169,19 @@ pub fn psi_decreases_with_a(rows: &[&CaseRow], mutant: Option<Mutant>) -> Claim 
         match v {
             Verdict::Holds => held += 1,
             Verdict::Fails => reasons.push(format!(
-                "m = {m}, k = {}: Ψ does not decrease at {}",
+                "{m}, k = {}: Ψ does not decrease at {}",
                 k_label(k),
                 viol.join(", ")
             )),
             Verdict::Inconclusive => reasons.push(format!(
-                "m = {m}, k = {}: {missing} case(s) not usable",
+                "{m}, k = {}: {missing} case(s) not usable",
                 k_label(k)
             )),
         }
         verdicts.push(v);
         for r in &g {
             numbers.push(vec![
-                Datum::from(m),
+                Datum::from(m.as_str()),
                 Datum::from(k_label(k)),
                 Datum::from(a_label(r.a_pi)),
                 Datum::from(r.psi()),
@@ -196,7 +196,7 @@ pub fn psi_decreases_with_a(rows: &[&CaseRow], mutant: Option<Mutant>) -> Claim 
         statement: "For each k less than k_c, Ψ decreases monotonically with a".into(),
         source: "main text §3.2 Energy measures".into(),
         definition:
-            "Ψ strictly decreasing in a along each (m, k < 1e-2) series of usable equilibria".into(),
+            "Ψ strictly decreasing in a along each series (one m, or the paper-resolution sweep) at k < 1e-2, usable equilibria".into(),
         verdict,
         reason: if verdicts.is_empty() {
             "no k below k_c with two or more a".into()
@@ -212,7 +212,7 @@ pub fn psi_decreases_with_a(rows: &[&CaseRow], mutant: Option<Mutant>) -> Claim 
         measured: format!("{held}/{} series hold", verdicts.len()).into(),
         numbers: table(
             "Ψ along a for k < k_c",
-            &["m", "k", "a", "Ψ", "case"],
+            &["series", "k", "a", "Ψ", "case"],
             numbers,
         ),
     }
@@ -224,7 +224,7 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
     let mut verdicts = Vec::new();
     let mut reasons = Vec::new();
     let mut numbers = Vec::new();
-    for (m, g) in groups(rows, |r| r.m) {
+    for (m, g) in groups(rows, series) {
         let mut a_values: Vec<u32> = g.iter().map(|r| r.a_pi).collect();
         a_values.sort();
         a_values.dedup();
@@ -255,7 +255,7 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
             let rise = (p2 - p1) / p1;
             let v = if !(r1.usable() && r2.usable()) {
                 reasons.push(format!(
-                    "m = {m}, k = {}: a case is not usable ({})",
+                    "{m}, k = {}: a case is not usable ({})",
                     k_label(k),
                     r1.unusable_reason()
                         .or(r2.unusable_reason())
@@ -263,11 +263,11 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
                 ));
                 Verdict::Inconclusive
             } else if !rise.is_finite() {
-                reasons.push(format!("m = {m}, k = {}: Ψ is not finite", k_label(k)));
+                reasons.push(format!("{m}, k = {}: Ψ is not finite", k_label(k)));
                 Verdict::Inconclusive
             } else if rise <= 0.0 {
                 reasons.push(format!(
-                    "m = {m}, k = {}: Ψ falls from a = {} to {} by {:.1} %",
+                    "{m}, k = {}: Ψ falls from a = {} to {} by {:.1} %",
                     k_label(k),
                     a_label(a1),
                     a_label(a2),
@@ -276,14 +276,14 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
                 Verdict::Fails
             } else if !contrast.is_finite() {
                 reasons.push(format!(
-                    "m = {m}, k = {}: Ψ rises by {:.1} %, but there is no k < k_c to compare its size with",
+                    "{m}, k = {}: Ψ rises by {:.1} %, but there is no k < k_c to compare its size with",
                     k_label(k),
                     100.0 * rise
                 ));
                 Verdict::Inconclusive
             } else if rise >= contrast {
                 reasons.push(format!(
-                    "m = {m}, k = {}: Ψ rises by {:.1} %, not weakly (below k_c it falls by at least {:.1} %)",
+                    "{m}, k = {}: Ψ rises by {:.1} %, not weakly (below k_c it falls by at least {:.1} %)",
                     k_label(k),
                     100.0 * rise,
                     100.0 * contrast
@@ -291,7 +291,7 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
                 Verdict::Fails
             } else {
                 reasons.push(format!(
-                    "m = {m}, k = {}: Ψ rises by {:.1} % (below k_c it falls by ≥ {:.1} %)",
+                    "{m}, k = {}: Ψ rises by {:.1} % (below k_c it falls by ≥ {:.1} %)",
                     k_label(k),
                     100.0 * rise,
                     100.0 * contrast
@@ -300,7 +300,7 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
             };
             verdicts.push(v);
             numbers.push(vec![
-                Datum::from(m),
+                Datum::from(m.as_str()),
                 Datum::from(k_label(k)),
                 Datum::from(p1),
                 Datum::from(p2),
@@ -342,7 +342,7 @@ pub fn psi_increases_with_a(rows: &[&CaseRow]) -> Claim {
             .into(),
         numbers: table(
             "Ψ at the two smallest a for k > k_c",
-            &["m", "k", "Ψ(π)", "Ψ(2π)", "relative rise", "smallest relative fall below k_c", "cases"],
+            &["series", "k", "Ψ(π)", "Ψ(2π)", "relative rise", "smallest relative fall below k_c", "cases"],
             numbers,
         ),
     }

@@ -190,6 +190,17 @@ fn table(caption: &str, columns: &[&str], rows: Vec<Vec<Datum>>) -> Table {
     }
 }
 
+/// The series a claim along `a` compares within: one row count `m` of a
+/// fixed-resolution sweep (`m = 8`), or the whole paper-resolution sweep,
+/// whose `m` varies with `a` and whose `N_l` does not (`N_l > 173`).
+fn series(r: &CaseRow) -> String {
+    if r.sweep == crate::plan::PAPER_RESOLUTION {
+        format!("N_l > {}", resolution::PAPER_N_L[0])
+    } else {
+        format!("m = {}", r.m)
+    }
+}
+
 /// `k` values are the sweep grid's numbers, recorded as such: equal or not.
 fn same_k(a: f64, b: f64) -> bool {
     a == b

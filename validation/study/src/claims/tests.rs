@@ -160,6 +160,35 @@ fn psi_against_a_below_and_above_kc() {
     );
 }
 
+/// The paper-resolution sweep's bands have one `N_l` and an `m` that
+/// varies with `a` (64, 32, 16 at π, 2π, 4π): the claims along `a` compare
+/// them as one series. Fails for a grouping by `m` (every `m` then has one
+/// `a`: "no k below k_c with two or more a", inconclusive), and for one
+/// that mixes the sweeps (the `m = 8` series of `main` is its own).
+#[test]
+fn claims_along_a_read_the_paper_resolution_sweep_as_one_series() {
+    let mut rows = grid(0.9);
+    for r in rows.iter_mut() {
+        r.sweep = crate::plan::PAPER_RESOLUTION.into();
+        r.m = 64 / r.a_pi as usize;
+        r.n_l = 174;
+        if r.k > K_C {
+            r.lattice.as_mut().unwrap().psi = r.k.powf(0.9) * (1.0 + 0.05 * (r.a_pi as f64 - 1.0));
+        }
+    }
+    let c = psi_decreases_with_a(&refs(&rows), None);
+    assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
+    assert_eq!(c.measured, Datum::from("2/2 series hold"), "k = 1e-6, 1e-4");
+    let c = psi_increases_with_a(&refs(&rows));
+    assert_eq!(c.verdict, Verdict::Holds, "{}", c.reason);
+    assert!(c.reason.contains("N_l > 173, k = 1e-1"), "{}", c.reason);
+    // with main's m = 8 series beside it: two series per k
+    let mut both = rows.clone();
+    both.extend(grid(0.9).into_iter().filter(|r| r.k < K_C));
+    let c = psi_decreases_with_a(&refs(&both), None);
+    assert_eq!(c.measured, Datum::from("4/4 series hold"), "{}", c.reason);
+}
+
 fn paper(kp: usize, kz: usize, tp: usize, tz: usize, sw: usize) -> PaperCounts {
     PaperCounts {
         curvature_peaks: kp,
