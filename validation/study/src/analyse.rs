@@ -42,6 +42,7 @@ pub(crate) fn analyse(
     // the paper's claims rest on the paper-resolution sweep where there is
     // one (its bands have no stand-ins: no other minimiser runs on them)
     let resolved = of(rows, plan::PAPER_RESOLUTION);
+    let on_paper_resolution = !resolved.is_empty();
     let claim_rows = if resolved.is_empty() {
         main_claims.clone()
     } else {
@@ -144,7 +145,7 @@ pub(crate) fn analyse(
     let performance = performance(&main_m0, main_run);
 
     let sections = vec![
-        claims_section(&claims, &minimality, &stand_ins),
+        claims_section(&claims, &minimality, &stand_ins, on_paper_resolution),
         energies_section(
             &main_m0,
             &main_fine,

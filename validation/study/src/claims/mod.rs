@@ -272,7 +272,8 @@ fn monotone(
 }
 
 /// Every claim, in the report's order. `main`: lattice, Sadowsky-type
-/// start, Newton equilibria of the main sweep; `k6`: every such equilibrium
+/// start, Newton equilibria of the paper-resolution sweep (or, where it
+/// does not run, of the main sweep with its stand-ins); `k6`: every such equilibrium
 /// at `k = 1e-6` (main and convergence sweeps). `mutant`: the
 /// deliberately wrong model the study runs under (`None`: the true one).
 pub fn evaluate_all(

@@ -44,18 +44,25 @@ pub(crate) fn claims_section(
     claims: &[claims::Claim],
     minimality: &claims::Claim,
     stand_ins: &[String],
+    on_paper_resolution: bool,
 ) -> Section {
     let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
+    let [lo, hi] = claims::resolution::PAPER_N_L;
+    let resolution = if on_paper_resolution {
+        format!(" The paper's claims rest on the paper-resolution sweep (at each a the fewest rows with N_l > {lo}: the paper's {lo} < N_l < {hi}, SI §2); C14 and the minimality check rest on the m = 8 sweeps (C14 is therefore inconclusive at this resolution), and a claim on bands with N_l ≤ {lo} is inconclusive at this resolution.")
+    } else {
+        format!(" This run has no paper-resolution sweep: the claims rest on the main sweep, and a claim on bands with N_l ≤ {lo} (the paper's results are for {lo} < N_l < {hi}, SI §2) is inconclusive at this resolution, with what its numbers say in the reason.")
+    };
     let stand_ins = if stand_ins.is_empty() {
         String::new()
     } else {
         format!(
-            "\n\nWhere Newton's equilibrium does not count, the lowest-Ψ counting equilibrium of another minimiser on the same band stands in (a rule introduced after the results were seen, see the rules table):\n\n{}",
+            "\n\nOn the main sweep, where Newton's equilibrium does not count, the lowest-Ψ counting equilibrium of another minimiser on the same band stands in (a rule introduced after the results were seen, see the rules table):\n\n{}",
             stand_ins.iter().map(|l| format!("- {l}")).collect::<Vec<_>>().join("\n")
         )
     };
     let mut s = Section::new("mobius-claims", "Möbius bands: the paper's claims").with_intro(format!(
-        "Each claim of the paper about Möbius bands is tested as a hypothesis on the study's equilibria (lattice model, Sadowsky-type start, Newton, unless the claim says otherwise). A case counts only if it converged and is not a saddle (self-intersecting shapes count: the paper's model has no self-contact either); a case that does not count makes the claim inconclusive for its group unless the others already contradict it. Thresholds are stated in each row (tolerance column) and declared, with when each was set, in the rules table below: they were written while the study was developed, and {} came after results had been seen.{stand_ins}\n\n{} hold, {} fail, {} inconclusive. The numbers behind each verdict follow the table.",
+        "Each claim of the paper about Möbius bands is tested as a hypothesis on the study's equilibria (lattice model, Sadowsky-type start, Newton, unless the claim says otherwise). A case counts only if it converged and is not a saddle (self-intersecting shapes count: the paper's model has no self-contact either); a case that does not count makes the claim inconclusive for its group unless the others already contradict it. Thresholds are stated in each row (tolerance column) and declared, with when each was set, in the rules table below: they were written while the study was developed, and {} came after results had been seen.{resolution}{stand_ins}\n\n{} hold, {} fail, {} inconclusive. The numbers behind each verdict follow the table.",
         {
             let late: Vec<&str> = rules::rules()
                 .into_iter()
