@@ -186,6 +186,23 @@ impl CheckResult {
         }
     }
 
+    /// A counted check that cannot decide on this data (its note says
+    /// why, e.g. at this resolution): inconclusive, but an independent
+    /// fact of the report, unlike [`CheckResult::informational`].
+    /// `expected` and `measured` as there (finite).
+    pub fn undecided(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        claim: impl Into<String>,
+        expected: f64,
+        measured: f64,
+    ) -> Self {
+        Self {
+            standing: Standing::Counted,
+            ..Self::informational(id, title, claim, expected, measured)
+        }
+    }
+
     /// A bound: `Holds` iff `measured ≤ bound` (`at_most`) or `measured ≥
     /// bound` (not `at_most`); `Inconclusive` when either is not finite.
     fn bounded(

@@ -43,6 +43,8 @@ fn compare_sets_verdicts() {
         // restating a row this list does not have: a fact of its own here
         CheckResult::compare("f", "t", "c", 2.0, 2.0, 1e-6, ToleranceKind::Relative)
             .restating("moduli.splay", "f = 2 splay"),
+        // undecided on this data, but a fact of its own
+        CheckResult::undecided("g", "t", "c", 0.25, 0.5),
     ]);
     assert_eq!(
         s,
@@ -50,7 +52,7 @@ fn compare_sets_verdicts() {
             holds: 2,
             failures: 0,
             errata: 1,
-            inconclusive: 1,
+            inconclusive: 2,
             derived: 1,
             informational: 1,
         }
@@ -133,8 +135,7 @@ fn builtin_check_scenes_run_and_match_the_defaults() {
             // at this resolution (verdicts.rs), and says so
             let notes = v["results"]["results"].to_string();
             assert!(
-                s.holds + s.inconclusive + s.informational > 0
-                    && notes.contains("at this resolution"),
+                s.holds + s.inconclusive > 0 && notes.contains("at this resolution"),
                 "{s:?}: {notes}"
             );
         } else {

@@ -159,7 +159,7 @@ pub fn verdict(a: &AspectLimit) -> CheckResult {
         // refining the mesh moves the smallest k's ratio away from 1: the
         // coarse series' approach to 1 is not resolved
         (true, Some(p)) if a.mesh_order.is_some_and(|q| q < 0.0) => {
-            CheckResult::informational(id(a), title, claim, CONVERGENCE_EXPONENT, p).with_note(
+            CheckResult::undecided(id(a), title, claim, CONVERGENCE_EXPONENT, p).with_note(
                 format!(
                     "inconclusive at this resolution: p = {p:.2} on m = {}, but the finer mesh moves the smallest k's ratio away from 1 (mesh order {:.2})",
                     a.points.first().map_or(0, |q| q.rows),
@@ -176,7 +176,7 @@ pub fn verdict(a: &AspectLimit) -> CheckResult {
             } else {
                 format!("missing or unconverged k = {}", k_list(&a.missing))
             };
-            CheckResult::informational(id(a), title, claim, CONVERGENCE_EXPONENT, 0.0)
+            CheckResult::undecided(id(a), title, claim, CONVERGENCE_EXPONENT, 0.0)
                 .with_note(format!("inconclusive: {why}"))
         }
     }
