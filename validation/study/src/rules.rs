@@ -119,8 +119,8 @@ pub fn rules() -> Vec<Rule> {
                 PAPER_N_L[0], PAPER_N_L[0], PAPER_N_L[1]
             ),
             used_by: "all paper claims but mobius.mesh-converged (mobius.stvk-closes-gap is the study's own)",
-            origin: "the range is the paper's (SI §2); the rule was asked for by issue 25",
-            set: "after quick's verdicts at N_l = 11 and 22 had been seen (issue 25, 2026-12-25)",
+            origin: "the range is the paper's (SI §2); the rule came with the paper-resolution sweep",
+            set: "after quick's verdicts at N_l = 11 and 22 had been seen (548b016, 2026-12-25)",
             timing: Timing::AfterResults,
         },
         Rule {

@@ -1,4 +1,4 @@
-//! The resolution rule of the paper's claims (issue 25 item 5). The paper's
+//! The resolution rule of the paper's claims. The paper's
 //! results are for bands with `173 < N_l < 347` points along the
 //! centreline ([`PAPER_N_L`], SI §2), so a claim evaluated on coarser bands
 //! is **inconclusive at this resolution**: what the coarse numbers say
