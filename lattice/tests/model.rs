@@ -329,3 +329,34 @@ fn with_bending_swaps_only_the_interaction() {
     assert_eq!(dihedral, expected);
     assert_eq!(dihedral.with_bending(LatticeBending::Angular), angular);
 }
+
+/// Every hinge's unwrapped reference is the flat rhombus of two
+/// equilateral triangles of side `r0` on either side of its edge, at any
+/// spacing and across the Möbius seam: `|d − a| = |d − b| = r0` and `d`
+/// on the other side of `ab` from `c` (signed areas of opposite sign).
+/// Fails for a fourth point placed with `across` not scaled by the edge
+/// length squared (the cargo-mutants survivor `/ → %`, equal to the true
+/// value only at `r0 = 1`, where every earlier test ran).
+#[test]
+fn hinge_references_are_flat_rhombi_of_side_r0() {
+    use latcon_lattice::dihedral_springs::hinge_references;
+    for spacing in [0.5, 1.0, 1.7] {
+        let mesh = mobius(4, 12, spacing).unwrap();
+        let refs = hinge_references(&mesh);
+        assert!(!refs.is_empty());
+        let dist =
+            |p: [f64; 2], q: [f64; 2]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+        let signed = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+        };
+        for [a, b, c, d] in refs {
+            for (p, q) in [(a, b), (a, c), (b, c), (a, d), (b, d)] {
+                assert!(
+                    (dist(p, q) / spacing - 1.0).abs() < 1e-12,
+                    "spacing {spacing}"
+                );
+            }
+            assert!(signed(a, b, c) * signed(a, b, d) < 0.0, "spacing {spacing}");
+        }
+    }
+}
