@@ -77,37 +77,84 @@ pub struct SwitchingPoints {
 
 /// The switching points of `strains` (consecutive nodes, closed loop if
 /// `closure` is not open; `σ = −1` across a Möbius seam).
+///
+/// Exact zeros: a node whose value is exactly 0 takes the sign of the
+/// last nonzero value before it along the curve (across the seam with
+/// `σ`), so a zero touched from one side is no switching point and a sign
+/// change through zeros is one, at the last zero of the run. (Reading 0 as positive
+/// instead counted a touch from below, `(−, 0, −)`, as two.) Leading zeros
+/// of an open curve have no sign yet and switch nothing.
 pub fn switching_points(strains: &[NodeStrains], closure: Closure, length: f64) -> SwitchingPoints {
-    let n = strains.len();
-    let pairs = match closure {
-        Closure::Open => n.saturating_sub(1),
-        _ => n,
+    let curvature: Vec<f64> = strains.iter().map(|q| q.curvature).collect();
+    let dominance: Vec<f64> = strains
+        .iter()
+        .map(|q| q.torsion.abs() - q.curvature.abs())
+        .collect();
+    // κ's sign flips with the director across a Möbius seam
+    let seam_sign = if closure == Closure::Mobius {
+        -1.0
+    } else {
+        1.0
     };
-    let mut out = SwitchingPoints {
-        inflections: Vec::new(),
-        twist_dominance: Vec::new(),
-    };
-    for i in 0..pairs {
-        let (a, b) = (&strains[i], &strains[(i + 1) % n]);
-        let wraps = i + 1 == n;
-        let sign = if wraps && closure == Closure::Mobius {
-            -1.0
-        } else {
-            1.0
-        };
-        let s_b = if wraps { length } else { b.arclength };
-        let crossing = |fa: f64, fb: f64| (fa < 0.0) != (fb < 0.0) && fa != fb;
-        let at = |fa: f64, fb: f64| a.arclength + (s_b - a.arclength) * fa / (fa - fb);
-        let (ka, kb) = (a.curvature, sign * b.curvature);
-        if crossing(ka, kb) {
-            out.inflections.push(at(ka, kb) % length);
+    SwitchingPoints {
+        inflections: sign_changes(strains, &curvature, closure, length, seam_sign),
+        // |τ| − |κ| is the same on both sides of the seam
+        twist_dominance: sign_changes(strains, &dominance, closure, length, 1.0),
+    }
+}
+
+/// The arclengths where `values` (one per node of `strains`) change sign,
+/// under [`switching_points`]' rules; `seam` multiplies the values seen
+/// across the closing pair of a closed loop.
+fn sign_changes(
+    strains: &[NodeStrains],
+    values: &[f64],
+    closure: Closure,
+    length: f64,
+    seam: f64,
+) -> Vec<f64> {
+    let n = values.len();
+    let closed = closure != Closure::Open;
+    let pairs = if closed { n } else { n.saturating_sub(1) };
+    // the sign (negative?) node i counts with: its own, or the last
+    // nonzero value's before it (None: no nonzero value before it)
+    let negative_at = |i: usize| -> Option<bool> {
+        let mut factor = 1.0;
+        let mut j = i;
+        for _ in 0..n {
+            let v = factor * values[j];
+            if v != 0.0 {
+                return Some(v < 0.0);
+            }
+            if j == 0 {
+                if !closed {
+                    return None;
+                }
+                j = n - 1;
+                factor *= seam;
+            } else {
+                j -= 1;
+            }
         }
-        let (da, db) = (
-            a.torsion.abs() - a.curvature.abs(),
-            b.torsion.abs() - b.curvature.abs(),
+        None
+    };
+    let mut out = Vec::new();
+    for i in 0..pairs {
+        let wraps = i + 1 == n;
+        let (a, b) = (&strains[i], &strains[(i + 1) % n]);
+        let (fa, fb) = (
+            values[i],
+            if wraps { seam } else { 1.0 } * values[(i + 1) % n],
         );
-        if crossing(da, db) {
-            out.twist_dominance.push(at(da, db) % length);
+        let Some(negative_a) = negative_at(i) else {
+            continue;
+        };
+        // an exact zero at b takes a's sign: no change here
+        let negative_b = if fb != 0.0 { fb < 0.0 } else { negative_a };
+        if negative_a != negative_b {
+            let s_b = if wraps { length } else { b.arclength };
+            // fa = 0 puts it at a (the last zero of a run)
+            out.push((a.arclength + (s_b - a.arclength) * fa / (fa - fb)) % length);
         }
     }
     out
