@@ -92,15 +92,17 @@ pub enum Resolution {
 pub const PAPER_N_L: [usize; 2] = [173, 347];
 
 /// The fewest even rows `m` whose strip of aspect ratio `a_pi·π` has
-/// `N_l = round(a√3m/2) > PAPER_N_L[0]` (the [`Resolution::Converged`]
-/// rows).
+/// `N_l > PAPER_N_L[0]`, `N_l` as the mesh generator chooses it
+/// ([`latcon::mesh::StripSize`]; the [`Resolution::Converged`] rows).
+/// `a_pi ≥ 1` (every named grid's).
 pub fn converged_rows(a_pi: u32) -> usize {
     let a = a_pi as f64 * std::f64::consts::PI;
-    let n_l = |m: usize| (a * 3f64.sqrt() * m as f64 / 2.0).round() as usize;
-    (1..)
+    let n_l =
+        |m: usize| latcon::mesh::StripSize::from_aspect_ratio(a, m, 1.0).map_or(0, |s| s.per_row);
+    (1..=100_000)
         .map(|h| 2 * h)
         .find(|&m| n_l(m) > PAPER_N_L[0])
-        .expect("N_l grows with m")
+        .expect("a_pi ≥ 1: N_l grows with m")
 }
 
 impl Resolution {
